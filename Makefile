@@ -1,0 +1,30 @@
+# swarmnav top-level entry points. `make demo` and `make test` do all the set-up on Debian 12.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+.PHONY: deps configure build test test-unit demo bench clean
+
+deps:
+	bash scripts/install-deps.sh
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+test-unit: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L unit
+
+demo: build
+	$(BUILD)/bin/swarmnav run --inproc --out runs/demo
+
+bench: build
+	$(BUILD)/bin/swarmnav bench --out docs
+
+clean:
+	rm -rf $(BUILD)

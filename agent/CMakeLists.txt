@@ -1,0 +1,1 @@
+swarmnav_library(swarmnav_agent agent swarmnav_transport Eigen3::Eigen)

@@ -1,0 +1,1 @@
+// agent library: see include/swarmnav/agent/

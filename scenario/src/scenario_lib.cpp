@@ -1,0 +1,1 @@
+// scenario library: see include/swarmnav/scenario/

@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# Every tests/<folder>/<name>_test.cpp is one executable. Folder `integration` gets the label
+# `integration` (real processes, slower); every other folder gets `unit`.
+file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${test_dirs})
+  if(NOT IS_DIRECTORY ${dir})
+    continue()
+  endif()
+  get_filename_component(folder ${dir} NAME)
+  file(GLOB test_srcs CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  if(folder STREQUAL "integration")
+    set(label integration)
+  else()
+    set(label unit)
+  endif()
+  foreach(src ${test_srcs})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE ${SWARMNAV_WARNINGS})
+    target_link_libraries(${name} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,swarmnav_tools>"
+                          GTest::gtest GTest::gtest_main GTest::gmock)
+    target_compile_definitions(${name} PRIVATE
+      SWARMNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARMNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    gtest_discover_tests(${name} TEST_PREFIX "${folder}." PROPERTIES LABELS ${label}
+                         DISCOVERY_TIMEOUT 60)
+  endforeach()
+endforeach()

@@ -1,0 +1,1 @@
+swarmnav_library(swarmnav_transport transport Eigen3::Eigen)
