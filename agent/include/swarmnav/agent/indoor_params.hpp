@@ -1,0 +1,32 @@
+#pragma once
+// Parameters of the indoor swarming algorithm (thesis chapter 5, Table 5.1). Every default is the
+// thesis value; each field says its unit, valid range and source.
+namespace swarmnav::agent {
+
+struct IndoorParams {
+  double Ts = 0.01;          ///< s, sampling period, (0, 1], Table 5.1
+  double u_max = 0.025;      ///< m per step, input bound of (5.1), > 0, Table 5.1
+  double d_c = 0.3;          ///< m, collision-free distance (5.2), > 0, Table 5.1
+  double d_o = 0.1;          ///< m, obstacle-free distance (5.3), > 0, Table 5.1
+  double d_s = 2.0;          ///< m, sensing range (5.7, 5.9), > d_n, Table 5.1
+  double d_l = 0.05;         ///< m, line-of-sight clearance (5.8), >= 0, Table 5.1
+  double d_n = 1.0;          ///< m, neighbour maximum distance (5.12), (d_c, d_s), Table 5.1
+  double phi_d = 0.2;        ///< edge deactivation threshold, (0, 1), Table 5.1
+  double u_sat = 0.02;       ///< m per step, follower input saturation, (0, u_max], Table 5.1
+  double K_obs = 200.0;      ///< m, obstacle avoidance gain, >= 0, Table 5.1
+  double eps_obs = 0.0001;   ///< obstacle avoidance slope, > 0, Table 5.1
+  double l_o = 0.7;          ///< m, obstacle avoidance range, > d_o, Table 5.1
+  double K_col = 200.0;      ///< m, collision avoidance gain, >= 0, Table 5.1
+  double eps_col = 0.0001;   ///< collision avoidance slope, > 0, Table 5.1
+  double l_c = 0.7;          ///< m, collision avoidance range, > d_c, Table 5.1
+  double K_con = 200.0;      ///< m, connectivity maintenance gain, >= 0, Table 5.1
+  double eps_con = 0.0001;   ///< connectivity maintenance slope, > 0, Table 5.1
+  double l_n = 0.7;          ///< m, connectivity maintenance range, (0, d_n), Table 5.1
+  double K_com = 0.1;        ///< m, compactness gain, >= 0, Table 5.1
+  double alpha_com = 0.8;    ///< compactness level, (0, 1], Table 5.1
+  double K_led = 0.06;       ///< m, leader traction gain, >= 0, Table 5.1
+  double alpha_lsat = 0.7;   ///< leader input saturation level (fraction of u_sat), (0, 1], Table 5.1
+  double alpha_lcon = 0.95;  ///< leader connectivity level, (0, 1], Table 5.1
+};
+
+}  // namespace swarmnav::agent
