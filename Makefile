@@ -24,7 +24,7 @@ demo: build
 	$(BUILD)/bin/swarmnav run --inproc --out runs/demo
 
 bench: build
-	$(BUILD)/bin/swarmnav bench --out docs
+	@for b in $(BUILD)/bin/*_bench; do echo "== $$b"; $$b --benchmark_min_time=0.2 || exit 1; done
 
 clean:
 	rm -rf $(BUILD)
