@@ -1,1 +1,0 @@
-// scenario library: see include/swarmnav/scenario/
