@@ -1,0 +1,158 @@
+#pragma once
+// The indoor swarming algorithm of thesis section 5.3: edge management on the local graphs
+// G_n and G_sigma (5.11-5.22), the rank estimate (5.26) and virtual leader (5.24-5.25), the
+// follower law (5.30-5.42) and the leader law (Algorithm 1, 5.43-5.44).
+//
+// Local information only. A step takes the agent's own perception (relative positions of the
+// agents it senses, closest visible obstacle point), the ranks those agents broadcast at the
+// previous tick, and for the leader its own position and the path. It returns the input u of
+// (5.1) (metres per step, world frame x = north, y = east) and the new rank estimate; the set of
+// G_sigma neighbours is kept for the recorder. No I/O, no clock, no randomness, no allocation once
+// the scratch buffers have grown to the neighbourhood size.
+#include "swarmnav/agent/indoor_params.hpp"
+#include "swarmnav/transport/messages.hpp"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace swarmnav::agent {
+
+using Vec2 = Eigen::Vector2d;
+
+/// Rank a neighbour is given when its broadcast is missing (no message this tick): it takes no part
+/// in (5.25) or (5.26). Ranks are otherwise >= 0.
+inline constexpr std::int32_t kRankUnknown = -1;
+
+/// Throws std::invalid_argument naming the field and value when a Table 5.1 parameter is outside
+/// the range its doc line gives, or a cross-field condition of chapter 5 fails
+/// (d_c < d_n < d_s, d_o < l_o, d_c < l_c, l_n < d_n, u_sat <= u_max).
+void validate_indoor_params(const IndoorParams& p);
+
+// ---- Shaping functions psi of the five follower components. z is a distance in m; the value is a
+// signed magnitude in m per step along the unit vector towards the obstacle / neighbour
+// (negative = repulsive). ----
+
+/// (5.34): -K_obs at z = d_o, 0 at z = l_o, hyperbolic in between with slope set by eps_obs;
+/// 0 beyond l_o. Below d_o (already a failure of (5.3)) it is held at -K_obs, see FIDELITY.md.
+double psi_obs(double z, const IndoorParams& p);
+/// (5.36): -K_col at z = d_c, 0 at z = l_c; 0 beyond l_c, -K_col below d_c.
+double psi_col(double z, const IndoorParams& p);
+/// (5.38): 0 at z = l_n, +K_con (attractive) at z = d_n; 0 outside [l_n, d_n].
+double psi_con(double z, const IndoorParams& p);
+/// (5.40): linear, -K_com at z = d_c, 0 at z = d_c + alpha_com (d_n - d_c); 0 outside [d_c, d_n].
+double psi_com(double z, const IndoorParams& p);
+/// (5.42): K_led z.
+double psi_led(double z, const IndoorParams& p);
+
+/// (5.17): phi(p, q) = p^T H q / q^T q with H the +90 degree rotation; |phi(r_mi, r_ji)| is the
+/// distance of m to the line (i, j) over |r_ji|, its sign the side of m. 0 when q = 0.
+double phi(const Vec2& p, const Vec2& q);
+
+/// (5.30): w scaled down to norm u_sat when longer; non-finite w gives 0.
+Vec2 saturate(const Vec2& w, double u_sat);
+
+/// sigma_ij of (5.22) for every G_n neighbour j of agent i. r_rel[k] = r_k - r_i for the n G_n
+/// neighbours of i (all within d_n, all sensed); sigma_out[k] = 0 when (5.18) or (5.21) holds for
+/// the edge (i, k), else 1. The witnesses m, n range over the same n neighbours (5.15-5.16, 5.19-5.20).
+void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_t* sigma_out);
+
+/// (5.26): min of the neighbours' ranks + 1 over the known (>= 0) ranks of the G_sigma neighbours,
+/// capped at swarm_size (the value of "not connected to the leader"; also the value of an empty
+/// neighbourhood).
+std::int32_t rank_update(const std::int32_t* sigma_ranks, std::size_t n, std::int32_t swarm_size);
+
+/// Algorithm 1 with 0-based way-point index m. Returns the unit direction to the target way-point
+/// (zero when the leader sits on it) and the new target index.
+struct LeaderDirection {
+  Vec2 w = Vec2::Zero();     ///< unit direction to path[m], world frame
+  std::size_t m = 0;         ///< index of the target way-point after the update
+  double distance = 0.0;     ///< m, |path[m] - r_o|
+};
+LeaderDirection leader_direction(const std::vector<Vec2>& path_o, const Vec2& r_o, std::size_t m);
+
+/// What one step returns.
+struct IndoorStep {
+  Vec2 u = Vec2::Zero();       ///< m per step, world frame, input of (5.1)
+  std::int32_t rank = 0;       ///< new rank estimate (5.26), 0 for the leader
+  bool has_target = false;     ///< a virtual leader (follower) or a way-point (leader) exists
+  Vec2 target_rel = Vec2::Zero();  ///< m, virtual leader l_i - r_i (5.24) or way-point - r_N
+};
+
+/// Agent i's view of G_n and G_sigma built from one perception (5.11-5.14, 5.22). Reused buffers.
+class IndoorLocalGraph {
+ public:
+  /// Keeps the sensed agents within d_n (5.12) with finite positions, computes sigma (5.22) and
+  /// the G_sigma neighbours (5.14). `ranks` is aligned with perception.agents (missing entries
+  /// count as kRankUnknown).
+  void build(const transport::Perception& perception, const std::vector<std::int32_t>& ranks,
+             const IndoorParams& p);
+
+  std::size_t n_size() const { return n_rel_.size(); }          ///< |N_i(G_n)|
+  std::size_t sigma_size() const { return s_idx_.size(); }      ///< |N_i(G_sigma)|
+  const Vec2& sigma_rel(std::size_t k) const { return n_rel_[s_idx_[k]]; }
+  double sigma_dist(std::size_t k) const { return n_dist_[s_idx_[k]]; }
+  std::int32_t sigma_rank(std::size_t k) const { return n_rank_[s_idx_[k]]; }
+  transport::AgentId sigma_id(std::size_t k) const { return n_id_[s_idx_[k]]; }
+  const std::vector<transport::AgentId>& sigma_ids() const { return s_ids_; }
+
+ private:
+  std::vector<Vec2> n_rel_;
+  std::vector<double> n_dist_;
+  std::vector<std::int32_t> n_rank_;
+  std::vector<transport::AgentId> n_id_;
+  std::vector<std::uint8_t> sigma_;
+  std::vector<std::size_t> s_idx_;
+  std::vector<transport::AgentId> s_ids_;
+  std::vector<std::int32_t> s_ranks_;
+  friend class IndoorFollower;
+  friend class IndoorLeader;
+};
+
+/// A follower i in V \ {N}: control law (5.30)-(5.42), rank estimate (5.26).
+class IndoorFollower {
+ public:
+  /// swarm_size = N. Validates the parameters (throws std::invalid_argument). Initial rank N - 1 (5.26).
+  IndoorFollower(const IndoorParams& params, std::size_t swarm_size);
+
+  /// One tick. `ranks[k]` is the rank that perception.agents[k] broadcast at the previous tick.
+  IndoorStep step(const transport::Perception& perception, const std::vector<std::int32_t>& ranks);
+
+  std::int32_t rank() const { return rank_; }
+  /// G_sigma neighbours of the last step (ids, ascending as in the perception).
+  const std::vector<transport::AgentId>& sigma_neighbours() const { return graph_.sigma_ids(); }
+  const IndoorParams& params() const { return p_; }
+
+ private:
+  IndoorParams p_;
+  std::int32_t swarm_size_;
+  std::int32_t rank_;
+  IndoorLocalGraph graph_;
+};
+
+/// The leader N: Algorithm 1 and (5.43)-(5.44). Its rank is 0.
+class IndoorLeader {
+ public:
+  /// path_o: way-points in the world frame (at least one, finite). Throws std::invalid_argument.
+  IndoorLeader(const IndoorParams& params, std::size_t swarm_size, std::vector<Vec2> path_o);
+
+  /// One tick from the leader's perception, its neighbours' previous ranks and its own position.
+  IndoorStep step(const transport::Perception& perception, const std::vector<std::int32_t>& ranks,
+                  const Vec2& r_o);
+
+  std::int32_t rank() const { return 0; }
+  std::size_t waypoint_index() const { return m_; }
+  const std::vector<Vec2>& path() const { return path_; }
+  const std::vector<transport::AgentId>& sigma_neighbours() const { return graph_.sigma_ids(); }
+
+ private:
+  IndoorParams p_;
+  std::vector<Vec2> path_;
+  std::size_t m_ = 0;
+  IndoorLocalGraph graph_;
+};
+
+}  // namespace swarmnav::agent

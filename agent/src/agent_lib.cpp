@@ -1,1 +1,0 @@
-// agent library: see include/swarmnav/agent/

@@ -1,0 +1,291 @@
+#include "swarmnav/agent/indoor_agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace swarmnav::agent {
+namespace {
+
+[[noreturn]] void bad(const char* field, double value, const char* range) {
+  std::ostringstream os;
+  os << "indoor parameter '" << field << "' = " << value << " is out of range: " << range;
+  throw std::invalid_argument(os.str());
+}
+
+void check(bool ok, const char* field, double value, const char* range) {
+  if (!ok || !std::isfinite(value)) bad(field, value, range);
+}
+
+// Hyperbolic profile shared by (5.34), (5.36), (5.38): with x in [0, 1] the normalised distance
+// from the end where the force is strongest, eps ((1 + eps) / (x + eps) - 1) is 1 at x = 0 and 0 at
+// x = 1; eps sets the curvature (small eps: steep near x = 0, flat elsewhere).
+double hyperbola(double x, double eps) { return eps * ((1.0 + eps) / (x + eps) - 1.0); }
+
+}  // namespace
+
+void validate_indoor_params(const IndoorParams& p) {
+  check(p.Ts > 0.0 && p.Ts <= 1.0, "Ts", p.Ts, "(0, 1] s");
+  check(p.u_max > 0.0, "u_max", p.u_max, "> 0 m");
+  check(p.d_c > 0.0, "d_c", p.d_c, "> 0 m");
+  check(p.d_o > 0.0, "d_o", p.d_o, "> 0 m");
+  check(p.d_l >= 0.0, "d_l", p.d_l, ">= 0 m");
+  check(p.d_n > p.d_c && p.d_n < p.d_s, "d_n", p.d_n, "(d_c, d_s)");
+  check(p.d_s > p.d_n, "d_s", p.d_s, "> d_n");
+  check(p.phi_d > 0.0 && p.phi_d < 1.0, "phi_d", p.phi_d, "(0, 1)");
+  check(p.u_sat > 0.0 && p.u_sat <= p.u_max, "u_sat", p.u_sat, "(0, u_max]");
+  check(p.K_obs >= 0.0, "K_obs", p.K_obs, ">= 0 m");
+  check(p.eps_obs > 0.0, "eps_obs", p.eps_obs, "> 0");
+  check(p.l_o > p.d_o, "l_o", p.l_o, "> d_o");
+  check(p.K_col >= 0.0, "K_col", p.K_col, ">= 0 m");
+  check(p.eps_col > 0.0, "eps_col", p.eps_col, "> 0");
+  check(p.l_c > p.d_c, "l_c", p.l_c, "> d_c");
+  check(p.K_con >= 0.0, "K_con", p.K_con, ">= 0 m");
+  check(p.eps_con > 0.0, "eps_con", p.eps_con, "> 0");
+  check(p.l_n > 0.0 && p.l_n < p.d_n, "l_n", p.l_n, "(0, d_n)");
+  check(p.K_com >= 0.0, "K_com", p.K_com, ">= 0 m");
+  check(p.alpha_com > 0.0 && p.alpha_com <= 1.0, "alpha_com", p.alpha_com, "(0, 1]");
+  check(p.K_led >= 0.0, "K_led", p.K_led, ">= 0 m");
+  check(p.alpha_lsat > 0.0 && p.alpha_lsat <= 1.0, "alpha_lsat", p.alpha_lsat, "(0, 1]");
+  check(p.alpha_lcon > 0.0 && p.alpha_lcon <= 1.0, "alpha_lcon", p.alpha_lcon, "(0, 1]");
+}
+
+// (5.34) with x = (z - d_o) / (l_o - d_o): psi_obs(d_o) = -K_obs, psi_obs(l_o) = 0.
+double psi_obs(double z, const IndoorParams& p) {
+  if (!(z <= p.l_o)) return 0.0;  // also NaN
+  const double x = std::max(0.0, (z - p.d_o) / (p.l_o - p.d_o));
+  return -p.K_obs * hyperbola(x, p.eps_obs);
+}
+
+// (5.36) with x = (z - d_c) / (l_c - d_c): psi_col(d_c) = -K_col, psi_col(l_c) = 0.
+double psi_col(double z, const IndoorParams& p) {
+  if (!(z <= p.l_c)) return 0.0;
+  const double x = std::max(0.0, (z - p.d_c) / (p.l_c - p.d_c));
+  return -p.K_col * hyperbola(x, p.eps_col);
+}
+
+// (5.38) with x = (d_n - z) / (d_n - l_n): psi_con(l_n) = 0, psi_con(d_n) = K_con (attractive).
+double psi_con(double z, const IndoorParams& p) {
+  if (!(z >= p.l_n && z <= p.d_n)) return 0.0;
+  const double x = (p.d_n - z) / (p.d_n - p.l_n);
+  return p.K_con * hyperbola(x, p.eps_con);
+}
+
+// (5.40): zero at z = d_c + alpha_com (d_n - d_c), the compactness set point.
+double psi_com(double z, const IndoorParams& p) {
+  if (!(z >= p.d_c && z <= p.d_n)) return 0.0;
+  return p.K_com * ((z - p.d_c) / (p.alpha_com * (p.d_n - p.d_c)) - 1.0);
+}
+
+// (5.42)
+double psi_led(double z, const IndoorParams& p) { return p.K_led * z; }
+
+// (5.17): p^T H q with H = [0 -1; 1 0] is p_y q_x - p_x q_y.
+double phi(const Vec2& p, const Vec2& q) {
+  const double qq = q.squaredNorm();
+  if (!(qq > 0.0)) return 0.0;
+  return (p.y() * q.x() - p.x() * q.y()) / qq;
+}
+
+// (5.30)
+Vec2 saturate(const Vec2& w, double u_sat) {
+  if (!w.allFinite()) return Vec2::Zero();
+  const double nw = w.norm();
+  if (nw > u_sat) return w * (u_sat / nw);
+  return w;
+}
+
+void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_t* sigma_out) {
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec2& r_ji = r_rel[j];
+    const double d_ij2 = r_ji.squaredNorm();
+    bool off = false;
+    // A_ij ∩ B_ij (5.15-5.16): m closer to both i and j than the edge is long. Witnesses are visited
+    // once; rule 2 needs one from each side of the edge, so remember the first side seen and test
+    // each new witness against all earlier ones of the other side.
+    for (std::size_t m = 0; m < n && !off; ++m) {
+      if (m == j) continue;
+      const Vec2& r_mi = r_rel[m];
+      if (!(r_mi.squaredNorm() < d_ij2)) continue;         // (5.15)
+      if (!((r_mi - r_ji).squaredNorm() < d_ij2)) continue; // (5.16): r_mj = r_mi - r_ji
+      const double f = phi(r_mi, r_ji);
+      if (std::abs(f) < phi_d) {  // (5.18): the triangle (i, m, j) is flat
+        off = true;
+        break;
+      }
+      if (f == 0.0) continue;  // on the line: in neither C_ij nor D_ij
+      // (5.19)-(5.21): m in C_ij (f < 0) or D_ij (f > 0); look for a partner on the other side.
+      for (std::size_t q = 0; q < m; ++q) {
+        if (q == j) continue;
+        const Vec2& r_qi = r_rel[q];
+        if (!(r_qi.squaredNorm() < d_ij2)) continue;
+        if (!((r_qi - r_ji).squaredNorm() < d_ij2)) continue;
+        const double g = phi(r_qi, r_ji);
+        if ((f < 0.0 && g > 0.0) || (f > 0.0 && g < 0.0)) {
+          if ((r_qi - r_mi).squaredNorm() < d_ij2) {  // (5.21): |r_nm| < |r_ji|
+            off = true;
+            break;
+          }
+        }
+      }
+    }
+    sigma_out[j] = off ? 0 : 1;  // (5.22)
+  }
+}
+
+// (5.26)
+std::int32_t rank_update(const std::int32_t* sigma_ranks, std::size_t n, std::int32_t swarm_size) {
+  std::int32_t best = swarm_size;  // min over the empty set: not connected
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t r = sigma_ranks[k];
+    if (r >= 0 && r < best) best = r;
+  }
+  if (best >= swarm_size) return swarm_size;
+  return std::min(best + 1, swarm_size);
+}
+
+// Algorithm 1, 0-based: advance m while the leader is past p_m along the next segment.
+LeaderDirection leader_direction(const std::vector<Vec2>& path_o, const Vec2& r_o, std::size_t m) {
+  LeaderDirection out;
+  if (path_o.empty()) return out;
+  if (m >= path_o.size()) m = path_o.size() - 1;
+  while (m + 1 < path_o.size() && (path_o[m + 1] - path_o[m]).dot(r_o - path_o[m]) >= 0.0) ++m;
+  out.m = m;
+  const Vec2 d = path_o[m] - r_o;
+  out.distance = d.norm();
+  if (out.distance > 0.0 && std::isfinite(out.distance)) out.w = d / out.distance;
+  return out;
+}
+
+void IndoorLocalGraph::build(const transport::Perception& perception,
+                             const std::vector<std::int32_t>& ranks, const IndoorParams& p) {
+  n_rel_.clear();
+  n_dist_.clear();
+  n_rank_.clear();
+  n_id_.clear();
+  const double d_n2 = p.d_n * p.d_n;
+  for (std::size_t k = 0; k < perception.agents.size(); ++k) {
+    const auto& a = perception.agents[k];
+    if (!a.r_rel.allFinite()) continue;  // reject non-finite input
+    const double d2 = a.r_rel.squaredNorm();
+    if (!(d2 <= d_n2) || !(d2 > 0.0)) continue;  // (5.12): G_n keeps sensed agents within d_n
+    n_rel_.push_back(a.r_rel);
+    n_dist_.push_back(std::sqrt(d2));
+    n_rank_.push_back(k < ranks.size() ? ranks[k] : kRankUnknown);
+    n_id_.push_back(a.id);
+  }
+  const std::size_t n = n_rel_.size();
+  sigma_.resize(n);
+  if (n > 0) edge_activation(n_rel_.data(), n, p.phi_d, sigma_.data());
+  s_idx_.clear();
+  s_ids_.clear();
+  s_ranks_.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!sigma_[k]) continue;  // (5.14)
+    s_idx_.push_back(k);
+    s_ids_.push_back(n_id_[k]);
+    s_ranks_.push_back(n_rank_[k]);
+  }
+}
+
+IndoorFollower::IndoorFollower(const IndoorParams& params, std::size_t swarm_size)
+    : p_(params), swarm_size_(static_cast<std::int32_t>(swarm_size)) {
+  validate_indoor_params(p_);
+  if (swarm_size < 2 || swarm_size > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
+    throw std::invalid_argument("indoor follower: swarm_size = " + std::to_string(swarm_size) +
+                                " must be >= 2");
+  rank_ = swarm_size_ - 1;  // (5.26) initial value
+}
+
+IndoorStep IndoorFollower::step(const transport::Perception& perception,
+                                const std::vector<std::int32_t>& ranks) {
+  graph_.build(perception, ranks, p_);
+  IndoorStep out;
+  Vec2 w = Vec2::Zero();
+
+  // (5.32)-(5.33): repulsion from the closest visible obstacle point.
+  if (perception.has_obstacle && perception.obstacle_rel.allFinite()) {
+    const double z = perception.obstacle_rel.norm();
+    if (z > 0.0) w += psi_obs(z, p_) * (perception.obstacle_rel / z);
+  }
+
+  // (5.35), (5.37), (5.39): collision, connectivity and compactness over N_i(G_sigma).
+  const std::size_t ns = graph_.sigma_size();
+  std::int32_t best = std::numeric_limits<std::int32_t>::max();
+  for (std::size_t k = 0; k < ns; ++k) {
+    const double z = graph_.sigma_dist(k);
+    const double psi = psi_col(z, p_) + psi_con(z, p_) + psi_com(z, p_);
+    w += psi * (graph_.sigma_rel(k) / z);
+    const std::int32_t r = graph_.sigma_rank(k);
+    if (r >= 0 && r < best) best = r;
+  }
+
+  // (5.24)-(5.25): surrogate leaders are the G_sigma neighbours of lowest rank (nearest the leader
+  // in hops), the virtual leader their centroid. (5.41)-(5.42): traction K_led |l_i - r_i| towards it.
+  if (ns > 0 && best != std::numeric_limits<std::int32_t>::max()) {
+    Vec2 l_rel = Vec2::Zero();
+    int count = 0;
+    for (std::size_t k = 0; k < ns; ++k) {
+      if (graph_.sigma_rank(k) == best) {
+        l_rel += graph_.sigma_rel(k);
+        ++count;
+      }
+    }
+    l_rel /= static_cast<double>(count);
+    const double z = l_rel.norm();
+    if (z > 0.0) w += psi_led(z, p_) * (l_rel / z);
+    out.has_target = true;
+    out.target_rel = l_rel;
+  }
+
+  // (5.30)
+  out.u = saturate(w, p_.u_sat);
+  // (5.26): the new estimate from the neighbours' previous ranks.
+  rank_ = rank_update(graph_.s_ranks_.data(), graph_.s_ranks_.size(), swarm_size_);
+  out.rank = rank_;
+  return out;
+}
+
+IndoorLeader::IndoorLeader(const IndoorParams& params, std::size_t swarm_size, std::vector<Vec2> path_o)
+    : p_(params), path_(std::move(path_o)) {
+  validate_indoor_params(p_);
+  if (swarm_size < 1)
+    throw std::invalid_argument("indoor leader: swarm_size = 0 must be >= 1");
+  if (path_.empty()) throw std::invalid_argument("indoor leader: path has no way-point");
+  for (std::size_t k = 0; k < path_.size(); ++k) {
+    if (!path_[k].allFinite())
+      throw std::invalid_argument("indoor leader: way-point " + std::to_string(k) + " is not finite");
+  }
+}
+
+IndoorStep IndoorLeader::step(const transport::Perception& perception,
+                              const std::vector<std::int32_t>& ranks, const Vec2& r_o) {
+  graph_.build(perception, ranks, p_);
+  IndoorStep out;
+  out.rank = 0;  // rho_N = 0 (5.23)
+  if (!r_o.allFinite()) return out;
+
+  // Algorithm 1: direction to the target way-point.
+  const LeaderDirection dir = leader_direction(path_, r_o, m_);
+  m_ = dir.m;
+  out.has_target = true;
+  out.target_rel = path_[m_] - r_o;
+
+  // (5.43): u_lsat = alpha_lsat u_sat; u_lcon = max(0, alpha_lcon d_n - min_j |r_j - r_N|) over
+  // N_N(G_sigma), 0 when the leader has no G_sigma neighbour (it waits for the swarm).
+  const double u_lsat = p_.alpha_lsat * p_.u_sat;
+  double d_min = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < graph_.sigma_size(); ++k) d_min = std::min(d_min, graph_.sigma_dist(k));
+  const double u_lcon = std::max(0.0, p_.alpha_lcon * p_.d_n - d_min);
+  double mag = std::min(u_lsat, u_lcon);
+  // At the last way-point the leader stops on it instead of oscillating around it (Algorithm 1
+  // leaves the end of the path open; see FIDELITY.md).
+  if (m_ + 1 == path_.size()) mag = std::min(mag, dir.distance);
+  out.u = dir.w * mag;  // (5.44)
+  if (!out.u.allFinite()) out.u = Vec2::Zero();
+  return out;
+}
+
+}  // namespace swarmnav::agent
