@@ -1,0 +1,91 @@
+#pragma once
+// Sensing model of the thesis (5.2.4), computed exactly from the true state:
+// - agent j is sensed by agent i (relative position r_ji = r_j - r_i, 5.6) iff |r_j - r_i| <= d_s
+//   (5.7) and the segment L_ij (5.4) keeps a clearance >= d_l from every wall (5.8), i.e. the
+//   segment-segment distance from L_ij to each wall is >= d_l. Other agents never block the line
+//   of sight ("an agent can be detected even if a third agent interrupts the LOS").
+// - a wall point r_o is sensed iff |r_o - r_i| <= d_s (5.9) and no wall point on the ray from r_i
+//   through r_o (5.5) is closer to r_i than r_o (5.10).
+// - the closest sensed wall point o_i (5.32) is the closest point of all walls when that is
+//   within d_s, and there is none otherwise (proof in sensing.cpp, checked against brute force
+//   in tests/sim/sensing_test.cpp).
+// Sensing is symmetric (5.7 and 5.8 do not depend on the order of i and j), so G_s is undirected.
+#include "swarmnav/sim/geometry.hpp"
+#include "swarmnav/sim/map.hpp"
+#include "swarmnav/sim/spatial_grid.hpp"
+#include "swarmnav/transport/messages.hpp"
+
+#include <cstddef>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace swarmnav::sim {
+
+struct SensingParams {
+  double d_s = 2.0;   ///< m, sensing range (5.7, 5.9), > 0, Table 5.1
+  double d_l = 0.05;  ///< m, line-of-sight clearance (5.8), >= 0, Table 5.1
+};
+
+// ---- reference (brute-force) predicates over a list of walls; exact, O(number of walls) ----
+
+/// (5.8): the segment a-b keeps distance >= d_l from every wall.
+bool los_clear(const std::vector<Segment>& walls, const Vec2& a, const Vec2& b, double d_l);
+/// (5.7) and (5.8): j at r_j is sensed by i at r_i.
+bool agent_sensed(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_j,
+                  const SensingParams& p);
+/// (5.9) and (5.10): the wall point r_o is sensed from r_i. A hit of the ray closer than r_o by
+/// less than 1e-9 m (relative) counts as r_o itself (r_o lies on its own wall).
+bool obstacle_point_visible(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_o,
+                            double d_s);
+/// Closest point of all walls to p (nullopt if there are no walls).
+std::optional<Vec2> closest_wall_point(const std::vector<Segment>& walls, const Vec2& p);
+
+/// Sensing over a map with the wall grid and a spatial grid: what the sim computes every tick.
+/// Not thread-safe (keeps scratch buffers).
+class Sensor {
+ public:
+  /// Throws std::invalid_argument unless d_s > 0, d_l >= 0 (finite).
+  Sensor(const Map& map, const SensingParams& p);
+
+  const SensingParams& params() const { return p_; }
+  const WallGrid& wall_grid() const { return walls_; }
+
+  /// (5.8) through the wall grid.
+  bool los_clear(const Vec2& a, const Vec2& b) const;
+  /// (5.7) and (5.8) through the wall grid.
+  bool agent_sensed(const Vec2& r_i, const Vec2& r_j) const;
+  /// (5.32): closest sensed wall point of an agent at p, nullopt if none within d_s.
+  std::optional<Vec2> closest_obstacle(const Vec2& p) const;
+  /// Exact distance from p to the nearest wall (+infinity if the map has no wall).
+  double wall_distance(const Vec2& p) const;
+
+  /// Perception of every agent from one snapshot (positions by index, ids by index, alive by index
+  /// or nullptr = all alive). out[i] is agent i's perception; a dead agent gets an empty one and
+  /// is sensed by nobody. Sensed agents are sorted by id. Cost ~O(N) at bounded density.
+  void perceive_all(const std::vector<transport::AgentId>& ids, const std::vector<Vec2>& positions,
+                    const std::vector<char>* alive, std::uint64_t tick,
+                    std::vector<transport::Perception>& out) const;
+  /// Perception of agent i alone (O(N) over agents).
+  transport::Perception perceive_one(std::size_t i, const std::vector<transport::AgentId>& ids,
+                                     const std::vector<Vec2>& positions,
+                                     const std::vector<char>* alive, std::uint64_t tick) const;
+  /// Edges (i < j, by index, ascending) of the sensing graph G_s restricted to |r_j - r_i| <= radius
+  /// (radius <= d_s): radius = d_n gives G_n (5.11-5.12), radius = d_s gives G_s.
+  void sensing_edges(const std::vector<Vec2>& positions, const std::vector<char>* alive,
+                     double radius, std::vector<std::pair<std::size_t, std::size_t>>& out) const;
+
+ private:
+  SensingParams p_;
+  WallGrid walls_;
+  mutable SpatialGrid grid_;
+};
+
+/// Brute-force perception of every agent (all pairs, all walls): the reference for tests and
+/// benchmarks. Same output contract as Sensor::perceive_all.
+void perceive_all_brute_force(const std::vector<Segment>& walls, const SensingParams& p,
+                              const std::vector<transport::AgentId>& ids,
+                              const std::vector<Vec2>& positions, const std::vector<char>* alive,
+                              std::uint64_t tick, std::vector<transport::Perception>& out);
+
+}  // namespace swarmnav::sim

@@ -1,0 +1,134 @@
+#pragma once
+// Uniform grids that make one indoor step cost about O(N) instead of O(N^2) (5.2.4):
+// - SpatialGrid buckets agent positions in square cells; with cell >= d_s every agent within d_s
+//   of an agent lies in its 3 x 3 block of cells, so neighbour queries touch O(1) agents at a
+//   bounded density.
+// - WallGrid registers each wall in every cell its segment passes through, so a line-of-sight or
+//   nearest-wall query looks only at walls near the query.
+// Both are exact: callers still test the true distance; the grid only prunes candidates that cannot
+// qualify. Property tests check them against brute force (tests/sim/sensing_test.cpp).
+#include "swarmnav/sim/geometry.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace swarmnav::sim {
+
+class SpatialGrid {
+ public:
+  /// cell_size in m, > 0 and finite (throws std::invalid_argument).
+  explicit SpatialGrid(double cell_size);
+
+  /// Buckets points[i] for every i with active == nullptr or (*active)[i] != 0; non-finite points
+  /// are left out. The cell actually used is >= cell_size (it grows if the points are so spread out
+  /// that the grid would have more than ~4 cells per point).
+  void build(const std::vector<Vec2>& points, const std::vector<char>* active = nullptr);
+
+  double cell_size() const { return cell_; }
+  /// Indices of the bucketed points q with |q - p| <= radius, ascending. Any radius.
+  std::vector<std::size_t> query(const Vec2& p, double radius) const;
+  /// Calls f(i, j, squared distance) once for every unordered pair i < j of bucketed points with
+  /// |p_i - p_j| <= radius; radius <= cell_size() (throws std::invalid_argument otherwise).
+  template <class F>
+  void for_each_pair(double radius, F&& f) const;
+
+ private:
+  std::size_t cell_index(long cx, long cy) const { return static_cast<std::size_t>(cy * nx_ + cx); }
+  long cx_of(double x) const;
+  long cy_of(double y) const;
+  [[noreturn]] static void throw_radius(double radius);
+
+  double base_cell_;
+  double cell_;
+  Vec2 origin_ = Vec2::Zero();
+  long nx_ = 0, ny_ = 0;
+  const std::vector<Vec2>* points_ = nullptr;
+  std::vector<std::uint32_t> start_;  // CSR: cell c holds items_[start_[c] .. start_[c+1])
+  std::vector<std::uint32_t> items_;
+};
+
+class WallGrid {
+ public:
+  /// Grid over the walls' bounding box with square cells of cell_size m (> 0, finite; grows if
+  /// the grid would exceed 4e6 cells). Keeps a copy of the walls.
+  WallGrid(std::vector<Segment> walls, double cell_size);
+
+  const std::vector<Segment>& walls() const { return walls_; }
+  double cell_size() const { return cell_; }
+  /// Calls f(wall index) for every wall that passes through a cell meeting the box q; a wall may be
+  /// reported more than once (queries are "any"/"min", for which repeats are harmless). Every wall
+  /// that meets q is reported.
+  template <class F>
+  void for_each_candidate(const Box& q, F&& f) const;
+
+ private:
+  std::vector<Segment> walls_;
+  double cell_;
+  Vec2 origin_ = Vec2::Zero();
+  long nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> start_;
+  std::vector<std::uint32_t> items_;
+};
+
+// ---- template definitions ----
+
+template <class F>
+void SpatialGrid::for_each_pair(double radius, F&& f) const {
+  if (!(radius <= cell_)) throw_radius(radius);
+  if (!points_ || nx_ == 0) return;
+  const auto& pts = *points_;
+  const double r2 = radius * radius;
+  // Visit each cell with itself and 4 of its 8 neighbours (E, NW, N, NE) so every unordered pair
+  // of neighbouring cells is visited once.
+  static constexpr long kOff[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+  for (long cy = 0; cy < ny_; ++cy) {
+    for (long cx = 0; cx < nx_; ++cx) {
+      const std::size_t c = cell_index(cx, cy);
+      const std::uint32_t b = start_[c], e = start_[c + 1];
+      for (std::uint32_t u = b; u < e; ++u) {
+        const std::size_t i = items_[u];
+        for (std::uint32_t v = u + 1; v < e; ++v) {
+          const std::size_t j = items_[v];
+          const double d2 = (pts[i] - pts[j]).squaredNorm();
+          if (d2 <= r2) i < j ? f(i, j, d2) : f(j, i, d2);
+        }
+      }
+      for (const auto& o : kOff) {
+        const long ox = cx + o[0], oy = cy + o[1];
+        if (ox < 0 || ox >= nx_ || oy >= ny_) continue;
+        const std::size_t c2 = cell_index(ox, oy);
+        for (std::uint32_t u = b; u < e; ++u) {
+          const std::size_t i = items_[u];
+          for (std::uint32_t v = start_[c2]; v < start_[c2 + 1]; ++v) {
+            const std::size_t j = items_[v];
+            const double d2 = (pts[i] - pts[j]).squaredNorm();
+            if (d2 <= r2) i < j ? f(i, j, d2) : f(j, i, d2);
+          }
+        }
+      }
+    }
+  }
+}
+
+template <class F>
+void WallGrid::for_each_candidate(const Box& q, F&& f) const {
+  if (nx_ == 0) return;
+  auto clampi = [](long v, long hi) { return v < 0 ? 0 : (v > hi ? hi : v); };
+  const double inv = 1.0 / cell_;
+  if (q.max.x() < origin_.x() || q.max.y() < origin_.y() ||
+      q.min.x() > origin_.x() + nx_ * cell_ || q.min.y() > origin_.y() + ny_ * cell_)
+    return;  // the query is off the grid: no wall there
+  const long x0 = clampi(static_cast<long>(std::floor((q.min.x() - origin_.x()) * inv)), nx_ - 1);
+  const long x1 = clampi(static_cast<long>(std::floor((q.max.x() - origin_.x()) * inv)), nx_ - 1);
+  const long y0 = clampi(static_cast<long>(std::floor((q.min.y() - origin_.y()) * inv)), ny_ - 1);
+  const long y1 = clampi(static_cast<long>(std::floor((q.max.y() - origin_.y()) * inv)), ny_ - 1);
+  for (long cy = y0; cy <= y1; ++cy)
+    for (long cx = x0; cx <= x1; ++cx) {
+      const std::size_t c = static_cast<std::size_t>(cy * nx_ + cx);
+      for (std::uint32_t u = start_[c]; u < start_[c + 1]; ++u) f(static_cast<std::size_t>(items_[u]));
+    }
+}
+
+}  // namespace swarmnav::sim

@@ -1,0 +1,190 @@
+#include "swarmnav/sim/indoor_metrics.hpp"
+
+#include "swarmnav/sim/spatial_grid.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+namespace swarmnav::sim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::size_t find_root(std::vector<std::size_t>& parent, std::size_t x) {
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]];  // path halving
+    x = parent[x];
+  }
+  return x;
+}
+
+}  // namespace
+
+std::size_t count_components(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& edges,
+                             const std::vector<char>* alive) {
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), std::size_t{0});
+  std::size_t components = 0;
+  for (std::size_t i = 0; i < n; ++i) components += (!alive || (*alive)[i]) ? 1 : 0;
+  for (const auto& [i, j] : edges) {
+    const std::size_t a = find_root(parent, i), b = find_root(parent, j);
+    if (a != b) {
+      parent[a] = b;
+      --components;
+    }
+  }
+  return components;
+}
+
+IndoorTickMetrics measure(const IndoorWorld& w,
+                          std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
+  IndoorTickMetrics m;
+  m.tick = w.tick();
+  m.t = w.time();
+  m.alive = w.alive_count();
+  const auto& r = w.positions();
+  const auto& alive = w.alive_flags();
+  const auto& ids = w.ids();
+  const auto& p = w.params();
+
+  // G_n (5.11-5.12): sensed pairs (5.7-5.8) within d_n.
+  std::vector<std::pair<std::size_t, std::size_t>> local;
+  auto& edges = edges_out ? *edges_out : local;
+  w.sensor().sensing_edges(r, &alive, p.d_n, edges);
+  m.gn_edges = edges.size();
+  m.gn_components = count_components(r.size(), edges, &alive);
+  m.gn_connected = m.gn_components <= 1;
+  double sum = 0.0;
+  for (const auto& [i, j] : edges) sum += (r[i] - r[j]).norm();
+  m.mean_neighbour_distance = edges.empty() ? 0.0 : sum / static_cast<double>(edges.size());
+  m.mean_neighbours = m.alive == 0 ? 0.0 : 2.0 * static_cast<double>(edges.size()) / static_cast<double>(m.alive);
+
+  // Closest pair: exact from the pairs within d_s when there is one, else by brute force.
+  m.min_pair_distance = kInf;
+  double best2 = kInf;
+  std::size_t bi = 0, bj = 0;
+  SpatialGrid grid(p.d_s);
+  grid.build(r, &alive);
+  grid.for_each_pair(p.d_s, [&](std::size_t i, std::size_t j, double d2) {
+    if (d2 < best2) {
+      best2 = d2;
+      bi = i;
+      bj = j;
+    }
+  });
+  if (!std::isfinite(best2)) {
+    for (std::size_t i = 0; i < r.size(); ++i)
+      for (std::size_t j = i + 1; j < r.size(); ++j)
+        if (alive[i] && alive[j] && (r[i] - r[j]).squaredNorm() < best2) {
+          best2 = (r[i] - r[j]).squaredNorm();
+          bi = i;
+          bj = j;
+        }
+  }
+  if (std::isfinite(best2)) {
+    m.min_pair_distance = std::sqrt(best2);
+    m.closest_a = std::min(ids[bi], ids[bj]);
+    m.closest_b = std::max(ids[bi], ids[bj]);
+  }
+
+  m.min_wall_distance = kInf;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!alive[i]) continue;
+    const double d = w.sensor().wall_distance(r[i]);
+    if (d < m.min_wall_distance) {
+      m.min_wall_distance = d;
+      m.closest_to_wall = ids[i];
+    }
+    if (w.map().passed_end(r[i])) ++m.in_goal;
+  }
+  return m;
+}
+
+const char* to_string(IndoorFailure f) {
+  switch (f) {
+    case IndoorFailure::None: return "none";
+    case IndoorFailure::Disconnected: return "disconnected";
+    case IndoorFailure::Collision: return "collision";
+    case IndoorFailure::WallContact: return "wall_contact";
+    case IndoorFailure::TimeLimit: return "time_limit";
+  }
+  return "unknown";
+}
+
+IndoorMonitor::IndoorMonitor(double time_limit) : time_limit_(time_limit) {
+  if (!std::isfinite(time_limit) || !(time_limit > 0.0))
+    throw std::invalid_argument("indoor monitor time_limit: must be > 0 s (got " +
+                                std::to_string(time_limit) + ")");
+  out_.min_pair_distance = kInf;
+  out_.min_wall_distance = kInf;
+}
+
+void IndoorMonitor::fail(IndoorFailure cause, std::uint64_t tick, std::string detail) {
+  if (out_.done) return;
+  out_.done = true;
+  out_.success = false;
+  out_.cause = cause;
+  out_.failure_tick = tick;
+  out_.detail = std::move(detail);
+}
+
+const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w) {
+  last_ = measure(w);
+  const auto& m = last_;
+  const auto& p = w.params();
+  ++out_.ticks_observed;
+  out_.min_pair_distance = std::min(out_.min_pair_distance, m.min_pair_distance);
+  out_.min_wall_distance = std::min(out_.min_wall_distance, m.min_wall_distance);
+
+  passed_.resize(w.size(), 0);
+  out_.passed = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (!w.alive(i)) continue;
+    if (w.map().passed_end(w.positions()[i])) passed_[i] = 1;
+    out_.passed += passed_[i] ? 1 : 0;
+  }
+
+  // Violations first: a tick that both breaks a rule and completes the mission is a failure.
+  if (!m.gn_connected) {
+    ++out_.disconnected_ticks;
+    std::ostringstream os;
+    os << "G_n disconnected: " << m.gn_components << " components at t = " << m.t << " s";
+    fail(IndoorFailure::Disconnected, m.tick, os.str());
+  }
+  if (m.min_pair_distance < p.d_c) {
+    ++out_.collision_ticks;
+    std::ostringstream os;
+    os << "agents " << m.closest_a << " and " << m.closest_b << " at " << m.min_pair_distance
+       << " m < d_c = " << p.d_c << " m at t = " << m.t << " s";
+    fail(IndoorFailure::Collision, m.tick, os.str());
+  }
+  const bool crossed = w.wall_crossing_count() > crossings_seen_;
+  crossings_seen_ = w.wall_crossing_count();
+  if (m.min_wall_distance < p.d_o || crossed) {
+    ++out_.wall_contact_ticks;
+    std::ostringstream os;
+    if (m.min_wall_distance < p.d_o)
+      os << "agent " << m.closest_to_wall << " at " << m.min_wall_distance << " m from a wall < d_o = "
+         << p.d_o << " m at t = " << m.t << " s";
+    else
+      os << "an agent crossed a wall at t = " << m.t << " s";
+    fail(IndoorFailure::WallContact, m.tick, os.str());
+  }
+  if (!out_.done && m.alive > 0 && out_.passed == m.alive) {
+    out_.done = true;
+    out_.success = true;
+    out_.success_tick = m.tick;
+  }
+  if (!out_.done && m.t >= time_limit_) {
+    std::ostringstream os;
+    os << out_.passed << " of " << m.alive << " agents passed the end of the path within the time limit "
+       << time_limit_ << " s";
+    fail(IndoorFailure::TimeLimit, m.tick, os.str());
+  }
+  return last_;
+}
+
+}  // namespace swarmnav::sim

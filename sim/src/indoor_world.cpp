@@ -1,0 +1,151 @@
+#include "swarmnav/sim/indoor_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace swarmnav::sim {
+namespace {
+
+bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+
+void require(bool ok, const char* field, double value, const char* range) {
+  if (!ok)
+    throw std::invalid_argument(std::string("indoor world ") + field + ": must be " + range +
+                                " (got " + std::to_string(value) + ")");
+}
+
+const agent::IndoorParams& checked(const agent::IndoorParams& p) {
+  auto fin = [](double v) { return std::isfinite(v); };
+  require(fin(p.Ts) && p.Ts > 0.0, "Ts", p.Ts, "> 0 s");
+  require(fin(p.u_max) && p.u_max > 0.0, "u_max", p.u_max, "> 0 m");
+  require(fin(p.d_c) && p.d_c > 0.0, "d_c", p.d_c, "> 0 m");
+  require(fin(p.d_o) && p.d_o >= 0.0, "d_o", p.d_o, ">= 0 m");
+  require(fin(p.d_s) && p.d_s > 0.0, "d_s", p.d_s, "> 0 m");
+  require(fin(p.d_l) && p.d_l >= 0.0, "d_l", p.d_l, ">= 0 m");
+  require(fin(p.d_n) && p.d_n > 0.0 && p.d_n <= p.d_s, "d_n", p.d_n, "in (0, d_s] m");
+  return p;
+}
+
+}  // namespace
+
+IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
+                         std::vector<transport::AgentId> ids, std::vector<Vec2> r0)
+    : map_(std::move(map)),
+      p_(checked(params)),
+      sensor_(map_, SensingParams{params.d_s, params.d_l}),
+      ids_(std::move(ids)),
+      r_(std::move(r0)),
+      grid_(params.d_c) {
+  if (ids_.size() != r_.size())
+    throw std::invalid_argument("indoor world r0: " + std::to_string(r_.size()) +
+                                " positions for " + std::to_string(ids_.size()) + " ids");
+  std::set<transport::AgentId> seen;
+  for (auto id : ids_)
+    if (!seen.insert(id).second)
+      throw std::invalid_argument("indoor world ids: duplicate id " + std::to_string(id));
+  for (std::size_t i = 0; i < r_.size(); ++i)
+    if (!finite(r_[i]))
+      throw std::invalid_argument("indoor world r0: non-finite position of agent " +
+                                  std::to_string(ids_[i]));
+  u_.assign(r_.size(), Vec2::Zero());
+  alive_.assign(r_.size(), 1);
+}
+
+std::optional<std::size_t> IndoorWorld::index_of(transport::AgentId id) const {
+  for (std::size_t i = 0; i < ids_.size(); ++i)
+    if (ids_[i] == id) return i;
+  return std::nullopt;
+}
+
+std::size_t IndoorWorld::alive_count() const {
+  return static_cast<std::size_t>(std::count(alive_.begin(), alive_.end(), 1));
+}
+
+void IndoorWorld::perceive_all(std::vector<transport::Perception>& out) const {
+  sensor_.perceive_all(ids_, r_, &alive_, k_, out);
+}
+
+transport::Perception IndoorWorld::perceive(std::size_t i) const {
+  return sensor_.perceive_one(i, ids_, r_, &alive_, k_);
+}
+
+StepReport IndoorWorld::step(const std::vector<Vec2>& u) {
+  if (u.size() != r_.size())
+    throw std::invalid_argument("indoor world step: " + std::to_string(u.size()) + " inputs for " +
+                                std::to_string(r_.size()) + " agents");
+  std::size_t clamped = 0, rejected = 0;
+  // Phase 1: every input from the same snapshot, bounded (5.1).
+  for (std::size_t i = 0; i < r_.size(); ++i) {
+    Vec2 ui = alive_[i] ? u[i] : Vec2::Zero();
+    if (!finite(ui)) {
+      ui.setZero();
+      ++rejected;
+    }
+    const double n = ui.norm();
+    if (n > p_.u_max) {
+      ui *= p_.u_max / n;  // |u_i(k)| <= u_max
+      ++clamped;
+    }
+    u_[i] = ui;
+  }
+  // Phase 2: apply all at once, r_i(k+1) = r_i(k) + u_i(k) (5.1).
+  previous_ = r_;
+  for (std::size_t i = 0; i < r_.size(); ++i) r_[i] += u_[i];
+  ++k_;
+  StepReport rep = check_state(&previous_);
+  rep.clamped_inputs = clamped;
+  rep.rejected_inputs = rejected;
+  collisions_total_ += rep.collisions.size();
+  contacts_total_ += rep.wall_contacts.size();
+  for (const auto& c : rep.wall_contacts) crossings_total_ += c.crossed ? 1 : 0;
+  if (!first_collision_ && !rep.collisions.empty()) first_collision_ = rep.collisions.front();
+  if (!first_contact_ && !rep.wall_contacts.empty()) first_contact_ = rep.wall_contacts.front();
+  return rep;
+}
+
+StepReport IndoorWorld::check() const { return check_state(nullptr); }
+
+StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous) const {
+  StepReport rep;
+  rep.tick = k_;
+  // Collisions (5.2): pairs strictly closer than d_c.
+  grid_.build(r_, &alive_);
+  const double dc2 = p_.d_c * p_.d_c;
+  grid_.for_each_pair(p_.d_c, [&](std::size_t i, std::size_t j, double d2) {
+    if (d2 < dc2)
+      rep.collisions.push_back({k_, std::min(ids_[i], ids_[j]), std::max(ids_[i], ids_[j]), std::sqrt(d2)});
+  });
+  std::sort(rep.collisions.begin(), rep.collisions.end(), [](const Collision& a, const Collision& b) {
+    return a.a != b.a ? a.a < b.a : a.b < b.b;
+  });
+  // Wall contacts (5.3): closer than d_o to a wall, or the step's motion crossed a wall.
+  const auto& walls = sensor_.wall_grid().walls();
+  for (std::size_t i = 0; i < r_.size(); ++i) {
+    if (!alive_[i]) continue;
+    double d = std::numeric_limits<double>::infinity();
+    const Box near{r_[i].array() - p_.d_o, r_[i].array() + p_.d_o};
+    sensor_.wall_grid().for_each_candidate(near, [&](std::size_t w) {
+      d = std::min(d, point_segment_distance(r_[i], walls[w]));
+    });
+    bool crossed = false;
+    if (previous) {
+      const Segment motion{(*previous)[i], r_[i]};
+      sensor_.wall_grid().for_each_candidate(bounding_box(motion), [&](std::size_t w) {
+        if (!crossed && segments_intersect(motion, walls[w])) crossed = true;
+      });
+    }
+    if (d < p_.d_o || crossed) {
+      if (!std::isfinite(d)) d = sensor_.wall_distance(r_[i]);
+      rep.wall_contacts.push_back({k_, ids_[i], d, crossed});
+    }
+  }
+  std::sort(rep.wall_contacts.begin(), rep.wall_contacts.end(),
+            [](const WallContact& a, const WallContact& b) { return a.id < b.id; });
+  return rep;
+}
+
+}  // namespace swarmnav::sim

@@ -1,0 +1,242 @@
+#include "swarmnav/sim/sensing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace swarmnav::sim {
+
+// Why the closest point of all walls is always a sensed obstacle point (so (5.32) needs no
+// visibility test, only a nearest-point query):
+//   Let o* be a closest point of the wall set O to r_i, at distance d* = |o* - r_i|. Every point q
+//   on the ray (5.5) from r_i through o* with lambda in [0, 1) is at distance lambda*d* < d* from
+//   r_i, so q is not in O (it would be closer than the closest point). Hence every
+//   q in ray ∩ O has lambda >= 1, i.e. |q - r_i| >= d* = |o* - r_i|: condition (5.10) holds for
+//   o*. If d* <= d_s, (5.9) holds too, so o* is in O_i; and since O_i is a subset of O, no sensed
+//   point is closer: o* is the argmin of (5.32). If d* > d_s, every wall point is farther than
+//   d_s, so O_i is empty and w_obs = 0 (5.33).
+// Therefore o_i = closest point of the walls within d_s, computed exactly segment by segment
+// (closest_point_on_segment), not by sampling.
+
+namespace {
+
+constexpr double kHitTolerance = 1e-9;  // relative; a ray hit this close to r_o is r_o itself
+
+bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+
+// One wall versus the LOS segment: (5.8) asks for distance >= d_l. A wall that crosses the segment
+// (distance 0) always blocks, which is (5.8) for d_l > 0 and keeps walls opaque for d_l = 0.
+bool wall_blocks(const Segment& los, const Segment& wall, double d_l) {
+  const double d = segment_segment_distance(los, wall);
+  return d < d_l || d == 0.0;
+}
+
+Box expanded(const Box& b, double m) { return Box{b.min.array() - m, b.max.array() + m}; }
+
+void sort_by_id(transport::Perception& p) {
+  std::sort(p.agents.begin(), p.agents.end(),
+            [](const transport::SensedAgent& a, const transport::SensedAgent& b) { return a.id < b.id; });
+}
+
+transport::Perception empty_perception(transport::AgentId id, std::uint64_t tick) {
+  transport::Perception p;
+  p.id = id;
+  p.tick = tick;
+  return p;
+}
+
+bool is_alive(const std::vector<char>* alive, std::size_t i) { return !alive || (*alive)[i]; }
+
+}  // namespace
+
+// ---- brute force ----
+
+bool los_clear(const std::vector<Segment>& walls, const Vec2& a, const Vec2& b, double d_l) {
+  const Segment los{a, b};
+  for (const auto& w : walls)
+    if (wall_blocks(los, w, d_l)) return false;
+  return true;
+}
+
+bool agent_sensed(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_j,
+                  const SensingParams& p) {
+  if (!finite(r_i) || !finite(r_j)) return false;
+  if ((r_j - r_i).squaredNorm() > p.d_s * p.d_s) return false;  // (5.7)
+  return los_clear(walls, r_i, r_j, p.d_l);                       // (5.8)
+}
+
+bool obstacle_point_visible(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_o,
+                            double d_s) {
+  const Vec2 dir = r_o - r_i;  // ray (5.5): r_i + lambda*dir, r_o at lambda = 1
+  if (dir.squaredNorm() > d_s * d_s) return false;  // (5.9)
+  if (dir.squaredNorm() == 0.0) return true;        // the agent is on the wall point itself
+  for (const auto& w : walls) {
+    const auto lambda = ray_segment_hit(r_i, dir, w);
+    if (lambda && *lambda < 1.0 - kHitTolerance) return false;  // (5.10): a closer wall point hides it
+  }
+  return true;
+}
+
+std::optional<Vec2> closest_wall_point(const std::vector<Segment>& walls, const Vec2& p) {
+  std::optional<Vec2> best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (const auto& w : walls) {
+    const Vec2 q = closest_point_on_segment(p, w);
+    const double d2 = (q - p).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = q;
+    }
+  }
+  return best;
+}
+
+void perceive_all_brute_force(const std::vector<Segment>& walls, const SensingParams& p,
+                              const std::vector<transport::AgentId>& ids,
+                              const std::vector<Vec2>& positions, const std::vector<char>* alive,
+                              std::uint64_t tick, std::vector<transport::Perception>& out) {
+  const std::size_t n = positions.size();
+  out.assign(n, transport::Perception{});
+  for (std::size_t i = 0; i < n; ++i) out[i] = empty_perception(ids[i], tick);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_alive(alive, i) || !finite(positions[i])) continue;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i || !is_alive(alive, j)) continue;
+      if (agent_sensed(walls, positions[i], positions[j], p))
+        out[i].agents.push_back({ids[j], positions[j] - positions[i]});
+    }
+    sort_by_id(out[i]);
+    const auto o = closest_wall_point(walls, positions[i]);
+    if (o && (*o - positions[i]).squaredNorm() <= p.d_s * p.d_s) {
+      out[i].has_obstacle = true;
+      out[i].obstacle_rel = *o - positions[i];
+    }
+  }
+}
+
+// ---- Sensor ----
+
+namespace {
+const SensingParams& checked(const SensingParams& p) {
+  if (!std::isfinite(p.d_s) || !(p.d_s > 0.0))
+    throw std::invalid_argument("sensing d_s: must be > 0 m (got " + std::to_string(p.d_s) + ")");
+  if (!std::isfinite(p.d_l) || !(p.d_l >= 0.0))
+    throw std::invalid_argument("sensing d_l: must be >= 0 m (got " + std::to_string(p.d_l) + ")");
+  return p;
+}
+}  // namespace
+
+// Wall cells of d_s/2: a LOS query (a box of side <= d_s + 2 d_l) touches at most 4 x 4 cells.
+Sensor::Sensor(const Map& map, const SensingParams& p)
+    : p_(checked(p)), walls_(map.walls(), p.d_s / 2.0), grid_(p.d_s) {}
+
+bool Sensor::los_clear(const Vec2& a, const Vec2& b) const {
+  const Segment los{a, b};
+  bool clear = true;
+  walls_.for_each_candidate(expanded(bounding_box(los), p_.d_l), [&](std::size_t w) {
+    if (clear && wall_blocks(los, walls_.walls()[w], p_.d_l)) clear = false;
+  });
+  return clear;
+}
+
+bool Sensor::agent_sensed(const Vec2& r_i, const Vec2& r_j) const {
+  if (!finite(r_i) || !finite(r_j)) return false;
+  if ((r_j - r_i).squaredNorm() > p_.d_s * p_.d_s) return false;  // (5.7)
+  return los_clear(r_i, r_j);                                       // (5.8)
+}
+
+std::optional<Vec2> Sensor::closest_obstacle(const Vec2& p) const {
+  if (!finite(p)) return std::nullopt;
+  std::optional<Vec2> best;
+  double best_d2 = p_.d_s * p_.d_s;  // (5.9): only points within d_s
+  walls_.for_each_candidate(expanded(Box{p, p}, p_.d_s), [&](std::size_t w) {
+    const Vec2 q = closest_point_on_segment(p, walls_.walls()[w]);
+    const double d2 = (q - p).squaredNorm();
+    if (d2 < best_d2 || (d2 == best_d2 && !best)) {
+      best_d2 = d2;
+      best = q;
+    }
+  });
+  return best;  // (5.32), visible by the argument at the top of this file
+}
+
+double Sensor::wall_distance(const Vec2& p) const {
+  const auto& walls = walls_.walls();
+  if (walls.empty() || !finite(p)) return std::numeric_limits<double>::infinity();
+  // Every wall within r of p is a candidate of the box p +- r, so a best distance <= r is exact.
+  for (double r = p_.d_s; r <= 64.0 * p_.d_s; r *= 2.0) {
+    double best = std::numeric_limits<double>::infinity();
+    walls_.for_each_candidate(expanded(Box{p, p}, r), [&](std::size_t w) {
+      best = std::min(best, point_segment_distance(p, walls[w]));
+    });
+    if (best <= r) return best;
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& w : walls) best = std::min(best, point_segment_distance(p, w));
+  return best;
+}
+
+void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
+                          const std::vector<Vec2>& positions, const std::vector<char>* alive,
+                          std::uint64_t tick, std::vector<transport::Perception>& out) const {
+  const std::size_t n = positions.size();
+  out.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i].id = ids[i];
+    out[i].tick = tick;
+    out[i].agents.clear();
+    out[i].has_obstacle = false;
+    out[i].obstacle_rel = Vec2::Zero();
+  }
+  // Every pair within d_s once (sensing is symmetric), then LOS through the wall grid.
+  grid_.build(positions, alive);
+  const double r2 = p_.d_s * p_.d_s;
+  grid_.for_each_pair(p_.d_s, [&](std::size_t i, std::size_t j, double d2) {
+    if (d2 > r2 || !los_clear(positions[i], positions[j])) return;
+    out[i].agents.push_back({ids[j], positions[j] - positions[i]});  // (5.6)
+    out[j].agents.push_back({ids[i], positions[i] - positions[j]});
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_alive(alive, i) || !finite(positions[i])) continue;
+    sort_by_id(out[i]);
+    if (const auto o = closest_obstacle(positions[i])) {
+      out[i].has_obstacle = true;
+      out[i].obstacle_rel = *o - positions[i];
+    }
+  }
+}
+
+transport::Perception Sensor::perceive_one(std::size_t i, const std::vector<transport::AgentId>& ids,
+                                           const std::vector<Vec2>& positions,
+                                           const std::vector<char>* alive, std::uint64_t tick) const {
+  transport::Perception out = empty_perception(ids.at(i), tick);
+  if (!is_alive(alive, i) || !finite(positions[i])) return out;
+  for (std::size_t j = 0; j < positions.size(); ++j) {
+    if (j == i || !is_alive(alive, j)) continue;
+    if (agent_sensed(positions[i], positions[j]))
+      out.agents.push_back({ids[j], positions[j] - positions[i]});
+  }
+  sort_by_id(out);
+  if (const auto o = closest_obstacle(positions[i])) {
+    out.has_obstacle = true;
+    out.obstacle_rel = *o - positions[i];
+  }
+  return out;
+}
+
+void Sensor::sensing_edges(const std::vector<Vec2>& positions, const std::vector<char>* alive,
+                           double radius, std::vector<std::pair<std::size_t, std::size_t>>& out) const {
+  out.clear();
+  const double r = std::min(radius, p_.d_s);
+  if (!(r >= 0.0)) return;
+  grid_.build(positions, alive);
+  const double r2 = r * r;
+  grid_.for_each_pair(r, [&](std::size_t i, std::size_t j, double d2) {
+    if (d2 <= r2 && los_clear(positions[i], positions[j])) out.emplace_back(i, j);
+  });
+  std::sort(out.begin(), out.end());
+}
+
+}  // namespace swarmnav::sim
