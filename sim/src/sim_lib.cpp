@@ -1,1 +1,0 @@
-// sim library: see include/swarmnav/sim/

@@ -1,0 +1,541 @@
+// DdsBus over Fast DDS 2.9 (see dds_bus.hpp and docs/TRANSPORT.md).
+#include "swarmnav/transport/dds_bus.hpp"
+
+#include "swarmnav/idl/swarmnav.h"
+#include "swarmnav/idl/swarmnavPubSubTypes.h"
+
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+namespace swarmnav::transport {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using Clock = std::chrono::steady_clock;
+
+std::string default_profiles_file() { return std::string(SWARMNAV_PROFILES_DIR) + "/loopback.xml"; }
+std::string lan_profiles_file() { return std::string(SWARMNAV_PROFILES_DIR) + "/lan.xml"; }
+
+namespace {
+
+// ---- conversions (messages.hpp <-> idl) ----
+std::array<double, 3> arr(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+std::array<double, 2> arr(const Vec2& v) { return {v.x(), v.y()}; }
+Vec3 vec(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
+Vec2 vec(const std::array<double, 2>& a) { return Vec2(a[0], a[1]); }
+TaskState task(std::uint8_t s) { return s <= 4 ? static_cast<TaskState>(s) : TaskState::Init; }
+
+idl::SwarmEntry to_idl(const SwarmEntry& e) {
+  idl::SwarmEntry d;
+  d.agent_id(e.agent_id);
+  d.swarm_id(e.swarm_id);
+  d.stamp(e.stamp);
+  d.seq(e.seq);
+  d.state(static_cast<std::uint8_t>(e.state));
+  d.r_o(arr(e.r_o));
+  d.v_o(arr(e.v_o));
+  d.u_o(arr(e.u_o));
+  d.rank(e.rank);
+  return d;
+}
+SwarmEntry from_idl(const idl::SwarmEntry& d) {
+  SwarmEntry e;
+  e.agent_id = d.agent_id();
+  e.swarm_id = d.swarm_id();
+  e.stamp = d.stamp();
+  e.seq = d.seq();
+  e.state = task(d.state());
+  e.r_o = vec(d.r_o());
+  e.v_o = vec(d.v_o());
+  e.u_o = vec(d.u_o());
+  e.rank = d.rank();
+  return e;
+}
+idl::AgentState to_idl(const AgentState& s) {
+  idl::AgentState d;
+  d.id(s.id);
+  d.tick(s.tick);
+  d.t(s.t);
+  d.r_o(arr(s.r_o));
+  d.v_o(arr(s.v_o));
+  return d;
+}
+AgentState from_idl(const idl::AgentState& d) {
+  AgentState s;
+  s.id = d.id();
+  s.tick = d.tick();
+  s.t = d.t();
+  s.r_o = vec(d.r_o());
+  s.v_o = vec(d.v_o());
+  return s;
+}
+idl::Perception to_idl(const Perception& p) {
+  idl::Perception d;
+  d.id(p.id);
+  d.tick(p.tick);
+  for (const auto& a : p.agents) {
+    idl::SensedAgent s;
+    s.id(a.id);
+    s.r_rel(arr(a.r_rel));
+    d.agents().push_back(s);
+  }
+  d.has_obstacle(p.has_obstacle);
+  d.obstacle_rel(arr(p.obstacle_rel));
+  return d;
+}
+Perception from_idl(const idl::Perception& d) {
+  Perception p;
+  p.id = d.id();
+  p.tick = d.tick();
+  for (const auto& s : d.agents()) p.agents.push_back({s.id(), vec(s.r_rel())});
+  p.has_obstacle = d.has_obstacle();
+  p.obstacle_rel = vec(d.obstacle_rel());
+  return p;
+}
+idl::Command to_idl(const Command& c) {
+  idl::Command d;
+  d.id(c.id);
+  d.tick(c.tick);
+  d.u_o(arr(c.u_o));
+  d.state(static_cast<std::uint8_t>(c.state));
+  d.finished(c.finished);
+  return d;
+}
+Command from_idl(const idl::Command& d) {
+  Command c;
+  c.id = d.id();
+  c.tick = d.tick();
+  c.u_o = vec(d.u_o());
+  c.state = task(d.state());
+  c.finished = d.finished();
+  return c;
+}
+idl::Tick to_idl(const Tick& t) {
+  idl::Tick d;
+  d.k(t.k);
+  d.t(t.t);
+  d.alive(std::vector<std::uint32_t>(t.alive.begin(), t.alive.end()));
+  return d;
+}
+Tick from_idl(const idl::Tick& d) {
+  Tick t;
+  t.k = d.k();
+  t.t = d.t();
+  t.alive.assign(d.alive().begin(), d.alive().end());
+  return t;
+}
+idl::RunEvent to_idl(const RunEvent& e) {
+  idl::RunEvent d;
+  d.t(e.t);
+  d.id(e.id);
+  d.kind(e.kind);
+  d.detail(e.detail);
+  return d;
+}
+RunEvent from_idl(const idl::RunEvent& d) { return {d.t(), d.id(), d.kind(), d.detail()}; }
+
+// Parses "a.b.c.d:port".
+void parse_locator(const std::string& s, std::string& ip, std::uint16_t& port) {
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0) {
+    throw std::invalid_argument("DdsConfig.discovery_server = \"" + s + "\": expected ipv4:port");
+  }
+  ip = s.substr(0, colon);
+  const long p = std::strtol(s.c_str() + colon + 1, nullptr, 10);
+  if (p <= 0 || p > 65535) throw std::invalid_argument("DdsConfig.discovery_server = \"" + s + "\": bad port");
+  port = static_cast<std::uint16_t>(p);
+}
+
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return (v && *v) ? std::string(v) : fallback;
+}
+
+}  // namespace
+
+// Records liveliness losses of the agents' writers (sim side). Data is polled, never here.
+class LivelinessListener : public dds::DataReaderListener {
+ public:
+  void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& st) override {
+    if (st.not_alive_count_change > 0) {
+      std::lock_guard<std::mutex> lock(mu);
+      lost.push_back(st.last_publication_handle);
+    }
+  }
+  std::mutex mu;
+  std::vector<dds::InstanceHandle_t> lost;
+};
+
+struct DdsBus::Impl {
+  BusRole role;
+  DdsConfig cfg;
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  std::map<std::string, dds::Topic*> topics;
+  std::vector<dds::TypeSupport> types;
+
+  dds::DataWriter* w_entry = nullptr;
+  dds::DataWriter* w_command = nullptr;
+  dds::DataWriter* w_state = nullptr;
+  dds::DataWriter* w_perception = nullptr;
+  dds::DataWriter* w_tick = nullptr;
+  dds::DataWriter* w_event = nullptr;
+  dds::DataReader* r_entry = nullptr;
+  dds::DataReader* r_command = nullptr;
+  dds::DataReader* r_state = nullptr;
+  dds::DataReader* r_perception = nullptr;
+  dds::DataReader* r_tick = nullptr;
+  dds::DataReader* r_event = nullptr;
+
+  LivelinessListener live_listener;
+  std::map<dds::InstanceHandle_t, AgentId> writer_ids;  // publication handle -> agent id
+  dds::WaitSet waitset;
+
+  // Lockstep hold (agent role).
+  std::vector<SwarmEntry> entries;
+  std::vector<AgentState> states;
+  std::vector<Perception> perceptions;
+  std::map<std::uint64_t, Tick> held;  // by k
+  Clock::time_point hold_since{};
+  bool holding = false;
+  std::map<AgentId, std::set<std::uint64_t>> entry_seqs;  // seqs received per sender (recent)
+  std::set<std::uint64_t> state_ticks, perception_ticks;
+  std::uint64_t hold_timeouts = 0;
+
+  std::string suffix() const { return cfg.lockstep ? "" : "_rt"; }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("DdsBus: cannot create " + what + " (profiles " + cfg.profiles_file + ")");
+  }
+
+  dds::Topic* topic(const std::string& name, dds::TypeSupport type) {
+    auto it = topics.find(name);
+    if (it != topics.end()) return it->second;
+    if (participant->register_type(type) != ReturnCode_t::RETCODE_OK) fail("type " + type.get_type_name());
+    types.push_back(type);
+    dds::Topic* t = participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!t) fail("topic " + name);
+    topics[name] = t;
+    return t;
+  }
+
+  dds::DataWriter* writer(const std::string& topic_name, dds::TypeSupport type, const std::string& profile) {
+    dds::Topic* t = topic(topic_name, type);
+    dds::DataWriter* w = publisher->create_datawriter_with_profile(t, profile + suffix());
+    if (!w) fail("writer " + profile + suffix() + " on " + topic_name);
+    return w;
+  }
+
+  dds::DataReader* reader(const std::string& topic_name, dds::TypeSupport type, const std::string& profile,
+                          dds::DataReaderListener* listener = nullptr,
+                          dds::StatusMask mask = dds::StatusMask::none()) {
+    dds::Topic* t = topic(topic_name, type);
+    dds::DataReader* r = subscriber->create_datareader_with_profile(t, profile + suffix(), listener, mask);
+    if (!r) fail("reader " + profile + suffix() + " on " + topic_name);
+    dds::StatusCondition& cond = r->get_statuscondition();
+    cond.set_enabled_statuses(dds::StatusMask::data_available());
+    waitset.attach_condition(cond);
+    return r;
+  }
+
+  template <class Idl>
+  static void write(dds::DataWriter* w, const Idl& d) {
+    if (w) w->write(const_cast<Idl*>(&d));
+  }
+
+  // Takes every valid sample; f(sample, info).
+  template <class Idl, class F>
+  static void drain(dds::DataReader* r, F&& f) {
+    if (!r) return;
+    Idl d;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) f(d, info);
+    }
+  }
+
+  void pull_agent_inputs() {
+    drain<idl::SwarmEntry>(r_entry, [&](const idl::SwarmEntry& d, const dds::SampleInfo&) {
+      if (d.agent_id() == role.id) return;
+      entries.push_back(from_idl(d));
+      if (cfg.lockstep) {
+        auto& seqs = entry_seqs[d.agent_id()];
+        seqs.insert(d.seq());
+        while (seqs.size() > 8) seqs.erase(seqs.begin());
+      }
+    });
+    drain<idl::AgentState>(r_state, [&](const idl::AgentState& d, const dds::SampleInfo&) {
+      if (d.id() != role.id) return;
+      states.push_back(from_idl(d));
+      if (cfg.lockstep) state_ticks.insert(d.tick());
+    });
+    drain<idl::Perception>(r_perception, [&](const idl::Perception& d, const dds::SampleInfo&) {
+      if (d.id() != role.id) return;
+      perceptions.push_back(from_idl(d));
+      if (cfg.lockstep) perception_ticks.insert(d.tick());
+    });
+  }
+
+  bool has_entry(AgentId j, std::uint64_t s) const {
+    auto it = entry_seqs.find(j);
+    return it != entry_seqs.end() && it->second.count(s) > 0;
+  }
+
+  // Tick k may go when its own state (and perception) arrived and every agent expected to have
+  // sent an entry for k-1 did (see dds_bus.hpp).
+  bool complete(const Tick& t) const {
+    if (!state_ticks.count(t.k)) return false;
+    if (cfg.expect_perception && !perception_ticks.count(t.k)) return false;
+    if (t.k == 0) return true;
+    for (AgentId j : t.alive) {
+      if (j == role.id) continue;
+      const bool expected = t.k == 1 || has_entry(j, t.k - 2);
+      if (expected && !has_entry(j, t.k - 1)) return false;
+    }
+    return true;
+  }
+};
+
+DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.role = role;
+  if (cfg.profiles_file.empty()) cfg.profiles_file = env_or("SWARMNAV_DDS_PROFILES", default_profiles_file());
+  if (cfg.discovery_server.empty()) cfg.discovery_server = env_or("SWARMNAV_DISCOVERY", "");
+  if (!(cfg.hold_timeout > 0.0) || !std::isfinite(cfg.hold_timeout)) {
+    throw std::invalid_argument("DdsConfig.hold_timeout = " + std::to_string(cfg.hold_timeout) + ": must be > 0 s");
+  }
+  if (cfg.domain_id > 232) throw std::invalid_argument("DdsConfig.domain_id = " + std::to_string(cfg.domain_id) + ": must be <= 232");
+  if (cfg.name.empty()) cfg.name = role.kind == BusRole::Kind::Sim ? "swarmnav-sim" : "swarmnav-agent-" + std::to_string(role.id);
+  m.cfg = cfg;
+
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // Profiles first: get_default_participant_qos() ignores the XML until they are loaded.
+  if (factory->load_XML_profiles_file(cfg.profiles_file) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DdsBus: cannot load XML profiles " + cfg.profiles_file);
+  }
+  dds::DomainParticipantQos pqos;
+  if (factory->get_participant_qos_from_profile("swarmnav_participant", pqos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DdsBus: no participant profile \"swarmnav_participant\" in " + cfg.profiles_file);
+  }
+  pqos.name(cfg.name);
+  if (!cfg.discovery_server.empty()) {
+    std::string ip;
+    std::uint16_t port = 0;
+    parse_locator(cfg.discovery_server, ip, port);
+    auto& servers = pqos.wire_protocol().builtin.discovery_config.m_DiscoveryServers;
+    servers.clear();
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+    rtps::Locator_t loc;
+    rtps::IPLocator::setIPv4(loc, ip);
+    loc.port = port;
+    server.metatrafficUnicastLocatorList.push_back(loc);
+    servers.push_back(server);
+  }
+  m.participant = factory->create_participant(cfg.domain_id, pqos);
+  if (!m.participant) m.fail("participant " + cfg.name + " (see the Fast DDS log above)");
+  m.publisher = m.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  m.subscriber = m.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!m.publisher || !m.subscriber) m.fail("publisher/subscriber");
+
+  const dds::TypeSupport t_entry(new idl::SwarmEntryPubSubType());
+  const dds::TypeSupport t_state(new idl::AgentStatePubSubType());
+  const dds::TypeSupport t_perc(new idl::PerceptionPubSubType());
+  const dds::TypeSupport t_cmd(new idl::CommandPubSubType());
+  const dds::TypeSupport t_tick(new idl::TickPubSubType());
+  const dds::TypeSupport t_event(new idl::RunEventPubSubType());
+
+  m.w_event = m.writer("swarmnav/event", t_event, "event_writer");
+  if (role.kind == BusRole::Kind::Agent) {
+    m.w_entry = m.writer("swarmnav/entry", t_entry, "entry_writer");
+    m.w_command = m.writer("swarmnav/command", t_cmd, "command_writer");
+    m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader");
+    m.r_state = m.reader("swarmnav/state", t_state, "state_reader");
+    m.r_perception = m.reader("swarmnav/perception", t_perc, "perception_reader");
+    m.r_tick = m.reader("swarmnav/tick", t_tick, "tick_reader");
+  } else {
+    m.w_state = m.writer("swarmnav/state", t_state, "state_writer");
+    m.w_perception = m.writer("swarmnav/perception", t_perc, "perception_writer");
+    m.w_tick = m.writer("swarmnav/tick", t_tick, "tick_writer");
+    m.r_command = m.reader("swarmnav/command", t_cmd, "command_reader", &m.live_listener,
+                           dds::StatusMask::liveliness_changed());
+    m.r_entry = nullptr;
+    m.r_event = m.reader("swarmnav/event", t_event, "event_reader");
+  }
+}
+
+DdsBus::~DdsBus() {
+  Impl& m = *impl_;
+  if (!m.participant) return;
+  for (dds::DataReader* r : {m.r_entry, m.r_command, m.r_state, m.r_perception, m.r_tick, m.r_event}) {
+    if (r) m.waitset.detach_condition(r->get_statuscondition());
+  }
+  m.participant->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(m.participant);
+}
+
+const BusRole& DdsBus::role() const { return impl_->role; }
+
+void DdsBus::publish_entry(const SwarmEntry& e) { Impl::write(impl_->w_entry, to_idl(e)); }
+void DdsBus::publish_command(const Command& c) { Impl::write(impl_->w_command, to_idl(c)); }
+void DdsBus::publish_state(const AgentState& s) { Impl::write(impl_->w_state, to_idl(s)); }
+void DdsBus::publish_perception(const Perception& p) { Impl::write(impl_->w_perception, to_idl(p)); }
+void DdsBus::publish_tick(const Tick& t) { Impl::write(impl_->w_tick, to_idl(t)); }
+void DdsBus::publish_event(const RunEvent& e) { Impl::write(impl_->w_event, to_idl(e)); }
+
+void DdsBus::take_entries(std::vector<SwarmEntry>& out) {
+  Impl& m = *impl_;
+  m.pull_agent_inputs();
+  out.insert(out.end(), m.entries.begin(), m.entries.end());
+  m.entries.clear();
+}
+
+void DdsBus::take_states(std::vector<AgentState>& out) {
+  Impl& m = *impl_;
+  m.pull_agent_inputs();
+  out.insert(out.end(), m.states.begin(), m.states.end());
+  m.states.clear();
+}
+
+void DdsBus::take_perceptions(std::vector<Perception>& out) {
+  Impl& m = *impl_;
+  m.pull_agent_inputs();
+  out.insert(out.end(), m.perceptions.begin(), m.perceptions.end());
+  m.perceptions.clear();
+}
+
+void DdsBus::take_commands(std::vector<Command>& out) {
+  Impl& m = *impl_;
+  Impl::drain<idl::Command>(m.r_command, [&](const idl::Command& d, const dds::SampleInfo& info) {
+    m.writer_ids[info.publication_handle] = d.id();
+    out.push_back(from_idl(d));
+  });
+}
+
+void DdsBus::take_events(std::vector<RunEvent>& out) {
+  Impl::drain<idl::RunEvent>(impl_->r_event, [&](const idl::RunEvent& d, const dds::SampleInfo&) {
+    out.push_back(from_idl(d));
+  });
+}
+
+void DdsBus::take_ticks(std::vector<Tick>& out) {
+  Impl& m = *impl_;
+  std::vector<Tick> fresh;
+  Impl::drain<idl::Tick>(m.r_tick, [&](const idl::Tick& d, const dds::SampleInfo&) { fresh.push_back(from_idl(d)); });
+  if (!m.cfg.lockstep) {
+    out.insert(out.end(), fresh.begin(), fresh.end());
+    return;
+  }
+  for (auto& t : fresh) m.held.emplace(t.k, std::move(t));
+  m.pull_agent_inputs();
+  while (!m.held.empty()) {
+    const Tick& t = m.held.begin()->second;
+    if (!m.complete(t)) {
+      const auto now = Clock::now();
+      if (!m.holding) {
+        m.holding = true;
+        m.hold_since = now;
+        break;
+      }
+      if (std::chrono::duration<double>(now - m.hold_since).count() < m.cfg.hold_timeout) break;
+      ++m.hold_timeouts;
+    }
+    m.holding = false;
+    // Forget bookkeeping older than what the next ticks can ask for.
+    const std::uint64_t k = t.k;
+    m.state_ticks.erase(m.state_ticks.begin(), m.state_ticks.lower_bound(k));
+    m.perception_ticks.erase(m.perception_ticks.begin(), m.perception_ticks.lower_bound(k));
+    out.push_back(t);
+    m.held.erase(m.held.begin());
+  }
+}
+
+bool DdsBus::wait(double timeout_s) {
+  Impl& m = *impl_;
+  if (!m.entries.empty() || !m.states.empty() || !m.perceptions.empty()) return true;
+  if (m.cfg.lockstep && !m.held.empty()) {
+    if (m.complete(m.held.begin()->second)) return true;
+    // A held tick waits for other topics: poll them briefly rather than block on the waitset.
+    timeout_s = std::min(timeout_s, 0.001);
+  }
+  dds::ConditionSeq active;
+  const double secs = std::max(0.0, timeout_s);
+  const auto sec = static_cast<std::int32_t>(std::floor(secs));
+  const auto nsec = static_cast<std::uint32_t>((secs - sec) * 1e9);
+  return m.waitset.wait(active, eprosima::fastrtps::Duration_t(sec, nsec)) == ReturnCode_t::RETCODE_OK;
+}
+
+void DdsBus::assert_liveliness() {
+  Impl& m = *impl_;
+  if (m.w_entry) m.w_entry->assert_liveliness();
+  if (m.w_command) m.w_command->assert_liveliness();
+}
+
+DdsBus::Matched DdsBus::matched() const {
+  const Impl& m = *impl_;
+  Matched out;
+  auto readers = [](dds::DataWriter* w) {
+    if (!w) return 0;
+    dds::PublicationMatchedStatus st;
+    w->get_publication_matched_status(st);
+    return st.current_count;
+  };
+  auto writers = [](dds::DataReader* r) {
+    if (!r) return 0;
+    dds::SubscriptionMatchedStatus st;
+    r->get_subscription_matched_status(st);
+    return st.current_count;
+  };
+  out.entry_writers = writers(m.r_entry);
+  out.entry_readers = readers(m.w_entry);
+  out.command_writers = writers(m.r_command);
+  out.command_readers = readers(m.w_command);
+  out.state_readers = readers(m.w_state);
+  out.state_writers = writers(m.r_state);
+  out.tick_readers = readers(m.w_tick);
+  out.tick_writers = writers(m.r_tick);
+  out.event_readers = readers(m.w_event);
+  return out;
+}
+
+std::vector<AgentId> DdsBus::take_lost() {
+  Impl& m = *impl_;
+  std::vector<dds::InstanceHandle_t> lost;
+  {
+    std::lock_guard<std::mutex> lock(m.live_listener.mu);
+    lost.swap(m.live_listener.lost);
+  }
+  std::vector<AgentId> ids;
+  for (const auto& h : lost) {
+    auto it = m.writer_ids.find(h);
+    if (it != m.writer_ids.end()) ids.push_back(it->second);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+std::uint64_t DdsBus::hold_timeouts() const { return impl_->hold_timeouts; }
+
+}  // namespace swarmnav::transport

@@ -1,0 +1,106 @@
+#pragma once
+// DdsBus: the Bus over eProsima Fast DDS 2.9 (one DomainParticipant per process). QoS, transports
+// and discovery come from an XML profile file shipped in transport/profiles/ (loopback.xml by
+// default, lan.xml for several hosts); docs/TRANSPORT.md justifies every choice.
+//
+// Topics (types in idl/swarmnav.idl): swarmnav/entry, swarmnav/state, swarmnav/perception,
+// swarmnav/command, swarmnav/tick, swarmnav/event. An agent reads entries (not its own), its own
+// states and perceptions (filtered on id locally) and ticks; the sim reads commands and events.
+// Everyone may publish events.
+//
+// Lockstep hold (agent role, DdsConfig::lockstep): Fast DDS gives no ordering across topics, so
+// tick k could overtake the entries of tick k-1 or the state of tick k. take_ticks() releases tick
+// k only when (a) the own state of tick k arrived (and the perception, if expect_perception), and
+// (b) every agent in tick.alive (but self) that sent an entry for tick k-2 (every alive agent for
+// k = 1) has sent its entry for tick k-1 — or after hold_timeout. So a caller that, per released
+// tick, first calls take_ticks() and then take_states/take_perceptions/take_entries sees the same
+// messages as over MemoryBus, which makes lockstep DDS runs equal to in-process runs.
+//
+// Failure detection (sim role): the agents' entry and command writers use MANUAL_BY_TOPIC
+// liveliness (0.5 s lease): a kill -9 shows up in take_lost() about 0.5 s later. An idle agent must
+// call assert_liveliness() at least every 0.25 s.
+//
+// Not thread-safe: one thread calls everything (Fast DDS's own threads only touch internal queues).
+#include "swarmnav/transport/bus.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace swarmnav::transport {
+
+struct DdsConfig {
+  std::string profiles_file;       ///< XML profiles; empty: $SWARMNAV_DDS_PROFILES, else default_profiles_file()
+  std::string discovery_server;    ///< "ipv4:port" of the discovery server; empty: $SWARMNAV_DISCOVERY, else the XML's
+  std::uint32_t domain_id = 0;     ///< DDS domain, [0, 232]
+  bool lockstep = true;            ///< lockstep QoS (reliable, deep history) and tick hold; false: the *_rt profiles
+  bool expect_perception = false;  ///< lockstep indoor: also hold tick k until the perception of tick k arrived
+  double hold_timeout = 1.0;       ///< s, lockstep: longest wait for the messages a tick needs, > 0
+  std::string name;                ///< participant name (shows in logs and tools); empty: "swarmnav-<role>"
+};
+
+/// Path of the shipped transport/profiles/loopback.xml.
+std::string default_profiles_file();
+/// Path of the shipped transport/profiles/lan.xml.
+std::string lan_profiles_file();
+
+class DdsBus final : public Bus {
+ public:
+  /// Creates the participant, topics and endpoints. Throws std::runtime_error (with the profile file
+  /// and the failing entity) if anything cannot be created, std::invalid_argument on a bad config.
+  DdsBus(BusRole role, DdsConfig cfg);
+  ~DdsBus() override;
+  DdsBus(const DdsBus&) = delete;
+  DdsBus& operator=(const DdsBus&) = delete;
+
+  void publish_entry(const SwarmEntry& e) override;
+  void publish_command(const Command& c) override;
+  void publish_state(const AgentState& s) override;
+  void publish_perception(const Perception& p) override;
+  void publish_tick(const Tick& t) override;
+  void publish_event(const RunEvent& e) override;
+
+  void take_entries(std::vector<SwarmEntry>& out) override;
+  void take_commands(std::vector<Command>& out) override;
+  void take_states(std::vector<AgentState>& out) override;
+  void take_perceptions(std::vector<Perception>& out) override;
+  void take_ticks(std::vector<Tick>& out) override;
+  void take_events(std::vector<RunEvent>& out) override;
+
+  /// Blocks until a reader of this role has data, or timeout_s elapsed. True if data is there.
+  bool wait(double timeout_s);
+  /// Agent role: assert the liveliness of the entry and command writers (call when idle).
+  void assert_liveliness();
+
+  /// Discovery progress. Agent: how many entry writers its entry reader matched (own one
+  /// included), how many entry readers its entry writer matched, and whether the sim's tick and
+  /// state writers and command/event readers are matched. Sim: how many agents' command writers
+  /// its command reader matched, and how many state/tick readers its writers matched.
+  struct Matched {
+    int entry_writers = 0;
+    int entry_readers = 0;
+    int command_writers = 0;
+    int command_readers = 0;
+    int state_readers = 0;
+    int state_writers = 0;
+    int tick_readers = 0;
+    int tick_writers = 0;
+    int event_readers = 0;
+  };
+  Matched matched() const;
+
+  /// Sim role: ids of agents whose command writer lost liveliness since the last call
+  /// (only agents that sent at least one command, so that the id is known).
+  std::vector<AgentId> take_lost();
+  /// Agent role, lockstep: how many ticks were released by hold_timeout rather than complete.
+  std::uint64_t hold_timeouts() const;
+
+  const BusRole& role() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace swarmnav::transport

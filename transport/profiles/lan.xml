@@ -1,0 +1,422 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- swarmnav LAN profile: agents on several hosts, discovery server on another host. Set the server with SWARMNAV_DISCOVERY=host:port (or DdsConfig::discovery_server); 192.168.1.10 is a placeholder.
+     QoS choices are justified in docs/TRANSPORT.md. Resource limits: max_instances = 0 (unlimited)
+     on every endpoint, so Fast DDS's default of 10 instances never hides the 11th agent. -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <!-- UDP on every interface (a LAN); restrict with an interfaceWhiteList holding this host's LAN address. -->
+      <transport_descriptor>
+        <transport_id>swarmnav_udp_lan</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>swarmnav_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+    </transport_descriptors>
+    <!-- Discovery-server client on a LAN; 0.0.0.0 = Fast DDS announces every local interface address. -->
+    <participant profile_name="swarmnav_participant" is_default_profile="true">
+      <rtps>
+        <userTransports><transport_id>swarmnav_udp_lan</transport_id><transport_id>swarmnav_shm</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <defaultUnicastLocatorList>
+          <locator><udpv4><address>0.0.0.0</address></udpv4></locator>
+        </defaultUnicastLocatorList>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <!-- DdsBus replaces address and port with DdsConfig::discovery_server when set
+                 (the launcher picks a free port per run). Prefix = server id 0. -->
+            <discoveryServersList>
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator><udpv4><address>192.168.1.10</address><port>11811</port></udpv4></locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+            <!-- A killed process leaves the graph in ~2 s instead of the 20 s default. -->
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <!-- Explicit metatraffic unicast locator: without it a client still opens a multicast listener.
+               Port 0 = the well-known port of the participant id. -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>0.0.0.0</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <!-- Hundreds of agent processes on one host: more tries to find free ports than the default 100. -->
+          <mutation_tries>1000</mutation_tries>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- swarm-map entries (lockstep); every write asserts the agent's liveliness -->
+    <data_writer profile_name="entry_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+      </qos>
+    </data_writer>
+    <!-- swarm-map entries (lockstep) -->
+    <data_reader profile_name="entry_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+      </qos>
+    </data_reader>
+    <!-- own states from the sim (lockstep) -->
+    <data_writer profile_name="state_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <!-- own states (lockstep) -->
+    <data_reader profile_name="state_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- indoor perception (lockstep) -->
+    <data_writer profile_name="perception_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <!-- indoor perception (lockstep) -->
+    <data_reader profile_name="perception_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- commands to the sim (lockstep); the sim's failure detector -->
+    <data_writer profile_name="command_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+      </qos>
+    </data_writer>
+    <!-- commands (lockstep) -->
+    <data_reader profile_name="command_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+      </qos>
+    </data_reader>
+    <!-- lockstep clock (lockstep) -->
+    <data_writer profile_name="tick_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <!-- lockstep clock (lockstep) -->
+    <data_reader profile_name="tick_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- run events (lockstep): reliable, late joiners get them -->
+    <data_writer profile_name="event_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <!-- run events (lockstep) -->
+    <data_reader profile_name="event_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- swarm-map entries (real time); every write asserts the agent's liveliness -->
+    <data_writer profile_name="entry_writer_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+      </qos>
+    </data_writer>
+    <!-- swarm-map entries (real time) -->
+    <data_reader profile_name="entry_reader_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+      </qos>
+    </data_reader>
+    <!-- own states from the sim (real time) -->
+    <data_writer profile_name="state_writer_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <!-- own states (real time) -->
+    <data_reader profile_name="state_reader_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- indoor perception (real time) -->
+    <data_writer profile_name="perception_writer_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <!-- indoor perception (real time) -->
+    <data_reader profile_name="perception_reader_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- commands to the sim (real time); the sim's failure detector -->
+    <data_writer profile_name="command_writer_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+      </qos>
+    </data_writer>
+    <!-- commands (real time) -->
+    <data_reader profile_name="command_reader_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+      </qos>
+    </data_reader>
+    <!-- lockstep clock (real time) -->
+    <data_writer profile_name="tick_writer_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <!-- lockstep clock (real time) -->
+    <data_reader profile_name="tick_reader_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- run events (real time): reliable, late joiners get them -->
+    <data_writer profile_name="event_writer_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <!-- run events (real time) -->
+    <data_reader profile_name="event_reader_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>
