@@ -27,7 +27,9 @@ std::string format_error(const std::string& file, int line, const std::string& k
                          const std::string& what, const std::string& value) {
   std::string msg = file;
   if (line > 0) msg += ":" + std::to_string(line);
-  msg += ": key '" + key + "': " + what;
+  msg += ": ";
+  if (!key.empty()) msg += "key '" + key + "': ";
+  msg += what;
   if (!value.empty()) msg += " (got " + value + ")";
   return msg;
 }

@@ -130,12 +130,26 @@ Scenario default_outdoor_scenario(int n_agents = 8);
 /// width, n_agents random initial states drawn with `seed`, Table 5.1, leader id N.
 Scenario default_indoor_corridor(const std::string& shape, double width, int n_agents,
                                  std::uint64_t seed);
+/// Thesis 5.4: built-in "building" map, n_agents random initial states, 10 trials, leader id N.
+Scenario default_indoor_building(int n_agents = 100, std::uint64_t seed = 1);
 
 /// The scenario as run: every key, defaults filled in. load_scenario_text(to_yaml(s), ...) == s.
 std::string to_yaml(const Scenario& s);
 
 /// Every range and cross-field check; throws ScenarioError (file = s.source, line unknown).
 void validate(const Scenario& s);
+
+/// One row of the key reference (docs/SCENARIO.md lists every key).
+struct KeyInfo {
+  std::string key;            ///< path, e.g. "outdoor.d_c", "agents.list[].home"
+  std::string type;           ///< "number", "integer", "string", "bool", "[n, e, d]", ...
+  std::string unit;           ///< "m", "s", "-" ...
+  std::string default_value;  ///< as text (outdoor default scenario)
+  std::string range;          ///< e.g. "> 0", "in (0, 1)"
+  std::string source;         ///< thesis table/section or "swarmnav"
+};
+/// Every key the loader accepts.
+std::vector<KeyInfo> key_reference();
 
 /// Field-by-field equality (every key of the file; `source` ignored).
 bool operator==(const Scenario& a, const Scenario& b);

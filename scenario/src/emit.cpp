@@ -1,0 +1,202 @@
+// Scenario -> YAML (the scenario as run), equality, and the key reference.
+#include "fields.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+namespace swarmnav::scenario {
+namespace detail {
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    switch (ch) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(ch) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof(buf), "\\x%02x", static_cast<unsigned char>(ch));
+          out += buf;
+        } else {
+          out += ch;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string v3(const Eigen::Vector3d& v) { return format_vec(v.data(), 3); }
+
+template <class T>
+void emit_table(std::ostringstream& y, const char* indent, const T& obj, const std::vector<DoubleField<T>>& fields) {
+  for (const auto& f : fields)
+    y << indent << f.key << ": " << format_double(obj.*(f.member)) << "  # " << f.unit << ", " << f.doc << " ("
+      << f.source << ")\n";
+}
+
+template <class T>
+bool equal_table(const T& a, const T& b, const std::vector<DoubleField<T>>& fields) {
+  for (const auto& f : fields)
+    if (!(a.*(f.member) == b.*(f.member))) return false;
+  return true;
+}
+
+}  // namespace
+}  // namespace detail
+
+std::string to_yaml(const Scenario& s) {
+  using namespace detail;
+  std::ostringstream y;
+  y << "# swarmnav scenario, every key with its value (defaults filled in). Reference: docs/SCENARIO.md\n";
+  y << "name: " << quoted(s.name) << "\n";
+  y << "mode: " << to_string(s.mode) << "\n";
+  y << "clock: " << to_string(s.clock) << "\n";
+  y << "seed: " << s.seed << "\n";
+  y << "duration: " << format_double(s.duration) << "  # s, sim-time limit\n";
+  y << "swarm_id: " << s.swarm_id << "\n";
+  y << "lockstep_timeout: " << format_double(s.lockstep_timeout) << "  # s wall clock\n";
+  y << "on_failure: " << to_string(s.on_failure) << "\n";
+  if (s.random_init.enabled) {
+    y << "agents:  # homes drawn by the world (random_init)\n";
+    y << "  count: " << s.agents.size() << "\n";
+    y << "  first_id: " << (s.agents.empty() ? 1u : s.agents.front().id) << "\n";
+  } else {
+    y << "agents:\n  list:  # home: [n, e, d] m, world NED\n";
+    for (const auto& a : s.agents) y << "    - {id: " << a.id << ", home: " << v3(a.home_o) << "}\n";
+  }
+  y << "leader: " << s.leader << "\n";
+  if (s.waypoints.empty()) {
+    y << "waypoints: []  # indoor: the built-in map's path\n";
+  } else {
+    y << "waypoints:  # [n, e, d] m, leader's initial local NED frame\n";
+    for (const auto& w : s.waypoints) y << "  - " << v3(w) << "\n";
+  }
+  y << "outdoor:\n";
+  emit_table(y, "  ", s.outdoor, outdoor_fields());
+  y << "  control:\n";
+  emit_table(y, "    ", s.outdoor.control, control_fields());
+  y << "indoor:\n";
+  emit_table(y, "  ", s.indoor, indoor_fields());
+  y << "channel:\n";
+  emit_table(y, "  ", s.channel, channel_fields());
+  y << "map:\n";
+  y << "  builtin: " << quoted(s.map.builtin) << "\n";
+  y << "  width: " << format_double(s.map.width) << "  # m\n";
+  y << "  length: " << format_double(s.map.length) << "  # m\n";
+  if (s.map.segments.empty()) {
+    y << "  segments: []\n";
+  } else {
+    y << "  segments:  # [n1, e1, n2, e2] m\n";
+    for (const auto& g : s.map.segments) y << "    - " << format_vec(g.data(), 4) << "\n";
+  }
+  if (s.map.polygons.empty()) {
+    y << "  polygons: []\n";
+  } else {
+    y << "  polygons:  # lists of [n, e] m\n";
+    for (const auto& poly : s.map.polygons) {
+      y << "    - [";
+      for (std::size_t i = 0; i < poly.size(); ++i) y << (i ? ", " : "") << format_vec(poly[i].data(), 2);
+      y << "]\n";
+    }
+  }
+  y << "random_init:\n";
+  y << "  enabled: " << (s.random_init.enabled ? "true" : "false") << "\n";
+  y << "  count: " << s.random_init.count << "\n";
+  y << "  seed: " << s.random_init.seed << "\n";
+  if (s.random_init.area)
+    y << "  area: " << format_vec(s.random_init.area->data(), 4) << "  # [n_min, e_min, n_max, e_max] m\n";
+  else
+    y << "  area: ~  # the built-in map's start area\n";
+  y << "  trials: " << s.random_init.trials << "\n";
+  if (s.faults.empty()) {
+    y << "faults: []\n";
+  } else {
+    y << "faults:\n";
+    for (const auto& f : s.faults)
+      y << "  - {t: " << format_double(f.t) << ", agent: " << f.agent << ", kind: " << quoted(f.kind) << "}\n";
+  }
+  return y.str();
+}
+
+bool operator==(const Scenario& a, const Scenario& b) {
+  using namespace detail;
+  if (a.name != b.name || a.mode != b.mode || a.clock != b.clock || a.seed != b.seed || a.duration != b.duration ||
+      a.swarm_id != b.swarm_id || a.leader != b.leader || a.on_failure != b.on_failure ||
+      a.lockstep_timeout != b.lockstep_timeout)
+    return false;
+  if (a.agents.size() != b.agents.size()) return false;
+  for (std::size_t k = 0; k < a.agents.size(); ++k)
+    if (a.agents[k].id != b.agents[k].id || a.agents[k].home_o != b.agents[k].home_o) return false;
+  if (a.waypoints != b.waypoints) return false;
+  if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
+      !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
+      !equal_table(a.indoor, b.indoor, indoor_fields()) || !equal_table(a.channel, b.channel, channel_fields()))
+    return false;
+  if (a.map.builtin != b.map.builtin || a.map.width != b.map.width || a.map.length != b.map.length ||
+      a.map.segments != b.map.segments || a.map.polygons != b.map.polygons)
+    return false;
+  const auto& ra = a.random_init;
+  const auto& rb = b.random_init;
+  if (ra.enabled != rb.enabled || ra.count != rb.count || ra.seed != rb.seed || ra.area != rb.area ||
+      ra.trials != rb.trials)
+    return false;
+  if (a.faults.size() != b.faults.size()) return false;
+  for (std::size_t k = 0; k < a.faults.size(); ++k)
+    if (a.faults[k].t != b.faults[k].t || a.faults[k].agent != b.faults[k].agent || a.faults[k].kind != b.faults[k].kind)
+      return false;
+  return true;
+}
+
+std::vector<KeyInfo> key_reference() {
+  using namespace detail;
+  const Scenario d = default_outdoor_scenario(8);
+  std::vector<KeyInfo> k = {
+      {"name", "string", "-", "file stem", "any", "swarmnav"},
+      {"mode", "string", "-", "required", "outdoor or indoor", "DESIGN.md"},
+      {"clock", "string", "-", "lockstep", "lockstep or realtime", "DESIGN.md"},
+      {"seed", "integer", "-", "1", ">= 0", "swarmnav"},
+      {"duration", "number", "s", "300 outdoor, 120 corridor, 600 building", "> 0", "swarmnav"},
+      {"swarm_id", "integer", "-", "1", ">= 0", "4.3.1"},
+      {"lockstep_timeout", "number", "s (wall)", "2", "> 0", "swarmnav"},
+      {"on_failure", "string", "-", "hover", "hover or land", "swarmnav"},
+      {"agents.count", "integer", "-", "8 outdoor, random_init.count indoor", ">= 1", "4.5.2 / Table 4.3 (7)"},
+      {"agents.first_id", "integer", "-", "1", ">= 1", "swarmnav"},
+      {"agents.spacing", "number", "m", "outdoor.d_i outdoor, 0.5 indoor", "> 0", "4.5.2"},
+      {"agents.origin", "[n, e, d]", "m", "[0, 0, -4] outdoor, [0, 0] indoor", "finite", "4.5.2"},
+      {"agents.list", "list", "-", "generated from count", "unique ids", "swarmnav"},
+      {"agents.list[].id", "integer", "-", "required", ">= 1", "swarmnav"},
+      {"agents.list[].home", "[n, e, d]", "m", "required", "finite; indoor d = 0", "4.5.2"},
+      {"leader", "integer", "-", "first id outdoor, last id indoor", "one of the agents", "4.5.2, 5.2"},
+      {"waypoints", "list of [n, e, d]", "m", "Table 4.2 outdoor, [] indoor", "finite", "Table 4.2, 5.3.3"},
+      {"map.builtin", "string", "-", "corridor_straight indoor (no map key), else \"\"",
+       "\"\", corridor_straight, corridor_L or building", "5.4"},
+      {"map.width", "number", "m", "0.9", "> 0", "5.4, Fig. 5.13"},
+      {"map.length", "number", "m", "10", "> 0", "5.4"},
+      {"map.segments", "list of [n1, e1, n2, e2]", "m", "[]", "finite, distinct ends", "5.2"},
+      {"map.polygons", "list of lists of [n, e]", "m", "[]", ">= 3 vertices", "5.2"},
+      {"random_init.enabled", "bool", "-", "true indoor without agents.list, false outdoor", "indoor only", "5.4"},
+      {"random_init.count", "integer", "-", "30", ">= 1; = number of agents", "Table 5.1"},
+      {"random_init.seed", "integer", "-", "1", ">= 0", "swarmnav"},
+      {"random_init.area", "[n_min, e_min, n_max, e_max]", "m", "~ (built-in start area)", "min < max", "5.4"},
+      {"random_init.trials", "integer", "-", "1 (30 corridor, 10 building)", ">= 1", "5.4"},
+      {"faults", "list", "-", "[]", "", "swarmnav"},
+      {"faults[].t", "number", "s", "required", "[0, duration]", "swarmnav"},
+      {"faults[].agent", "integer", "-", "required", "one of the agents", "swarmnav"},
+      {"faults[].kind", "string", "-", "kill", "kill", "swarmnav"},
+  };
+  auto add = [&k](const std::string& prefix, const auto& obj, const auto& fields) {
+    for (const auto& f : fields)
+      k.push_back({prefix + f.key, "number", f.unit, format_double(obj.*(f.member)), f.range.text(), f.source});
+  };
+  add("outdoor.", d.outdoor, outdoor_fields());
+  add("outdoor.control.", d.outdoor.control, control_fields());
+  add("indoor.", d.indoor, indoor_fields());
+  add("channel.", d.channel, channel_fields());
+  return k;
+}
+
+}  // namespace swarmnav::scenario

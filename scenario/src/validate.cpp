@@ -1,0 +1,204 @@
+// Validation of a whole scenario: ranges of every parameter, then the cross-field conditions the
+// thesis states. One code path for loaded files (errors carry lines) and built scenarios.
+#include "fields.hpp"
+
+#include <cmath>
+#include <set>
+
+namespace swarmnav::scenario {
+namespace detail {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+class Checker {
+ public:
+  explicit Checker(const Origin& o) : o_(o) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what, const std::string& value) const {
+    throw ScenarioError(o_.file, o_.line_of(key), key, what, value);
+  }
+  void finite(const std::string& key, double v) const {
+    if (!std::isfinite(v)) fail(key, "must be a finite number", format_double(v));
+  }
+  void in(const std::string& key, double v, const Range& r) const {
+    finite(key, v);
+    if (!r.contains(v)) fail(key, "must be " + r.text(), format_double(v));
+  }
+  template <class T>
+  void table(const std::string& prefix, const T& obj, const std::vector<DoubleField<T>>& fields) const {
+    for (const auto& f : fields) in(prefix + f.key, obj.*(f.member), f.range);
+  }
+  /// a < b, both named; reported on key `key` (the one the condition is about).
+  void less(const std::string& key, double v, const std::string& other_key, double other, const char* why) const {
+    if (!(v < other))
+      fail(key, std::string("must be < ") + other_key + " = " + format_double(other) + "; " + why,
+           format_double(v));
+  }
+  void greater(const std::string& key, double v, const std::string& other_key, double other, const char* why) const {
+    if (!(v > other))
+      fail(key, std::string("must be > ") + other_key + " = " + format_double(other) + "; " + why,
+           format_double(v));
+  }
+
+ private:
+  const Origin& o_;
+};
+
+std::string vec_text(const Eigen::Vector3d& v) { return format_vec(v.data(), 3); }
+
+}  // namespace
+
+void validate_impl(const Scenario& s, const Origin& origin) {
+  const Checker c(origin);
+  const bool outdoor = s.mode == Mode::Outdoor;
+
+  c.in("duration", s.duration, positive());
+  c.in("lockstep_timeout", s.lockstep_timeout, positive());
+
+  // Parameter ranges (Tables 4.3, 5.1; chapter 3), for both modes: the file carries both.
+  c.table("outdoor.", s.outdoor, outdoor_fields());
+  c.table("outdoor.control.", s.outdoor.control, control_fields());
+  c.table("indoor.", s.indoor, indoor_fields());
+  c.table("channel.", s.channel, channel_fields());
+
+  // Outdoor cross-field conditions.
+  const auto& o = s.outdoor;
+  c.greater("outdoor.d_c", o.d_c, "outdoor.d_q", o.d_q, "4.2: d_q < d_c < d_r");
+  c.greater("outdoor.d_r", o.d_r, "outdoor.d_c", o.d_c, "4.2: d_q < d_c < d_r");
+  const auto& t = o.control;
+  if (t.p_v2 < t.p_v1)
+    c.fail("outdoor.control.p_v2",
+           "must be >= outdoor.control.p_v1 = " + format_double(t.p_v1) + " (3.2.3: the slow pole is compensated)",
+           format_double(t.p_v2));
+  // Poles of (3.36)-(3.44) are placed with z = exp(-xi*omega*Ts +- j*omega*sqrt(1-xi^2)*Ts): one
+  // turn of the unit circle bounds omega*Ts.
+  c.less("outdoor.control.omega_r", t.omega_r, "2*pi/outdoor.Ts", 2.0 * kPi / o.Ts, "3.2.4: discrete poles");
+  c.less("outdoor.control.omega_t", t.omega_t, "2*pi/outdoor.Ts", 2.0 * kPi / o.Ts, "3.2.5: discrete poles");
+  // (3.45): the limiter is a first-order discrete loop with pole 1 - K_lim*Ts, stable for K_lim*Ts < 2.
+  c.less("outdoor.control.K_lim", t.K_lim, "2/outdoor.Ts", 2.0 / o.Ts, "3.2.6: limiter stability");
+
+  // Indoor cross-field conditions ((5.12), (5.30), 5.3.3).
+  const auto& in = s.indoor;
+  c.greater("indoor.d_n", in.d_n, "indoor.d_c", in.d_c, "(5.12): d_c < d_n < d_s");
+  c.less("indoor.d_n", in.d_n, "indoor.d_s", in.d_s, "(5.12): d_c < d_n < d_s");
+  c.less("indoor.u_sat", in.u_sat, "indoor.u_max", in.u_max, "(5.30): u_sat < u_max");
+  c.greater("indoor.l_o", in.l_o, "indoor.d_o", in.d_o, "5.3.3: d_o < l_o");
+  c.greater("indoor.l_c", in.l_c, "indoor.d_c", in.d_c, "5.3.3: d_c < l_c");
+  c.less("indoor.l_n", in.l_n, "indoor.d_n", in.d_n, "5.3.3: l_n < d_n");
+
+  if (outdoor && s.random_init.enabled)
+    c.fail("random_init.enabled", "random initial states are indoor only (outdoor homes lie along East, 4.5.2)",
+           "true");
+
+  // Agents.
+  if (s.agents.empty()) c.fail(origin.agents_generated ? "agents.count" : "agents", "at least one agent is needed", "0");
+  std::set<transport::AgentId> ids;
+  for (std::size_t k = 0; k < s.agents.size(); ++k) {
+    const auto& a = s.agents[k];
+    const std::string base = "agents.list[" + std::to_string(k) + "]";
+    if (a.id == 0)
+      c.fail(origin.agents_generated ? "agents.first_id" : base + ".id", "agent ids start at 1 (0 is the sim)", "0");
+    if (!ids.insert(a.id).second) c.fail(base + ".id", "duplicate agent id", std::to_string(a.id));
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(a.home_o[i])) c.fail(base + ".home", "must be finite numbers", vec_text(a.home_o));
+    if (!outdoor && a.home_o.z() != 0.0)
+      c.fail(base + ".home", "indoor homes are 2D: the down component must be 0 (5.2)", vec_text(a.home_o));
+  }
+  // Homes closer than a quadrotor diameter are physically impossible (the thesis' start at
+  // d_i = 1.5 m < d_c is allowed on purpose, 4.5.2).
+  if (outdoor) {
+    for (std::size_t i = 0; i < s.agents.size(); ++i)
+      for (std::size_t j = i + 1; j < s.agents.size(); ++j) {
+        const double d = (s.agents[i].home_o - s.agents[j].home_o).norm();
+        if (d < o.d_q)
+          c.fail(origin.agents_generated ? std::string("agents.spacing") : "agents.list[" + std::to_string(j) + "].home",
+                 "homes of agents " + std::to_string(s.agents[i].id) + " and " + std::to_string(s.agents[j].id) +
+                     " are " + format_double(d) + " m apart, less than outdoor.d_q = " + format_double(o.d_q),
+                 vec_text(s.agents[j].home_o));
+      }
+  }
+  if (ids.count(s.leader) == 0) c.fail("leader", "the leader must be one of the agents", std::to_string(s.leader));
+
+  // Mission.
+  for (std::size_t k = 0; k < s.waypoints.size(); ++k) {
+    const auto& w = s.waypoints[k];
+    const std::string key = "waypoints[" + std::to_string(k) + "]";
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(w[i])) c.fail(key, "must be finite numbers", vec_text(w));
+    if (!outdoor && w.z() != 0.0) c.fail(key, "indoor waypoints are 2D: the down component must be 0", vec_text(w));
+  }
+  if (outdoor && s.waypoints.empty()) c.fail("waypoints", "an outdoor mission needs at least one waypoint", "[]");
+  if (!outdoor && s.waypoints.empty() && s.map.builtin.empty())
+    c.fail("waypoints", "an indoor scenario without a built-in map needs the leader path", "[]");
+
+  // Map.
+  const auto& m = s.map;
+  if (!(m.builtin.empty() || m.builtin == "corridor_straight" || m.builtin == "corridor_L" || m.builtin == "building"))
+    c.fail("map.builtin", "unknown built-in map; expected one of \"\", corridor_straight, corridor_L, building",
+           m.builtin);
+  c.in("map.width", m.width, positive());
+  c.in("map.length", m.length, positive());
+  if (outdoor && (!m.builtin.empty() || !m.segments.empty() || !m.polygons.empty()))
+    c.fail(m.builtin.empty() ? (m.segments.empty() ? "map.polygons" : "map.segments") : "map.builtin",
+           "outdoor missions have no obstacles (thesis 4.1); maps are indoor only", m.builtin);
+  for (std::size_t k = 0; k < m.segments.size(); ++k) {
+    const auto& g = m.segments[k];
+    const std::string key = "map.segments[" + std::to_string(k) + "]";
+    for (double v : g)
+      if (!std::isfinite(v)) c.fail(key, "must be finite numbers", format_vec(g.data(), 4));
+    if (g[0] == g[2] && g[1] == g[3]) c.fail(key, "a wall segment needs two distinct ends", format_vec(g.data(), 4));
+  }
+  for (std::size_t k = 0; k < m.polygons.size(); ++k) {
+    const std::string key = "map.polygons[" + std::to_string(k) + "]";
+    if (m.polygons[k].size() < 3)
+      c.fail(key, "a polygon needs at least 3 vertices", std::to_string(m.polygons[k].size()) + " vertices");
+    for (const auto& p : m.polygons[k])
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y())) c.fail(key, "must be finite numbers", format_vec(p.data(), 2));
+  }
+
+  // Random initial states (indoor, 5.4).
+  const auto& r = s.random_init;
+  if (r.trials < 1) c.fail("random_init.trials", "must be >= 1", std::to_string(r.trials));
+  if (r.count < 1) c.fail("random_init.count", "must be >= 1", std::to_string(r.count));
+  if (r.area) {
+    const auto& a = *r.area;
+    for (double v : a)
+      if (!std::isfinite(v)) c.fail("random_init.area", "must be finite numbers", format_vec(a.data(), 4));
+    if (!(a[0] < a[2] && a[1] < a[3]))
+      c.fail("random_init.area", "must be [n_min, e_min, n_max, e_max] with n_min < n_max and e_min < e_max",
+             format_vec(a.data(), 4));
+  }
+  if (r.enabled) {
+    if (!r.area && m.builtin.empty())
+      c.fail("random_init.area", "needed when there is no built-in map to take the start area from", "none");
+    if (r.count != s.agents_count())
+      c.fail("random_init.count", "must equal the number of agents (" + std::to_string(s.agents_count()) + ")",
+             std::to_string(r.count));
+    for (std::size_t k = 0; k < s.agents.size(); ++k)
+      if (s.agents[k].id != s.agents[0].id + k)
+        c.fail("agents", "with random_init the agent ids are first_id, first_id+1, ... in order",
+               std::to_string(s.agents[k].id));
+  }
+
+  // Faults.
+  for (std::size_t k = 0; k < s.faults.size(); ++k) {
+    const auto& f = s.faults[k];
+    const std::string base = "faults[" + std::to_string(k) + "]";
+    c.finite(base + ".t", f.t);
+    if (f.t < 0.0 || f.t > s.duration)
+      c.fail(base + ".t", "must be in [0, duration = " + format_double(s.duration) + "]", format_double(f.t));
+    if (ids.count(f.agent) == 0) c.fail(base + ".agent", "no agent has this id", std::to_string(f.agent));
+    if (f.kind != "kill") c.fail(base + ".kind", "unknown fault kind; expected kill", f.kind);
+  }
+}
+
+}  // namespace detail
+
+void validate(const Scenario& s) {
+  detail::Origin origin;
+  origin.file = s.source.empty() ? std::string("<scenario>") : s.source;
+  detail::validate_impl(s, origin);
+}
+
+}  // namespace swarmnav::scenario
