@@ -1,0 +1,76 @@
+#pragma once
+// The indoor in-process runner (thesis 5.4): one IndoorWorld (sim/) and N indoor agents (agent/)
+// in one process, stepped in two phases per tick:
+//   1. the world computes every agent's perception from one snapshot r(k);
+//   2. every agent steps from its own perception and the ranks its sensed neighbours broadcast at
+//      tick k-1 (so a rank travels one hop per tick, 5.26), optionally on several threads;
+//   3. the world integrates r(k+1) = r(k) + u(k) (5.1) and the monitor checks the success
+//      criterion from the true state (sim/indoor_metrics.hpp).
+// Results do not depend on the thread count: each agent writes only its own slots, reductions run
+// on one thread in agent order. No allocation in the hot loop once buffers have grown.
+#include "swarmnav/scenario/scenario.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace swarmnav::tools {
+
+struct IndoorRunOptions {
+  std::string out_dir;       ///< run folder (docs/RUN-FOLDER.md); empty = write nothing
+  int record_every = 1;      ///< write ticks.csv / edges.csv rows every this many ticks; 0 = none
+  int threads = 1;           ///< threads stepping the agents, >= 1
+  bool stop_on_failure = true;  ///< stop at the first failure (else run to success or time limit)
+  bool progress = false;     ///< progress bar on stderr (sim time / time limit)
+  bool metrics_every_tick = true;  ///< success criterion checked at every tick (false: benchmarks only)
+};
+
+struct IndoorRunResult {
+  bool success = false;
+  std::string failure_cause;      ///< "" on success, else sim::to_string(IndoorFailure)
+  std::int64_t failure_tick = -1; ///< tick of the first failure, -1 if none
+  std::string failure_detail;
+  std::uint64_t ticks = 0;        ///< ticks simulated
+  double time = 0.0;              ///< s sim time at the end (success: when the last agent passed the end)
+  std::size_t agents = 0;
+  double min_pair_distance = 0.0;       ///< m, over the run
+  double min_wall_distance = 0.0;       ///< m, over the run
+  std::int32_t max_rank = 0;            ///< max rank estimate once every estimate had converged (< N) first
+  std::int64_t rank_converged_tick = -1;  ///< first tick k >= 1 where every estimate was < N (-1: never)
+  double mean_neighbour_distance = 0.0; ///< m, mean G_n edge length over the run (Fig. 5.14)
+  double mean_neighbours = 0.0;         ///< mean G_n degree over the run (Fig. 5.17)
+  double mean_sigma_neighbours = 0.0;   ///< mean G_sigma degree over the run
+  std::size_t sigma_asymmetric = 0;     ///< agent-ticks where i kept (i,j) and j dropped it (walls only)
+  std::size_t passed = 0;               ///< agents that passed the end of the path
+  double wall_seconds = 0.0;            ///< s of wall clock for the whole run
+};
+
+/// Runs one indoor scenario (mode must be Indoor; throws std::invalid_argument otherwise, and
+/// whatever the world / random initial state throw). Random initial states come from
+/// scenario.random_init (seed random_init.seed) when enabled, else from the agents' homes.
+IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& opts);
+
+/// `swarmnav run --inproc SCENARIO` for indoor scenarios: records every tick into out_dir (if not
+/// empty), prints the summary (text, or JSON with json = true) on stdout. Returns the exit code:
+/// 0 success, 2 mission failed.
+int run_indoor_inproc(const scenario::Scenario& s, const std::string& out_dir, bool json);
+
+/// Path generation for the leader (the thesis leaves it open, 5.3.4: "the path has to be
+/// sufficiently smooth"): every interior corner turning by more than max_turn_deg is replaced by a
+/// circular arc of radius `radius` (shrunk so that the arc's tangent points stay within 45 % of
+/// each adjacent leg) sampled every max_turn_deg. Needed because Algorithm 1 switches to p_{m+1}
+/// as soon as (p_{m+1} - p_m)^T (r_N - p_m) >= 0: at a 90 degree corner that half-plane is the
+/// whole half of the corridor on the inner side, and the leader would cut the corner into the
+/// wall. Endpoints are kept. radius > 0, max_turn_deg in (0, 90] (std::invalid_argument).
+std::vector<Eigen::Vector2d> fillet_path(const std::vector<Eigen::Vector2d>& path, double radius,
+                                         double max_turn_deg = 10.0);
+/// Fillet radius used by run_indoor, m.
+inline constexpr double kPathFilletRadius = 0.4;
+
+/// summary.json contents of a result.
+std::string indoor_summary_json(const IndoorRunResult& r, int indent = 2);
+
+}  // namespace swarmnav::tools

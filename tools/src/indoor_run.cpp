@@ -1,0 +1,527 @@
+#include "swarmnav/tools/indoor_run.hpp"
+
+#include "swarmnav/agent/indoor_agent.hpp"
+#include "swarmnav/sim/indoor_metrics.hpp"
+#include "swarmnav/sim/indoor_world.hpp"
+#include "swarmnav/sim/map.hpp"
+#include "swarmnav/sim/random_init.hpp"
+#include "swarmnav/tools/progress.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace swarmnav::tools {
+namespace {
+
+using agent::Vec2;
+using transport::AgentId;
+
+// Fork-join over [0, n) with a fixed static partition: chunk t of T is [n t / T, n (t+1) / T).
+// The caller runs chunk 0, workers the others. Which thread computes an index never changes what
+// is computed, so results are identical for any thread count.
+class WorkerPool {
+ public:
+  explicit WorkerPool(int threads) : threads_(std::max(1, threads)) {
+    for (int t = 1; t < threads_; ++t) workers_.emplace_back([this, t] { loop(t); });
+  }
+  ~WorkerPool() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+      ++generation_;
+    }
+    cv_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  void run(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) {
+    if (threads_ == 1 || n < 64) {
+      f(0, n);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      job_ = &f;
+      n_ = n;
+      pending_ = threads_ - 1;
+      ++generation_;
+    }
+    cv_.notify_all();
+    f(0, n / static_cast<std::size_t>(threads_));
+    std::unique_lock<std::mutex> lock(mu_);
+    done_cv_.wait(lock, [this] { return pending_ == 0; });
+    job_ = nullptr;
+  }
+
+ private:
+  void loop(int t) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      const std::function<void(std::size_t, std::size_t)>* job;
+      std::size_t n;
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [&] { return generation_ != seen; });
+        seen = generation_;
+        if (stop_) return;
+        job = job_;
+        n = n_;
+      }
+      const std::size_t T = static_cast<std::size_t>(threads_);
+      (*job)(n * static_cast<std::size_t>(t) / T, n * static_cast<std::size_t>(t + 1) / T);
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (--pending_ == 0) done_cv_.notify_one();
+      }
+    }
+  }
+
+  int threads_;
+  std::vector<std::thread> workers_;
+  std::mutex mu_;
+  std::condition_variable cv_, done_cv_;
+  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
+  std::size_t n_ = 0;
+  int pending_ = 0;
+  std::uint64_t generation_ = 0;
+  bool stop_ = false;
+};
+
+// Buffered CSV writer; numbers with %.17g (docs/RUN-FOLDER.md).
+class CsvOut {
+ public:
+  explicit CsvOut(const std::filesystem::path& p) : f_(std::fopen(p.string().c_str(), "w")) {
+    if (!f_) throw std::runtime_error("cannot write " + p.string());
+    std::setvbuf(f_, nullptr, _IOFBF, 1 << 20);
+  }
+  ~CsvOut() {
+    if (f_) std::fclose(f_);
+  }
+  CsvOut(const CsvOut&) = delete;
+  CsvOut& operator=(const CsvOut&) = delete;
+  std::FILE* f() { return f_; }
+  void flush() { std::fflush(f_); }
+
+ private:
+  std::FILE* f_;
+};
+
+std::vector<Vec2> leader_path(const scenario::Scenario& s, const sim::Map& map) {
+  std::vector<Vec2> path;
+  // Indoors the waypoints are in the world frame (north, east); d is ignored (2D, 5.2.1).
+  for (const auto& w : s.waypoints) path.emplace_back(w.x(), w.y());
+  if (path.empty()) path = map.path();
+  if (path.empty()) throw std::invalid_argument("indoor run: no leader path (scenario waypoints and map path are empty)");
+  return fillet_path(path, kPathFilletRadius);
+}
+
+nlohmann::json vec3(const Vec2& v) { return nlohmann::json::array({v.x(), v.y(), 0.0}); }
+
+}  // namespace
+
+std::vector<Vec2> fillet_path(const std::vector<Vec2>& path, double radius, double max_turn_deg) {
+  if (!(radius > 0.0) || !std::isfinite(radius))
+    throw std::invalid_argument("fillet_path: radius = " + std::to_string(radius) + " must be > 0");
+  if (!(max_turn_deg > 0.0 && max_turn_deg <= 90.0))
+    throw std::invalid_argument("fillet_path: max_turn_deg = " + std::to_string(max_turn_deg) + " must be in (0, 90]");
+  // Drop repeated points first: a zero-length leg has no direction.
+  std::vector<Vec2> p;
+  for (const auto& q : path)
+    if (p.empty() || (q - p.back()).norm() > 1e-9) p.push_back(q);
+  if (p.size() < 3) return p;
+  const double step = max_turn_deg * M_PI / 180.0;
+  std::vector<Vec2> out{p.front()};
+  for (std::size_t k = 1; k + 1 < p.size(); ++k) {
+    const Vec2 in = p[k] - p[k - 1], outv = p[k + 1] - p[k];
+    const Vec2 a = in.normalized(), b = outv.normalized();
+    const double cross = a.x() * b.y() - a.y() * b.x();
+    const double theta = std::atan2(std::abs(cross), a.dot(b));  // turning angle in [0, pi]
+    if (theta <= step || theta > M_PI - 1e-6) {
+      out.push_back(p[k]);
+      continue;
+    }
+    // Tangent length t = R tan(theta/2), capped at 45 % of each adjacent leg.
+    double t = radius * std::tan(theta / 2.0);
+    t = std::min({t, 0.45 * in.norm(), 0.45 * outv.norm()});
+    const double R = t / std::tan(theta / 2.0);
+    const Vec2 t1 = p[k] - a * t;
+    const double side = cross > 0.0 ? 1.0 : -1.0;  // +1: left turn
+    const Vec2 n(-a.y() * side, a.x() * side);     // unit normal towards the arc centre
+    const Vec2 c = t1 + n * R;
+    const Vec2 v0 = t1 - c;
+    const int pieces = static_cast<int>(std::ceil(theta / step));
+    for (int s = 0; s <= pieces; ++s) {
+      const double ang = side * theta * static_cast<double>(s) / pieces;
+      const double cs = std::cos(ang), sn = std::sin(ang);
+      out.push_back(c + Vec2(cs * v0.x() - sn * v0.y(), sn * v0.x() + cs * v0.y()));
+    }
+  }
+  out.push_back(p.back());
+  return out;
+}
+
+std::string indoor_summary_json(const IndoorRunResult& r, int indent) {
+  auto num = [](double v) -> nlohmann::json {
+    if (std::isfinite(v)) return v;
+    return nullptr;
+  };
+  nlohmann::json j;
+  j["mode"] = "indoor";
+  j["success"] = r.success;
+  j["failure_cause"] = r.failure_cause;
+  j["failure_tick"] = r.failure_tick;
+  j["failure_detail"] = r.failure_detail;
+  j["ticks"] = r.ticks;
+  j["time"] = r.time;
+  j["agents"] = r.agents;
+  j["passed"] = r.passed;
+  j["min_pair_distance"] = num(r.min_pair_distance);
+  j["min_wall_distance"] = num(r.min_wall_distance);
+  j["max_rank"] = r.max_rank;
+  j["rank_converged_tick"] = r.rank_converged_tick;
+  j["mean_neighbour_distance"] = num(r.mean_neighbour_distance);
+  j["mean_neighbours"] = num(r.mean_neighbours);
+  j["mean_sigma_neighbours"] = num(r.mean_sigma_neighbours);
+  j["sigma_asymmetric"] = r.sigma_asymmetric;
+  j["wall_seconds"] = r.wall_seconds;
+  return j.dump(indent);
+}
+
+IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& opts) {
+  if (s.mode != scenario::Mode::Indoor) throw std::invalid_argument("run_indoor: scenario '" + s.name + "' is not indoor");
+  if (opts.threads < 1) throw std::invalid_argument("run_indoor: threads = " + std::to_string(opts.threads) + " must be >= 1");
+  const auto wall_start = std::chrono::steady_clock::now();
+  const agent::IndoorParams& P = s.indoor;
+  agent::validate_indoor_params(P);
+
+  // ---- world ----
+  sim::Map map = sim::build_map(s.map.builtin, s.map.width, s.map.length, s.map.segments, s.map.polygons);
+  std::vector<AgentId> ids = s.ids();
+  const std::size_t N = ids.size();
+  if (N < 2) throw std::invalid_argument("run_indoor: needs at least 2 agents, got " + std::to_string(N));
+  std::vector<Vec2> r0;
+  if (s.random_init.enabled) {
+    if (s.random_init.area) {
+      const auto& a = *s.random_init.area;
+      sim::Box box{Vec2(a[0], a[1]), Vec2(a[2], a[3])};
+      r0 = sim::random_initial_positions(map, box, N, P, s.random_init.seed);
+    } else {
+      r0 = sim::random_initial_positions(map, N, P, s.random_init.seed);
+    }
+  } else {
+    for (const auto& a : s.agents) r0.emplace_back(a.home_o.x(), a.home_o.y());
+  }
+  const std::vector<Vec2> path = leader_path(s, map);
+  sim::IndoorWorld world(map, P, ids, r0);
+  const auto leader_idx_opt = world.index_of(s.leader);
+  if (!leader_idx_opt) throw std::invalid_argument("run_indoor: leader " + std::to_string(s.leader) + " is not an agent");
+  const std::size_t leader = *leader_idx_opt;
+
+  // id -> index (ids are small positive integers in practice; fall back to a sorted search).
+  const AgentId max_id = *std::max_element(ids.begin(), ids.end());
+  std::vector<std::int32_t> index_of_id;
+  if (max_id < 4 * N + 1024) {
+    index_of_id.assign(static_cast<std::size_t>(max_id) + 1, -1);
+    for (std::size_t i = 0; i < N; ++i) index_of_id[ids[i]] = static_cast<std::int32_t>(i);
+  } else {
+    throw std::invalid_argument("run_indoor: agent ids must be below 4*N+1024");
+  }
+
+  // ---- agents ----
+  agent::IndoorLeader lead(P, N, path);
+  std::vector<agent::IndoorFollower> followers;
+  followers.reserve(N);
+  for (std::size_t i = 0; i < N; ++i) followers.emplace_back(P, N);  // slot `leader` unused
+  std::vector<std::int32_t> rank_now(N, static_cast<std::int32_t>(N) - 1), rank_next(N, 0);
+  rank_now[leader] = 0;  // (5.23) the leader's rank, (5.26) followers start at N - 1
+  std::vector<std::vector<std::int32_t>> nbr_ranks(N);
+  std::vector<transport::Perception> perc;
+  std::vector<agent::IndoorStep> out(N);
+  std::vector<Vec2> u(N, Vec2::Zero());
+  auto sigma_of = [&](std::size_t i) -> const std::vector<AgentId>& {
+    return i == leader ? lead.sigma_neighbours() : followers[i].sigma_neighbours();
+  };
+
+  // ---- faults (in process: the agent is removed) ----
+  std::vector<scenario::FaultSpec> faults = s.faults;
+  std::size_t next_fault = 0;
+
+  // ---- recording ----
+  const bool record = !opts.out_dir.empty();
+  std::filesystem::path dir(opts.out_dir);
+  std::unique_ptr<CsvOut> ticks_csv, edges_csv, events_csv;
+  if (record) {
+    std::filesystem::create_directories(dir);
+    {
+      std::ofstream y(dir / "scenario.yaml");
+      y << scenario::to_yaml(s);
+    }
+    nlohmann::json meta;
+    meta["mode"] = "indoor";
+    meta["clock"] = "lockstep";
+    meta["Ts"] = P.Ts;
+    meta["agents"] = ids;
+    meta["leader"] = s.leader;
+    nlohmann::json homes = nlohmann::json::array(), wps = nlohmann::json::array(), walls = nlohmann::json::array();
+    for (const auto& r : r0) homes.push_back(vec3(r));
+    for (const auto& p : path) wps.push_back(vec3(p));
+    for (const auto& w : map.walls()) walls.push_back({w.a.x(), w.a.y(), w.b.x(), w.b.y()});
+    meta["homes"] = homes;
+    meta["waypoints"] = wps;
+    meta["walls"] = walls;
+    meta["map"] = map.name();
+    if (map.goal()) meta["goal"] = {map.goal()->min.x(), map.goal()->min.y(), map.goal()->max.x(), map.goal()->max.y()};
+    if (map.start_area())
+      meta["start_area"] = {map.start_area()->min.x(), map.start_area()->min.y(), map.start_area()->max.x(),
+                            map.start_area()->max.y()};
+    meta["d_c"] = P.d_c;
+    meta["d_o"] = P.d_o;
+    meta["d_n"] = P.d_n;
+    meta["d_s"] = P.d_s;
+    meta["d_l"] = P.d_l;
+    meta["u_max"] = P.u_max;
+    meta["u_sat"] = P.u_sat;
+    meta["duration"] = s.duration;
+    std::ofstream(dir / "meta.json") << meta.dump(2) << "\n";
+    ticks_csv = std::make_unique<CsvOut>(dir / "ticks.csv");
+    std::fputs("tick,t,id,state,alive,rn,re,rd,vn,ve,vd,un,ue,ud,tn,te,td,rank\n", ticks_csv->f());
+    edges_csv = std::make_unique<CsvOut>(dir / "edges.csv");
+    std::fputs("tick,i,j\n", edges_csv->f());
+    events_csv = std::make_unique<CsvOut>(dir / "events.csv");
+    std::fputs("t,id,kind,detail\n", events_csv->f());
+  }
+  auto event = [&](double t, AgentId id, const char* kind, const std::string& detail) {
+    if (!events_csv) return;
+    std::string d = detail;
+    std::replace(d.begin(), d.end(), ',', ';');
+    std::fprintf(events_csv->f(), "%.17g,%u,%s,%s\n", t, id, kind, d.c_str());
+  };
+  auto write_ticks = [&](std::uint64_t k, bool with_input) {
+    std::FILE* f = ticks_csv->f();
+    const double t = static_cast<double>(k) * P.Ts;
+    const auto& r = world.positions();
+    for (std::size_t i = 0; i < N; ++i) {
+      const Vec2 ui = with_input ? u[i] : Vec2::Zero();
+      const Vec2 vi = ui / P.Ts;
+      std::fprintf(f, "%llu,%.17g,%u,%s,%d,%.17g,%.17g,0,%.17g,%.17g,0,%.17g,%.17g,0,",
+                   static_cast<unsigned long long>(k), t, ids[i], i == leader ? "LEAD" : "FOLLOW",
+                   world.alive(i) ? 1 : 0, r[i].x(), r[i].y(), vi.x(), vi.y(), ui.x(), ui.y());
+      if (with_input && out[i].has_target && world.alive(i)) {
+        const Vec2 tg = r[i] + out[i].target_rel;
+        std::fprintf(f, "%.17g,%.17g,0,", tg.x(), tg.y());
+      } else {
+        std::fputs(",,,", f);
+      }
+      std::fprintf(f, "%d\n", rank_now[i]);
+    }
+  };
+
+  // ---- loop ----
+  WorkerPool pool(opts.threads);
+  sim::IndoorMonitor monitor(s.duration);
+  const std::uint64_t max_ticks = static_cast<std::uint64_t>(std::ceil(s.duration / P.Ts)) + 1;
+  Progress progress("indoor " + s.name, static_cast<std::size_t>(max_ticks), opts.progress);
+  IndoorRunResult res;
+  res.agents = N;
+  double sum_nd = 0.0, sum_nn = 0.0, sum_sn = 0.0;
+  std::size_t metric_ticks = 0, nd_ticks = 0;
+  std::int32_t max_rank = static_cast<std::int32_t>(N);
+  bool converged = false;
+  std::size_t last_m = lead.waypoint_index();
+  std::vector<char> passed_seen(N, 0);
+  event(0.0, 0, "start", "indoor run " + s.name + " N=" + std::to_string(N));
+
+  if (opts.metrics_every_tick) monitor.observe(world);
+
+  const std::function<void(std::size_t, std::size_t)> step_agents = [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      if (!world.alive(i)) {
+        u[i] = Vec2::Zero();
+        rank_next[i] = rank_now[i];
+        out[i] = agent::IndoorStep{};
+        continue;
+      }
+      // Ranks heard from the sensed agents (communication follows sensing, one hop, 5.2.1), as
+      // broadcast at the previous tick.
+      auto& nr = nbr_ranks[i];
+      nr.clear();
+      for (const auto& a : perc[i].agents) {
+        const std::int32_t j = a.id < index_of_id.size() ? index_of_id[a.id] : -1;
+        nr.push_back(j >= 0 ? rank_now[static_cast<std::size_t>(j)] : agent::kRankUnknown);
+      }
+      if (i == leader) {
+        out[i] = lead.step(perc[i], nr, world.positions()[i]);  // the leader alone knows its position
+      } else {
+        out[i] = followers[i].step(perc[i], nr);
+      }
+      u[i] = out[i].u;
+      rank_next[i] = out[i].rank;
+    }
+  };
+
+  std::uint64_t k = 0;
+  for (;; ++k) {
+    const double t = static_cast<double>(k) * P.Ts;
+    while (next_fault < faults.size() && faults[next_fault].t <= t + 1e-12) {
+      const auto& fs = faults[next_fault++];
+      if (auto idx = world.index_of(fs.agent)) {
+        world.set_alive(*idx, false);
+        event(t, fs.agent, "killed", "fault " + fs.kind);
+      }
+    }
+    // Phase 1: every perception from the snapshot r(k).
+    world.perceive_all(perc);
+    // Phase 2: every agent steps (ranks from k-1, 5.26).
+    pool.run(N, step_agents);
+
+    // Reductions in agent order (single thread).
+    std::int32_t tick_max = 0;
+    std::size_t sigma_deg = 0, alive = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!world.alive(i)) continue;
+      ++alive;
+      tick_max = std::max(tick_max, rank_now[i]);
+      const auto& si = sigma_of(i);
+      sigma_deg += si.size();
+      for (AgentId jd : si) {
+        const std::int32_t j = jd < index_of_id.size() ? index_of_id[jd] : -1;
+        if (j < 0) continue;
+        const auto& sj = sigma_of(static_cast<std::size_t>(j));
+        const bool back = std::binary_search(sj.begin(), sj.end(), ids[i]);
+        if (!back) ++res.sigma_asymmetric;
+        if (edges_csv && opts.record_every > 0 && k % static_cast<std::uint64_t>(opts.record_every) == 0 &&
+            (ids[i] < jd || !back))
+          std::fprintf(edges_csv->f(), "%llu,%u,%u\n", static_cast<unsigned long long>(k), std::min(ids[i], jd),
+                       std::max(ids[i], jd));
+      }
+    }
+    // k = 0 holds the initial values N - 1 (5.26), not estimates: convergence is looked for from k = 1.
+    if (!converged && k >= 1 && tick_max < static_cast<std::int32_t>(N)) {
+      converged = true;
+      res.rank_converged_tick = static_cast<std::int64_t>(k);
+      max_rank = tick_max;
+    } else if (converged) {
+      max_rank = std::max(max_rank, tick_max);
+    }
+    if (alive > 0) sum_sn += static_cast<double>(sigma_deg) / static_cast<double>(alive);
+    if (lead.waypoint_index() != last_m) {
+      last_m = lead.waypoint_index();
+      event(t, ids[leader], "waypoint",
+            "target p" + std::to_string(last_m + 1) + " (" + std::to_string(path[last_m].x()) + " " +
+                std::to_string(path[last_m].y()) + ")");
+    }
+    if (ticks_csv && opts.record_every > 0 && k % static_cast<std::uint64_t>(opts.record_every) == 0)
+      write_ticks(k, true);
+
+    // Phase 3: integrate (5.1) and check the true state.
+    world.step(u);
+    std::swap(rank_now, rank_next);
+    progress.advance(1);
+    if (!opts.metrics_every_tick) {
+      if (k + 1 >= max_ticks) break;
+      continue;
+    }
+    const auto& m = monitor.observe(world);
+    ++metric_ticks;
+    sum_nn += m.mean_neighbours;
+    if (m.gn_edges > 0) {
+      sum_nd += m.mean_neighbour_distance;
+      ++nd_ticks;
+    }
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!passed_seen[i] && monitor.passed(i)) {
+        passed_seen[i] = 1;
+        event(world.time(), ids[i], "passed_end", "in the goal region");
+      }
+    }
+    if (monitor.done()) {
+      const auto& o = monitor.outcome();
+      if (o.success || opts.stop_on_failure) break;
+    }
+    if (k + 1 >= max_ticks) break;  // the monitor's time limit decides before this
+  }
+  progress.finish();
+
+  const std::uint64_t final_tick = world.tick();
+  if (ticks_csv && opts.record_every > 0) write_ticks(final_tick, false);
+
+  const auto& o = monitor.outcome();
+  res.ticks = final_tick;
+  res.passed = o.passed;
+  res.min_pair_distance = o.min_pair_distance;
+  res.min_wall_distance = o.min_wall_distance;
+  res.max_rank = converged ? max_rank : static_cast<std::int32_t>(N);
+  res.mean_neighbours = metric_ticks ? sum_nn / static_cast<double>(metric_ticks) : 0.0;
+  res.mean_neighbour_distance = nd_ticks ? sum_nd / static_cast<double>(nd_ticks) : 0.0;
+  res.mean_sigma_neighbours = final_tick ? sum_sn / static_cast<double>(final_tick) : 0.0;
+  if (!opts.metrics_every_tick) {
+    res.success = false;
+    res.failure_cause = "not_checked";
+    res.time = world.time();
+  } else if (o.done && o.success) {
+    res.success = true;
+    res.time = static_cast<double>(o.success_tick) * P.Ts;
+  } else {
+    res.success = false;
+    res.failure_cause = o.done ? sim::to_string(o.cause) : sim::to_string(sim::IndoorFailure::TimeLimit);
+    res.failure_tick = o.done ? static_cast<std::int64_t>(o.failure_tick) : static_cast<std::int64_t>(final_tick);
+    res.failure_detail = o.detail;
+    res.time = world.time();
+  }
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (record) {
+    if (res.success)
+      event(res.time, 0, "success", "every agent passed the end of the path");
+    else
+      event(world.time(), 0, "failure", res.failure_cause + ": " + res.failure_detail);
+    ticks_csv.reset();
+    edges_csv.reset();
+    events_csv.reset();
+    std::ofstream(dir / "summary.json") << indoor_summary_json(res) << "\n";
+  }
+  return res;
+}
+
+int run_indoor_inproc(const scenario::Scenario& s, const std::string& out_dir, bool json) {
+  IndoorRunOptions opts;
+  opts.out_dir = out_dir;
+  opts.record_every = out_dir.empty() ? 0 : 1;
+  opts.threads = 1;
+  opts.progress = !json;
+  const IndoorRunResult r = run_indoor(s, opts);
+  if (json) {
+    std::cout << indoor_summary_json(r) << "\n";
+  } else {
+    std::printf("indoor run %s: %s\n", s.name.c_str(), r.success ? "SUCCESS" : "FAILURE");
+    if (!r.success)
+      std::printf("  cause: %s at tick %lld (%s)\n", r.failure_cause.c_str(),
+                  static_cast<long long>(r.failure_tick), r.failure_detail.c_str());
+    std::printf("  agents %zu, passed the end %zu, sim time %.2f s, %llu ticks, wall %.2f s\n", r.agents, r.passed,
+                r.time, static_cast<unsigned long long>(r.ticks), r.wall_seconds);
+    std::printf("  min pair distance %.4f m (d_c %.2f), min wall distance %.4f m (d_o %.2f)\n", r.min_pair_distance,
+                s.indoor.d_c, r.min_wall_distance, s.indoor.d_o);
+    std::printf("  max rank %d (N = %zu), mean neighbours %.2f, mean neighbour distance %.3f m\n", r.max_rank,
+                r.agents, r.mean_neighbours, r.mean_neighbour_distance);
+    if (!out_dir.empty()) std::printf("  run folder: %s\n", out_dir.c_str());
+  }
+  return r.success ? 0 : 2;
+}
+
+}  // namespace swarmnav::tools
