@@ -1,0 +1,238 @@
+// Indoor world (5.1-5.3): single-integrator dynamics with the input bound, collision and wall
+// contact detection (never resolved), perception, and the success monitor of DESIGN.md.
+#include "swarmnav/sim/indoor_metrics.hpp"
+#include "swarmnav/sim/indoor_world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace swarmnav::sim {
+namespace {
+
+constexpr double kTol = 1e-12;
+const agent::IndoorParams kThesis{};  // Table 5.1
+
+Map wall_map() {
+  Map m("wall");
+  m.add_segment({1.0, -5.0}, {1.0, 5.0});  // wall x = 1
+  return m;
+}
+
+TEST(Dynamics, PositionAdvancesByTheInput) {
+  IndoorWorld w(Map("empty"), kThesis, {1, 2}, {{0.0, 0.0}, {5.0, 5.0}});
+  const Vec2 u1(0.01, -0.02), u2(-0.015, 0.0);  // both within u_max = 0.025 m
+  const auto rep = w.step({u1, u2});
+  EXPECT_EQ(w.tick(), 1u);
+  EXPECT_EQ(rep.tick, 1u);
+  EXPECT_EQ(w.positions()[0], Vec2(0.0, 0.0) + u1);  // (5.1)
+  EXPECT_EQ(w.positions()[1], Vec2(5.0, 5.0) + u2);
+  EXPECT_EQ(rep.clamped_inputs, 0u);
+  EXPECT_NEAR(w.time(), kThesis.Ts, kTol);
+}
+
+TEST(Dynamics, InputAboveUmaxIsScaledOntoTheBound) {
+  IndoorWorld w(Map("empty"), kThesis, {1}, {{0.0, 0.0}});
+  const Vec2 u(0.3, 0.4);  // |u| = 0.5 m > u_max
+  const auto rep = w.step({u});
+  EXPECT_EQ(rep.clamped_inputs, 1u);
+  EXPECT_NEAR(w.last_inputs()[0].norm(), kThesis.u_max, kTol);
+  EXPECT_NEAR(w.positions()[0].x() / w.positions()[0].y(), 0.75, kTol);  // direction kept
+}
+
+TEST(Dynamics, NonFiniteInputIsRejectedNotThrown) {
+  IndoorWorld w(Map("empty"), kThesis, {1}, {{1.0, 2.0}});
+  StepReport rep;
+  EXPECT_NO_THROW(rep = w.step({Vec2(std::numeric_limits<double>::quiet_NaN(), 0.0)}));
+  EXPECT_EQ(rep.rejected_inputs, 1u);
+  EXPECT_EQ(w.positions()[0], Vec2(1.0, 2.0));
+}
+
+TEST(Dynamics, DeadAgentDoesNotMoveAndIsNotSensed) {
+  IndoorWorld w(Map("empty"), kThesis, {1, 2}, {{0.0, 0.0}, {1.0, 0.0}});
+  w.set_alive(1, false);
+  w.step({Vec2(0.01, 0.0), Vec2(0.01, 0.0)});
+  EXPECT_EQ(w.positions()[1], Vec2(1.0, 0.0));
+  std::vector<transport::Perception> out;
+  w.perceive_all(out);
+  EXPECT_TRUE(out[0].agents.empty());
+  EXPECT_TRUE(out[1].agents.empty());
+}
+
+TEST(Collisions, PairCloserThanDcIsRecordedAndNotResolved) {
+  const double start = kThesis.d_c + 0.01;
+  IndoorWorld w(Map("empty"), kThesis, {4, 9}, {{0.0, 0.0}, {start, 0.0}});
+  EXPECT_TRUE(w.check().collisions.empty());
+  const auto rep = w.step({Vec2(0.02, 0.0), Vec2(0.0, 0.0)});  // distance d_c - 0.01
+  ASSERT_EQ(rep.collisions.size(), 1u);
+  EXPECT_EQ(rep.collisions[0].tick, 1u);
+  EXPECT_EQ(rep.collisions[0].a, 4u);
+  EXPECT_EQ(rep.collisions[0].b, 9u);
+  EXPECT_NEAR(rep.collisions[0].distance, start - 0.02, kTol);
+  EXPECT_NEAR(w.positions()[0].x(), 0.02, kTol);  // not pushed apart
+  EXPECT_EQ(w.collision_count(), 1u);
+  ASSERT_TRUE(w.first_collision());
+}
+
+TEST(Collisions, PairExactlyAtDcIsNoCollision) {
+  // (5.2) asks for >= d_c: a pair exactly d_c apart is not a collision.
+  IndoorWorld w(Map("empty"), kThesis, {1, 2}, {{0.0, 0.0}, {kThesis.d_c, 0.0}});
+  EXPECT_TRUE(w.check().collisions.empty());
+}
+
+TEST(WallContacts, CloserThanDoIsRecorded) {
+  IndoorWorld w(wall_map(), kThesis, {1}, {{1.0 - kThesis.d_o - 0.01, 0.0}});
+  EXPECT_TRUE(w.check().wall_contacts.empty());
+  const auto rep = w.step({Vec2(0.02, 0.0)});
+  ASSERT_EQ(rep.wall_contacts.size(), 1u);
+  EXPECT_EQ(rep.wall_contacts[0].id, 1u);
+  EXPECT_FALSE(rep.wall_contacts[0].crossed);
+  EXPECT_NEAR(rep.wall_contacts[0].distance, kThesis.d_o - 0.01, 1e-12);
+}
+
+TEST(WallContacts, CrossingAWallIsRecordedAndTheWallIsNotSolid) {
+  // Agents pass through walls in the sim; the crossing is a failure the monitor sees.
+  agent::IndoorParams p = kThesis;
+  p.d_o = 0.0;  // isolate the crossing from the d_o check
+  IndoorWorld w(wall_map(), p, {1}, {{0.99, 0.0}});
+  const auto rep = w.step({Vec2(0.02, 0.0)});
+  EXPECT_NEAR(w.positions()[0].x(), 1.01, kTol);
+  ASSERT_EQ(rep.wall_contacts.size(), 1u);
+  EXPECT_TRUE(rep.wall_contacts[0].crossed);
+  EXPECT_EQ(w.wall_crossing_count(), 1u);
+}
+
+TEST(Perception, MatchesTheSensorAndIsRelative) {
+  IndoorWorld w(wall_map(), kThesis, {7, 3, 5}, {{0.0, 0.0}, {0.5, 0.5}, {1.5, 0.0}});
+  std::vector<transport::Perception> out;
+  w.perceive_all(out);
+  // Agent 7 senses 3 (clear) but not 5 (behind the wall x = 1).
+  ASSERT_EQ(out[0].agents.size(), 1u);
+  EXPECT_EQ(out[0].agents[0].id, 3u);
+  EXPECT_EQ(out[0].agents[0].r_rel, Vec2(0.5, 0.5));
+  ASSERT_TRUE(out[0].has_obstacle);
+  EXPECT_NEAR(out[0].obstacle_rel.x(), 1.0, kTol);  // closest wall point (1, 0)
+  EXPECT_NEAR(out[0].obstacle_rel.y(), 0.0, kTol);
+  const auto one = w.perceive(0);
+  EXPECT_EQ(one.agents.size(), out[0].agents.size());
+}
+
+TEST(Construction, RejectsBadInputsNamingTheField) {
+  EXPECT_THROW(IndoorWorld(Map("e"), kThesis, {1, 2}, {{0, 0}}), std::invalid_argument);
+  EXPECT_THROW(IndoorWorld(Map("e"), kThesis, {1, 1}, {{0, 0}, {1, 1}}), std::invalid_argument);
+  agent::IndoorParams bad = kThesis;
+  bad.u_max = -1.0;
+  try {
+    IndoorWorld(Map("e"), bad, {1}, {{0, 0}});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("u_max"), std::string::npos);
+  }
+  EXPECT_THROW(IndoorWorld(Map("e"), kThesis, {1}, {{NAN, 0}}), std::invalid_argument);
+  IndoorWorld ok(Map("e"), kThesis, {1}, {{0, 0}});
+  EXPECT_THROW(ok.step({}), std::invalid_argument);
+}
+
+// ---- metrics and success monitor ----
+
+TEST(Metrics, ConnectedChainAndItsNumbers) {
+  // Chain 1 - 2 - 3 spaced 0.8 m (<= d_n): connected, 2 edges, mean degree 4/3.
+  IndoorWorld w(Map("empty"), kThesis, {1, 2, 3}, {{0, 0}, {0.8, 0}, {1.6, 0}});
+  const auto m = measure(w);
+  EXPECT_TRUE(m.gn_connected);
+  EXPECT_EQ(m.gn_edges, 2u);
+  EXPECT_NEAR(m.mean_neighbour_distance, 0.8, kTol);
+  EXPECT_NEAR(m.mean_neighbours, 4.0 / 3.0, kTol);
+  EXPECT_NEAR(m.min_pair_distance, 0.8, kTol);
+  EXPECT_FALSE(std::isfinite(m.min_wall_distance));
+}
+
+TEST(Metrics, WallCutsGnEvenWithinDn) {
+  Map m("wall");
+  m.add_segment({0.4, -1.0}, {0.4, 1.0});
+  IndoorWorld w(m, kThesis, {1, 2}, {{0, 0}, {0.8, 0}});
+  const auto t = measure(w);
+  EXPECT_FALSE(t.gn_connected);
+  EXPECT_EQ(t.gn_components, 2u);
+  EXPECT_NEAR(t.min_wall_distance, 0.4, kTol);
+}
+
+Map goal_map() {
+  Map m("goal");
+  m.set_goal(Box{{10.0, -5.0}, {20.0, 5.0}});
+  return m;
+}
+
+TEST(Monitor, SuccessWhenEveryAgentPassedTheEnd) {
+  IndoorWorld w(goal_map(), kThesis, {1, 2}, {{9.99, 0.0}, {9.99, 0.8}});
+  IndoorMonitor mon(10.0);
+  mon.observe(w);
+  EXPECT_FALSE(mon.done());
+  w.step({Vec2(0.02, 0.0), Vec2(0.0, 0.0)});
+  mon.observe(w);
+  EXPECT_FALSE(mon.done());
+  EXPECT_EQ(mon.outcome().passed, 1u);
+  w.step({Vec2(0.0, 0.0), Vec2(0.02, 0.0)});
+  mon.observe(w);
+  EXPECT_TRUE(mon.done());
+  EXPECT_TRUE(mon.outcome().success);
+  EXPECT_EQ(mon.outcome().success_tick, 2u);
+}
+
+TEST(Monitor, DisconnectionFailsWithItsTick) {
+  IndoorWorld w(goal_map(), kThesis, {1, 2}, {{0.0, 0.0}, {0.99, 0.0}});
+  IndoorMonitor mon(10.0);
+  mon.observe(w);
+  w.step({Vec2(0.0, 0.0), Vec2(0.02, 0.0)});  // 1.01 m > d_n
+  mon.observe(w);
+  ASSERT_TRUE(mon.done());
+  EXPECT_FALSE(mon.outcome().success);
+  EXPECT_EQ(mon.outcome().cause, IndoorFailure::Disconnected);
+  EXPECT_EQ(mon.outcome().failure_tick, 1u);
+  EXPECT_STREQ(to_string(mon.outcome().cause), "disconnected");
+}
+
+TEST(Monitor, CollisionFails) {
+  IndoorWorld w(goal_map(), kThesis, {1, 2}, {{0.0, 0.0}, {0.29, 0.0}});
+  IndoorMonitor mon(10.0);
+  mon.observe(w);
+  EXPECT_EQ(mon.outcome().cause, IndoorFailure::Collision);
+  EXPECT_EQ(mon.outcome().failure_tick, 0u);
+}
+
+TEST(Monitor, WallCrossingFails) {
+  Map m = goal_map();
+  m.add_segment({0.5, -1.0}, {0.5, 1.0});
+  agent::IndoorParams p = kThesis;
+  p.d_o = 0.0;
+  IndoorWorld w(m, p, {1}, {{0.49, 0.0}});
+  IndoorMonitor mon(10.0);
+  mon.observe(w);
+  EXPECT_FALSE(mon.done());
+  w.step({Vec2(0.02, 0.0)});
+  mon.observe(w);
+  EXPECT_EQ(mon.outcome().cause, IndoorFailure::WallContact);
+}
+
+TEST(Monitor, TimeLimitFails) {
+  IndoorWorld w(goal_map(), kThesis, {1}, {{0.0, 0.0}});
+  constexpr double kLimit = 0.045;  // reached at tick 5 (t = 0.05 s with Ts = 0.01 s)
+  IndoorMonitor mon(kLimit);
+  mon.observe(w);
+  for (int k = 0; k < 10 && !mon.done(); ++k) {
+    w.step({Vec2(0.0, 0.0)});
+    mon.observe(w);
+  }
+  EXPECT_EQ(mon.outcome().cause, IndoorFailure::TimeLimit);
+  EXPECT_EQ(mon.outcome().failure_tick, 5u);
+}
+
+TEST(Monitor, RejectsBadTimeLimit) {
+  EXPECT_THROW(IndoorMonitor(0.0), std::invalid_argument);
+  EXPECT_THROW(IndoorMonitor(NAN), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swarmnav::sim

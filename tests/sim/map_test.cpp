@@ -1,0 +1,160 @@
+// Built-in maps of thesis 5.4 (Figs 5.11-5.12, the building of the 100-agent test) and custom maps.
+#include "swarmnav/sim/map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace swarmnav::sim {
+namespace {
+
+constexpr double kTol = 1e-12;
+constexpr double kThesisLength = 10.0;  // m, Figs 5.11-5.12
+
+double min_wall_distance(const Map& m, const Segment& s) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& w : m.walls()) d = std::min(d, segment_segment_distance(s, w));
+  return d;
+}
+
+double path_length(const std::vector<Vec2>& p) {
+  double l = 0.0;
+  for (std::size_t k = 1; k < p.size(); ++k) l += (p[k] - p[k - 1]).norm();
+  return l;
+}
+
+bool has_wall(const Map& m, const Vec2& a, const Vec2& b) {
+  for (const auto& w : m.walls())
+    if (((w.a - a).norm() < kTol && (w.b - b).norm() < kTol) || ((w.a - b).norm() < kTol && (w.b - a).norm() < kTol))
+      return true;
+  return false;
+}
+
+TEST(CorridorStraight, CorridorWallsAreWidthApartAndLengthLong) {
+  constexpr double kWidth = 0.7;
+  const Map m = corridor_straight(kWidth, kThesisLength);
+  EXPECT_TRUE(has_wall(m, {0.0, -kWidth / 2}, {kThesisLength, -kWidth / 2}));
+  EXPECT_TRUE(has_wall(m, {0.0, kWidth / 2}, {kThesisLength, kWidth / 2}));
+}
+
+TEST(CorridorStraight, MouthIsASharpCornerOfTheRoomWall) {
+  constexpr double kWidth = 0.5;
+  const Map m = corridor_straight(kWidth);
+  // The start room's wall along x = 0 ends exactly where the corridor walls begin.
+  EXPECT_TRUE(has_wall(m, {0.0, -kWidth / 2}, {0.0, -4.0}));
+  EXPECT_TRUE(has_wall(m, {0.0, 4.0}, {0.0, kWidth / 2}));
+}
+
+TEST(CorridorStraight, PathRunsOnTheCentreLineClearOfWalls) {
+  constexpr double kWidth = 0.6;
+  const Map m = corridor_straight(kWidth);
+  const auto& p = m.path();
+  ASSERT_GE(p.size(), 2u);
+  for (std::size_t k = 1; k < p.size(); ++k)
+    EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kWidth / 2 - kTol);
+}
+
+TEST(CorridorStraight, StartAreaAndGoalAreOnOppositeEnds) {
+  const Map m = corridor_straight(0.9);
+  ASSERT_TRUE(m.start_area() && m.goal());
+  EXPECT_LT(m.start_area()->max.x(), 0.0);       // before the corridor entry
+  EXPECT_GE(m.goal()->min.x(), kThesisLength);   // past the corridor exit
+  EXPECT_TRUE(m.passed_end(m.path().back()));
+  EXPECT_FALSE(m.passed_end(m.path().front()));
+}
+
+TEST(CorridorL, CentreLineTotalLengthIsTheLength) {
+  constexpr double kWidth = 0.8;
+  const Map m = corridor_L(kWidth, kThesisLength);
+  // The path between the corridor entry (0,0) and exit: waypoints 2..4 of the path.
+  const auto& p = m.path();
+  ASSERT_EQ(p.size(), 5u);
+  EXPECT_NEAR(path_length({p[1], p[2], p[3]}), kThesisLength, kTol);
+}
+
+TEST(CorridorL, PathClearsWallsByHalfTheWidth) {
+  constexpr double kWidth = 0.5;
+  const Map m = corridor_L(kWidth);
+  const auto& p = m.path();
+  for (std::size_t k = 1; k < p.size(); ++k)
+    EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kWidth / 2 - kTol);
+  EXPECT_TRUE(m.passed_end(p.back()));
+  EXPECT_FALSE(m.passed_end(p.front()));
+}
+
+TEST(CorridorL, ArrivalRoomDoesNotOverlapTheStartRoom) {
+  const Map m = corridor_L(0.9);
+  ASSERT_TRUE(m.goal() && m.start_area());
+  EXPECT_GT(m.goal()->min.x(), 0.0);  // the start room is x <= 0
+}
+
+TEST(Building, PathKeepsAOneMetreWideTubeFreeOfWalls) {
+  // Every doorway and corridor on the path is at least 1 m wide: a 1 m wide band centred on
+  // the leader's path never touches a wall.
+  constexpr double kHalfTube = 0.5;
+  const Map m = building();
+  const auto& p = m.path();
+  ASSERT_GE(p.size(), 3u);
+  for (std::size_t k = 1; k < p.size(); ++k)
+    EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kHalfTube) << "path leg " << k;
+}
+
+TEST(Building, StartsInTheStartAreaAndEndsInTheGoal) {
+  const Map m = building();
+  ASSERT_TRUE(m.start_area() && m.goal());
+  EXPECT_TRUE(m.start_area()->contains(m.path().front()));
+  EXPECT_TRUE(m.passed_end(m.path().back()));
+  // The start area is not in the goal: the swarm has somewhere to go.
+  EXPECT_FALSE(m.passed_end(m.start_area()->min));
+  EXPECT_FALSE(m.passed_end(m.start_area()->max));
+  constexpr double kAreaFor100 = 100 * 0.3 * 0.3 * 4;  // m^2, generous room for 100 agents d_c apart
+  EXPECT_GE(m.start_area()->area(), kAreaFor100);
+}
+
+TEST(BuildMap, BuiltinPlusExtraWalls) {
+  const Map base = corridor_straight(0.9, kThesisLength);
+  const Map m = build_map("corridor_straight", 0.9, kThesisLength, {{1.0, 2.0, 3.0, 4.0}},
+                          {{{-5, -1}, {-5, 1}, {-4, 0}}});
+  EXPECT_EQ(m.walls().size(), base.walls().size() + 1 + 3);
+  EXPECT_TRUE(has_wall(m, {1.0, 2.0}, {3.0, 4.0}));
+}
+
+TEST(BuildMap, CustomMapHasOnlyItsWallsAndNoMission) {
+  const Map m = build_map("", 0.0, 0.0, {{0, 0, 1, 0}}, {});
+  EXPECT_EQ(m.walls().size(), 1u);
+  EXPECT_FALSE(m.start_area());
+  EXPECT_FALSE(m.goal());
+  EXPECT_TRUE(m.path().empty());
+}
+
+TEST(BuildMap, UnknownBuiltinThrowsNamingIt) {
+  try {
+    build_map("maze", 1.0, 10.0, {}, {});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("maze"), std::string::npos);
+  }
+}
+
+TEST(BuildMap, BadGeometryThrows) {
+  EXPECT_THROW(build_map("", 0, 0, {}, {{{0, 0}, {1, 1}}}), std::invalid_argument);  // 2 vertices
+  EXPECT_THROW(build_map("", 0, 0, {{0, 0, NAN, 1}}, {}), std::invalid_argument);
+  EXPECT_THROW(corridor_straight(0.0), std::invalid_argument);
+  EXPECT_THROW(corridor_straight(0.9, -1.0), std::invalid_argument);
+  EXPECT_THROW(corridor_L(0.9, 1.5), std::invalid_argument);
+}
+
+TEST(MapBounds, CoversEveryWall) {
+  const Map m = building();
+  const Box b = m.bounds();
+  for (const auto& w : m.walls()) {
+    EXPECT_TRUE(b.contains(w.a));
+    EXPECT_TRUE(b.contains(w.b));
+  }
+}
+
+}  // namespace
+}  // namespace swarmnav::sim
