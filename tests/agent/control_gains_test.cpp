@@ -385,6 +385,27 @@ TEST(VelocityLimiter, NaNOrNegativeLimitStopsTheAgent) {
   EXPECT_EQ(limit_velocity(1.0, 0.5, -3.0, kLimiter).term, LimiterTerm::Hold);
 }
 
+TEST(VelocityLimiter, VelocityInsideTheLimitStaysInsideForRandomStates) {
+  // With 0 < Ts K_lim <= 1 and v in [0, v_lim], v + Ts sat(u_lim) <= v_lim (3.45 first case);
+  // symmetric for v in [-v_lim, 0]: the limit is an invariant of the design model (3.22).
+  constexpr int kTrials = 10000;
+  constexpr double kUSat = 2.6;
+  constexpr LimiterParams kThesisLimiter{2.5, 0.0};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u_inf(-50.0, 50.0), limit(0.0, 5.0), fraction(-1.0, 1.0);
+  for (int i = 0; i < kTrials; ++i) {
+    const double v_lim = limit(rng);
+    const double v = fraction(rng) * v_lim;
+    const double u = saturate(limit_velocity(u_inf(rng), v, v_lim, kThesisLimiter).u_lim, kUSat);
+    const double v_next = v + kTs * u;
+    if (v > 0.0) {
+      EXPECT_LE(v_next, v_lim + 1e-12);
+    } else {
+      EXPECT_GE(v_next, -v_lim - 1e-12);
+    }
+  }
+}
+
 // ---- controllers -----------------------------------------------------------------------------
 
 const VelocityGains kVelocityGains = synthesize_velocity_gains(kTs, 0.3, 0.8, 0.5);
