@@ -1,0 +1,327 @@
+// Unit tests of `swarmnav report`: the page is self-contained (nothing fetched, data inline), the
+// embedded data and the plotted metrics are what the run folder says, downsampling keeps bounds.
+#include "swarmnav/tools/report.hpp"
+
+#include "report_fixture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+
+namespace fs = std::filesystem;
+namespace rp = swarmnav::tools::report;
+using swarmnav::testing::SyntheticRun;
+using swarmnav::testing::write_synthetic_run;
+using swarmnav::testing::write_synthetic_study;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("swarmnav_report_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// The JSON of <script type="application/json" id="swarmnav-data">.
+nlohmann::json embedded_data(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"swarmnav-data\">";
+  const auto a = html.find(open);
+  EXPECT_NE(a, std::string::npos);
+  const auto b = html.find("</script>", a);
+  return nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+}
+
+constexpr double kSpacing = 5.0;       // m, east spacing of the synthetic outdoor line
+constexpr double kTrackOffset = 0.3;   // m, synthetic target offset (tracking error)
+constexpr int kAgents = 5;
+constexpr int kTicks = 90;
+
+}  // namespace
+
+TEST(ReportHtml, RunReportFetchesNothing) {
+  const auto dir = scratch("selfcontained");
+  write_synthetic_run(dir, SyntheticRun{});
+  const std::string html = rp::report_html(dir);
+  // No element that loads anything: no src/href attribute, no link/img/iframe, no CSS import/url().
+  EXPECT_FALSE(std::regex_search(html, std::regex(R"(\s(src|href)\s*=)", std::regex::icase)));
+  EXPECT_FALSE(std::regex_search(html, std::regex(R"(<(link|img|iframe|object|embed)\b)", std::regex::icase)));
+  EXPECT_EQ(html.find("@import"), std::string::npos);
+  EXPECT_FALSE(std::regex_search(html, std::regex(R"(url\(\s*[^#\s])")));
+  EXPECT_EQ(html.find("fetch("), std::string::npos);
+  EXPECT_EQ(html.find("XMLHttpRequest"), std::string::npos);
+  EXPECT_EQ(html.find("import("), std::string::npos);
+  // The only URL is the SVG namespace name written into exported SVG files (never fetched).
+  const std::regex url(R"(https?://[^\s"'<>)]*)", std::regex::icase);
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), url); it != std::sregex_iterator(); ++it)
+    EXPECT_EQ(it->str(), "http://www.w3.org/2000/svg");
+  // Every <script> is inline.
+  const std::regex script(R"(<script\b[^>]*>)", std::regex::icase);
+  int scripts = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), script); it != std::sregex_iterator(); ++it) {
+    ++scripts;
+    EXPECT_EQ(it->str().find("src"), std::string::npos) << it->str();
+  }
+  EXPECT_EQ(scripts, 2);  // the data and the viewer
+}
+
+TEST(ReportHtml, RunDataIsEmbedded) {
+  const auto dir = scratch("embedded");
+  SyntheticRun s;
+  s.agents = kAgents, s.ticks = kTicks;
+  write_synthetic_run(dir, s);
+  const auto data = embedded_data(rp::report_html(dir));
+  EXPECT_EQ(data["kind"], "run");
+  EXPECT_EQ(data["mode"], "outdoor");
+  ASSERT_EQ(data["agents"].size(), static_cast<std::size_t>(kAgents));
+  EXPECT_EQ(data["frames"]["t"].size(), static_cast<std::size_t>(kTicks));
+  // Agent 13 (index 3) at tick 10: north = 0.5 m/s * 1.0 s, east = 3 spacings.
+  EXPECT_EQ(data["agents"][3]["id"], 13);
+  EXPECT_NEAR(data["agents"][3]["n"][10].get<double>(), 0.5, 1e-9);
+  EXPECT_NEAR(data["agents"][3]["e"][10].get<double>(), 3 * kSpacing, 1e-9);
+  EXPECT_EQ(data["meta"]["leader"], 10);
+  EXPECT_EQ(data["events"].size(), 1u);
+  EXPECT_EQ(data["events"][0][3], "reached, all slots");  // quoted CSV field with a comma
+}
+
+TEST(ReportHtml, DataCannotCloseItsScriptElement) {
+  const auto dir = scratch("escape");
+  write_synthetic_run(dir, SyntheticRun{});
+  const std::string evil = "</script><script>alert(1)</script>";
+  std::ofstream(dir / "events.csv", std::ios::app) << "1.0,10,note,\"" << evil << "\"\n";
+  const std::string html = rp::report_html(dir);
+  EXPECT_EQ(html.find(evil), std::string::npos);
+  const auto data = embedded_data(html);
+  EXPECT_EQ(data["events"].back()[3], evil);
+}
+
+TEST(ReportMetrics, OutdoorNeighbourDistanceOfALineIsTheSpacing) {
+  const auto dir = scratch("outdoor_nbr");
+  SyntheticRun s;
+  s.agents = kAgents, s.ticks = kTicks, s.spacing = kSpacing;
+  write_synthetic_run(dir, s);
+  const auto run = rp::load_run(dir);
+  int checked = 0;
+  for (const auto& m : rp::run_metrics(run)) {
+    if (m.key != "nbr_dist_mean" && m.key != "nbr_dist_min" && m.key != "nbr_dist_max" && m.key != "min_pair_distance") continue;
+    ++checked;
+    for (double v : m.values) EXPECT_NEAR(v, kSpacing, 1e-9) << m.key;
+  }
+  EXPECT_EQ(checked, 4);
+}
+
+TEST(ReportMetrics, TrackingErrorIsDefinedOnlyWhileFollowing) {
+  const auto dir = scratch("tracking");
+  SyntheticRun s;
+  s.agents = kAgents, s.ticks = kTicks;
+  write_synthetic_run(dir, s);
+  const auto run = rp::load_run(dir);
+  const auto metrics = rp::run_metrics(run);
+  const auto it = std::find_if(metrics.begin(), metrics.end(), [](auto& m) { return m.key == "tracking_error_mean"; });
+  ASSERT_NE(it, metrics.end());
+  for (int k = 0; k < kTicks; ++k) {
+    if (k < kTicks / 3) EXPECT_TRUE(std::isnan(it->values[k])) << "FORM tick " << k;
+    else EXPECT_NEAR(it->values[k], kTrackOffset, 1e-9) << "FLOW tick " << k;
+  }
+}
+
+TEST(ReportMetrics, FailedAgentLeavesTheLiveCount) {
+  const auto dir = scratch("failed");
+  SyntheticRun s;
+  s.agents = kAgents, s.ticks = kTicks, s.fail_id = 12, s.fail_tick = 40;
+  write_synthetic_run(dir, s);
+  const auto metrics = rp::run_metrics(rp::load_run(dir));
+  const auto it = std::find_if(metrics.begin(), metrics.end(), [](auto& m) { return m.key == "live_agents"; });
+  ASSERT_NE(it, metrics.end());
+  EXPECT_EQ(it->values[39], kAgents);
+  EXPECT_EQ(it->values[40], kAgents - 1);
+}
+
+TEST(ReportMetrics, IndoorGraphRankAndWallDistance) {
+  constexpr double kIndoorSpacing = 0.5, kWallClearance = 1.0;  // fixture: walls 1 m outside the end agents
+  const auto dir = scratch("indoor");
+  SyntheticRun s;
+  s.mode = "indoor", s.agents = kAgents, s.ticks = kTicks, s.spacing = kIndoorSpacing, s.Ts = 0.01;
+  write_synthetic_run(dir, s);
+  const auto metrics = rp::run_metrics(rp::load_run(dir));
+  auto get = [&](const std::string& key) -> const rp::Series& {
+    return *std::find_if(metrics.begin(), metrics.end(), [&](auto& m) { return m.key == key; });
+  };
+  for (int k = 0; k < kTicks; ++k) {
+    EXPECT_NEAR(get("edge_len_mean").values[k], kIndoorSpacing, 1e-9);
+    EXPECT_NEAR(get("nbr_count_mean").values[k], 2.0 * (kAgents - 1) / kAgents, 1e-12);  // a path graph
+    EXPECT_EQ(get("nbr_count_min").values[k], 1.0);
+    EXPECT_EQ(get("rank_max").values[k], kAgents - 1);
+    EXPECT_NEAR(get("wall_dist_min").values[k], kWallClearance, 1e-9);
+    EXPECT_NEAR(get("min_pair_distance").values[k], kIndoorSpacing, 1e-9);
+  }
+}
+
+TEST(ReportMetrics, IndoorWithoutEdgesUsesNeighbourDistance) {
+  const auto dir = scratch("indoor_noedges");
+  SyntheticRun s;
+  s.mode = "indoor", s.agents = kAgents, s.ticks = 10, s.spacing = 0.5, s.Ts = 0.01, s.edges = false;
+  write_synthetic_run(dir, s);
+  const auto metrics = rp::run_metrics(rp::load_run(dir));
+  const auto it = std::find_if(metrics.begin(), metrics.end(), [](auto& m) { return m.key == "nbr_count_mean"; });
+  // d_n = 1 m: neighbours at 0.5 m (and 1.0 m is not < d_n), so again a path graph.
+  EXPECT_NEAR(it->values[0], 2.0 * (kAgents - 1) / kAgents, 1e-12);
+}
+
+TEST(ReportDownsample, BucketsKeepTheExtremesAndTheMean) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 3.0);
+  for (std::size_t n : {1u, 17u, 1000u, 4001u}) {
+    for (std::size_t max_points : {2u, 10u, 333u, 5000u}) {
+      std::vector<double> t(n), v(n);
+      for (std::size_t i = 0; i < n; ++i) t[i] = 0.1 * i, v[i] = noise(rng);
+      const auto [t_min, v_min] = rp::downsample(t, v, rp::Series::Agg::Min, max_points);
+      const auto [t_max, v_max] = rp::downsample(t, v, rp::Series::Agg::Max, max_points);
+      const auto [t_avg, v_avg] = rp::downsample(t, v, rp::Series::Agg::Mean, max_points);
+      EXPECT_LE(v_min.size(), max_points);
+      EXPECT_EQ(*std::min_element(v_min.begin(), v_min.end()), *std::min_element(v.begin(), v.end()));
+      EXPECT_EQ(*std::max_element(v_max.begin(), v_max.end()), *std::max_element(v.begin(), v.end()));
+      EXPECT_EQ(t_min.front(), t.front());
+      for (std::size_t i = 1; i < t_avg.size(); ++i) EXPECT_GT(t_avg[i], t_avg[i - 1]);
+      double lo = *std::min_element(v.begin(), v.end()), hi = *std::max_element(v.begin(), v.end());
+      for (double x : v_avg) EXPECT_TRUE(x >= lo - 1e-12 && x <= hi + 1e-12);
+    }
+  }
+}
+
+TEST(ReportDownsample, BucketOfOnlyNaNStaysNaN) {
+  const std::vector<double> t = {0, 1, 2, 3}, v = {NAN, NAN, 1.0, NAN};
+  const auto [ot, ov] = rp::downsample(t, v, rp::Series::Agg::Min, 2);
+  ASSERT_EQ(ov.size(), 2u);
+  EXPECT_TRUE(std::isnan(ov[0]));
+  EXPECT_EQ(ov[1], 1.0);
+}
+
+TEST(ReportGeometry, PointSegmentDistanceProperties) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  for (int i = 0; i < 2000; ++i) {
+    const double n = u(rng), e = u(rng), n1 = u(rng), e1 = u(rng), n2 = u(rng), e2 = u(rng);
+    const double d = rp::point_segment_distance(n, e, n1, e1, n2, e2);
+    EXPECT_NEAR(d, rp::point_segment_distance(n, e, n2, e2, n1, e1), 1e-12);          // symmetric
+    EXPECT_LE(d, std::hypot(n - n1, e - e1) + 1e-12);                                 // <= endpoint distances
+    EXPECT_LE(d, std::hypot(n - n2, e - e2) + 1e-12);
+    const double len = std::hypot(n2 - n1, e2 - e1);
+    const double line = std::abs((n2 - n1) * (e - e1) - (e2 - e1) * (n - n1)) / len;  // distance to the line
+    EXPECT_GE(d, line - 1e-9);
+    // A point of the segment is at distance 0.
+    const double s = std::uniform_real_distribution<double>(0, 1)(rng);
+    EXPECT_NEAR(rp::point_segment_distance(n1 + s * (n2 - n1), e1 + s * (e2 - e1), n1, e1, n2, e2), 0.0, 1e-9);
+  }
+  EXPECT_DOUBLE_EQ(rp::point_segment_distance(3, 4, 0, 0, 0, 0), 5.0);  // degenerate segment
+}
+
+TEST(ReportLimits, AnimationStaysWithinTheBudget) {
+  constexpr int kManyAgents = 40, kManyTicks = 500;
+  const auto dir = scratch("budget");
+  SyntheticRun s;
+  s.agents = kManyAgents, s.ticks = kManyTicks;
+  write_synthetic_run(dir, s);
+  rp::ReportLimits lim;
+  lim.max_agent_frames = 4000, lim.max_series_points = 100, lim.max_agent_series_points = 2000;
+  const auto data = rp::run_report_data(rp::load_run(dir), lim);
+  const std::size_t frames = data["frames"]["t"].size();
+  EXPECT_LE((frames - 1) * kManyAgents, lim.max_agent_frames);  // the last tick is always kept
+  EXPECT_EQ(data["frames"]["t"].back().get<double>(), data["t_end"].get<double>());
+  EXPECT_LE(data["metrics"]["min_pair_distance"]["t"].size(), lim.max_series_points);
+  EXPECT_LE((data["agent_series"]["t"].size() - 1) * kManyAgents, lim.max_agent_series_points);
+  EXPECT_EQ(data["agents"][0]["st"].get<std::string>().size(), frames);
+}
+
+TEST(ReportLimits, InvalidLimitNamesTheField) {
+  rp::ReportLimits lim;
+  lim.max_frames = 1;
+  try {
+    lim.validate();
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_frames = 1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ReportStudy, SuccessRateAgainstWidthPerShape) {
+  const auto dir = scratch("study");
+  const std::vector<double> widths = {0.5, 0.6, 0.7, 0.8, 0.9};
+  constexpr int kPer = 30;
+  write_synthetic_study(dir, widths, kPer, [](const std::string& shape, double w) { return w > 0.65 ? kPer : shape == "L" ? 3 : 6; });
+  const auto html = rp::report_html(dir);
+  const auto data = embedded_data(html);
+  EXPECT_EQ(data["kind"], "study");
+  EXPECT_EQ(data["runs_count"], 2 * widths.size() * kPer);
+  const auto& fig = data["figures"][0];
+  EXPECT_EQ(fig["id"], "success_width");
+  ASSERT_EQ(fig["lines"].size(), 2u);
+  for (const auto& line : fig["lines"]) {
+    ASSERT_EQ(line["x"].size(), widths.size());
+    const double low = line["label"] == "L" ? 10.0 : 20.0;  // 3/30 and 6/30
+    EXPECT_NEAR(line["y"][0].get<double>(), low, 1e-9);
+    EXPECT_NEAR(line["y"][4].get<double>(), 100.0, 1e-9);
+  }
+  EXPECT_EQ(data["runs_table"][0]["failure_causes"]["disconnected"], 27);  // L, 0.5 m: 30 - 3
+  EXPECT_EQ(data["study"]["N"], 30);
+}
+
+TEST(ReportStudy, SweepHeatMapOfSuccess) {
+  const auto dir = scratch("sweep");
+  swarmnav::testing::write_synthetic_sweep(dir, 4);
+  const auto data = rp::study_report_data(dir);
+  const auto& fig = data["figures"][0];
+  EXPECT_EQ(fig["type"], "heatmap");
+  ASSERT_EQ(fig["x"].size(), 4u);  // tau_com
+  ASSERT_EQ(fig["y"].size(), 3u);  // loss
+  for (std::size_t j = 0; j < 3; ++j)
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double tau = fig["x"][i], loss = fig["y"][j];
+      EXPECT_EQ(fig["z"][j][i].get<double>(), tau * (1 + 10 * loss) < 0.5 ? 100.0 : 0.0) << tau << " " << loss;
+    }
+  // The other numeric columns get a heat map each (seed is not a metric).
+  EXPECT_EQ(data["figures"].size(), 3u);
+}
+
+TEST(ReportFolders, DefaultOutputIsInsideTheFolder) {
+  const auto dir = scratch("default_out");
+  write_synthetic_run(dir, SyntheticRun{});
+  const auto file = rp::write_report(dir, std::nullopt);
+  EXPECT_EQ(file, dir / "report.html");
+  EXPECT_GT(fs::file_size(file), 1000u);
+}
+
+TEST(ReportFolders, NeitherRunNorStudyIsAnError) {
+  const auto dir = scratch("empty");
+  EXPECT_THROW(rp::detect_folder(dir), std::runtime_error);
+  EXPECT_THROW(rp::detect_folder(dir / "missing"), std::runtime_error);
+}
+
+TEST(ReportFolders, MissingTicksColumnNamesFileAndColumn) {
+  const auto dir = scratch("badcol");
+  write_synthetic_run(dir, SyntheticRun{});
+  std::ofstream(dir / "ticks.csv") << "tick,t,id,state,alive,rn,re\n0,0,10,LEAD,1,0,0\n";
+  try {
+    rp::load_run(dir);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("ticks.csv"), std::string::npos) << what;
+    EXPECT_NE(what.find("'rd'"), std::string::npos) << what;
+  }
+}
+
+TEST(ReportFolders, RaggedCsvRowNamesTheLine) {
+  const auto dir = scratch("ragged");
+  std::ofstream(dir / "x.csv") << "a,b\n1,2\n3\n";
+  try {
+    rp::read_csv(dir / "x.csv");
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.csv:3"), std::string::npos) << e.what();
+  }
+}

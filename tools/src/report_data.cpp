@@ -1,0 +1,416 @@
+// Reading the run folder (docs/RUN-FOLDER.md) and computing the swarm metrics plotted by the report.
+#include "swarmnav/tools/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace swarmnav::tools::report {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::runtime_error file_error(const fs::path& file, std::size_t line, const std::string& what) {
+  return std::runtime_error(file.string() + (line ? ":" + std::to_string(line) : std::string()) + ": " + what);
+}
+
+// Splits one CSV record; `in_quotes` carries over a quoted field that spans lines.
+void split_record(const std::string& line, std::vector<std::string>& fields, std::string& cur, bool& in_quotes) {
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (in_quotes) {
+      if (c == '"') {
+        if (i + 1 < line.size() && line[i + 1] == '"') {
+          cur += '"';
+          ++i;
+        } else {
+          in_quotes = false;
+        }
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      in_quotes = true;
+    } else if (c == ',') {
+      fields.push_back(std::move(cur));
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+}
+
+double parse_double(const std::string& s, const fs::path& file, std::size_t line, const char* column) {
+  if (s.empty()) return kNaN;
+  char* end = nullptr;
+  const double x = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0')
+    throw file_error(file, line, std::string("column ") + column + ": not a number: '" + s + "'");
+  return x;
+}
+
+std::int64_t parse_int(const std::string& s, const fs::path& file, std::size_t line, const char* column) {
+  const double x = parse_double(s, file, line, column);
+  if (!std::isfinite(x) || x != std::floor(x))
+    throw file_error(file, line, std::string("column ") + column + ": not an integer: '" + s + "'");
+  return static_cast<std::int64_t>(x);
+}
+
+nlohmann::json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw file_error(file, 0, "cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw file_error(file, 0, std::string("invalid JSON: ") + e.what());
+  }
+}
+
+double meta_number(const nlohmann::json& meta, const char* key, double fallback) {
+  if (meta.contains(key) && meta[key].is_number()) return meta[key].get<double>();
+  return fallback;
+}
+
+double dist3(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+bool finite3(const std::array<double, 3>& a) {
+  return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]);
+}
+
+// Pairs of live agents closer than `radius` (3-D distance), found through a horizontal grid of cell
+// `radius`: a pair within `radius` in 3-D is within `radius` horizontally, hence in adjacent cells.
+template <class F>
+void for_each_close_pair(const std::vector<const TickRow*>& rows, double radius, F&& f) {
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+  auto cell = [radius](double x) { return static_cast<std::int64_t>(std::floor(x / radius)); };
+  auto key = [](std::int64_t cx, std::int64_t cy) { return (cx << 32) ^ (cy & 0xffffffffLL); };
+  for (std::size_t i = 0; i < rows.size(); ++i) grid[key(cell(rows[i]->r_o[0]), cell(rows[i]->r_o[1]))].push_back(i);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto cx = cell(rows[i]->r_o[0]), cy = cell(rows[i]->r_o[1]);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        auto it = grid.find(key(cx + dx, cy + dy));
+        if (it == grid.end()) continue;
+        for (std::size_t j : it->second) {
+          if (j <= i) continue;
+          const double d = dist3(rows[i]->r_o, rows[j]->r_o);
+          if (d < radius) f(i, j, d);
+        }
+      }
+  }
+}
+
+// m, minimum distance over all pairs: the grid search finds it when some pair is closer than
+// `radius`; otherwise all pairs are compared (small swarms) or NaN is returned (the minimum is then
+// known only to exceed `radius`).
+double min_pair_distance(const std::vector<const TickRow*>& rows, double radius) {
+  double best = std::numeric_limits<double>::infinity();
+  for_each_close_pair(rows, radius, [&](std::size_t, std::size_t, double d) { best = std::min(best, d); });
+  if (std::isfinite(best)) return best;
+  if (rows.size() < 2 || rows.size() > 2000) return kNaN;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t j = i + 1; j < rows.size(); ++j) best = std::min(best, dist3(rows[i]->r_o, rows[j]->r_o));
+  return best;
+}
+
+}  // namespace
+
+int CsvTable::column(const std::string& name) const {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+CsvTable read_csv(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw file_error(file, 0, "cannot open");
+  CsvTable table;
+  table.file = file;
+  std::string line, cur;
+  std::vector<std::string> fields;
+  bool in_quotes = false;
+  std::size_t lineno = 0, start = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (!in_quotes) {
+      start = lineno;
+      if (line.empty() || line == "\r") continue;
+    } else {
+      cur += '\n';
+    }
+    split_record(line, fields, cur, in_quotes);
+    if (in_quotes) continue;
+    fields.push_back(std::move(cur));
+    cur.clear();
+    if (table.header.empty()) {
+      table.header = std::move(fields);
+    } else {
+      if (fields.size() != table.header.size())
+        throw file_error(file, start, "expected " + std::to_string(table.header.size()) + " fields, got " +
+                                          std::to_string(fields.size()));
+      table.rows.push_back(std::move(fields));
+      table.lines.push_back(start);
+    }
+    fields.clear();
+  }
+  if (in_quotes) throw file_error(file, start, "unterminated quoted field");
+  if (table.header.empty()) throw file_error(file, 0, "empty file (no header)");
+  return table;
+}
+
+double point_segment_distance(double n, double e, double n1, double e1, double n2, double e2) {
+  const double dn = n2 - n1, de = e2 - e1;
+  const double len2 = dn * dn + de * de;
+  double s = 0.0;
+  if (len2 > 0.0) s = std::clamp(((n - n1) * dn + (e - e1) * de) / len2, 0.0, 1.0);
+  const double pn = n1 + s * dn - n, pe = e1 + s * de - e;
+  return std::sqrt(pn * pn + pe * pe);
+}
+
+RunData load_run(const fs::path& run_dir) {
+  RunData run;
+  run.meta = read_json(run_dir / "meta.json");
+  if (fs::exists(run_dir / "summary.json")) run.summary = read_json(run_dir / "summary.json");
+
+  const CsvTable ticks = read_csv(run_dir / "ticks.csv");
+  const char* names[] = {"tick", "t", "id", "state", "alive", "rn", "re", "rd", "vn", "ve", "vd",
+                         "un", "ue", "ud", "tn", "te", "td", "rank"};
+  int col[18];
+  for (int c = 0; c < 18; ++c) {
+    col[c] = ticks.column(names[c]);
+    if (col[c] < 0 && std::string(names[c]) != "rank")
+      throw file_error(ticks.file, 1, std::string("missing column '") + names[c] + "'");
+  }
+  if (run.meta.contains("agents") && run.meta["agents"].is_array())
+    for (const auto& id : run.meta["agents"]) run.ids.push_back(id.get<std::int64_t>());
+  std::unordered_map<std::int64_t, std::size_t> known;
+  for (std::size_t i = 0; i < run.ids.size(); ++i) known[run.ids[i]] = i;
+
+  for (std::size_t r = 0; r < ticks.rows.size(); ++r) {
+    const auto& f = ticks.rows[r];
+    const std::size_t ln = ticks.lines[r];
+    auto num = [&](int c) { return parse_double(f[col[c]], ticks.file, ln, names[c]); };
+    TickRow row;
+    row.tick = parse_int(f[col[0]], ticks.file, ln, "tick");
+    row.t = num(1);
+    row.id = parse_int(f[col[2]], ticks.file, ln, "id");
+    row.state = f[col[3]];
+    row.alive = parse_int(f[col[4]], ticks.file, ln, "alive") != 0;
+    for (int k = 0; k < 3; ++k) {
+      row.r_o[k] = num(5 + k);
+      row.v_o[k] = num(8 + k);
+      row.u_o[k] = num(11 + k);
+      row.tgt_o[k] = num(14 + k);
+    }
+    row.rank = col[17] >= 0 && !f[col[17]].empty() ? parse_int(f[col[17]], ticks.file, ln, "rank") : -1;
+    if (run.tick_numbers.empty() || run.tick_numbers.back() != row.tick) {
+      if (!run.tick_numbers.empty() && row.tick < run.tick_numbers.back())
+        throw file_error(ticks.file, ln, "tick " + std::to_string(row.tick) + " after tick " +
+                                             std::to_string(run.tick_numbers.back()) + " (rows must be in tick order)");
+      run.tick_numbers.push_back(row.tick);
+      run.tick_times.push_back(row.t);
+      run.ticks.emplace_back();
+    }
+    if (!known.count(row.id)) {
+      known[row.id] = run.ids.size();
+      run.ids.push_back(row.id);
+    }
+    run.ticks.back().push_back(std::move(row));
+  }
+
+  if (fs::exists(run_dir / "events.csv")) {
+    const CsvTable ev = read_csv(run_dir / "events.csv");
+    const int ct = ev.column("t"), ci = ev.column("id"), ck = ev.column("kind"), cd = ev.column("detail");
+    if (ct < 0 || ck < 0) throw file_error(ev.file, 1, "expected columns t,id,kind,detail");
+    for (std::size_t r = 0; r < ev.rows.size(); ++r) {
+      const auto& f = ev.rows[r];
+      run.events.push_back({parse_double(f[ct], ev.file, ev.lines[r], "t"), ci >= 0 ? f[ci] : "", f[ck],
+                            cd >= 0 ? f[cd] : ""});
+    }
+  }
+
+  if (fs::exists(run_dir / "edges.csv")) {
+    const CsvTable ed = read_csv(run_dir / "edges.csv");
+    const int ck = ed.column("tick"), ci = ed.column("i"), cj = ed.column("j");
+    if (ck < 0 || ci < 0 || cj < 0) throw file_error(ed.file, 1, "expected columns tick,i,j");
+    std::unordered_map<std::int64_t, std::size_t> index;
+    for (std::size_t k = 0; k < run.tick_numbers.size(); ++k) index[run.tick_numbers[k]] = k;
+    run.has_edges = true;
+    run.edges.assign(run.ticks.size(), {});
+    for (std::size_t r = 0; r < ed.rows.size(); ++r) {
+      const auto& f = ed.rows[r];
+      const auto k = parse_int(f[ck], ed.file, ed.lines[r], "tick");
+      auto it = index.find(k);
+      if (it == index.end()) continue;  // an edge of a tick without agent rows is not drawable
+      run.edges[it->second].emplace_back(parse_int(f[ci], ed.file, ed.lines[r], "i"),
+                                         parse_int(f[cj], ed.file, ed.lines[r], "j"));
+    }
+  }
+  return run;
+}
+
+std::vector<Series> run_metrics(const RunData& run) {
+  const bool indoor = run.meta.value("mode", std::string("outdoor")) == "indoor";
+  const std::size_t T = run.ticks.size();
+  auto make = [T](std::string key, std::string label, std::string unit, Series::Agg agg) {
+    Series s{std::move(key), std::move(label), std::move(unit), agg, std::vector<double>(T, kNaN)};
+    return s;
+  };
+  std::vector<Series> out;
+  std::vector<const TickRow*> live;
+
+  if (!indoor) {
+    const double d_r = meta_number(run.meta, "d_r", 5.0);
+    // Neighbours in the formation graph G_h (4.3.2): the triangular lattice puts the first ring at
+    // d_r and the second at sqrt(3) d_r; pairs closer than the midpoint (1 + sqrt(3))/2 d_r are
+    // neighbours.
+    const double r_nb = 0.5 * (1.0 + std::sqrt(3.0)) * d_r;
+    const auto leader = run.meta.contains("leader") ? run.meta["leader"].get<std::int64_t>() : -1;
+    Series nb_mean = make("nbr_dist_mean", "mean over agents", "m", Series::Agg::Mean);
+    Series nb_min = make("nbr_dist_min", "lowest agent", "m", Series::Agg::Min);
+    Series nb_max = make("nbr_dist_max", "highest agent", "m", Series::Agg::Max);
+    Series pair_min = make("min_pair_distance", "minimum inter-agent distance", "m", Series::Agg::Min);
+    Series trk_mean = make("tracking_error_mean", "mean over following agents", "m", Series::Agg::Mean);
+    Series trk_max = make("tracking_error_max", "worst following agent", "m", Series::Agg::Max);
+    for (std::size_t k = 0; k < T; ++k) {
+      live.clear();
+      for (const auto& row : run.ticks[k])
+        if (row.alive && finite3(row.r_o)) live.push_back(&row);
+      std::vector<double> sum(live.size(), 0.0);
+      std::vector<int> cnt(live.size(), 0);
+      for_each_close_pair(live, r_nb, [&](std::size_t i, std::size_t j, double d) {
+        sum[i] += d, sum[j] += d, ++cnt[i], ++cnt[j];
+      });
+      double acc = 0.0, lo = kNaN, hi = kNaN;
+      int n_with = 0;
+      for (std::size_t i = 0; i < live.size(); ++i) {
+        if (!cnt[i]) continue;
+        const double avg = sum[i] / cnt[i];  // agent i's average distance to its neighbours (Fig 4.21)
+        acc += avg, ++n_with;
+        lo = std::isnan(lo) ? avg : std::min(lo, avg);
+        hi = std::isnan(hi) ? avg : std::max(hi, avg);
+      }
+      if (n_with) nb_mean.values[k] = acc / n_with, nb_min.values[k] = lo, nb_max.values[k] = hi;
+      pair_min.values[k] = min_pair_distance(live, r_nb);
+      // Tracking error (Fig 4.24): distance between a following agent and its slot in formation.
+      double te_sum = 0.0, te_max = kNaN;
+      int te_n = 0;
+      for (const TickRow* row : live) {
+        if (row->id == leader || row->state != "FLOW" || !finite3(row->tgt_o)) continue;
+        const double e = dist3(row->r_o, row->tgt_o);
+        te_sum += e, ++te_n;
+        te_max = std::isnan(te_max) ? e : std::max(te_max, e);
+      }
+      if (te_n) trk_mean.values[k] = te_sum / te_n, trk_max.values[k] = te_max;
+    }
+    out = {nb_mean, nb_min, nb_max, pair_min, trk_mean, trk_max};
+  } else {
+    const double d_n = meta_number(run.meta, "d_n", 1.0);
+    std::vector<std::array<double, 4>> walls;
+    if (run.meta.contains("walls") && run.meta["walls"].is_array())
+      for (const auto& w : run.meta["walls"])
+        if (w.is_array() && w.size() >= 4) walls.push_back({w[0].get<double>(), w[1].get<double>(), w[2].get<double>(), w[3].get<double>()});
+    Series e_mean = make("edge_len_mean", "mean over edges of G_sigma", "m", Series::Agg::Mean);
+    Series e_min = make("edge_len_min", "shortest edge", "m", Series::Agg::Min);
+    Series e_max = make("edge_len_max", "longest edge", "m", Series::Agg::Max);
+    Series pair_min = make("min_pair_distance", "minimum inter-agent distance", "m", Series::Agg::Min);
+    Series w_min = make("wall_dist_min", "closest agent", "m", Series::Agg::Min);
+    Series w_mean = make("wall_dist_mean", "mean over agents", "m", Series::Agg::Mean);
+    Series rank_max = make("rank_max", "maximum rank", "", Series::Agg::Max);
+    Series deg_mean = make("nbr_count_mean", "mean number of neighbours", "", Series::Agg::Mean);
+    Series deg_min = make("nbr_count_min", "fewest neighbours", "", Series::Agg::Min);
+    for (std::size_t k = 0; k < T; ++k) {
+      live.clear();
+      std::unordered_map<std::int64_t, const TickRow*> by_id;
+      for (const auto& row : run.ticks[k])
+        if (row.alive && finite3(row.r_o)) live.push_back(&row), by_id[row.id] = &row;
+      if (live.empty()) continue;
+      pair_min.values[k] = min_pair_distance(live, d_n);
+      // Neighbours: the edges of G_sigma written by the run (5.2.5); without edges.csv, agents
+      // closer than d_n.
+      std::unordered_map<std::int64_t, int> degree;
+      double esum = 0.0, elo = kNaN, ehi = kNaN;
+      std::size_t ecount = 0;
+      auto add_edge = [&](std::int64_t i, std::int64_t j, double d) {
+        ++degree[i], ++degree[j], esum += d, ++ecount;
+        elo = std::isnan(elo) ? d : std::min(elo, d);
+        ehi = std::isnan(ehi) ? d : std::max(ehi, d);
+      };
+      if (run.has_edges) {
+        for (const auto& [i, j] : run.edges[k]) {
+          auto a = by_id.find(i), b = by_id.find(j);
+          if (a != by_id.end() && b != by_id.end()) add_edge(i, j, dist3(a->second->r_o, b->second->r_o));
+        }
+      } else {
+        for_each_close_pair(live, d_n, [&](std::size_t i, std::size_t j, double d) { add_edge(live[i]->id, live[j]->id, d); });
+      }
+      if (ecount) e_mean.values[k] = esum / ecount, e_min.values[k] = elo, e_max.values[k] = ehi;
+      deg_mean.values[k] = 2.0 * static_cast<double>(ecount) / static_cast<double>(live.size());
+      int dmin = std::numeric_limits<int>::max();
+      std::int64_t rmax = -1;
+      double wsum = 0.0, wlo = kNaN;
+      for (const TickRow* row : live) {
+        auto it = degree.find(row->id);
+        dmin = std::min(dmin, it == degree.end() ? 0 : it->second);
+        rmax = std::max(rmax, row->rank);
+        if (!walls.empty()) {
+          double dw = std::numeric_limits<double>::infinity();
+          for (const auto& w : walls) dw = std::min(dw, point_segment_distance(row->r_o[0], row->r_o[1], w[0], w[1], w[2], w[3]));
+          wsum += dw;
+          wlo = std::isnan(wlo) ? dw : std::min(wlo, dw);
+        }
+      }
+      deg_min.values[k] = dmin;
+      if (rmax >= 0) rank_max.values[k] = static_cast<double>(rmax);
+      if (!walls.empty()) w_min.values[k] = wlo, w_mean.values[k] = wsum / static_cast<double>(live.size());
+    }
+    out = {e_mean, e_min, e_max, pair_min, w_min, w_mean, rank_max, deg_mean, deg_min};
+  }
+  Series n_live = make("live_agents", "live agents", "", Series::Agg::Min);
+  for (std::size_t k = 0; k < T; ++k) {
+    double c = 0;
+    for (const auto& row : run.ticks[k]) c += row.alive ? 1 : 0;
+    n_live.values[k] = c;
+  }
+  out.push_back(std::move(n_live));
+  return out;
+}
+
+std::pair<std::vector<double>, std::vector<double>> downsample(const std::vector<double>& t,
+                                                               const std::vector<double>& values,
+                                                               Series::Agg agg, std::size_t max_points) {
+  if (t.size() != values.size()) throw std::invalid_argument("downsample: t and values differ in length");
+  if (max_points < 1) throw std::invalid_argument("downsample: max_points = 0");
+  const std::size_t n = values.size();
+  const std::size_t bucket = n <= max_points ? 1 : (n + max_points - 1) / max_points;
+  std::vector<double> ot, ov;
+  for (std::size_t b = 0; b < n; b += bucket) {
+    const std::size_t end = std::min(n, b + bucket);
+    double acc = kNaN;
+    std::size_t cnt = 0;
+    for (std::size_t i = b; i < end; ++i) {
+      const double x = values[i];
+      if (std::isnan(x)) continue;
+      ++cnt;
+      if (std::isnan(acc)) acc = x;
+      else if (agg == Series::Agg::Min) acc = std::min(acc, x);
+      else if (agg == Series::Agg::Max) acc = std::max(acc, x);
+      else acc += x;
+    }
+    if (agg == Series::Agg::Mean && cnt) acc /= static_cast<double>(cnt);
+    ot.push_back(t[b]);
+    ov.push_back(acc);
+  }
+  return {ot, ov};
+}
+
+}  // namespace swarmnav::tools::report

@@ -1,0 +1,186 @@
+// The JSON embedded in the report of a study folder: success rate against corridor width per
+// shape (thesis Fig 5.13) from runs.csv, and delay/loss heat maps from sweep.csv (docs/REPORT.md).
+#include "swarmnav/tools/report.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace swarmnav::tools::report {
+namespace fs = std::filesystem;
+namespace {
+
+// Column names are matched loosely ("failure cause", "failure_cause", "Failure-Cause").
+std::string norm(const std::string& s) {
+  std::string out;
+  for (char c : s)
+    if (std::isalnum(static_cast<unsigned char>(c))) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+int find_column(const CsvTable& t, std::initializer_list<const char*> names) {
+  for (const char* name : names)
+    for (std::size_t i = 0; i < t.header.size(); ++i)
+      if (norm(t.header[i]) == norm(name)) return static_cast<int>(i);
+  return -1;
+}
+
+bool parse_number(const std::string& s, double& x) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  x = std::strtod(s.c_str(), &end);
+  return end != s.c_str() && *end == '\0';
+}
+
+// success column: 1/0, true/false, yes/no.
+double parse_success(const CsvTable& t, std::size_t r, int col) {
+  const std::string v = norm(t.rows[r][col]);
+  if (v == "1" || v == "true" || v == "yes" || v == "success") return 1.0;
+  if (v == "0" || v == "false" || v == "no" || v == "failure" || v == "fail") return 0.0;
+  throw std::runtime_error(t.file.string() + ":" + std::to_string(t.lines[r]) + ": column '" + t.header[col] +
+                           "': not a success flag: '" + t.rows[r][col] + "'");
+}
+
+double number_at(const CsvTable& t, std::size_t r, int col) {
+  double x;
+  if (!parse_number(t.rows[r][col], x))
+    throw std::runtime_error(t.file.string() + ":" + std::to_string(t.lines[r]) + ": column '" + t.header[col] +
+                             "': not a number: '" + t.rows[r][col] + "'");
+  return x;
+}
+
+nlohmann::json nan_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+void add_runs(const CsvTable& t, nlohmann::json& data) {
+  const int c_shape = find_column(t, {"shape"}), c_width = find_column(t, {"width", "w"}),
+            c_success = find_column(t, {"success"}), c_cause = find_column(t, {"failure cause", "cause", "failure"});
+  if (c_width < 0 || c_success < 0)
+    throw std::runtime_error(t.file.string() + ": expected columns 'width' and 'success' (have: " +
+                             [&] { std::string s; for (auto& h : t.header) s += (s.empty() ? "" : ",") + h; return s; }() + ")");
+  const int c_pair = find_column(t, {"min pair distance", "min_pair", "min_pair_distance"}),
+            c_wall = find_column(t, {"min wall distance", "min_wall", "min_wall_distance"}),
+            c_rank = find_column(t, {"max rank", "max_rank"}), c_time = find_column(t, {"time", "t"});
+  struct Cell { int n = 0; double ok = 0; std::map<std::string, int> causes; double pair = INFINITY, wall = INFINITY, rank = -INFINITY, time = 0; int n_time = 0; };
+  std::map<std::string, std::map<double, Cell>> cells;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string shape = c_shape >= 0 ? t.rows[r][c_shape] : "all";
+    Cell& c = cells[shape][number_at(t, r, c_width)];
+    const double s = parse_success(t, r, c_success);
+    ++c.n, c.ok += s;
+    if (s < 0.5 && c_cause >= 0) ++c.causes[t.rows[r][c_cause].empty() ? "unknown" : t.rows[r][c_cause]];
+    double x;
+    if (c_pair >= 0 && parse_number(t.rows[r][c_pair], x)) c.pair = std::min(c.pair, x);
+    if (c_wall >= 0 && parse_number(t.rows[r][c_wall], x)) c.wall = std::min(c.wall, x);
+    if (c_rank >= 0 && parse_number(t.rows[r][c_rank], x)) c.rank = std::max(c.rank, x);
+    if (c_time >= 0 && parse_number(t.rows[r][c_time], x)) c.time += x, ++c.n_time;
+  }
+  nlohmann::json lines = nlohmann::json::array(), table = nlohmann::json::array();
+  for (const auto& [shape, by_width] : cells) {
+    nlohmann::json xs = nlohmann::json::array(), ys = nlohmann::json::array();
+    for (const auto& [w, c] : by_width) {
+      xs.push_back(w);
+      ys.push_back(100.0 * c.ok / c.n);
+      nlohmann::json causes = nlohmann::json::object();
+      for (const auto& [k, v] : c.causes) causes[k] = v;
+      table.push_back({{"shape", shape}, {"width", w}, {"runs", c.n}, {"success_rate", 100.0 * c.ok / c.n},
+                       {"failure_causes", causes}, {"min_pair_distance", nan_null(c.pair)},
+                       {"min_wall_distance", nan_null(c.wall)}, {"max_rank", nan_null(c.rank)},
+                       {"mean_time", c.n_time ? nlohmann::json(c.time / c.n_time) : nlohmann::json(nullptr)}});
+    }
+    lines.push_back({{"label", shape}, {"x", xs}, {"y", ys}});
+  }
+  data["runs_table"] = table;
+  data["runs_count"] = t.rows.size();
+  data["figures"].push_back({{"id", "success_width"}, {"title", "Fig 5.13 Rate of mission success for different corridor widths"},
+                             {"type", "xy"}, {"x_label", "corridor width (m)"}, {"unit", "%"}, {"y_min", 0}, {"y_max", 100},
+                             {"markers", true}, {"lines", lines}});
+}
+
+void add_sweep(const CsvTable& t, nlohmann::json& data) {
+  const int c_tau = find_column(t, {"tau_com", "tau"}), c_loss = find_column(t, {"loss"}),
+            c_success = find_column(t, {"success"});
+  if (c_tau < 0 || c_loss < 0 || c_success < 0)
+    throw std::runtime_error(t.file.string() + ": expected columns tau_com, loss, success");
+  const int c_seed = find_column(t, {"seed"});
+  // Every other column whose every non-empty cell is a number is a metric averaged per cell.
+  std::vector<int> metric_cols;
+  for (int c = 0; c < static_cast<int>(t.header.size()); ++c) {
+    if (c == c_tau || c == c_loss || c == c_success || c == c_seed) continue;
+    bool numeric = !t.rows.empty();
+    for (std::size_t r = 0; r < t.rows.size() && numeric; ++r) {
+      double x;
+      numeric = t.rows[r][c].empty() || parse_number(t.rows[r][c], x);
+    }
+    if (numeric) metric_cols.push_back(c);
+  }
+  std::set<double> taus, losses;
+  struct Acc { double sum = 0; int n = 0; };
+  std::map<std::pair<double, double>, std::vector<Acc>> cells;  // [0] success, then metric_cols
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const double tau = number_at(t, r, c_tau), loss = number_at(t, r, c_loss);
+    taus.insert(tau), losses.insert(loss);
+    auto& acc = cells[{tau, loss}];
+    acc.resize(1 + metric_cols.size());
+    acc[0].sum += parse_success(t, r, c_success), ++acc[0].n;
+    for (std::size_t m = 0; m < metric_cols.size(); ++m) {
+      double x;
+      if (parse_number(t.rows[r][metric_cols[m]], x) && std::isfinite(x)) acc[1 + m].sum += x, ++acc[1 + m].n;
+    }
+  }
+  const std::vector<double> xs(taus.begin(), taus.end()), ys(losses.begin(), losses.end());
+  auto grid = [&](std::size_t m, double scale) {
+    nlohmann::json z = nlohmann::json::array();
+    for (double loss : ys) {
+      nlohmann::json row = nlohmann::json::array();
+      for (double tau : xs) {
+        auto it = cells.find({tau, loss});
+        row.push_back(it == cells.end() || !it->second[m].n ? nlohmann::json(nullptr)
+                                                            : nlohmann::json(scale * it->second[m].sum / it->second[m].n));
+      }
+      z.push_back(std::move(row));
+    }
+    return z;
+  };
+  data["figures"].push_back({{"id", "sweep_success"}, {"title", "Success rate against delay and loss"}, {"type", "heatmap"},
+                             {"x", xs}, {"y", ys}, {"z", grid(0, 100.0)}, {"x_label", "tau_com (s)"}, {"y_label", "loss"},
+                             {"z_label", "success (%)"}, {"z_min", 0}, {"z_max", 100}});
+  for (std::size_t m = 0; m < metric_cols.size(); ++m)
+    data["figures"].push_back({{"id", "sweep_" + norm(t.header[metric_cols[m]])}, {"title", "Mean " + t.header[metric_cols[m]] + " against delay and loss"},
+                               {"type", "heatmap"}, {"x", xs}, {"y", ys}, {"z", grid(1 + m, 1.0)}, {"x_label", "tau_com (s)"},
+                               {"y_label", "loss"}, {"z_label", t.header[metric_cols[m]]}});
+  data["sweep_count"] = t.rows.size();
+}
+
+}  // namespace
+
+nlohmann::json study_report_data(const fs::path& study_dir) {
+  const bool runs = fs::exists(study_dir / "runs.csv"), sweep = fs::exists(study_dir / "sweep.csv");
+  if (!runs && !sweep) throw std::runtime_error(study_dir.string() + ": no runs.csv or sweep.csv (not a study folder)");
+  nlohmann::json data = {{"kind", "study"}, {"figures", nlohmann::json::array()}};
+  if (fs::exists(study_dir / "study.json")) {
+    std::ifstream in(study_dir / "study.json");
+    try {
+      data["study"] = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error((study_dir / "study.json").string() + ": invalid JSON: " + e.what());
+    }
+  }
+  if (runs) add_runs(read_csv(study_dir / "runs.csv"), data);
+  if (sweep) add_sweep(read_csv(study_dir / "sweep.csv"), data);
+  return data;
+}
+
+FolderKind detect_folder(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": not a directory");
+  if (fs::exists(dir / "ticks.csv") && fs::exists(dir / "meta.json")) return FolderKind::Run;
+  if (fs::exists(dir / "runs.csv") || fs::exists(dir / "sweep.csv")) return FolderKind::Study;
+  throw std::runtime_error(dir.string() + ": neither a run folder (ticks.csv + meta.json) nor a study folder "
+                           "(runs.csv or sweep.csv)");
+}
+
+}  // namespace swarmnav::tools::report
