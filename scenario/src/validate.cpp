@@ -2,6 +2,8 @@
 // thesis states. One code path for loaded files (errors carry lines) and built scenarios.
 #include "fields.hpp"
 
+#include "swarmnav/sim/map.hpp"
+
 #include <cmath>
 #include <set>
 
@@ -93,6 +95,10 @@ void validate_impl(const Scenario& s, const Origin& origin) {
 
   // Agents.
   if (s.agents.empty()) c.fail(origin.agents_generated ? "agents.count" : "agents", "at least one agent is needed", "0");
+  // Indoors the swarm is a leader (agent N) and followers (5.2): N >= 2.
+  if (!outdoor && s.agents.size() < 2)
+    c.fail(origin.agents_generated ? "agents.count" : "agents.list", "an indoor swarm needs a leader and at least one follower",
+           std::to_string(s.agents.size()));
   std::set<transport::AgentId> ids;
   for (std::size_t k = 0; k < s.agents.size(); ++k) {
     const auto& a = s.agents[k];
@@ -155,6 +161,23 @@ void validate_impl(const Scenario& s, const Origin& origin) {
       c.fail(key, "a polygon needs at least 3 vertices", std::to_string(m.polygons[k].size()) + " vertices");
     for (const auto& p : m.polygons[k])
       if (!std::isfinite(p.x()) || !std::isfinite(p.y())) c.fail(key, "must be finite numbers", format_vec(p.data(), 2));
+  }
+
+  // The world builds the map exactly as it will at run time: geometry it cannot build (e.g. a
+  // corridor_L shorter than its width + 1 m) is a scenario error now, not a crash later.
+  if (!outdoor) {
+    try {
+      (void)sim::build_map(m.builtin, m.width, m.length, m.segments, m.polygons);
+    } catch (const std::invalid_argument& e) {
+      const std::string msg = e.what();  // "map <field>: <what>"
+      std::string key = "map";
+      for (const auto& [word, k] : {std::pair<const char*, const char*>{"map width", "map.width"},
+                                    {"map length", "map.length"}, {"map builtin", "map.builtin"},
+                                    {"map segment", "map.segments"}, {"map polygon", "map.polygons"}})
+        if (msg.rfind(word, 0) == 0) key = k;
+      const auto colon = msg.find(": ");
+      c.fail(key, "the map cannot be built: " + (colon == std::string::npos ? msg : msg.substr(colon + 2)), "");
+    }
   }
 
   // Random initial states (indoor, 5.4).

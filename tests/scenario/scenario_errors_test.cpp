@@ -304,8 +304,8 @@ TEST(ScenarioErrors, IndoorWithoutMapOrPathIsRejected) {
 }
 
 TEST(ScenarioErrors, IndoorHomeWithAltitudeIsRejected) {
-  const auto e = load_error("mode: indoor\nagents:\n  list:\n    - {id: 1, home: [0, 0, -1]}\n");
-  EXPECT_EQ(e.key(), "agents.list[0].home");
+  const auto e = load_error("mode: indoor\nagents:\n  list:\n    - {id: 1, home: [0, 0]}\n    - {id: 2, home: [0, 1, -1]}\n");
+  EXPECT_EQ(e.key(), "agents.list[1].home");
 }
 
 TEST(ScenarioErrors, OverlappingOutdoorHomesAreRejected) {
@@ -351,4 +351,17 @@ TEST(ScenarioValidate, BuiltScenarioDuplicateIdIsRejected) {
 TEST(ScenarioValidate, DefaultsAreValid) {
   EXPECT_NO_THROW(sc::validate(sc::default_outdoor_scenario()));
   EXPECT_NO_THROW(sc::validate(sc::default_indoor_corridor("L", 0.5, 30, 3)));
+}
+
+TEST(ScenarioErrors, MapTheWorldCannotBuildIsRejected) {
+  // corridor_L needs length > width + 1 m (sim::corridor_L).
+  const auto e = load_error("mode: indoor\nmap:\n  builtin: corridor_L\n  width: 0.9\n  length: 1.5\n");
+  EXPECT_EQ(e.key(), "map.length");
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_THAT(e.what(), HasSubstr("cannot be built"));
+}
+
+TEST(ScenarioErrors, IndoorSwarmNeedsAFollower) {
+  const auto e = load_error("mode: indoor\nagents:\n  count: 1\n");
+  EXPECT_EQ(e.key(), "agents.count");
 }

@@ -55,7 +55,7 @@ sc::Scenario random_outdoor(std::mt19937_64& rng) {
 
 sc::Scenario random_indoor(std::mt19937_64& rng) {
   auto s = sc::default_indoor_corridor(rng() % 2 ? "straight" : "L", uniform(rng, 0.4, 1.2),
-                                       1 + static_cast<int>(rng() % 50), rng());
+                                       2 + static_cast<int>(rng() % 49), rng());
   auto& p = s.indoor;
   p.d_c = uniform(rng, 0.1, 0.4);
   p.d_n = p.d_c + uniform(rng, 0.1, 1.0);
