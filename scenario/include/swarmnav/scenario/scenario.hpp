@@ -79,8 +79,10 @@ struct Scenario {
   std::uint32_t swarm_id = 1;  ///< swarm id carried in every swarm-map entry (4.3.1)
   std::vector<AgentSpec> agents;  ///< in id order
   transport::AgentId leader = 1;
-  /// Leader path, m, NED, in the leader's initial local frame (Table 4.2). Outdoors: the waypoints
-  /// to visit. Indoors: the leader path P (5.3, Algorithm 1); empty = the built-in map's path.
+  /// Leader path, m, world NED frame of the run. Table 4.2 gives them in the leader's initial local
+  /// frame; the default scenario makes the two frames equal (leader home at n = e = 0, origin on
+  /// the ground below it, homes at the 4 m mission altitude). Outdoors: the waypoints to visit.
+  /// Indoors: the leader path P (5.3.4, Algorithm 1), d = 0; empty = the built-in map's path.
   std::vector<Eigen::Vector3d> waypoints;
   agent::OutdoorParams outdoor;     ///< Table 4.3 + chapter 3 tuning
   agent::IndoorParams indoor;       ///< Table 5.1
