@@ -1,0 +1,134 @@
+// swarmnav-agent --id ID --scenario FILE: one outdoor agent (one quadrotor's companion computer) in
+// its own process over DdsBus. The node (agent::AgentNode) is the same one the in-process runner
+// uses; this file only adds the process around it: options, logs, the discovery handshake, the
+// liveliness keep-alive while idle, and a clean end on SIGTERM/SIGINT.
+//
+// Handshake: once the participant matched every agent's entry writer and reader (N, its own
+// included) and the sim's tick/state writers and command/event readers, the agent publishes the
+// event "ready"; the sim starts tick 0 when every agent is ready.
+#include "swarmnav/agent/agent_node.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/sim_node.hpp"
+#include "swarmnav/tools/run_options.hpp"
+#include "swarmnav/transport/dds_bus.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <chrono>
+#include <exception>
+#include <memory>
+#include <thread>
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& file, const std::string& level) {
+  std::vector<spdlog::sink_ptr> sinks;
+  auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  err->set_level(spdlog::level::warn);
+  sinks.push_back(err);
+  if (!file.empty()) sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file, true));
+  auto log = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
+  log->set_level(spdlog::level::from_str(level));
+  log->flush_on(spdlog::level::info);
+  log->set_pattern("%Y-%m-%d %H:%M:%S.%e [%n] [%l] %v");
+  return log;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarmnav-agent - one outdoor agent over Fast DDS"};
+  unsigned id = 0;
+  std::string scenario_file, discovery, profiles, log_dir, level = "info";
+  double ready_timeout = 60.0;
+  app.add_option("--id", id, "Agent id (one of the scenario's agents)")->required();
+  app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
+  app.add_option("--discovery", discovery, "Discovery server ipv4:port (default $SWARMNAV_DISCOVERY or the profile's)");
+  app.add_option("--profiles", profiles, "Fast DDS XML profiles (default transport/profiles/loopback.xml)");
+  app.add_option("--log-dir", log_dir, "Write the log to DIR/agent-ID.log (default: stderr only)");
+  app.add_option("--log-level", level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  app.add_option("--ready-timeout", ready_timeout, "s to wait for every peer to be discovered")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  const std::string name = "agent-" + std::to_string(id);
+  auto log = make_logger(name, log_dir.empty() ? "" : log_dir + "/" + name + ".log", level);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  try {
+    const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
+    const swarmnav::sim::MissionConfig mission = swarmnav::tools::mission_config(s);
+    const int n = static_cast<int>(mission.ids.size());
+    swarmnav::transport::DdsConfig cfg;
+    cfg.discovery_server = discovery;
+    cfg.profiles_file = profiles;
+    cfg.lockstep = true;  // real time is wall-clock-paced lockstep (docs/TRANSPORT.md)
+    cfg.name = "swarmnav-" + name;
+    swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::agent(id), cfg);
+    swarmnav::agent::AgentNode node(swarmnav::sim::agent_node_config(mission, id), bus);
+    log->info("participant up (scenario {}, {} agents, discovery {})", s.name, n, discovery.empty() ? "<profile>" : discovery);
+
+    const auto t0 = Clock::now();
+    for (;;) {
+      if (g_stop) {
+        log->info("signal before the run started: exiting");
+        return 0;
+      }
+      const auto m = bus.matched();
+      if (m.entry_writers >= n && m.entry_readers >= n && m.tick_writers >= 1 && m.state_writers >= 1 &&
+          m.command_readers >= 1 && m.event_readers >= 1)
+        break;
+      if (since(t0) > ready_timeout) {
+        log->error("discovery incomplete after {} s: entry writers {}/{}, entry readers {}/{}, sim tick {} state {} "
+                   "command {} event {}", ready_timeout, m.entry_writers, n, m.entry_readers, n, m.tick_writers,
+                   m.state_writers, m.command_readers, m.event_readers);
+        return 3;
+      }
+      bus.assert_liveliness();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    bus.publish_event({0.0, id, "ready", "discovered " + std::to_string(n) + " agents in " + std::to_string(since(t0)) + " s"});
+    log->info("every peer discovered in {:.2f} s: ready", since(t0));
+
+    auto last_assert = Clock::now();
+    bool reported_out = false, reported_finished = false;
+    std::uint64_t ticks = 0;
+    while (!g_stop) {
+      bus.wait(0.05);
+      const int stepped = node.poll();
+      ticks += static_cast<std::uint64_t>(stepped);
+      if (stepped > 0) {
+        last_assert = Clock::now();  // every write asserted liveliness
+        log->debug("tick {} state {}", ticks, swarmnav::transport::to_string(node.last_output().state));
+      } else if (since(last_assert) > 0.1) {
+        bus.assert_liveliness();
+        last_assert = Clock::now();
+      }
+      if (node.finished() && !reported_finished) {
+        log->info("task finished after {} ticks", ticks);
+        reported_finished = true;
+      }
+      if (!node.alive() && !reported_out) {
+        log->warn("removed from the alive list by the sim: no longer answering");
+        reported_out = true;
+      }
+    }
+    const auto& cs = node.channel_stats();
+    log->info("stopping after {} ticks; channel: pushed {} delivered {} lost {} unreachable {} late {}; tick holds "
+              "timed out {}", ticks, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, bus.hold_timeouts());
+    return 0;
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,183 @@
+// swarmnav-sim --scenario FILE: the world of an outdoor mission in its own process over DdsBus.
+// The node (sim::SimNode) is the same one the in-process runner uses; this file adds the process
+// around it: options, logs, waiting for every agent's "ready", the clock, failure detection and a
+// status file the launcher reads for its progress line.
+//
+// Clock modes (scenario key clock):
+// - lockstep: tick k+1 is published as soon as every live agent answered tick k;
+// - realtime: the same exchange, paced on the wall clock: tick k+1 is not published before
+//   t0 + (k+1) Ts (an agent that is late delays the tick; the asynchronous variant is not done).
+// Failure detection: an agent whose command writer loses liveliness (kill -9: ~0.5 s), or that has
+// not answered the current tick within lockstep_timeout, is declared failed (SimNode::fail_agent).
+//
+// Status file (--status): one line "state=<waiting|running|done|failed> k=.. t=.. alive=..
+// agents=.. ready=.. phase=.. wall=..", rewritten atomically about 5 times a second.
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/sim_node.hpp"
+#include "swarmnav/tools/run_options.hpp"
+#include "swarmnav/transport/dds_bus.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <set>
+#include <thread>
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::shared_ptr<spdlog::logger> make_logger(const std::string& file, const std::string& level) {
+  std::vector<spdlog::sink_ptr> sinks;
+  auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  err->set_level(spdlog::level::warn);
+  sinks.push_back(err);
+  if (!file.empty()) sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(file, true));
+  auto log = std::make_shared<spdlog::logger>("sim", sinks.begin(), sinks.end());
+  log->set_level(spdlog::level::from_str(level));
+  log->flush_on(spdlog::level::info);
+  log->set_pattern("%Y-%m-%d %H:%M:%S.%e [%n] [%l] %v");
+  return log;
+}
+
+struct Status {
+  std::string path;
+  void write(const std::string& state, std::uint64_t k, double t, std::size_t alive, std::size_t agents,
+             std::size_t ready, const char* phase, double wall) const {
+    if (path.empty()) return;
+    const std::string tmp = path + ".tmp";
+    std::FILE* f = std::fopen(tmp.c_str(), "w");
+    if (!f) return;
+    std::fprintf(f, "state=%s k=%llu t=%.3f alive=%zu agents=%zu ready=%zu phase=%s wall=%.3f\n", state.c_str(),
+                 static_cast<unsigned long long>(k), t, alive, agents, ready, phase, wall);
+    std::fclose(f);
+    std::rename(tmp.c_str(), path.c_str());
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarmnav-sim - the world of an outdoor mission over Fast DDS"};
+  std::string scenario_file, out_dir, discovery, profiles, log_dir, status_file, level = "info";
+  double ready_timeout = 60.0;
+  app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "Run folder (docs/RUN-FOLDER.md); empty: none");
+  app.add_option("--discovery", discovery, "Discovery server ipv4:port (default $SWARMNAV_DISCOVERY or the profile's)");
+  app.add_option("--profiles", profiles, "Fast DDS XML profiles (default transport/profiles/loopback.xml)");
+  app.add_option("--log-dir", log_dir, "Write the log to DIR/sim.log (default: stderr only)");
+  app.add_option("--log-level", level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  app.add_option("--status", status_file, "Status file for the launcher");
+  app.add_option("--ready-timeout", ready_timeout, "s to wait for every agent's ready")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  auto log = make_logger(log_dir.empty() ? "" : log_dir + "/sim.log", level);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  const Status status{status_file};
+  try {
+    const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
+    const swarmnav::sim::MissionConfig mission = swarmnav::tools::mission_config(s);
+    const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;
+    const std::size_t n = mission.ids.size();
+    swarmnav::transport::DdsConfig cfg;
+    cfg.discovery_server = discovery;
+    cfg.profiles_file = profiles;
+    cfg.lockstep = true;
+    cfg.name = "swarmnav-sim";
+    swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::sim(), cfg);
+    swarmnav::sim::SimNode sim(mission, bus, out_dir);
+    log->info("participant up: scenario {} ({} agents, clock {}, lockstep timeout {} s)", s.name, n,
+              swarmnav::scenario::to_string(s.clock), s.lockstep_timeout);
+
+    // Every agent ready (and matched from this side too) before tick 0.
+    const auto t_ready = Clock::now();
+    std::set<swarmnav::transport::AgentId> ready;
+    std::vector<swarmnav::transport::RunEvent> events;
+    for (;;) {
+      if (g_stop) {
+        status.write("failed", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready));
+        log->warn("signal before the run started");
+        return 1;
+      }
+      events.clear();
+      bus.take_events(events);
+      for (const auto& e : events)
+        if (e.kind == "ready") {
+          ready.insert(e.id);
+          log->debug("agent {} ready: {}", e.id, e.detail);
+        }
+      const auto m = bus.matched();
+      if (ready.size() == n && m.command_writers >= static_cast<int>(n) && m.state_readers >= static_cast<int>(n) &&
+          m.tick_readers >= static_cast<int>(n))
+        break;
+      if (since(t_ready) > ready_timeout) {
+        status.write("failed", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready));
+        log->error("only {}/{} agents ready after {} s (commands matched {}, states {}, ticks {})", ready.size(), n,
+                   ready_timeout, m.command_writers, m.state_readers, m.tick_readers);
+        return 3;
+      }
+      status.write("waiting", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready));
+      bus.wait(0.02);
+    }
+    log->info("all {} agents ready in {:.2f} s: starting", n, since(t_ready));
+
+    const auto t0 = Clock::now();
+    sim.start();
+    std::uint64_t tick = sim.tick();
+    auto tick_since = Clock::now();
+    auto last_status = Clock::now() - std::chrono::seconds(1);
+    const double Ts = mission.outdoor.Ts;
+    while (!sim.done()) {
+      if (g_stop) {
+        log->warn("signal at t = {:.1f} s: stopping", sim.t());
+        sim.finish(since(t0));
+        status.write("failed", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), since(t0));
+        return 1;
+      }
+      bus.wait(0.01);
+      for (auto id : bus.take_lost()) {
+        log->warn("agent {}: liveliness lost at t = {:.1f} s", id, sim.t());
+        sim.fail_agent(id, "liveliness lost (process gone)");
+      }
+      const bool paced_out = realtime && since(t0) < static_cast<double>(sim.tick() + 1) * Ts;
+      if (!paced_out) sim.poll();
+      if (sim.tick() != tick) {
+        tick = sim.tick();
+        tick_since = Clock::now();
+      } else if (!sim.done() && since(tick_since) > s.lockstep_timeout) {
+        for (auto id : sim.waiting_for()) {
+          log->warn("agent {}: no answer to tick {} within {} s", id, tick, s.lockstep_timeout);
+          sim.fail_agent(id, "no answer within lockstep_timeout");
+        }
+        tick_since = Clock::now();
+      }
+      if (since(last_status) > 0.2) {
+        status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), since(t0));
+        last_status = Clock::now();
+      }
+    }
+    const double wall = since(t0);
+    const auto summary = sim.finish(wall);
+    status.write("done", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), wall);
+    log->info("done at t = {:.1f} s after {:.2f} s wall ({} ticks): success {}", sim.t(), wall, sim.tick(),
+              summary.value("success", false));
+    return 0;
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    status.write("failed", 0, 0.0, 0, 0, 0, "INIT", 0.0);
+    return 1;
+  }
+}
