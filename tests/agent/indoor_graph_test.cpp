@@ -243,14 +243,21 @@ TEST(IndoorRank, EstimateObeys527To529OnStaticSwarms) {
     const int diameter = *std::max_element(rho.begin(), rho.end());
     for (int k = 0; k <= diameter + 2; ++k) {
       for (int i = 0; i < n; ++i) {
+        // (rho = N-1 is a chain, where (5.27) fails at k = 0 in the thesis itself.)
         if (i != leader && k < rho[i] && rho[i] < n - 1) {
-          EXPECT_GT(est[i], rho[i]) << "(5.27) k=" << k << " i=" << i;  // (rho = N-1 is a chain: 5.27 fails at k=0 in the thesis itself)
+          EXPECT_GT(est[i], rho[i]) << "(5.27) k=" << k << " i=" << i;
         }
-        if (k >= rho[i]) EXPECT_EQ(est[i], rho[i]) << "(5.28) k=" << k << " i=" << i;
+        if (k >= rho[i]) {
+          EXPECT_EQ(est[i], rho[i]) << "(5.28) k=" << k << " i=" << i;
+        }
       }
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-          if (est[i] < est[j]) EXPECT_LT(rho[i], rho[j]) << "(5.29) k=" << k;
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          if (est[i] < est[j]) {
+            EXPECT_LT(rho[i], rho[j]) << "(5.29) k=" << k;
+          }
+        }
+      }
       // Next tick from this tick's broadcasts (two phases: all compute, then all apply).
       std::vector<std::int32_t> next = est;
       for (int i = 0; i < n - 1; ++i) {

@@ -1,0 +1,331 @@
+// `swarmnav study corridor|building`: the Monte-Carlo studies of thesis 5.4 run in process.
+//   corridor: Fig. 5.13, straight and L corridors, widths x runs random initial states, N agents;
+//   building: the 100-agent building run, 10 random initial states.
+// Runs are spread over --threads worker threads (one run per thread at a time, each run on one
+// thread): every run depends only on its scenario and seed, so results do not depend on the thread
+// count. Writes DIR/runs.csv (one row per run) and DIR/study.json, prints the success-rate table.
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/tools/command.hpp"
+#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/tools/progress.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace swarmnav::tools {
+namespace {
+
+struct StudyJob {
+  std::string shape;  ///< "straight", "L" or "building"
+  double width = 0.0; ///< m (0 for the building)
+  std::uint64_t seed = 1;
+  scenario::Scenario scenario;
+};
+
+struct StudyRow {
+  StudyJob job;
+  IndoorRunResult result;
+  std::string error;  ///< the run threw (e.g. no eligible initial state): counted as a failure
+};
+
+struct StudyOptions {
+  std::vector<std::string> shapes{"straight", "L"};
+  std::vector<double> widths{0.5, 0.6, 0.7, 0.8, 0.9};
+  int runs = 30;
+  int agents = 30;
+  std::string out;
+  int threads = 2;
+  bool json = false;
+  std::uint64_t seed = 1;
+  bool record = false;
+  bool quiet = false;
+};
+
+std::string fmt_width(double w) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", w);
+  return b;
+}
+
+std::vector<StudyRow> run_jobs(std::vector<StudyJob> jobs, const StudyOptions& o, const std::string& label) {
+  std::vector<StudyRow> rows(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) rows[i].job = std::move(jobs[i]);
+  Progress progress(label, rows.size(), !o.quiet);
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> ok{0};
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= rows.size()) return;
+      auto& row = rows[i];
+      IndoorRunOptions ro;
+      ro.threads = 1;
+      if (o.record && !o.out.empty()) {
+        ro.out_dir = (std::filesystem::path(o.out) / "runs" /
+                      (row.job.shape + "_w" + fmt_width(row.job.width) + "_s" + std::to_string(row.job.seed)))
+                         .string();
+        ro.record_every = 1;
+      } else {
+        ro.record_every = 0;
+      }
+      try {
+        row.result = run_indoor(row.job.scenario, ro);
+      } catch (const std::exception& e) {
+        row.error = e.what();
+        row.result.success = false;
+        row.result.failure_cause = "error";
+        row.result.failure_detail = e.what();
+      }
+      if (row.result.success) ++ok;
+      progress.advance(1, std::to_string(ok.load()) + " ok");
+    }
+  };
+  const int T = std::max(1, o.threads);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < T; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  progress.finish();
+  return rows;
+}
+
+void write_runs_csv(const std::filesystem::path& file, const std::vector<StudyRow>& rows) {
+  std::FILE* f = std::fopen(file.string().c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + file.string());
+  std::fputs(
+      "shape,seed,width,agents,success,failure_cause,failure_tick,time,min_pair_distance,min_wall_distance,"
+      "max_rank,passed,mean_neighbours,mean_neighbour_distance,ticks,wall_seconds\n",
+      f);
+  for (const auto& r : rows) {
+    const auto& x = r.result;
+    std::fprintf(f, "%s,%llu,%.17g,%zu,%d,%s,%lld,%.17g,%.17g,%.17g,%d,%zu,%.17g,%.17g,%llu,%.6g\n",
+                 r.job.shape.c_str(), static_cast<unsigned long long>(r.job.seed), r.job.width, x.agents,
+                 x.success ? 1 : 0, x.failure_cause.c_str(), static_cast<long long>(x.failure_tick), x.time,
+                 x.min_pair_distance, x.min_wall_distance, x.max_rank, x.passed, x.mean_neighbours,
+                 x.mean_neighbour_distance, static_cast<unsigned long long>(x.ticks), x.wall_seconds);
+  }
+  std::fclose(f);
+}
+
+struct Cell {
+  int runs = 0, ok = 0;
+  std::map<std::string, int> causes;
+  double min_pair = INFINITY, min_wall = INFINITY;  // over successful runs
+  double min_pair_all = INFINITY, min_wall_all = INFINITY;
+  int max_rank = 0;
+  double time_sum = 0.0;
+};
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json summarise(const std::vector<StudyRow>& rows, std::map<std::pair<std::string, double>, Cell>& cells) {
+  for (const auto& r : rows) {
+    Cell& c = cells[{r.job.shape, r.job.width}];
+    ++c.runs;
+    const auto& x = r.result;
+    c.min_pair_all = std::min(c.min_pair_all, x.min_pair_distance);
+    c.min_wall_all = std::min(c.min_wall_all, x.min_wall_distance);
+    if (x.success) {
+      ++c.ok;
+      c.min_pair = std::min(c.min_pair, x.min_pair_distance);
+      c.min_wall = std::min(c.min_wall, x.min_wall_distance);
+      c.max_rank = std::max(c.max_rank, x.max_rank);
+      c.time_sum += x.time;
+    } else {
+      ++c.causes[x.failure_cause.empty() ? "unknown" : x.failure_cause];
+    }
+  }
+  nlohmann::json table = nlohmann::json::array();
+  for (const auto& [key, c] : cells) {
+    table.push_back({{"shape", key.first},
+                     {"width", key.second},
+                     {"runs", c.runs},
+                     {"successes", c.ok},
+                     {"success_rate", static_cast<double>(c.ok) / c.runs},
+                     {"failure_causes", c.causes},
+                     {"min_pair_distance_success", num(c.min_pair)},
+                     {"min_wall_distance_success", num(c.min_wall)},
+                     {"min_pair_distance_all", num(c.min_pair_all)},
+                     {"min_wall_distance_all", num(c.min_wall_all)},
+                     {"max_rank_success", c.max_rank},
+                     {"mean_time_success", c.ok ? nlohmann::json(c.time_sum / c.ok) : nlohmann::json(nullptr)}});
+  }
+  return table;
+}
+
+void print_table(const std::map<std::pair<std::string, double>, Cell>& cells, const std::vector<std::string>& shapes,
+                 const std::vector<double>& widths, int agents, int runs) {
+  std::printf("success rate, %d agents, %d runs per cell (thesis Fig. 5.13: success above 0.7 m, failures below)\n",
+              agents, runs);
+  std::printf("%-8s", "width");
+  for (const auto& s : shapes) std::printf(" %12s", s.c_str());
+  std::printf("\n");
+  for (double w : widths) {
+    std::printf("%-8s", (fmt_width(w) + " m").c_str());
+    for (const auto& s : shapes) {
+      auto it = cells.find({s, w});
+      if (it == cells.end()) {
+        std::printf(" %12s", "-");
+        continue;
+      }
+      char b[32];
+      std::snprintf(b, sizeof b, "%d/%d %3.0f%%", it->second.ok, it->second.runs,
+                    100.0 * it->second.ok / it->second.runs);
+      std::printf(" %12s", b);
+    }
+    std::printf("\n");
+  }
+  std::printf("failure causes:\n");
+  for (const auto& [key, c] : cells) {
+    if (c.causes.empty()) continue;
+    std::printf("  %s w=%s:", key.first.c_str(), fmt_width(key.second).c_str());
+    for (const auto& [cause, n] : c.causes) std::printf(" %s %d", cause.c_str(), n);
+    std::printf("\n");
+  }
+  std::printf("successful runs: ");
+  double mp = INFINITY, mw = INFINITY;
+  int mr = 0;
+  for (const auto& [key, c] : cells) {
+    mp = std::min(mp, c.min_pair);
+    mw = std::min(mw, c.min_wall);
+    mr = std::max(mr, c.max_rank);
+  }
+  std::printf("min pair distance %.4f m, min wall distance %.4f m, max rank %d\n", mp, mw, mr);
+}
+
+void finish_study(const std::string& kind, const std::vector<StudyRow>& rows, const StudyOptions& o, double wall,
+                  const std::vector<std::string>& shapes, const std::vector<double>& widths) {
+  std::map<std::pair<std::string, double>, Cell> cells;
+  nlohmann::json table = summarise(rows, cells);
+  nlohmann::json j;
+  j["study"] = kind;
+  j["agents"] = o.agents;
+  j["runs_per_cell"] = o.runs;
+  j["seeds"] = {o.seed, o.seed + static_cast<std::uint64_t>(o.runs) - 1};
+  j["threads"] = o.threads;
+  j["wall_seconds"] = wall;
+  j["total_runs"] = rows.size();
+  j["table"] = table;
+  if (kind == "corridor")
+    j["thesis"] = "Fig. 5.13: success for widths above 0.7 m, failures below (30 runs per width, N = 30)";
+  else
+    j["thesis"] = "5.4: 100 agents, 10 random initial states, all succeed";
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    write_runs_csv(std::filesystem::path(o.out) / "runs.csv", rows);
+    std::ofstream(std::filesystem::path(o.out) / "study.json") << j.dump(2) << "\n";
+  }
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    print_table(cells, shapes, widths, o.agents, o.runs);
+    std::printf("%zu runs in %.1f s wall on %d thread(s)%s\n", rows.size(), wall, o.threads,
+                o.out.empty() ? "" : (", written to " + o.out).c_str());
+  }
+}
+
+void check_common(const StudyOptions& o) {
+  if (o.runs < 1) throw std::invalid_argument("--runs = " + std::to_string(o.runs) + " must be >= 1");
+  if (o.agents < 2) throw std::invalid_argument("--agents = " + std::to_string(o.agents) + " must be >= 2");
+  if (o.threads < 1) throw std::invalid_argument("--threads = " + std::to_string(o.threads) + " must be >= 1");
+}
+
+void study_corridor(const StudyOptions& o) {
+  check_common(o);
+  std::vector<std::string> shapes;
+  for (const auto& s : o.shapes) {
+    if (s != "straight" && s != "L") throw std::invalid_argument("--shape '" + s + "': expected straight or L");
+    if (std::find(shapes.begin(), shapes.end(), s) == shapes.end()) shapes.push_back(s);
+  }
+  std::vector<double> widths = o.widths;
+  for (double w : widths)
+    if (!(w > 0.0) || !std::isfinite(w)) throw std::invalid_argument("--widths: " + std::to_string(w) + " must be > 0");
+  std::sort(widths.begin(), widths.end());
+  widths.erase(std::unique(widths.begin(), widths.end()), widths.end());
+  std::vector<StudyJob> jobs;
+  for (const auto& shape : shapes)
+    for (double w : widths)
+      for (int r = 0; r < o.runs; ++r) {
+        StudyJob j;
+        j.shape = shape;
+        j.width = w;
+        j.seed = o.seed + static_cast<std::uint64_t>(r);
+        j.scenario = scenario::default_indoor_corridor(shape, w, o.agents, j.seed);
+        jobs.push_back(std::move(j));
+      }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rows = run_jobs(std::move(jobs), o, "study corridor");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  finish_study("corridor", rows, o, wall, shapes, widths);
+}
+
+void study_building(const StudyOptions& o) {
+  check_common(o);
+  std::vector<StudyJob> jobs;
+  for (int r = 0; r < o.runs; ++r) {
+    StudyJob j;
+    j.shape = "building";
+    j.width = 0.0;
+    j.seed = o.seed + static_cast<std::uint64_t>(r);
+    j.scenario = scenario::default_indoor_building(o.agents, j.seed);
+    jobs.push_back(std::move(j));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rows = run_jobs(std::move(jobs), o, "study building");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  finish_study("building", rows, o, wall, {"building"}, {0.0});
+}
+
+CommandRegistrar reg{
+    "study", "Monte-Carlo indoor studies of thesis 5.4 (corridor: Fig. 5.13; building: 100 agents)",
+    [](CLI::App& app) {
+      app.require_subcommand(1);
+      {
+        auto o = std::make_shared<StudyOptions>();
+        auto* c = app.add_subcommand("corridor", "Fig. 5.13: success rate against corridor width, straight and L");
+        c->add_option("--shape", o->shapes, "straight, L or both (repeat or comma-separate)")->delimiter(',');
+        c->add_option("--widths", o->widths, "corridor widths in m, comma-separated")->delimiter(',');
+        c->add_option("--runs", o->runs, "random initial states per width and shape (thesis: 30)");
+        c->add_option("--agents", o->agents, "agents per run (thesis: 30)");
+        c->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
+        c->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
+        c->add_option("--threads", o->threads, "runs in parallel");
+        c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
+        c->add_flag("--json", o->json, "print study.json instead of the table");
+        c->add_flag("--quiet", o->quiet, "no progress bar");
+        c->callback([o] { study_corridor(*o); });
+      }
+      {
+        auto o = std::make_shared<StudyOptions>();
+        o->agents = 100;
+        o->runs = 10;
+        auto* b = app.add_subcommand("building", "5.4: N agents around the building, several random initial states");
+        b->add_option("--runs", o->runs, "random initial states (thesis: 10)");
+        b->add_option("--agents", o->agents, "agents per run (thesis: 100)");
+        b->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
+        b->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
+        b->add_option("--threads", o->threads, "runs in parallel");
+        b->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
+        b->add_flag("--json", o->json, "print study.json instead of the table");
+        b->add_flag("--quiet", o->quiet, "no progress bar");
+        b->callback([o] { study_building(*o); });
+      }
+    }};
+
+}  // namespace
+}  // namespace swarmnav::tools
