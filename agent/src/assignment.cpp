@@ -1,11 +1,17 @@
 #include "swarmnav/agent/assignment.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 namespace swarmnav::agent {
 
@@ -17,6 +23,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // real distance, and small enough that sums over 1e5 rows stay exact integers in a double.
 constexpr double kSentinelDm = 1e10;
 
+// Largest accepted |c_ij|: keeps every potential and distance finite (|v_j| <= n * 2e100).
+constexpr double kMaxAbsCost = 1e100;
+
 // Augmenting row reduction (Jonker-Volgenant). Free rows take the column of least reduced cost
 // c_ij - v_j; when it is strictly less than the second least, v of that column is lowered by the
 // gap so the row stays tight there while the column becomes as expensive as the second choice
@@ -24,14 +33,18 @@ constexpr double kSentinelDm = 1e10;
 // kept: every assigned row sits on a column minimising c_ij - v_j; v_j <= 0 and only assigned
 // columns ever have v_j < 0 (v of a column changes only when it is taken, and columns are never
 // released). So the rectangular dual (u_i = c_{i x(i)} - v_{x(i)}, v) stays feasible and any
-// stopping point is a valid start for the shortest-path phase. The work is capped (price wars on
-// near-ties can be long); rows still free go to the shortest-path phase.
-void augmenting_row_reduction(const double* c, int n, int m, std::vector<double>& v, std::vector<int>& x,
+// stopping point is a valid start for the shortest-path phase. One pass with the work capped at
+// 2 row sweeps per row (price wars on near-ties can be long): measured on 1000 x 1011 instances,
+// more passes or budget cost more than they save once the shortest-path sweeps are vectorised
+// (docs/PERFORMANCE.md); rows still free go to the shortest-path phase.
+void augmenting_row_reduction(const double* c, int m, std::vector<double>& v, std::vector<int>& x,
                               std::vector<int>& y, std::vector<int>& free_rows) {
   std::vector<int> next_free;
   next_free.reserve(free_rows.size());
-  for (int pass = 0; pass < 2 && !free_rows.empty(); ++pass) {
-    const long long budget = 4LL * static_cast<long long>(free_rows.size()) + 16;
+  constexpr int kPasses = 1;
+  constexpr long long kSweepsPerRow = 2;
+  for (int pass = 0; pass < kPasses && !free_rows.empty(); ++pass) {
+    const long long budget = kSweepsPerRow * static_cast<long long>(free_rows.size()) + 16;
     long long scans = 0;
     next_free.clear();
     std::size_t k = 0;
@@ -83,78 +96,172 @@ void augmenting_row_reduction(const double* c, int n, int m, std::vector<double>
   }
 }
 
-// One shortest augmenting path (Dijkstra on reduced costs, JV style) from the free row f, then
-// the dual update and the augmentation. cols holds a permutation of the columns split as
-// [0, lo) = ready (distance final, scanned), [lo, hi) = to scan (distance == mind),
-// [hi, m) = not reached at the current minimum.
-void shortest_augmenting_path(const double* c, int m, int f, std::vector<double>& v, std::vector<int>& x,
-                              std::vector<int>& y, std::vector<double>& d, std::vector<int>& pred,
-                              std::vector<int>& cols) {
-  const double* row_f = c + static_cast<std::ptrdiff_t>(f) * m;
+// Workspace of the shortest-path phase, O(m), allocated once per solve.
+struct PathWorkspace {
+  explicit PathWorkspace(int m)
+      : d(static_cast<std::size_t>(m)), ready_v(static_cast<std::size_t>(m)), ready_d(static_cast<std::size_t>(m)),
+        pred(static_cast<std::size_t>(m)), ties(static_cast<std::size_t>(m)), ready_col(static_cast<std::size_t>(m)) {}
+  std::vector<double> d;            // tentative distance of each column (+inf once settled)
+  std::vector<double> ready_v;      // v of each settled column, saved while v holds -inf for it
+  std::vector<double> ready_d;      // final distance of each settled column
+  std::vector<std::int64_t> pred;   // row through which each column was reached (64-bit: same lane width as d)
+  std::vector<int> ties;            // unsettled columns at the least distance
+  std::vector<int> ready_col;       // settled columns, in the order they were settled
+};
+
+// Relaxation sweep of one scanned row i: d_j <- min(d_j, c_ij - v_j - h) (pred_j <- i where it
+// improves) for every column, returning the least d_j afterwards. Settled columns carry
+// v_j = -inf, so their candidate is +inf and they neither improve nor count in the minimum.
+// Branch-free; the AVX2 version computes the same IEEE values as the scalar one (subtractions
+// and comparisons only), so the result does not depend on the machine.
+double relax_scalar(const double* row, const double* v, double h, std::int64_t i, double* d, std::int64_t* pred,
+                    int m) {
+  double best = kInf;
   for (int j = 0; j < m; ++j) {
-    d[j] = row_f[j] - v[j];  // distance with u_f = 0 as reference
-    pred[j] = f;
-    cols[j] = j;
+    const double dj = row[j] - v[j] - h;
+    const bool better = dj < d[j];
+    const double dd = better ? dj : d[j];
+    d[j] = dd;
+    pred[j] = better ? i : pred[j];
+    best = dd < best ? dd : best;
   }
-  int lo = 0, hi = 0, sink = -1;
-  double mind = 0.0;
-  while (sink < 0) {
-    if (lo == hi) {
-      // Collect every unreached column at the new minimum distance into [lo, hi).
-      mind = kInf;
-      for (int k = lo; k < m; ++k) {
-        const int j = cols[k];
-        const double dj = d[j];
-        if (dj <= mind) {
-          if (dj < mind) {
-            hi = lo;
-            mind = dj;
-          }
-          cols[k] = cols[hi];
-          cols[hi++] = j;
-        }
-      }
-      // A free column at the minimum ends the search (first one in scan order).
-      for (int k = lo; k < hi; ++k) {
-        if (y[cols[k]] < 0) {
-          sink = cols[k];
-          break;
-        }
-      }
-      if (sink >= 0) break;
+  return best;
+}
+
+int collect_ties_scalar(const double* d, double best, int m, int* ties) {
+  int n = 0;
+  for (int j = 0; j < m; ++j)
+    if (d[j] == best) ties[n++] = j;
+  return n;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SWARMNAV_HAVE_AVX2_PATH 1
+__attribute__((target("avx2"))) double relax_avx2(const double* row, const double* v, double h, std::int64_t i,
+                                                  double* d, std::int64_t* pred, int m) {
+  const __m256d vh = _mm256_set1_pd(h);
+  const __m256d vi = _mm256_castsi256_pd(_mm256_set1_epi64x(i));
+  __m256d vbest = _mm256_set1_pd(kInf);
+  int j = 0;
+  for (; j + 4 <= m; j += 4) {
+    const __m256d dj = _mm256_sub_pd(_mm256_sub_pd(_mm256_loadu_pd(row + j), _mm256_loadu_pd(v + j)), vh);
+    const __m256d dold = _mm256_loadu_pd(d + j);
+    const __m256d better = _mm256_cmp_pd(dj, dold, _CMP_LT_OQ);
+    const __m256d dnew = _mm256_blendv_pd(dold, dj, better);
+    _mm256_storeu_pd(d + j, dnew);
+    double* const p = reinterpret_cast<double*>(pred + j);
+    _mm256_storeu_pd(p, _mm256_blendv_pd(_mm256_loadu_pd(p), vi, better));
+    vbest = _mm256_min_pd(vbest, dnew);
+  }
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, vbest);
+  double best = std::min(std::min(lanes[0], lanes[1]), std::min(lanes[2], lanes[3]));
+  for (; j < m; ++j) {
+    const double dj = row[j] - v[j] - h;
+    if (dj < d[j]) {
+      d[j] = dj;
+      pred[j] = i;
     }
-    // Scan the row owning the next column at distance mind.
-    const int j1 = cols[lo++];
+    best = d[j] < best ? d[j] : best;
+  }
+  return best;
+}
+
+__attribute__((target("avx2"))) int collect_ties_avx2(const double* d, double best, int m, int* ties) {
+  const __m256d vb = _mm256_set1_pd(best);
+  int n = 0, j = 0;
+  for (; j + 4 <= m; j += 4) {
+    int mask = _mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(d + j), vb, _CMP_EQ_OQ));
+    while (mask != 0) {
+      const int lane = __builtin_ctz(static_cast<unsigned>(mask));
+      ties[n++] = j + lane;
+      mask &= mask - 1;
+    }
+  }
+  for (; j < m; ++j)
+    if (d[j] == best) ties[n++] = j;
+  return n;
+}
+#endif
+
+using RelaxFn = double (*)(const double*, const double*, double, std::int64_t, double*, std::int64_t*, int);
+using TiesFn = int (*)(const double*, double, int, int*);
+
+struct Kernels {
+  RelaxFn relax = relax_scalar;
+  TiesFn ties = collect_ties_scalar;
+};
+
+// Chosen once: the AVX2 sweep where the CPU has it, else the scalar one (same results).
+const Kernels& kernels() {
+  static const Kernels k = [] {
+    Kernels kk;
+#ifdef SWARMNAV_HAVE_AVX2_PATH
+    if (__builtin_cpu_supports("avx2")) {
+      kk.relax = relax_avx2;
+      kk.ties = collect_ties_avx2;
+    }
+#endif
+    return kk;
+  }();
+  return k;
+}
+
+// One shortest augmenting path from the free row f (Dijkstra on the reduced costs
+// c_ij - u_i - v_j >= 0, Jonker-Volgenant style: all columns at the current least distance are
+// settled together and a free one among them ends the search), then the dual update and the
+// augmentation. Distances are kept with u_f = 0 as reference. A settled column gets v_j = -inf for
+// the rest of the search (its real v is saved) so that the sweeps need no branch to skip it; v is
+// restored in the dual update.
+void shortest_augmenting_path(const double* c, int m, int f, std::vector<double>& v_vec, std::vector<int>& x,
+                              std::vector<int>& y, PathWorkspace& ws, const Kernels& kern) {
+  double* const v = v_vec.data();
+  double* const d = ws.d.data();
+  std::int64_t* const pred = ws.pred.data();
+  int* const ties = ws.ties.data();
+  std::fill(d, d + m, kInf);
+  double best = kern.relax(c + static_cast<std::ptrdiff_t>(f) * m, v, 0.0, f, d, pred, m);
+  int n_ready = 0, next_scan = 0, sink = -1;
+  double mind = best;
+  // Settles every unsettled column at distance mind; a free one among them is the sink (the
+  // first in column order).
+  auto settle_ties = [&] {
+    const int n_ties = kern.ties(d, mind, m, ties);
+    for (int t = 0; t < n_ties; ++t) {
+      const int j = ties[t];
+      ws.ready_col[n_ready] = j;
+      ws.ready_v[n_ready] = v[j];
+      ws.ready_d[n_ready] = mind;
+      ++n_ready;
+      d[j] = kInf;
+      v[j] = -kInf;
+      if (sink < 0 && y[j] < 0) sink = j;
+    }
+  };
+  settle_ties();
+  while (sink < 0) {
+    // Scan the row owning the next settled column j1: the distance through it to column j is
+    // mind + reduced cost (i, j) = c_ij - v_j - (u_i - mind), with u_i = c_{i j1} - v_{j1} (tight).
+    const int k = next_scan++;
+    const int j1 = ws.ready_col[k];
     const int i = y[j1];
     const double* row = c + static_cast<std::ptrdiff_t>(i) * m;
-    const double h = row[j1] - v[j1] - mind;  // u_i - mind, with u_i = c_{i j1} - v_{j1} (tight)
-    for (int k = hi; k < m; ++k) {
-      const int j = cols[k];
-      const double dj = row[j] - v[j] - h;  // mind + reduced cost of (i, j)
-      if (dj < d[j]) {
-        d[j] = dj;
-        pred[j] = i;
-        if (dj == mind) {
-          if (y[j] < 0) {
-            sink = j;
-            break;
-          }
-          cols[k] = cols[hi];
-          cols[hi++] = j;
-        }
-      }
+    const double h = row[j1] - ws.ready_v[k] - mind;
+    best = kern.relax(row, v, h, i, d, pred, m);
+    // Columns reached at distance mind are settled at once; otherwise the next least distance is
+    // taken when every settled column has been scanned.
+    if (best == mind || next_scan == n_ready) {
+      mind = best;
+      settle_ties();
     }
   }
-  // Dual update on the ready columns: v_j += d_j - mind <= 0 keeps every reduced cost >= 0 and
-  // every edge of the shortest-path tree tight.
-  for (int k = 0; k < lo; ++k) {
-    const int j = cols[k];
-    v[j] += d[j] - mind;
-  }
+  // Dual update on the settled columns: v_j += d_j - mind <= 0 keeps every reduced cost >= 0 and
+  // every edge of the shortest-path tree tight (the sink and the last ties change by 0).
+  for (int r = 0; r < n_ready; ++r) v[ws.ready_col[r]] = ws.ready_v[r] + ws.ready_d[r] - mind;
   // Augment along the predecessors from the sink back to f.
   int j = sink;
   for (;;) {
-    const int i = pred[j];
+    const int i = static_cast<int>(pred[j]);
     y[j] = i;
     const int prev = x[i];
     x[i] = j;
@@ -165,12 +272,17 @@ void shortest_augmenting_path(const double* c, int m, int f, std::vector<double>
 
 std::string describe(double value) {
   if (std::isnan(value)) return "NaN";
-  return value > 0 ? "+inf" : "-inf";
+  if (std::isinf(value)) return value > 0 ? "+inf" : "-inf";
+  std::ostringstream out;
+  out << value << ", beyond the accepted magnitude 1e100";
+  return out.str();
 }
 
 }  // namespace
 
-AssignmentResult solve_assignment(const double* c, int n, int m) {
+namespace {
+
+AssignmentResult solve_with(const double* c, int n, int m, const Kernels& kern) {
   if (n <= 0 || m <= 0 || c == nullptr) {
     throw std::invalid_argument("assignment: empty cost matrix (" + std::to_string(n) + " rows x " +
                                 std::to_string(m) + " columns)");
@@ -181,7 +293,7 @@ AssignmentResult solve_assignment(const double* c, int n, int m) {
   }
   const std::ptrdiff_t total = static_cast<std::ptrdiff_t>(n) * m;
   for (std::ptrdiff_t k = 0; k < total; ++k) {
-    if (!std::isfinite(c[k])) {
+    if (!(std::abs(c[k]) <= kMaxAbsCost)) {  // also true for NaN
       throw std::invalid_argument("assignment: cost at row " + std::to_string(k / m) + ", column " +
                                   std::to_string(k % m) + " is " + describe(c[k]) + " (0-based)");
     }
@@ -192,13 +304,12 @@ AssignmentResult solve_assignment(const double* c, int n, int m) {
   std::vector<int> free_rows(static_cast<std::size_t>(n));
   std::iota(free_rows.begin(), free_rows.end(), 0);
 
-  augmenting_row_reduction(c, n, m, v, x, y, free_rows);
+  augmenting_row_reduction(c, m, v, x, y, free_rows);
 
   // Rows left free, in increasing index for determinism.
   std::sort(free_rows.begin(), free_rows.end());
-  std::vector<double> d(static_cast<std::size_t>(m));
-  std::vector<int> pred(static_cast<std::size_t>(m)), cols(static_cast<std::size_t>(m));
-  for (const int f : free_rows) shortest_augmenting_path(c, m, f, v, x, y, d, pred, cols);
+  PathWorkspace ws(m);
+  for (const int f : free_rows) shortest_augmenting_path(c, m, f, v, x, y, ws, kern);
 
   AssignmentResult r;
   r.col_of_row = std::move(x);
@@ -213,6 +324,18 @@ AssignmentResult solve_assignment(const double* c, int n, int m) {
   r.v = std::move(v);
   return r;
 }
+
+}  // namespace
+
+AssignmentResult solve_assignment(const double* c, int n, int m) {
+  return solve_with(c, n, m, kernels());
+}
+
+namespace detail {
+AssignmentResult solve_assignment_scalar(const CostMatrix& cost) {
+  return solve_with(cost.data(), static_cast<int>(cost.rows()), static_cast<int>(cost.cols()), Kernels{});
+}
+}  // namespace detail
 
 AssignmentResult solve_assignment(const CostMatrix& cost) {
   return solve_assignment(cost.data(), static_cast<int>(cost.rows()), static_cast<int>(cost.cols()));

@@ -262,6 +262,22 @@ TEST(Assignment, IsDeterministic) {
   for (int k = 0; k < 5; ++k) EXPECT_EQ(sa::solve_assignment(c).col_of_row, first.col_of_row);
 }
 
+TEST(Assignment, VectorAndScalarSweepsGiveIdenticalResults) {
+  // The machine-dependent AVX2 path must not change any bit of the answer (determinism across
+  // agents running on different CPUs).
+  std::mt19937_64 rng(13);
+  const std::vector<std::pair<int, int>> kSizes = {{1, 1}, {3, 7}, {37, 41}, {200, 211}, {150, 150}};
+  for (const auto& [n, m] : kSizes) {
+    for (const sa::CostMatrix& c : {euclidean_costs(rng, n, m), random_integer_costs(rng, n, m, 4)}) {
+      const sa::AssignmentResult a = sa::solve_assignment(c), b = sa::detail::solve_assignment_scalar(c);
+      EXPECT_EQ(a.col_of_row, b.col_of_row);
+      EXPECT_EQ(a.cost, b.cost);
+      EXPECT_EQ(a.u, b.u);
+      EXPECT_EQ(a.v, b.v);
+    }
+  }
+}
+
 TEST(Assignment, AddingAConstantToARowKeepsTheOptimum) {
   // Kuhn's first result (4.3.2): adding a number to a line does not change the optimal matching.
   std::mt19937_64 rng(9);
@@ -296,6 +312,13 @@ TEST(Assignment, RejectsInfinityNamingRowAndColumn) {
   const std::string msg = error_of(c);
   EXPECT_NE(msg.find("row 0, column 4"), std::string::npos) << msg;
   EXPECT_NE(msg.find("-inf"), std::string::npos) << msg;
+}
+
+TEST(Assignment, RejectsHugeMagnitudesNamingRowAndColumn) {
+  sa::CostMatrix c = sa::CostMatrix::Ones(2, 3);
+  c(1, 0) = 1e300;
+  const std::string msg = error_of(c);
+  EXPECT_NE(msg.find("row 1, column 0"), std::string::npos) << msg;
 }
 
 // ---------------------------------------------------------------- slot assignment (4.12)

@@ -4,9 +4,11 @@
 // solve_assignment() solves the rectangular linear assignment problem
 //   min sum_i c_{i,x(i)}  over injective x : rows -> columns,   n rows <= m columns,
 // directly on the n x m matrix (no dummy rows as in 4.13). It is a shortest-augmenting-path
-// solver of the Jonker-Volgenant family: augmenting row reduction, then one Dijkstra-like
-// shortest augmenting path per remaining free row on reduced costs c_ij - u_i - v_j.
-// Worst case O(n^2 m) time, O(n m) memory for the input only (O(m) workspace).
+// solver of the Jonker-Volgenant family: one capped pass of augmenting row reduction, then one
+// Dijkstra-like shortest augmenting path per remaining free row on the reduced costs
+// c_ij - u_i - v_j (all columns at the least distance settled together). Worst case O(n^2 m)
+// time; O(m) workspace besides the input. The row sweeps use AVX2 when the CPU has it (chosen at
+// run time); the scalar path computes the same IEEE values, so results never depend on the machine.
 //
 // The dual potentials returned certify optimality (LP duality of the rectangular problem):
 //   u_i + v_j <= c_ij for every (i, j),   v_j <= 0,   v_j = 0 for every unassigned column,
@@ -38,12 +40,17 @@ struct AssignmentResult {
 };
 
 /// Solves the n x m problem with n <= m. Throws std::invalid_argument when the matrix is empty,
-/// has more rows than columns, or holds a NaN or infinite value (the message names its row and
-/// column, 0-based).
+/// has more rows than columns, or holds a NaN, an infinite value or a value of magnitude above
+/// 1e100 (the message names its row and column, 0-based).
 AssignmentResult solve_assignment(const CostMatrix& cost);
 
 /// Same on a raw row-major array of n_rows * n_cols values.
 AssignmentResult solve_assignment(const double* cost_row_major, int n_rows, int n_cols);
+
+namespace detail {
+/// The same solver on the portable scalar sweeps only (tests check it matches the dispatched one).
+AssignmentResult solve_assignment_scalar(const CostMatrix& cost);
+}  // namespace detail
 
 /// Rounds a cost (m) up to the decimetre and returns it in whole decimetres, as the thesis asks so
 /// that every follower computes the same matrix (4.3.2): ceil(10 c) with a 1e-9 dm tolerance so

@@ -1,0 +1,138 @@
+#!/usr/bin/python3
+"""Compare swarmnav's assignment solver with scipy.optimize.linear_sum_assignment.
+
+Rebuilds the seeded Euclidean instances of bench/assignment_bench.cpp bit for bit (splitmix64,
+points (1000 u, 1000 u) m, rows then columns, cost sqrt(dn*dn + de*de)), times scipy on them and
+runs `assignment_bench --solve N M SEED R` on the same instances in the same run (that times only
+the solve), checks that both optimal costs agree, and prints a Markdown table. With --write-docs
+it replaces the `## Assignment solver` section of docs/PERFORMANCE.md with the table.
+
+Runs with the Debian interpreter (/usr/bin/python3, python3-scipy):
+    scripts/bench_assignment.py --bench build/bin/assignment_bench --write-docs
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import time
+
+import numpy as np
+import scipy
+from scipy.optimize import linear_sum_assignment
+
+SIZES = [(100, 111), (1000, 1011), (2000, 2011)]
+SQUARE = 1000.0  # m
+GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+SECTION = "## Assignment solver"
+
+
+def splitmix64_uniform(seed, count):
+    """count uniforms in [0, 1) from splitmix64 seeded with seed (same stream as the C++ bench)."""
+    with np.errstate(over="ignore"):
+        k = np.arange(1, count + 1, dtype=np.uint64)
+        z = np.uint64(seed) + k * GOLDEN
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        z = z ^ (z >> np.uint64(31))
+    return (z >> np.uint64(11)).astype(np.float64) * 2.0**-53
+
+
+def euclidean_instance(n, m, seed):
+    u = splitmix64_uniform(seed, 2 * (n + m))
+    north = SQUARE * u[0::2]
+    east = SQUARE * u[1::2]
+    dn = north[:n, None] - north[None, n:]
+    de = east[:n, None] - east[None, n:]
+    return np.sqrt(dn * dn + de * de)
+
+
+def time_scipy(c, repeats):
+    times = []
+    cost = None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        rows, cols = linear_sum_assignment(c)
+        t1 = time.perf_counter()
+        times.append(t1 - t0)
+        cost = float(c[rows, cols].sum())
+    times.sort()
+    return cost, times[0], times[len(times) // 2]
+
+
+def time_ours(bench, n, m, seed, repeats):
+    out = subprocess.run([bench, "--solve", str(n), str(m), str(seed), str(repeats)], check=True,
+                         capture_output=True, text=True).stdout
+    return json.loads(out)
+
+
+def replace_section(path, body):
+    text = open(path).read() if os.path.exists(path) else "# Performance\n"
+    block = SECTION + "\n" + body.rstrip("\n") + "\n"
+    pattern = re.compile(r"^" + re.escape(SECTION) + r"\n.*?(?=^## |\Z)", re.S | re.M)
+    if pattern.search(text):
+        text = pattern.sub(lambda _: block + "\n", text, count=1)
+    else:
+        text = text.rstrip("\n") + "\n\n" + block
+    with open(path, "w") as f:
+        f.write(text.rstrip("\n") + "\n")
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    root = os.path.dirname(here)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bench", default=os.path.join(root, "build", "bin", "assignment_bench"),
+                    help="path of the assignment_bench executable")
+    ap.add_argument("--seed", type=int, default=42, help="instance seed (default 42)")
+    ap.add_argument("--repeats", type=int, default=7, help="timed solves per instance; best and median kept")
+    ap.add_argument("--write-docs", action="store_true", help="write the table into docs/PERFORMANCE.md")
+    ap.add_argument("--docs", default=os.path.join(root, "docs", "PERFORMANCE.md"))
+    args = ap.parse_args()
+
+    rows = []
+    for n, m in SIZES:
+        c = euclidean_instance(n, m, args.seed)
+        s_cost, s_best, s_med = time_scipy(c, args.repeats)
+        ours = time_ours(args.bench, n, m, args.seed, args.repeats)
+        rel = abs(ours["cost"] - s_cost) / max(1.0, abs(s_cost))
+        if rel > 1e-9:
+            sys.exit(f"cost mismatch on {n}x{m}: ours {ours['cost']!r} scipy {s_cost!r} (instances differ?)")
+        rows.append((n, m, s_cost, s_best, s_med, ours["best_s"], ours["median_s"]))
+        print(f"{n}x{m}: scipy best {s_best * 1e3:.3f} ms, ours best {ours['best_s'] * 1e3:.3f} ms, "
+              f"ratio {ours['best_s'] / s_best:.3f}", file=sys.stderr)
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    lines = [
+        "",
+        "`scripts/bench_assignment.py` (run " + datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+        + f", {cpu}, {os.cpu_count()} cores shared with other jobs, scipy {scipy.__version__}, numpy {np.__version__}).",
+        f"Seeded Euclidean instances (seed {args.seed}, points uniform in a {SQUARE:.0f} m square, rows = agents,",
+        "columns = slots), identical bit for bit in both solvers; both optimal costs agree to 1e-9.",
+        f"Time of the solve only, best (median) of {args.repeats}; ratio = ours / scipy (best times).",
+        "",
+        "| instance | optimal cost (m) | scipy linear_sum_assignment | swarmnav solve_assignment | ratio |",
+        "| --- | ---: | ---: | ---: | ---: |",
+    ]
+    for n, m, cost, s_best, s_med, o_best, o_med in rows:
+        lines.append(f"| {n} x {m} | {cost:.3f} | {s_best * 1e3:.3f} ms ({s_med * 1e3:.3f}) | "
+                     f"{o_best * 1e3:.3f} ms ({o_med * 1e3:.3f}) | {o_best / s_best:.2f} |")
+    body = "\n".join(lines) + "\n"
+    print(SECTION + "\n" + body)
+    if args.write_docs:
+        replace_section(args.docs, body)
+
+
+if __name__ == "__main__":
+    main()
