@@ -1,0 +1,64 @@
+#pragma once
+// One outdoor agent over any Bus (MemoryBus in one process, DdsBus in its own process): the adapter
+// between the transport and the algorithm. All mission logic is in OutdoorAgent; the node only
+// moves data, so an in-process run and a lockstep DDS run of the same scenario give the same
+// trajectories.
+//
+// Per tick k received from the sim (lockstep):
+//   1. every raw entry taken from the bus goes into the receiver channel (hop delay, loss: channel.hpp);
+//   2. the own state of tick k (from the sim) sets the channel's own position of tick k;
+//   3. entries due at k come out of the channel (sorted by send tick, then sender id);
+//   4. OutdoorAgent::step(own state, entries, t_k);
+//   5. publish the entry (first), the events, then the command for tick k.
+// A tick whose alive list does not contain the agent means it was killed: it never answers again.
+// A tick is handled only once its own state has arrived (buses need not order topics).
+#include "swarmnav/agent/outdoor_agent.hpp"
+#include "swarmnav/transport/bus.hpp"
+#include "swarmnav/transport/channel.hpp"
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace swarmnav::agent {
+
+struct AgentNodeConfig {
+  OutdoorAgentConfig agent{};           ///< the algorithm's configuration
+  transport::ChannelParams channel{};   ///< injected channel model at this receiver
+  std::uint64_t seed = 1;               ///< run seed (channel randomness)
+};
+
+class AgentNode {
+ public:
+  /// Throws std::invalid_argument on a bad configuration (OutdoorAgent, ReceiverChannel).
+  AgentNode(const AgentNodeConfig& config, transport::Bus& bus);
+
+  /// Handles everything received since the last call. Returns the number of ticks stepped.
+  int poll();
+
+  transport::AgentId id() const { return agent_.config().id; }
+  bool alive() const { return alive_; }
+  bool finished() const { return agent_.finished(); }
+  const OutdoorAgent& agent() const { return agent_; }
+  /// The last output of step() (debug: target, events of the last tick).
+  const AgentOutput& last_output() const { return last_; }
+  const transport::ChannelStats& channel_stats() const { return channel_.stats(); }
+
+ private:
+  transport::Bus& bus_;
+  OutdoorAgent agent_;
+  transport::ReceiverChannel channel_;
+  bool alive_ = true;
+  bool have_last_tick_ = false;
+  std::uint64_t last_tick_ = 0;
+  std::deque<transport::Tick> pending_ticks_;
+  std::map<std::uint64_t, transport::AgentState> states_;  // by tick
+  std::vector<transport::Tick> ticks_buf_;
+  std::vector<transport::AgentState> states_buf_;
+  std::vector<transport::SwarmEntry> entries_buf_;
+  AgentOutput last_;
+};
+
+}  // namespace swarmnav::agent

@@ -1,0 +1,169 @@
+#pragma once
+// The outdoor swarming algorithm of one agent (thesis 4.3.1, Figs 4.1-4.4): the leader and follower
+// state machines INIT, FORM, FLOW, LEAD, STOP with every timer of Table 4.3, the formation and
+// assignment of 4.3.2 recomputed every Ts during FORM, APF navigation (4.3.3) and the controllers of
+// chapter 3.
+//
+// step() is the whole algorithm for one sampling period: own state and the swarm-map entries
+// received this period in, control input, entry to broadcast and debug information out. No I/O,
+// no clock, no randomness: the same inputs give the same outputs on every bus.
+//
+// Leader (is_leader):
+//   init  state LEAD, holds its home (position law), waits for a first entry of its swarm; none
+//         after T_led -> aborts (STOP, finished after T_end).
+//   wait  stands still (velocity limiter set to 0, 3.45) until every follower it does not ignore is
+//         FLOW and the catch-up condition ||Delta_W|| < Delta_W,th (4.1-4.2) holds. A follower seen
+//         out of FLOW (in FORM, or in STOP) for more than T_for is ignored (T_for bounds the time a
+//         follower takes to "switch to state FLOW", counted from the first time the leader sees it
+//         in FORM, not from the leader's own start: INIT lasts T_ini and is bounded by T_fol); followers of W still moving with respect to the leader
+//         (their own Delta_i >= Delta_W,th, see below) after T_del are ignored. No follower at all
+//         in the map for T_led -> aborts.
+//   move  position law towards the current waypoint, limiter released; a waypoint is visited when
+//         (4.28) holds; back to `wait` as soon as the condition above fails.
+//   stop  after the last waypoint: state STOP, holds the last waypoint, finished after T_end.
+// Follower:
+//   INIT  holds its home until the map composition has not changed for T_ini and a leader (an
+//         entry with state LEAD) has been seen -> FORM. No leader after T_fol -> STOP.
+//   FORM  every Ts: formation for N = followers in the map + itself + leader (4.8-4.11), slots by
+//         the optimal assignment (4.12) of the followers ordered by id, target = leader position +
+//         own slot at the leader's altitude; APF navigation (4.21-4.27); arrived (4.28) -> FLOW with
+//         that offset fixed.
+//   FLOW  tracker law (3.41) on r_bar = r_leader + offset, v_bar = v_leader, u_bar = u_leader (the
+//         leader's entry).
+//   STOP  APF navigation back home; arrived -> finished, then holds home.
+//   From INIT, FORM or FLOW: no LEAD and at least one STOP in the map, or the recorded leader not
+//   seen as LEAD for T_fol -> STOP.
+//
+// Catch-up per follower (interpretation, docs/FIDELITY.md): (4.1-4.2) define Delta_W for the whole
+// set W; to know WHICH followers to ignore after T_del the leader runs the same filter on each
+// follower alone, Delta_i(k+1) = (Delta_i(k) + eps_i(k+1) - eps_i(k)) / 2 with eps_i = r_i - r_N.
+#include "swarmnav/agent/apf.hpp"
+#include "swarmnav/agent/control.hpp"
+#include "swarmnav/agent/formation.hpp"
+#include "swarmnav/agent/params.hpp"
+#include "swarmnav/agent/swarm_map.hpp"
+#include "swarmnav/transport/messages.hpp"
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace swarmnav::agent {
+
+using transport::TaskState;
+
+/// Who the agent is and what its mission is.
+struct OutdoorAgentConfig {
+  AgentId id = 0;                ///< own id (swarm-map key)
+  std::uint32_t swarm_id = 1;    ///< only entries of this swarm are used (4.3.1)
+  bool is_leader = false;        ///< the user-selected leader (4.3.1)
+  std::vector<Vec3> waypoints_o; ///< m, world NED, leader path (Table 4.2); leader only, non-empty
+  OutdoorParams params{};        ///< Table 4.3 + chapter 3 tuning
+};
+
+/// Something worth logging (state change, waypoint, formation reached, ...).
+struct AgentEvent {
+  std::string kind;    ///< "state", "leader", "formation_reached", "waypoint", "path_done", "slot",
+                       ///< "ignored", "aborted", "home", "finished"
+  std::string detail;  ///< human-readable
+};
+
+/// Output of one step.
+struct AgentOutput {
+  Vec3 u_o = Vec3::Zero();       ///< m/s², world NED control input to apply (3.18), |u_axis| <= u_sat
+  transport::SwarmEntry entry;   ///< swarm-map entry to broadcast this period (4.3.1)
+  TaskState state = TaskState::Init;
+  bool finished = false;         ///< task over: home reached (follower) / T_end elapsed (leader)
+  bool has_target = false;       ///< debug: target_o is meaningful
+  Vec3 target_o = Vec3::Zero();  ///< m, world NED: formation slot, APF target, waypoint or home
+  std::vector<AgentEvent> events;
+};
+
+class OutdoorAgent {
+ public:
+  /// Validates the configuration (throws std::invalid_argument naming the field and value) and
+  /// synthesizes the controller gains (3.28, 3.36-3.40).
+  explicit OutdoorAgent(const OutdoorAgentConfig& config);
+
+  /// One sampling period. own: estimated own state (own.tick is the period counter, broadcast as
+  /// entry.seq); received: entries delivered this period (any order); t: s, current time (clock of
+  /// the entries' stamps). Never throws.
+  AgentOutput step(const transport::AgentState& own, const std::vector<transport::SwarmEntry>& received, double t);
+
+  TaskState state() const { return state_; }
+  bool finished() const { return finished_; }
+  const SwarmMap& map() const { return map_; }
+  const OutdoorAgentConfig& config() const { return cfg_; }
+  /// Follower: the offset (north, east relative to the leader) fixed when entering FLOW.
+  std::optional<Vec2> flow_offset() const { return flow_offset_; }
+  /// Leader: followers ignored so far (4.3.1, T_del / T_for).
+  const std::set<AgentId>& ignored() const { return ignored_; }
+
+ private:
+  enum class Phase { Init, Wait, Move, Form, Flow, Stop, Done };
+  enum class Law { None, Position, ApfVelocity, Tracker };
+
+  void step_leader(const transport::AgentState& own, double t, AgentOutput& out);
+  void step_follower(const transport::AgentState& own, double t, AgentOutput& out);
+  void set_state(TaskState s, AgentOutput& out);
+
+  Vec3 law_position(const transport::AgentState& own, const Vec3& r_ref, double v_lim);
+  Vec3 law_apf(const transport::AgentState& own, const Vec3& target, AgentOutput& out, bool& arrived);
+  Vec3 law_tracker(const transport::AgentState& own, const Vec3& r_ref, const Vec3& v_ref, const Vec3& u_ref);
+  void switch_law(Law law, const transport::AgentState& own);
+
+  /// Follower FORM: target from the formation and the assignment of the current map.
+  std::optional<Vec3> formation_target(const transport::AgentState& own);
+  std::vector<Neighbour> neighbours() const;
+
+  OutdoorAgentConfig cfg_;
+  ApfParams apf_;
+  ControlGains gains_;
+  std::array<PositionController, 3> pos_;
+  std::array<VelocityController, 2> vel_;
+  std::array<TrackerController, 3> trk_;
+  Law law_ = Law::None;
+
+  SwarmMap map_;
+  bool started_ = false;
+  double t_start_ = 0.0;
+  Vec3 home_o_ = Vec3::Zero();
+  TaskState state_ = TaskState::Init;
+  Phase phase_ = Phase::Init;
+  bool finished_ = false;
+  double t_phase_ = 0.0;  ///< time the current phase started
+
+  // Follower.
+  std::optional<AgentId> leader_id_;
+  double t_leader_seen_ = 0.0;
+  double t_composition_ = 0.0;  ///< last time an agent was added to or removed from the map
+  std::optional<Vec2> flow_offset_;
+  std::optional<Vec3> last_target_;
+  transport::SwarmEntry last_leader_entry_;
+  bool have_leader_entry_ = false;
+  int formation_n_ = 0;
+  Formation formation_{};
+
+  // Leader.
+  std::size_t waypoint_ = 0;
+  std::set<AgentId> ignored_;
+  bool formation_reached_ = false;
+  double t_followers_seen_ = 0.0;
+  std::map<AgentId, double> not_flow_since_;  ///< T_for timers: since when each follower is out of FLOW
+  double t_in_place_ = 0.0;   ///< last time ||Delta_W|| < Delta_W,th
+  bool have_eps_ = false;
+  Vec3 eps_w_ = Vec3::Zero();    ///< (4.2) at the previous period
+  Vec3 delta_w_ = Vec3::Zero();  ///< (4.1)
+  struct FollowerFilter {
+    Vec3 eps = Vec3::Zero();
+    Vec3 delta = Vec3::Zero();
+  };
+  std::map<AgentId, FollowerFilter> per_follower_;
+  Vec3 hold_o_ = Vec3::Zero();  ///< leader: position reference while stopped at the end
+};
+
+}  // namespace swarmnav::agent

@@ -1,0 +1,474 @@
+#include "swarmnav/agent/outdoor_agent.hpp"
+
+#include "swarmnav/agent/assignment.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace swarmnav::agent {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void require(bool ok, const char* field, double value, const char* what) {
+  if (!ok) {
+    std::ostringstream os;
+    os << "OutdoorAgent: " << field << " " << what << " (got " << value << ")";
+    throw std::invalid_argument(os.str());
+  }
+}
+
+void validate_params(const OutdoorParams& p) {
+  auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+  require(pos(p.Ts), "Ts", p.Ts, "must be finite and > 0");
+  require(pos(p.d_q), "d_q", p.d_q, "must be finite and > 0");
+  require(pos(p.d_c) && p.d_c > p.d_q, "d_c", p.d_c, "must be finite and > d_q");
+  require(pos(p.d_r) && p.d_r > p.d_c, "d_r", p.d_r, "must be finite and > d_c");
+  require(std::isfinite(p.alpha_deg) && std::abs(p.alpha_deg) <= 180.0, "alpha_deg", p.alpha_deg,
+          "must be in [-180, 180]");
+  require(pos(p.u_sat), "u_sat", p.u_sat, "must be finite and > 0");
+  require(pos(p.v_sat), "v_sat", p.v_sat, "must be finite and > 0");
+  require(pos(p.eps_r), "eps_r", p.eps_r, "must be finite and > 0");
+  require(pos(p.delta_w_th), "delta_w_th", p.delta_w_th, "must be finite and > 0");
+  require(pos(p.T_msg), "T_msg", p.T_msg, "must be finite and > 0");
+  require(pos(p.T_ini), "T_ini", p.T_ini, "must be finite and > 0");
+  require(pos(p.T_fol), "T_fol", p.T_fol, "must be finite and > 0");
+  require(pos(p.T_led), "T_led", p.T_led, "must be finite and > 0");
+  require(pos(p.T_del), "T_del", p.T_del, "must be finite and > 0");
+  require(pos(p.T_for), "T_for", p.T_for, "must be finite and > 0");
+  require(pos(p.T_end), "T_end", p.T_end, "must be finite and > 0");
+}
+
+const OutdoorAgentConfig& validated(const OutdoorAgentConfig& c) {
+  validate_params(c.params);
+  if (c.is_leader) {
+    if (c.waypoints_o.empty()) throw std::invalid_argument("OutdoorAgent: waypoints_o must not be empty for the leader");
+    for (std::size_t i = 0; i < c.waypoints_o.size(); ++i)
+      if (!c.waypoints_o[i].allFinite())
+        throw std::invalid_argument("OutdoorAgent: waypoints_o[" + std::to_string(i) + "] is not finite");
+  }
+  return c;
+}
+
+}  // namespace
+
+OutdoorAgent::OutdoorAgent(const OutdoorAgentConfig& config)
+    : cfg_(validated(config)),
+      apf_{config.params.d_c, config.params.v_sat, config.params.eps_r},
+      gains_(synthesize_gains(config.params.control, config.params.Ts)),
+      pos_{PositionController(gains_.position, gains_.limiter), PositionController(gains_.position, gains_.limiter),
+           PositionController(gains_.position, gains_.limiter)},
+      vel_{VelocityController(gains_.velocity), VelocityController(gains_.velocity)},
+      trk_{TrackerController(gains_.tracker, gains_.limiter), TrackerController(gains_.tracker, gains_.limiter),
+           TrackerController(gains_.tracker, gains_.limiter)},
+      map_(config.params.T_msg) {
+  state_ = cfg_.is_leader ? TaskState::Lead : TaskState::Init;
+}
+
+void OutdoorAgent::set_state(TaskState s, AgentOutput& out) {
+  if (s == state_) return;
+  state_ = s;
+  out.events.push_back({"state", transport::to_string(s)});
+}
+
+namespace {
+// Bumpless start of a law: the integrator is set to its equilibrium for the current state, i.e. the
+// value for which u_inf = 0 with the reference equal to the current state. The thesis' laws feed back
+// r (3.29) and v (3.23), not the error, so with x_I = 0 an agent at rest at r != 0 would get
+// u_inf = (K_F - K_P) r. Equivalently: the law runs in coordinates whose origin is where the agent
+// was when the law started, as in the step responses of 3.2.3-3.2.4 (which start at rest from 0).
+double position_equilibrium(const PositionGains& g, double r) { return g.K_I != 0.0 ? (g.K_F - g.K_P) * r / g.K_I : 0.0; }
+double velocity_equilibrium(const VelocityGains& g, double v) { return g.K_I != 0.0 ? (g.K_F - g.K_P) * v / g.K_I : 0.0; }
+}  // namespace
+
+void OutdoorAgent::switch_law(Law law, const transport::AgentState& own) {
+  if (law == law_) return;
+  // A new law starts from its equilibrium integrator (bumpless), except the vertical position law,
+  // which is the same law in APF velocity mode and in 3D position mode (only its reference changes
+  // at 4.27) and keeps its integrator.
+  const bool keep_z = (law_ == Law::ApfVelocity && law == Law::Position) ||
+                      (law_ == Law::Position && law == Law::ApfVelocity);
+  const bool finite = own.r_o.allFinite() && own.v_o.allFinite();
+  auto reset_pos = [&](int a) { pos_[a].reset(finite ? position_equilibrium(gains_.position, own.r_o[a]) : 0.0); };
+  switch (law) {
+    case Law::Position:
+      reset_pos(0);
+      reset_pos(1);
+      if (!keep_z) reset_pos(2);
+      break;
+    case Law::ApfVelocity:
+      for (int a = 0; a < 2; ++a) vel_[a].reset(finite ? velocity_equilibrium(gains_.velocity, own.v_o[a]) : 0.0);
+      if (!keep_z) reset_pos(2);
+      break;
+    case Law::Tracker:
+      for (auto& c : trk_) c.reset();  // equilibrium of (3.41) at zero error is x_I = 0
+      break;
+    case Law::None:
+      break;
+  }
+  law_ = law;
+}
+
+Vec3 OutdoorAgent::law_position(const transport::AgentState& own, const Vec3& r_ref, double v_lim) {
+  switch_law(Law::Position, own);
+  Vec3 u;
+  for (int a = 0; a < 3; ++a) u[a] = pos_[a].step(own.r_o[a], own.v_o[a], r_ref[a], cfg_.params.u_sat, v_lim);
+  return u;
+}
+
+Vec3 OutdoorAgent::law_apf(const transport::AgentState& own, const Vec3& target, AgentOutput& out, bool& arrived) {
+  const ApfReference ref = apf_step(cfg_.id, own.r_o, target, neighbours(), apf_);
+  arrived = ref.arrived;
+  out.has_target = true;
+  out.target_o = target;
+  if (ref.mode == ApfReference::Mode::Position) return law_position(own, ref.r_bar_o, kUnbounded);  // (4.27)
+  switch_law(Law::ApfVelocity, own);
+  // Horizontal: velocity law (3.23) on the APF reference; vertical: position law on the flight level.
+  Vec3 u;
+  u.x() = vel_[0].step(own.v_o.x(), ref.v_bar_o.x(), cfg_.params.u_sat);
+  u.y() = vel_[1].step(own.v_o.y(), ref.v_bar_o.y(), cfg_.params.u_sat);
+  u.z() = pos_[2].step(own.r_o.z(), own.v_o.z(), ref.r_bar_o.z(), cfg_.params.u_sat, kUnbounded);
+  return u;
+}
+
+Vec3 OutdoorAgent::law_tracker(const transport::AgentState& own, const Vec3& r_ref, const Vec3& v_ref,
+                               const Vec3& u_ref) {
+  switch_law(Law::Tracker, own);
+  Vec3 u;
+  for (int a = 0; a < 3; ++a)
+    u[a] = trk_[a].step(own.r_o[a], own.v_o[a], r_ref[a], v_ref[a], u_ref[a], cfg_.params.u_sat, kUnbounded);
+  return u;
+}
+
+std::vector<Neighbour> OutdoorAgent::neighbours() const {
+  std::vector<Neighbour> n;
+  n.reserve(map_.size());
+  for (const auto& [id, e] : map_.entries())
+    if (id != cfg_.id) n.push_back({id, e.r_o});
+  return n;
+}
+
+AgentOutput OutdoorAgent::step(const transport::AgentState& own, const std::vector<transport::SwarmEntry>& received,
+                               double t) {
+  AgentOutput out;
+  if (!started_) {
+    started_ = true;
+    t_start_ = t;
+    t_phase_ = t;
+    t_composition_ = t;
+    t_followers_seen_ = t;
+    home_o_ = own.r_o;  // 4.3.1: records and maintains its initial position
+    hold_o_ = own.r_o;
+  }
+  // Swarm map (4.3.1): newest entry per id, then expiry after T_msg.
+  bool composition_changed = false;
+  for (const auto& e : received)
+    if (e.agent_id != cfg_.id && map_.update(e)) composition_changed = true;
+  if (map_.expire(t) > 0) composition_changed = true;
+  if (composition_changed) t_composition_ = t;
+
+  if (cfg_.is_leader) step_leader(own, t, out);
+  else step_follower(own, t, out);
+
+  if (!out.u_o.allFinite()) out.u_o = Vec3::Zero();
+  out.state = state_;
+  out.finished = finished_;
+  auto& e = out.entry;
+  e.agent_id = cfg_.id;
+  e.swarm_id = cfg_.swarm_id;
+  e.stamp = t;
+  e.seq = own.tick;
+  e.state = state_;
+  e.r_o = own.r_o;
+  e.v_o = own.v_o;
+  e.u_o = out.u_o;
+  e.rank = -1;
+  return out;
+}
+
+void OutdoorAgent::step_leader(const transport::AgentState& own, double t, AgentOutput& out) {
+  const OutdoorParams& p = cfg_.params;
+  // Followers the leader still waits for: same swarm, not ignored (4.3.1).
+  std::vector<const transport::SwarmEntry*> followers;
+  for (const auto& [id, e] : map_.entries())
+    if (id != cfg_.id && e.swarm_id == cfg_.swarm_id && !ignored_.count(id)) followers.push_back(&e);
+  if (!followers.empty()) t_followers_seen_ = t;
+
+  auto abort = [&](const std::string& why) {
+    out.events.push_back({"aborted", why});
+    set_state(TaskState::Stop, out);
+    phase_ = Phase::Stop;
+    t_phase_ = t;
+    hold_o_ = own.r_o;
+  };
+
+  if (phase_ == Phase::Init) {
+    if (!followers.empty()) {
+      phase_ = Phase::Wait;  // initialized: stands still until the followers are in place
+      t_phase_ = t;
+      t_in_place_ = t;
+    } else if (t - t_start_ > p.T_led) {
+      abort("no other agent of the swarm after T_led");
+    }
+  } else if ((phase_ == Phase::Wait || phase_ == Phase::Move) && t - t_followers_seen_ > p.T_led) {
+    abort("no follower in the swarm map for T_led");
+  }
+
+  if (phase_ == Phase::Wait || phase_ == Phase::Move) {
+    // W: followers with state FLOW (4.2); eps_W = barycentre of W - r_N; Delta_W by (4.1).
+    Vec3 sum = Vec3::Zero();
+    int n_flow = 0;
+    bool all_flow = !followers.empty();
+    std::map<AgentId, FollowerFilter> filters;
+    for (const auto* e : followers) {
+      if (e->state != TaskState::Flow) {
+        all_flow = false;
+        continue;
+      }
+      sum += e->r_o;
+      ++n_flow;
+      const Vec3 eps_i = e->r_o - own.r_o;
+      auto it = per_follower_.find(e->agent_id);
+      FollowerFilter f;
+      f.eps = eps_i;
+      f.delta = it == per_follower_.end() ? Vec3::Zero() : Vec3(0.5 * (it->second.delta + eps_i - it->second.eps));
+      filters.emplace(e->agent_id, f);
+    }
+    per_follower_.swap(filters);
+    if (n_flow > 0) {
+      const Vec3 eps = sum / n_flow - own.r_o;  // (4.2)
+      if (have_eps_) delta_w_ = 0.5 * (delta_w_ + eps - eps_w_);  // (4.1)
+      eps_w_ = eps;
+      have_eps_ = true;
+    } else {
+      have_eps_ = false;  // no barycentre: nothing to integrate
+      delta_w_ = Vec3::Zero();
+    }
+    const bool in_place = delta_w_.norm() < p.delta_w_th;
+    // Per-follower formation timer: starts when the follower is seen out of FLOW after INIT.
+    for (const auto* e : followers) {
+      if (e->state == TaskState::Flow || e->state == TaskState::Init) not_flow_since_.erase(e->agent_id);
+      else not_flow_since_.emplace(e->agent_id, t);
+    }
+    if (in_place) t_in_place_ = t;
+
+    if (all_flow && in_place) {
+      if (!formation_reached_) {
+        formation_reached_ = true;
+        out.events.push_back({"formation_reached", std::to_string(followers.size()) + " followers in FLOW"});
+      }
+      phase_ = Phase::Move;
+    } else {
+      phase_ = Phase::Wait;
+      // T_for: a follower that has been out of FLOW (FORM, or STOP after having left INIT) for more
+      // than T_for is ignored for the rest of the mission.
+      for (const auto* e : followers)
+        if (e->state != TaskState::Flow && e->state != TaskState::Init && not_flow_since_.count(e->agent_id) &&
+            t - not_flow_since_[e->agent_id] > p.T_for) {
+          ignored_.insert(e->agent_id);
+          out.events.push_back({"ignored", std::to_string(e->agent_id) + " not FLOW after T_for"});
+        }
+      // T_del: followers of W that keep moving with respect to the leader are ignored.
+      if (!in_place && t - t_in_place_ > p.T_del) {
+        for (const auto& [id, f] : per_follower_)
+          if (f.delta.norm() >= p.delta_w_th) {
+            ignored_.insert(id);
+            out.events.push_back({"ignored", std::to_string(id) + " not caught up after T_del"});
+          }
+        t_in_place_ = t;
+      }
+    }
+  }
+
+  switch (phase_) {
+    case Phase::Init:
+      out.u_o = law_position(own, home_o_, kUnbounded);
+      out.has_target = true;
+      out.target_o = home_o_;
+      break;
+    case Phase::Wait: {
+      // Stop and wait: velocity limiter set to zero (3.45), reference kept on the current waypoint.
+      const Vec3 ref = formation_reached_ ? cfg_.waypoints_o[waypoint_] : home_o_;
+      out.u_o = law_position(own, ref, 0.0);
+      out.has_target = true;
+      out.target_o = ref;
+      break;
+    }
+    case Phase::Move: {
+      const Vec3& wp = cfg_.waypoints_o[waypoint_];
+      if (arrived(wp, own.r_o, p.eps_r)) {  // (4.28) for the leader's waypoints
+        out.events.push_back({"waypoint", std::to_string(waypoint_ + 1) + "/" + std::to_string(cfg_.waypoints_o.size())});
+        ++waypoint_;
+        if (waypoint_ == cfg_.waypoints_o.size()) {
+          waypoint_ = cfg_.waypoints_o.size() - 1;
+          out.events.push_back({"path_done", "every waypoint visited"});
+          set_state(TaskState::Stop, out);  // stop sequence (Fig 4.3)
+          phase_ = Phase::Stop;
+          t_phase_ = t;
+          hold_o_ = wp;
+          out.u_o = law_position(own, hold_o_, kUnbounded);
+          out.has_target = true;
+          out.target_o = hold_o_;
+          break;
+        }
+      }
+      const Vec3& ref = cfg_.waypoints_o[waypoint_];
+      out.u_o = law_position(own, ref, kUnbounded);
+      out.has_target = true;
+      out.target_o = ref;
+      break;
+    }
+    case Phase::Stop:
+    case Phase::Done:
+      if (phase_ == Phase::Stop && t - t_phase_ >= p.T_end) {  // waits T_end, then hands over
+        phase_ = Phase::Done;
+        finished_ = true;
+        out.events.push_back({"finished", "leader task completed"});
+      }
+      out.u_o = law_position(own, hold_o_, kUnbounded);
+      out.has_target = true;
+      out.target_o = hold_o_;
+      break;
+    default:
+      break;
+  }
+}
+
+std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& own) {
+  const transport::SwarmEntry* leader = leader_id_ ? map_.find(*leader_id_) : nullptr;
+  if (!leader) return std::nullopt;
+  // Followers ordered by id (4.3.2), the agent itself at its own estimated position.
+  std::vector<Eigen::Vector2d> r_followers;
+  r_followers.reserve(map_.size() + 1);
+  int self_row = -1;
+  bool self_done = false;
+  auto add_self = [&] {
+    self_row = static_cast<int>(r_followers.size());
+    r_followers.push_back(own.r_o.head<2>());
+    self_done = true;
+  };
+  for (const auto& [id, e] : map_.entries()) {
+    if (id == *leader_id_ || e.swarm_id != cfg_.swarm_id) continue;
+    if (e.state == TaskState::Stop || e.state == TaskState::Lead) continue;
+    if (!self_done && id > cfg_.id) add_self();
+    r_followers.push_back(e.r_o.head<2>());
+  }
+  if (!self_done) add_self();
+  const int n = static_cast<int>(r_followers.size()) + 1;
+  if (n != formation_n_) {
+    try {
+      formation_ = make_formation(n, cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
+      formation_n_ = n;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  const std::vector<int> slots = assign_slots(r_followers, leader->r_o.head<2>(), formation_, cfg_.params.d_r);
+  const int slot = slots.at(static_cast<std::size_t>(self_row));
+  if (slot < 0) return std::nullopt;
+  const Eigen::Vector2d& off = formation_.offsets[static_cast<std::size_t>(slot)].r_o;
+  // Formation in the horizontal plane at the leader's altitude (4.3.2, 4.3.3: same t_z for all).
+  return Vec3(leader->r_o.x() + off.x(), leader->r_o.y() + off.y(), leader->r_o.z());
+}
+
+void OutdoorAgent::step_follower(const transport::AgentState& own, double t, AgentOutput& out) {
+  const OutdoorParams& p = cfg_.params;
+  bool any_lead = false, any_stop = false;
+  const transport::SwarmEntry* first_lead = nullptr;
+  for (const auto& [id, e] : map_.entries()) {
+    if (e.swarm_id != cfg_.swarm_id) continue;
+    if (e.state == TaskState::Lead) {
+      any_lead = true;
+      if (!first_lead) first_lead = &e;
+    }
+    if (e.state == TaskState::Stop) any_stop = true;
+  }
+  if (!leader_id_ && first_lead) {
+    leader_id_ = first_lead->agent_id;  // records the agent id of the leader (4.3.1)
+    t_leader_seen_ = t;
+    out.events.push_back({"leader", std::to_string(*leader_id_)});
+  }
+  const transport::SwarmEntry* leader = leader_id_ ? map_.find(*leader_id_) : nullptr;
+  if (leader && leader->state == TaskState::Lead) {
+    t_leader_seen_ = t;
+    last_leader_entry_ = *leader;
+    have_leader_entry_ = true;
+  }
+
+  auto start_stop = [&](const std::string& why) {
+    out.events.push_back({"stop", why});
+    set_state(TaskState::Stop, out);
+    phase_ = Phase::Stop;
+    t_phase_ = t;
+  };
+  if (phase_ == Phase::Init || phase_ == Phase::Form || phase_ == Phase::Flow) {
+    if (!any_lead && any_stop) start_stop("no LEAD and a STOP in the swarm map");
+    else if (!leader_id_ && t - t_start_ > p.T_fol) start_stop("no leader after T_fol");
+    else if (leader_id_ && t - t_leader_seen_ > p.T_fol) start_stop("leader lost for T_fol");
+  }
+  if (phase_ == Phase::Init && leader_id_ && t - t_composition_ >= p.T_ini) {
+    set_state(TaskState::Form, out);  // swarm stable for T_ini and a leader known
+    phase_ = Phase::Form;
+    t_phase_ = t;
+  }
+
+  switch (phase_) {
+    case Phase::Init:
+      out.u_o = law_position(own, home_o_, kUnbounded);
+      out.has_target = true;
+      out.target_o = home_o_;
+      break;
+    case Phase::Form: {
+      const std::optional<Vec3> target = formation_target(own);
+      if (target) last_target_ = target;
+      if (!last_target_) {  // no leader entry yet: hold position
+        out.u_o = law_position(own, home_o_, kUnbounded);
+        break;
+      }
+      bool arrived_on_target = false;
+      out.u_o = law_apf(own, *last_target_, out, arrived_on_target);
+      if (arrived_on_target && have_leader_entry_) {
+        // (4.28): in place. The offset is fixed for the rest of the flight (4.3.1).
+        flow_offset_ = Vec2(last_target_->x() - last_leader_entry_.r_o.x(), last_target_->y() - last_leader_entry_.r_o.y());
+        std::ostringstream os;
+        os << "offset " << flow_offset_->x() << " " << flow_offset_->y();
+        out.events.push_back({"slot", os.str()});
+        set_state(TaskState::Flow, out);
+        phase_ = Phase::Flow;
+        t_phase_ = t;
+      }
+      break;
+    }
+    case Phase::Flow: {
+      // Tracker (3.41) on the leader's entry: r_bar = r_N + offset, v_bar = v_N, u_bar = u_N.
+      const transport::SwarmEntry& L = last_leader_entry_;
+      const Vec3 r_ref(L.r_o.x() + flow_offset_->x(), L.r_o.y() + flow_offset_->y(), L.r_o.z());
+      const bool fresh = leader && leader->state == TaskState::Lead;
+      out.u_o = fresh ? law_tracker(own, r_ref, L.v_o, L.u_o) : law_tracker(own, r_ref, Vec3::Zero(), Vec3::Zero());
+      out.has_target = true;
+      out.target_o = r_ref;
+      break;
+    }
+    case Phase::Stop: {
+      bool home = false;
+      out.u_o = law_apf(own, home_o_, out, home);  // APF navigation back home (Fig 4.1)
+      if (home) {
+        phase_ = Phase::Done;
+        finished_ = true;
+        out.events.push_back({"home", "follower task completed"});
+      }
+      break;
+    }
+    case Phase::Done:
+      out.u_o = law_position(own, home_o_, kUnbounded);
+      out.has_target = true;
+      out.target_o = home_o_;
+      break;
+    default:
+      break;
+  }
+}
+
+}  // namespace swarmnav::agent

@@ -1,0 +1,108 @@
+#pragma once
+// The outdoor world over any Bus (MemoryBus in one process, DdsBus in the swarmnav-sim process):
+// owns World3D, is the lockstep clock, applies the scenario's faults, records the run folder and
+// the metrics.
+//
+// Lockstep protocol, tick k (t = k Ts):
+//   start()/advance: publish every live agent's own state of tick k, then Tick{k, t, alive}.
+//   poll(): takes commands and events; once every live agent has answered tick k: writes the rows of
+//           tick k (state at k, command applied at k, reported task state), updates the metrics,
+//           checks the end (every live agent finished, or t >= duration), else integrates to k+1
+//           (3.21-3.22), applies the faults due at t_{k+1} and publishes tick k+1.
+// A fault "kill" removes the agent from the alive list from that tick on (its node stops answering;
+// the DDS launcher also kills its process); the world then lets it hover or land (on_failure).
+// fail_agent() does the same for an agent that stopped answering (DDS lockstep timeout).
+#include "swarmnav/agent/agent_node.hpp"
+#include "swarmnav/agent/params.hpp"
+#include "swarmnav/sim/outdoor_metrics.hpp"
+#include "swarmnav/sim/run_writer.hpp"
+#include "swarmnav/sim/world3d.hpp"
+#include "swarmnav/transport/bus.hpp"
+#include "swarmnav/transport/channel_params.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace swarmnav::sim {
+
+struct FaultConfig {
+  double t = 0.0;     ///< s, sim time
+  AgentId agent = 0;
+  std::string kind = "kill";
+};
+
+/// Everything an outdoor run needs, independent of the scenario file format (tools/ builds it from
+/// a scenario::Scenario: swarmnav::tools::mission_config()).
+struct MissionConfig {
+  std::string name = "outdoor";
+  std::string scenario_yaml;          ///< written as scenario.yaml (the scenario as run)
+  std::string clock = "lockstep";     ///< for meta.json
+  std::uint64_t seed = 1;             ///< run seed (channel model)
+  double duration = 600.0;            ///< s, time limit, > 0
+  std::uint32_t swarm_id = 1;
+  std::vector<AgentId> ids;           ///< in id order
+  std::vector<Vec3> homes_o;          ///< m, world NED, same order as ids
+  AgentId leader = 1;
+  std::vector<Vec3> waypoints_o;      ///< m, world NED
+  agent::OutdoorParams outdoor{};
+  transport::ChannelParams channel{};
+  std::vector<FaultConfig> faults;    ///< sorted by t
+  DeadBehaviour on_failure = DeadBehaviour::Hover;
+};
+
+/// The configuration of the node of agent `id` (throws std::invalid_argument if id is unknown).
+agent::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id);
+
+class SimNode {
+ public:
+  /// out_dir empty: no run folder. Throws std::invalid_argument on a bad mission, std::runtime_error
+  /// if the run folder cannot be written.
+  SimNode(const MissionConfig& m, transport::Bus& bus, const std::string& out_dir = "");
+
+  void start();   ///< publishes tick 0 (call once)
+  bool poll();    ///< true when a tick was completed by this call
+  bool done() const { return done_; }
+  /// Declares a live agent failed (stopped answering): removed from the alive list at once.
+  void fail_agent(AgentId id, const std::string& reason);
+  /// Agents that have not answered the current tick yet.
+  std::vector<AgentId> waiting_for() const;
+  /// Writes summary.json (if a run folder) and returns it; wall_time in s (0 if unknown).
+  nlohmann::json finish(double wall_time);
+
+  std::uint64_t tick() const { return k_; }
+  double t() const { return double(k_) * m_.outdoor.Ts; }
+  bool timed_out() const { return timed_out_; }
+  std::size_t alive_count() const;
+  const World3D& world() const { return world_; }
+  const OutdoorMetrics& metrics() const { return metrics_; }
+  const MissionConfig& mission() const { return m_; }
+
+ private:
+  void publish_tick();
+  void apply_faults();
+  void complete_tick();
+  void record_event(const transport::RunEvent& e);
+
+  MissionConfig m_;
+  transport::Bus& bus_;
+  World3D world_;
+  OutdoorMetrics metrics_;
+  std::unique_ptr<RunWriter> writer_;
+  std::uint64_t k_ = 0;
+  bool started_ = false;
+  bool done_ = false;
+  bool timed_out_ = false;
+  std::size_t next_fault_ = 0;
+  std::map<AgentId, transport::Command> answers_;     // commands of tick k_
+  std::vector<TaskState> state_;                      // last reported, per body
+  std::vector<bool> finished_;                        // last reported, per body
+  std::vector<transport::RunEvent> pending_events_;   // of the current tick, written sorted
+  std::vector<transport::Command> cmd_buf_;
+  std::vector<transport::RunEvent> ev_buf_;
+};
+
+}  // namespace swarmnav::sim

@@ -1,0 +1,59 @@
+#pragma once
+// The outdoor world: one 3D double integrator per agent (3.17-3.18), discretized exactly with a
+// zero-order hold at Ts (3.21-3.22) on each axis, with the command clamped per axis to |u| <= u_max
+// (3.26: the attitude controller cannot give more). Agents the sim declared dead no longer take
+// commands: they hover in place (velocity zero) or land (straight down at land_speed until the
+// ground d = ground_d).
+#include "swarmnav/transport/messages.hpp"
+
+#include <vector>
+
+namespace swarmnav::sim {
+
+using transport::AgentId;
+using transport::Vec3;
+
+struct World3DParams {
+  double Ts = 0.1;          ///< s, integration period, > 0 (Table 4.3)
+  double u_max = 2.0;       ///< m/s², per-axis clamp of the applied command, > 0 (Table 4.3 u_sat)
+  double land_speed = 0.5;  ///< m/s, descent speed of a dead agent with policy "land", > 0 (choice)
+  double ground_d = 0.0;    ///< m, NED down coordinate of the ground (choice: the local frame's origin level)
+};
+
+enum class DeadBehaviour { Hover, Land };
+
+struct Body {
+  AgentId id = 0;
+  Vec3 r_o = Vec3::Zero();  ///< m, world NED
+  Vec3 v_o = Vec3::Zero();  ///< m/s
+  Vec3 u_o = Vec3::Zero();  ///< m/s², command applied during the last step
+  bool alive = true;
+  bool landed = false;      ///< dead, policy land, on the ground
+};
+
+class World3D {
+ public:
+  /// ids and homes in the same order (agents at rest at their homes). Throws std::invalid_argument
+  /// on size mismatch, duplicate ids, non-finite homes or bad params.
+  World3D(const std::vector<AgentId>& ids, const std::vector<Vec3>& homes_o, const World3DParams& p,
+          DeadBehaviour dead = DeadBehaviour::Hover);
+
+  /// Integrates one period. u_o[i] is the command of body i (ignored for dead bodies); non-finite
+  /// commands count as zero.
+  void step(const std::vector<Vec3>& u_o);
+  /// Marks body i dead (it stops taking commands).
+  void kill(std::size_t i);
+
+  const std::vector<Body>& bodies() const { return bodies_; }
+  std::size_t size() const { return bodies_.size(); }
+  /// Index of the body with this id, or size() if none.
+  std::size_t index_of(AgentId id) const;
+  const World3DParams& params() const { return p_; }
+
+ private:
+  World3DParams p_;
+  DeadBehaviour dead_;
+  std::vector<Body> bodies_;
+};
+
+}  // namespace swarmnav::sim

@@ -1,0 +1,39 @@
+#include "swarmnav/sim/inproc_runner.hpp"
+
+#include "swarmnav/agent/agent_node.hpp"
+#include "swarmnav/transport/memory_bus.hpp"
+
+#include <chrono>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+namespace swarmnav::sim {
+
+RunResult run_inproc(const MissionConfig& m, const std::string& out_dir, const std::function<void(const Progress&)>& progress) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  transport::MemoryHub hub;
+  transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
+  std::vector<std::unique_ptr<transport::MemoryBus>> buses;
+  std::vector<std::unique_ptr<agent::AgentNode>> agents;
+  for (AgentId id : m.ids) {
+    buses.push_back(std::make_unique<transport::MemoryBus>(hub, transport::BusRole::agent(id)));
+    agents.push_back(std::make_unique<agent::AgentNode>(agent_node_config(m, id), *buses.back()));
+  }
+  SimNode sim(m, sim_bus, out_dir);
+  const auto ticks_per_report = static_cast<std::uint64_t>(1.0 / m.outdoor.Ts + 0.5);
+  sim.start();
+  while (!sim.done()) {
+    for (auto& a : agents) a->poll();  // phase 1: every agent on the states of tick k
+    if (!sim.poll())                    // phase 2: the sim integrates
+      throw std::logic_error("in-process run stalled at tick " + std::to_string(sim.tick()));
+    if (progress && ticks_per_report > 0 && sim.tick() % ticks_per_report == 0)
+      progress({sim.t(), sim.metrics().phase(), sim.alive_count(), m.ids.size()});
+  }
+  RunResult r;
+  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.summary = sim.finish(r.wall_time);
+  return r;
+}
+
+}  // namespace swarmnav::sim

@@ -1,0 +1,194 @@
+#include "swarmnav/sim/outdoor_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace swarmnav::sim {
+
+const char* to_string(MissionPhase p) {
+  switch (p) {
+    case MissionPhase::Init: return "init";
+    case MissionPhase::Form: return "form";
+    case MissionPhase::Flow: return "flow";
+    case MissionPhase::Stop: return "stop";
+  }
+  return "?";
+}
+
+OutdoorMetrics::OutdoorMetrics(const OutdoorMetricsConfig& c)
+    : c_(c), formation_(agent::make_formation(std::max<int>(2, static_cast<int>(c.ids.size())), c.d_r, c.alpha_rad)) {
+  auto it = std::find(c_.ids.begin(), c_.ids.end(), c_.leader);
+  if (it == c_.ids.end()) throw std::invalid_argument("OutdoorMetrics: leader " + std::to_string(c_.leader) + " not among the agents");
+  leader_index_ = static_cast<std::size_t>(it - c_.ids.begin());
+  slot_.assign(c_.ids.size(), std::nullopt);
+  min_dist_.fill(std::numeric_limits<double>::infinity());
+}
+
+double OutdoorMetrics::min_distance() const { return *std::min_element(min_dist_.begin(), min_dist_.end()); }
+
+void OutdoorMetrics::on_tick(std::uint64_t k, double t, const std::vector<AgentSample>& s) {
+  const std::size_t n = c_.ids.size();
+  if (s.size() != n) return;
+  ++ticks_;
+  t_last_ = t;
+  const AgentSample& L = s[leader_index_];
+
+  // Phase transitions from the reported task states.
+  bool any_left_init = false, all_flow = true, any_follower = false, any_follower_stop = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == leader_index_ || !s[i].alive) continue;
+    any_follower = true;
+    if (s[i].state != TaskState::Init) any_left_init = true;
+    if (s[i].state != TaskState::Flow) all_flow = false;
+    if (s[i].state == TaskState::Stop) any_follower_stop = true;
+  }
+  const bool leader_stop = L.alive ? L.state == TaskState::Stop : any_follower_stop;
+  if (phase_ == MissionPhase::Init && any_left_init) {
+    phase_ = MissionPhase::Form;
+    t_form_start_ = t;
+  }
+  if (phase_ == MissionPhase::Form && any_follower && all_flow) {
+    phase_ = MissionPhase::Flow;
+    t_formation_ = t;
+  }
+  if ((phase_ == MissionPhase::Flow || phase_ == MissionPhase::Form) && leader_stop) {
+    phase_ = MissionPhase::Stop;
+    t_flow_end_ = t;
+  }
+  if (leader_stop && phase_ != MissionPhase::Stop) phase_ = MissionPhase::Stop;
+
+  // Slots of the followers entering FLOW: nearest formation node to the true offset.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == leader_index_ || slot_[i] || s[i].state != TaskState::Flow) continue;
+    const Eigen::Vector2d off = (s[i].r_o - L.r_o).head<2>();
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < formation_.offsets.size(); ++j) {
+      const double d = (formation_.offsets[j].r_o - off).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(j);
+      }
+    }
+    if (best >= 0) slot_[i] = best;
+  }
+
+  // Minimum distance over airborne pairs.
+  const int ph = static_cast<int>(phase_);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!s[i].airborne) continue;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (!s[j].airborne) continue;
+      const double d = (s[i].r_o - s[j].r_o).norm();
+      if (d < min_dist_[ph]) {
+        min_dist_[ph] = d;
+        min_pair_[ph] = {c_.ids[i], c_.ids[j]};
+      }
+    }
+  }
+
+  // Neighbour distance and tracking error during the flow phase.
+  if (phase_ == MissionPhase::Flow && L.alive) {
+    struct Node {
+      std::size_t i;
+      int a, b;
+    };
+    std::vector<Node> nodes{{leader_index_, 0, 0}};
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i == leader_index_ || !slot_[i] || !s[i].alive || s[i].state != TaskState::Flow) continue;
+      const auto& h = formation_.offsets[static_cast<std::size_t>(*slot_[i])];
+      nodes.push_back({i, h.a, h.b});
+      const Vec3 target(L.r_o.x() + h.r_o.x(), L.r_o.y() + h.r_o.y(), L.r_o.z());
+      tracking_.add((s[i].r_o - target).norm());
+    }
+    for (const Node& a : nodes) {
+      double sum = 0.0;
+      int cnt = 0;
+      for (const Node& b : nodes) {
+        if (&a == &b || agent::hex_distance(b.a - a.a, b.b - a.b) != 1) continue;
+        sum += (s[a.i].r_o - s[b.i].r_o).norm();
+        ++cnt;
+      }
+      if (cnt > 0) neighbour_.add(sum / cnt);
+    }
+  }
+
+  // Milestones.
+  bool followers_home = true, all_home = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!s[i].alive) continue;
+    if (!s[i].finished) {
+      all_home = false;
+      if (i != leader_index_) followers_home = false;
+    }
+  }
+  if (followers_home && !t_followers_home_ && phase_ == MissionPhase::Stop) t_followers_home_ = t;
+  if (L.alive && L.finished && !t_leader_finished_) t_leader_finished_ = t;
+  if (all_home && !t_all_home_) t_all_home_ = t;
+  all_finished_ = all_home;
+  (void)k;
+}
+
+void OutdoorMetrics::on_event(const transport::RunEvent& e) {
+  if (e.id == c_.leader && e.kind == "waypoint") t_waypoints_.push_back(e.t);
+  if (e.kind == "killed" || e.kind == "failed" || e.kind == "aborted" || e.kind == "ignored")
+    failures_.push_back(std::to_string(e.id) + " " + e.kind + ": " + e.detail);
+}
+
+namespace {
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json stat(const Stat& s, bool with_minmax) {
+  nlohmann::json j{{"mean", num(s.mean())}, {"samples", s.n}};
+  if (with_minmax) {
+    j["min"] = num(s.n ? s.min : NAN);
+    j["max"] = num(s.n ? s.max : NAN);
+  } else {
+    j["max"] = num(s.n ? s.max : NAN);
+  }
+  return j;
+}
+}  // namespace
+
+nlohmann::json OutdoorMetrics::summary(bool timed_out) const {
+  const bool formation = t_formation_.has_value();
+  const bool waypoints = c_.waypoints > 0 && t_waypoints_.size() >= c_.waypoints;
+  const bool home = t_all_home_.has_value();
+  const double dmin = min_distance();
+  const bool no_collision = !(dmin < c_.d_q);
+  nlohmann::json j;
+  j["mode"] = "outdoor";
+  j["success"] = formation && waypoints && home && no_collision && !timed_out;
+  j["formation_reached"] = formation;
+  j["all_waypoints"] = waypoints;
+  j["all_home"] = home;
+  j["no_collision"] = no_collision;
+  j["timed_out"] = timed_out;
+  nlohmann::json md;
+  for (int p = 0; p < 4; ++p) {
+    md[to_string(static_cast<MissionPhase>(p))] = num(min_dist_[p]);
+  }
+  md["overall"] = num(dmin);
+  j["min_distance"] = md;
+  j["d_q"] = c_.d_q;
+  j["flow"] = {{"neighbour_distance", stat(neighbour_, true)}, {"tracking_error", stat(tracking_, false)}};
+  nlohmann::json times;
+  times["form_start"] = opt(t_form_start_);
+  times["formation_reached"] = opt(t_formation_);
+  times["waypoints"] = t_waypoints_;
+  times["flow_end"] = opt(t_flow_end_);
+  times["followers_home"] = opt(t_followers_home_);
+  times["leader_finished"] = opt(t_leader_finished_);
+  times["all_home"] = opt(t_all_home_);
+  times["end"] = t_last_;
+  j["times"] = times;
+  j["waypoints_visited"] = t_waypoints_.size();
+  j["waypoints_total"] = c_.waypoints;
+  j["ticks"] = ticks_;
+  j["sim_time"] = t_last_;
+  j["incidents"] = failures_;
+  return j;
+}
+
+}  // namespace swarmnav::sim

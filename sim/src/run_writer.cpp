@@ -1,0 +1,77 @@
+#include "swarmnav/sim/run_writer.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace swarmnav::sim {
+namespace {
+
+std::FILE* open_or_throw(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path);
+  return f;
+}
+
+void put_number(std::FILE* f, double x) { std::fprintf(f, ",%.17g", x); }
+
+}  // namespace
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+RunWriter::RunWriter(const std::string& dir) : dir_(dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create run folder " + dir + ": " + ec.message());
+  ticks_ = open_or_throw(dir + "/ticks.csv");
+  events_ = open_or_throw(dir + "/events.csv");
+  std::fputs("tick,t,id,state,alive,rn,re,rd,vn,ve,vd,un,ue,ud,tn,te,td,rank\n", ticks_);
+  std::fputs("t,id,kind,detail\n", events_);
+}
+
+RunWriter::~RunWriter() {
+  if (ticks_) std::fclose(ticks_);
+  if (events_) std::fclose(events_);
+}
+
+void RunWriter::write_text(const std::string& file, const std::string& content) {
+  const std::string path = dir_ + "/" + file;
+  std::ofstream out(path, std::ios::binary);
+  out << content;
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+void RunWriter::write_json(const std::string& file, const nlohmann::json& j) { write_text(file, j.dump(2) + "\n"); }
+
+void RunWriter::tick_row(const TickRow& r) {
+  std::fprintf(ticks_, "%llu,%.17g,%u,%s,%d", static_cast<unsigned long long>(r.tick), r.t, r.id, r.state.c_str(),
+               r.alive ? 1 : 0);
+  for (int a = 0; a < 3; ++a) put_number(ticks_, r.r_o[a]);
+  for (int a = 0; a < 3; ++a) put_number(ticks_, r.v_o[a]);
+  for (int a = 0; a < 3; ++a) put_number(ticks_, r.u_o[a]);
+  if (r.target_o) {
+    for (int a = 0; a < 3; ++a) put_number(ticks_, (*r.target_o)[a]);
+  } else {
+    std::fputs(",,,", ticks_);
+  }
+  std::fprintf(ticks_, ",%d\n", r.rank);
+}
+
+void RunWriter::event(const transport::RunEvent& e) {
+  std::fprintf(events_, "%.17g,%u,%s,%s\n", e.t, e.id, csv_field(e.kind).c_str(), csv_field(e.detail).c_str());
+}
+
+void RunWriter::flush() {
+  std::fflush(ticks_);
+  std::fflush(events_);
+}
+
+}  // namespace swarmnav::sim
