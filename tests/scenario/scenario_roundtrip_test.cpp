@@ -197,3 +197,36 @@ TEST(ScenarioLoad, IndoorRangeFollowsSensingRange) {
   const auto s = sc::load_scenario_text("mode: indoor\nindoor:\n  d_s: 1.5\n", "i.yaml");
   EXPECT_DOUBLE_EQ(s.channel.d_com, 1.5);
 }
+
+// Property: whatever the text, the loader either returns a valid scenario or throws ScenarioError
+// (never another exception, never a crash). Texts are valid files with random edits.
+TEST(ScenarioLoad, RandomlyCorruptedFilesGiveScenarioErrorOrValidScenario) {
+  constexpr int kCases = 600;
+  const std::string alphabet = "0123456789.-:[]{},# \n\tabcdefxyz\"'~!&*";
+  const std::vector<std::string> bases = {sc::to_yaml(sc::default_outdoor_scenario()),
+                                          sc::to_yaml(sc::default_indoor_corridor("L", 0.8, 10, 2))};
+  std::mt19937_64 rng(77);
+  int errors = 0;
+  for (int k = 0; k < kCases; ++k) {
+    std::string text = bases[k % bases.size()];
+    const int n_edits = 1 + static_cast<int>(rng() % 3);
+    for (int e = 0; e < n_edits; ++e) {
+      const std::size_t pos = rng() % text.size();
+      switch (rng() % 3) {
+        case 0: text[pos] = alphabet[rng() % alphabet.size()]; break;
+        case 1: text.erase(pos, 1 + rng() % 8); break;
+        default: text.insert(pos, 1, alphabet[rng() % alphabet.size()]); break;
+      }
+    }
+    try {
+      const auto s = sc::load_scenario_text(text, "fuzz.yaml");
+      ASSERT_NO_THROW(sc::validate(s)) << text;
+    } catch (const sc::ScenarioError& e) {
+      ++errors;
+      ASSERT_EQ(std::string(e.what()).rfind("fuzz.yaml", 0), 0u) << e.what();
+    } catch (const std::exception& e) {
+      FAIL() << "non-ScenarioError " << e.what() << " for:\n" << text;
+    }
+  }
+  EXPECT_GT(errors, 0);  // the edits do break files
+}
