@@ -1,0 +1,195 @@
+// The indoor runner and studies (thesis 5.4): a reduced Fig. 5.13 study at w = 0.9 m, the success
+// criteria of one run, the run folder, determinism across thread counts, the path fillet and the
+// progress bar helpers.
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/tools/progress.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using swarmnav::scenario::Scenario;
+using swarmnav::tools::IndoorRunOptions;
+using swarmnav::tools::run_indoor;
+using Vec2 = Eigen::Vector2d;
+
+namespace {
+
+constexpr double kWideCorridor = 0.9;  // m, the widest width of Fig. 5.13
+constexpr int kAgents = 30;            // N of Fig. 5.13
+constexpr int kReducedRuns = 3;        // seeds 1..3 per shape (the full study: docs/FIDELITY.md)
+
+fs::path temp_dir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("swarmnav_indoor_test_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(IndoorStudy, ReducedStudyAtWidestCorridorSucceedsInBothShapes) {
+  for (const std::string shape : {"straight", "L"}) {
+    for (int seed = 1; seed <= kReducedRuns; ++seed) {
+      const Scenario s = swarmnav::scenario::default_indoor_corridor(shape, kWideCorridor, kAgents, seed);
+      const auto r = run_indoor(s, IndoorRunOptions{"", 0});
+      EXPECT_TRUE(r.success) << shape << " seed " << seed << ": " << r.failure_cause << " at tick "
+                             << r.failure_tick << " (" << r.failure_detail << ")";
+    }
+  }
+}
+
+TEST(IndoorStudy, RunAtWidestCorridorMeetsEverySuccessCriterion) {
+  const Scenario s = swarmnav::scenario::default_indoor_corridor("straight", kWideCorridor, kAgents, 1);
+  const auto r = run_indoor(s, IndoorRunOptions{"", 0});
+  ASSERT_TRUE(r.success) << r.failure_detail;
+  EXPECT_EQ(r.passed, static_cast<std::size_t>(kAgents));      // every agent passed the end
+  EXPECT_GE(r.min_pair_distance, s.indoor.d_c);                 // (5.2) at every tick
+  EXPECT_GE(r.min_wall_distance, s.indoor.d_o);                 // (5.3) at every tick
+  EXPECT_LT(r.max_rank, kAgents);                               // ranks stayed below N (connected)
+  EXPECT_GE(r.rank_converged_tick, 1);
+  EXPECT_LE(r.time, s.duration);
+}
+
+TEST(IndoorRunFolder, WritesEveryFileOfTheRunFolder) {
+  Scenario s = swarmnav::scenario::default_indoor_corridor("L", kWideCorridor, 10, 2);
+  s.duration = 1.0;  // 100 ticks: enough for the files, a time-limit failure is expected
+  const fs::path dir = temp_dir("folder");
+  IndoorRunOptions o;
+  o.out_dir = dir.string();
+  const auto r = run_indoor(s, o);
+  for (const char* f : {"scenario.yaml", "meta.json", "ticks.csv", "edges.csv", "events.csv", "summary.json"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const auto meta = nlohmann::json::parse(slurp(dir / "meta.json"));
+  EXPECT_EQ(meta["mode"], "indoor");
+  EXPECT_FALSE(meta["walls"].empty());
+  EXPECT_EQ(meta["agents"].size(), 10u);
+  const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+  EXPECT_EQ(summary["success"].get<bool>(), r.success);
+  EXPECT_EQ(summary["failure_cause"], "time_limit");
+  // ticks.csv: header + one row per agent for ticks 0..K.
+  std::ifstream ticks(dir / "ticks.csv");
+  std::string line;
+  std::getline(ticks, line);
+  EXPECT_EQ(line, "tick,t,id,state,alive,rn,re,rd,vn,ve,vd,un,ue,ud,tn,te,td,rank");
+  std::size_t rows = 0;
+  while (std::getline(ticks, line)) ++rows;
+  EXPECT_EQ(rows, 10u * (r.ticks + 1));
+  // edges.csv: i < j on every row.
+  std::ifstream edges(dir / "edges.csv");
+  std::getline(edges, line);
+  EXPECT_EQ(line, "tick,i,j");
+  std::size_t erows = 0;
+  while (std::getline(edges, line)) {
+    unsigned long long k;
+    unsigned i, j;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%llu,%u,%u", &k, &i, &j), 3) << line;
+    EXPECT_LT(i, j);
+    ++erows;
+  }
+  EXPECT_GT(erows, 0u);
+  fs::remove_all(dir);
+}
+
+TEST(IndoorRunDeterminism, TwoThreadsGiveTheSameTicksAsOne) {
+  // 80 agents: above the pool's serial cut-off, so the second thread really steps agents.
+  Scenario s = swarmnav::scenario::default_indoor_building(80, 3);
+  s.duration = 0.5;
+  const fs::path d1 = temp_dir("t1"), d2 = temp_dir("t2");
+  IndoorRunOptions o1, o2;
+  o1.out_dir = d1.string();
+  o2.out_dir = d2.string();
+  o2.threads = 2;
+  run_indoor(s, o1);
+  run_indoor(s, o2);
+  const std::string a = slurp(d1 / "ticks.csv"), b = slurp(d2 / "ticks.csv");
+  EXPECT_FALSE(a.empty());
+  EXPECT_TRUE(a == b) << "ticks.csv differs between 1 and 2 threads";
+  EXPECT_TRUE(slurp(d1 / "edges.csv") == slurp(d2 / "edges.csv"));
+  fs::remove_all(d1);
+  fs::remove_all(d2);
+}
+
+TEST(IndoorRun, RejectsOutdoorScenario) {
+  EXPECT_THROW(run_indoor(swarmnav::scenario::default_outdoor_scenario(), {}), std::invalid_argument);
+}
+
+// ---- path fillet (the leader's path generation) ----
+
+TEST(IndoorPathFillet, KeepsEndpointsAndLimitsEveryTurn) {
+  constexpr double kRadius = 0.4, kMaxTurnDeg = 10.0;
+  const std::vector<Vec2> path = {Vec2(-4, 0), Vec2(0, 0), Vec2(5, 0), Vec2(5, 5), Vec2(5, 9)};
+  const auto f = swarmnav::tools::fillet_path(path, kRadius, kMaxTurnDeg);
+  EXPECT_EQ(f.front(), path.front());
+  EXPECT_EQ(f.back(), path.back());
+  for (std::size_t k = 1; k + 1 < f.size(); ++k) {
+    const Vec2 a = (f[k] - f[k - 1]).normalized(), b = (f[k + 1] - f[k]).normalized();
+    const double turn = std::atan2(std::abs(a.x() * b.y() - a.y() * b.x()), a.dot(b)) * 180.0 / M_PI;
+    EXPECT_LE(turn, kMaxTurnDeg + 1e-9) << "at point " << k;
+  }
+}
+
+TEST(IndoorPathFillet, ArcStaysWithinRadiusOfTheCorner) {
+  constexpr double kRadius = 0.4;
+  const Vec2 corner(5, 0);
+  const auto f = swarmnav::tools::fillet_path({Vec2(0, 0), corner, Vec2(5, 5)}, kRadius);
+  for (const auto& p : f) {
+    if ((p - corner).norm() > 1.0) continue;  // the endpoints
+    EXPECT_LE((p - corner).norm(), kRadius + 1e-9);
+    EXPECT_LE(p.x(), corner.x() + 1e-12);  // on the inner side: never past the outer legs
+    EXPECT_GE(p.y(), corner.y() - 1e-12);
+  }
+}
+
+TEST(IndoorPathFillet, StraightPathIsUnchanged) {
+  const std::vector<Vec2> path = {Vec2(0, 0), Vec2(1, 0), Vec2(2, 0)};
+  EXPECT_EQ(swarmnav::tools::fillet_path(path, 0.4), path);
+}
+
+TEST(IndoorPathFillet, RejectsBadRadius) {
+  EXPECT_THROW(swarmnav::tools::fillet_path({Vec2(0, 0), Vec2(1, 0)}, 0.0), std::invalid_argument);
+}
+
+// ---- progress bar ----
+
+TEST(Progress, EtaScalesElapsedByRemainingFraction) {
+  constexpr double kElapsed = 10.0;
+  EXPECT_DOUBLE_EQ(swarmnav::tools::Progress::eta_seconds(kElapsed, 25, 100), 30.0);
+  EXPECT_EQ(swarmnav::tools::Progress::eta_seconds(kElapsed, 100, 100), 0.0);
+  EXPECT_LT(swarmnav::tools::Progress::eta_seconds(kElapsed, 0, 100), 0.0);
+}
+
+TEST(Progress, FormatsDurations) {
+  EXPECT_EQ(swarmnav::tools::Progress::format_duration(12.34), "12.3s");
+  EXPECT_EQ(swarmnav::tools::Progress::format_duration(65.0), "1m05s");
+  EXPECT_EQ(swarmnav::tools::Progress::format_duration(3725.0), "1h02m");
+}
+
+TEST(Progress, NonTerminalPrintsAboutOneLinePerTenPercent) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  {
+    swarmnav::tools::Progress p("work", 1000, true, f);
+    for (int i = 0; i < 1000; ++i) p.advance();
+  }
+  std::rewind(f);
+  int lines = 0;
+  for (int c; (c = std::fgetc(f)) != EOF;) lines += c == '\n';
+  std::fclose(f);
+  EXPECT_GE(lines, 10);  // 0 %, 10 %, ..., 90 % and the final line
+  EXPECT_LE(lines, 12);
+}
