@@ -23,6 +23,7 @@
 
 #include <array>
 #include <complex>
+#include <cstddef>
 #include <limits>
 
 namespace swarmnav::agent {
