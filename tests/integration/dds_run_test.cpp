@@ -1,0 +1,179 @@
+// Multi-process DDS runs through the launcher (tools/launcher.hpp): the lockstep DDS run of the
+// default outdoor mission must equal the in-process run bit for bit, complete, survive a kill -9,
+// and leave no process behind when it fails. Needs swarmnav-sim and swarmnav-agent in
+// SWARMNAV_BIN_DIR (build them first). Every wait is bounded by the launcher's timeouts.
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/inproc_runner.hpp"
+#include "swarmnav/tools/launcher.hpp"
+#include "swarmnav/tools/run_options.hpp"
+#include "swarmnav/transport/process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+namespace swarmnav::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kAgents = 8;              // the thesis outdoor test (4.5.2)
+constexpr double kFaultTime = 30.0;     // s, during the mission
+constexpr transport::AgentId kVictim = 5;
+
+fs::path temp_root() {
+  static const fs::path root = fs::temp_directory_path() / ("swarmnav-ddsrun-" + std::to_string(getpid()));
+  return root;
+}
+
+LaunchOptions quiet() {
+  LaunchOptions o;
+  o.bin_dir = SWARMNAV_BIN_DIR;
+  o.progress = false;
+  return o;
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+nlohmann::json summary_of(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+// The id column (3rd) of a ticks.csv row.
+std::string id_of(const std::string& row) {
+  std::stringstream ss(row);
+  std::string f;
+  for (int i = 0; i < 3 && std::getline(ss, f, ','); ++i) {
+  }
+  return f;
+}
+
+void expect_same_ticks(const fs::path& inproc, const fs::path& dds) {
+  const auto a = lines(inproc / "ticks.csv");
+  const auto b = lines(dds / "ticks.csv");
+  ASSERT_GT(a.size(), 1u);
+  const std::size_t n = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (a[i] != b[i]) {
+      const std::string id = id_of(a[i]);
+      ADD_FAILURE() << "ticks.csv differs at line " << i + 1 << "\n in-process: " << a[i] << "\n DDS:        " << b[i]
+                    << "\n--- log tail of agent-" << id << " ---\n"
+                    << transport::tail_file((dds / "logs" / ("agent-" + id + ".log")).string(), 15);
+      return;
+    }
+  }
+  EXPECT_EQ(a.size(), b.size()) << "--- sim log tail ---\n" << transport::tail_file((dds / "logs" / "sim.log").string(), 15);
+}
+
+bool no_children_left() {
+  int st = 0;
+  return waitpid(-1, &st, WNOHANG) == -1 && errno == ECHILD;
+}
+
+// One in-process run and one DDS run of each scenario, shared by the tests below.
+class DdsRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fs::remove_all(temp_root());
+    base_ = scenario::default_outdoor_scenario(kAgents);
+    faulty_ = base_;
+    faulty_.name = "default_with_kill";
+    faulty_.faults.push_back({kFaultTime, kVictim, "kill"});
+    for (auto* s : {&base_, &faulty_}) {
+      const fs::path dir = temp_root() / s->name;
+      sim::run_inproc(mission_config(*s), (dir / "inproc").string());
+      try {
+        codes_.push_back(run_dds(*s, (dir / "dds").string(), true, quiet()));
+      } catch (const std::exception& e) {
+        errors_.push_back(e.what());
+        codes_.push_back(-1);
+      }
+    }
+  }
+  static void TearDownTestSuite() {
+    if (!::testing::Test::HasFailure()) fs::remove_all(temp_root());
+  }
+  static fs::path dir(const scenario::Scenario& s) { return temp_root() / s.name; }
+  void SetUp() override {
+    for (const auto& e : errors_) ADD_FAILURE() << "run_dds threw: " << e;
+  }
+
+  static scenario::Scenario base_, faulty_;
+  static std::vector<int> codes_;
+  static std::vector<std::string> errors_;
+};
+scenario::Scenario DdsRun::base_, DdsRun::faulty_;
+std::vector<int> DdsRun::codes_;
+std::vector<std::string> DdsRun::errors_;
+
+TEST_F(DdsRun, LockstepDdsEqualsInprocessBitForBit) {
+  expect_same_ticks(dir(base_) / "inproc", dir(base_) / "dds");
+}
+
+TEST_F(DdsRun, DefaultMissionCompletesOverDds) {
+  EXPECT_EQ(codes_[0], 0);
+  const auto s = summary_of(dir(base_) / "dds");
+  EXPECT_TRUE(s["success"].get<bool>()) << s.dump(2);
+  EXPECT_FALSE(s["timed_out"].get<bool>());
+}
+
+TEST_F(DdsRun, EveryProcessLeftALog) {
+  const fs::path logs = dir(base_) / "dds" / "logs";
+  EXPECT_TRUE(fs::exists(logs / "sim.log"));
+  for (int id = 1; id <= kAgents; ++id) EXPECT_TRUE(fs::exists(logs / ("agent-" + std::to_string(id) + ".log"))) << id;
+}
+
+TEST_F(DdsRun, KilledAgentRunEqualsInprocessBitForBit) {
+  expect_same_ticks(dir(faulty_) / "inproc", dir(faulty_) / "dds");
+}
+
+TEST_F(DdsRun, KilledAgentProcessIsGoneAndRecorded) {
+  bool recorded = false;
+  for (const auto& l : lines(dir(faulty_) / "dds" / "events.csv"))
+    if (l.find(",killed,") != std::string::npos && l.find("," + std::to_string(kVictim) + ",") != std::string::npos)
+      recorded = true;
+  EXPECT_TRUE(recorded);
+  // A SIGKILLed agent never writes its "stopping" line; the others do (SIGTERM at the end).
+  const auto victim_log = lines(dir(faulty_) / "dds" / "logs" / ("agent-" + std::to_string(kVictim) + ".log"));
+  const bool stopped_cleanly = std::any_of(victim_log.begin(), victim_log.end(),
+                                           [](const std::string& l) { return l.find("stopping after") != std::string::npos; });
+  EXPECT_FALSE(stopped_cleanly);
+}
+
+TEST_F(DdsRun, NoChildProcessLeftAfterRuns) { EXPECT_TRUE(no_children_left()); }
+
+// A run that cannot start (the agents are never ready in time): run_dds throws with the sim's log
+// tail, and every process it started is gone.
+TEST(DdsRunFailure, ChildrenReapedWhenTheRunFails) {
+  constexpr double kTooShort = 0.05;  // s: discovery of 8 agents takes ~1 s
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  LaunchOptions o = quiet();
+  o.ready_timeout = kTooShort;
+  const fs::path out = temp_root() / "failing";
+  try {
+    run_dds(s, out.string(), true, o);
+    FAIL() << "run_dds did not report the failure";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("log tail"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(no_children_left());
+}
+
+}  // namespace
+}  // namespace swarmnav::tools
