@@ -195,6 +195,25 @@ TEST(ControlGains, VelocityClosedLoopHasTheRequestedPolesForRandomPoles) {
   }
 }
 
+TEST(ControlGains, VelocityStepIsFirstOrderBecauseTheZeroCancelsTheSlowPole) {
+  // (3.27)-(3.28): with the zero on p_2 the unsaturated step response is v(k) = v_ref (1 - p_1^k).
+  constexpr int kTrials = 200;
+  constexpr int kSamples = 40;
+  constexpr double kVRef = 0.5;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> pole(0.01, 0.99);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    double p1 = pole(rng), p2 = pole(rng);
+    if (p1 > p2) std::swap(p1, p2);
+    VelocityController c(synthesize_velocity_gains(kTs, p1, p2, 0.5));
+    double v = 0.0;
+    for (int k = 0; k < kSamples; ++k) {
+      ASSERT_NEAR(v, kVRef * (1.0 - std::pow(p1, k)), 1e-9) << "p1 " << p1 << " p2 " << p2 << " k " << k;
+      v += kTs * c.step(v, kVRef, kUnbounded);  // (3.22)
+    }
+  }
+}
+
 TEST(ControlGains, PositionClosedLoopHasTheRequestedPolesForRandomOmegaXi) {
   constexpr int kTrials = 500;
   constexpr double kTolerance = 1e-7;
