@@ -204,75 +204,169 @@ std::string indoor_summary_json(const IndoorRunResult& r, int indent) {
   return j.dump(indent);
 }
 
-IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& opts) {
-  if (s.mode != scenario::Mode::Indoor) throw std::invalid_argument("run_indoor: scenario '" + s.name + "' is not indoor");
-  if (opts.threads < 1) throw std::invalid_argument("run_indoor: threads = " + std::to_string(opts.threads) + " must be >= 1");
-  const auto wall_start = std::chrono::steady_clock::now();
-  const agent::IndoorParams& P = s.indoor;
-  agent::validate_indoor_params(P);
-
-  // ---- world ----
-  sim::Map map = sim::build_map(s.map.builtin, s.map.width, s.map.length, s.map.segments, s.map.polygons);
-  std::vector<AgentId> ids = s.ids();
-  const std::size_t N = ids.size();
-  if (N < 2) throw std::invalid_argument("run_indoor: needs at least 2 agents, got " + std::to_string(N));
+struct IndoorRunner::Impl {
+  scenario::Scenario s;
+  IndoorRunOptions opts;
+  agent::IndoorParams P;
+  std::chrono::steady_clock::time_point wall_start;
+  sim::Map map;
+  std::vector<AgentId> ids;
+  std::size_t N = 0;
   std::vector<Vec2> r0;
-  if (s.random_init.enabled) {
-    if (s.random_init.area) {
-      const auto& a = *s.random_init.area;
-      sim::Box box{Vec2(a[0], a[1]), Vec2(a[2], a[3])};
-      r0 = sim::random_initial_positions(map, box, N, P, s.random_init.seed);
-    } else {
-      r0 = sim::random_initial_positions(map, N, P, s.random_init.seed);
-    }
-  } else {
-    for (const auto& a : s.agents) r0.emplace_back(a.home_o.x(), a.home_o.y());
-  }
-  const std::vector<Vec2> path = leader_path(s, map);
-  sim::IndoorWorld world(map, P, ids, r0);
-  const auto leader_idx_opt = world.index_of(s.leader);
-  if (!leader_idx_opt) throw std::invalid_argument("run_indoor: leader " + std::to_string(s.leader) + " is not an agent");
-  const std::size_t leader = *leader_idx_opt;
-
-  // id -> index (ids are small positive integers in practice; fall back to a sorted search).
-  const AgentId max_id = *std::max_element(ids.begin(), ids.end());
+  std::vector<Vec2> path;
+  std::unique_ptr<sim::IndoorWorld> world;
+  std::size_t leader = 0;
   std::vector<std::int32_t> index_of_id;
-  if (max_id < 4 * N + 1024) {
+  std::unique_ptr<agent::IndoorLeader> lead;
+  std::vector<agent::IndoorFollower> followers;
+  std::vector<std::int32_t> rank_now, rank_next;
+  std::vector<std::vector<std::int32_t>> nbr_ranks;
+  std::vector<transport::Perception> perc;
+  std::vector<agent::IndoorStep> out;
+  std::vector<Vec2> u;
+  std::vector<scenario::FaultSpec> faults;
+  std::size_t next_fault = 0;
+  bool record = false;
+  std::filesystem::path dir;
+  std::unique_ptr<CsvOut> ticks_csv, edges_csv, events_csv;
+  std::unique_ptr<WorkerPool> pool;
+  std::unique_ptr<sim::IndoorMonitor> monitor;
+  std::uint64_t max_ticks = 0;
+  std::unique_ptr<Progress> progress;
+  IndoorRunResult res;
+  double sum_nd = 0.0, sum_nn = 0.0, sum_sn = 0.0;
+  std::size_t metric_ticks = 0, nd_ticks = 0;
+  std::int32_t max_rank = 0;
+  bool converged = false;
+  std::size_t last_m = 0;
+  std::vector<char> passed_seen;
+  std::uint64_t k = 0;
+  bool over = false;
+  std::function<void(std::size_t, std::size_t)> step_agents;
+
+  const std::vector<AgentId>& sigma_of(std::size_t i) const {
+    return i == leader ? lead->sigma_neighbours() : followers[i].sigma_neighbours();
+  }
+
+  void event(double t, AgentId id, const char* kind, const std::string& detail) {
+    if (!events_csv) return;
+    std::string d = detail;
+    std::replace(d.begin(), d.end(), ',', ';');
+    std::fprintf(events_csv->f(), "%.17g,%u,%s,%s\n", t, id, kind, d.c_str());
+  }
+
+  void write_ticks(std::uint64_t tick, bool with_input) {
+    std::FILE* f = ticks_csv->f();
+    const double t = static_cast<double>(tick) * P.Ts;
+    const auto& r = world->positions();
+    for (std::size_t i = 0; i < N; ++i) {
+      const Vec2 ui = with_input ? u[i] : Vec2::Zero();
+      const Vec2 vi = ui / P.Ts;
+      std::fprintf(f, "%llu,%.17g,%u,%s,%d,%.17g,%.17g,0,%.17g,%.17g,0,%.17g,%.17g,0,",
+                   static_cast<unsigned long long>(tick), t, ids[i], i == leader ? "LEAD" : "FOLLOW",
+                   world->alive(i) ? 1 : 0, r[i].x(), r[i].y(), vi.x(), vi.y(), ui.x(), ui.y());
+      if (with_input && out[i].has_target && world->alive(i)) {
+        const Vec2 tg = r[i] + out[i].target_rel;
+        std::fprintf(f, "%.17g,%.17g,0,", tg.x(), tg.y());
+      } else {
+        std::fputs(",,,", f);
+      }
+      std::fprintf(f, "%d\n", rank_now[i]);
+    }
+  }
+
+  Impl(const scenario::Scenario& scen, const IndoorRunOptions& o) : s(scen), opts(o), P(scen.indoor) {
+    if (s.mode != scenario::Mode::Indoor) throw std::invalid_argument("run_indoor: scenario '" + s.name + "' is not indoor");
+    if (opts.threads < 1) throw std::invalid_argument("run_indoor: threads = " + std::to_string(opts.threads) + " must be >= 1");
+    wall_start = std::chrono::steady_clock::now();
+    agent::validate_indoor_params(P);
+
+    // ---- world ----
+    map = sim::build_map(s.map.builtin, s.map.width, s.map.length, s.map.segments, s.map.polygons);
+    ids = s.ids();
+    N = ids.size();
+    if (N < 2) throw std::invalid_argument("run_indoor: needs at least 2 agents, got " + std::to_string(N));
+    if (s.random_init.enabled) {
+      if (s.random_init.area) {
+        const auto& a = *s.random_init.area;
+        sim::Box box{Vec2(a[0], a[1]), Vec2(a[2], a[3])};
+        r0 = sim::random_initial_positions(map, box, N, P, s.random_init.seed);
+      } else {
+        r0 = sim::random_initial_positions(map, N, P, s.random_init.seed);
+      }
+    } else {
+      for (const auto& a : s.agents) r0.emplace_back(a.home_o.x(), a.home_o.y());
+    }
+    path = leader_path(s, map);
+    world = std::make_unique<sim::IndoorWorld>(map, P, ids, r0);
+    const auto leader_idx_opt = world->index_of(s.leader);
+    if (!leader_idx_opt) throw std::invalid_argument("run_indoor: leader " + std::to_string(s.leader) + " is not an agent");
+    leader = *leader_idx_opt;
+
+    // id -> index (ids are small positive integers: 1..N by the scenario convention).
+    const AgentId max_id = *std::max_element(ids.begin(), ids.end());
+    if (max_id >= 4 * N + 1024) throw std::invalid_argument("run_indoor: agent ids must be below 4*N+1024");
     index_of_id.assign(static_cast<std::size_t>(max_id) + 1, -1);
     for (std::size_t i = 0; i < N; ++i) index_of_id[ids[i]] = static_cast<std::int32_t>(i);
-  } else {
-    throw std::invalid_argument("run_indoor: agent ids must be below 4*N+1024");
+
+    // ---- agents ----
+    lead = std::make_unique<agent::IndoorLeader>(P, N, path);
+    followers.reserve(N);
+    for (std::size_t i = 0; i < N; ++i) followers.emplace_back(P, N);  // slot `leader` unused
+    rank_now.assign(N, static_cast<std::int32_t>(N) - 1);  // (5.26) followers start at N - 1
+    rank_next.assign(N, 0);
+    rank_now[leader] = 0;  // (5.23) the leader's rank
+    nbr_ranks.resize(N);
+    out.resize(N);
+    u.assign(N, Vec2::Zero());
+    faults = s.faults;
+    passed_seen.assign(N, 0);
+    max_rank = static_cast<std::int32_t>(N);
+    last_m = lead->waypoint_index();
+
+    // ---- recording ----
+    record = !opts.out_dir.empty();
+    dir = opts.out_dir;
+    if (record) open_run_folder();
+
+    pool = std::make_unique<WorkerPool>(opts.threads);
+    monitor = std::make_unique<sim::IndoorMonitor>(s.duration);
+    max_ticks = static_cast<std::uint64_t>(std::ceil(s.duration / P.Ts)) + 1;
+    progress = std::make_unique<Progress>("indoor " + s.name, static_cast<std::size_t>(max_ticks), opts.progress);
+    res.agents = N;
+    event(0.0, 0, "start", "indoor run " + s.name + " N=" + std::to_string(N));
+    if (opts.metrics_every_tick) monitor->observe(*world);
+
+    step_agents = [this](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        if (!world->alive(i)) {
+          u[i] = Vec2::Zero();
+          rank_next[i] = rank_now[i];
+          out[i] = agent::IndoorStep{};
+          continue;
+        }
+        // Ranks heard from the sensed agents (communication follows sensing, one hop, 5.2.1), as
+        // broadcast at the previous tick.
+        auto& nr = nbr_ranks[i];
+        nr.clear();
+        for (const auto& a : perc[i].agents) {
+          const std::int32_t j = a.id < index_of_id.size() ? index_of_id[a.id] : -1;
+          nr.push_back(j >= 0 ? rank_now[static_cast<std::size_t>(j)] : agent::kRankUnknown);
+        }
+        if (i == leader) {
+          out[i] = lead->step(perc[i], nr, world->positions()[i]);  // the leader alone knows its position
+        } else {
+          out[i] = followers[i].step(perc[i], nr);
+        }
+        u[i] = out[i].u;
+        rank_next[i] = out[i].rank;
+      }
+    };
   }
 
-  // ---- agents ----
-  agent::IndoorLeader lead(P, N, path);
-  std::vector<agent::IndoorFollower> followers;
-  followers.reserve(N);
-  for (std::size_t i = 0; i < N; ++i) followers.emplace_back(P, N);  // slot `leader` unused
-  std::vector<std::int32_t> rank_now(N, static_cast<std::int32_t>(N) - 1), rank_next(N, 0);
-  rank_now[leader] = 0;  // (5.23) the leader's rank, (5.26) followers start at N - 1
-  std::vector<std::vector<std::int32_t>> nbr_ranks(N);
-  std::vector<transport::Perception> perc;
-  std::vector<agent::IndoorStep> out(N);
-  std::vector<Vec2> u(N, Vec2::Zero());
-  auto sigma_of = [&](std::size_t i) -> const std::vector<AgentId>& {
-    return i == leader ? lead.sigma_neighbours() : followers[i].sigma_neighbours();
-  };
-
-  // ---- faults (in process: the agent is removed) ----
-  std::vector<scenario::FaultSpec> faults = s.faults;
-  std::size_t next_fault = 0;
-
-  // ---- recording ----
-  const bool record = !opts.out_dir.empty();
-  std::filesystem::path dir(opts.out_dir);
-  std::unique_ptr<CsvOut> ticks_csv, edges_csv, events_csv;
-  if (record) {
+  void open_run_folder() {
     std::filesystem::create_directories(dir);
-    {
-      std::ofstream y(dir / "scenario.yaml");
-      y << scenario::to_yaml(s);
-    }
+    std::ofstream(dir / "scenario.yaml") << scenario::to_yaml(s);
     nlohmann::json meta;
     meta["mode"] = "indoor";
     meta["clock"] = "lockstep";
@@ -307,95 +401,32 @@ IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& 
     events_csv = std::make_unique<CsvOut>(dir / "events.csv");
     std::fputs("t,id,kind,detail\n", events_csv->f());
   }
-  auto event = [&](double t, AgentId id, const char* kind, const std::string& detail) {
-    if (!events_csv) return;
-    std::string d = detail;
-    std::replace(d.begin(), d.end(), ',', ';');
-    std::fprintf(events_csv->f(), "%.17g,%u,%s,%s\n", t, id, kind, d.c_str());
-  };
-  auto write_ticks = [&](std::uint64_t k, bool with_input) {
-    std::FILE* f = ticks_csv->f();
-    const double t = static_cast<double>(k) * P.Ts;
-    const auto& r = world.positions();
-    for (std::size_t i = 0; i < N; ++i) {
-      const Vec2 ui = with_input ? u[i] : Vec2::Zero();
-      const Vec2 vi = ui / P.Ts;
-      std::fprintf(f, "%llu,%.17g,%u,%s,%d,%.17g,%.17g,0,%.17g,%.17g,0,%.17g,%.17g,0,",
-                   static_cast<unsigned long long>(k), t, ids[i], i == leader ? "LEAD" : "FOLLOW",
-                   world.alive(i) ? 1 : 0, r[i].x(), r[i].y(), vi.x(), vi.y(), ui.x(), ui.y());
-      if (with_input && out[i].has_target && world.alive(i)) {
-        const Vec2 tg = r[i] + out[i].target_rel;
-        std::fprintf(f, "%.17g,%.17g,0,", tg.x(), tg.y());
-      } else {
-        std::fputs(",,,", f);
-      }
-      std::fprintf(f, "%d\n", rank_now[i]);
-    }
-  };
 
-  // ---- loop ----
-  WorkerPool pool(opts.threads);
-  sim::IndoorMonitor monitor(s.duration);
-  const std::uint64_t max_ticks = static_cast<std::uint64_t>(std::ceil(s.duration / P.Ts)) + 1;
-  Progress progress("indoor " + s.name, static_cast<std::size_t>(max_ticks), opts.progress);
-  IndoorRunResult res;
-  res.agents = N;
-  double sum_nd = 0.0, sum_nn = 0.0, sum_sn = 0.0;
-  std::size_t metric_ticks = 0, nd_ticks = 0;
-  std::int32_t max_rank = static_cast<std::int32_t>(N);
-  bool converged = false;
-  std::size_t last_m = lead.waypoint_index();
-  std::vector<char> passed_seen(N, 0);
-  event(0.0, 0, "start", "indoor run " + s.name + " N=" + std::to_string(N));
+  bool recording_tick() const {
+    return opts.record_every > 0 && k % static_cast<std::uint64_t>(opts.record_every) == 0;
+  }
 
-  if (opts.metrics_every_tick) monitor.observe(world);
-
-  const std::function<void(std::size_t, std::size_t)> step_agents = [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      if (!world.alive(i)) {
-        u[i] = Vec2::Zero();
-        rank_next[i] = rank_now[i];
-        out[i] = agent::IndoorStep{};
-        continue;
-      }
-      // Ranks heard from the sensed agents (communication follows sensing, one hop, 5.2.1), as
-      // broadcast at the previous tick.
-      auto& nr = nbr_ranks[i];
-      nr.clear();
-      for (const auto& a : perc[i].agents) {
-        const std::int32_t j = a.id < index_of_id.size() ? index_of_id[a.id] : -1;
-        nr.push_back(j >= 0 ? rank_now[static_cast<std::size_t>(j)] : agent::kRankUnknown);
-      }
-      if (i == leader) {
-        out[i] = lead.step(perc[i], nr, world.positions()[i]);  // the leader alone knows its position
-      } else {
-        out[i] = followers[i].step(perc[i], nr);
-      }
-      u[i] = out[i].u;
-      rank_next[i] = out[i].rank;
-    }
-  };
-
-  std::uint64_t k = 0;
-  for (;; ++k) {
+  bool step() {
+    if (over) return false;
     const double t = static_cast<double>(k) * P.Ts;
     while (next_fault < faults.size() && faults[next_fault].t <= t + 1e-12) {
       const auto& fs = faults[next_fault++];
-      if (auto idx = world.index_of(fs.agent)) {
-        world.set_alive(*idx, false);
+      if (auto idx = world->index_of(fs.agent)) {
+        world->set_alive(*idx, false);
         event(t, fs.agent, "killed", "fault " + fs.kind);
       }
     }
     // Phase 1: every perception from the snapshot r(k).
-    world.perceive_all(perc);
+    world->perceive_all(perc);
     // Phase 2: every agent steps (ranks from k-1, 5.26).
-    pool.run(N, step_agents);
+    pool->run(N, step_agents);
 
     // Reductions in agent order (single thread).
     std::int32_t tick_max = 0;
     std::size_t sigma_deg = 0, alive = 0;
+    const bool rec = recording_tick();
     for (std::size_t i = 0; i < N; ++i) {
-      if (!world.alive(i)) continue;
+      if (!world->alive(i)) continue;
       ++alive;
       tick_max = std::max(tick_max, rank_now[i]);
       const auto& si = sigma_of(i);
@@ -406,8 +437,7 @@ IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& 
         const auto& sj = sigma_of(static_cast<std::size_t>(j));
         const bool back = std::binary_search(sj.begin(), sj.end(), ids[i]);
         if (!back) ++res.sigma_asymmetric;
-        if (edges_csv && opts.record_every > 0 && k % static_cast<std::uint64_t>(opts.record_every) == 0 &&
-            (ids[i] < jd || !back))
+        if (edges_csv && rec && (ids[i] < jd || !back))
           std::fprintf(edges_csv->f(), "%llu,%u,%u\n", static_cast<unsigned long long>(k), std::min(ids[i], jd),
                        std::max(ids[i], jd));
       }
@@ -421,24 +451,24 @@ IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& 
       max_rank = std::max(max_rank, tick_max);
     }
     if (alive > 0) sum_sn += static_cast<double>(sigma_deg) / static_cast<double>(alive);
-    if (lead.waypoint_index() != last_m) {
-      last_m = lead.waypoint_index();
+    if (lead->waypoint_index() != last_m) {
+      last_m = lead->waypoint_index();
       event(t, ids[leader], "waypoint",
             "target p" + std::to_string(last_m + 1) + " (" + std::to_string(path[last_m].x()) + " " +
                 std::to_string(path[last_m].y()) + ")");
     }
-    if (ticks_csv && opts.record_every > 0 && k % static_cast<std::uint64_t>(opts.record_every) == 0)
-      write_ticks(k, true);
+    if (ticks_csv && rec) write_ticks(k, true);
 
     // Phase 3: integrate (5.1) and check the true state.
-    world.step(u);
+    world->step(u);
     std::swap(rank_now, rank_next);
-    progress.advance(1);
+    progress->advance(1);
+    ++k;
     if (!opts.metrics_every_tick) {
-      if (k + 1 >= max_ticks) break;
-      continue;
+      if (k >= max_ticks) over = true;
+      return !over;
     }
-    const auto& m = monitor.observe(world);
+    const auto& m = monitor->observe(*world);
     ++metric_ticks;
     sum_nn += m.mean_neighbours;
     if (m.gn_edges > 0) {
@@ -446,57 +476,76 @@ IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& 
       ++nd_ticks;
     }
     for (std::size_t i = 0; i < N; ++i) {
-      if (!passed_seen[i] && monitor.passed(i)) {
+      if (!passed_seen[i] && monitor->passed(i)) {
         passed_seen[i] = 1;
-        event(world.time(), ids[i], "passed_end", "in the goal region");
+        event(world->time(), ids[i], "passed_end", "in the goal region");
       }
     }
-    if (monitor.done()) {
-      const auto& o = monitor.outcome();
-      if (o.success || opts.stop_on_failure) break;
+    if (monitor->done()) {
+      const auto& o = monitor->outcome();
+      if (o.success || opts.stop_on_failure) over = true;
     }
-    if (k + 1 >= max_ticks) break;  // the monitor's time limit decides before this
+    if (k >= max_ticks) over = true;  // the monitor's time limit decides before this
+    return !over;
   }
-  progress.finish();
 
-  const std::uint64_t final_tick = world.tick();
-  if (ticks_csv && opts.record_every > 0) write_ticks(final_tick, false);
+  IndoorRunResult finish() {
+    over = true;
+    progress->finish();
+    const std::uint64_t final_tick = world->tick();
+    if (ticks_csv && opts.record_every > 0) write_ticks(final_tick, false);
 
-  const auto& o = monitor.outcome();
-  res.ticks = final_tick;
-  res.passed = o.passed;
-  res.min_pair_distance = o.min_pair_distance;
-  res.min_wall_distance = o.min_wall_distance;
-  res.max_rank = converged ? max_rank : static_cast<std::int32_t>(N);
-  res.mean_neighbours = metric_ticks ? sum_nn / static_cast<double>(metric_ticks) : 0.0;
-  res.mean_neighbour_distance = nd_ticks ? sum_nd / static_cast<double>(nd_ticks) : 0.0;
-  res.mean_sigma_neighbours = final_tick ? sum_sn / static_cast<double>(final_tick) : 0.0;
-  if (!opts.metrics_every_tick) {
-    res.success = false;
-    res.failure_cause = "not_checked";
-    res.time = world.time();
-  } else if (o.done && o.success) {
-    res.success = true;
-    res.time = static_cast<double>(o.success_tick) * P.Ts;
-  } else {
-    res.success = false;
-    res.failure_cause = o.done ? sim::to_string(o.cause) : sim::to_string(sim::IndoorFailure::TimeLimit);
-    res.failure_tick = o.done ? static_cast<std::int64_t>(o.failure_tick) : static_cast<std::int64_t>(final_tick);
-    res.failure_detail = o.detail;
-    res.time = world.time();
+    const auto& o = monitor->outcome();
+    res.ticks = final_tick;
+    res.passed = o.passed;
+    res.min_pair_distance = o.min_pair_distance;
+    res.min_wall_distance = o.min_wall_distance;
+    res.max_rank = converged ? max_rank : static_cast<std::int32_t>(N);
+    res.mean_neighbours = metric_ticks ? sum_nn / static_cast<double>(metric_ticks) : 0.0;
+    res.mean_neighbour_distance = nd_ticks ? sum_nd / static_cast<double>(nd_ticks) : 0.0;
+    res.mean_sigma_neighbours = final_tick ? sum_sn / static_cast<double>(final_tick) : 0.0;
+    if (!opts.metrics_every_tick) {
+      res.success = false;
+      res.failure_cause = "not_checked";
+      res.time = world->time();
+    } else if (o.done && o.success) {
+      res.success = true;
+      res.time = static_cast<double>(o.success_tick) * P.Ts;
+    } else {
+      res.success = false;
+      res.failure_cause = o.done ? sim::to_string(o.cause) : sim::to_string(sim::IndoorFailure::TimeLimit);
+      res.failure_tick = o.done ? static_cast<std::int64_t>(o.failure_tick) : static_cast<std::int64_t>(final_tick);
+      res.failure_detail = o.detail;
+      res.time = world->time();
+    }
+    res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (record) {
+      if (res.success)
+        event(res.time, 0, "success", "every agent passed the end of the path");
+      else
+        event(world->time(), 0, "failure", res.failure_cause + ": " + res.failure_detail);
+      ticks_csv.reset();
+      edges_csv.reset();
+      events_csv.reset();
+      std::ofstream(dir / "summary.json") << indoor_summary_json(res) << "\n";
+    }
+    return res;
   }
-  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  if (record) {
-    if (res.success)
-      event(res.time, 0, "success", "every agent passed the end of the path");
-    else
-      event(world.time(), 0, "failure", res.failure_cause + ": " + res.failure_detail);
-    ticks_csv.reset();
-    edges_csv.reset();
-    events_csv.reset();
-    std::ofstream(dir / "summary.json") << indoor_summary_json(res) << "\n";
+};
+
+IndoorRunner::IndoorRunner(const scenario::Scenario& s, const IndoorRunOptions& opts)
+    : impl_(std::make_unique<Impl>(s, opts)) {}
+IndoorRunner::~IndoorRunner() = default;
+bool IndoorRunner::step() { return impl_->step(); }
+IndoorRunResult IndoorRunner::finish() { return impl_->finish(); }
+std::uint64_t IndoorRunner::tick() const { return impl_->k; }
+std::size_t IndoorRunner::size() const { return impl_->N; }
+
+IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& opts) {
+  IndoorRunner runner(s, opts);
+  while (runner.step()) {
   }
-  return res;
+  return runner.finish();
 }
 
 int run_indoor_inproc(const scenario::Scenario& s, const std::string& out_dir, bool json) {

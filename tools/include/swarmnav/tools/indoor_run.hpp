@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,26 @@ struct IndoorRunResult {
 /// whatever the world / random initial state throw). Random initial states come from
 /// scenario.random_init (seed random_init.seed) when enabled, else from the agents' homes.
 IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& opts);
+
+/// The same run one tick at a time (benchmarks, tools that watch a run). step() does one whole
+/// tick (perceive, step every agent, integrate, check) and returns false once the run is over
+/// (success, first failure with stop_on_failure, or time limit); finish() closes the run folder
+/// and returns the result.
+class IndoorRunner {
+ public:
+  IndoorRunner(const scenario::Scenario& s, const IndoorRunOptions& opts);
+  ~IndoorRunner();
+  IndoorRunner(const IndoorRunner&) = delete;
+  IndoorRunner& operator=(const IndoorRunner&) = delete;
+  bool step();
+  IndoorRunResult finish();
+  std::uint64_t tick() const;  ///< ticks done
+  std::size_t size() const;    ///< agents
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// `swarmnav run --inproc SCENARIO` for indoor scenarios: records every tick into out_dir (if not
 /// empty), prints the summary (text, or JSON with json = true) on stdout. Returns the exit code:
