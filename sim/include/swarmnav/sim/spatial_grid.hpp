@@ -23,7 +23,8 @@ class SpatialGrid {
 
   /// Buckets points[i] for every i with active == nullptr or (*active)[i] != 0; non-finite points
   /// are left out. The cell actually used is >= cell_size (it grows if the points are so spread out
-  /// that the grid would have more than ~4 cells per point).
+  /// that the grid would have more than ~4 cells per point). Keeps a pointer to `points`: the
+  /// vector must stay alive and unchanged while the grid is queried.
   void build(const std::vector<Vec2>& points, const std::vector<char>* active = nullptr);
 
   double cell_size() const { return cell_; }
