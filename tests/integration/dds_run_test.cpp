@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <ctime>
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
@@ -95,11 +96,18 @@ class DdsRun : public ::testing::Test {
     faulty_ = base_;
     faulty_.name = "default_with_kill";
     faulty_.faults.push_back({kFaultTime, kVictim, "kill"});
-    for (auto* s : {&base_, &faulty_}) {
+    crashed_ = base_;
+    crashed_.name = "default_with_crash";
+    for (auto* s : {&base_, &faulty_, &crashed_}) {
       const fs::path dir = temp_root() / s->name;
-      sim::run_inproc(mission_config(*s), (dir / "inproc").string());
+      LaunchOptions o = quiet();
+      if (s == &crashed_) {
+        o.crashes.push_back({kFaultTime, kVictim, "kill"});  // the sim is not told
+      } else {
+        sim::run_inproc(mission_config(*s), (dir / "inproc").string());
+      }
       try {
-        codes_.push_back(run_dds(*s, (dir / "dds").string(), true, quiet()));
+        codes_.push_back(run_dds(*s, (dir / "dds").string(), false, o));
       } catch (const std::exception& e) {
         errors_.push_back(e.what());
         codes_.push_back(-1);
@@ -114,11 +122,11 @@ class DdsRun : public ::testing::Test {
     for (const auto& e : errors_) ADD_FAILURE() << "run_dds threw: " << e;
   }
 
-  static scenario::Scenario base_, faulty_;
+  static scenario::Scenario base_, faulty_, crashed_;
   static std::vector<int> codes_;
   static std::vector<std::string> errors_;
 };
-scenario::Scenario DdsRun::base_, DdsRun::faulty_;
+scenario::Scenario DdsRun::base_, DdsRun::faulty_, DdsRun::crashed_;
 std::vector<int> DdsRun::codes_;
 std::vector<std::string> DdsRun::errors_;
 
@@ -154,6 +162,36 @@ TEST_F(DdsRun, KilledAgentProcessIsGoneAndRecorded) {
   const bool stopped_cleanly = std::any_of(victim_log.begin(), victim_log.end(),
                                            [](const std::string& l) { return l.find("stopping after") != std::string::npos; });
   EXPECT_FALSE(stopped_cleanly);
+}
+
+// kill -9 the sim was not told about: it must notice through liveliness (MANUAL_BY_TOPIC, 0.5 s
+// lease), before its 2 s lockstep timeout, declare the agent failed and finish the mission.
+TEST_F(DdsRun, UnannouncedCrashDetectedByLiveliness) {
+  ASSERT_NE(codes_[2], -1);
+  std::string failed;
+  for (const auto& l : lines(dir(crashed_) / "dds" / "events.csv"))
+    if (l.find("," + std::to_string(kVictim) + ",failed,") != std::string::npos) failed = l;
+  ASSERT_FALSE(failed.empty()) << "no failed event for agent " << kVictim << "\n--- sim log tail ---\n"
+                               << transport::tail_file((dir(crashed_) / "dds" / "logs" / "sim.log").string(), 15);
+  EXPECT_NE(failed.find("liveliness"), std::string::npos) << failed;
+  // Detection latency (wall clock), reported, never asserted: kill line of launcher.log to the
+  // sim's "liveliness lost" line.
+  auto stamp_of = [](const fs::path& file, const std::string& needle) {
+    for (const auto& l : lines(file))
+      if (l.find(needle) != std::string::npos && l.size() > 23) {
+        std::tm tm{};
+        strptime(l.substr(0, 19).c_str(), "%Y-%m-%d %H:%M:%S", &tm);
+        return static_cast<double>(mktime(&tm)) + std::stod(l.substr(20, 3)) / 1000.0;
+      }
+    return -1.0;
+  };
+  const fs::path logs = dir(crashed_) / "dds" / "logs";
+  const double t_kill = stamp_of(logs / "launcher.log", "kill -9");
+  const double t_seen = stamp_of(logs / "sim.log", "liveliness lost");
+  std::cout << "[ measured ] kill -9 -> liveliness lost at the sim: " << (t_seen - t_kill) << " s\n";
+  const auto s = summary_of(dir(crashed_) / "dds");
+  EXPECT_FALSE(s["timed_out"].get<bool>());
+  EXPECT_EQ(s["alive_at_end"].get<int>(), kAgents - 1);
 }
 
 TEST_F(DdsRun, NoChildProcessLeftAfterRuns) { EXPECT_TRUE(no_children_left()); }

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -154,6 +155,30 @@ void shm_clean(const std::string& log) {
   }
 }
 
+// logs/launcher.log: what the launcher did, time-stamped like the spdlog files of the children.
+class LaunchLog {
+ public:
+  explicit LaunchLog(const std::string& path) : f_(std::fopen(path.c_str(), "a")) {}
+  ~LaunchLog() {
+    if (f_) std::fclose(f_);
+  }
+  void line(const std::string& msg) {
+    if (!f_) return;
+    const auto now = std::chrono::system_clock::now();
+    const std::time_t tt = std::chrono::system_clock::to_time_t(now);
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+    std::tm tm{};
+    localtime_r(&tt, &tm);  // spdlog stamps local time too
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", &tm);
+    std::fprintf(f_, "%s.%03d [launcher] %s\n", buf, static_cast<int>(ms), msg.c_str());
+    std::fflush(f_);
+  }
+
+ private:
+  std::FILE* f_;
+};
+
 }  // namespace
 
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json) {
@@ -193,7 +218,9 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     }
   } restore{old_int, old_term};
 
+  LaunchLog llog((logs / "launcher.log").string());
   transport::DiscoveryServer server(logs.string());  // leads the process group
+  llog.line("discovery server pid " + std::to_string(server.pid()) + " on " + server.locator());
   const pid_t pgid = server.pid();
   Children children;
   auto common = [&](std::vector<std::string> argv) {
@@ -212,6 +239,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     so.log_file = c.out_file;
     so.pgid = pgid;
     c.pid = transport::spawn(so);
+    llog.line("started " + name + " pid " + std::to_string(c.pid));
     return children.add(std::move(c));
   };
   start("sim", {bin + "/swarmnav-sim", "--out", out.string(), "--status", status_file});
@@ -222,12 +250,14 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   }
   auto fail = [&](const std::string& what, const Child* c) -> std::runtime_error {
     children.stop_all();
+    llog.line("failure: " + what);
     std::string msg = "run_dds: " + what;
     if (c) msg += "\n--- log tail of " + c->name + " (" + c->log_file + ") ---\n" + tail_of(*c);
     return std::runtime_error(msg);
   };
 
-  std::vector<scenario::FaultSpec> faults = s.faults;
+  std::vector<scenario::FaultSpec> faults = s.faults;  // the sim knows these (it applies them first)
+  faults.insert(faults.end(), opt.crashes.begin(), opt.crashes.end());  // these it must detect
   std::stable_sort(faults.begin(), faults.end(), [](auto& a, auto& b) { return a.t < b.t; });
   std::size_t next_fault = 0;
   bool any_kill9 = false;
@@ -285,6 +315,8 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
         Child& c = children.all()[it->second];
         if (c.running) {
           ::kill(c.pid, SIGKILL);
+          llog.line("fault at t = " + std::to_string(f.t) + " s (sim at " + std::to_string(st.t) + " s): kill -9 " +
+                    c.name + " pid " + std::to_string(c.pid));
           c.killed_by_fault = true;
           any_kill9 = true;
           std::cerr << (tty ? "\n" : "") << "swarmnav run: fault at t = " << f.t << " s: kill -9 " << c.name << " (pid "
@@ -303,6 +335,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (opt.progress && tty) std::fprintf(stderr, "\n");
+  llog.line("sim done after " + std::to_string(since(t_launch)) + " s: stopping the agents");
   children.stop_all();
   server.stop();
   if (any_kill9) shm_clean((logs / "shm_clean.out").string());

@@ -15,6 +15,7 @@
 #include "swarmnav/scenario/scenario.hpp"
 
 #include <string>
+#include <vector>
 
 namespace swarmnav::tools {
 
@@ -25,6 +26,9 @@ struct LaunchOptions {
   bool progress = true;       ///< live progress line on stderr
   double ready_timeout = 0.0; ///< s for discovery and the ready handshake; 0: 30 + 0.5 s per agent
   double hang_timeout = 0.0;  ///< s without a new tick before the run is declared hung; 0: max(10, 5 lockstep_timeout)
+  /// Crashes the sim is NOT told about: kill -9 of the agent's process when the sim reaches t; the
+  /// sim must notice by itself (liveliness lost, or lockstep_timeout) and declare it failed.
+  std::vector<scenario::FaultSpec> crashes;
 };
 
 /// Runs an outdoor scenario over DDS processes into out_dir. Prints summary.json (json) or the
