@@ -2,8 +2,11 @@
 // Synthetic run and study folders in exactly the documented format (docs/RUN-FOLDER.md,
 // docs/REPORT.md), for the report tests. The motion is simple and known in closed form so tests
 // can compare the report's metrics with hand-computed values.
+#include "swarmnav/agent/formation.hpp"
+
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +25,7 @@ struct SyntheticRun {
   int fail_id = -1;              ///< agent that stops writing rows at fail_tick (-1: none)
   int fail_tick = 0;
   bool edges = true;             ///< indoor: write edges.csv (consecutive agents)
+  bool targets = true;           ///< write the followers' targets tn,te,td (else empty)
 };
 
 inline std::string num(double x) {
@@ -31,10 +35,12 @@ inline std::string num(double x) {
   return buf;
 }
 
-// Agents i = 0..N-1 (ids 10+i) on a line along east, spaced `spacing`, the whole line moving north
+// Agents i = 0..N-1 (ids 10+i) on a line along east, spaced `spacing`, the whole swarm moving north
 // at speed 0.5 m/s (outdoor, altitude 4 m) or 0.2 m/s (indoor, in a corridor of half-width 1 m).
-// Leader: id 10 (state LEAD); followers FORM for the first third, then FLOW. Targets are offset by
-// +0.3 m north from the true position, so the tracking error is exactly 0.3 m.
+// Leader: id 10 (state LEAD). Outdoors the followers are FORM for the first third of the ticks,
+// then FLOW, placed exactly at the leader + formation offset h_i (make_formation with
+// d_r = spacing); their targets are +0.3 m north of their true position, so the tracking error
+// is exactly 0.3 m.
 inline void write_synthetic_run(const std::filesystem::path& dir, const SyntheticRun& s) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
@@ -61,6 +67,7 @@ inline void write_synthetic_run(const std::filesystem::path& dir, const Syntheti
   t << "tick,t,id,state,alive,rn,re,rd,vn,ve,vd,un,ue,ud,tn,te,td,rank\n";
   std::ofstream e(dir / "events.csv");
   e << "t,id,kind,detail\n";
+  const auto formation = swarmnav::agent::make_formation(std::max(2, s.agents), s.spacing, 0.0);
   std::ofstream ed;
   if (indoor && s.edges) ed.open(dir / "edges.csv"), ed << "tick,i,j\n";
   for (int k = 0; k < s.ticks; ++k) {
@@ -69,11 +76,12 @@ inline void write_synthetic_run(const std::filesystem::path& dir, const Syntheti
       const int id = 10 + i;
       if (id == s.fail_id && k >= s.fail_tick) continue;
       std::string state = i == 0 ? "LEAD" : indoor ? "FOLLOW" : (k < s.ticks / 3 ? "FORM" : "FLOW");
-      const double east = i * s.spacing;
-      t << k << ',' << num(time) << ',' << id << ',' << state << ",1," << num(n) << ',' << num(east) << ',' << num(alt) << ','
+      double north = n, east = i * s.spacing;
+      if (state == "FLOW") north += formation.offsets[i - 1].r_o.x(), east = formation.offsets[i - 1].r_o.y();
+      t << k << ',' << num(time) << ',' << id << ',' << state << ",1," << num(north) << ',' << num(east) << ',' << num(alt) << ','
         << num(speed) << ",0,0,0,0,0,";
-      if (i == 0) t << ",,,";
-      else t << num(n + 0.3) << ',' << num(east) << ',' << num(alt) << ',';
+      if (i == 0 || !s.targets) t << ",,,";
+      else t << num(north + 0.3) << ',' << num(east) << ',' << num(alt) << ',';
       t << (indoor ? i : -1) << '\n';
       if (indoor && s.edges && i + 1 < s.agents && !(10 + i + 1 == s.fail_id && k >= s.fail_tick))
         ed << k << ',' << id << ',' << id + 1 << '\n';

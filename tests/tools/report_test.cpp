@@ -11,6 +11,7 @@
 #include <fstream>
 #include <random>
 #include <regex>
+#include <set>
 
 namespace fs = std::filesystem;
 namespace rp = swarmnav::tools::report;
@@ -107,9 +108,17 @@ TEST(ReportMetrics, OutdoorNeighbourDistanceOfALineIsTheSpacing) {
   const auto run = rp::load_run(dir);
   int checked = 0;
   for (const auto& m : rp::run_metrics(run)) {
-    if (m.key != "nbr_dist_mean" && m.key != "nbr_dist_min" && m.key != "nbr_dist_max" && m.key != "min_pair_distance") continue;
+    if (m.key == "min_pair_distance") {
+      ++checked;
+      for (double v : m.values) EXPECT_NEAR(v, kSpacing, 1e-9);
+    }
+    if (m.key != "nbr_dist_mean" && m.key != "nbr_dist_min" && m.key != "nbr_dist_max") continue;
     ++checked;
-    for (double v : m.values) EXPECT_NEAR(v, kSpacing, 1e-9) << m.key;
+    // The formation graph exists once followers are in formation (FLOW from tick kTicks/3).
+    for (int k = 0; k < kTicks; ++k) {
+      if (k < kTicks / 3) EXPECT_TRUE(std::isnan(m.values[k])) << m.key << " FORM tick " << k;
+      else EXPECT_NEAR(m.values[k], kSpacing, 1e-9) << m.key << " tick " << k;
+    }
   }
   EXPECT_EQ(checked, 4);
 }
@@ -127,6 +136,18 @@ TEST(ReportMetrics, TrackingErrorIsDefinedOnlyWhileFollowing) {
     if (k < kTicks / 3) EXPECT_TRUE(std::isnan(it->values[k])) << "FORM tick " << k;
     else EXPECT_NEAR(it->values[k], kTrackOffset, 1e-9) << "FLOW tick " << k;
   }
+}
+
+TEST(ReportMetrics, TrackingErrorWithoutTargetsUsesTheFormationSlot) {
+  const auto dir = scratch("tracking_slots");
+  SyntheticRun s;
+  s.agents = kAgents, s.ticks = kTicks, s.targets = false;
+  write_synthetic_run(dir, s);
+  const auto metrics = rp::run_metrics(rp::load_run(dir));
+  const auto it = std::find_if(metrics.begin(), metrics.end(), [](auto& m) { return m.key == "tracking_error_max"; });
+  ASSERT_NE(it, metrics.end());
+  // The fixture places FLOW followers exactly at leader + h_i: zero error at every FLOW tick.
+  for (int k = kTicks / 3; k < kTicks; ++k) EXPECT_NEAR(it->values[k], 0.0, 1e-9) << k;
 }
 
 TEST(ReportMetrics, FailedAgentLeavesTheLiveCount) {
@@ -324,4 +345,21 @@ TEST(ReportFolders, RaggedCsvRowNamesTheLine) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("x.csv:3"), std::string::npos) << e.what();
   }
+}
+
+TEST(ReportControllers, EveryThesisFigureHasPlotsWithData) {
+  const auto data = rp::controllers_report_data();
+  EXPECT_EQ(data["kind"], "controllers");
+  std::set<std::string> groups;
+  for (const auto& fig : data["figures"]) {
+    groups.insert(fig["group"].get<std::string>().substr(0, 8));  // "Fig 3.5 ", "Fig 3.11"
+    ASSERT_FALSE(fig["lines"].empty()) << fig["id"];
+    std::size_t finite = 0;
+    for (const auto& y : fig["lines"][0]["y"]) finite += y.is_number() ? 1 : 0;
+    EXPECT_GT(finite, 10u) << fig["id"];
+  }
+  // Figs 3.5, 3.6, 3.8, 3.9, 3.11-3.17: the eleven response figures of the thesis.
+  EXPECT_EQ(groups.size(), 11u);
+  const std::string html = rp::render_html(data);
+  EXPECT_EQ(embedded_data(html)["figures"].size(), data["figures"].size());
 }

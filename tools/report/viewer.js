@@ -450,7 +450,7 @@
         }
       }
       // Agents. Radius: the quadrotor (d_q) or half the collision distance, at least 4 px.
-      const radius_m = m.d_q ? m.d_q / 2 : (m.d_c ? m.d_c / 2 : 0.25);
+      const P = d.params || {}, radius_m = P.d_q ? P.d_q / 2 : (P.d_c ? P.d_c / 2 : 0.25);
       const r = Math.max(4, Math.min(14, radius_m * this.view.scale));
       const positions = [], colors = [], failed = [];
       const anyLead = d.agents.some(a => a.n[f] !== null && this.isLeader(a, f));
@@ -672,23 +672,42 @@
   }
 
   // ---------------------------------------------------------------- study page
-  function buildStudy(app) {
-    const d = DATA;
-    document.getElementById('title').textContent = 'swarmnav study — ' + (d.title || '');
-    document.getElementById('subtitle').textContent = (d.runs_count !== undefined ? d.runs_count + ' runs (runs.csv)' : '') +
-      (d.sweep_count !== undefined ? (d.runs_count !== undefined ? ', ' : '') + d.sweep_count + ' sweep runs (sweep.csv)' : '');
-    const grid = el('div', { class: 'plots' });
-    app.appendChild(grid);
+  // Study and controller pages: a list of figures ("xy" lines, "heatmap"), grouped by fig.group.
+  function buildFigures(app, figures) {
     const plots = [];
-    for (const fig of d.figures) {
+    let grid = null, group;
+    for (const fig of figures) {
+      if (!grid || fig.group !== group) {
+        group = fig.group;
+        if (group) app.appendChild(el('h2', { text: group }));
+        grid = el('div', { class: 'plots' });
+        app.appendChild(grid);
+      }
       if (fig.type === 'xy') {
         const pl = new Plot(grid, { title: fig.title, id: fig.id, xLabel: fig.x_label, yLabel: fig.unit ? '(' + fig.unit + ')' : '', yMin: fig.y_min, yMax: fig.y_max, markers: fig.markers });
-        pl.setLines(fig.lines.map((l, i) => ({ label: l.label, x: l.x, y: l.y, color: PALETTE[i % PALETTE.length], width: 2 })));
+        pl.setLines(fig.lines.map((l, i) => ({ label: l.label, x: l.x, y: l.y, color: PALETTE[i % PALETTE.length], width: l.dash ? 1.5 : 2, dash: l.dash ? [5, 3] : null })));
+        if (fig.caption) pl.card.insertBefore(el('div', { class: 'note', text: fig.caption }), pl.canvas);
         plots.push(pl);
       } else if (fig.type === 'heatmap') {
         plots.push(new HeatMap(grid, fig));
       }
     }
+    return plots;
+  }
+
+  function buildControllers(app) {
+    const d = DATA;
+    document.getElementById('title').textContent = 'swarmnav — controller responses (thesis Figs 3.5–3.17)';
+    document.getElementById('subtitle').textContent = 'Simulated by the project\'s control code (agent/control_responses.hpp) on the one-axis design model, Ts = 0.1 s; noise seed ' + d.seed + '.';
+    return { plots: buildFigures(app, d.figures) };
+  }
+
+  function buildStudy(app) {
+    const d = DATA;
+    document.getElementById('title').textContent = 'swarmnav study — ' + (d.title || '');
+    document.getElementById('subtitle').textContent = (d.runs_count !== undefined ? d.runs_count + ' runs (runs.csv)' : '') +
+      (d.sweep_count !== undefined ? (d.runs_count !== undefined ? ', ' : '') + d.sweep_count + ' sweep runs (sweep.csv)' : '');
+    const plots = buildFigures(app, d.figures);
     if (d.runs_table) {
       const card = el('div', { class: 'card' }, [el('h2', { text: 'Runs by shape and width' })]);
       const t = el('table');
@@ -775,7 +794,7 @@
   }
   async function selftestStudy(ui) {
     await sleep(50);
-    const v = { kind: 'study', checks: {} };
+    const v = { kind: DATA.kind, checks: {} };
     v.plots = plotChecks(ui.plots);
     v.checks.plots = { count: v.plots.length, ok: v.plots.length > 0 && v.plots.every(p => p.points > 0 && p.ink > 50 && p.svg_ok && p.png_ok) };
     v.ok = v.checks.plots.ok;
@@ -795,6 +814,7 @@
   try {
     if (DATA.kind === 'run') ui = buildRun(app);
     else if (DATA.kind === 'study') ui = buildStudy(app);
+    else if (DATA.kind === 'controllers') ui = buildControllers(app);
     else app.appendChild(el('div', { class: 'card', text: 'unknown report kind: ' + DATA.kind }));
   } catch (e) {
     app.appendChild(el('div', { class: 'card bad', text: 'report error: ' + e }));

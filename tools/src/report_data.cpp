@@ -1,6 +1,8 @@
 // Reading the run folder (docs/RUN-FOLDER.md) and computing the swarm metrics plotted by the report.
 #include "swarmnav/tools/report.hpp"
 
+#include "swarmnav/agent/formation.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -73,10 +75,16 @@ nlohmann::json read_json(const fs::path& file) {
   }
 }
 
-double meta_number(const nlohmann::json& meta, const char* key, double fallback) {
+}  // namespace
+
+double meta_param(const nlohmann::json& meta, const char* key, double fallback) {
   if (meta.contains(key) && meta[key].is_number()) return meta[key].get<double>();
+  if (meta.contains("params") && meta["params"].is_object() && meta["params"].contains(key) && meta["params"][key].is_number())
+    return meta["params"][key].get<double>();
   return fallback;
 }
+
+namespace {
 
 double dist3(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
@@ -269,52 +277,82 @@ std::vector<Series> run_metrics(const RunData& run) {
   std::vector<const TickRow*> live;
 
   if (!indoor) {
-    const double d_r = meta_number(run.meta, "d_r", 5.0);
-    // Neighbours in the formation graph G_h (4.3.2): the triangular lattice puts the first ring at
-    // d_r and the second at sqrt(3) d_r; pairs closer than the midpoint (1 + sqrt(3))/2 d_r are
-    // neighbours.
-    const double r_nb = 0.5 * (1.0 + std::sqrt(3.0)) * d_r;
+    const double d_r = meta_param(run.meta, "d_r", 5.0);
+    constexpr double kPi = 3.14159265358979323846;
+    const double alpha_rad = meta_param(run.meta, "alpha_deg", 0.0) * kPi / 180.0;
     const auto leader = run.meta.contains("leader") ? run.meta["leader"].get<std::int64_t>() : -1;
-    Series nb_mean = make("nbr_dist_mean", "mean over agents", "m", Series::Agg::Mean);
-    Series nb_min = make("nbr_dist_min", "lowest agent", "m", Series::Agg::Min);
-    Series nb_max = make("nbr_dist_max", "highest agent", "m", Series::Agg::Max);
+    // The formation pattern of the mission (4.8-4.11), built by the agents' own code.
+    const auto formation = agent::make_formation(std::max<int>(2, static_cast<int>(run.ids.size())), d_r, alpha_rad);
+    std::unordered_map<std::int64_t, int> slot;  // follower id -> formation offset index
+    Series nb_mean = make("nbr_dist_mean", "mean over nodes", "m", Series::Agg::Mean);
+    Series nb_min = make("nbr_dist_min", "lowest node", "m", Series::Agg::Min);
+    Series nb_max = make("nbr_dist_max", "highest node", "m", Series::Agg::Max);
     Series pair_min = make("min_pair_distance", "minimum inter-agent distance", "m", Series::Agg::Min);
     Series trk_mean = make("tracking_error_mean", "mean over following agents", "m", Series::Agg::Mean);
     Series trk_max = make("tracking_error_max", "worst following agent", "m", Series::Agg::Max);
+    struct Node { const TickRow* row; int a, b; };
+    std::vector<Node> nodes;
     for (std::size_t k = 0; k < T; ++k) {
       live.clear();
+      const TickRow* lead = nullptr;
       for (const auto& row : run.ticks[k])
-        if (row.alive && finite3(row.r_o)) live.push_back(&row);
-      std::vector<double> sum(live.size(), 0.0);
-      std::vector<int> cnt(live.size(), 0);
-      for_each_close_pair(live, r_nb, [&](std::size_t i, std::size_t j, double d) {
-        sum[i] += d, sum[j] += d, ++cnt[i], ++cnt[j];
-      });
+        if (row.alive && finite3(row.r_o)) {
+          live.push_back(&row);
+          if (row.id == leader) lead = &row;
+        }
+      pair_min.values[k] = min_pair_distance(live, d_r);
+      if (!lead) continue;  // offsets are relative to the leader: undefined without it
+      // Slot of a follower: the formation node nearest to its true offset from the leader when it
+      // first reports FLOW (it stays in that slot).
+      nodes.assign(1, Node{lead, 0, 0});
+      double te_sum = 0.0, te_max = kNaN;
+      int te_n = 0;
+      for (const TickRow* row : live) {
+        if (row->id == leader || row->state != "FLOW") continue;
+        auto it = slot.find(row->id);
+        if (it == slot.end()) {
+          const Eigen::Vector2d off(row->r_o[0] - lead->r_o[0], row->r_o[1] - lead->r_o[1]);
+          int best = -1;
+          double best_d = std::numeric_limits<double>::infinity();
+          for (std::size_t j = 0; j < formation.offsets.size(); ++j) {
+            const double d = (formation.offsets[j].r_o - off).norm();
+            if (d < best_d) best_d = d, best = static_cast<int>(j);
+          }
+          if (best < 0) continue;
+          it = slot.emplace(row->id, best).first;
+        }
+        const auto& h = formation.offsets[static_cast<std::size_t>(it->second)];
+        nodes.push_back({row, h.a, h.b});
+        // Tracking error (Fig 4.24): distance to the position in formation, r_N + h_i (at the
+        // leader's altitude); the agent's own target (tn,te,td) when the run wrote one.
+        const std::array<double, 3> in_formation =
+            finite3(row->tgt_o) ? row->tgt_o
+                                : std::array<double, 3>{lead->r_o[0] + h.r_o.x(), lead->r_o[1] + h.r_o.y(), lead->r_o[2]};
+        const double e = dist3(row->r_o, in_formation);
+        te_sum += e, ++te_n;
+        te_max = std::isnan(te_max) ? e : std::max(te_max, e);
+      }
+      if (te_n) trk_mean.values[k] = te_sum / te_n, trk_max.values[k] = te_max;
+      // Neighbour distance (Fig 4.21): for every node of the formation graph G_h in use, the mean
+      // distance to the nodes whose slots are adjacent (hexagonal distance 1, (4.6)).
       double acc = 0.0, lo = kNaN, hi = kNaN;
       int n_with = 0;
-      for (std::size_t i = 0; i < live.size(); ++i) {
-        if (!cnt[i]) continue;
-        const double avg = sum[i] / cnt[i];  // agent i's average distance to its neighbours (Fig 4.21)
+      for (const Node& p : nodes) {
+        double sum = 0.0;
+        int cnt = 0;
+        for (const Node& q : nodes)
+          if (&p != &q && agent::hex_distance(q.a - p.a, q.b - p.b) == 1) sum += dist3(p.row->r_o, q.row->r_o), ++cnt;
+        if (!cnt) continue;
+        const double avg = sum / cnt;
         acc += avg, ++n_with;
         lo = std::isnan(lo) ? avg : std::min(lo, avg);
         hi = std::isnan(hi) ? avg : std::max(hi, avg);
       }
       if (n_with) nb_mean.values[k] = acc / n_with, nb_min.values[k] = lo, nb_max.values[k] = hi;
-      pair_min.values[k] = min_pair_distance(live, r_nb);
-      // Tracking error (Fig 4.24): distance between a following agent and its slot in formation.
-      double te_sum = 0.0, te_max = kNaN;
-      int te_n = 0;
-      for (const TickRow* row : live) {
-        if (row->id == leader || row->state != "FLOW" || !finite3(row->tgt_o)) continue;
-        const double e = dist3(row->r_o, row->tgt_o);
-        te_sum += e, ++te_n;
-        te_max = std::isnan(te_max) ? e : std::max(te_max, e);
-      }
-      if (te_n) trk_mean.values[k] = te_sum / te_n, trk_max.values[k] = te_max;
     }
     out = {nb_mean, nb_min, nb_max, pair_min, trk_mean, trk_max};
   } else {
-    const double d_n = meta_number(run.meta, "d_n", 1.0);
+    const double d_n = meta_param(run.meta, "d_n", 1.0);
     std::vector<std::array<double, 4>> walls;
     if (run.meta.contains("walls") && run.meta["walls"].is_array())
       for (const auto& w : run.meta["walls"])

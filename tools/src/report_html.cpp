@@ -48,15 +48,18 @@ std::string report_html(const fs::path& dir, const ReportLimits& limits) {
   return render_html(data);
 }
 
-fs::path write_report(const fs::path& dir, const std::optional<fs::path>& out, const ReportLimits& limits) {
-  const fs::path file = out ? *out : dir / "report.html";
-  const std::string page = report_html(dir, limits);
+void write_file(const fs::path& file, const std::string& page) {
   if (file.has_parent_path()) fs::create_directories(file.parent_path());
   std::ofstream os(file, std::ios::binary | std::ios::trunc);
   if (!os) throw std::runtime_error(file.string() + ": cannot write");
   os << page;
   os.close();
   if (!os) throw std::runtime_error(file.string() + ": write failed");
+}
+
+fs::path write_report(const fs::path& dir, const std::optional<fs::path>& out, const ReportLimits& limits) {
+  const fs::path file = out ? *out : dir / "report.html";
+  write_file(file, report_html(dir, limits));
   return file;
 }
 

@@ -52,6 +52,8 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
   data["kind"] = "run";
   data["mode"] = indoor ? "indoor" : "outdoor";
   data["meta"] = run.meta;
+  // Parameters the viewer uses (agent size), wherever meta.json keeps them.
+  data["params"] = {{"d_q", meta_param(run.meta, "d_q", indoor ? 0.0 : 0.55)}, {"d_c", meta_param(run.meta, "d_c", indoor ? 0.3 : 1.65)}};
   data["summary"] = run.summary;
   data["ids"] = run.ids;
   data["ticks_total"] = T;
@@ -172,9 +174,7 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
 
   // Figure layout: "agent" figures take the leader and the selected follower from agent_series;
   // "metric" figures plot metric series, with reference lines from the thesis.
-  auto meta_num = [&](const char* key, double fallback) {
-    return run.meta.contains(key) && run.meta[key].is_number() ? run.meta[key].get<double>() : fallback;
-  };
+  auto meta_num = [&](const char* key, double fallback) { return meta_param(run.meta, key, fallback); };
   nlohmann::json figs = nlohmann::json::array();
   const std::string u_unit = indoor ? "m/step" : "m/s²";
   figs.push_back({{"id", "position"}, {"title", indoor ? "Position of the leader and a follower" : "Fig 4.17 Position of the leader and a follower"},

@@ -76,6 +76,9 @@ struct RunData {
 /// Reads a run folder; throws std::runtime_error naming the file and line on malformed input.
 RunData load_run(const std::filesystem::path& run_dir);
 
+/// Parameter `key` of meta.json, top level or under "params"; `fallback` when absent.
+double meta_param(const nlohmann::json& meta, const char* key, double fallback);
+
 /// One swarm metric over time, full resolution: value NaN where undefined at a tick.
 struct Series {
   std::string key;           ///< stable identifier, e.g. "min_pair_distance"
@@ -104,6 +107,10 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits = 
 /// A study folder: DIR/runs.csv (+ study.json) and/or DIR/sweep.csv. Throws when neither exists.
 nlohmann::json study_report_data(const std::filesystem::path& study_dir);
 
+/// The controller figures 3.5-3.17 from agent::controller_figures(seed) (the real control code),
+/// each as position/velocity/error and command plots with settling time and overshoot measured.
+nlohmann::json controllers_report_data(std::uint64_t seed = 1);
+
 enum class FolderKind { Run, Study };
 /// Run folder (ticks.csv + meta.json) or study folder (runs.csv or sweep.csv); throws otherwise.
 FolderKind detect_folder(const std::filesystem::path& dir);
@@ -113,6 +120,9 @@ std::string render_html(const nlohmann::json& data);
 
 /// Report of a run or study folder as HTML.
 std::string report_html(const std::filesystem::path& dir, const ReportLimits& limits = {});
+
+/// Writes `html` to `file` (creating its folder); throws std::runtime_error when it cannot.
+void write_file(const std::filesystem::path& file, const std::string& html);
 
 /// Writes the report of `dir` to `out` (default dir/report.html); returns the path written.
 std::filesystem::path write_report(const std::filesystem::path& dir,
