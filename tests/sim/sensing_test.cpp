@@ -225,6 +225,25 @@ TEST(Grids, PerceiveOneEqualsPerceiveAll) {
   }
 }
 
+TEST(Grids, LosThroughWallGridEqualsBruteForceWithLongDiagonalWalls) {
+  // Long walls at any angle cross many cells of the wall grid; none may be missed.
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0.0, 40.0), d(-1.0, 1.0);
+  Map m("long walls");
+  for (int k = 0; k < 30; ++k) m.add_segment({u(rng), u(rng)}, {u(rng), u(rng)});
+  const Sensor s(m, kThesis);
+  constexpr int kQueries = 5000;
+  int blocked = 0;
+  for (int q = 0; q < kQueries; ++q) {
+    const Vec2 a(u(rng), u(rng));
+    const Vec2 b = a + Vec2(d(rng), d(rng)) * 1.5;
+    const bool brute = los_clear(m.walls(), a, b, kThesis.d_l);
+    EXPECT_EQ(s.los_clear(a, b), brute);
+    blocked += brute ? 0 : 1;
+  }
+  EXPECT_GT(blocked, 0);  // the case is exercised
+}
+
 TEST(Grids, SensingEdgesWithinRadiusEqualBruteForce) {
   constexpr double kDn = 1.0;
   const RandomScene s = random_scene(400, 40, 150, 10.0);
