@@ -1,0 +1,120 @@
+// SimNode lockstep protocol and the in-process runner's determinism.
+#include "swarmnav/sim/inproc_runner.hpp"
+#include "swarmnav/sim/sim_node.hpp"
+#include "swarmnav/transport/memory_bus.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+using namespace swarmnav;
+using sim::MissionConfig;
+
+MissionConfig small_mission(int n) {
+  MissionConfig m;
+  for (int k = 0; k < n; ++k) {
+    m.ids.push_back(static_cast<transport::AgentId>(k + 1));
+    m.homes_o.push_back(sim::Vec3(0.0, 1.5 * k, -4.0));
+  }
+  m.leader = 1;
+  m.waypoints_o = {sim::Vec3(0, 0, -4), sim::Vec3(5, 0, -4), sim::Vec3(0, 0, -4)};
+  m.duration = 300.0;
+  return m;
+}
+
+TEST(SimNode, PublishesStatesAndTickZeroOnStart) {
+  transport::MemoryHub hub;
+  transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
+  transport::MemoryBus a1(hub, transport::BusRole::agent(1)), a2(hub, transport::BusRole::agent(2));
+  sim::SimNode node(small_mission(2), sim_bus);
+  node.start();
+  std::vector<transport::Tick> ticks;
+  std::vector<transport::AgentState> states;
+  a2.take_ticks(ticks);
+  a2.take_states(states);
+  ASSERT_EQ(ticks.size(), 1u);
+  EXPECT_EQ(ticks[0].k, 0u);
+  EXPECT_EQ(ticks[0].alive, (std::vector<transport::AgentId>{1, 2}));
+  ASSERT_EQ(states.size(), 1u);  // only its own state
+  EXPECT_EQ(states[0].id, 2u);
+}
+
+TEST(SimNode, IntegratesOnlyWhenEveryLiveAgentAnswered) {
+  transport::MemoryHub hub;
+  transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
+  transport::MemoryBus a1(hub, transport::BusRole::agent(1)), a2(hub, transport::BusRole::agent(2));
+  sim::SimNode node(small_mission(2), sim_bus);
+  node.start();
+  a1.publish_command({1, 0, sim::Vec3(1, 0, 0), transport::TaskState::Lead, false});
+  EXPECT_FALSE(node.poll());
+  EXPECT_EQ(node.waiting_for(), (std::vector<transport::AgentId>{2}));
+  a2.publish_command({2, 0, sim::Vec3::Zero(), transport::TaskState::Init, false});
+  EXPECT_TRUE(node.poll());
+  EXPECT_EQ(node.tick(), 1u);
+  EXPECT_NEAR(node.world().bodies()[0].r_o.x(), 0.5 * 1.0 * 0.01, 1e-15);  // (3.21)
+}
+
+TEST(SimNode, KillFaultRemovesAgentFromAliveList) {
+  auto m = small_mission(3);
+  m.faults.push_back({0.2, 3, "kill"});
+  transport::MemoryHub hub;
+  transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
+  transport::MemoryBus a3(hub, transport::BusRole::agent(3));
+  sim::SimNode node(m, sim_bus);
+  node.start();
+  for (std::uint64_t k = 0; k < 2; ++k) {
+    for (transport::AgentId id : {1u, 2u, 3u}) sim_bus.publish_command({id, k, sim::Vec3::Zero(), transport::TaskState::Init, false});
+    ASSERT_TRUE(node.poll());
+  }
+  std::vector<transport::Tick> ticks;
+  a3.take_ticks(ticks);
+  ASSERT_EQ(ticks.size(), 3u);
+  EXPECT_EQ(ticks[2].alive, (std::vector<transport::AgentId>{1, 2}));
+  EXPECT_EQ(node.alive_count(), 2u);
+}
+
+TEST(SimNode, FailedAgentNoLongerBlocksTheTick) {
+  transport::MemoryHub hub;
+  transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
+  sim::SimNode node(small_mission(2), sim_bus);
+  node.start();
+  sim_bus.publish_command({1, 0, sim::Vec3::Zero(), transport::TaskState::Lead, false});
+  EXPECT_FALSE(node.poll());
+  node.fail_agent(2, "lockstep timeout");
+  EXPECT_TRUE(node.poll());
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(InprocRunner, TwoRunsAreBitForBitIdentical) {
+  const auto m = small_mission(4);
+  const std::string a = ::testing::TempDir() + "/swarmnav_det_a", b = ::testing::TempDir() + "/swarmnav_det_b";
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+  const auto ra = sim::run_inproc(m, a);
+  const auto rb = sim::run_inproc(m, b);
+  EXPECT_TRUE(ra.summary["success"].get<bool>());
+  const std::string ta = read(a + "/ticks.csv");
+  EXPECT_GT(ta.size(), 1000u);
+  EXPECT_EQ(ta, read(b + "/ticks.csv"));
+  EXPECT_EQ(read(a + "/events.csv"), read(b + "/events.csv"));
+}
+
+TEST(InprocRunner, StopsAtTheTimeLimit) {
+  auto m = small_mission(3);
+  m.duration = 3.0;  // far too short for the mission
+  const auto r = sim::run_inproc(m);
+  EXPECT_TRUE(r.summary["timed_out"].get<bool>());
+  EXPECT_FALSE(r.summary["success"].get<bool>());
+  EXPECT_NEAR(r.summary["sim_time"].get<double>(), 3.0, 1e-9);
+}
+
+}  // namespace
