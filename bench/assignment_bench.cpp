@@ -6,6 +6,7 @@
 //                                         print one JSON line {n, m, seed, cost, best_s, median_s,
 //                                         best_cpu_s, median_cpu_s} (wall and thread CPU time of
 //                                         solve_assignment only, the matrix is built before)
+//   assignment_bench --solve-scalar ...   same with the portable scalar sweeps (no AVX2)
 //
 // Instances (shared with scripts/bench_assignment.py, which rebuilds them bit for bit with numpy):
 // splitmix64 seeded with SEED draws u in [0, 1) as (z >> 11) * 2^-53; the N row points then the
@@ -110,9 +111,9 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-int solve_mode(int argc, char** argv) {
+int solve_mode(int argc, char** argv, bool scalar) {
   if (argc != 6) {
-    std::fprintf(stderr, "usage: %s --solve N M SEED REPEATS\n", argv[0]);
+    std::fprintf(stderr, "usage: %s --solve|--solve-scalar N M SEED REPEATS\n", argv[0]);
     return 2;
   }
   const int n = std::atoi(argv[2]), m = std::atoi(argv[3]), repeats = std::max(1, std::atoi(argv[5]));
@@ -123,7 +124,7 @@ int solve_mode(int argc, char** argv) {
   for (int k = 0; k < repeats; ++k) {
     const double c0 = thread_cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
-    const sa::AssignmentResult r = sa::solve_assignment(c);
+    const sa::AssignmentResult r = scalar ? sa::detail::solve_assignment_scalar(c) : sa::solve_assignment(c);
     const auto t1 = std::chrono::steady_clock::now();
     const double c1 = thread_cpu_seconds();
     wall.push_back(std::chrono::duration<double>(t1 - t0).count());
@@ -142,7 +143,8 @@ int solve_mode(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::string(argv[1]) == "--solve") return solve_mode(argc, argv);
+  if (argc >= 2 && std::string(argv[1]) == "--solve") return solve_mode(argc, argv, false);
+  if (argc >= 2 && std::string(argv[1]) == "--solve-scalar") return solve_mode(argc, argv, true);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -51,20 +51,23 @@ def euclidean_instance(n, m, seed):
 
 
 def time_scipy(c, repeats):
-    times = []
+    """Optimal cost, best wall time, best thread CPU time (s) of linear_sum_assignment on c."""
+    wall, cpu = [], []
     cost = None
     for _ in range(repeats):
+        c0 = time.thread_time()
         t0 = time.perf_counter()
         rows, cols = linear_sum_assignment(c)
         t1 = time.perf_counter()
-        times.append(t1 - t0)
+        c1 = time.thread_time()
+        wall.append(t1 - t0)
+        cpu.append(c1 - c0)
         cost = float(c[rows, cols].sum())
-    times.sort()
-    return cost, times[0], times[len(times) // 2]
+    return cost, min(wall), min(cpu)
 
 
-def time_ours(bench, n, m, seed, repeats):
-    out = subprocess.run([bench, "--solve", str(n), str(m), str(seed), str(repeats)], check=True,
+def time_ours(bench, n, m, seed, repeats, mode="--solve"):
+    out = subprocess.run([bench, mode, str(n), str(m), str(seed), str(repeats)], check=True,
                          capture_output=True, text=True).stdout
     return json.loads(out)
 
@@ -96,14 +99,16 @@ def main():
     rows = []
     for n, m in SIZES:
         c = euclidean_instance(n, m, args.seed)
-        s_cost, s_best, s_med = time_scipy(c, args.repeats)
+        s_cost, s_wall, s_cpu = time_scipy(c, args.repeats)
         ours = time_ours(args.bench, n, m, args.seed, args.repeats)
-        rel = abs(ours["cost"] - s_cost) / max(1.0, abs(s_cost))
-        if rel > 1e-9:
-            sys.exit(f"cost mismatch on {n}x{m}: ours {ours['cost']!r} scipy {s_cost!r} (instances differ?)")
-        rows.append((n, m, s_cost, s_best, s_med, ours["best_s"], ours["median_s"]))
-        print(f"{n}x{m}: scipy best {s_best * 1e3:.3f} ms, ours best {ours['best_s'] * 1e3:.3f} ms, "
-              f"ratio {ours['best_s'] / s_best:.3f}", file=sys.stderr)
+        scalar = time_ours(args.bench, n, m, args.seed, args.repeats, "--solve-scalar")
+        for run in (ours, scalar):
+            rel = abs(run["cost"] - s_cost) / max(1.0, abs(s_cost))
+            if rel > 1e-9:
+                sys.exit(f"cost mismatch on {n}x{m}: ours {run['cost']!r} scipy {s_cost!r} (instances differ?)")
+        rows.append((n, m, s_cost, s_cpu, s_wall, ours["best_cpu_s"], ours["best_s"], scalar["best_cpu_s"]))
+        print(f"{n}x{m}: scipy cpu {s_cpu * 1e3:.3f} ms, ours cpu {ours['best_cpu_s'] * 1e3:.3f} ms, "
+              f"ratio {ours['best_cpu_s'] / s_cpu:.3f}", file=sys.stderr)
 
     cpu = platform.processor() or platform.machine()
     try:
@@ -120,14 +125,19 @@ def main():
         + f", {cpu}, {os.cpu_count()} cores shared with other jobs, scipy {scipy.__version__}, numpy {np.__version__}).",
         f"Seeded Euclidean instances (seed {args.seed}, points uniform in a {SQUARE:.0f} m square, rows = agents,",
         "columns = slots), identical bit for bit in both solvers; both optimal costs agree to 1e-9.",
-        f"Time of the solve only, best (median) of {args.repeats}; ratio = ours / scipy (best times).",
+        f"Time of the solve only (no matrix building, no Python overhead on our side), best of {args.repeats},",
+        "as thread CPU time (robust to the other jobs on the shared cores) and as wall time;",
+        "ratio = ours / scipy. The runs alternate per instance within one invocation. `scalar` is our",
+        "solver forced onto its portable sweeps (what a CPU without AVX2 runs; same results bit for bit).",
         "",
-        "| instance | optimal cost (m) | scipy linear_sum_assignment | swarmnav solve_assignment | ratio |",
-        "| --- | ---: | ---: | ---: | ---: |",
+        "| instance | optimal cost (m) | scipy CPU | swarmnav CPU | ratio CPU | scipy wall | swarmnav wall | ratio wall "
+        "| swarmnav scalar CPU | ratio scalar CPU |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
-    for n, m, cost, s_best, s_med, o_best, o_med in rows:
-        lines.append(f"| {n} x {m} | {cost:.3f} | {s_best * 1e3:.3f} ms ({s_med * 1e3:.3f}) | "
-                     f"{o_best * 1e3:.3f} ms ({o_med * 1e3:.3f}) | {o_best / s_best:.2f} |")
+    for n, m, cost, s_cpu, s_wall, o_cpu, o_wall, sc_cpu in rows:
+        lines.append(f"| {n} x {m} | {cost:.3f} | {s_cpu * 1e3:.3f} ms | {o_cpu * 1e3:.3f} ms | {o_cpu / s_cpu:.2f} | "
+                     f"{s_wall * 1e3:.3f} ms | {o_wall * 1e3:.3f} ms | {o_wall / s_wall:.2f} | "
+                     f"{sc_cpu * 1e3:.3f} ms | {sc_cpu / s_cpu:.2f} |")
     body = "\n".join(lines) + "\n"
     print(SECTION + "\n" + body)
     if args.write_docs:

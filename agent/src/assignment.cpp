@@ -26,76 +26,6 @@ constexpr double kSentinelDm = 1e10;
 // Largest accepted |c_ij|: keeps every potential and distance finite (|v_j| <= n * 2e100).
 constexpr double kMaxAbsCost = 1e100;
 
-// Augmenting row reduction (Jonker-Volgenant). Free rows take the column of least reduced cost
-// c_ij - v_j; when it is strictly less than the second least, v of that column is lowered by the
-// gap so the row stays tight there while the column becomes as expensive as the second choice
-// for it (an auction step). The row displaced from that column is processed next. Invariants
-// kept: every assigned row sits on a column minimising c_ij - v_j; v_j <= 0 and only assigned
-// columns ever have v_j < 0 (v of a column changes only when it is taken, and columns are never
-// released). So the rectangular dual (u_i = c_{i x(i)} - v_{x(i)}, v) stays feasible and any
-// stopping point is a valid start for the shortest-path phase. One pass with the work capped at
-// 2 row sweeps per row (price wars on near-ties can be long): measured on 1000 x 1011 instances,
-// more passes or budget cost more than they save once the shortest-path sweeps are vectorised
-// (docs/PERFORMANCE.md); rows still free go to the shortest-path phase.
-void augmenting_row_reduction(const double* c, int m, std::vector<double>& v, std::vector<int>& x,
-                              std::vector<int>& y, std::vector<int>& free_rows) {
-  std::vector<int> next_free;
-  next_free.reserve(free_rows.size());
-  constexpr int kPasses = 1;
-  constexpr long long kSweepsPerRow = 2;
-  for (int pass = 0; pass < kPasses && !free_rows.empty(); ++pass) {
-    const long long budget = kSweepsPerRow * static_cast<long long>(free_rows.size()) + 16;
-    long long scans = 0;
-    next_free.clear();
-    std::size_t k = 0;
-    while (k < free_rows.size()) {
-      if (++scans > budget) {
-        // Out of budget: every row not processed yet stays free.
-        next_free.insert(next_free.end(), free_rows.begin() + static_cast<std::ptrdiff_t>(k), free_rows.end());
-        break;
-      }
-      const int i = free_rows[k++];
-      const double* row = c + static_cast<std::ptrdiff_t>(i) * m;
-      // Least (u1 at j1) and second least (u2 at j2) reduced cost of row i; first index wins ties.
-      double u1 = row[0] - v[0], u2 = kInf;
-      int j1 = 0, j2 = -1;
-      for (int j = 1; j < m; ++j) {
-        const double h = row[j] - v[j];
-        if (h < u2) {
-          if (h >= u1) {
-            u2 = h;
-            j2 = j;
-          } else {
-            u2 = u1;
-            j2 = j1;
-            u1 = h;
-            j1 = j;
-          }
-        }
-      }
-      int i0 = y[j1];
-      const bool strict = u1 < u2;
-      if (strict) {
-        if (j2 >= 0) v[j1] -= u2 - u1;  // lower the price of j1 by the gap (v stays <= 0)
-      } else if (i0 >= 0) {
-        // Tie: take the second column instead of displacing the owner of the first.
-        j1 = j2;
-        i0 = y[j1];
-      }
-      if (i0 >= 0) x[i0] = -1;
-      x[i] = j1;
-      y[j1] = i;
-      if (i0 >= 0) {
-        if (strict)
-          free_rows[--k] = i0;  // process the displaced row at once
-        else
-          next_free.push_back(i0);
-      }
-    }
-    free_rows.swap(next_free);
-  }
-}
-
 // Workspace of the shortest-path phase, O(m), allocated once per solve.
 struct PathWorkspace {
   explicit PathWorkspace(int m)
@@ -299,17 +229,16 @@ AssignmentResult solve_with(const double* c, int n, int m, const Kernels& kern) 
     }
   }
 
+  // Start from v = 0 with no row assigned (u_i is implicit: c_{i x(i)} - v_{x(i)} once assigned);
+  // add the rows one at a time, in increasing index, each by a shortest augmenting path. Every
+  // step keeps: reduced costs >= 0, assigned edges tight, v_j <= 0, v_j = 0 on unassigned columns
+  // (the optimality conditions of the rectangular problem restricted to the rows added so far).
+  // A JV-style augmenting row reduction before this phase was measured and dropped: on Euclidean
+  // and slot (4.12) instances it cost more than it saved (docs/PERFORMANCE.md).
   std::vector<double> v(static_cast<std::size_t>(m), 0.0);
   std::vector<int> x(static_cast<std::size_t>(n), -1), y(static_cast<std::size_t>(m), -1);
-  std::vector<int> free_rows(static_cast<std::size_t>(n));
-  std::iota(free_rows.begin(), free_rows.end(), 0);
-
-  augmenting_row_reduction(c, m, v, x, y, free_rows);
-
-  // Rows left free, in increasing index for determinism.
-  std::sort(free_rows.begin(), free_rows.end());
   PathWorkspace ws(m);
-  for (const int f : free_rows) shortest_augmenting_path(c, m, f, v, x, y, ws, kern);
+  for (int f = 0; f < n; ++f) shortest_augmenting_path(c, m, f, v, x, y, ws, kern);
 
   AssignmentResult r;
   r.col_of_row = std::move(x);

@@ -4,19 +4,19 @@
 // solve_assignment() solves the rectangular linear assignment problem
 //   min sum_i c_{i,x(i)}  over injective x : rows -> columns,   n rows <= m columns,
 // directly on the n x m matrix (no dummy rows as in 4.13). It is a shortest-augmenting-path
-// solver of the Jonker-Volgenant family: one capped pass of augmenting row reduction, then one
-// Dijkstra-like shortest augmenting path per remaining free row on the reduced costs
-// c_ij - u_i - v_j (all columns at the least distance settled together). Worst case O(n^2 m)
-// time; O(m) workspace besides the input. The row sweeps use AVX2 when the CPU has it (chosen at
+// solver of the Jonker-Volgenant family: rows are added one at a time, each by a Dijkstra-like
+// shortest augmenting path on the reduced costs c_ij - u_i - v_j (JV augmentation: all columns
+// at the least distance settled together, a free one ends the search), with the dual update
+// after each path. Worst case O(n^2 m) time; O(m) workspace besides the input. The row sweeps use AVX2 when the CPU has it (chosen at
 // run time); the scalar path computes the same IEEE values, so results never depend on the machine.
 //
 // The dual potentials returned certify optimality (LP duality of the rectangular problem):
 //   u_i + v_j <= c_ij for every (i, j),   v_j <= 0,   v_j = 0 for every unassigned column,
 //   sum_i u_i + sum_j v_j = total cost.
 //
-// Tie-breaking is deterministic: the result depends only on the matrix (rows are processed in
-// increasing index, the first column of smallest reduced cost in increasing index wins, and free
-// columns are preferred among columns at equal distance). With costs that are exact in binary
+// Tie-breaking is deterministic: the result depends only on the matrix (rows are added in
+// increasing index; among columns at equal distance a free one ends the search, the one of
+// lowest index if several; predecessors change only on a strict improvement). With costs that are exact in binary
 // (e.g. whole decimetres as in assign_slots) every agent that builds the same matrix gets the
 // same assignment.
 #include "swarmnav/agent/formation.hpp"
