@@ -190,8 +190,9 @@
       if (this.opts.yMin !== undefined) lo = this.opts.yMin;
       if (this.opts.yMax !== undefined) hi = this.opts.yMax;
       if (!isFinite(lo)) return [0, 1];
+      // Fixed limits (e.g. 0-100 %) keep a small margin so a line on a limit stays visible.
       const pad = (hi - lo) * 0.05 || Math.abs(hi) * 0.05 || 0.5;
-      return [this.opts.yMin !== undefined ? lo : lo - pad, this.opts.yMax !== undefined ? hi : hi + pad];
+      return [lo - (this.opts.yMin !== undefined ? 0.6 : 1) * pad, hi + (this.opts.yMax !== undefined ? 0.6 : 1) * pad];
     }
     // Draws the plot with painter p into a w x h area; returns the number of finite points drawn.
     render(p, w, h) {
@@ -417,7 +418,14 @@
       const wps = m.waypoints || [];
       if (wps.length) {
         p.line(wps.map(q => S(q[0], q[1])), '#9c27b0', 1.5, [6, 4]);
-        wps.forEach((q, i) => { const s = S(q[0], q[1]); p.circle(s[0], s[1], 7, '#ffffff', '#9c27b0', 1.5); p.text(s[0], s[1] + 4, String(i + 1), { align: 'center', color: '#9c27b0', size: 10, bold: true }); });
+        // Numbered markers; a dense path (many waypoints) gets dots, numbered at its ends only.
+        const dense = wps.length > 12;
+        wps.forEach((q, i) => {
+          const s = S(q[0], q[1]);
+          if (dense && i !== 0 && i !== wps.length - 1) { p.circle(s[0], s[1], 2.5, '#9c27b0'); return; }
+          p.circle(s[0], s[1], 7, '#ffffff', '#9c27b0', 1.5);
+          p.text(s[0], s[1] + 4, String(i + 1), { align: 'center', color: '#9c27b0', size: 10, bold: true });
+        });
       }
       for (const hm of (m.homes || [])) { const s = S(hm[0], hm[1]); p.rect(s[0] - 3, s[1] - 3, 6, 6, null, '#78909c'); }
       if (this.opt.edges && d.edges && d.edges[f]) {
