@@ -72,6 +72,36 @@ def time_ours(bench, n, m, seed, repeats, mode="--solve"):
     return json.loads(out)
 
 
+def slot_benchmarks(bench):
+    """CPU time (us) of the Google Benchmarks of the slot assignment (4.12) and formation."""
+    out = subprocess.run([bench, "--benchmark_filter=AssignSlots|MakeFormation", "--benchmark_format=json",
+                          "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true"],
+                         check=True, capture_output=True, text=True).stdout
+    rows = []
+    for b in json.loads(out)["benchmarks"]:
+        if b.get("aggregate_name") != "median":
+            continue
+        scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3}[b["time_unit"]]
+        rows.append((b["run_name"], b["cpu_time"] * scale, b["real_time"] * scale))
+    return rows
+
+
+NOTES = """
+Design (agent/src/assignment.cpp): rows are added one at a time by a Jonker-Volgenant shortest
+augmenting path on the reduced costs; each scanned row is one branch-free sweep over its
+contiguous cost row (relax every column, track the least distance) and the columns at the least
+distance are collected only when they are needed. Settled columns get v = -inf during a search so
+the sweep needs no test to skip them. The sweep uses AVX2 when the CPU has it (run-time choice);
+the scalar path gives bit-identical results (checked by a unit test). No allocation inside the
+searches (O(m) workspace allocated once per solve).
+
+Tried and dropped: the JV augmenting row reduction before the searches (one capped pass). Measured
+(thread CPU, same machine, 2026-12-12): Euclidean 1000 x 1011 11.6 ms without, 12.5 ms with;
+slot problem N = 200 (199 x 210) 0.71 ms without, 0.77 ms with; it only helped on uniform random
+costs (1000 x 1011: 9.5 ms without, 7.3 ms with), which are not our use case.
+"""
+
+
 def replace_section(path, body):
     text = open(path).read() if os.path.exists(path) else "# Performance\n"
     block = SECTION + "\n" + body.rstrip("\n") + "\n"
@@ -138,7 +168,20 @@ def main():
         lines.append(f"| {n} x {m} | {cost:.3f} | {s_cpu * 1e3:.3f} ms | {o_cpu * 1e3:.3f} ms | {o_cpu / s_cpu:.2f} | "
                      f"{s_wall * 1e3:.3f} ms | {o_wall * 1e3:.3f} ms | {o_wall / s_wall:.2f} | "
                      f"{sc_cpu * 1e3:.3f} ms | {sc_cpu / s_cpu:.2f} |")
-    body = "\n".join(lines) + "\n"
+    slots = slot_benchmarks(args.bench)
+    lines += [
+        "",
+        "Slot assignment (4.12) as a follower runs it every Ts: build the rounded cost matrix for the whole",
+        "map and solve it (`BM_AssignSlots/N`: N - 1 followers uniform in a square of half-side",
+        "d_r (rho_max + 2) around the leader, d_r = 5 m, the formation's M slots), and `make_formation`.",
+        "Google Benchmark, median of 3 repetitions:",
+        "",
+        "| benchmark | CPU | wall |",
+        "| --- | ---: | ---: |",
+    ]
+    for name, cpu_us, wall_us in slots:
+        lines.append(f"| `{name}` | {cpu_us:.1f} us | {wall_us:.1f} us |")
+    body = "\n".join(lines) + "\n" + NOTES
     print(SECTION + "\n" + body)
     if args.write_docs:
         replace_section(args.docs, body)
