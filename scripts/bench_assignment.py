@@ -152,7 +152,8 @@ def main():
     lines = [
         "",
         "`scripts/bench_assignment.py` (run " + datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-        + f", {cpu}, {os.cpu_count()} cores shared with other jobs, scipy {scipy.__version__}, numpy {np.__version__}).",
+        + f", {cpu}, {os.cpu_count()} cores shared with other jobs, load average {os.getloadavg()[0]:.1f},"
+        + f" scipy {scipy.__version__}, numpy {np.__version__}).",
         f"Seeded Euclidean instances (seed {args.seed}, points uniform in a {SQUARE:.0f} m square, rows = agents,",
         "columns = slots), identical bit for bit in both solvers; both optimal costs agree to 1e-9.",
         f"Time of the solve only (no matrix building, no Python overhead on our side), best of {args.repeats},",

@@ -256,7 +256,8 @@ swarmnav::tools::CommandRegistrar reg_assign{
       app.footer(
           "--positions: the formation is built for N = number of agents in the file (4.8-4.11); followers are "
           "ordered by id and each gets a slot (index into `swarmnav formation` offsets) minimising the sum of "
-          "(4.12) costs: distance to leader + offset plus rho_max * d_r on the outer ring, rounded up to the dm.");
+          "(4.12) costs: distance from the follower to leader position + slot offset, plus rho_max * d_r for "
+          "a slot on the outer ring, rounded up to the decimetre.");
       app.callback([opts] {
         if (opts->costs.empty() == opts->positions.empty())
           throw std::invalid_argument("give exactly one of --costs FILE or --positions FILE");
