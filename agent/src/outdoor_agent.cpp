@@ -2,6 +2,7 @@
 
 #include "swarmnav/agent/assignment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -162,6 +163,9 @@ AgentOutput OutdoorAgent::step(const transport::AgentState& own, const std::vect
     home_o_ = own.r_o;  // 4.3.1: records and maintains its initial position
     hold_o_ = own.r_o;
   }
+  // Own positions of the last periods (the own row of the assignment, see formation_target).
+  own_history_.emplace_back(own.tick, own.r_o.head<2>());
+  while (own_history_.size() > kOwnHistory) own_history_.pop_front();
   // Swarm map (4.3.1): newest entry per id, then expiry after T_msg.
   bool composition_changed = false;
   for (const auto& e : received)
@@ -336,17 +340,76 @@ void OutdoorAgent::step_leader(const transport::AgentState& own, double t, Agent
   }
 }
 
+namespace {
+
+/// Memo of assign_slots (a pure function of its inputs) shared by the agents of one thread: in a
+/// lockstep run every follower builds the same snapshot, so one solve per period serves all of them.
+/// A hit returns exactly what the solve would return, so results never depend on the cache (a DDS
+/// process with one agent computes the same slots).
+class SlotMemo {
+ public:
+  const std::vector<int>& get(const std::vector<Eigen::Vector2d>& followers, const Eigen::Vector2d& leader,
+                              const Formation& f, double d_r) {
+    key_.clear();
+    key_.reserve(2 * followers.size() + 5);
+    key_.push_back(double(f.n_agents));
+    key_.push_back(f.alpha_rad);
+    key_.push_back(d_r);
+    key_.push_back(leader.x());
+    key_.push_back(leader.y());
+    for (const auto& r : followers) {
+      key_.push_back(r.x());
+      key_.push_back(r.y());
+    }
+    for (auto& e : entries_)
+      if (e.key == key_) return e.slots;
+    Entry& e = entries_[next_];
+    next_ = (next_ + 1) % entries_.size();
+    e.key = key_;
+    e.slots = assign_slots(followers, leader, f, d_r);
+    return e.slots;
+  }
+
+ private:
+  struct Entry {
+    std::vector<double> key;
+    std::vector<int> slots;
+  };
+  std::array<Entry, 4> entries_;
+  std::size_t next_ = 0;
+  std::vector<double> key_;
+};
+
+SlotMemo& slot_memo() {
+  thread_local SlotMemo memo;
+  return memo;
+}
+
+}  // namespace
+
 std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& own) {
   const transport::SwarmEntry* leader = leader_id_ ? map_.find(*leader_id_) : nullptr;
   if (!leader) return std::nullopt;
-  // Followers ordered by id (4.3.2), the agent itself at its own estimated position.
+  // The followers of the map ordered by id (4.3.2). The agent's own row is its own position at the
+  // send tick of the newest entry it uses (its own broadcast of that tick), not its current one, so
+  // that every follower solves the assignment on the same snapshot of the swarm: the thesis orders
+  // the followers by id and rounds the costs precisely so that all local instances agree (4.3.2).
+  std::uint64_t s_newest = leader->seq;
+  for (const auto& [id, e] : map_.entries())
+    if (id != *leader_id_ && e.swarm_id == cfg_.swarm_id && e.state != TaskState::Stop && e.state != TaskState::Lead)
+      s_newest = std::max(s_newest, e.seq);
+  Eigen::Vector2d r_self = own.r_o.head<2>();
+  for (auto it = own_history_.rbegin(); it != own_history_.rend(); ++it) {
+    r_self = it->second;
+    if (it->first <= s_newest) break;  // the own position of tick s_newest (or the oldest kept)
+  }
   std::vector<Eigen::Vector2d> r_followers;
   r_followers.reserve(map_.size() + 1);
   int self_row = -1;
   bool self_done = false;
   auto add_self = [&] {
     self_row = static_cast<int>(r_followers.size());
-    r_followers.push_back(own.r_o.head<2>());
+    r_followers.push_back(r_self);
     self_done = true;
   };
   for (const auto& [id, e] : map_.entries()) {
@@ -365,7 +428,7 @@ std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& 
       return std::nullopt;
     }
   }
-  const std::vector<int> slots = assign_slots(r_followers, leader->r_o.head<2>(), formation_, cfg_.params.d_r);
+  const std::vector<int>& slots = slot_memo().get(r_followers, leader->r_o.head<2>(), formation_, cfg_.params.d_r);
   const int slot = slots.at(static_cast<std::size_t>(self_row));
   if (slot < 0) return std::nullopt;
   const Eigen::Vector2d& off = formation_.offsets[static_cast<std::size_t>(slot)].r_o;

@@ -46,6 +46,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <set>
@@ -145,6 +146,8 @@ class OutdoorAgent {
   std::optional<Vec3> last_target_;
   transport::SwarmEntry last_leader_entry_;
   bool have_leader_entry_ = false;
+  static constexpr std::size_t kOwnHistory = 64;  ///< periods of own positions kept (6.4 s at Ts = 0.1 s)
+  std::deque<std::pair<std::uint64_t, Eigen::Vector2d>> own_history_;
   int formation_n_ = 0;
   Formation formation_{};
 
