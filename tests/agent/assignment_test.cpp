@@ -493,6 +493,49 @@ TEST(SlotAssignment, MoreFollowersThanSlotsLeavesTheFarthestOut) {
   for (std::size_t k = 0; k + 1 < slot.size(); ++k) EXPECT_EQ(slot[k], static_cast<int>(k));
 }
 
+namespace {
+
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+// Proper crossing of the segments pq and rs (points in general position).
+bool segments_cross(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r,
+                    const Eigen::Vector2d& s) {
+  return cross(p, q, r) * cross(p, q, s) < 0.0 && cross(r, s, p) * cross(r, s, q) < 0.0;
+}
+
+}  // namespace
+
+TEST(SlotAssignment, OptimalPathsToSlotsNeverCross) {
+  // 4.3.2 / Fig. 4.9: with the distance costs of (4.12) (before rounding) the optimal paths from the
+  // followers to their slots do not intersect (swapping two crossing targets would shorten both,
+  // and the periphery penalty depends only on the set of slots used).
+  constexpr int kAgents = 40;
+  std::mt19937_64 rng(14);
+  const sa::Formation f = sa::make_formation(kAgents, kSpacing, 0.25);
+  const Eigen::Vector2d leader(10.0, -20.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    auto followers = random_followers(rng, kAgents - 1, 60.0);
+    sa::CostMatrix c(kAgents - 1, f.m);
+    for (int i = 0; i < kAgents - 1; ++i) {
+      for (int j = 0; j < f.m; ++j) {
+        const auto& h = f.offsets[j];
+        c(i, j) = (leader + h.r_o - followers[i]).norm() + (h.rho == f.rho_max ? h.rho * kSpacing : 0.0);
+      }
+    }
+    const sa::AssignmentResult r = sa::solve_assignment(c);
+    for (int p = 0; p < kAgents - 1; ++p) {
+      for (int q = p + 1; q < kAgents - 1; ++q) {
+        const Eigen::Vector2d tp = leader + f.offsets[r.col_of_row[p]].r_o;
+        const Eigen::Vector2d tq = leader + f.offsets[r.col_of_row[q]].r_o;
+        ASSERT_FALSE(segments_cross(followers[p], tp, followers[q], tq)) << "trial " << trial << " rows " << p
+                                                                         << ", " << q;
+      }
+    }
+  }
+}
+
 TEST(SlotAssignment, NoFollowersGivesEmptyAnswer) {
   const sa::Formation f = sa::make_formation(2, kSpacing, 0.0);
   EXPECT_TRUE(sa::assign_slots(std::vector<Eigen::Vector2d>{}, Eigen::Vector2d::Zero(), f).empty());
