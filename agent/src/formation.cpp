@@ -12,6 +12,9 @@ namespace {
 
 const double kPi = std::acos(-1.0);
 
+// Largest swarm accepted: keeps M_max = 3 rho_max (rho_max + 1) far inside int (about 1e7).
+constexpr int kMaxAgents = 10'000'000;
+
 std::string num(double x) {
   return std::to_string(x);
 }
@@ -64,6 +67,10 @@ int hex_kappa(int a, int b) {
 
 int formation_rho_max(int n_agents) {
   if (n_agents < 2) throw std::invalid_argument("formation: n_agents must be >= 2, got " + std::to_string(n_agents));
+  if (n_agents > kMaxAgents) {
+    throw std::invalid_argument("formation: n_agents must be <= " + std::to_string(kMaxAgents) + ", got " +
+                                std::to_string(n_agents));
+  }
   // (4.8) in floating point, then corrected to the exact integer: the least R with
   // M_max(R) = 3R(R+1) >= N-1 (the ceiling can be off by one when the root is an integer).
   const long long need = static_cast<long long>(n_agents) - 1;

@@ -268,6 +268,7 @@ TEST(Formation, RejectsBadArguments) {
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_THROW(sa::make_formation(1, kSpacing, 0.0), std::invalid_argument);
   EXPECT_THROW(sa::make_formation(0, kSpacing, 0.0), std::invalid_argument);
+  EXPECT_THROW(sa::make_formation(10'000'001, kSpacing, 0.0), std::invalid_argument);
   EXPECT_THROW(sa::make_formation(10, 0.0, 0.0), std::invalid_argument);
   EXPECT_THROW(sa::make_formation(10, -1.0, 0.0), std::invalid_argument);
   EXPECT_THROW(sa::make_formation(10, nan, 0.0), std::invalid_argument);

@@ -71,7 +71,7 @@ int hex_distance(int da, int db);
 int hex_kappa(int a, int b);
 
 /// rho_max (4.8) = ceil(sqrt(1/4 + (N-1)/3) - 1/2), evaluated exactly: the least R with
-/// 3 R (R + 1) >= N - 1. n_agents >= 2, else std::invalid_argument.
+/// 3 R (R + 1) >= N - 1. 2 <= n_agents <= 10,000,000, else std::invalid_argument.
 int formation_rho_max(int n_agents);
 
 /// M_max (4.9) = 3 rho_max (rho_max + 1).
@@ -100,8 +100,9 @@ struct Formation {
   std::vector<HexOffset> offsets;  ///< h_1..h_M in the documented order
 };
 
-/// Builds the formation (4.8-4.11) for n_agents (>= 2, leader included) with spacing d_r (m, > 0)
-/// and yaw alpha_rad. Throws std::invalid_argument on n_agents < 2, d_r <= 0 or non-finite values.
+/// Builds the formation (4.8-4.11) for n_agents (2..10,000,000, leader included) with spacing d_r
+/// (m, > 0) and yaw alpha_rad. Throws std::invalid_argument on n_agents out of range, d_r <= 0 or
+/// non-finite values.
 Formation make_formation(int n_agents, double d_r, double alpha_rad);
 
 }  // namespace swarmnav::agent
