@@ -7,8 +7,9 @@
 // solver of the Jonker-Volgenant family: rows are added one at a time, each by a Dijkstra-like
 // shortest augmenting path on the reduced costs c_ij - u_i - v_j (JV augmentation: all columns
 // at the least distance settled together, a free one ends the search), with the dual update
-// after each path. Worst case O(n^2 m) time; O(m) workspace besides the input. The row sweeps use AVX2 when the CPU has it (chosen at
-// run time); the scalar path computes the same IEEE values, so results never depend on the machine.
+// after each path. Worst case O(n^2 m) time; O(m) workspace besides the input. The row sweeps
+// use AVX2 when the CPU has it (chosen at run time); the scalar path computes the same IEEE
+// values, so results never depend on the machine.
 //
 // The dual potentials returned certify optimality (LP duality of the rectangular problem):
 //   u_i + v_j <= c_ij for every (i, j),   v_j <= 0,   v_j = 0 for every unassigned column,
@@ -16,9 +17,9 @@
 //
 // Tie-breaking is deterministic: the result depends only on the matrix (rows are added in
 // increasing index; among columns at equal distance a free one ends the search, the one of
-// lowest index if several; predecessors change only on a strict improvement). With costs that are exact in binary
-// (e.g. whole decimetres as in assign_slots) every agent that builds the same matrix gets the
-// same assignment.
+// lowest index if several; predecessors change only on a strict improvement). With costs that
+// are exact in binary (e.g. whole decimetres as in assign_slots) every agent that builds the
+// same matrix gets the same assignment.
 #include "swarmnav/agent/formation.hpp"
 #include "swarmnav/transport/messages.hpp"
 
@@ -78,8 +79,9 @@ std::vector<int> assign_slots(const std::vector<Eigen::Vector2d>& followers_r_o,
 
 /// Same for followers given in any order with their ids: sorts them by id (ascending) before
 /// building (4.12), so every agent gets the same answer whatever the order of its map; returns the
-/// slot of each follower in the order given. Ids must be distinct (duplicates: the first one given
-/// keeps its place in the order, still no throw).
+/// slot of each follower in the order given. Ids should be distinct (duplicates keep the order in
+/// which they are given). Throws std::invalid_argument only when the two vectors differ in size
+/// (a programming error, not a run-time condition).
 std::vector<int> assign_slots(const std::vector<transport::AgentId>& follower_ids,
                               const std::vector<Eigen::Vector2d>& followers_r_o,
                               const Eigen::Vector2d& leader_r_o, const Formation& f);
