@@ -1,7 +1,10 @@
 // The indoor runner and studies (thesis 5.4): a reduced Fig. 5.13 study at w = 0.9 m, the success
 // criteria of one run, the run folder, determinism across thread counts, the path fillet and the
 // progress bar helpers.
+#include "swarmnav/agent/indoor_path.hpp"
 #include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/map.hpp"
+#include "swarmnav/sim/sensing.hpp"
 #include "swarmnav/tools/indoor_run.hpp"
 #include "swarmnav/tools/progress.hpp"
 
@@ -9,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <random>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -128,12 +132,47 @@ TEST(IndoorRun, RejectsOutdoorScenario) {
   EXPECT_THROW(run_indoor(swarmnav::scenario::default_outdoor_scenario(), {}), std::invalid_argument);
 }
 
+// ---- parallel perception == the world's perception ----
+
+TEST(IndoorParallelPerception, EqualsTheWorldsPerceptionOnRandomSwarms) {
+  const auto map = swarmnav::sim::building();
+  const swarmnav::sim::Sensor sensor(map, swarmnav::sim::SensingParams{});
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> ux(0.2, 29.8), uy(0.2, 19.8);
+  constexpr int kConfigs = 20, kAgents = 600;
+  for (int c = 0; c < kConfigs; ++c) {
+    std::vector<swarmnav::transport::AgentId> ids;
+    std::vector<Vec2> r;
+    std::vector<char> alive;
+    for (int i = 0; i < kAgents; ++i) {
+      ids.push_back(static_cast<swarmnav::transport::AgentId>(kAgents - i));  // ids not in index order
+      r.emplace_back(ux(rng), uy(rng));
+      alive.push_back(i % 17 != 0);  // some dead agents
+    }
+    std::vector<swarmnav::transport::Perception> ref, par;
+    sensor.perceive_all(ids, r, &alive, 7, ref);
+    swarmnav::tools::perceive_all_parallel(sensor, ids, r, &alive, 7, 2, par);
+    ASSERT_EQ(ref.size(), par.size());
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      ASSERT_EQ(ref[i].id, par[i].id);
+      ASSERT_EQ(ref[i].tick, par[i].tick);
+      ASSERT_EQ(ref[i].has_obstacle, par[i].has_obstacle) << "config " << c << " agent " << i;
+      ASSERT_EQ(ref[i].obstacle_rel, par[i].obstacle_rel);
+      ASSERT_EQ(ref[i].agents.size(), par[i].agents.size()) << "config " << c << " agent " << i;
+      for (std::size_t k = 0; k < ref[i].agents.size(); ++k) {
+        ASSERT_EQ(ref[i].agents[k].id, par[i].agents[k].id);
+        ASSERT_EQ(ref[i].agents[k].r_rel, par[i].agents[k].r_rel);
+      }
+    }
+  }
+}
+
 // ---- path fillet (the leader's path generation) ----
 
 TEST(IndoorPathFillet, KeepsEndpointsAndLimitsEveryTurn) {
   constexpr double kRadius = 0.4, kMaxTurnDeg = 10.0;
   const std::vector<Vec2> path = {Vec2(-4, 0), Vec2(0, 0), Vec2(5, 0), Vec2(5, 5), Vec2(5, 9)};
-  const auto f = swarmnav::tools::fillet_path(path, kRadius, kMaxTurnDeg);
+  const auto f = swarmnav::agent::fillet_path(path, kRadius, kMaxTurnDeg);
   EXPECT_EQ(f.front(), path.front());
   EXPECT_EQ(f.back(), path.back());
   for (std::size_t k = 1; k + 1 < f.size(); ++k) {
@@ -146,7 +185,7 @@ TEST(IndoorPathFillet, KeepsEndpointsAndLimitsEveryTurn) {
 TEST(IndoorPathFillet, ArcStaysWithinRadiusOfTheCorner) {
   constexpr double kRadius = 0.4;
   const Vec2 corner(5, 0);
-  const auto f = swarmnav::tools::fillet_path({Vec2(0, 0), corner, Vec2(5, 5)}, kRadius);
+  const auto f = swarmnav::agent::fillet_path({Vec2(0, 0), corner, Vec2(5, 5)}, kRadius);
   for (const auto& p : f) {
     if ((p - corner).norm() > 1.0) continue;  // the endpoints
     EXPECT_LE((p - corner).norm(), kRadius + 1e-9);
@@ -157,11 +196,11 @@ TEST(IndoorPathFillet, ArcStaysWithinRadiusOfTheCorner) {
 
 TEST(IndoorPathFillet, StraightPathIsUnchanged) {
   const std::vector<Vec2> path = {Vec2(0, 0), Vec2(1, 0), Vec2(2, 0)};
-  EXPECT_EQ(swarmnav::tools::fillet_path(path, 0.4), path);
+  EXPECT_EQ(swarmnav::agent::fillet_path(path, 0.4), path);
 }
 
 TEST(IndoorPathFillet, RejectsBadRadius) {
-  EXPECT_THROW(swarmnav::tools::fillet_path({Vec2(0, 0), Vec2(1, 0)}, 0.0), std::invalid_argument);
+  EXPECT_THROW(swarmnav::agent::fillet_path({Vec2(0, 0), Vec2(1, 0)}, 0.0), std::invalid_argument);
 }
 
 // ---- progress bar ----

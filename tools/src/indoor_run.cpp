@@ -1,6 +1,7 @@
 #include "swarmnav/tools/indoor_run.hpp"
 
 #include "swarmnav/agent/indoor_agent.hpp"
+#include "swarmnav/agent/indoor_path.hpp"
 #include "swarmnav/sim/indoor_metrics.hpp"
 #include "swarmnav/sim/indoor_world.hpp"
 #include "swarmnav/sim/map.hpp"
@@ -36,6 +37,8 @@ using transport::AgentId;
 // is computed, so results are identical for any thread count.
 class WorkerPool {
  public:
+  using Chunk = std::function<void(int, std::size_t, std::size_t)>;  // (chunk, begin, end)
+
   explicit WorkerPool(int threads) : threads_(std::max(1, threads)) {
     for (int t = 1; t < threads_; ++t) workers_.emplace_back([this, t] { loop(t); });
   }
@@ -51,9 +54,13 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  void run(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) {
-    if (threads_ == 1 || n < 64) {
-      f(0, n);
+  int threads() const { return threads_; }
+
+  /// f(chunk, begin, end) for chunk t in [0, threads) over [n t / T, n (t+1) / T); serial (one chunk
+  /// 0 = [0, n)) when n < min_parallel or there is one thread.
+  void run_chunks(std::size_t n, const Chunk& f, std::size_t min_parallel) {
+    if (threads_ == 1 || n < min_parallel) {
+      f(0, 0, n);
       return;
     }
     {
@@ -64,7 +71,7 @@ class WorkerPool {
       ++generation_;
     }
     cv_.notify_all();
-    f(0, n / static_cast<std::size_t>(threads_));
+    f(0, 0, n / static_cast<std::size_t>(threads_));
     std::unique_lock<std::mutex> lock(mu_);
     done_cv_.wait(lock, [this] { return pending_ == 0; });
     job_ = nullptr;
@@ -74,7 +81,7 @@ class WorkerPool {
   void loop(int t) {
     std::uint64_t seen = 0;
     for (;;) {
-      const std::function<void(std::size_t, std::size_t)>* job;
+      const Chunk* job;
       std::size_t n;
       {
         std::unique_lock<std::mutex> lock(mu_);
@@ -85,7 +92,7 @@ class WorkerPool {
         n = n_;
       }
       const std::size_t T = static_cast<std::size_t>(threads_);
-      (*job)(n * static_cast<std::size_t>(t) / T, n * static_cast<std::size_t>(t + 1) / T);
+      (*job)(t, n * static_cast<std::size_t>(t) / T, n * static_cast<std::size_t>(t + 1) / T);
       {
         std::lock_guard<std::mutex> lock(mu_);
         if (--pending_ == 0) done_cv_.notify_one();
@@ -97,11 +104,133 @@ class WorkerPool {
   std::vector<std::thread> workers_;
   std::mutex mu_;
   std::condition_variable cv_, done_cv_;
-  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
+  const Chunk* job_ = nullptr;
   std::size_t n_ = 0;
   int pending_ = 0;
   std::uint64_t generation_ = 0;
   bool stop_ = false;
+};
+
+constexpr std::size_t kMinParallelAgents = 64;  // below this the fork-join costs more than it saves
+
+// Perception of every agent (5.4-5.10) on the pool's threads, with the world's own exact predicates
+// (Sensor::los_clear, Sensor::closest_obstacle, both const and free of scratch state). Same output
+// as Sensor::perceive_all: every pair within d_s is tested once, LOS with the lower index first, the
+// sensed agents sorted by id, relative positions r_j - r_i (5.6) (tested equal). Pairs are found on
+// a CSR grid of cells >= d_s, split over the threads by bands of cell rows; the merge into the
+// perceptions is serial and in chunk order, the sort makes the order irrelevant.
+class ParallelPerception {
+ public:
+  void perceive(const sim::Sensor& sensor, const std::vector<AgentId>& ids, const std::vector<Vec2>& r,
+                const std::vector<char>* alive, std::uint64_t tick, WorkerPool& pool,
+                std::vector<transport::Perception>& out) {
+    const std::size_t n = r.size();
+    const double d_s = sensor.params().d_s;
+    out.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      out[i].id = ids[i];
+      out[i].tick = tick;
+      out[i].agents.clear();
+      out[i].has_obstacle = false;
+      out[i].obstacle_rel = Vec2::Zero();
+    }
+    build_grid(r, alive, d_s);
+    const int T = pool.threads();
+    pairs_.resize(static_cast<std::size_t>(T));
+    for (auto& p : pairs_) p.clear();
+    const double r2 = d_s * d_s;
+    const WorkerPool::Chunk find = [&](int t, std::size_t y0, std::size_t y1) {
+      auto& out_pairs = pairs_[static_cast<std::size_t>(t)];
+      static constexpr long kOff[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};  // each neighbour pair once
+      auto test = [&](std::uint32_t a, std::uint32_t b) {
+        const std::uint32_t i = std::min(a, b), j = std::max(a, b);
+        if ((r[i] - r[j]).squaredNorm() <= r2 && sensor.los_clear(r[i], r[j])) out_pairs.emplace_back(i, j);
+      };
+      for (long cy = static_cast<long>(y0); cy < static_cast<long>(y1); ++cy)
+        for (long cx = 0; cx < nx_; ++cx) {
+          const std::size_t c = static_cast<std::size_t>(cy * nx_ + cx);
+          for (std::uint32_t u = start_[c]; u < start_[c + 1]; ++u) {
+            for (std::uint32_t v = u + 1; v < start_[c + 1]; ++v) test(items_[u], items_[v]);
+            for (const auto& o : kOff) {
+              const long ox = cx + o[0], oy = cy + o[1];
+              if (ox < 0 || ox >= nx_ || oy >= ny_) continue;
+              const std::size_t c2 = static_cast<std::size_t>(oy * nx_ + ox);
+              for (std::uint32_t v = start_[c2]; v < start_[c2 + 1]; ++v) test(items_[u], items_[v]);
+            }
+          }
+        }
+    };
+    pool.run_chunks(static_cast<std::size_t>(ny_), find, 2);
+    for (const auto& chunk : pairs_)
+      for (const auto& [i, j] : chunk) {
+        out[i].agents.push_back({ids[j], r[j] - r[i]});  // (5.6)
+        out[j].agents.push_back({ids[i], r[i] - r[j]});
+      }
+    const WorkerPool::Chunk finish = [&](int, std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        if ((alive && !(*alive)[i]) || !r[i].allFinite()) continue;
+        auto& a = out[i].agents;
+        std::sort(a.begin(), a.end(), [](const transport::SensedAgent& x, const transport::SensedAgent& y) {
+          return x.id < y.id;
+        });
+        if (const auto o = sensor.closest_obstacle(r[i])) {  // (5.32)
+          out[i].has_obstacle = true;
+          out[i].obstacle_rel = *o - r[i];
+        }
+      }
+    };
+    pool.run_chunks(n, finish, kMinParallelAgents);
+  }
+
+ private:
+  void build_grid(const std::vector<Vec2>& r, const std::vector<char>* alive, double d_s) {
+    const std::size_t n = r.size();
+    Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+    std::size_t live = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if ((alive && !(*alive)[i]) || !r[i].allFinite()) continue;
+      lo = lo.cwiseMin(r[i]);
+      hi = hi.cwiseMax(r[i]);
+      ++live;
+    }
+    if (live == 0) {
+      nx_ = ny_ = 0;
+      start_.assign(1, 0);
+      items_.clear();
+      return;
+    }
+    // Cells of side >= d_s; grown when the swarm is so spread that cells would outnumber agents 4:1.
+    double cell = d_s;
+    const Vec2 ext = hi - lo;
+    while ((std::floor(ext.x() / cell) + 1) * (std::floor(ext.y() / cell) + 1) > 4.0 * static_cast<double>(live) + 16)
+      cell *= 2.0;
+    origin_ = lo;
+    nx_ = static_cast<long>(std::floor(ext.x() / cell)) + 1;
+    ny_ = static_cast<long>(std::floor(ext.y() / cell)) + 1;
+    const std::size_t cells = static_cast<std::size_t>(nx_ * ny_);
+    start_.assign(cells + 1, 0);
+    cell_of_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if ((alive && !(*alive)[i]) || !r[i].allFinite()) {
+        cell_of_[i] = std::numeric_limits<std::uint32_t>::max();
+        continue;
+      }
+      const long cx = std::min(nx_ - 1, static_cast<long>((r[i].x() - origin_.x()) / cell));
+      const long cy = std::min(ny_ - 1, static_cast<long>((r[i].y() - origin_.y()) / cell));
+      cell_of_[i] = static_cast<std::uint32_t>(cy * nx_ + cx);
+      ++start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    items_.resize(start_[cells]);
+    fill_ = start_;
+    for (std::size_t i = 0; i < n; ++i)
+      if (cell_of_[i] != std::numeric_limits<std::uint32_t>::max()) items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  Vec2 origin_ = Vec2::Zero();
+  long nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> start_, fill_, items_, cell_of_;
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> pairs_;
 };
 
 // Buffered CSV writer; numbers with %.17g (docs/RUN-FOLDER.md).
@@ -129,52 +258,21 @@ std::vector<Vec2> leader_path(const scenario::Scenario& s, const sim::Map& map) 
   for (const auto& w : s.waypoints) path.emplace_back(w.x(), w.y());
   if (path.empty()) path = map.path();
   if (path.empty()) throw std::invalid_argument("indoor run: no leader path (scenario waypoints and map path are empty)");
-  return fillet_path(path, kPathFilletRadius);
+  return agent::indoor_leader_path(path);
 }
 
 nlohmann::json vec3(const Vec2& v) { return nlohmann::json::array({v.x(), v.y(), 0.0}); }
 
 }  // namespace
 
-std::vector<Vec2> fillet_path(const std::vector<Vec2>& path, double radius, double max_turn_deg) {
-  if (!(radius > 0.0) || !std::isfinite(radius))
-    throw std::invalid_argument("fillet_path: radius = " + std::to_string(radius) + " must be > 0");
-  if (!(max_turn_deg > 0.0 && max_turn_deg <= 90.0))
-    throw std::invalid_argument("fillet_path: max_turn_deg = " + std::to_string(max_turn_deg) + " must be in (0, 90]");
-  // Drop repeated points first: a zero-length leg has no direction.
-  std::vector<Vec2> p;
-  for (const auto& q : path)
-    if (p.empty() || (q - p.back()).norm() > 1e-9) p.push_back(q);
-  if (p.size() < 3) return p;
-  const double step = max_turn_deg * M_PI / 180.0;
-  std::vector<Vec2> out{p.front()};
-  for (std::size_t k = 1; k + 1 < p.size(); ++k) {
-    const Vec2 in = p[k] - p[k - 1], outv = p[k + 1] - p[k];
-    const Vec2 a = in.normalized(), b = outv.normalized();
-    const double cross = a.x() * b.y() - a.y() * b.x();
-    const double theta = std::atan2(std::abs(cross), a.dot(b));  // turning angle in [0, pi]
-    if (theta <= step || theta > M_PI - 1e-6) {
-      out.push_back(p[k]);
-      continue;
-    }
-    // Tangent length t = R tan(theta/2), capped at 45 % of each adjacent leg.
-    double t = radius * std::tan(theta / 2.0);
-    t = std::min({t, 0.45 * in.norm(), 0.45 * outv.norm()});
-    const double R = t / std::tan(theta / 2.0);
-    const Vec2 t1 = p[k] - a * t;
-    const double side = cross > 0.0 ? 1.0 : -1.0;  // +1: left turn
-    const Vec2 n(-a.y() * side, a.x() * side);     // unit normal towards the arc centre
-    const Vec2 c = t1 + n * R;
-    const Vec2 v0 = t1 - c;
-    const int pieces = static_cast<int>(std::ceil(theta / step));
-    for (int s = 0; s <= pieces; ++s) {
-      const double ang = side * theta * static_cast<double>(s) / pieces;
-      const double cs = std::cos(ang), sn = std::sin(ang);
-      out.push_back(c + Vec2(cs * v0.x() - sn * v0.y(), sn * v0.x() + cs * v0.y()));
-    }
-  }
-  out.push_back(p.back());
-  return out;
+void perceive_all_parallel(const sim::Sensor& sensor, const std::vector<transport::AgentId>& ids,
+                           const std::vector<Eigen::Vector2d>& positions, const std::vector<char>* alive,
+                           std::uint64_t tick, int threads, std::vector<transport::Perception>& out) {
+  if (threads < 1) throw std::invalid_argument("perceive_all_parallel: threads = " + std::to_string(threads) + " must be >= 1");
+  if (ids.size() != positions.size()) throw std::invalid_argument("perceive_all_parallel: ids and positions differ in size");
+  WorkerPool pool(threads);
+  ParallelPerception p;
+  p.perceive(sensor, ids, positions, alive, tick, pool, out);
 }
 
 std::string indoor_summary_json(const IndoorRunResult& r, int indent) {
@@ -242,7 +340,10 @@ struct IndoorRunner::Impl {
   std::vector<char> passed_seen;
   std::uint64_t k = 0;
   bool over = false;
-  std::function<void(std::size_t, std::size_t)> step_agents;
+  WorkerPool::Chunk step_agents;
+  WorkerPool::Chunk check_sigma;
+  std::vector<std::uint32_t> asym;
+  ParallelPerception sensing;
 
   const std::vector<AgentId>& sigma_of(std::size_t i) const {
     return i == leader ? lead->sigma_neighbours() : followers[i].sigma_neighbours();
@@ -321,6 +422,8 @@ struct IndoorRunner::Impl {
     u.assign(N, Vec2::Zero());
     faults = s.faults;
     passed_seen.assign(N, 0);
+    asym.assign(N, 0);
+    check_sigma = [this](int, std::size_t b, std::size_t e) { count_asymmetric(b, e); };
     max_rank = static_cast<std::int32_t>(N);
     last_m = lead->waypoint_index();
 
@@ -337,7 +440,7 @@ struct IndoorRunner::Impl {
     event(0.0, 0, "start", "indoor run " + s.name + " N=" + std::to_string(N));
     if (opts.metrics_every_tick) monitor->observe(*world);
 
-    step_agents = [this](std::size_t b, std::size_t e) {
+    step_agents = [this](int, std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
         if (!world->alive(i)) {
           u[i] = Vec2::Zero();
@@ -362,6 +465,21 @@ struct IndoorRunner::Impl {
         rank_next[i] = out[i].rank;
       }
     };
+  }
+
+  void count_asymmetric(std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      std::uint32_t c = 0;
+      if (world->alive(i)) {
+        for (AgentId jd : sigma_of(i)) {
+          const std::int32_t j = jd < index_of_id.size() ? index_of_id[jd] : -1;
+          if (j < 0) continue;
+          const auto& sj = sigma_of(static_cast<std::size_t>(j));
+          if (!std::binary_search(sj.begin(), sj.end(), ids[i])) ++c;
+        }
+      }
+      asym[i] = c;
+    }
   }
 
   void open_run_folder() {
@@ -416,10 +534,15 @@ struct IndoorRunner::Impl {
         event(t, fs.agent, "killed", "fault " + fs.kind);
       }
     }
-    // Phase 1: every perception from the snapshot r(k).
-    world->perceive_all(perc);
+    // Phase 1: every perception from the snapshot r(k) (the world's sensing model, on the threads).
+    if (opts.threads > 1)
+      sensing.perceive(world->sensor(), ids, world->positions(), &world->alive_flags(), world->tick(), *pool, perc);
+    else
+      world->perceive_all(perc);
     // Phase 2: every agent steps (ranks from k-1, 5.26).
-    pool->run(N, step_agents);
+    pool->run_chunks(N, step_agents, kMinParallelAgents);
+    // Symmetry of sigma as the agents decided it (read-only over every agent's G_sigma list).
+    pool->run_chunks(N, check_sigma, kMinParallelAgents);
 
     // Reductions in agent order (single thread).
     std::int32_t tick_max = 0;
@@ -431,13 +554,14 @@ struct IndoorRunner::Impl {
       tick_max = std::max(tick_max, rank_now[i]);
       const auto& si = sigma_of(i);
       sigma_deg += si.size();
+      res.sigma_asymmetric += asym[i];
+      if (!(edges_csv && rec)) continue;
       for (AgentId jd : si) {
         const std::int32_t j = jd < index_of_id.size() ? index_of_id[jd] : -1;
         if (j < 0) continue;
         const auto& sj = sigma_of(static_cast<std::size_t>(j));
         const bool back = std::binary_search(sj.begin(), sj.end(), ids[i]);
-        if (!back) ++res.sigma_asymmetric;
-        if (edges_csv && rec && (ids[i] < jd || !back))
+        if (ids[i] < jd || !back)
           std::fprintf(edges_csv->f(), "%llu,%u,%u\n", static_cast<unsigned long long>(k), std::min(ids[i], jd),
                        std::max(ids[i], jd));
       }

@@ -9,6 +9,8 @@
 // Results do not depend on the thread count: each agent writes only its own slots, reductions run
 // on one thread in agent order. No allocation in the hot loop once buffers have grown.
 #include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/sensing.hpp"
+#include "swarmnav/transport/messages.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -51,7 +53,8 @@ struct IndoorRunResult {
 
 /// Runs one indoor scenario (mode must be Indoor; throws std::invalid_argument otherwise, and
 /// whatever the world / random initial state throw). Random initial states come from
-/// scenario.random_init (seed random_init.seed) when enabled, else from the agents' homes.
+/// scenario.random_init (seed random_init.seed) when enabled, else from the agents' homes. The
+/// leader follows agent::indoor_leader_path(scenario waypoints, or the map's path when empty).
 IndoorRunResult run_indoor(const scenario::Scenario& s, const IndoorRunOptions& opts);
 
 /// The same run one tick at a time (benchmarks, tools that watch a run). step() does one whole
@@ -79,17 +82,12 @@ class IndoorRunner {
 /// 0 success, 2 mission failed.
 int run_indoor_inproc(const scenario::Scenario& s, const std::string& out_dir, bool json);
 
-/// Path generation for the leader (the thesis leaves it open, 5.3.4: "the path has to be
-/// sufficiently smooth"): every interior corner turning by more than max_turn_deg is replaced by a
-/// circular arc of radius `radius` (shrunk so that the arc's tangent points stay within 45 % of
-/// each adjacent leg) sampled every max_turn_deg. Needed because Algorithm 1 switches to p_{m+1}
-/// as soon as (p_{m+1} - p_m)^T (r_N - p_m) >= 0: at a 90 degree corner that half-plane is the
-/// whole half of the corridor on the inner side, and the leader would cut the corner into the
-/// wall. Endpoints are kept. radius > 0, max_turn_deg in (0, 90] (std::invalid_argument).
-std::vector<Eigen::Vector2d> fillet_path(const std::vector<Eigen::Vector2d>& path, double radius,
-                                         double max_turn_deg = 10.0);
-/// Fillet radius used by run_indoor, m.
-inline constexpr double kPathFilletRadius = 0.4;
+/// The world's perception of every agent, identical to sim::Sensor::perceive_all (same predicates,
+/// same order after the sort by id), computed on `threads` threads: what run_indoor uses when
+/// threads > 1 (the world's own perceive_all is single-threaded).
+void perceive_all_parallel(const sim::Sensor& sensor, const std::vector<transport::AgentId>& ids,
+                           const std::vector<Eigen::Vector2d>& positions, const std::vector<char>* alive,
+                           std::uint64_t tick, int threads, std::vector<transport::Perception>& out);
 
 /// summary.json contents of a result.
 std::string indoor_summary_json(const IndoorRunResult& r, int indent = 2);
