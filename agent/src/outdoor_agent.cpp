@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -349,10 +350,12 @@ namespace {
 class SlotMemo {
  public:
   const std::vector<int>& get(const std::vector<Eigen::Vector2d>& followers, const Eigen::Vector2d& leader,
-                              const Formation& f, double d_r) {
+                              const Formation& f, const std::vector<int>& slot_ids, double d_r) {
     key_.clear();
-    key_.reserve(2 * followers.size() + 5);
+    key_.reserve(2 * followers.size() + slot_ids.size() + 6);
     key_.push_back(double(f.n_agents));
+    key_.push_back(double(slot_ids.size()));
+    for (int j : slot_ids) key_.push_back(double(j));
     key_.push_back(f.alpha_rad);
     key_.push_back(d_r);
     key_.push_back(leader.x());
@@ -403,6 +406,51 @@ std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& 
     r_self = it->second;
     if (it->first <= s_newest) break;  // the own position of tick s_newest (or the oldest kept)
   }
+  // Formation for N = every follower of the map (FLOW or not) + itself + the leader.
+  int n_followers = 1;
+  for (const auto& [id, e] : map_.entries())
+    if (id != *leader_id_ && id != cfg_.id && e.swarm_id == cfg_.swarm_id && e.state != TaskState::Stop &&
+        e.state != TaskState::Lead)
+      ++n_followers;
+  const int n = n_followers + 1;
+  if (n != formation_n_) {
+    try {
+      formation_ = make_formation(n, cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
+      formation_n_ = n;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  // Followers already FLOW keep the offset they fixed on arrival (4.3.1): their slot (the node
+  // nearest to their offset from the leader) is taken out, the others are assigned the free slots.
+  // Without this, collinear ties of (4.12) (a follower behind an arrived one on the same line) could
+  // "move" an arrived follower in the solution and send the next one onto it.
+  const Eigen::Vector2d r_leader = leader->r_o.head<2>();
+  std::vector<bool> taken(formation_.offsets.size(), false);
+  for (const auto& [id, e] : map_.entries()) {
+    if (id == *leader_id_ || id == cfg_.id || e.swarm_id != cfg_.swarm_id || e.state != TaskState::Flow) continue;
+    const Eigen::Vector2d off = e.r_o.head<2>() - r_leader;
+    std::size_t best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < formation_.offsets.size(); ++j) {
+      const double d = (formation_.offsets[j].r_o - off).squaredNorm();
+      if (d < best_d) {
+        best_d = d;
+        best = j;
+      }
+    }
+    if (std::sqrt(best_d) < cfg_.params.d_r / 2.0) taken[best] = true;
+  }
+  free_formation_ = formation_;
+  free_formation_.offsets.clear();
+  free_slot_index_.clear();
+  for (std::size_t j = 0; j < formation_.offsets.size(); ++j)
+    if (!taken[j]) {
+      free_formation_.offsets.push_back(formation_.offsets[j]);
+      free_slot_index_.push_back(static_cast<int>(j));
+    }
+  free_formation_.m = static_cast<int>(free_formation_.offsets.size());
+  // Rows: the followers not yet FLOW, ordered by id (4.3.2), the agent itself included.
   std::vector<Eigen::Vector2d> r_followers;
   r_followers.reserve(map_.size() + 1);
   int self_row = -1;
@@ -413,24 +461,16 @@ std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& 
     self_done = true;
   };
   for (const auto& [id, e] : map_.entries()) {
-    if (id == *leader_id_ || e.swarm_id != cfg_.swarm_id) continue;
-    if (e.state == TaskState::Stop || e.state == TaskState::Lead) continue;
+    if (id == *leader_id_ || id == cfg_.id || e.swarm_id != cfg_.swarm_id) continue;
+    if (e.state == TaskState::Stop || e.state == TaskState::Lead || e.state == TaskState::Flow) continue;
     if (!self_done && id > cfg_.id) add_self();
     r_followers.push_back(e.r_o.head<2>());
   }
   if (!self_done) add_self();
-  const int n = static_cast<int>(r_followers.size()) + 1;
-  if (n != formation_n_) {
-    try {
-      formation_ = make_formation(n, cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
-      formation_n_ = n;
-    } catch (const std::exception&) {
-      return std::nullopt;
-    }
-  }
-  const std::vector<int>& slots = slot_memo().get(r_followers, leader->r_o.head<2>(), formation_, cfg_.params.d_r);
-  const int slot = slots.at(static_cast<std::size_t>(self_row));
-  if (slot < 0) return std::nullopt;
+  const std::vector<int>& slots = slot_memo().get(r_followers, r_leader, free_formation_, free_slot_index_, cfg_.params.d_r);
+  const int free_slot = slots.at(static_cast<std::size_t>(self_row));
+  if (free_slot < 0) return std::nullopt;
+  const int slot = free_slot_index_[static_cast<std::size_t>(free_slot)];
   const Eigen::Vector2d& off = formation_.offsets[static_cast<std::size_t>(slot)].r_o;
   // Formation in the horizontal plane at the leader's altitude (4.3.2, 4.3.3: same t_z for all).
   return Vec3(leader->r_o.x() + off.x(), leader->r_o.y() + off.y(), leader->r_o.z());
