@@ -62,7 +62,9 @@ class DdsBusTest : public ::testing::Test {
     return *buses_.back();
   }
   DdsBus& add_sim() {
-    sim_ = std::make_unique<DdsBus>(BusRole::sim(), config());
+    DdsConfig c = config();
+    for (const auto& b : buses_) c.agents.push_back(b->role().id);
+    sim_ = std::make_unique<DdsBus>(BusRole::sim(), c);
     return *sim_;
   }
   // Every agent matched every agent's entry writer/reader (own included) and the sim.

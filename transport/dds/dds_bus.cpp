@@ -197,8 +197,8 @@ struct DdsBus::Impl {
 
   dds::DataWriter* w_entry = nullptr;
   dds::DataWriter* w_command = nullptr;
-  dds::DataWriter* w_state = nullptr;
-  dds::DataWriter* w_perception = nullptr;
+  std::map<AgentId, dds::DataWriter*> w_states;       // sim: one per agent topic
+  std::map<AgentId, dds::DataWriter*> w_perceptions;  // sim: one per agent topic
   dds::DataWriter* w_tick = nullptr;
   dds::DataWriter* w_event = nullptr;
   dds::DataReader* r_entry = nullptr;
@@ -210,7 +210,11 @@ struct DdsBus::Impl {
 
   LivelinessListener live_listener;
   std::map<dds::InstanceHandle_t, AgentId> writer_ids;  // publication handle -> agent id
+  // Wake-ups: `waitset` has every reader; `clock_waitset` every reader but the entries. An agent
+  // between ticks waits on the clock set only (its entries pile up in the reader until the tick),
+  // so it wakes ~2 times per tick instead of once per peer entry; a held tick waits on all.
   dds::WaitSet waitset;
+  dds::WaitSet clock_waitset;
 
   // Lockstep hold (agent role).
   std::vector<SwarmEntry> entries;
@@ -256,6 +260,7 @@ struct DdsBus::Impl {
     dds::StatusCondition& cond = r->get_statuscondition();
     cond.set_enabled_statuses(dds::StatusMask::data_available());
     waitset.attach_condition(cond);
+    if (topic_name != "swarmnav/entry") clock_waitset.attach_condition(cond);
     return r;
   }
 
@@ -368,15 +373,19 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
 
   m.w_event = m.writer("swarmnav/event", t_event, "event_writer");
   if (role.kind == BusRole::Kind::Agent) {
+    const std::string own = std::to_string(role.id);
     m.w_entry = m.writer("swarmnav/entry", t_entry, "entry_writer");
     m.w_command = m.writer("swarmnav/command", t_cmd, "command_writer");
     m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader");
-    m.r_state = m.reader("swarmnav/state", t_state, "state_reader");
-    m.r_perception = m.reader("swarmnav/perception", t_perc, "perception_reader");
+    m.r_state = m.reader("swarmnav/state/" + own, t_state, "state_reader");
+    m.r_perception = m.reader("swarmnav/perception/" + own, t_perc, "perception_reader");
     m.r_tick = m.reader("swarmnav/tick", t_tick, "tick_reader");
   } else {
-    m.w_state = m.writer("swarmnav/state", t_state, "state_writer");
-    m.w_perception = m.writer("swarmnav/perception", t_perc, "perception_writer");
+    for (AgentId id : cfg.agents) {
+      if (m.w_states.count(id)) continue;
+      m.w_states[id] = m.writer("swarmnav/state/" + std::to_string(id), t_state, "state_writer");
+      m.w_perceptions[id] = m.writer("swarmnav/perception/" + std::to_string(id), t_perc, "perception_writer");
+    }
     m.w_tick = m.writer("swarmnav/tick", t_tick, "tick_writer");
     m.r_command = m.reader("swarmnav/command", t_cmd, "command_reader", &m.live_listener,
                            dds::StatusMask::liveliness_changed());
@@ -389,7 +398,9 @@ DdsBus::~DdsBus() {
   Impl& m = *impl_;
   if (!m.participant) return;
   for (dds::DataReader* r : {m.r_entry, m.r_command, m.r_state, m.r_perception, m.r_tick, m.r_event}) {
-    if (r) m.waitset.detach_condition(r->get_statuscondition());
+    if (!r) continue;
+    m.waitset.detach_condition(r->get_statuscondition());
+    m.clock_waitset.detach_condition(r->get_statuscondition());
   }
   m.participant->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(m.participant);
@@ -399,8 +410,14 @@ const BusRole& DdsBus::role() const { return impl_->role; }
 
 void DdsBus::publish_entry(const SwarmEntry& e) { Impl::write(impl_->w_entry, to_idl(e)); }
 void DdsBus::publish_command(const Command& c) { Impl::write(impl_->w_command, to_idl(c)); }
-void DdsBus::publish_state(const AgentState& s) { Impl::write(impl_->w_state, to_idl(s)); }
-void DdsBus::publish_perception(const Perception& p) { Impl::write(impl_->w_perception, to_idl(p)); }
+void DdsBus::publish_state(const AgentState& s) {
+  auto it = impl_->w_states.find(s.id);
+  if (it != impl_->w_states.end()) Impl::write(it->second, to_idl(s));
+}
+void DdsBus::publish_perception(const Perception& p) {
+  auto it = impl_->w_perceptions.find(p.id);
+  if (it != impl_->w_perceptions.end()) Impl::write(it->second, to_idl(p));
+}
 void DdsBus::publish_tick(const Tick& t) { Impl::write(impl_->w_tick, to_idl(t)); }
 void DdsBus::publish_event(const RunEvent& e) { Impl::write(impl_->w_event, to_idl(e)); }
 
@@ -474,16 +491,22 @@ void DdsBus::take_ticks(std::vector<Tick>& out) {
 bool DdsBus::wait(double timeout_s) {
   Impl& m = *impl_;
   if (!m.entries.empty() || !m.states.empty() || !m.perceptions.empty()) return true;
+  bool all = !m.cfg.lockstep || m.role.kind == BusRole::Kind::Sim;
   if (m.cfg.lockstep && !m.held.empty()) {
+    all = true;
     if (m.complete(m.held.begin()->second)) return true;
-    // A held tick waits for other topics: poll them briefly rather than block on the waitset.
-    timeout_s = std::min(timeout_s, 0.001);
+    // A held tick waits for new samples (they wake the waitset) or for its hold timeout.
+    if (m.holding) {
+      const double left = m.cfg.hold_timeout - std::chrono::duration<double>(Clock::now() - m.hold_since).count();
+      timeout_s = std::min(timeout_s, std::max(0.0, left) + 1e-3);
+    }
   }
   dds::ConditionSeq active;
   const double secs = std::max(0.0, timeout_s);
   const auto sec = static_cast<std::int32_t>(std::floor(secs));
   const auto nsec = static_cast<std::uint32_t>((secs - sec) * 1e9);
-  return m.waitset.wait(active, eprosima::fastrtps::Duration_t(sec, nsec)) == ReturnCode_t::RETCODE_OK;
+  dds::WaitSet& ws = all ? m.waitset : m.clock_waitset;
+  return ws.wait(active, eprosima::fastrtps::Duration_t(sec, nsec)) == ReturnCode_t::RETCODE_OK;
 }
 
 void DdsBus::assert_liveliness() {
@@ -511,7 +534,7 @@ DdsBus::Matched DdsBus::matched() const {
   out.entry_readers = readers(m.w_entry);
   out.command_writers = writers(m.r_command);
   out.command_readers = readers(m.w_command);
-  out.state_readers = readers(m.w_state);
+  for (const auto& [id, w] : m.w_states) out.state_readers += readers(w);
   out.state_writers = writers(m.r_state);
   out.tick_readers = readers(m.w_tick);
   out.tick_writers = writers(m.r_tick);

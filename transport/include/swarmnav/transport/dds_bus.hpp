@@ -3,10 +3,10 @@
 // and discovery come from an XML profile file shipped in transport/profiles/ (loopback.xml by
 // default, lan.xml for several hosts); docs/TRANSPORT.md justifies every choice.
 //
-// Topics (types in idl/swarmnav.idl): swarmnav/entry, swarmnav/state, swarmnav/perception,
+// Topics (types in idl/swarmnav.idl): swarmnav/entry, swarmnav/state/<id>, swarmnav/perception/<id>,
 // swarmnav/command, swarmnav/tick, swarmnav/event. An agent reads entries (not its own), its own
-// states and perceptions (filtered on id locally) and ticks; the sim reads commands and events.
-// Everyone may publish events.
+// state and perception topics and ticks; the sim reads commands and events. Everyone may publish
+// events.
 //
 // Lockstep hold (agent role, DdsConfig::lockstep): Fast DDS gives no ordering across topics, so
 // tick k could overtake the entries of tick k-1 or the state of tick k. take_ticks() releases tick
@@ -38,6 +38,11 @@ struct DdsConfig {
   bool expect_perception = false;  ///< lockstep indoor: also hold tick k until the perception of tick k arrived
   double hold_timeout = 1.0;       ///< s, lockstep: longest wait for the messages a tick needs, > 0
   std::string name;                ///< participant name (shows in logs and tools); empty: "swarmnav-<role>"
+  /// Sim role: the agents it publishes states/perceptions to. Each agent has its own state and
+  /// perception topic ("swarmnav/state/<id>"), so an agent receives only its own samples (N, not
+  /// N^2, per tick); the sim creates their writers up front (a writer created at the first publish
+  /// would not be matched yet). A state for an id not listed here is dropped.
+  std::vector<AgentId> agents;
 };
 
 /// Path of the shipped transport/profiles/loopback.xml.
@@ -76,7 +81,8 @@ class DdsBus final : public Bus {
   /// Discovery progress. Agent: how many entry writers its entry reader matched (own one
   /// included), how many entry readers its entry writer matched, and whether the sim's tick and
   /// state writers and command/event readers are matched. Sim: how many agents' command writers
-  /// its command reader matched, and how many state/tick readers its writers matched.
+  /// its command reader matched, and how many state/tick readers its writers matched (states:
+  /// summed over the per-agent writers).
   struct Matched {
     int entry_writers = 0;
     int entry_readers = 0;
