@@ -372,7 +372,9 @@ struct IndoorRunner::Impl {
       } else {
         std::fputs(",,,", f);
       }
-      std::fprintf(f, "%d\n", rank_now[i]);
+      // The estimate made by step k (5.26), the one broadcast for tick k + 1 (as agent::IndoorReport);
+      // the final row (no step) repeats the last estimate.
+      std::fprintf(f, "%d\n", with_input ? out[i].rank : rank_now[i]);
     }
   }
 
@@ -446,6 +448,7 @@ struct IndoorRunner::Impl {
           u[i] = Vec2::Zero();
           rank_next[i] = rank_now[i];
           out[i] = agent::IndoorStep{};
+          out[i].rank = rank_now[i];
           continue;
         }
         // Ranks heard from the sensed agents (communication follows sensing, one hop, 5.2.1), as
