@@ -323,7 +323,7 @@
       for (let s = 0; s < steps; ++s) p.rect(bx, h - B - (s + 1) * bh, 14, bh + 0.5, ramp((s + 0.5) / steps));
       p.text(bx + 18, h - B, fmt(lo), { color: '#667085', size: 10 });
       p.text(bx + 18, T + 8, fmt(hi), { color: '#667085', size: 10 });
-      p.text(bx + 7, T + (h - T - B) / 2, fig.z_label || '', { align: 'center', color: '#667085', size: 10, rotate: -Math.PI / 2 });
+      p.text(bx + 56, T + (h - T - B) / 2, fig.z_label || '', { align: 'center', color: '#667085', size: 10, rotate: -Math.PI / 2 });
       return count;
     }
     nonBlankPixels() {
@@ -741,14 +741,20 @@
     }
     return m;
   }
-  // Fraction of live agents whose drawn centre pixel on the canvas has the agent's colour.
+  // Live agents whose drawn centre pixel on the canvas has the agent's colour. Tested: the agents
+  // no other agent (or halo) can cover (none within 2 r + 8 px), and the last one drawn.
   function pixelAgreement(view, snap) {
     const ctx = view.canvas.getContext('2d'), dpr = window.devicePixelRatio || 1;
     const probe = document.createElement('canvas').getContext('2d');
+    const clearance = 2 * view.rendered.radius + 8;
+    let last = -1;
+    snap.positions.forEach((p, i) => { if (p && snap.colors[i] && !snap.failed[i]) last = i; });
     let tested = 0, matched = 0;
     snap.positions.forEach((p, i) => {
       const c = snap.colors[i];
       if (!p || !c || snap.failed[i]) return;
+      const covered = snap.positions.some((q, j) => j !== i && q && Math.hypot(q[0] - p[0], q[1] - p[1]) < clearance);
+      if (covered && i !== last) return;
       probe.fillStyle = c; probe.fillRect(0, 0, 1, 1);
       const want = probe.getImageData(0, 0, 1, 1).data;
       const x = Math.round(p[0] * dpr), y = Math.round(p[1] * dpr);
@@ -782,7 +788,7 @@
     await sleep(50);
     const s1 = snapshot(ui.view);
     v.checks.play = { was_playing: playing, frame_after: s1.frame, slider_after: Number(ui.slider.value), max_shift_px: maxShift(s0, s1), pixels: pixelAgreement(ui.view, s1),
-      ok: playing && s1.frame > s0.frame && Number(ui.slider.value) === s1.frame && maxShift(s0, s1) > 1 };
+      ok: playing && s1.frame > s0.frame && Number(ui.slider.value) === s1.frame && maxShift(s0, s1) > 1 && s1.positions.some(p => p) };
     // Slider: set it to the middle as a user would (input event) and check what was drawn.
     ui.show(0); await sleep(20);
     const target = Math.floor((ui.view.F - 1) / 2);
@@ -792,8 +798,8 @@
     const s2 = snapshot(ui.view);
     const px2 = pixelAgreement(ui.view, s2);
     v.checks.slider = { target: target, frame_drawn: s2.frame, max_shift_px: maxShift(s0, s2), pixels: px2,
-      ok: s2.frame === target && maxShift(s0, s2) > 1 && px2.tested > 0 && px2.matched >= 0.5 * px2.tested };
-    v.checks.initial.ok = s0.frame === 0 && v.checks.initial.drawn_agents > 0 && v.checks.initial.pixels.tested > 0 && v.checks.initial.pixels.matched >= 0.5 * v.checks.initial.pixels.tested;
+      ok: s2.frame === target && maxShift(s0, s2) > 1 && px2.tested > 0 && px2.matched >= 0.9 * px2.tested };
+    v.checks.initial.ok = s0.frame === 0 && v.checks.initial.drawn_agents > 0 && v.checks.initial.pixels.tested > 0 && v.checks.initial.pixels.matched >= 0.9 * v.checks.initial.pixels.tested;
     v.plots = plotChecks(ui.plots);
     v.checks.plots = { count: v.plots.length, ok: v.plots.length > 0 && v.plots.every(p => p.points > 0 && p.ink > 50 && p.svg_ok && p.png_ok) };
     v.checks.topview_png = { ok: ui.view.toPNG().length > 1000 };
