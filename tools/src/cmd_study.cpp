@@ -190,7 +190,9 @@ void print_table(const std::map<std::pair<std::string, double>, Cell>& cells, co
     }
     std::printf("\n");
   }
-  std::printf("failure causes:\n");
+  bool any_failure = false;
+  for (const auto& kv : cells) any_failure = any_failure || !kv.second.causes.empty();
+  std::printf("failure causes:%s\n", any_failure ? "" : " none");
   for (const auto& [key, c] : cells) {
     if (c.causes.empty()) continue;
     std::printf("  %s w=%s:", key.first.c_str(), fmt_width(key.second).c_str());

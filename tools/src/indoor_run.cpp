@@ -125,7 +125,6 @@ class ParallelPerception {
                 const std::vector<char>* alive, std::uint64_t tick, WorkerPool& pool,
                 std::vector<transport::Perception>& out) {
     const std::size_t n = r.size();
-    const double d_s = sensor.params().d_s;
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       out[i].id = ids[i];
@@ -134,55 +133,75 @@ class ParallelPerception {
       out[i].has_obstacle = false;
       out[i].obstacle_rel = Vec2::Zero();
     }
+    // The chunk functions capture only `this` (no allocation per tick); the inputs go through members.
+    sensor_ = &sensor;
+    r_ = &r;
+    alive_ = alive;
+    out_ = &out;
+    const double d_s = sensor.params().d_s;
+    r2_ = d_s * d_s;
     build_grid(r, alive, d_s);
-    const int T = pool.threads();
-    pairs_.resize(static_cast<std::size_t>(T));
+    pairs_.resize(static_cast<std::size_t>(pool.threads()));
     for (auto& p : pairs_) p.clear();
-    const double r2 = d_s * d_s;
-    const WorkerPool::Chunk find = [&](int t, std::size_t y0, std::size_t y1) {
-      auto& out_pairs = pairs_[static_cast<std::size_t>(t)];
-      static constexpr long kOff[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};  // each neighbour pair once
-      auto test = [&](std::uint32_t a, std::uint32_t b) {
-        const std::uint32_t i = std::min(a, b), j = std::max(a, b);
-        if ((r[i] - r[j]).squaredNorm() <= r2 && sensor.los_clear(r[i], r[j])) out_pairs.emplace_back(i, j);
-      };
-      for (long cy = static_cast<long>(y0); cy < static_cast<long>(y1); ++cy)
-        for (long cx = 0; cx < nx_; ++cx) {
-          const std::size_t c = static_cast<std::size_t>(cy * nx_ + cx);
-          for (std::uint32_t u = start_[c]; u < start_[c + 1]; ++u) {
-            for (std::uint32_t v = u + 1; v < start_[c + 1]; ++v) test(items_[u], items_[v]);
-            for (const auto& o : kOff) {
-              const long ox = cx + o[0], oy = cy + o[1];
-              if (ox < 0 || ox >= nx_ || oy >= ny_) continue;
-              const std::size_t c2 = static_cast<std::size_t>(oy * nx_ + ox);
-              for (std::uint32_t v = start_[c2]; v < start_[c2 + 1]; ++v) test(items_[u], items_[v]);
-            }
-          }
-        }
-    };
-    pool.run_chunks(static_cast<std::size_t>(ny_), find, 2);
+    if (!find_) {
+      find_ = [this](int t, std::size_t y0, std::size_t y1) { find_pairs(t, y0, y1); };
+      finish_ = [this](int, std::size_t b, std::size_t e) { finish_agents(b, e); };
+    }
+    pool.run_chunks(static_cast<std::size_t>(ny_), find_, 2);
     for (const auto& chunk : pairs_)
       for (const auto& [i, j] : chunk) {
         out[i].agents.push_back({ids[j], r[j] - r[i]});  // (5.6)
         out[j].agents.push_back({ids[i], r[i] - r[j]});
       }
-    const WorkerPool::Chunk finish = [&](int, std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) {
-        if ((alive && !(*alive)[i]) || !r[i].allFinite()) continue;
-        auto& a = out[i].agents;
-        std::sort(a.begin(), a.end(), [](const transport::SensedAgent& x, const transport::SensedAgent& y) {
-          return x.id < y.id;
-        });
-        if (const auto o = sensor.closest_obstacle(r[i])) {  // (5.32)
-          out[i].has_obstacle = true;
-          out[i].obstacle_rel = *o - r[i];
-        }
-      }
-    };
-    pool.run_chunks(n, finish, kMinParallelAgents);
+    pool.run_chunks(n, finish_, kMinParallelAgents);
   }
 
  private:
+  void find_pairs(int t, std::size_t y0, std::size_t y1) {
+    const auto& r = *r_;
+    auto& out_pairs = pairs_[static_cast<std::size_t>(t)];
+    static constexpr long kOff[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};  // each neighbour cell pair once
+    auto test = [&](std::uint32_t a, std::uint32_t b) {
+      const std::uint32_t i = std::min(a, b), j = std::max(a, b);
+      if ((r[i] - r[j]).squaredNorm() <= r2_ && sensor_->los_clear(r[i], r[j])) out_pairs.emplace_back(i, j);
+    };
+    for (long cy = static_cast<long>(y0); cy < static_cast<long>(y1); ++cy)
+      for (long cx = 0; cx < nx_; ++cx) {
+        const std::size_t c = static_cast<std::size_t>(cy * nx_ + cx);
+        for (std::uint32_t u = start_[c]; u < start_[c + 1]; ++u) {
+          for (std::uint32_t v = u + 1; v < start_[c + 1]; ++v) test(items_[u], items_[v]);
+          for (const auto& o : kOff) {
+            const long ox = cx + o[0], oy = cy + o[1];
+            if (ox < 0 || ox >= nx_ || oy >= ny_) continue;
+            const std::size_t c2 = static_cast<std::size_t>(oy * nx_ + ox);
+            for (std::uint32_t v = start_[c2]; v < start_[c2 + 1]; ++v) test(items_[u], items_[v]);
+          }
+        }
+      }
+  }
+
+  void finish_agents(std::size_t b, std::size_t e) {
+    const auto& r = *r_;
+    auto& out = *out_;
+    for (std::size_t i = b; i < e; ++i) {
+      if ((alive_ && !(*alive_)[i]) || !r[i].allFinite()) continue;
+      auto& a = out[i].agents;
+      std::sort(a.begin(), a.end(),
+                [](const transport::SensedAgent& x, const transport::SensedAgent& y) { return x.id < y.id; });
+      if (const auto o = sensor_->closest_obstacle(r[i])) {  // (5.32)
+        out[i].has_obstacle = true;
+        out[i].obstacle_rel = *o - r[i];
+      }
+    }
+  }
+
+  const sim::Sensor* sensor_ = nullptr;
+  const std::vector<Vec2>* r_ = nullptr;
+  const std::vector<char>* alive_ = nullptr;
+  std::vector<transport::Perception>* out_ = nullptr;
+  double r2_ = 0.0;
+  WorkerPool::Chunk find_, finish_;
+
   void build_grid(const std::vector<Vec2>& r, const std::vector<char>* alive, double d_s) {
     const std::size_t n = r.size();
     Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
