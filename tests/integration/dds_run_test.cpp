@@ -196,6 +196,24 @@ TEST_F(DdsRun, UnannouncedCrashDetectedByLiveliness) {
 
 TEST_F(DdsRun, NoChildProcessLeftAfterRuns) { EXPECT_TRUE(no_children_left()); }
 
+// clock: realtime paces the lockstep exchange on the wall clock: tick k is not published before
+// k Ts of wall time after tick 0, so the sim loop lasts at least the simulated time.
+TEST(DdsRunRealtime, WallClockPacesTheTicks) {
+  constexpr double kDuration = 3.0;  // s of sim time: 30 ticks
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  s.name = "realtime";
+  s.clock = scenario::ClockMode::Realtime;
+  s.duration = kDuration;
+  const fs::path out = temp_root() / "realtime";
+  const int code = run_dds(s, out.string(), false, quiet());
+  EXPECT_EQ(code, 2);  // timed out: the mission needs ~130 s
+  const auto summary = summary_of(out);
+  EXPECT_TRUE(summary["timed_out"].get<bool>());
+  EXPECT_GE(summary["wall_time"].get<double>(), summary["sim_time"].get<double>());
+  std::ifstream meta(out / "meta.json");
+  EXPECT_EQ(nlohmann::json::parse(meta)["clock"], "realtime");
+}
+
 // A run that cannot start (the agents are never ready in time): run_dds throws with the sim's log
 // tail, and every process it started is gone.
 TEST(DdsRunFailure, ChildrenReapedWhenTheRunFails) {
