@@ -14,6 +14,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <thread>
 #include <ctime>
 #include <cerrno>
 #include <filesystem>
@@ -212,6 +215,27 @@ TEST(DdsRunRealtime, WallClockPacesTheTicks) {
   EXPECT_GE(summary["wall_time"].get<double>(), summary["sim_time"].get<double>());
   std::ifstream meta(out / "meta.json");
   EXPECT_EQ(nlohmann::json::parse(meta)["clock"], "realtime");
+}
+
+// Ctrl-C in the middle of a run: run_dds stops every process it started and reports it.
+TEST(DdsRunFailure, InterruptStopsEverything) {
+  static constexpr double kInterruptAfter = 3.0;  // s of wall time: discovery done, mission running
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  const fs::path out = temp_root() / "interrupted";
+  std::thread interrupter([] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(kInterruptAfter));
+    ::kill(getpid(), SIGINT);  // run_dds's handler catches it
+  });
+  std::string what;
+  try {
+    run_dds(s, out.string(), true, quiet());
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  interrupter.join();
+  EXPECT_NE(what.find("interrupted"), std::string::npos) << what;
+  EXPECT_TRUE(no_children_left());
+  EXPECT_TRUE(fs::exists(out / "ticks.csv"));  // the partial run folder stays
 }
 
 // A run that cannot start (the agents are never ready in time): run_dds throws with the sim's log
