@@ -53,7 +53,7 @@ nlohmann::json controllers_report_data(std::uint64_t seed) {
                 fmt(100.0 * agent::overshoot(s.r, ref), " %");
       if (!s.limiter_term.empty()) {
         const auto last = s.t.empty() ? 0.0 : s.t.back();
-        caption += ", limiter switches " + std::to_string(agent::count_limiter_switches(s, 0.0, last + s.Ts));
+        caption += ", limiter switches (whole run) " + std::to_string(agent::count_limiter_switches(s, 0.0, last + s.Ts));
       }
       add("r", "position", "m", {ln("r", s.t, s.r), ln("r_ref", s.t, s.r_ref, true)});
       nlohmann::json vl = {ln("v", s.t, s.v)};
@@ -61,11 +61,14 @@ nlohmann::json controllers_report_data(std::uint64_t seed) {
       add("v", "velocity", "m/s", std::move(vl));
     } else {
       const auto err = agent::position_error(s);
-      caption = "error settling time (±5 %) " + fmt(agent::settling_time(s.t, err, 0.0), " s") + ", undershoot " +
-                fmt(100.0 * agent::overshoot(err, 0.0), " %");
       double worst = 0.0;
       for (double e : err) worst = std::max(worst, std::abs(e));
-      caption += ", max |error| " + fmt(worst, " m");
+      // Settling and undershoot mean something for an initial error (Figs 3.11-3.13); a tracker
+      // that starts on its target (Fig 3.14) is judged by its largest error.
+      if (!err.empty() && std::abs(err.front()) > 0.0)
+        caption = "error settling time (±5 %) " + fmt(agent::settling_time(s.t, err, 0.0), " s") + ", undershoot " +
+                  fmt(100.0 * agent::overshoot(err, 0.0), " %") + ", ";
+      caption += "max |error| " + fmt(worst, " m");
       add("e", "position error", "m", {ln("r - r_target", s.t, err)});
       nlohmann::json rl = {ln("r", s.t, s.r)};
       if (!s.r_target.empty()) rl.push_back(ln("r_target", s.t, s.r_target, true));
