@@ -1,5 +1,6 @@
 #include "swarmnav/sim/run_writer.hpp"
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -13,7 +14,12 @@ std::FILE* open_or_throw(const std::string& path) {
   return f;
 }
 
-void put_number(std::FILE* f, double x) { std::fprintf(f, ",%.17g", x); }
+// ",<x>" formatted exactly as printf's %.17g (std::to_chars general/17 gives the same characters,
+// checked in tests/sim/run_writer_test.cpp), several times faster.
+char* put_number(char* p, char* end, double x) {
+  *p++ = ',';
+  return std::to_chars(p, end, x, std::chars_format::general, 17).ptr;
+}
 
 }  // namespace
 
@@ -52,17 +58,23 @@ void RunWriter::write_text(const std::string& file, const std::string& content) 
 void RunWriter::write_json(const std::string& file, const nlohmann::json& j) { write_text(file, j.dump(2) + "\n"); }
 
 void RunWriter::tick_row(const TickRow& r) {
-  std::fprintf(ticks_, "%llu,%.17g,%u,%s,%d", static_cast<unsigned long long>(r.tick), r.t, r.id, r.state.c_str(),
-               r.alive ? 1 : 0);
-  for (int a = 0; a < 3; ++a) put_number(ticks_, r.r_o[a]);
-  for (int a = 0; a < 3; ++a) put_number(ticks_, r.v_o[a]);
-  for (int a = 0; a < 3; ++a) put_number(ticks_, r.u_o[a]);
+  char buf[640];
+  char* const end = buf + sizeof buf;
+  char* p = buf + std::snprintf(buf, 96, "%llu", static_cast<unsigned long long>(r.tick));
+  p = put_number(p, end, r.t);
+  p += std::snprintf(p, 96, ",%u,%.16s,%d", r.id, r.state.c_str(), r.alive ? 1 : 0);
+  for (int a = 0; a < 3; ++a) p = put_number(p, end, r.r_o[a]);
+  for (int a = 0; a < 3; ++a) p = put_number(p, end, r.v_o[a]);
+  for (int a = 0; a < 3; ++a) p = put_number(p, end, r.u_o[a]);
   if (r.target_o) {
-    for (int a = 0; a < 3; ++a) put_number(ticks_, (*r.target_o)[a]);
+    for (int a = 0; a < 3; ++a) p = put_number(p, end, (*r.target_o)[a]);
   } else {
-    std::fputs(",,,", ticks_);
+    *p++ = ',';
+    *p++ = ',';
+    *p++ = ',';
   }
-  std::fprintf(ticks_, ",%d\n", r.rank);
+  p += std::snprintf(p, 32, ",%d\n", r.rank);
+  std::fwrite(buf, 1, static_cast<std::size_t>(p - buf), ticks_);
 }
 
 void RunWriter::event(const transport::RunEvent& e) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -59,6 +60,27 @@ TEST(RunWriter, NumbersRoundTripBitForBit) {
   EXPECT_EQ(std::strtod(cells[7].c_str(), nullptr), r.r_o.z());
   EXPECT_EQ(cells[14], "");  // no target
   EXPECT_EQ(line.substr(line.size() - 3), ",-1");
+}
+
+TEST(RunWriter, NumbersAreFormattedAsPercent17g) {
+  const std::string d = fresh_dir("swarmnav_rw_17g");
+  TickRow r;
+  r.t = 1e-7 / 3.0;
+  r.r_o = {123456789.123, -0.0, 5e-300};
+  r.v_o = {1.0, 0.1, 1e21};
+  r.u_o = {-2.0, 2.0 / 3.0, 0.0};
+  r.target_o = swarmnav::transport::Vec3(0.5, -7.25, 1e-5);
+  {
+    RunWriter w(d);
+    w.tick_row(r);
+  }
+  char expected[1024];
+  std::snprintf(expected, sizeof expected,
+                "0,%.17g,0,,1,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,-1\n", r.t,
+                r.r_o.x(), r.r_o.y(), r.r_o.z(), r.v_o.x(), r.v_o.y(), r.v_o.z(), r.u_o.x(), r.u_o.y(), r.u_o.z(),
+                r.target_o->x(), r.target_o->y(), r.target_o->z());
+  const std::string all = read(d + "/ticks.csv");
+  EXPECT_EQ(all.substr(all.find('\n') + 1), expected);
 }
 
 TEST(RunWriter, QuotesEventDetailsWithCommas) {
