@@ -194,6 +194,18 @@ TEST_F(ReportBrowser, IndoorRunAndStudyReports) {
   EXPECT_EQ(s["plots"].size(), 4u);  // Fig 5.13 and three heat maps (success, min_pair_distance, time)
 }
 
+TEST_F(ReportBrowser, BuildingStudyReport) {
+  const fs::path study = out_dir() / "building_study";
+  fs::remove_all(study);
+  swarmnav({"study", "building", "--runs", "2", "--agents", "10", "--threads", "1", "--quiet", "--out", study.string()},
+           "building_study");
+  swarmnav({"report", study.string(), "--out", (out_dir() / "building.html").string()}, "building_report");
+  const auto v = browser_verdict(out_dir() / "building.html", "building");
+  ASSERT_TRUE(v.is_object()) << "building: no verdict";
+  EXPECT_TRUE(v["ok"].get<bool>()) << v.dump();
+  EXPECT_EQ(v["plots"].size(), 2u);  // per run: closest pair / wall, maximum rank
+}
+
 TEST_F(ReportBrowser, ControllerFiguresPlot) {
   swarmnav({"report", "--controllers", "--out", (out_dir() / "controllers.html").string()}, "controllers_report");
   const auto v = browser_verdict(out_dir() / "controllers.html", "controllers");

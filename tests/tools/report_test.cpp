@@ -363,3 +363,16 @@ TEST(ReportControllers, EveryThesisFigureHasPlotsWithData) {
   const std::string html = rp::render_html(data);
   EXPECT_EQ(embedded_data(html)["figures"].size(), data["figures"].size());
 }
+
+TEST(ReportStudy, RunsWithoutWidthArePlottedRunByRun) {
+  const auto dir = scratch("building");
+  std::ofstream(dir / "runs.csv") << "shape,seed,width,agents,success,failure_cause,min_pair_distance,min_wall_distance,max_rank\n"
+                                     "building,1,0,100,1,,0.31,0.15,40\n"
+                                     "building,2,0,100,0,disconnected,0.33,0.12,100\n";
+  const auto data = rp::study_report_data(dir);
+  ASSERT_EQ(data["figures"].size(), 2u);  // no Fig 5.13 (no width); distances and rank per run
+  EXPECT_EQ(data["figures"][0]["lines"][0]["y"][1].get<double>(), 0.33);
+  EXPECT_EQ(data["figures"][1]["lines"][0]["y"][1].get<double>(), 100.0);
+  EXPECT_TRUE(data["runs_table"][0]["width"].is_null());
+  EXPECT_EQ(data["runs_table"][0]["success_rate"].get<double>(), 50.0);
+}

@@ -67,9 +67,23 @@ void add_runs(const CsvTable& t, nlohmann::json& data) {
             c_rank = find_column(t, {"max rank", "max_rank"}), c_time = find_column(t, {"time", "t"});
   struct Cell { int n = 0; double ok = 0; std::map<std::string, int> causes; double pair = INFINITY, wall = INFINITY, rank = -INFINITY, time = 0; int n_time = 0; };
   std::map<std::string, std::map<double, Cell>> cells;
+  // Runs without a corridor width (width <= 0 or not a number, e.g. the building of 5.4) are not
+  // part of Fig 5.13; they are plotted run by run.
+  const int c_seed = find_column(t, {"seed"}), c_agents = find_column(t, {"agents", "N"});
+  struct Single { double seed, pair, wall, rank, agents; };
+  std::map<std::string, std::vector<Single>> singles;
+  auto num_or_nan = [&](std::size_t r, int col) {
+    double x;
+    return col >= 0 && parse_number(t.rows[r][col], x) ? x : NAN;
+  };
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const std::string shape = c_shape >= 0 ? t.rows[r][c_shape] : "all";
-    Cell& c = cells[shape][number_at(t, r, c_width)];
+    const double width = number_at(t, r, c_width);
+    if (!(std::isfinite(width) && width > 0.0)) {
+      singles[shape].push_back({c_seed >= 0 ? num_or_nan(r, c_seed) : static_cast<double>(r), num_or_nan(r, c_pair),
+                                num_or_nan(r, c_wall), num_or_nan(r, c_rank), num_or_nan(r, c_agents)});
+    }
+    Cell& c = cells[shape][std::isfinite(width) && width > 0.0 ? width : 0.0];
     const double s = parse_success(t, r, c_success);
     ++c.n, c.ok += s;
     if (s < 0.5 && c_cause >= 0) ++c.causes[t.rows[r][c_cause].empty() ? "unknown" : t.rows[r][c_cause]];
@@ -83,22 +97,38 @@ void add_runs(const CsvTable& t, nlohmann::json& data) {
   for (const auto& [shape, by_width] : cells) {
     nlohmann::json xs = nlohmann::json::array(), ys = nlohmann::json::array();
     for (const auto& [w, c] : by_width) {
-      xs.push_back(w);
-      ys.push_back(100.0 * c.ok / c.n);
+      if (w > 0.0) xs.push_back(w), ys.push_back(100.0 * c.ok / c.n);
       nlohmann::json causes = nlohmann::json::object();
       for (const auto& [k, v] : c.causes) causes[k] = v;
-      table.push_back({{"shape", shape}, {"width", w}, {"runs", c.n}, {"success_rate", 100.0 * c.ok / c.n},
+      table.push_back({{"shape", shape}, {"width", w > 0.0 ? nlohmann::json(w) : nlohmann::json(nullptr)}, {"runs", c.n}, {"success_rate", 100.0 * c.ok / c.n},
                        {"failure_causes", causes}, {"min_pair_distance", nan_null(c.pair)},
                        {"min_wall_distance", nan_null(c.wall)}, {"max_rank", nan_null(c.rank)},
                        {"mean_time", c.n_time ? nlohmann::json(c.time / c.n_time) : nlohmann::json(nullptr)}});
     }
-    lines.push_back({{"label", shape}, {"x", xs}, {"y", ys}});
+    if (!xs.empty()) lines.push_back({{"label", shape}, {"x", xs}, {"y", ys}});
   }
   data["runs_table"] = table;
   data["runs_count"] = t.rows.size();
-  data["figures"].push_back({{"id", "success_width"}, {"title", "Fig 5.13 Rate of mission success for different corridor widths"},
-                             {"type", "xy"}, {"x_label", "corridor width (m)"}, {"unit", "%"}, {"y_min", 0}, {"y_max", 100},
-                             {"markers", true}, {"lines", lines}});
+  if (!lines.empty())
+    data["figures"].push_back({{"id", "success_width"}, {"title", "Fig 5.13 Rate of mission success for different corridor widths"},
+                               {"type", "xy"}, {"x_label", "corridor width (m)"}, {"unit", "%"}, {"y_min", 0}, {"y_max", 100},
+                               {"markers", true}, {"lines", lines}});
+  for (auto& [shape, runs] : singles) {
+    std::sort(runs.begin(), runs.end(), [](auto& a, auto& b) { return a.seed < b.seed; });
+    nlohmann::json seeds = nlohmann::json::array(), pair = nlohmann::json::array(), wall = nlohmann::json::array(),
+                   rank = nlohmann::json::array(), agents = nlohmann::json::array();
+    for (const auto& x : runs)
+      seeds.push_back(x.seed), pair.push_back(nan_null(x.pair)), wall.push_back(nan_null(x.wall)),
+          rank.push_back(nan_null(x.rank)), agents.push_back(nan_null(x.agents));
+    data["figures"].push_back({{"id", "runs_" + norm(shape) + "_distances"}, {"title", shape + ": closest pair and closest wall, per run (Figs 5.14-5.15)"},
+                               {"type", "xy"}, {"x_label", "seed"}, {"unit", "m"}, {"markers", true},
+                               {"lines", {{{"label", "min pair distance"}, {"x", seeds}, {"y", pair}},
+                                          {{"label", "min wall distance"}, {"x", seeds}, {"y", wall}}}}});
+    data["figures"].push_back({{"id", "runs_" + norm(shape) + "_rank"}, {"title", shape + ": maximum rank per run, and N (Fig 5.16)"},
+                               {"type", "xy"}, {"x_label", "seed"}, {"unit", ""}, {"markers", true},
+                               {"lines", {{{"label", "max rank"}, {"x", seeds}, {"y", rank}},
+                                          {{"label", "N"}, {"x", seeds}, {"y", agents}, {"dash", true}}}}});
+  }
 }
 
 void add_sweep(const CsvTable& t, nlohmann::json& data) {
