@@ -20,6 +20,7 @@
 #include <ctime>
 #include <cerrno>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -90,78 +91,73 @@ bool no_children_left() {
   return waitpid(-1, &st, WNOHANG) == -1 && errno == ECHILD;
 }
 
-// One in-process run and one DDS run of each scenario, shared by the tests below.
+// Runs of the default mission, made on first use and shared by the tests of this process (ctest
+// runs each test in its own process: a test then pays only for the runs it reads).
+struct RunOutcome {
+  fs::path dir;       // <dir>/inproc (not for "crash") and <dir>/dds
+  int code = -1;      // run_dds's return, -1 if it threw
+  std::string error;  // what it threw
+};
+
 class DdsRun : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    fs::remove_all(temp_root());
-    base_ = scenario::default_outdoor_scenario(kAgents);
-    faulty_ = base_;
-    faulty_.name = "default_with_kill";
-    faulty_.faults.push_back({kFaultTime, kVictim, "kill"});
-    crashed_ = base_;
-    crashed_.name = "default_with_crash";
-    for (auto* s : {&base_, &faulty_, &crashed_}) {
-      const fs::path dir = temp_root() / s->name;
-      LaunchOptions o = quiet();
-      if (s == &crashed_) {
-        o.crashes.push_back({kFaultTime, kVictim, "kill"});  // the sim is not told
-      } else {
-        sim::run_inproc(mission_config(*s), (dir / "inproc").string());
-      }
-      try {
-        codes_.push_back(run_dds(*s, (dir / "dds").string(), false, o));
-      } catch (const std::exception& e) {
-        errors_.push_back(e.what());
-        codes_.push_back(-1);
-      }
+  // "base": default mission; "kill": + scheduled kill -9 of kVictim at kFaultTime (the sim applies
+  // it, then the launcher kills the process); "crash": kill -9 at kFaultTime the sim is not told.
+  static const RunOutcome& run(const std::string& which) {
+    static std::map<std::string, RunOutcome> cache;
+    auto it = cache.find(which);
+    if (it != cache.end()) return it->second;
+    scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+    s.name = "default_" + which;
+    LaunchOptions o = quiet();
+    if (which == "kill") s.faults.push_back({kFaultTime, kVictim, "kill"});
+    if (which == "crash") o.crashes.push_back({kFaultTime, kVictim, "kill"});
+    RunOutcome r;
+    r.dir = temp_root() / s.name;
+    fs::remove_all(r.dir);
+    if (which != "crash") sim::run_inproc(mission_config(s), (r.dir / "inproc").string());
+    try {
+      r.code = run_dds(s, (r.dir / "dds").string(), false, o);
+    } catch (const std::exception& e) {
+      r.error = e.what();
     }
+    if (!r.error.empty()) ADD_FAILURE() << "run_dds threw: " << r.error;
+    return cache.emplace(which, std::move(r)).first->second;
   }
   static void TearDownTestSuite() {
     if (!::testing::Test::HasFailure()) fs::remove_all(temp_root());
   }
-  static fs::path dir(const scenario::Scenario& s) { return temp_root() / s.name; }
-  void SetUp() override {
-    for (const auto& e : errors_) ADD_FAILURE() << "run_dds threw: " << e;
-  }
-
-  static scenario::Scenario base_, faulty_, crashed_;
-  static std::vector<int> codes_;
-  static std::vector<std::string> errors_;
 };
-scenario::Scenario DdsRun::base_, DdsRun::faulty_, DdsRun::crashed_;
-std::vector<int> DdsRun::codes_;
-std::vector<std::string> DdsRun::errors_;
 
 TEST_F(DdsRun, LockstepDdsEqualsInprocessBitForBit) {
-  expect_same_ticks(dir(base_) / "inproc", dir(base_) / "dds");
+  expect_same_ticks(run("base").dir / "inproc", run("base").dir / "dds");
 }
 
 TEST_F(DdsRun, DefaultMissionCompletesOverDds) {
-  EXPECT_EQ(codes_[0], 0);
-  const auto s = summary_of(dir(base_) / "dds");
+  EXPECT_EQ(run("base").code, 0);
+  const auto s = summary_of(run("base").dir / "dds");
   EXPECT_TRUE(s["success"].get<bool>()) << s.dump(2);
   EXPECT_FALSE(s["timed_out"].get<bool>());
 }
 
 TEST_F(DdsRun, EveryProcessLeftALog) {
-  const fs::path logs = dir(base_) / "dds" / "logs";
+  const fs::path logs = run("base").dir / "dds" / "logs";
   EXPECT_TRUE(fs::exists(logs / "sim.log"));
   for (int id = 1; id <= kAgents; ++id) EXPECT_TRUE(fs::exists(logs / ("agent-" + std::to_string(id) + ".log"))) << id;
 }
 
 TEST_F(DdsRun, KilledAgentRunEqualsInprocessBitForBit) {
-  expect_same_ticks(dir(faulty_) / "inproc", dir(faulty_) / "dds");
+  expect_same_ticks(run("kill").dir / "inproc", run("kill").dir / "dds");
 }
 
 TEST_F(DdsRun, KilledAgentProcessIsGoneAndRecorded) {
   bool recorded = false;
-  for (const auto& l : lines(dir(faulty_) / "dds" / "events.csv"))
+  for (const auto& l : lines(run("kill").dir / "dds" / "events.csv"))
     if (l.find(",killed,") != std::string::npos && l.find("," + std::to_string(kVictim) + ",") != std::string::npos)
       recorded = true;
   EXPECT_TRUE(recorded);
   // A SIGKILLed agent never writes its "stopping" line; the others do (SIGTERM at the end).
-  const auto victim_log = lines(dir(faulty_) / "dds" / "logs" / ("agent-" + std::to_string(kVictim) + ".log"));
+  const auto victim_log = lines(run("kill").dir / "dds" / "logs" / ("agent-" + std::to_string(kVictim) + ".log"));
   const bool stopped_cleanly = std::any_of(victim_log.begin(), victim_log.end(),
                                            [](const std::string& l) { return l.find("stopping after") != std::string::npos; });
   EXPECT_FALSE(stopped_cleanly);
@@ -170,12 +166,12 @@ TEST_F(DdsRun, KilledAgentProcessIsGoneAndRecorded) {
 // kill -9 the sim was not told about: it must notice through liveliness (MANUAL_BY_TOPIC, 0.5 s
 // lease), before its 2 s lockstep timeout, declare the agent failed and finish the mission.
 TEST_F(DdsRun, UnannouncedCrashDetectedByLiveliness) {
-  ASSERT_NE(codes_[2], -1);
+  ASSERT_NE(run("crash").code, -1);
   std::string failed;
-  for (const auto& l : lines(dir(crashed_) / "dds" / "events.csv"))
+  for (const auto& l : lines(run("crash").dir / "dds" / "events.csv"))
     if (l.find("," + std::to_string(kVictim) + ",failed,") != std::string::npos) failed = l;
   ASSERT_FALSE(failed.empty()) << "no failed event for agent " << kVictim << "\n--- sim log tail ---\n"
-                               << transport::tail_file((dir(crashed_) / "dds" / "logs" / "sim.log").string(), 15);
+                               << transport::tail_file((run("crash").dir / "dds" / "logs" / "sim.log").string(), 15);
   EXPECT_NE(failed.find("liveliness"), std::string::npos) << failed;
   // Detection latency (wall clock), reported, never asserted: kill line of launcher.log to the
   // sim's "liveliness lost" line.
@@ -188,16 +184,19 @@ TEST_F(DdsRun, UnannouncedCrashDetectedByLiveliness) {
       }
     return -1.0;
   };
-  const fs::path logs = dir(crashed_) / "dds" / "logs";
+  const fs::path logs = run("crash").dir / "dds" / "logs";
   const double t_kill = stamp_of(logs / "launcher.log", "kill -9");
   const double t_seen = stamp_of(logs / "sim.log", "liveliness lost");
   std::cout << "[ measured ] kill -9 -> liveliness lost at the sim: " << (t_seen - t_kill) << " s\n";
-  const auto s = summary_of(dir(crashed_) / "dds");
+  const auto s = summary_of(run("crash").dir / "dds");
   EXPECT_FALSE(s["timed_out"].get<bool>());
   EXPECT_EQ(s["alive_at_end"].get<int>(), kAgents - 1);
 }
 
-TEST_F(DdsRun, NoChildProcessLeftAfterRuns) { EXPECT_TRUE(no_children_left()); }
+TEST_F(DdsRun, NoChildProcessLeftAfterRuns) {
+  run("base");
+  EXPECT_TRUE(no_children_left());
+}
 
 // clock: realtime paces the lockstep exchange on the wall clock: tick k is not published before
 // k Ts of wall time after tick 0, so the sim loop lasts at least the simulated time.
