@@ -376,3 +376,29 @@ TEST(ReportStudy, RunsWithoutWidthArePlottedRunByRun) {
   EXPECT_TRUE(data["runs_table"][0]["width"].is_null());
   EXPECT_EQ(data["runs_table"][0]["success_rate"].get<double>(), 50.0);
 }
+
+TEST(ReportDelay, CommandLagOfAShiftedFollowerIsFound) {
+  constexpr int kLagTicks = 3;  // the follower repeats the leader's command 0.3 s later
+  constexpr double kTs = 0.1;
+  const auto dir = scratch("delay");
+  nlohmann::json meta = {{"mode", "outdoor"}, {"Ts", kTs}, {"leader", 1}, {"agents", {1, 2}}};
+  std::ofstream(dir / "meta.json") << meta.dump();
+  std::ofstream t(dir / "ticks.csv");
+  t << "tick,t,id,state,alive,rn,re,rd,vn,ve,vd,un,ue,ud,tn,te,td,rank\n";
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<std::array<double, 2>> u_lead(400);
+  for (auto& x : u_lead) x = {noise(rng), noise(rng)};
+  for (int k = 0; k < 400; ++k) {
+    const auto& ul = u_lead[k];
+    const auto uf = k >= kLagTicks ? u_lead[k - kLagTicks] : std::array<double, 2>{0.0, 0.0};
+    t << k << ',' << swarmnav::testing::num(k * kTs) << ",1,LEAD,1,0,0,-4,0,0,0," << ul[0] << ',' << ul[1] << ",0,,,,-1\n";
+    t << k << ',' << swarmnav::testing::num(k * kTs) << ",2,FLOW,1,0,5,-4,0,0,0," << uf[0] << ',' << uf[1] << ",0,,,,-1\n";
+  }
+  t.close();
+  const auto delays = rp::following_delays(rp::load_run(dir));
+  ASSERT_EQ(delays.size(), 1u);
+  EXPECT_EQ(delays[0].id, 2);
+  EXPECT_NEAR(delays[0].lag, kLagTicks * kTs, 1e-9);
+  EXPECT_GT(delays[0].correlation, 0.99);
+}

@@ -476,6 +476,7 @@
           positions.push(s); colors.push(null);
           p.line([[s[0] - r, s[1] - r], [s[0] + r, s[1] + r]], '#c62828', 2.5);
           p.line([[s[0] - r, s[1] + r], [s[0] + r, s[1] - r]], '#c62828', 2.5);
+          if (this.opt.labels) p.text(s[0] + r + 2, s[1] - r, String(a.id), { size: 10, color: '#c62828' });
           return;
         }
         const leader = anyLead ? this.isLeader(a, f) : a.id === m.leader;
@@ -661,6 +662,7 @@
       } else if (fig.type === 'agent_pair') {
         const pl = new Plot(grid, { title: fig.title, id: fig.id, yLabel: fig.quantity + '_' + 'ned'[fig.component] + ' (' + fig.unit + ')', onSeek: seek });
         pl.fig = fig; pl.comp = fig.component; agentPlots.push(pl); timePlots.push(pl);
+        if (fig.id === 'delay') { pl.caption = el('div', { class: 'note' }); pl.card.insertBefore(pl.caption, pl.canvas); }
       } else if (fig.type === 'metric') {
         const pl = new Plot(grid, { title: fig.title, id: fig.id, yLabel: fig.unit ? '(' + fig.unit + ')' : '', refs: fig.refs, onSeek: seek });
         const lines = [];
@@ -672,10 +674,25 @@
         pl.setLines(lines); timePlots.push(pl);
       }
     }
-    const refreshAgentPlots = () => { for (const pl of agentPlots) { pl.setLines(agentLines(pl.fig, pl.comp)); pl.setCursor(d.frames.t[view.frame]); } };
+    // Fig 4.23 caption: the command lag of the selected follower and the median over followers.
+    function delayCaption() {
+      const ds = d.delays || [];
+      if (!ds.length) return 'no follower in FLOW long enough to estimate the delay';
+      const lags = ds.map(x => x.lag).sort((a, b) => a - b);
+      const med = lags[Math.floor((lags.length - 1) / 2)];
+      const mine = ds.find(x => x.id === d.ids[Number(follower.value)]);
+      return 'command lag behind the leader (cross-correlation): ' + (mine ? 'this follower ' + fmt(mine.lag, 2) + ' s (c = ' + fmt(mine.correlation, 2) + '), ' : '') +
+        'median ' + fmt(med, 2) + ' s over ' + ds.length + ' followers (τ_com = ' + (m.params && m.params.tau_com !== undefined ? m.params.tau_com + ' s' : '?') + ')';
+    }
+    const refreshAgentPlots = () => {
+      for (const pl of agentPlots) { pl.setLines(agentLines(pl.fig, pl.comp)); pl.setCursor(d.frames.t[view.frame]); if (pl.caption) pl.caption.textContent = delayCaption(); }
+    };
     follower.addEventListener('change', refreshAgentPlots);
     refreshAgentPlots();
     show(0);
+    // Deep link: report.html#t=95 opens the replay at t = 95 s.
+    const m_t = /(?:^#|&)t=([0-9.]+)/.exec(location.hash);
+    if (m_t) seek(Number(m_t[1]));
     return { view: view, slider: slider, playBtn: playBtn, speed: speed, plots: timePlots, player: player, show: show };
   }
 

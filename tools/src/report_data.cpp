@@ -423,6 +423,48 @@ std::vector<Series> run_metrics(const RunData& run) {
   return out;
 }
 
+std::vector<DelayEstimate> following_delays(const RunData& run, double max_lag, std::size_t min_samples) {
+  std::vector<DelayEstimate> out;
+  if (run.meta.value("mode", std::string("outdoor")) == "indoor" || !run.meta.contains("leader")) return out;
+  const auto leader = run.meta["leader"].get<std::int64_t>();
+  const std::size_t T = run.ticks.size();
+  const double Ts = meta_param(run.meta, "Ts", T > 1 ? run.tick_times[1] - run.tick_times[0] : 0.1);
+  if (!(Ts > 0.0)) return out;
+  // Horizontal command per agent and tick; NaN where the agent is not in the required state.
+  std::unordered_map<std::int64_t, std::vector<std::array<double, 2>>> u;
+  for (std::size_t k = 0; k < T; ++k)
+    for (const auto& row : run.ticks[k]) {
+      const bool use = row.alive && (row.id == leader ? row.state == "LEAD" : row.state == "FLOW");
+      auto& series = u[row.id];
+      if (series.empty()) series.assign(T, {kNaN, kNaN});
+      if (use) series[k] = {row.u_o[0], row.u_o[1]};
+    }
+  auto lead = u.find(leader);
+  if (lead == u.end()) return out;
+  const auto max_l = static_cast<std::size_t>(std::floor(max_lag / Ts + 1e-9));
+  for (const auto id : run.ids) {
+    if (id == leader || !u.count(id)) continue;
+    const auto& a = lead->second;
+    const auto& b = u[id];
+    DelayEstimate best{id, 0.0, -2.0, 0};
+    for (std::size_t L = 0; L <= max_l && L < T; ++L) {
+      double ab = 0.0, aa = 0.0, bb = 0.0;
+      std::size_t n = 0;
+      for (std::size_t k = 0; k + L < T; ++k) {
+        const auto& x = a[k];
+        const auto& y = b[k + L];
+        if (std::isnan(x[0]) || std::isnan(y[0])) continue;
+        ab += x[0] * y[0] + x[1] * y[1], aa += x[0] * x[0] + x[1] * x[1], bb += y[0] * y[0] + y[1] * y[1], ++n;
+      }
+      if (n < min_samples || aa <= 0.0 || bb <= 0.0) continue;
+      const double c = ab / std::sqrt(aa * bb);
+      if (c > best.correlation) best = {id, static_cast<double>(L) * Ts, c, n};
+    }
+    if (best.samples) out.push_back(best);
+  }
+  return out;
+}
+
 std::pair<std::vector<double>, std::vector<double>> downsample(const std::vector<double>& t,
                                                                const std::vector<double>& values,
                                                                Series::Agg agg, std::size_t max_points) {

@@ -11,10 +11,12 @@ namespace swarmnav::tools::report {
 namespace {
 
 // Rounds x to a multiple of `quantum` so the JSON prints short numbers (nlohmann writes the
-// shortest round-trip form); non-finite numbers become null.
+// shortest round-trip form; dividing by the exact integer 1/quantum gives the double nearest the
+// decimal, so 0.2 prints as 0.2); non-finite numbers become null.
 nlohmann::json q(double x, double quantum) {
   if (!std::isfinite(x)) return nullptr;
-  return std::round(x / quantum) * quantum;
+  const double scale = std::round(1.0 / quantum);
+  return std::round(x * scale) / scale;
 }
 
 std::size_t ceil_div(std::size_t a, std::size_t b) { return (a + b - 1) / b; }
@@ -192,8 +194,8 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
     figs.push_back({{"id", "nbr_min"}, {"title", "Fig 4.22 Minimal neighbours distance"}, {"type", "metric"}, {"unit", "m"},
                     {"lines", {line("minimum inter-agent distance", {"min_pair_distance"})}},
                     {"refs", {{{"label", "d_c"}, {"y", d_c}}}}});
-    figs.push_back({{"id", "delay"}, {"title", "Fig 4.23 Following delay (north velocity, leader vs follower; drag to zoom)"},
-                    {"type", "agent_pair"}, {"quantity", "v"}, {"component", 0}, {"unit", "m/s"}});
+    figs.push_back({{"id", "delay"}, {"title", "Fig 4.23 Following delay: north command of the leader and the follower (drag to zoom)"},
+                    {"type", "agent_pair"}, {"quantity", "u"}, {"component", 0}, {"unit", u_unit}});
     figs.push_back({{"id", "tracking"}, {"title", "Fig 4.24 Average tracking error"}, {"type", "metric"}, {"unit", "m"},
                     {"lines", {line("mean over following agents", {"tracking_error_mean"}), line("worst following agent", {"tracking_error_max"}, "thin")}},
                     {"refs", {{{"label", "0.8 m"}, {"y", 0.8}}}}});
@@ -216,6 +218,12 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
   figs.push_back({{"id", "live"}, {"title", "Live agents"}, {"type", "metric"}, {"unit", ""},
                   {"lines", {line("live agents", {"live_agents"})}}, {"refs", nlohmann::json::array()}});
   data["figures"] = std::move(figs);
+
+  // Fig 4.23: the command lag of every follower behind the leader (cross-correlation).
+  nlohmann::json delays = nlohmann::json::array();
+  for (const auto& d : following_delays(run))
+    delays.push_back({{"id", d.id}, {"lag", q(d.lag, 1e-6)}, {"correlation", q(d.correlation, 1e-4)}, {"samples", d.samples}});
+  data["delays"] = std::move(delays);
 
   nlohmann::json ev = nlohmann::json::array();
   for (const auto& e : run.events) ev.push_back({q(e.t, 1e-6), e.id, e.kind, e.detail});

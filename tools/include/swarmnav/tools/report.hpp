@@ -92,6 +92,20 @@ struct Series {
 /// outdoor (Figs 4.21, 4.22, 4.24) and indoor (Figs 5.14-5.17).
 std::vector<Series> run_metrics(const RunData& run);
 
+/// Fig 4.23 "following delay" of one follower: the lag of its horizontal command behind the
+/// leader's. u_i(k) of a FLOW follower contains the leader's command as feed-forward, received
+/// tau_com late (3.41-3.44), so the lag L maximising the normalised cross-correlation
+///   c(L) = sum_k u_N(k).u_i(k+L) / sqrt(sum_k |u_N(k)|^2 sum_k |u_i(k+L)|^2)
+/// over the ticks where the leader is LEAD and the follower FLOW estimates the delay.
+struct DelayEstimate {
+  std::int64_t id = 0;       ///< follower
+  double lag = 0.0;          ///< s, argmax of c(L), L in ticks x Ts
+  double correlation = 0.0;  ///< c at the lag, in [-1, 1]
+  std::size_t samples = 0;   ///< ticks in the sum at that lag
+};
+/// One estimate per follower with at least `min_samples` ticks, lags 0..max_lag (s).
+std::vector<DelayEstimate> following_delays(const RunData& run, double max_lag = 2.0, std::size_t min_samples = 50);
+
 /// Bucket reduction of `values` (at times `t`) to at most `max_points` points; NaN are ignored
 /// inside a bucket and a bucket of only NaN stays NaN. Returns {t of bucket start, value}.
 std::pair<std::vector<double>, std::vector<double>> downsample(const std::vector<double>& t,
