@@ -417,6 +417,10 @@ std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& 
     try {
       formation_ = make_formation(n, cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
       formation_n_ = n;
+      if (!hex_frame_) hex_frame_.emplace(cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
+      slot_of_node_.clear();
+      for (std::size_t j = 0; j < formation_.offsets.size(); ++j)
+        slot_of_node_[{formation_.offsets[j].a, formation_.offsets[j].b}] = static_cast<int>(j);
     } catch (const std::exception&) {
       return std::nullopt;
     }
@@ -429,17 +433,17 @@ std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& 
   std::vector<bool> taken(formation_.offsets.size(), false);
   for (const auto& [id, e] : map_.entries()) {
     if (id == *leader_id_ || id == cfg_.id || e.swarm_id != cfg_.swarm_id || e.state != TaskState::Flow) continue;
-    const Eigen::Vector2d off = e.r_o.head<2>() - r_leader;
-    std::size_t best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < formation_.offsets.size(); ++j) {
-      const double d = (formation_.offsets[j].r_o - off).squaredNorm();
-      if (d < best_d) {
-        best_d = d;
-        best = j;
-      }
-    }
-    if (std::sqrt(best_d) < cfg_.params.d_r / 2.0) taken[best] = true;
+    // Nearest lattice node: the hexagonal cell (Voronoi cell, apothem d_r/2) containing the offset,
+    // by rounding its axial coordinates (4.4) in cube coordinates (a, -a-b, b).
+    const Eigen::Vector2d h = hex_frame_->to_hex(e.r_o.head<2>() - r_leader);
+    double ra = std::round(h.x()), rb = std::round(h.y()), rc = std::round(-h.x() - h.y());
+    const double da = std::abs(ra - h.x()), db = std::abs(rb - h.y()), dc = std::abs(rc + h.x() + h.y());
+    if (da > db && da > dc) ra = -rb - rc;
+    else if (db > dc) rb = -ra - rc;
+    const auto it = slot_of_node_.find({static_cast<int>(ra), static_cast<int>(rb)});
+    if (it == slot_of_node_.end()) continue;
+    const double dist = (formation_.offsets[static_cast<std::size_t>(it->second)].r_o - (e.r_o.head<2>() - r_leader)).norm();
+    if (dist < cfg_.params.d_r / 2.0) taken[static_cast<std::size_t>(it->second)] = true;
   }
   free_formation_ = formation_;
   free_formation_.offsets.clear();

@@ -1,5 +1,6 @@
 #include "swarmnav/agent/swarm_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -11,35 +12,38 @@ SwarmMap::SwarmMap(double T_msg) : T_msg_(T_msg) {
     throw std::invalid_argument("SwarmMap: T_msg must be finite and > 0 (got " + std::to_string(T_msg) + ")");
 }
 
+namespace {
+template <class V>
+auto by_id(V& v, transport::AgentId id) {
+  return std::lower_bound(v.begin(), v.end(), id, [](const auto& p, transport::AgentId x) { return p.first < x; });
+}
+}  // namespace
+
 bool SwarmMap::update(const transport::SwarmEntry& e) {
   if (!std::isfinite(e.stamp) || !e.r_o.allFinite() || !e.v_o.allFinite() || !e.u_o.allFinite()) return false;
-  auto it = entries_.find(e.agent_id);
-  if (it == entries_.end()) {
-    entries_.emplace(e.agent_id, e);
+  auto it = by_id(entries_, e.agent_id);
+  if (it == entries_.end() || it->first != e.agent_id) {
+    entries_.insert(it, {e.agent_id, e});
     return true;
   }
-  const auto& old = it->second;
+  auto& old = it->second;
   if (e.seq < old.seq || (e.seq == old.seq && e.stamp < old.stamp)) return false;  // stale
-  it->second = e;
+  old = e;
   return false;
 }
 
 std::size_t SwarmMap::expire(double t) {
-  std::size_t removed = 0;
-  for (auto it = entries_.begin(); it != entries_.end();) {
-    if (t - it->second.stamp > T_msg_) {  // not updated for more than T_msg (4.3.1)
-      it = entries_.erase(it);
-      ++removed;
-    } else {
-      ++it;
-    }
-  }
-  return removed;
+  const std::size_t before = entries_.size();
+  // Not updated for more than T_msg (4.3.1).
+  entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
+                                [&](const auto& p) { return t - p.second.stamp > T_msg_; }),
+                 entries_.end());
+  return before - entries_.size();
 }
 
 const transport::SwarmEntry* SwarmMap::find(transport::AgentId id) const {
-  auto it = entries_.find(id);
-  return it == entries_.end() ? nullptr : &it->second;
+  auto it = by_id(entries_, id);
+  return it == entries_.end() || it->first != id ? nullptr : &it->second;
 }
 
 }  // namespace swarmnav::agent

@@ -150,6 +150,8 @@ class OutdoorAgent {
   std::deque<std::pair<std::uint64_t, Eigen::Vector2d>> own_history_;
   int formation_n_ = 0;
   Formation formation_{};
+  std::optional<HexFrame> hex_frame_;            ///< {h} of the formation (4.3-4.5)
+  std::map<std::pair<int, int>, int> slot_of_node_;  ///< formation_ slot index of each axial node (a, b)
   Formation free_formation_{};         ///< formation_ without the slots of followers already FLOW
   std::vector<int> free_slot_index_;   ///< index in formation_ of each slot of free_formation_
 

@@ -2,12 +2,14 @@
 // The local view of the swarm of thesis 4.3.1 (swarmMap): one entry per agent id, replaced by newer
 // entries, removed when not updated for more than T_msg.
 //
-// The thesis uses an unordered map; this one is ordered by agent id so that every iteration over it
-// (barycentres, assignment rows, collision sums) has the same order on every run and every bus.
+// The thesis uses an unordered map; this one is a vector sorted by agent id so that every iteration
+// over it (barycentres, assignment rows, collision sums) has the same order on every run and every
+// bus (and stays cache-friendly for hundreds of agents).
 #include "swarmnav/transport/messages.hpp"
 
 #include <cstddef>
-#include <map>
+#include <utility>
+#include <vector>
 
 namespace swarmnav::agent {
 
@@ -26,14 +28,16 @@ class SwarmMap {
   std::size_t expire(double t);
 
   const transport::SwarmEntry* find(transport::AgentId id) const;
-  const std::map<transport::AgentId, transport::SwarmEntry>& entries() const { return entries_; }
+  using Entries = std::vector<std::pair<transport::AgentId, transport::SwarmEntry>>;
+  /// (id, entry) pairs in increasing id order.
+  const Entries& entries() const { return entries_; }
   std::size_t size() const { return entries_.size(); }
   bool empty() const { return entries_.empty(); }
   double T_msg() const { return T_msg_; }
 
  private:
   double T_msg_;
-  std::map<transport::AgentId, transport::SwarmEntry> entries_;
+  Entries entries_;
 };
 
 }  // namespace swarmnav::agent
