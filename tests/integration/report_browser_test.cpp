@@ -57,19 +57,23 @@ int run(const std::vector<std::string>& argv, const fs::path& out, const fs::pat
     _exit(127);
   }
   setpgid(pid, pid);  // also from the parent, so the group exists before any kill below
-  int status = 0;
+  // Wait without reaping (WNOWAIT): while the leader is a zombie its group id cannot be reused, so
+  // killing the group afterwards only reaches processes this test started.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
+  bool timed_out = false;
   for (;;) {
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) break;
+    siginfo_t info{};
+    if (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid) break;
     if (std::chrono::steady_clock::now() > deadline) {
-      kill(-pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      return -1;
+      timed_out = true;
+      break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  kill(-pid, SIGKILL);  // helpers the browser left behind in our group (none when it exits cleanly)
+  kill(-pid, SIGKILL);  // the whole group: on timeout, and helpers the browser may leave behind
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (timed_out) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
