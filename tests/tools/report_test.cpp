@@ -402,3 +402,14 @@ TEST(ReportDelay, CommandLagOfAShiftedFollowerIsFound) {
   EXPECT_NEAR(delays[0].lag, kLagTicks * kTs, 1e-9);
   EXPECT_GT(delays[0].correlation, 0.99);
 }
+
+TEST(ReportFolders, CutLastLineOfARunIsDropped) {
+  const auto dir = scratch("cut");
+  SyntheticRun s;
+  s.agents = kAgents, s.ticks = 10;
+  write_synthetic_run(dir, s);
+  std::ofstream(dir / "ticks.csv", std::ios::app) << "10,1.0,10,LEAD,1,0.5";  // stopped mid-row, no newline
+  const auto run = rp::load_run(dir);
+  EXPECT_EQ(run.ticks.size(), 10u);
+  EXPECT_TRUE(rp::read_csv(dir / "ticks.csv").truncated);
+}

@@ -149,6 +149,7 @@ CsvTable read_csv(const fs::path& file) {
   std::size_t lineno = 0, start = 0;
   while (std::getline(in, line)) {
     ++lineno;
+    const bool unterminated = in.eof();  // the file ends without a newline on this line
     if (!in_quotes) {
       start = lineno;
       if (line.empty() || line == "\r") continue;
@@ -162,15 +163,24 @@ CsvTable read_csv(const fs::path& file) {
     if (table.header.empty()) {
       table.header = std::move(fields);
     } else {
-      if (fields.size() != table.header.size())
+      if (fields.size() != table.header.size()) {
+        // A run that stopped mid-write can leave a cut last line: drop it, keep the rest.
+        if (unterminated) {
+          table.truncated = true;
+          break;
+        }
         throw file_error(file, start, "expected " + std::to_string(table.header.size()) + " fields, got " +
                                           std::to_string(fields.size()));
+      }
       table.rows.push_back(std::move(fields));
       table.lines.push_back(start);
     }
     fields.clear();
   }
-  if (in_quotes) throw file_error(file, start, "unterminated quoted field");
+  if (in_quotes) {
+    if (table.header.empty()) throw file_error(file, start, "unterminated quoted field");
+    table.truncated = true;  // cut inside a quoted field of the last line
+  }
   if (table.header.empty()) throw file_error(file, 0, "empty file (no header)");
   return table;
 }
@@ -335,13 +345,22 @@ std::vector<Series> run_metrics(const RunData& run) {
       if (te_n) trk_mean.values[k] = te_sum / te_n, trk_max.values[k] = te_max;
       // Neighbour distance (Fig 4.21): for every node of the formation graph G_h in use, the mean
       // distance to the nodes whose slots are adjacent (hexagonal distance 1, (4.6)).
+      // The six axial steps (da, db) with hex_distance(da, db) = 1, looked up in a slot index so a
+      // tick costs O(nodes).
+      static constexpr int kSteps[6][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, -1}, {-1, 1}};
+      auto slot_key = [](int a, int b) { return (static_cast<std::int64_t>(a) << 32) ^ (static_cast<std::int64_t>(b) & 0xffffffffLL); };
+      std::unordered_map<std::int64_t, std::vector<std::size_t>> at_slot;
+      for (std::size_t n = 0; n < nodes.size(); ++n) at_slot[slot_key(nodes[n].a, nodes[n].b)].push_back(n);
       double acc = 0.0, lo = kNaN, hi = kNaN;
       int n_with = 0;
       for (const Node& p : nodes) {
         double sum = 0.0;
         int cnt = 0;
-        for (const Node& q : nodes)
-          if (&p != &q && agent::hex_distance(q.a - p.a, q.b - p.b) == 1) sum += dist3(p.row->r_o, q.row->r_o), ++cnt;
+        for (const auto& st : kSteps) {
+          auto it = at_slot.find(slot_key(p.a + st[0], p.b + st[1]));
+          if (it == at_slot.end()) continue;
+          for (std::size_t qi : it->second) sum += dist3(p.row->r_o, nodes[qi].row->r_o), ++cnt;
+        }
         if (!cnt) continue;
         const double avg = sum / cnt;
         acc += avg, ++n_with;

@@ -38,11 +38,13 @@ struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::size_t> lines;  ///< 1-based line number of each row, for error messages
+  bool truncated = false;          ///< the last line was cut (no newline, fields missing) and dropped
   /// Index of the column named `name` (exact), or -1.
   int column(const std::string& name) const;
 };
 /// Reads a CSV file; throws std::runtime_error naming the file when it cannot be opened or a row
-/// has a different number of fields than the header.
+/// has a different number of fields than the header (except a cut, unterminated last line, which
+/// is dropped and flagged: a run that stopped mid-write).
 CsvTable read_csv(const std::filesystem::path& file);
 
 /// One row of ticks.csv (docs/RUN-FOLDER.md). Missing numbers (empty target) are NaN.
