@@ -7,8 +7,9 @@
 // - lockstep: tick k+1 is published as soon as every live agent answered tick k;
 // - realtime: the same exchange, paced on the wall clock: tick k+1 is not published before
 //   t0 + (k+1) Ts (an agent that is late delays the tick; the asynchronous variant is not done).
-// Failure detection: an agent whose command writer loses liveliness (kill -9: ~0.5 s), or that has
-// not answered the current tick within lockstep_timeout, is declared failed (SimNode::fail_agent).
+// Failure detection: an agent that has not answered the current tick and whose command writer has
+// been without liveliness for 0.5 s (kill -9: ~1 s in all), or that has not answered within
+// lockstep_timeout, is declared failed (SimNode::fail_agent).
 //
 // Status file (--status): one line "state=<waiting|running|done|failed> k=.. t=.. alive=..
 // agents=.. ready=.. phase=.. wall=..", rewritten atomically about 5 times a second.
@@ -22,6 +23,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -36,6 +38,7 @@ volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
 using Clock = std::chrono::steady_clock;
+constexpr double kLivelinessGrace = 0.5;  // s an agent's liveliness must stay lost before it is declared failed
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::shared_ptr<spdlog::logger> make_logger(const std::string& file, const std::string& level) {
@@ -149,7 +152,11 @@ int main(int argc, char** argv) {
         return 1;
       }
       bus.wait(0.01);
-      for (auto id : bus.take_lost()) {
+      // Liveliness lost for kLivelinessGrace and late for the current tick: gone (kill -9). A live
+      // agent starved of CPU can miss its 0.5 s lease; it asserts again and is not late for long.
+      const auto waiting = sim.waiting_for();
+      for (auto id : bus.not_alive_agents(kLivelinessGrace)) {
+        if (!std::binary_search(waiting.begin(), waiting.end(), id)) continue;
         log->warn("agent {}: liveliness lost at t = {:.1f} s", id, sim.t());
         sim.fail_agent(id, "liveliness lost (process gone)");
       }

@@ -173,18 +173,24 @@ std::string env_or(const char* name, const std::string& fallback) {
 
 }  // namespace
 
-// Records liveliness losses of the agents' writers (sim side). Data is polled, never here.
+namespace {
+// Tracks the liveliness of the agents' command writers (sim side): since when each one has been
+// not alive (lease expired without an assertion). A writer that asserts again is alive again; one
+// that unmatched cleanly is forgotten. Data is polled, never here.
 class LivelinessListener : public dds::DataReaderListener {
  public:
   void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& st) override {
+    std::lock_guard<std::mutex> lock(mu);
     if (st.not_alive_count_change > 0) {
-      std::lock_guard<std::mutex> lock(mu);
-      lost.push_back(st.last_publication_handle);
+      not_alive_since.emplace(st.last_publication_handle, Clock::now());
+    } else if (st.alive_count_change != 0) {
+      not_alive_since.erase(st.last_publication_handle);  // asserted again, newly matched, or gone cleanly
     }
   }
   std::mutex mu;
-  std::vector<dds::InstanceHandle_t> lost;
+  std::map<dds::InstanceHandle_t, Clock::time_point> not_alive_since;
 };
+}  // namespace
 
 struct DdsBus::Impl {
   BusRole role;
@@ -542,15 +548,13 @@ DdsBus::Matched DdsBus::matched() const {
   return out;
 }
 
-std::vector<AgentId> DdsBus::take_lost() {
+std::vector<AgentId> DdsBus::not_alive_agents(double for_s) {
   Impl& m = *impl_;
-  std::vector<dds::InstanceHandle_t> lost;
-  {
-    std::lock_guard<std::mutex> lock(m.live_listener.mu);
-    lost.swap(m.live_listener.lost);
-  }
   std::vector<AgentId> ids;
-  for (const auto& h : lost) {
+  const auto now = Clock::now();
+  std::lock_guard<std::mutex> lock(m.live_listener.mu);
+  for (const auto& [h, since] : m.live_listener.not_alive_since) {
+    if (std::chrono::duration<double>(now - since).count() < for_s) continue;
     auto it = m.writer_ids.find(h);
     if (it != m.writer_ids.end()) ids.push_back(it->second);
   }

@@ -9,12 +9,20 @@
       <transport_descriptor>
         <transport_id>swarmnav_udp_lo</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>1048576</sendBufferSize>
+        <receiveBufferSize>1048576</receiveBufferSize>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
       </transport_descriptor>
       <!-- Shared memory for user data between processes of this host (the allow-list does not apply). -->
       <transport_descriptor>
         <transport_id>swarmnav_shm</transport_id>
         <type>SHM</type>
+        <!-- Dozens of writers into one port while its process waits for the CPU: a deeper queue and a
+             bigger segment than the defaults (512 messages, 512 KB) so that samples are not dropped,
+             and a longer health check (default 1 s) so that a starved listener is not declared dead. -->
+        <segment_size>2097152</segment_size>
+        <port_queue_capacity>2048</port_queue_capacity>
+        <healthy_check_timeout_ms>5000</healthy_check_timeout_ms>
       </transport_descriptor>
     </transport_descriptors>
     <!-- Discovery-server client on loopback; UDP on 127.0.0.1 plus SHM. -->
@@ -67,6 +75,9 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
       </qos>
+      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+           (a lockstep tick waits for them). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- swarm-map entries (lockstep) -->
     <data_reader profile_name="entry_reader">
@@ -98,6 +109,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+           (a lockstep tick waits for them). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- own states (lockstep) -->
     <data_reader profile_name="state_reader">
@@ -128,6 +142,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+           (a lockstep tick waits for them). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- indoor perception (lockstep) -->
     <data_reader profile_name="perception_reader">
@@ -159,6 +176,9 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
       </qos>
+      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+           (a lockstep tick waits for them). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- commands (lockstep) -->
     <data_reader profile_name="command_reader">
@@ -190,6 +210,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+           (a lockstep tick waits for them). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- lockstep clock (lockstep) -->
     <data_reader profile_name="tick_reader">
@@ -220,6 +243,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+           (a lockstep tick waits for them). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- run events (lockstep) -->
     <data_reader profile_name="event_reader">
@@ -374,6 +400,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+           (a lockstep tick waits for them). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- lockstep clock (real time) -->
     <data_reader profile_name="tick_reader_rt">
@@ -404,6 +433,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+           (a lockstep tick waits for them). -->
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- run events (real time) -->
     <data_reader profile_name="event_reader_rt">

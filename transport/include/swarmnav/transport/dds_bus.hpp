@@ -17,8 +17,8 @@
 // messages as over MemoryBus, which makes lockstep DDS runs equal to in-process runs.
 //
 // Failure detection (sim role): the agents' entry and command writers use MANUAL_BY_TOPIC
-// liveliness (0.5 s lease): a kill -9 shows up in take_lost() about 0.5 s later. An idle agent must
-// call assert_liveliness() at least every 0.25 s.
+// liveliness (0.5 s lease): a kill -9 shows up in not_alive_agents(grace) about 0.5 s + grace
+// later. An idle agent must call assert_liveliness() at least every 0.25 s.
 //
 // Not thread-safe: one thread calls everything (Fast DDS's own threads only touch internal queues).
 #include "swarmnav/transport/bus.hpp"
@@ -96,9 +96,11 @@ class DdsBus final : public Bus {
   };
   Matched matched() const;
 
-  /// Sim role: ids of agents whose command writer lost liveliness since the last call
-  /// (only agents that sent at least one command, so that the id is known).
-  std::vector<AgentId> take_lost();
+  /// Sim role: ids of agents whose command writer has been not alive (liveliness lease expired,
+  /// not asserted again) for at least for_s seconds, sorted (only agents that sent at least one
+  /// command, so that the id is known). Under heavy CPU load a live agent can miss its lease for a
+  /// moment: the caller should also require that the agent is late (SimNode::waiting_for()).
+  std::vector<AgentId> not_alive_agents(double for_s);
   /// Agent role, lockstep: how many ticks were released by hold_timeout rather than complete.
   std::uint64_t hold_timeouts() const;
 
