@@ -6,8 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <sys/wait.h>
 
 namespace {
 using namespace swarmnav;
@@ -81,6 +85,54 @@ TEST(DefaultMission, WritesTheRunFolder) {
   EXPECT_EQ(written["success"], r.summary["success"]);
   // The scenario as run loads back into the same scenario.
   EXPECT_EQ(scenario::load_scenario_file(dir + "/scenario.yaml"), scenario::default_outdoor_scenario(8));
+}
+
+struct Cli {
+  int status = -1;
+  std::string out;
+};
+
+Cli run_cli(const std::string& args) {
+  Cli r;
+  const std::string cmd = std::string(SWARMNAV_BIN_DIR) + "/swarmnav " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+TEST(RunCommand, InprocJsonPrintsTheSummary) {
+  const std::string dir = ::testing::TempDir() + "/swarmnav_run_cli";
+  std::filesystem::remove_all(dir);
+  const Cli r = run_cli("run --inproc --json --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ticks.csv"));
+}
+
+TEST(RunCommand, PrintsTheTimeline) {
+  const std::string dir = ::testing::TempDir() + "/swarmnav_run_cli_text";
+  std::filesystem::remove_all(dir);
+  const Cli r = run_cli("run --inproc --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* line : {"formation reached", "waypoint 5", "all home", "success yes"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line;
+}
+
+TEST(RunCommand, WithoutInprocFailsClearly) {
+  const Cli r = run_cli("run");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("--inproc"), std::string::npos) << r.out;
+}
+
+TEST(RunCommand, BadScenarioFileNamesIt) {
+  const Cli r = run_cli("run --inproc /nonexistent/swarmnav.yaml");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("/nonexistent/swarmnav.yaml"), std::string::npos) << r.out;
 }
 
 }  // namespace
