@@ -44,10 +44,8 @@ constexpr int kTicks = 90;
 
 }  // namespace
 
-TEST(ReportHtml, RunReportFetchesNothing) {
-  const auto dir = scratch("selfcontained");
-  write_synthetic_run(dir, SyntheticRun{});
-  const std::string html = rp::report_html(dir);
+// No element that loads anything and no URL but the SVG namespace name.
+void expect_self_contained(const std::string& html) {
   // No element that loads anything: no src/href attribute, no link/img/iframe, no CSS import/url().
   EXPECT_FALSE(std::regex_search(html, std::regex(R"(\s(src|href)\s*=)", std::regex::icase)));
   EXPECT_FALSE(std::regex_search(html, std::regex(R"(<(link|img|iframe|object|embed)\b)", std::regex::icase)));
@@ -68,6 +66,25 @@ TEST(ReportHtml, RunReportFetchesNothing) {
     EXPECT_EQ(it->str().find("src"), std::string::npos) << it->str();
   }
   EXPECT_EQ(scripts, 2);  // the data and the viewer
+}
+
+TEST(ReportHtml, RunReportFetchesNothing) {
+  const auto dir = scratch("selfcontained");
+  write_synthetic_run(dir, SyntheticRun{});
+  expect_self_contained(rp::report_html(dir));
+}
+
+TEST(ReportHtml, IndoorStudyAndControllerReportsFetchNothing) {
+  const auto indoor = scratch("selfcontained_indoor");
+  SyntheticRun s;
+  s.mode = "indoor", s.spacing = 0.5, s.Ts = 0.01;
+  write_synthetic_run(indoor, s);
+  expect_self_contained(rp::report_html(indoor));
+  const auto study = scratch("selfcontained_study");
+  write_synthetic_study(study, {0.5, 0.9}, 3, [](const std::string&, double w) { return w > 0.7 ? 3 : 1; });
+  swarmnav::testing::write_synthetic_sweep(study, 2);
+  expect_self_contained(rp::report_html(study));
+  expect_self_contained(rp::render_html(rp::controllers_report_data()));
 }
 
 TEST(ReportHtml, RunDataIsEmbedded) {
