@@ -35,6 +35,9 @@ namespace fs = std::filesystem;
 constexpr int kAgents = 8;              // the thesis outdoor test (4.5.2)
 constexpr double kFaultTime = 30.0;     // s, during the mission
 constexpr transport::AgentId kVictim = 5;
+constexpr double kLoss = 0.05;          // lossy channel: 5 % of the entries lost,
+constexpr double kBurst = 3.0;          // in bursts of 3 on average,
+constexpr double kJitter = 0.05;        // s, delay jitter
 
 fs::path temp_root() {
   static const fs::path root = fs::temp_directory_path() / ("swarmnav-ddsrun-" + std::to_string(getpid()));
@@ -101,7 +104,7 @@ struct RunOutcome {
 
 class DdsRun : public ::testing::Test {
  protected:
-  // "base": default mission; "kill": + scheduled kill -9 of kVictim at kFaultTime (the sim applies
+  // "lossy": default mission over a channel with loss, bursts and jitter; "base": default mission; "kill": + scheduled kill -9 of kVictim at kFaultTime (the sim applies
   // it, then the launcher kills the process); "crash": kill -9 at kFaultTime the sim is not told.
   static const RunOutcome& run(const std::string& which) {
     static std::map<std::string, RunOutcome> cache;
@@ -112,6 +115,11 @@ class DdsRun : public ::testing::Test {
     LaunchOptions o = quiet();
     if (which == "kill") s.faults.push_back({kFaultTime, kVictim, "kill"});
     if (which == "crash") o.crashes.push_back({kFaultTime, kVictim, "kill"});
+    if (which == "lossy") {  // the channel model with every random part on
+      s.channel.loss = kLoss;
+      s.channel.burst_length = kBurst;
+      s.channel.jitter = kJitter;
+    }
     RunOutcome r;
     r.dir = temp_root() / s.name;
     fs::remove_all(r.dir);
@@ -131,6 +139,11 @@ class DdsRun : public ::testing::Test {
 
 TEST_F(DdsRun, LockstepDdsEqualsInprocessBitForBit) {
   expect_same_ticks(run("base").dir / "inproc", run("base").dir / "dds");
+}
+
+// Loss, bursts and jitter are drawn from (seed, receiver, sender, tick): the same over DDS.
+TEST_F(DdsRun, LossyChannelRunEqualsInprocessBitForBit) {
+  expect_same_ticks(run("lossy").dir / "inproc", run("lossy").dir / "dds");
 }
 
 TEST_F(DdsRun, DefaultMissionCompletesOverDds) {
