@@ -16,6 +16,7 @@
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sim_node.hpp"
 #include "swarmnav/tools/run_options.hpp"
+#include "swarmnav/tools/indoor_dds.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
 
 #include <CLI/CLI.hpp>
@@ -92,6 +93,9 @@ int main(int argc, char** argv) {
   const Status status{status_file};
   try {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
+    if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor world: tools/indoor_dds.hpp
+      return swarmnav::tools::indoor_sim_process(s, {0, discovery, profiles, ready_timeout, out_dir, status_file}, *log,
+                                                 &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::tools::mission_config(s);
     const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;
     const std::size_t n = mission.ids.size();

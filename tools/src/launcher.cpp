@@ -186,7 +186,6 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json) 
 }
 
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, const LaunchOptions& opt) {
-  if (s.mode != scenario::Mode::Outdoor) throw std::runtime_error("run_dds: only outdoor scenarios run over DDS in this build");
   if (out_dir.empty()) throw std::invalid_argument("run_dds: out_dir is empty");
   const std::string bin = find_bin_dir(opt.bin_dir);
   const fs::path out = fs::absolute(out_dir);
@@ -346,6 +345,10 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   const nlohmann::json summary = nlohmann::json::parse(in);
   if (json) {
     std::cout << summary.dump(2) << "\n";
+  } else if (s.mode == scenario::Mode::Indoor) {  // indoor summary (tools/indoor_dds.hpp)
+    std::cout << "scenario " << s.name << " over DDS (" << n << " indoor agent processes, leader " << s.leader
+              << "): " << (summary.value("success", false) ? "SUCCESS" : "FAILURE " + summary.value("failure_cause", std::string()))
+              << "\n" << summary.dump(2) << "\nrun folder: " << out.string() << "\n";
   } else {
     std::cout << "scenario " << s.name << " over DDS (" << n << " agent processes, leader " << s.leader << ")\n"
               << format_timeline(summary) << "run folder: " << out.string() << "\n";

@@ -1,0 +1,150 @@
+#pragma once
+// The indoor world over any Bus (MemoryBus in one process, DdsBus / IndoorDdsBus in the
+// swarmnav-sim process): owns IndoorWorld and IndoorMonitor, is the lockstep clock, applies the
+// scenario's faults and records the run folder exactly as tools::IndoorRunner does (ticks.csv with
+// ranks, edges.csv of G_sigma, events.csv, meta.json, scenario.yaml; summary.json through the
+// formatter given by the caller), so that a lockstep run of IndoorNodes over any bus gives the same
+// files as the in-process runner.
+//
+// Lockstep protocol, tick k (t = k Ts):
+//   publish: apply the faults due at t (event "killed"), compute every perception from one snapshot
+//            r(k) (5.2.4), publish for every live agent its AgentState (true position: the bus may
+//            use it for its spatial partitions, the leader for Algorithm 1) and its Perception, then
+//            Tick{k, t, alive}.
+//   poll():  takes commands and report events (agent::kIndoorReportKind); once every live agent
+//            sent both for tick k: reductions in agent order (rank convergence, G_sigma degree and
+//            asymmetry, edges.csv), the leader's way-point event, the rows of tick k, then
+//            r(k+1) = r(k) + u(k) (5.1), the monitor (success criterion from the true state), the
+//            "passed_end" events, and, unless the run is over, tick k+1.
+// Rank column of row k: the estimate made by step k (what the agent broadcasts for k + 1), as
+// IndoorRunner; the final row repeats the last estimate.
+// fail_agent() removes an agent that stopped answering (DDS lockstep timeout, liveliness lost).
+#include "swarmnav/agent/indoor_params.hpp"
+#include "swarmnav/sim/indoor_metrics.hpp"
+#include "swarmnav/sim/indoor_world.hpp"
+#include "swarmnav/sim/map.hpp"
+#include "swarmnav/sim/sim_node.hpp"
+#include "swarmnav/transport/bus.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace swarmnav::sim {
+
+/// Everything an indoor run needs, independent of the scenario file format (tools/ builds it from a
+/// scenario: swarmnav::tools::indoor_sim_config()).
+struct IndoorSimConfig {
+  std::string name = "indoor";
+  std::string scenario_yaml;           ///< written as scenario.yaml (the scenario as run)
+  std::string clock = "lockstep";      ///< for meta.json
+  Map map;                             ///< walls, goal region, start area
+  agent::IndoorParams params{};        ///< Table 5.1
+  std::vector<AgentId> ids;            ///< by agent index, unique
+  std::vector<Vec2> r0;                ///< m, world frame (north, east), initial positions by index
+  AgentId leader = 0;                  ///< must be one of ids
+  std::vector<Vec2> path_o;            ///< m, the leader's path (meta.json way-points, way-point events)
+  double duration = 120.0;             ///< s, time limit, > 0
+  std::vector<FaultConfig> faults;     ///< kill at t (sorted here)
+  bool stop_on_failure = true;         ///< stop at the first failure (as IndoorRunner's default)
+};
+
+/// What the run found (the fields of tools::IndoorRunResult; wall_seconds set by finish()).
+struct IndoorSimResult {
+  bool success = false;
+  std::string failure_cause;
+  std::int64_t failure_tick = -1;
+  std::string failure_detail;
+  std::uint64_t ticks = 0;
+  double time = 0.0;
+  std::size_t agents = 0;
+  double min_pair_distance = 0.0;
+  double min_wall_distance = 0.0;
+  std::int32_t max_rank = 0;
+  std::int64_t rank_converged_tick = -1;
+  double mean_neighbour_distance = 0.0;
+  double mean_neighbours = 0.0;
+  double mean_sigma_neighbours = 0.0;
+  std::size_t sigma_asymmetric = 0;
+  std::size_t passed = 0;
+  double wall_seconds = 0.0;
+};
+
+class IndoorSimNode {
+ public:
+  /// out_dir empty: no run folder. summary_json formats summary.json (empty: none written).
+  /// Throws std::invalid_argument on a bad config, std::runtime_error if the folder cannot be written.
+  IndoorSimNode(const IndoorSimConfig& c, transport::Bus& bus, const std::string& out_dir = "",
+                std::function<std::string(const IndoorSimResult&)> summary_json = {});
+  ~IndoorSimNode();
+  IndoorSimNode(const IndoorSimNode&) = delete;
+  IndoorSimNode& operator=(const IndoorSimNode&) = delete;
+
+  void start();   ///< publishes tick 0 (call once)
+  bool poll();    ///< true when a tick was completed by this call
+  bool done() const { return over_; }
+  void fail_agent(AgentId id, const std::string& reason);
+  std::vector<AgentId> waiting_for() const;
+  /// Whether the command / the report of agent id for the current tick arrived (logs).
+  bool has_command(AgentId id) const;
+  bool has_report(AgentId id) const;
+  /// Closes the run folder (final row, success/failure event, summary.json) and returns the result.
+  IndoorSimResult finish(double wall_seconds);
+
+  std::uint64_t tick() const { return k_; }
+  double t() const { return static_cast<double>(k_) * c_.params.Ts; }
+  std::size_t alive_count() const { return world_->alive_count(); }
+  std::size_t passed_count() const { return monitor_->outcome().passed; }
+  const IndoorWorld& world() const { return *world_; }
+  const IndoorSimConfig& config() const { return c_; }
+
+ private:
+  void publish_tick();
+  void complete_tick();
+  void event(double t, AgentId id, const char* kind, const std::string& detail);
+  void write_ticks(std::uint64_t tick, bool with_input);
+
+  IndoorSimConfig c_;
+  transport::Bus& bus_;
+  std::function<std::string(const IndoorSimResult&)> summary_json_;
+  std::unique_ptr<IndoorWorld> world_;
+  std::unique_ptr<IndoorMonitor> monitor_;
+  std::size_t N_ = 0;
+  std::size_t leader_ = 0;
+  std::map<AgentId, std::size_t> index_;
+  std::string dir_;
+  std::FILE* ticks_ = nullptr;
+  std::FILE* edges_ = nullptr;
+  std::FILE* events_ = nullptr;
+  std::uint64_t k_ = 0;
+  std::uint64_t max_ticks_ = 0;
+  bool started_ = false;
+  bool over_ = false;
+  bool finished_ = false;
+  std::size_t next_fault_ = 0;
+  // Per agent index.
+  std::vector<std::int32_t> rank_now_;       // broadcast at k-1 (row k)
+  std::vector<std::int32_t> rank_next_;      // from the reports of tick k
+  std::vector<Vec2> u_;
+  std::vector<char> has_target_;
+  std::vector<Vec2> target_rel_;
+  std::vector<std::vector<AgentId>> sigma_;
+  std::vector<char> have_cmd_, have_rep_;
+  std::uint64_t last_waypoint_ = 0;
+  std::uint64_t leader_waypoint_ = 0;
+  std::vector<transport::Perception> perc_;
+  std::vector<char> passed_seen_;
+  IndoorSimResult res_;
+  double sum_nd_ = 0.0, sum_nn_ = 0.0, sum_sn_ = 0.0;
+  std::size_t metric_ticks_ = 0, nd_ticks_ = 0;
+  std::int32_t max_rank_ = 0;
+  bool converged_ = false;
+  std::vector<transport::Command> cmd_buf_;
+  std::vector<transport::RunEvent> ev_buf_;
+};
+
+}  // namespace swarmnav::sim

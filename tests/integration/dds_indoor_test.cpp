@@ -1,0 +1,184 @@
+// Indoor swarms over Fast DDS processes (tools/indoor_dds.hpp, transport/indoor_dds_bus.hpp):
+// the lockstep DDS run of the w = 0.9 m straight corridor with N = 30 gives the same run folder as
+// the in-process IndoorRunner (bit for bit), it completes, and 40 agent processes with the
+// all-to-all fan-out each hear all 39 peers (the 10-instance trap).
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/tools/indoor_dds.hpp"
+#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/tools/launcher.hpp"
+#include "swarmnav/transport/process.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <iostream>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using swarmnav::scenario::Scenario;
+
+constexpr double kCorridorWidth = 0.9;   // m, Fig. 5.13
+constexpr int kCorridorAgents = 30;      // N of Fig. 5.13
+constexpr std::uint64_t kSeed = 1;       // random initial state of trial 1
+constexpr int kManyAgents = 40;          // > 10 instances and > 4 initial peers
+constexpr double kShortDuration = 0.3;   // s sim time: 30 ticks are enough to see every peer
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("swarmnav_dds_indoor_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Scenario corridor() { return swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kCorridorAgents, kSeed); }
+
+swarmnav::tools::LaunchOptions launch_options() {
+  swarmnav::tools::LaunchOptions o;
+  o.bin_dir = SWARMNAV_BIN_DIR;
+  o.progress = false;
+  return o;
+}
+
+// First differing line of two files' texts ("" when equal), for a readable failure.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream ia(a), ib(b);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool ha = static_cast<bool>(std::getline(ia, la)), hb = static_cast<bool>(std::getline(ib, lb));
+    if (!ha && !hb) return "";
+    if (ha != hb || la != lb)
+      return "line " + std::to_string(line) + ":\n  in-process: " + (ha ? la : "<end>") + "\n  over DDS:   " + (hb ? lb : "<end>");
+  }
+}
+
+nlohmann::json summary_without_wall(const fs::path& dir) {
+  nlohmann::json j = nlohmann::json::parse(slurp(dir / "summary.json"));
+  j.erase("wall_seconds");
+  return j;
+}
+
+void expect_same_run_folder(const fs::path& ref, const fs::path& got) {
+  for (const char* f : {"ticks.csv", "edges.csv", "events.csv", "meta.json", "scenario.yaml"}) {
+    const std::string a = slurp(ref / f), b = slurp(got / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_TRUE(a == b) << f << " differs, first at " << first_difference(a, b);
+  }
+  EXPECT_EQ(summary_without_wall(ref), summary_without_wall(got));
+}
+
+std::string log_tail(const fs::path& dir, const std::string& name) {
+  return swarmnav::transport::tail_file((dir / "logs" / (name + ".log")).string(), 20);
+}
+
+// The in-process reference (IndoorRunner) and the DDS run of the corridor, computed once.
+class DdsIndoorCorridor : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ref_ = new fs::path(temp_dir("ref"));
+    swarmnav::tools::IndoorRunOptions o;
+    o.out_dir = ref_->string();
+    o.record_every = 1;
+    o.threads = 1;
+    swarmnav::tools::run_indoor(corridor(), o);
+  }
+  static void TearDownTestSuite() {
+    // Folders of a failed suite stay for inspection (their paths are printed).
+    const bool keep = ::testing::UnitTest::GetInstance()->failed_test_count() > 0;
+    if (keep) std::cerr << "kept: " << *ref_ << (dds_ ? " " + dds_->string() : std::string()) << "\n";
+    if (!keep) fs::remove_all(*ref_);
+    delete ref_;
+    if (dds_) {
+      if (!keep) fs::remove_all(*dds_);
+      delete dds_;
+    }
+  }
+  // The lockstep DDS run with the neighbourhood fan-out (run on first use).
+  static const fs::path& dds_run() {
+    if (!dds_) {
+      dds_ = new fs::path(temp_dir("dds"));
+      ::setenv("SWARMNAV_INDOOR_FANOUT", "cell", 1);
+      dds_code_ = swarmnav::tools::run_dds(corridor(), dds_->string(), true, launch_options());
+    }
+    return *dds_;
+  }
+  static fs::path* ref_;
+  static fs::path* dds_;
+  static int dds_code_;
+};
+fs::path* DdsIndoorCorridor::ref_ = nullptr;
+fs::path* DdsIndoorCorridor::dds_ = nullptr;
+int DdsIndoorCorridor::dds_code_ = -1;
+
+TEST_F(DdsIndoorCorridor, NodesOverMemoryBusEqualIndoorRunner) {
+  const fs::path dir = temp_dir("mem");
+  swarmnav::tools::run_indoor_nodes_inproc(corridor(), dir.string());
+  expect_same_run_folder(*ref_, dir);
+  fs::remove_all(dir);
+}
+
+TEST_F(DdsIndoorCorridor, LockstepDdsEqualsInprocessBitForBit) {
+  const fs::path& dir = dds_run();
+  expect_same_run_folder(*ref_, dir);
+  if (HasFailure()) std::cerr << "--- sim log tail ---\n" << log_tail(dir, "sim");
+}
+
+TEST_F(DdsIndoorCorridor, LockstepDdsRunCompletes) {
+  const fs::path& dir = dds_run();
+  const nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
+  EXPECT_TRUE(s.at("success").get<bool>()) << s.dump(2) << "\n--- sim log tail ---\n" << log_tail(dir, "sim");
+  EXPECT_EQ(dds_code_, 0);
+  EXPECT_EQ(s.at("passed").get<int>(), kCorridorAgents);
+}
+
+TEST_F(DdsIndoorCorridor, NeighbourhoodFanoutNeverHeldATickToTimeout) {
+  // Every entry a tick needs arrived (a hold timeout would be the only way to lose equality).
+  const fs::path& dir = dds_run();
+  const std::regex stats("indoor stats: ticks=(\\d+) entries_taken=(\\d+) .* hold_timeouts=(\\d+)");
+  for (int id = 1; id <= kCorridorAgents; ++id) {
+    const std::string name = "agent-" + std::to_string(id);
+    const std::string log = slurp(dir / "logs" / (name + ".log"));
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(log, m, stats)) << name << " wrote no stats line\n" << log_tail(dir, name);
+    EXPECT_GT(std::stoi(m[1].str()), 0) << name << " stepped no tick\n" << log_tail(dir, name);
+    EXPECT_EQ(m[3].str(), "0") << name << "\n" << log_tail(dir, name);
+  }
+}
+
+TEST(DdsIndoorMany, FortyAgentProcessesEachHearAllPeers) {
+  Scenario s = swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kManyAgents, kSeed);
+  s.duration = kShortDuration;
+  const fs::path dir = temp_dir("many");
+  ::setenv("SWARMNAV_INDOOR_FANOUT", "all", 1);
+  const int code = swarmnav::tools::run_dds(s, dir.string(), true, launch_options());
+  ::setenv("SWARMNAV_INDOOR_FANOUT", "cell", 1);
+  EXPECT_EQ(code, 2);  // the time limit ends it: not a success, but a complete run
+  const std::regex ready("entry writers matched (\\d+)/(\\d+)");
+  const std::regex stats("indoor stats: ticks=(\\d+) .* senders_seen=(\\d+) peers=(\\d+)");
+  for (int id = 1; id <= kManyAgents; ++id) {
+    const std::string name = "agent-" + std::to_string(id);
+    const std::string log = slurp(dir / "logs" / (name + ".log"));
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(log, m, ready)) << name << "\n" << log_tail(dir, name);
+    EXPECT_EQ(std::stoi(m[1].str()), kManyAgents) << name << "\n" << log_tail(dir, name);
+    ASSERT_TRUE(std::regex_search(log, m, stats)) << name << " wrote no stats line\n" << log_tail(dir, name);
+    EXPECT_GT(std::stoi(m[1].str()), 0) << name;
+    EXPECT_EQ(std::stoi(m[2].str()), kManyAgents - 1) << name << " heard " << m[2].str() << " peers\n" << log_tail(dir, name);
+  }
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,59 @@
+#pragma once
+// Indoor runs as separate processes: the scenario -> node configurations (the same values
+// tools::IndoorRunner uses: map, random initial state, filleted leader path), the bodies of the
+// swarmnav-agent / swarmnav-sim processes for indoor scenarios (agent_main.cpp and sim_main.cpp
+// dispatch here on scenario.mode == Indoor), and an in-process run of the same nodes over MemoryBus.
+//
+// Fan-out (docs/TRANSPORT.md "Indoor fan-out"): $SWARMNAV_INDOOR_FANOUT = "cell" (default) uses
+// transport::IndoorDdsBus with spatial-cell partitions on the entry topic (each agent hears only
+// the agents around it); "all" uses transport::DdsBus (every entry to every agent). Results are
+// the same (the SensedChannel decides delivery); traffic differs.
+#include "swarmnav/agent/indoor_node.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/indoor_sim_node.hpp"
+
+#include <csignal>
+#include <string>
+
+namespace spdlog {
+class logger;
+}
+
+namespace swarmnav::tools {
+
+/// The world of an indoor scenario (throws std::invalid_argument if not indoor, and whatever the
+/// map / random initial state throw).
+sim::IndoorSimConfig indoor_sim_config(const scenario::Scenario& s);
+/// The node of agent `id` (throws std::invalid_argument if id is not an agent of s).
+agent::IndoorNodeConfig indoor_node_config(const scenario::Scenario& s, transport::AgentId id);
+/// The leader path IndoorRunner uses: scenario way-points (n, e) or the map's path, filleted.
+std::vector<Eigen::Vector2d> indoor_leader_path(const scenario::Scenario& s, const sim::Map& map);
+/// summary.json text of an IndoorSimNode result (tools::indoor_summary_json of the same fields).
+std::string indoor_sim_summary_json(const sim::IndoorSimResult& r);
+
+/// Runs the scenario in one process with IndoorSimNode + N IndoorNodes over MemoryBus (two-phase
+/// lockstep); the run folder equals IndoorRunner's. Returns the result.
+sim::IndoorSimResult run_indoor_nodes_inproc(const scenario::Scenario& s, const std::string& out_dir);
+
+/// How the entry topic is fanned out over DDS.
+enum class IndoorFanout { All, Cell };
+/// From $SWARMNAV_INDOOR_FANOUT ("all" | "cell"; unset or empty: Cell). Throws on other values.
+IndoorFanout indoor_fanout_from_env();
+
+struct IndoorProcessOptions {
+  transport::AgentId id = 0;   ///< agent process only
+  std::string discovery;       ///< ipv4:port of the discovery server ("" = $SWARMNAV_DISCOVERY / profile)
+  std::string profiles;        ///< XML profiles ("" = default)
+  double ready_timeout = 60.0; ///< s to wait for discovery / every agent's ready
+  std::string out_dir;         ///< sim only: run folder
+  std::string status_file;     ///< sim only: status file for the launcher
+};
+
+/// Body of `swarmnav-agent` for an indoor scenario; returns the exit code. stop is set by signals.
+int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
+                         volatile std::sig_atomic_t* stop);
+/// Body of `swarmnav-sim` for an indoor scenario; returns the exit code.
+int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
+                       volatile std::sig_atomic_t* stop);
+
+}  // namespace swarmnav::tools

@@ -1,0 +1,343 @@
+#include "swarmnav/tools/indoor_dds.hpp"
+
+#include "swarmnav/agent/indoor_path.hpp"
+#include "swarmnav/sim/random_init.hpp"
+#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/transport/memory_bus.hpp"
+#ifdef SWARMNAV_WITH_DDS
+#include "swarmnav/transport/indoor_dds_bus.hpp"
+#endif
+
+#include <spdlog/spdlog.h>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+namespace swarmnav::tools {
+
+using transport::AgentId;
+using Vec2 = Eigen::Vector2d;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// CPU time (user + system) of this process, s.
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+sim::Map scenario_map(const scenario::Scenario& s) {
+  return sim::build_map(s.map.builtin, s.map.width, s.map.length, s.map.segments, s.map.polygons);
+}
+
+// The launcher's status-file format (sim_main.cpp): one line of key=value, replaced atomically.
+void write_status(const std::string& path, const std::string& state, std::uint64_t k, double t, std::size_t alive,
+                  std::size_t agents, std::size_t ready, const char* phase, double wall) {
+  if (path.empty()) return;
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) return;
+  std::fprintf(f, "state=%s k=%llu t=%.3f alive=%zu agents=%zu ready=%zu phase=%s wall=%.3f\n", state.c_str(),
+               static_cast<unsigned long long>(k), t, alive, agents, ready, phase, wall);
+  std::fclose(f);
+  std::rename(tmp.c_str(), path.c_str());
+}
+
+}  // namespace
+
+std::vector<Vec2> indoor_leader_path(const scenario::Scenario& s, const sim::Map& map) {
+  // As IndoorRunner: way-points in the world frame (north, east), d ignored (2D, 5.2.1), else the
+  // map's path; then agent::indoor_leader_path (corners filleted, 5.3.4).
+  std::vector<Vec2> path;
+  for (const auto& w : s.waypoints) path.emplace_back(w.x(), w.y());
+  if (path.empty()) path = map.path();
+  if (path.empty()) throw std::invalid_argument("indoor run: no leader path (scenario waypoints and map path are empty)");
+  return agent::indoor_leader_path(path);
+}
+
+sim::IndoorSimConfig indoor_sim_config(const scenario::Scenario& s) {
+  if (s.mode != scenario::Mode::Indoor) throw std::invalid_argument("indoor_sim_config: scenario '" + s.name + "' is not indoor");
+  sim::IndoorSimConfig c;
+  c.name = s.name;
+  c.scenario_yaml = scenario::to_yaml(s);
+  c.clock = "lockstep";
+  c.map = scenario_map(s);
+  c.params = s.indoor;
+  c.ids = s.ids();
+  const std::size_t n = c.ids.size();
+  if (s.random_init.enabled) {
+    if (s.random_init.area) {
+      const auto& a = *s.random_init.area;
+      c.r0 = sim::random_initial_positions(c.map, sim::Box{Vec2(a[0], a[1]), Vec2(a[2], a[3])}, n, s.indoor, s.random_init.seed);
+    } else {
+      c.r0 = sim::random_initial_positions(c.map, n, s.indoor, s.random_init.seed);
+    }
+  } else {
+    for (const auto& a : s.agents) c.r0.emplace_back(a.home_o.x(), a.home_o.y());
+  }
+  c.leader = s.leader;
+  c.path_o = indoor_leader_path(s, c.map);
+  c.duration = s.duration;
+  for (const auto& f : s.faults) c.faults.push_back({f.t, f.agent, f.kind});
+  c.stop_on_failure = true;
+  return c;
+}
+
+agent::IndoorNodeConfig indoor_node_config(const scenario::Scenario& s, AgentId id) {
+  if (s.mode != scenario::Mode::Indoor) throw std::invalid_argument("indoor_node_config: scenario '" + s.name + "' is not indoor");
+  const auto ids = s.ids();
+  if (std::find(ids.begin(), ids.end(), id) == ids.end())
+    throw std::invalid_argument("indoor_node_config: agent " + std::to_string(id) + " is not in scenario '" + s.name + "'");
+  agent::IndoorNodeConfig c;
+  c.id = id;
+  c.leader = s.leader;
+  c.swarm_id = s.swarm_id;
+  c.swarm_size = ids.size();
+  c.params = s.indoor;
+  if (id == s.leader) c.path_o = indoor_leader_path(s, scenario_map(s));
+  c.channel = s.channel;
+  c.seed = s.seed;
+  return c;
+}
+
+std::string indoor_sim_summary_json(const sim::IndoorSimResult& r) {
+  IndoorRunResult x;
+  x.success = r.success;
+  x.failure_cause = r.failure_cause;
+  x.failure_tick = r.failure_tick;
+  x.failure_detail = r.failure_detail;
+  x.ticks = r.ticks;
+  x.time = r.time;
+  x.agents = r.agents;
+  x.min_pair_distance = r.min_pair_distance;
+  x.min_wall_distance = r.min_wall_distance;
+  x.max_rank = r.max_rank;
+  x.rank_converged_tick = r.rank_converged_tick;
+  x.mean_neighbour_distance = r.mean_neighbour_distance;
+  x.mean_neighbours = r.mean_neighbours;
+  x.mean_sigma_neighbours = r.mean_sigma_neighbours;
+  x.sigma_asymmetric = r.sigma_asymmetric;
+  x.passed = r.passed;
+  x.wall_seconds = r.wall_seconds;
+  return indoor_summary_json(x);
+}
+
+sim::IndoorSimResult run_indoor_nodes_inproc(const scenario::Scenario& s, const std::string& out_dir) {
+  const auto t0 = Clock::now();
+  transport::MemoryHub hub;
+  transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
+  sim::IndoorSimNode sim(indoor_sim_config(s), sim_bus, out_dir, indoor_sim_summary_json);
+  std::vector<std::unique_ptr<transport::MemoryBus>> buses;
+  std::vector<std::unique_ptr<agent::IndoorNode>> nodes;
+  for (AgentId id : s.ids()) {
+    buses.push_back(std::make_unique<transport::MemoryBus>(hub, transport::BusRole::agent(id)));
+    nodes.push_back(std::make_unique<agent::IndoorNode>(indoor_node_config(s, id), *buses.back()));
+  }
+  sim.start();
+  while (!sim.done()) {
+    for (auto& n : nodes) n->poll();  // phase 2: every agent from the tick-k messages
+    if (!sim.poll()) throw std::runtime_error("run_indoor_nodes_inproc: tick " + std::to_string(sim.tick()) + " incomplete");
+  }
+  return sim.finish(since(t0));
+}
+
+IndoorFanout indoor_fanout_from_env() {
+  const char* v = std::getenv("SWARMNAV_INDOOR_FANOUT");
+  const std::string s = v ? v : "";
+  if (s.empty() || s == "cell") return IndoorFanout::Cell;
+  if (s == "all") return IndoorFanout::All;
+  throw std::invalid_argument("SWARMNAV_INDOOR_FANOUT = \"" + s + "\": expected \"cell\" or \"all\"");
+}
+
+#ifdef SWARMNAV_WITH_DDS
+namespace {
+
+constexpr double kHysteresis = 0.25;  // m, movement before a partition change
+constexpr double kCell = 1.0;         // m, partition cell side
+constexpr double kHoldTimeout = 5.0;  // s, longest hold of a tick waiting for its messages
+
+transport::IndoorDdsConfig bus_config(const scenario::Scenario& s, const IndoorProcessOptions& o, const std::string& name) {
+  transport::IndoorDdsConfig c;
+  c.dds.discovery_server = o.discovery;
+  c.dds.profiles_file = o.profiles;
+  c.dds.lockstep = true;
+  c.dds.hold_timeout = kHoldTimeout;
+  c.dds.name = name;
+  c.neighbourhood = indoor_fanout_from_env() == IndoorFanout::Cell;
+  c.cell = kCell;
+  c.hysteresis = kHysteresis;
+  // Every agent closer than d_s writes in a subscribed cell: d_s + 2 h + 2 u_max (indoor_dds_bus.hpp).
+  c.radius = s.indoor.d_s + 2.0 * kHysteresis + 2.0 * s.indoor.u_max;
+  return c;
+}
+
+}  // namespace
+
+int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
+                         volatile std::sig_atomic_t* stop) {
+  const int n = static_cast<int>(s.ids().size());
+  const IndoorFanout fanout = indoor_fanout_from_env();
+  transport::IndoorDdsBus bus(transport::BusRole::agent(o.id), bus_config(s, o, "swarmnav-agent-" + std::to_string(o.id)));
+  agent::IndoorNode node(indoor_node_config(s, o.id), bus);
+  log.info("indoor participant up (scenario {}, {} agents, fan-out {}, discovery {})", s.name, n,
+           fanout == IndoorFanout::Cell ? "cell" : "all", o.discovery.empty() ? "<profile>" : o.discovery);
+  const auto t0 = Clock::now();
+  for (;;) {
+    if (*stop) {
+      log.info("signal before the run started: exiting");
+      return 0;
+    }
+    const auto m = bus.matched();
+    const bool sim_ok = m.tick_writers >= 1 && m.state_writers >= 1 && m.command_readers >= 1 && m.event_readers >= 1;
+    // All-to-all: every agent's entry writer and reader (own included). Cell: entries match once
+    // the positions are known (tick 0); transient-local history covers the late match.
+    const bool peers_ok = fanout == IndoorFanout::Cell || (m.entry_writers >= n && m.entry_readers >= n);
+    if (sim_ok && peers_ok) break;
+    if (since(t0) > o.ready_timeout) {
+      log.error("discovery incomplete after {} s: entry writers {}/{}, entry readers {}/{}, sim tick {} state {} "
+                "command {} event {}", o.ready_timeout, m.entry_writers, n, m.entry_readers, n, m.tick_writers,
+                m.state_writers, m.command_readers, m.event_readers);
+      return 3;
+    }
+    bus.assert_liveliness();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const auto m0 = bus.matched();
+  bus.publish_event({0.0, o.id, "ready", "matched " + std::to_string(m0.entry_writers) + " entry writers in " +
+                                             std::to_string(since(t0)) + " s"});
+  log.info("ready in {:.2f} s: entry writers matched {}/{}, entry readers {}/{}", since(t0), m0.entry_writers, n,
+           m0.entry_readers, n);
+
+  const double cpu0 = cpu_seconds();
+  auto last_assert = Clock::now();
+  bool reported_out = false;
+  while (!*stop) {
+    bus.wait(0.05);
+    const int stepped = node.poll();
+    if (const std::string h = bus.take_hold_report(); !h.empty()) log.warn("hold timed out: {}", h);
+    if (stepped > 0) {
+      last_assert = Clock::now();
+    } else if (since(last_assert) > 0.1) {
+      bus.assert_liveliness();
+      last_assert = Clock::now();
+    }
+    if (!node.alive() && !reported_out) {
+      log.warn("removed from the alive list by the sim: no longer answering");
+      reported_out = true;
+    }
+  }
+  const auto& cs = node.channel_stats();
+  const double ticks = static_cast<double>(std::max<std::uint64_t>(1, node.ticks_stepped()));
+  // One machine-readable line for tests and docs/PERFORMANCE.md.
+  log.info("indoor stats: ticks={} entries_taken={} entries_per_tick={:.3f} senders_seen={} peers={} "
+           "partition_changes={} hold_timeouts={} cpu_run={:.3f} cpu_total={:.3f} delivered={} unreachable={} "
+           "duplicate={} too_late={}", node.ticks_stepped(), bus.entries_taken(),
+           static_cast<double>(bus.entries_taken()) / ticks, node.senders_seen(), n - 1, bus.partition_changes(),
+           bus.hold_timeouts(), cpu_seconds() - cpu0, cpu_seconds(), cs.delivered, cs.unreachable, cs.duplicate,
+           cs.too_late);
+  return 0;
+}
+
+int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
+                       volatile std::sig_atomic_t* stop) {
+  const std::size_t n = s.ids().size();
+  transport::IndoorDdsBus bus(transport::BusRole::sim(), bus_config(s, o, "swarmnav-sim"));
+  sim::IndoorSimNode sim(indoor_sim_config(s), bus, o.out_dir, indoor_sim_summary_json);
+  // An agent may hold a tick up to the bus hold timeout; only then is it late.
+  const double answer_timeout = std::max(s.lockstep_timeout, kHoldTimeout + 2.0);
+  log.info("indoor participant up: scenario {} ({} agents, answer timeout {} s)", s.name, n, answer_timeout);
+  const auto t_ready = Clock::now();
+  std::set<AgentId> ready;
+  std::vector<transport::RunEvent> events;
+  for (;;) {
+    if (*stop) {
+      write_status(o.status_file, "failed", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
+      log.warn("signal before the run started");
+      return 1;
+    }
+    events.clear();
+    bus.take_events(events);
+    for (const auto& e : events)
+      if (e.kind == "ready") ready.insert(e.id);
+    const auto m = bus.matched();
+    if (ready.size() == n && m.command_writers >= static_cast<int>(n) && m.state_readers >= static_cast<int>(n) &&
+        m.tick_readers >= static_cast<int>(n))
+      break;
+    if (since(t_ready) > o.ready_timeout) {
+      write_status(o.status_file, "failed", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
+      log.error("only {}/{} agents ready after {} s (commands matched {}, states {}, ticks {})", ready.size(), n,
+                o.ready_timeout, m.command_writers, m.state_readers, m.tick_readers);
+      return 3;
+    }
+    write_status(o.status_file, "waiting", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
+    bus.wait(0.02);
+  }
+  log.info("all {} agents ready in {:.2f} s: starting", n, since(t_ready));
+  const double cpu0 = cpu_seconds();
+  const auto t0 = Clock::now();
+  const bool realtime = s.clock == scenario::ClockMode::Realtime;
+  sim.start();
+  std::uint64_t tick = sim.tick();
+  auto tick_since = Clock::now();
+  auto last_status = Clock::now() - std::chrono::seconds(1);
+  while (!sim.done()) {
+    if (*stop) {
+      log.warn("signal at t = {:.2f} s: stopping", sim.t());
+      sim.finish(since(t0));
+      write_status(o.status_file, "failed", sim.tick(), sim.t(), sim.alive_count(), n, n, "INDOOR", since(t0));
+      return 1;
+    }
+    bus.wait(0.01);
+    for (auto id : bus.take_lost()) {
+      log.warn("agent {}: liveliness lost at t = {:.2f} s", id, sim.t());
+      sim.fail_agent(id, "liveliness lost (process gone)");
+    }
+    const bool paced_out = realtime && since(t0) < static_cast<double>(sim.tick() + 1) * s.indoor.Ts;
+    if (!paced_out) sim.poll();
+    if (sim.tick() != tick) {
+      tick = sim.tick();
+      tick_since = Clock::now();
+    } else if (!sim.done() && since(tick_since) > answer_timeout) {
+      for (auto id : sim.waiting_for()) {
+        log.warn("agent {}: no answer to tick {} within {} s (command {}, report {})", id, tick, answer_timeout,
+                 sim.has_command(id) ? "arrived" : "missing", sim.has_report(id) ? "arrived" : "missing");
+        sim.fail_agent(id, "no answer within the answer timeout");
+      }
+      sim.poll();
+      tick_since = Clock::now();
+    }
+    if (since(last_status) > 0.2) {
+      write_status(o.status_file, "running", sim.tick(), sim.t(), sim.alive_count(), n, n, "INDOOR", since(t0));
+      last_status = Clock::now();
+    }
+  }
+  const double wall = since(t0);
+  const auto r = sim.finish(wall);
+  write_status(o.status_file, "done", sim.tick(), sim.t(), sim.alive_count(), n, n, "INDOOR", wall);
+  log.info("indoor stats: ticks={} wall={:.3f} ms_per_tick={:.3f} cpu_run={:.3f} success={} cause={}", r.ticks, wall,
+           1e3 * wall / static_cast<double>(std::max<std::uint64_t>(1, r.ticks)), cpu_seconds() - cpu0, r.success,
+           r.failure_cause);
+  return 0;
+}
+#else
+int indoor_agent_process(const scenario::Scenario&, const IndoorProcessOptions&, spdlog::logger&, volatile std::sig_atomic_t*) {
+  throw std::runtime_error("indoor agent process: built without Fast DDS");
+}
+int indoor_sim_process(const scenario::Scenario&, const IndoorProcessOptions&, spdlog::logger&, volatile std::sig_atomic_t*) {
+  throw std::runtime_error("indoor sim process: built without Fast DDS");
+}
+#endif
+
+}  // namespace swarmnav::tools
