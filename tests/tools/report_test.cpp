@@ -430,3 +430,24 @@ TEST(ReportFolders, CutLastLineOfARunIsDropped) {
   EXPECT_EQ(run.ticks.size(), 10u);
   EXPECT_TRUE(rp::read_csv(dir / "ticks.csv").truncated);
 }
+
+TEST(ReportGeometry, WallIndexEqualsBruteForce) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-20.0, 20.0), len(-3.0, 3.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<std::array<double, 4>> walls;
+    const int n_walls = 1 + trial * 10;
+    for (int k = 0; k < n_walls; ++k) {
+      const double n = u(rng), e = u(rng);
+      walls.push_back({n, e, n + len(rng), e + (k % 3 == 0 ? 0.0 : len(rng))});
+    }
+    const rp::WallIndex index(walls);
+    for (int i = 0; i < 200; ++i) {
+      const double n = 1.5 * u(rng), e = 1.5 * u(rng);  // inside and outside the walls' box
+      double brute = INFINITY;
+      for (const auto& w : walls) brute = std::min(brute, rp::point_segment_distance(n, e, w[0], w[1], w[2], w[3]));
+      EXPECT_DOUBLE_EQ(index.distance(n, e), brute) << "trial " << trial << " point " << n << "," << e;
+    }
+  }
+  EXPECT_TRUE(std::isinf(rp::WallIndex({}).distance(0, 0)));
+}

@@ -194,6 +194,57 @@ double point_segment_distance(double n, double e, double n1, double e1, double n
   return std::sqrt(pn * pn + pe * pe);
 }
 
+WallIndex::WallIndex(std::vector<std::array<double, 4>> walls) : walls_(std::move(walls)) {
+  if (walls_.empty()) return;
+  double n1 = INFINITY, e1 = INFINITY, n2 = -INFINITY, e2 = -INFINITY;
+  for (const auto& w : walls_) {
+    n1 = std::min({n1, w[0], w[2]}), n2 = std::max({n2, w[0], w[2]});
+    e1 = std::min({e1, w[1], w[3]}), e2 = std::max({e2, w[1], w[3]});
+  }
+  // About 64 cells along the longer side, none smaller than 0.1 m.
+  cell_ = std::max(0.1, std::max(n2 - n1, e2 - e1) / 64.0);
+  n0_ = n1, e0_ = e1;
+  rows_ = static_cast<long>(std::floor((n2 - n1) / cell_)) + 1;
+  cols_ = static_cast<long>(std::floor((e2 - e1) / cell_)) + 1;
+  cells_.assign(static_cast<std::size_t>(rows_ * cols_), {});
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const auto& w = walls_[k];
+    const long r1 = static_cast<long>((std::min(w[0], w[2]) - n0_) / cell_), r2 = static_cast<long>((std::max(w[0], w[2]) - n0_) / cell_);
+    const long c1 = static_cast<long>((std::min(w[1], w[3]) - e0_) / cell_), c2 = static_cast<long>((std::max(w[1], w[3]) - e0_) / cell_);
+    for (long r = r1; r <= std::min(r2, rows_ - 1); ++r)
+      for (long c = c1; c <= std::min(c2, cols_ - 1); ++c) cells_[static_cast<std::size_t>(r * cols_ + c)].push_back(k);
+  }
+}
+
+double WallIndex::distance(double n, double e) const {
+  double best = std::numeric_limits<double>::infinity();
+  if (walls_.empty() || !std::isfinite(n) || !std::isfinite(e)) return best;
+  auto test = [&](std::size_t k) {
+    const auto& w = walls_[k];
+    best = std::min(best, point_segment_distance(n, e, w[0], w[1], w[2], w[3]));
+  };
+  const long r0 = static_cast<long>(std::floor((n - n0_) / cell_)), c0 = static_cast<long>(std::floor((e - e0_) / cell_));
+  if (r0 < 0 || c0 < 0 || r0 >= rows_ || c0 >= cols_) {  // outside the walls' box: compare all
+    for (std::size_t k = 0; k < walls_.size(); ++k) test(k);
+    return best;
+  }
+  // Ring R (Chebyshev distance R in cells) holds walls at least (R - 1) cells away, so after ring R
+  // every unvisited wall is at least R cells away.
+  const long max_ring = std::max({r0, c0, rows_ - 1 - r0, cols_ - 1 - c0});
+  for (long R = 0; R <= max_ring; ++R) {
+    for (long r = r0 - R; r <= r0 + R; ++r) {
+      if (r < 0 || r >= rows_) continue;
+      const bool edge_row = r == r0 - R || r == r0 + R;
+      for (long c = c0 - R; c <= c0 + R; c += (edge_row || R == 0) ? 1 : 2 * R) {
+        if (c < 0 || c >= cols_) continue;
+        for (std::size_t k : cells_[static_cast<std::size_t>(r * cols_ + c)]) test(k);
+      }
+    }
+    if (best <= static_cast<double>(R) * cell_) break;
+  }
+  return best;
+}
+
 RunData load_run(const fs::path& run_dir) {
   RunData run;
   run.meta = read_json(run_dir / "meta.json");
@@ -376,6 +427,7 @@ std::vector<Series> run_metrics(const RunData& run) {
     if (run.meta.contains("walls") && run.meta["walls"].is_array())
       for (const auto& w : run.meta["walls"])
         if (w.is_array() && w.size() >= 4) walls.push_back({w[0].get<double>(), w[1].get<double>(), w[2].get<double>(), w[3].get<double>()});
+    const WallIndex wall_index(walls);
     Series e_mean = make("edge_len_mean", "mean over edges of G_sigma", "m", Series::Agg::Mean);
     Series e_min = make("edge_len_min", "shortest edge", "m", Series::Agg::Min);
     Series e_max = make("edge_len_max", "longest edge", "m", Series::Agg::Max);
@@ -420,8 +472,7 @@ std::vector<Series> run_metrics(const RunData& run) {
         dmin = std::min(dmin, it == degree.end() ? 0 : it->second);
         rmax = std::max(rmax, row->rank);
         if (!walls.empty()) {
-          double dw = std::numeric_limits<double>::infinity();
-          for (const auto& w : walls) dw = std::min(dw, point_segment_distance(row->r_o[0], row->r_o[1], w[0], w[1], w[2], w[3]));
+          const double dw = wall_index.distance(row->r_o[0], row->r_o[1]);
           wsum += dw;
           wlo = std::isnan(wlo) ? dw : std::min(wlo, dw);
         }

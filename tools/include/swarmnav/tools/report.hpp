@@ -117,6 +117,22 @@ std::pair<std::vector<double>, std::vector<double>> downsample(const std::vector
 /// m, Euclidean distance from point (n, e) to the segment (n1, e1)-(n2, e2).
 double point_segment_distance(double n, double e, double n1, double e1, double n2, double e2);
 
+/// Distance from a point to the closest of many wall segments (n1, e1, n2, e2), through a uniform
+/// grid of the walls' bounding boxes searched ring by ring: exact (equal to the minimum over all
+/// walls), +inf without walls.
+class WallIndex {
+ public:
+  explicit WallIndex(std::vector<std::array<double, 4>> walls);
+  double distance(double n, double e) const;  ///< m
+  bool empty() const { return walls_.empty(); }
+
+ private:
+  std::vector<std::array<double, 4>> walls_;
+  double n0_ = 0.0, e0_ = 0.0, cell_ = 1.0;
+  long cols_ = 0, rows_ = 0;
+  std::vector<std::vector<std::size_t>> cells_;  ///< row-major, wall indices
+};
+
 /// The JSON embedded in a run report (schema in docs/REPORT.md).
 nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits = {});
 
