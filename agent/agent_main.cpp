@@ -10,7 +10,6 @@
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sim_node.hpp"
 #include "swarmnav/tools/run_options.hpp"
-#include "swarmnav/tools/indoor_dds.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
 
 #include <CLI/CLI.hpp>
@@ -68,8 +67,6 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   try {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
-    if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor agent: tools/indoor_dds.hpp
-      return swarmnav::tools::indoor_agent_process(s, {id, discovery, profiles, ready_timeout, "", ""}, *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::tools::mission_config(s);
     const int n = static_cast<int>(mission.ids.size());
     swarmnav::transport::DdsConfig cfg;
@@ -105,11 +102,19 @@ int main(int argc, char** argv) {
 
     auto last_assert = Clock::now();
     bool reported_out = false, reported_finished = false;
-    std::uint64_t ticks = 0;
+    std::uint64_t ticks = 0, holds_reported = 0;
     while (!g_stop) {
       bus.wait(0.05);
       const int stepped = node.poll();
       ticks += static_cast<std::uint64_t>(stepped);
+      if (bus.hold_timeouts() > holds_reported) {
+        // A tick released without all its inputs: this run is no longer equal to the in-process
+        // one. Say so in events.csv rather than only here.
+        holds_reported = bus.hold_timeouts();
+        log->warn("tick released by hold timeout ({} so far): inputs missing", holds_reported);
+        bus.publish_event({node.last_output().entry.stamp, id, "hold_timeout", "a lockstep tick was released without all its inputs (" +
+                                                        std::to_string(holds_reported) + " so far)"});
+      }
       if (stepped > 0) {
         last_assert = Clock::now();  // every write asserted liveliness
         log->debug("tick {} state {}", ticks, swarmnav::transport::to_string(node.last_output().state));
