@@ -10,6 +10,7 @@
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sim_node.hpp"
 #include "swarmnav/tools/run_options.hpp"
+#include "swarmnav/tools/indoor_dds.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
 
 #include <CLI/CLI.hpp>
@@ -67,6 +68,8 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   try {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
+    if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor agent: tools/indoor_dds.hpp
+      return swarmnav::tools::indoor_agent_process(s, {id, discovery, profiles, ready_timeout, "", ""}, *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::tools::mission_config(s);
     const int n = static_cast<int>(mission.ids.size());
     swarmnav::transport::DdsConfig cfg;
