@@ -54,12 +54,24 @@ const OutdoorAgentConfig& validated(const OutdoorAgentConfig& c) {
   return c;
 }
 
+// "Stop (i.e. velocity limiter set to zero)" (4.3.1) is the u~ = -K_lim v case of (3.45), taken when
+// v_lim <= eps_lim. control.hpp sends v_lim == eps_lim to the switching cases, so with the noise-free
+// eps_lim = 0 a zero limit would not hold the agent (u = max(u_inf, -K_lim v) lets it accelerate
+// from rest). A floor of 1e-9 m/s on eps_lim makes v_lim = 0 the hold case, nothing else changes
+// (the agent only ever asks for 0 or no limit).
+constexpr double kStopLimit = 1e-9;  // m/s
+
+ControlGains with_stop_limit(ControlGains g) {
+  if (!(g.limiter.eps_lim > kStopLimit)) g.limiter.eps_lim = kStopLimit;
+  return g;
+}
+
 }  // namespace
 
 OutdoorAgent::OutdoorAgent(const OutdoorAgentConfig& config)
     : cfg_(validated(config)),
       apf_{config.params.d_c, config.params.v_sat, config.params.eps_r},
-      gains_(synthesize_gains(config.params.control, config.params.Ts)),
+      gains_(with_stop_limit(synthesize_gains(config.params.control, config.params.Ts))),
       pos_{PositionController(gains_.position, gains_.limiter), PositionController(gains_.position, gains_.limiter),
            PositionController(gains_.position, gains_.limiter)},
       vel_{VelocityController(gains_.velocity), VelocityController(gains_.velocity)},
@@ -266,6 +278,8 @@ void OutdoorAgent::step_leader(const transport::AgentState& own, double t, Agent
       }
       phase_ = Phase::Move;
     } else {
+      if (phase_ == Phase::Move)  // stops and waits for the followers (Fig 4.4)
+        out.events.push_back({"wait", !all_flow ? "a follower is not FLOW" : "catch-up: ||Delta_W|| >= Delta_W,th"});
       phase_ = Phase::Wait;
       // T_for: a follower that has been out of FLOW (FORM, or STOP after having left INIT) for more
       // than T_for is ignored for the rest of the mission.

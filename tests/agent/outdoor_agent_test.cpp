@@ -226,6 +226,25 @@ TEST(OutdoorAgent, LeaderStandsStillUntilFollowersFlowThenMoves) {
   EXPECT_GT(o.u_o.x(), 0.0);  // towards waypoint 2, 11 m north
 }
 
+TEST(OutdoorAgent, LeaderWaitsWhileTheBarycentreOfWMoves) {
+  OutdoorAgent a(leader_config());
+  const double th = a.config().params.delta_w_th;
+  const Vec3 r_f(0.0, 5.0, -4.0);
+  const Vec3 jump(0.0, 4.0 * th, 0.0);  // Delta_W = jump / 2 = 2 th after one period (4.1)
+  std::uint64_t k = 0;
+  for (; k < 5; ++k) a.step(own(kLeader, kLeaderHome, k), {entry(kSelf, TaskState::Flow, r_f, k)}, double(k) * kTs);
+  auto o = a.step(own(kLeader, kLeaderHome, k), {entry(kSelf, TaskState::Flow, r_f + jump, k)}, double(k) * kTs);
+  EXPECT_TRUE(has_event(o, "wait"));
+  // Delta_W halves every period while eps_W stays put: in place again once 2 th / 2^m < th.
+  int waited = 1;
+  for (++k; waited < 10; ++k, ++waited) {
+    o = a.step(own(kLeader, kLeaderHome, k), {entry(kSelf, TaskState::Flow, r_f + jump, k)}, double(k) * kTs);
+    if (o.u_o.x() > 0.0) break;  // moving north again, towards waypoint 2
+  }
+  EXPECT_EQ(waited, 2);
+  EXPECT_TRUE(a.ignored().empty());
+}
+
 TEST(OutdoorAgent, LeaderIgnoresFollowerStuckInFormAfterTfor) {
   OutdoorAgent a(leader_config());
   const double T_for = a.config().params.T_for;
