@@ -4,6 +4,8 @@
 #include "swarmnav/transport/discovery_server.hpp"
 #include "swarmnav/transport/process.hpp"
 
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -262,6 +264,45 @@ TEST_F(DdsBusTest, LockstepHoldGivesUpAfterTimeout) {
   ASSERT_TRUE(eventually([&] { a.take_ticks(ticks); return !ticks.empty(); }, kDataTimeout));
   EXPECT_GE(std::chrono::duration<double>(Clock::now() - start).count(), kHold * 0.9);
   EXPECT_EQ(a.hold_timeouts(), 1u);
+}
+
+TEST_F(DdsBusTest, IndoorHoldWaitsForThePerception) {
+  DdsConfig c = config();
+  c.expect_perception = true;
+  buses_.push_back(std::make_unique<DdsBus>(BusRole::agent(1), c));
+  DdsBus& a = *buses_.back();
+  DdsBus& sim = add_sim();
+  ASSERT_TRUE(eventually([&] { return all_matched(1); }, kMatchTimeout));
+  Tick t0;
+  t0.k = 0;
+  t0.alive = {1};
+  AgentState s;
+  s.id = 1;
+  s.tick = 0;
+  sim.publish_state(s);
+  sim.publish_tick(t0);
+  std::vector<Tick> ticks;
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  a.take_ticks(ticks);
+  EXPECT_TRUE(ticks.empty());  // state there, perception of tick 0 not yet
+  Perception p;
+  p.id = 1;
+  p.tick = 0;
+  sim.publish_perception(p);
+  ASSERT_TRUE(eventually([&] { a.take_ticks(ticks); return !ticks.empty(); }, kDataTimeout));
+  EXPECT_EQ(a.hold_timeouts(), 0u);
+}
+
+// The shipped profiles parse and define the participant profile DdsBus asks for (no participant is
+// created: lan.xml would talk to a LAN).
+TEST(DdsBusConfig, ShippedProfilesParse) {
+  auto* factory = eprosima::fastdds::dds::DomainParticipantFactory::get_instance();
+  for (const std::string& file : {default_profiles_file(), lan_profiles_file()}) {
+    EXPECT_EQ(factory->load_XML_profiles_file(file), ReturnCode_t::RETCODE_OK) << file;
+    eprosima::fastdds::dds::DomainParticipantQos qos;
+    EXPECT_EQ(factory->get_participant_qos_from_profile("swarmnav_participant", qos), ReturnCode_t::RETCODE_OK) << file;
+    EXPECT_FALSE(qos.transport().use_builtin_transports) << file;
+  }
 }
 
 TEST(DdsBusConfig, BadDiscoveryLocatorNamed) {
