@@ -33,6 +33,12 @@ double margin_of(double wall_margin, const agent::IndoorParams& p) {
   return wall_margin < 0.0 ? 2.0 * p.d_o : wall_margin;
 }
 
+// Pair margin: 2 u_sat by default, the most two agents can close in one step (5.30), so that the
+// first step of any admissible inputs keeps (5.2).
+double pair_margin_of(double pair_margin, const agent::IndoorParams& p) {
+  return pair_margin < 0.0 ? 2.0 * p.u_sat : pair_margin;
+}
+
 std::string describe(const Box& b) {
   std::ostringstream os;
   os << "[" << b.min.x() << ", " << b.max.x() << "] x [" << b.min.y() << ", " << b.max.y() << "]";
@@ -52,14 +58,17 @@ std::vector<Vec2> random_initial_positions(const Map& map, const Box& area, std:
     throw std::invalid_argument("random init max_tries_per_agent: must be >= 1 (got 0)");
   if (!std::isfinite(opts.wall_margin))
     throw std::invalid_argument("random init wall_margin: must be finite");
+  if (!std::isfinite(opts.pair_margin))
+    throw std::invalid_argument("random init pair_margin: must be finite");
   if (!(params.d_c > 0.0) || !(params.d_n > 0.0) || !(params.d_s >= params.d_n) || !(params.d_l >= 0.0))
     throw std::invalid_argument("random init params: need d_c > 0, 0 < d_n <= d_s, d_l >= 0");
   const double margin = margin_of(opts.wall_margin, params);
+  const double d_pair = params.d_c + pair_margin_of(opts.pair_margin, params);
   const Sensor sensor(map, SensingParams{params.d_s, params.d_l});
   std::mt19937_64 rng(seed);
 
-  // Dense grid over the area with cells of max(d_c, d_n): both tests look at the 3 x 3 block.
-  const double cell = std::max(params.d_c, params.d_n);
+  // Dense grid over the area with cells of max(d_pair, d_n): both tests look at the 3 x 3 block.
+  const double cell = std::max(d_pair, params.d_n);
   const long nx = static_cast<long>(std::floor(area.size().x() / cell)) + 1;
   const long ny = static_cast<long>(std::floor(area.size().y() / cell)) + 1;
   std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx * ny));
@@ -70,7 +79,7 @@ std::vector<Vec2> random_initial_positions(const Map& map, const Box& area, std:
 
   std::vector<Vec2> r;
   r.reserve(n);
-  const double dc2 = params.d_c * params.d_c, dn2 = params.d_n * params.d_n;
+  const double dc2 = d_pair * d_pair, dn2 = params.d_n * params.d_n;
   for (std::size_t attempt = 0; attempt <= opts.max_restarts; ++attempt) {
     r.clear();
     for (auto& c : cells) c.clear();
@@ -88,7 +97,7 @@ std::vector<Vec2> random_initial_positions(const Map& map, const Box& area, std:
           for (long x = std::max(0L, cx - 1); x <= std::min(nx - 1, cx + 1) && !too_close; ++x)
             for (auto j : cells[static_cast<std::size_t>(y * nx + x)]) {
               const double d2 = (r[j] - p).squaredNorm();
-              if (d2 < dc2) {  // (5.2)
+              if (d2 < dc2) {  // (5.2) with the pair margin
                 too_close = true;
                 break;
               }
@@ -112,7 +121,7 @@ std::vector<Vec2> random_initial_positions(const Map& map, const Box& area, std:
   }
   std::ostringstream os;
   os << "random init: no eligible initial state of " << n << " agents in the area " << describe(area)
-     << " (d_c = " << params.d_c << " m, d_n = " << params.d_n << " m, wall margin = " << margin
+     << " (d_c = " << params.d_c << " m, pair distance >= " << d_pair << " m, d_n = " << params.d_n << " m, wall margin = " << margin
      << " m) after " << opts.max_restarts + 1 << " draws of up to " << opts.max_tries_per_agent
      << " tries per agent; enlarge the area or reduce the number of agents";
   throw std::runtime_error(os.str());
@@ -127,13 +136,14 @@ std::vector<Vec2> random_initial_positions(const Map& map, std::size_t n,
 }
 
 bool eligible_initial_state(const Map& map, const std::vector<Vec2>& r,
-                            const agent::IndoorParams& params, double wall_margin) {
+                            const agent::IndoorParams& params, double wall_margin, double pair_margin) {
   const Sensor sensor(map, SensingParams{params.d_s, params.d_l});
   const double margin = margin_of(wall_margin, params);
+  const double d_pair = params.d_c + pair_margin_of(pair_margin, params);
   for (std::size_t i = 0; i < r.size(); ++i) {
     if (sensor.wall_distance(r[i]) < margin) return false;
     for (std::size_t j = i + 1; j < r.size(); ++j)
-      if ((r[i] - r[j]).squaredNorm() < params.d_c * params.d_c) return false;
+      if ((r[i] - r[j]).squaredNorm() < d_pair * d_pair) return false;
   }
   std::vector<std::pair<std::size_t, std::size_t>> edges;
   sensor.sensing_edges(r, nullptr, params.d_n, edges);

@@ -1,11 +1,13 @@
-// Random eligible initial states (thesis 5.4): connected G_n, no pair closer than d_c, inside the
-// start area, reproducible from a seed, the leader anywhere in the swarm.
+// Random eligible initial states (thesis 5.4): connected G_n, no pair closer than d_c + 2 u_sat (so
+// no admissible first step can break (5.2)), inside the start area, reproducible from a seed, the
+// leader anywhere in the swarm.
 #include "swarmnav/sim/random_init.hpp"
 
 #include "swarmnav/sim/indoor_metrics.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -26,7 +28,7 @@ void expect_eligible(const Map& m, const std::vector<Vec2>& r, std::size_t n) {
   IndoorWorld w(m, kThesis, ids, r);
   const auto t = measure(w);
   EXPECT_TRUE(t.gn_connected);
-  EXPECT_GE(t.min_pair_distance, kThesis.d_c);
+  EXPECT_GE(t.min_pair_distance, kThesis.d_c + 2.0 * kThesis.u_sat);  // default pair margin
   EXPECT_GE(t.min_wall_distance, kThesis.d_o);
 }
 
@@ -93,6 +95,60 @@ TEST(RandomInit, RejectsBadArguments) {
   EXPECT_THROW(random_initial_positions(m, 0, kThesis, 1), std::invalid_argument);
   EXPECT_THROW(random_initial_positions(m, Box{{0, 0}, {0, 1}}, 5, kThesis, 1), std::invalid_argument);
   EXPECT_THROW(random_initial_positions(Map("no area"), 5, kThesis, 1), std::invalid_argument);
+}
+
+TEST(RandomInit, NoAdmissibleFirstStepBreaksTheCollisionCondition) {
+  // Property: from a default draw, every pair is >= d_c + 2 u_sat apart, so for any inputs with
+  // |u_i| <= u_sat (5.30) the state r(1) = r(0) + u(0) (5.1) keeps |r_i - r_j| >= d_c (5.2). The worst
+  // inputs move each agent of the closest pair straight at the other.
+  const Map m = building();
+  constexpr std::uint64_t kSeeds = 10;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    auto r = random_initial_positions(m, kBuildingAgents, kThesis, seed);
+    std::size_t a = 0, b = 1;
+    double best = INFINITY;
+    for (std::size_t i = 0; i < r.size(); ++i)
+      for (std::size_t j = i + 1; j < r.size(); ++j)
+        if ((r[i] - r[j]).norm() < best) {
+          best = (r[i] - r[j]).norm();
+          a = i;
+          b = j;
+        }
+    const Vec2 towards = (r[b] - r[a]).normalized();
+    r[a] += kThesis.u_sat * towards;
+    r[b] -= kThesis.u_sat * towards;
+    EXPECT_GE((r[a] - r[b]).norm(), kThesis.d_c - 1e-12) << "seed " << seed;
+  }
+}
+
+TEST(RandomInit, ZeroPairMarginAllowsPairsDownToTheCollisionDistance) {
+  // With pair_margin = 0 the only spacing rule is (5.2) itself: over many dense draws some pair
+  // comes closer than d_c + 2 u_sat, none closer than d_c; eligible_initial_state agrees per margin.
+  const Map m = building();
+  RandomInitOptions bare;
+  bare.pair_margin = 0.0;
+  constexpr std::uint64_t kSeeds = 5;
+  bool some_tight = false;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    const auto r = random_initial_positions(m, kBuildingAgents, kThesis, seed, bare);
+    EXPECT_TRUE(eligible_initial_state(m, r, kThesis, -1.0, 0.0));
+    double best = INFINITY;
+    for (std::size_t i = 0; i < r.size(); ++i)
+      for (std::size_t j = i + 1; j < r.size(); ++j) best = std::min(best, (r[i] - r[j]).norm());
+    EXPECT_GE(best, kThesis.d_c);
+    if (best < kThesis.d_c + 2.0 * kThesis.u_sat) {
+      some_tight = true;
+      EXPECT_FALSE(eligible_initial_state(m, r, kThesis));  // default margin rejects it
+    }
+  }
+  EXPECT_TRUE(some_tight);
+}
+
+TEST(RandomInit, RejectsNonFinitePairMargin) {
+  const Map m = corridor_straight(0.9);
+  RandomInitOptions bad;
+  bad.pair_margin = NAN;
+  EXPECT_THROW(random_initial_positions(m, 5, kThesis, 1, bad), std::invalid_argument);
 }
 
 TEST(RandomInit, SingleAgentIsEligible) {
