@@ -7,6 +7,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace swarmnav::sim {
 namespace {
@@ -39,67 +40,132 @@ std::size_t count_components(std::size_t n, const std::vector<std::pair<std::siz
   return components;
 }
 
-IndoorTickMetrics measure(const IndoorWorld& w,
-                          std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
+namespace {
+
+// Everything but G_n, the closest pair and the wall distances.
+IndoorTickMetrics base_metrics(const IndoorWorld& w) {
   IndoorTickMetrics m;
   m.tick = w.tick();
   m.t = w.time();
   m.alive = w.alive_count();
+  return m;
+}
+
+// G_n numbers (5.11-5.12) from its edges (i < j, ascending).
+void gn_metrics(const IndoorWorld& w, const std::vector<std::pair<std::size_t, std::size_t>>& edges,
+                IndoorTickMetrics& m) {
+  const auto& r = w.positions();
+  m.gn_edges = edges.size();
+  m.gn_components = count_components(r.size(), edges, &w.alive_flags());
+  m.gn_connected = m.gn_components <= 1;
+  double sum = 0.0;
+  for (const auto& [i, j] : edges) sum += (r[i] - r[j]).norm();
+  m.mean_neighbour_distance = edges.empty() ? 0.0 : sum / static_cast<double>(edges.size());
+  m.mean_neighbours = m.alive == 0 ? 0.0 : 2.0 * static_cast<double>(edges.size()) / static_cast<double>(m.alive);
+}
+
+// Closest pair: `near` is the closest live pair within d_s when there is one; else every live pair
+// is looked at. Ties go to the smallest (i, j).
+void closest_pair_metrics(const IndoorWorld& w, ClosestPair near, IndoorTickMetrics& m) {
   const auto& r = w.positions();
   const auto& alive = w.alive_flags();
-  const auto& ids = w.ids();
+  if (!near.found) {
+    for (std::size_t i = 0; i < r.size(); ++i)
+      for (std::size_t j = i + 1; j < r.size(); ++j)
+        if (alive[i] && alive[j] && (r[i] - r[j]).squaredNorm() < near.d2) near = {true, i, j, (r[i] - r[j]).squaredNorm()};
+  }
+  m.min_pair_distance = kInf;
+  if (near.found && std::isfinite(near.d2)) {
+    m.min_pair_distance = std::sqrt(near.d2);
+    m.closest_a = std::min(w.ids()[near.i], w.ids()[near.j]);
+    m.closest_b = std::max(w.ids()[near.i], w.ids()[near.j]);
+  }
+}
+
+// Exact distance of every live agent to the walls, the first smallest kept; and the goal count.
+void wall_metrics(const IndoorWorld& w, IndoorTickMetrics& m) {
+  const auto& r = w.positions();
+  m.min_wall_distance = kInf;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!w.alive(i)) continue;
+    const double d = w.sensor().wall_distance(r[i]);
+    if (d < m.min_wall_distance) {
+      m.min_wall_distance = d;
+      m.closest_to_wall = w.ids()[i];
+    }
+  }
+}
+
+void goal_metrics(const IndoorWorld& w, IndoorTickMetrics& m) {
+  const auto& r = w.positions();
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (w.alive(i) && w.map().passed_end(r[i])) ++m.in_goal;
+}
+
+}  // namespace
+
+IndoorTickMetrics measure(const IndoorWorld& w,
+                          std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
+  IndoorTickMetrics m = base_metrics(w);
+  const auto& r = w.positions();
+  const auto& alive = w.alive_flags();
   const auto& p = w.params();
 
   // G_n (5.11-5.12): sensed pairs (5.7-5.8) within d_n.
   std::vector<std::pair<std::size_t, std::size_t>> local;
   auto& edges = edges_out ? *edges_out : local;
   w.sensor().sensing_edges(r, &alive, p.d_n, edges);
-  m.gn_edges = edges.size();
-  m.gn_components = count_components(r.size(), edges, &alive);
-  m.gn_connected = m.gn_components <= 1;
-  double sum = 0.0;
-  for (const auto& [i, j] : edges) sum += (r[i] - r[j]).norm();
-  m.mean_neighbour_distance = edges.empty() ? 0.0 : sum / static_cast<double>(edges.size());
-  m.mean_neighbours = m.alive == 0 ? 0.0 : 2.0 * static_cast<double>(edges.size()) / static_cast<double>(m.alive);
+  gn_metrics(w, edges, m);
 
   // Closest pair: exact from the pairs within d_s when there is one, else by brute force.
-  m.min_pair_distance = kInf;
-  double best2 = kInf;
-  std::size_t bi = 0, bj = 0;
+  ClosestPair near;
   SpatialGrid grid(p.d_s);
   grid.build(r, &alive);
   grid.for_each_pair(p.d_s, [&](std::size_t i, std::size_t j, double d2) {
-    if (d2 < best2) {
-      best2 = d2;
-      bi = i;
-      bj = j;
-    }
+    if (d2 < near.d2 || (d2 == near.d2 && (i < near.i || (i == near.i && j < near.j)))) near = {true, i, j, d2};
   });
-  if (!std::isfinite(best2)) {
-    for (std::size_t i = 0; i < r.size(); ++i)
-      for (std::size_t j = i + 1; j < r.size(); ++j)
-        if (alive[i] && alive[j] && (r[i] - r[j]).squaredNorm() < best2) {
-          best2 = (r[i] - r[j]).squaredNorm();
-          bi = i;
-          bj = j;
-        }
-  }
-  if (std::isfinite(best2)) {
-    m.min_pair_distance = std::sqrt(best2);
-    m.closest_a = std::min(ids[bi], ids[bj]);
-    m.closest_b = std::max(ids[bi], ids[bj]);
-  }
+  closest_pair_metrics(w, near, m);
+  wall_metrics(w, m);
+  goal_metrics(w, m);
+  return m;
+}
 
-  m.min_wall_distance = kInf;
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    if (!alive[i]) continue;
-    const double d = w.sensor().wall_distance(r[i]);
-    if (d < m.min_wall_distance) {
-      m.min_wall_distance = d;
-      m.closest_to_wall = ids[i];
+IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<transport::Perception>& perception,
+                          const SensingSummary& summary,
+                          std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
+  const auto& p = w.params();
+  if (perception.size() != w.size())
+    throw std::invalid_argument("measure: " + std::to_string(perception.size()) + " perceptions for " +
+                                std::to_string(w.size()) + " agents");
+  if (summary.edge_radius != p.d_n)
+    throw std::invalid_argument("measure: summary edge_radius " + std::to_string(summary.edge_radius) +
+                                " m is not d_n = " + std::to_string(p.d_n) + " m");
+  IndoorTickMetrics m = base_metrics(w);
+  gn_metrics(w, summary.edges, m);  // G_n as sensed this tick (5.11-5.12)
+  if (edges_out) *edges_out = summary.edges;
+  closest_pair_metrics(w, summary.closest, m);
+
+  // Wall distance: an agent that senses a wall point senses the closest one (5.32, sensing.cpp),
+  // so |obstacle_rel| is its exact wall distance; one that senses none is farther than d_s. When
+  // the smallest sensed distance is clearly below d_s it is the minimum; otherwise (no agent near
+  // a wall, or a tie at d_s) every agent is measured.
+  double best = kInf;
+  transport::AgentId best_id = 0;
+  for (std::size_t i = 0; i < perception.size(); ++i) {
+    if (!w.alive(i) || !perception[i].has_obstacle) continue;
+    const double d = perception[i].obstacle_rel.norm();
+    if (d < best) {
+      best = d;
+      best_id = w.ids()[i];
     }
-    if (w.map().passed_end(r[i])) ++m.in_goal;
   }
+  if (best < p.d_s * (1.0 - 1e-9)) {
+    m.min_wall_distance = best;
+    m.closest_to_wall = best_id;
+  } else {
+    wall_metrics(w, m);
+  }
+  goal_metrics(w, m);
   return m;
 }
 
@@ -133,6 +199,17 @@ void IndoorMonitor::fail(IndoorFailure cause, std::uint64_t tick, std::string de
 
 const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w) {
   last_ = measure(w);
+  return judge(w);
+}
+
+const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w,
+                                                const std::vector<transport::Perception>& perception,
+                                                const SensingSummary& summary) {
+  last_ = measure(w, perception, summary);
+  return judge(w);
+}
+
+const IndoorTickMetrics& IndoorMonitor::judge(const IndoorWorld& w) {
   const auto& m = last_;
   const auto& p = w.params();
   ++out_.ticks_observed;

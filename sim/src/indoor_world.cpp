@@ -69,6 +69,11 @@ void IndoorWorld::perceive_all(std::vector<transport::Perception>& out) const {
   sensor_.perceive_all(ids_, r_, &alive_, k_, out);
 }
 
+void IndoorWorld::perceive_all(std::vector<transport::Perception>& out, SensingSummary* summary,
+                               ParallelFor* par) const {
+  sensor_.perceive_all(ids_, r_, &alive_, k_, out, summary, par);
+}
+
 transport::Perception IndoorWorld::perceive(std::size_t i) const {
   return sensor_.perceive_one(i, ids_, r_, &alive_, k_);
 }

@@ -130,7 +130,10 @@ const SensingParams& checked(const SensingParams& p) {
 
 // Wall cells of d_s/2: a LOS query (a box of side <= d_s + 2 d_l) touches at most 4 x 4 cells.
 Sensor::Sensor(const Map& map, const SensingParams& p)
-    : p_(checked(p)), walls_(map.walls(), p.d_s / 2.0), grid_(p.d_s) {}
+    : p_(checked(p)), walls_(map.walls(), p.d_s / 2.0), grid_(p.d_s) {
+  wall_box_.reserve(walls_.walls().size());
+  for (const auto& w : walls_.walls()) wall_box_.push_back(bounding_box(w));
+}
 
 bool Sensor::los_clear(const Vec2& a, const Vec2& b) const {
   const Segment los{a, b};
@@ -181,30 +184,144 @@ double Sensor::wall_distance(const Vec2& p) const {
 void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
                           const std::vector<Vec2>& positions, const std::vector<char>* alive,
                           std::uint64_t tick, std::vector<transport::Perception>& out) const {
+  perceive_all(ids, positions, alive, tick, out, nullptr, nullptr);
+}
+
+namespace {
+
+constexpr std::size_t kMinParallelAgents = 64;  // below this one chunk: the fork-join costs more
+
+// Pruning margin (m) for the box tests below: far above the rounding of the distances computed
+// at these coordinates, far below any clearance that matters. A wall the margin keeps is tested
+// exactly; only walls that cannot block are skipped.
+double prune_margin(const Vec2& p) { return 1e-9 + 1e-12 * p.cwiseAbs().maxCoeff(); }
+
+bool boxes_meet(const Box& a, const Box& b) {
+  return a.min.x() <= b.max.x() && b.min.x() <= a.max.x() && a.min.y() <= b.max.y() && b.min.y() <= a.max.y();
+}
+
+}  // namespace
+
+// Exactly los_clear(a, b) (5.8) over the walls of `cand`, which hold every wall meeting the box of
+// the segment a-b grown by d_l: a wall outside that box is farther than d_l from every point of
+// the segment (farther in one coordinate already), so it cannot block.
+bool Sensor::los_clear_candidates(const Vec2& a, const Vec2& b, const std::vector<std::uint32_t>& cand) const {
+  if (cand.empty()) return true;
+  const Segment los{a, b};
+  const Box q = expanded(bounding_box(los), p_.d_l + prune_margin(a));
+  const auto& walls = walls_.walls();
+  for (const std::uint32_t w : cand)
+    if (boxes_meet(wall_box_[w], q) && wall_blocks(los, walls[w], p_.d_l)) return false;
+  return true;
+}
+
+// One chunk of agents [begin, end): for each live agent i, every j > i within d_s (5.7) is looked
+// for in the 3 x 3 cells around i (cells >= d_s) and its LOS (5.8) tested against the walls near i,
+// gathered once per agent; the sensed pairs are kept in ascending (i, j); and i's closest obstacle
+// point (5.32). So every pair is tested once, with the lower index first, as Sensor::los_clear.
+void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
+  const auto& r = *in_.r;
+  auto& out = *in_.out;
+  auto& cs = chunks_[static_cast<std::size_t>(chunk)];
+  const double r2 = p_.d_s * p_.d_s;
+  if (cs.stamp.size() != walls_.walls().size()) cs.stamp.assign(walls_.walls().size(), 0);
+  for (std::size_t i = begin; i < end; ++i) {
+    auto& pi = out[i];
+    pi.id = (*in_.ids)[i];
+    pi.tick = in_.tick;
+    pi.agents.clear();
+    pi.has_obstacle = false;
+    pi.obstacle_rel = Vec2::Zero();
+    const Vec2 p = r[i];
+    if (!is_alive(in_.alive, i) || !finite(p)) continue;
+    cs.row.clear();
+    bool gathered = false;
+    grid_.for_each_near(p, [&](std::size_t j) {
+      if (j <= i) return;
+      const double d2 = (p - r[j]).squaredNorm();
+      if (d2 > r2) return;  // (5.7)
+      // Closest pair: ties to the smallest (i, j); i only grows in this loop.
+      if (d2 < cs.best.d2 || (d2 == cs.best.d2 && i == cs.best.i && j < cs.best.j)) cs.best = {true, i, j, d2};
+      if (!gathered) {
+        // Every wall that can come within d_l of a segment from p to a point within d_s.
+        gathered = true;
+        cs.cand.clear();
+        if (++cs.mark == 0) {  // wrapped: forget every old mark
+          std::fill(cs.stamp.begin(), cs.stamp.end(), 0u);
+          cs.mark = 1;
+        }
+        const std::uint32_t mark = cs.mark;
+        walls_.for_each_candidate(expanded(Box{p, p}, p_.d_s + p_.d_l + prune_margin(p)), [&](std::size_t w) {
+          if (cs.stamp[w] != mark) {
+            cs.stamp[w] = mark;
+            cs.cand.push_back(static_cast<std::uint32_t>(w));
+          }
+        });
+      }
+      if (los_clear_candidates(p, r[j], cs.cand))  // (5.8)
+        cs.row.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), d2});
+    });
+    // Insertion sort by j: rows are short (the agents within d_s).
+    for (std::size_t a = 1; a < cs.row.size(); ++a)
+      for (std::size_t b = a; b > 0 && cs.row[b].j < cs.row[b - 1].j; --b) std::swap(cs.row[b], cs.row[b - 1]);
+    cs.pairs.insert(cs.pairs.end(), cs.row.begin(), cs.row.end());
+    if (const auto o = closest_obstacle(p)) {  // (5.32)
+      pi.has_obstacle = true;
+      pi.obstacle_rel = *o - p;
+    }
+  }
+}
+
+void Sensor::chunk_sort(std::size_t begin, std::size_t end) const {
+  auto& out = *in_.out;
+  for (std::size_t i = begin; i < end; ++i) sort_by_id(out[i]);
+}
+
+void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
+                          const std::vector<Vec2>& positions, const std::vector<char>* alive,
+                          std::uint64_t tick, std::vector<transport::Perception>& out,
+                          SensingSummary* summary, ParallelFor* par) const {
   const std::size_t n = positions.size();
   out.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    out[i].id = ids[i];
-    out[i].tick = tick;
-    out[i].agents.clear();
-    out[i].has_obstacle = false;
-    out[i].obstacle_rel = Vec2::Zero();
-  }
-  // Every pair within d_s once (sensing is symmetric), then LOS through the wall grid.
+  in_ = PassInputs{&ids, &positions, alive, &out, tick};
   grid_.build(positions, alive);
-  const double r2 = p_.d_s * p_.d_s;
-  grid_.for_each_pair(p_.d_s, [&](std::size_t i, std::size_t j, double d2) {
-    if (d2 > r2 || !los_clear(positions[i], positions[j])) return;
-    out[i].agents.push_back({ids[j], positions[j] - positions[i]});  // (5.6)
-    out[j].agents.push_back({ids[i], positions[i] - positions[j]});
-  });
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!is_alive(alive, i) || !finite(positions[i])) continue;
-    sort_by_id(out[i]);
-    if (const auto o = closest_obstacle(positions[i])) {
-      out[i].has_obstacle = true;
-      out[i].obstacle_rel = *o - positions[i];
+  const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
+  if (chunks_.size() < T) chunks_.resize(T);
+  for (auto& c : chunks_) {
+    c.pairs.clear();
+    c.best = ClosestPair{};
+  }
+  const ParallelFor::Chunk pass = [this](int t, std::size_t b, std::size_t e) { chunk_pass(t, b, e); };
+  if (par)
+    par->run(n, pass, kMinParallelAgents);
+  else
+    pass(0, 0, n);
+
+  // Merge in chunk order = ascending (i, j). Row a then receives first every i < a (ascending, from
+  // the pairs (i, a)), then every j > a (ascending, from its own pairs): sorted by index.
+  double er2 = -1.0;
+  if (summary) {
+    summary->edges.clear();
+    summary->closest = ClosestPair{};
+    const double er = std::min(summary->edge_radius, p_.d_s);
+    if (er >= 0.0) er2 = er * er;
+  }
+  for (std::size_t t = 0; t < T; ++t) {
+    for (const PairHit& h : chunks_[t].pairs) {
+      out[h.i].agents.push_back({ids[h.j], positions[h.j] - positions[h.i]});  // (5.6)
+      out[h.j].agents.push_back({ids[h.i], positions[h.i] - positions[h.j]});
+      if (h.d2 <= er2) summary->edges.emplace_back(h.i, h.j);
     }
+    if (summary && chunks_[t].best.d2 < summary->closest.d2) summary->closest = chunks_[t].best;
+  }
+  // Sorted by index is sorted by id when the ids ascend with the index (the usual numbering);
+  // otherwise sort every row by id.
+  if (!std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(n))) {
+    const ParallelFor::Chunk sort = [this](int, std::size_t b, std::size_t e) { chunk_sort(b, e); };
+    if (par)
+      par->run(n, sort, kMinParallelAgents);
+    else
+      sort(0, 0, n);
   }
 }
 

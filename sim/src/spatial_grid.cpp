@@ -72,17 +72,17 @@ void SpatialGrid::build(const std::vector<Vec2>& points, const std::vector<char>
   // Counting sort of the points into cells (CSR layout); within a cell, ascending index.
   const std::size_t ncells = static_cast<std::size_t>(nx_ * ny_);
   start_.assign(ncells + 1, 0);
-  std::vector<std::uint32_t> cell_of(points.size(), 0);
+  cell_of_.assign(points.size(), 0);
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!used(i)) continue;
-    cell_of[i] = static_cast<std::uint32_t>(cell_index(cx_of(points[i].x()), cy_of(points[i].y())));
-    ++start_[cell_of[i] + 1];
+    cell_of_[i] = static_cast<std::uint32_t>(cell_index(cx_of(points[i].x()), cy_of(points[i].y())));
+    ++start_[cell_of_[i] + 1];
   }
   for (std::size_t c = 0; c < ncells; ++c) start_[c + 1] += start_[c];
   items_.resize(count);
-  std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+  fill_.assign(start_.begin(), start_.end() - 1);
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (used(i)) items_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    if (used(i)) items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 std::vector<std::size_t> SpatialGrid::query(const Vec2& p, double radius) const {

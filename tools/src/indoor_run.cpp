@@ -35,9 +35,9 @@ using transport::AgentId;
 // Fork-join over [0, n) with a fixed static partition: chunk t of T is [n t / T, n (t+1) / T).
 // The caller runs chunk 0, workers the others. Which thread computes an index never changes what
 // is computed, so results are identical for any thread count.
-class WorkerPool {
+class WorkerPool final : public sim::ParallelFor {
  public:
-  using Chunk = std::function<void(int, std::size_t, std::size_t)>;  // (chunk, begin, end)
+  using Chunk = sim::ParallelFor::Chunk;  // (chunk, begin, end)
 
   explicit WorkerPool(int threads) : threads_(std::max(1, threads)) {
     for (int t = 1; t < threads_; ++t) workers_.emplace_back([this, t] { loop(t); });
@@ -55,6 +55,8 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int threads() const { return threads_; }
+  int chunks() const override { return threads_; }
+  void run(std::size_t n, const Chunk& f, std::size_t min_parallel) override { run_chunks(n, f, min_parallel); }
 
   /// f(chunk, begin, end) for chunk t in [0, threads) over [n t / T, n (t+1) / T); serial (one chunk
   /// 0 = [0, n)) when n < min_parallel or there is one thread.
@@ -113,145 +115,6 @@ class WorkerPool {
 
 constexpr std::size_t kMinParallelAgents = 64;  // below this the fork-join costs more than it saves
 
-// Perception of every agent (5.4-5.10) on the pool's threads, with the world's own exact predicates
-// (Sensor::los_clear, Sensor::closest_obstacle, both const and free of scratch state). Same output
-// as Sensor::perceive_all: every pair within d_s is tested once, LOS with the lower index first, the
-// sensed agents sorted by id, relative positions r_j - r_i (5.6) (tested equal). Pairs are found on
-// a CSR grid of cells >= d_s, split over the threads by bands of cell rows; the merge into the
-// perceptions is serial and in chunk order, the sort makes the order irrelevant.
-class ParallelPerception {
- public:
-  void perceive(const sim::Sensor& sensor, const std::vector<AgentId>& ids, const std::vector<Vec2>& r,
-                const std::vector<char>* alive, std::uint64_t tick, WorkerPool& pool,
-                std::vector<transport::Perception>& out) {
-    const std::size_t n = r.size();
-    out.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      out[i].id = ids[i];
-      out[i].tick = tick;
-      out[i].agents.clear();
-      out[i].has_obstacle = false;
-      out[i].obstacle_rel = Vec2::Zero();
-    }
-    // The chunk functions capture only `this` (no allocation per tick); the inputs go through members.
-    sensor_ = &sensor;
-    r_ = &r;
-    alive_ = alive;
-    out_ = &out;
-    const double d_s = sensor.params().d_s;
-    r2_ = d_s * d_s;
-    build_grid(r, alive, d_s);
-    pairs_.resize(static_cast<std::size_t>(pool.threads()));
-    for (auto& p : pairs_) p.clear();
-    if (!find_) {
-      find_ = [this](int t, std::size_t y0, std::size_t y1) { find_pairs(t, y0, y1); };
-      finish_ = [this](int, std::size_t b, std::size_t e) { finish_agents(b, e); };
-    }
-    pool.run_chunks(static_cast<std::size_t>(ny_), find_, 2);
-    for (const auto& chunk : pairs_)
-      for (const auto& [i, j] : chunk) {
-        out[i].agents.push_back({ids[j], r[j] - r[i]});  // (5.6)
-        out[j].agents.push_back({ids[i], r[i] - r[j]});
-      }
-    pool.run_chunks(n, finish_, kMinParallelAgents);
-  }
-
- private:
-  void find_pairs(int t, std::size_t y0, std::size_t y1) {
-    const auto& r = *r_;
-    auto& out_pairs = pairs_[static_cast<std::size_t>(t)];
-    static constexpr long kOff[4][2] = {{1, 0}, {-1, 1}, {0, 1}, {1, 1}};  // each neighbour cell pair once
-    auto test = [&](std::uint32_t a, std::uint32_t b) {
-      const std::uint32_t i = std::min(a, b), j = std::max(a, b);
-      if ((r[i] - r[j]).squaredNorm() <= r2_ && sensor_->los_clear(r[i], r[j])) out_pairs.emplace_back(i, j);
-    };
-    for (long cy = static_cast<long>(y0); cy < static_cast<long>(y1); ++cy)
-      for (long cx = 0; cx < nx_; ++cx) {
-        const std::size_t c = static_cast<std::size_t>(cy * nx_ + cx);
-        for (std::uint32_t u = start_[c]; u < start_[c + 1]; ++u) {
-          for (std::uint32_t v = u + 1; v < start_[c + 1]; ++v) test(items_[u], items_[v]);
-          for (const auto& o : kOff) {
-            const long ox = cx + o[0], oy = cy + o[1];
-            if (ox < 0 || ox >= nx_ || oy >= ny_) continue;
-            const std::size_t c2 = static_cast<std::size_t>(oy * nx_ + ox);
-            for (std::uint32_t v = start_[c2]; v < start_[c2 + 1]; ++v) test(items_[u], items_[v]);
-          }
-        }
-      }
-  }
-
-  void finish_agents(std::size_t b, std::size_t e) {
-    const auto& r = *r_;
-    auto& out = *out_;
-    for (std::size_t i = b; i < e; ++i) {
-      if ((alive_ && !(*alive_)[i]) || !r[i].allFinite()) continue;
-      auto& a = out[i].agents;
-      std::sort(a.begin(), a.end(),
-                [](const transport::SensedAgent& x, const transport::SensedAgent& y) { return x.id < y.id; });
-      if (const auto o = sensor_->closest_obstacle(r[i])) {  // (5.32)
-        out[i].has_obstacle = true;
-        out[i].obstacle_rel = *o - r[i];
-      }
-    }
-  }
-
-  const sim::Sensor* sensor_ = nullptr;
-  const std::vector<Vec2>* r_ = nullptr;
-  const std::vector<char>* alive_ = nullptr;
-  std::vector<transport::Perception>* out_ = nullptr;
-  double r2_ = 0.0;
-  WorkerPool::Chunk find_, finish_;
-
-  void build_grid(const std::vector<Vec2>& r, const std::vector<char>* alive, double d_s) {
-    const std::size_t n = r.size();
-    Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
-    std::size_t live = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if ((alive && !(*alive)[i]) || !r[i].allFinite()) continue;
-      lo = lo.cwiseMin(r[i]);
-      hi = hi.cwiseMax(r[i]);
-      ++live;
-    }
-    if (live == 0) {
-      nx_ = ny_ = 0;
-      start_.assign(1, 0);
-      items_.clear();
-      return;
-    }
-    // Cells of side >= d_s; grown when the swarm is so spread that cells would outnumber agents 4:1.
-    double cell = d_s;
-    const Vec2 ext = hi - lo;
-    while ((std::floor(ext.x() / cell) + 1) * (std::floor(ext.y() / cell) + 1) > 4.0 * static_cast<double>(live) + 16)
-      cell *= 2.0;
-    origin_ = lo;
-    nx_ = static_cast<long>(std::floor(ext.x() / cell)) + 1;
-    ny_ = static_cast<long>(std::floor(ext.y() / cell)) + 1;
-    const std::size_t cells = static_cast<std::size_t>(nx_ * ny_);
-    start_.assign(cells + 1, 0);
-    cell_of_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      if ((alive && !(*alive)[i]) || !r[i].allFinite()) {
-        cell_of_[i] = std::numeric_limits<std::uint32_t>::max();
-        continue;
-      }
-      const long cx = std::min(nx_ - 1, static_cast<long>((r[i].x() - origin_.x()) / cell));
-      const long cy = std::min(ny_ - 1, static_cast<long>((r[i].y() - origin_.y()) / cell));
-      cell_of_[i] = static_cast<std::uint32_t>(cy * nx_ + cx);
-      ++start_[cell_of_[i] + 1];
-    }
-    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-    items_.resize(start_[cells]);
-    fill_ = start_;
-    for (std::size_t i = 0; i < n; ++i)
-      if (cell_of_[i] != std::numeric_limits<std::uint32_t>::max()) items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-  }
-
-  Vec2 origin_ = Vec2::Zero();
-  long nx_ = 0, ny_ = 0;
-  std::vector<std::uint32_t> start_, fill_, items_, cell_of_;
-  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> pairs_;
-};
-
 // Buffered CSV writer; numbers with %.17g (docs/RUN-FOLDER.md).
 class CsvOut {
  public:
@@ -290,8 +153,7 @@ void perceive_all_parallel(const sim::Sensor& sensor, const std::vector<transpor
   if (threads < 1) throw std::invalid_argument("perceive_all_parallel: threads = " + std::to_string(threads) + " must be >= 1");
   if (ids.size() != positions.size()) throw std::invalid_argument("perceive_all_parallel: ids and positions differ in size");
   WorkerPool pool(threads);
-  ParallelPerception p;
-  p.perceive(sensor, ids, positions, alive, tick, pool, out);
+  sensor.perceive_all(ids, positions, alive, tick, out, nullptr, &pool);
 }
 
 std::string indoor_summary_json(const IndoorRunResult& r, int indent) {
@@ -362,7 +224,14 @@ struct IndoorRunner::Impl {
   WorkerPool::Chunk step_agents;
   WorkerPool::Chunk check_sigma;
   std::vector<std::uint32_t> asym;
-  ParallelPerception sensing;
+  // Per-chunk integer partial sums of the tick's reductions (exact, so any chunking gives the same).
+  struct ChunkStats {
+    std::int32_t tick_max = 0;
+    std::size_t sigma_deg = 0, alive = 0, asym = 0;
+  };
+  std::vector<ChunkStats> chunk_stats;
+  sim::SensingSummary summary;  // of the last perception pass, for the monitor
+  bool perc_valid = false;      // perc and summary are those of the world's current state
 
   const std::vector<AgentId>& sigma_of(std::size_t i) const {
     return i == leader ? lead->sigma_neighbours() : followers[i].sigma_neighbours();
@@ -444,7 +313,7 @@ struct IndoorRunner::Impl {
     faults = s.faults;
     passed_seen.assign(N, 0);
     asym.assign(N, 0);
-    check_sigma = [this](int, std::size_t b, std::size_t e) { count_asymmetric(b, e); };
+    check_sigma = [this](int t, std::size_t b, std::size_t e) { count_asymmetric(t, b, e); };
     max_rank = static_cast<std::int32_t>(N);
     last_m = lead->waypoint_index();
 
@@ -454,12 +323,17 @@ struct IndoorRunner::Impl {
     if (record) open_run_folder();
 
     pool = std::make_unique<WorkerPool>(opts.threads);
+    chunk_stats.resize(static_cast<std::size_t>(pool->threads()));
+    summary.edge_radius = P.d_n;  // G_n (5.11-5.12) for the monitor
     monitor = std::make_unique<sim::IndoorMonitor>(s.duration);
     max_ticks = static_cast<std::uint64_t>(std::ceil(s.duration / P.Ts)) + 1;
     progress = std::make_unique<Progress>("indoor " + s.name, static_cast<std::size_t>(max_ticks), opts.progress);
     res.agents = N;
     event(0.0, 0, "start", "indoor run " + s.name + " N=" + std::to_string(N));
-    if (opts.metrics_every_tick) monitor->observe(*world);
+    if (opts.metrics_every_tick) {
+      perceive_now();
+      monitor->observe(*world, perc, summary);
+    }
 
     step_agents = [this](int, std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
@@ -489,19 +363,35 @@ struct IndoorRunner::Impl {
     };
   }
 
-  void count_asymmetric(std::size_t b, std::size_t e) {
+  // Symmetry of sigma as the agents decided it (read-only over every agent's G_sigma list) and the
+  // chunk's share of the tick's sums.
+  void count_asymmetric(int t, std::size_t b, std::size_t e) {
+    ChunkStats st;
     for (std::size_t i = b; i < e; ++i) {
       std::uint32_t c = 0;
       if (world->alive(i)) {
-        for (AgentId jd : sigma_of(i)) {
+        const auto& si = sigma_of(i);
+        for (AgentId jd : si) {
           const std::int32_t j = jd < index_of_id.size() ? index_of_id[jd] : -1;
           if (j < 0) continue;
           const auto& sj = sigma_of(static_cast<std::size_t>(j));
           if (!std::binary_search(sj.begin(), sj.end(), ids[i])) ++c;
         }
+        ++st.alive;
+        st.tick_max = std::max(st.tick_max, rank_now[i]);
+        st.sigma_deg += si.size();
+        st.asym += c;
       }
       asym[i] = c;
     }
+    chunk_stats[static_cast<std::size_t>(t)] = st;
+  }
+
+  // Perception of the world's current state (5.4-5.10) and its summary for the monitor, on the
+  // pool's threads (bit for bit the world's own perceive_all).
+  void perceive_now() {
+    world->perceive_all(perc, &summary, pool.get());
+    perc_valid = true;
   }
 
   void open_run_folder() {
@@ -553,31 +443,32 @@ struct IndoorRunner::Impl {
       const auto& fs = faults[next_fault++];
       if (auto idx = world->index_of(fs.agent)) {
         world->set_alive(*idx, false);
+        perc_valid = false;  // a dead agent neither senses nor is sensed
         event(t, fs.agent, "killed", "fault " + fs.kind);
       }
     }
-    // Phase 1: every perception from the snapshot r(k) (the world's sensing model, on the threads).
-    if (opts.threads > 1)
-      sensing.perceive(world->sensor(), ids, world->positions(), &world->alive_flags(), world->tick(), *pool, perc);
-    else
-      world->perceive_all(perc);
+    // Phase 1: every perception from the snapshot r(k) (the world's sensing model, on the threads),
+    // usually made at the end of the previous step for the monitor.
+    if (!perc_valid) perceive_now();
     // Phase 2: every agent steps (ranks from k-1, 5.26).
     pool->run_chunks(N, step_agents, kMinParallelAgents);
-    // Symmetry of sigma as the agents decided it (read-only over every agent's G_sigma list).
+    // Symmetry of sigma and the chunks' sums.
+    for (auto& st : chunk_stats) st = ChunkStats{};
     pool->run_chunks(N, check_sigma, kMinParallelAgents);
 
-    // Reductions in agent order (single thread).
+    // Reductions: integer sums and a max over the chunks (exact in any order).
     std::int32_t tick_max = 0;
     std::size_t sigma_deg = 0, alive = 0;
+    for (const auto& st : chunk_stats) {
+      tick_max = std::max(tick_max, st.tick_max);
+      sigma_deg += st.sigma_deg;
+      alive += st.alive;
+      res.sigma_asymmetric += st.asym;
+    }
     const bool rec = recording_tick();
-    for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t i = 0; i < N && edges_csv && rec; ++i) {
       if (!world->alive(i)) continue;
-      ++alive;
-      tick_max = std::max(tick_max, rank_now[i]);
       const auto& si = sigma_of(i);
-      sigma_deg += si.size();
-      res.sigma_asymmetric += asym[i];
-      if (!(edges_csv && rec)) continue;
       for (AgentId jd : si) {
         const std::int32_t j = jd < index_of_id.size() ? index_of_id[jd] : -1;
         if (j < 0) continue;
@@ -607,6 +498,7 @@ struct IndoorRunner::Impl {
 
     // Phase 3: integrate (5.1) and check the true state.
     world->step(u);
+    perc_valid = false;
     std::swap(rank_now, rank_next);
     progress->advance(1);
     ++k;
@@ -614,7 +506,10 @@ struct IndoorRunner::Impl {
       if (k >= max_ticks) over = true;
       return !over;
     }
-    const auto& m = monitor->observe(*world);
+    // The perception of r(k+1), which the next step uses, gives the monitor G_n, the closest pair
+    // and the wall distances without new pair searches or LOS tests.
+    perceive_now();
+    const auto& m = monitor->observe(*world, perc, summary);
     ++metric_ticks;
     sum_nn += m.mean_neighbours;
     if (m.gn_edges > 0) {

@@ -34,6 +34,13 @@ struct IndoorTickMetrics {
 /// Metrics of the world's current state. G_n edges are written to `edges` if given (i < j, by index).
 IndoorTickMetrics measure(const IndoorWorld& world,
                           std::vector<std::pair<std::size_t, std::size_t>>* edges = nullptr);
+/// The same metrics (equal, tested) from the perception pass the world just made of its current
+/// state, `world.perceive_all(perception, &summary, ...)` with summary.edge_radius = d_n: G_n, the
+/// closest pair and the wall distances come from the pass instead of new pair searches and LOS
+/// tests, O(N + edges). Throws std::invalid_argument if the sizes or edge_radius do not match.
+IndoorTickMetrics measure(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
+                          const SensingSummary& summary,
+                          std::vector<std::pair<std::size_t, std::size_t>>* edges = nullptr);
 
 /// Number of connected components of the graph on the `alive` nodes of [0, n) with `edges`.
 std::size_t count_components(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& edges,
@@ -65,6 +72,10 @@ class IndoorMonitor {
   explicit IndoorMonitor(double time_limit);
 
   const IndoorTickMetrics& observe(const IndoorWorld& world);
+  /// The same from this tick's perception pass (see the second measure()): what a runner that
+  /// perceives the new state right after each step calls, instead of observe(world).
+  const IndoorTickMetrics& observe(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
+                                   const SensingSummary& summary);
   const IndoorOutcome& outcome() const { return out_; }
   bool done() const { return out_.done; }
   const IndoorTickMetrics& last() const { return last_; }
@@ -73,6 +84,7 @@ class IndoorMonitor {
 
  private:
   void fail(IndoorFailure cause, std::uint64_t tick, std::string detail);
+  const IndoorTickMetrics& judge(const IndoorWorld& world);  // outcome from last_
 
   double time_limit_;
   IndoorOutcome out_;

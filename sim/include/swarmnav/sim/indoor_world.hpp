@@ -79,6 +79,11 @@ class IndoorWorld {
   /// Perception of every agent at the current tick (5.2.4), out[i] for agent index i (a dead
   /// agent gets an empty perception). Sensed agents sorted by id, positions relative.
   void perceive_all(std::vector<transport::Perception>& out) const;
+  /// The same perception (bit for bit) and the pass's summary for the metrics (summary may be
+  /// null; summary->edge_radius is read), on par's threads if par is not null
+  /// (Sensor::perceive_all).
+  void perceive_all(std::vector<transport::Perception>& out, SensingSummary* summary,
+                    ParallelFor* par) const;
   /// Perception of agent i alone at the current tick.
   transport::Perception perceive(std::size_t i) const;
 

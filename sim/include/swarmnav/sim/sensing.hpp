@@ -12,10 +12,13 @@
 // Sensing is symmetric (5.7 and 5.8 do not depend on the order of i and j), so G_s is undirected.
 #include "swarmnav/sim/geometry.hpp"
 #include "swarmnav/sim/map.hpp"
+#include "swarmnav/sim/parallel_for.hpp"
 #include "swarmnav/sim/spatial_grid.hpp"
 #include "swarmnav/transport/messages.hpp"
 
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -41,8 +44,27 @@ bool obstacle_point_visible(const std::vector<Segment>& walls, const Vec2& r_i, 
 /// Closest point of all walls to p (nullopt if there are no walls).
 std::optional<Vec2> closest_wall_point(const std::vector<Segment>& walls, const Vec2& p);
 
+/// Closest pair of live agents (by index, i < j) among the pairs within d_s of each other, walls
+/// or not; ties go to the smallest (i, j).
+struct ClosestPair {
+  bool found = false;  ///< false: no live pair within d_s
+  std::size_t i = 0, j = 0;
+  double d2 = std::numeric_limits<double>::infinity();  ///< m^2, squared distance
+};
+
+/// What one perception pass learnt besides the perceptions, by agent index, so that the per-tick
+/// metrics (sim/indoor_metrics.hpp) need not repeat its pair search and LOS tests (5.7-5.8).
+struct SensingSummary {
+  /// m, set by the caller before the pass: radius of `edges`, in [0, d_s] (d_n gives G_n).
+  double edge_radius = 0.0;
+  /// Sensed pairs (i < j, ascending) with |r_i - r_j| <= edge_radius: exactly what
+  /// Sensor::sensing_edges(positions, alive, edge_radius) gives.
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  ClosestPair closest;  ///< over every live pair within d_s (LOS or not)
+};
+
 /// Sensing over a map with the wall grid and a spatial grid: what the sim computes every tick.
-/// Not thread-safe (keeps scratch buffers).
+/// Not thread-safe (keeps scratch buffers); one call may run its own work on several threads.
 class Sensor {
  public:
   /// Throws std::invalid_argument unless d_s > 0, d_l >= 0 (finite).
@@ -66,6 +88,14 @@ class Sensor {
   void perceive_all(const std::vector<transport::AgentId>& ids, const std::vector<Vec2>& positions,
                     const std::vector<char>* alive, std::uint64_t tick,
                     std::vector<transport::Perception>& out) const;
+  /// The same perception (bit for bit, for any executor), plus, if summary is not null, the
+  /// summary of the pass (summary->edge_radius is read, the rest written). With par, the agents
+  /// are split into par->chunks() chunks run on its threads; the pairs are merged in agent order.
+  /// No allocation once the buffers have grown.
+  void perceive_all(const std::vector<transport::AgentId>& ids, const std::vector<Vec2>& positions,
+                    const std::vector<char>* alive, std::uint64_t tick,
+                    std::vector<transport::Perception>& out, SensingSummary* summary,
+                    ParallelFor* par) const;
   /// Perception of agent i alone (O(N) over agents).
   transport::Perception perceive_one(std::size_t i, const std::vector<transport::AgentId>& ids,
                                      const std::vector<Vec2>& positions,
@@ -76,9 +106,38 @@ class Sensor {
                      double radius, std::vector<std::pair<std::size_t, std::size_t>>& out) const;
 
  private:
+  // One sensed pair of a perception pass (i < j), with its squared distance.
+  struct PairHit {
+    std::uint32_t i, j;
+    double d2;
+  };
+  // Per-chunk scratch of a perception pass.
+  struct ChunkScratch {
+    std::vector<PairHit> pairs;          // sensed pairs of the chunk's agents, ascending (i, j)
+    std::vector<PairHit> row;            // one agent's pairs before sorting by j
+    std::vector<std::uint32_t> cand;     // candidate walls near one agent
+    std::vector<std::uint32_t> stamp;    // by wall: the mark of the last gather that listed it
+    std::uint32_t mark = 0;              // one new mark per gather (0 = never listed)
+    ClosestPair best;
+  };
+  // The pass's inputs, for the chunk function (which captures only `this`).
+  struct PassInputs {
+    const std::vector<transport::AgentId>* ids = nullptr;
+    const std::vector<Vec2>* r = nullptr;
+    const std::vector<char>* alive = nullptr;
+    std::vector<transport::Perception>* out = nullptr;
+    std::uint64_t tick = 0;
+  };
+  void chunk_pass(int chunk, std::size_t begin, std::size_t end) const;
+  void chunk_sort(std::size_t begin, std::size_t end) const;
+  bool los_clear_candidates(const Vec2& a, const Vec2& b, const std::vector<std::uint32_t>& cand) const;
+
   SensingParams p_;
   WallGrid walls_;
+  std::vector<Box> wall_box_;  // bounding box of each wall, by index
   mutable SpatialGrid grid_;
+  mutable std::vector<ChunkScratch> chunks_;
+  mutable PassInputs in_;
 };
 
 /// Brute-force perception of every agent (all pairs, all walls): the reference for tests and

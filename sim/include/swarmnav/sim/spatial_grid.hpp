@@ -34,6 +34,10 @@ class SpatialGrid {
   /// |p_i - p_j| <= radius; radius <= cell_size() (throws std::invalid_argument otherwise).
   template <class F>
   void for_each_pair(double radius, F&& f) const;
+  /// Calls f(j) for every bucketed point j in the 3 x 3 block of cells around the cell of p (p
+  /// finite): a superset of the points within cell_size() of p, each once, in no useful order.
+  template <class F>
+  void for_each_near(const Vec2& p, F&& f) const;
 
  private:
   std::size_t cell_index(long cx, long cy) const { return static_cast<std::size_t>(cy * nx_ + cx); }
@@ -48,6 +52,7 @@ class SpatialGrid {
   const std::vector<Vec2>* points_ = nullptr;
   std::vector<std::uint32_t> start_;  // CSR: cell c holds items_[start_[c] .. start_[c+1])
   std::vector<std::uint32_t> items_;
+  std::vector<std::uint32_t> cell_of_, fill_;  // build() scratch, kept so a rebuild allocates nothing
 };
 
 class WallGrid {
@@ -110,6 +115,19 @@ void SpatialGrid::for_each_pair(double radius, F&& f) const {
         }
       }
     }
+  }
+}
+
+template <class F>
+void SpatialGrid::for_each_near(const Vec2& p, F&& f) const {
+  if (!points_ || nx_ == 0) return;
+  const long cx = cx_of(p.x()), cy = cy_of(p.y());
+  const long y0 = cy > 0 ? cy - 1 : 0, y1 = cy + 1 < ny_ ? cy + 1 : ny_ - 1;
+  const long x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < nx_ ? cx + 1 : nx_ - 1;
+  for (long y = y0; y <= y1; ++y) {
+    // The cells x0..x1 of one row are contiguous in the CSR layout.
+    const std::uint32_t b = start_[cell_index(x0, y)], e = start_[cell_index(x1, y) + 1];
+    for (std::uint32_t u = b; u < e; ++u) f(static_cast<std::size_t>(items_[u]));
   }
 }
 
