@@ -73,9 +73,9 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
       </qos>
-      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+      <!-- Lost samples are repaired on the next heartbeat: 0.5 s instead of the 3 s default
            (a lockstep tick waits for them). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- swarm-map entries (lockstep) -->
     <data_reader profile_name="entry_reader">
@@ -107,9 +107,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+      <!-- Lost samples are repaired on the next heartbeat: 0.5 s instead of the 3 s default
            (a lockstep tick waits for them). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- own states (lockstep) -->
     <data_reader profile_name="state_reader">
@@ -140,9 +140,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+      <!-- Lost samples are repaired on the next heartbeat: 0.5 s instead of the 3 s default
            (a lockstep tick waits for them). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- indoor perception (lockstep) -->
     <data_reader profile_name="perception_reader">
@@ -174,9 +174,9 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
       </qos>
-      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+      <!-- Lost samples are repaired on the next heartbeat: 0.5 s instead of the 3 s default
            (a lockstep tick waits for them). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- commands (lockstep) -->
     <data_reader profile_name="command_reader">
@@ -208,9 +208,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+      <!-- Lost samples are repaired on the next heartbeat: 0.5 s instead of the 3 s default
            (a lockstep tick waits for them). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- lockstep clock (lockstep) -->
     <data_reader profile_name="tick_reader">
@@ -241,9 +241,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+      <!-- Lost samples are repaired on the next heartbeat: 0.5 s instead of the 3 s default
            (a lockstep tick waits for them). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- run events (lockstep) -->
     <data_reader profile_name="event_reader">
@@ -398,9 +398,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
-      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+      <!-- Lost samples are repaired on the next heartbeat: 0.5 s instead of the 3 s default
            (a lockstep tick waits for them). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- lockstep clock (real time) -->
     <data_reader profile_name="tick_reader_rt">
@@ -431,9 +431,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <!-- Lost samples are repaired on the next heartbeat: 0.1 s instead of the 3 s default
+      <!-- Lost samples are repaired on the next heartbeat: 0.5 s instead of the 3 s default
            (a lockstep tick waits for them). -->
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <!-- run events (real time) -->
     <data_reader profile_name="event_reader_rt">
