@@ -1,0 +1,83 @@
+#pragma once
+// `swarmnav sweep`: the outdoor mission run in process for every (tau_com, loss) pair of a grid and
+// R channel seeds (DESIGN.md "Sweep communication delay and packet loss"). The channel model is the
+// one of transport/channel.hpp (thesis 4.2: tau_ij = dist(i, j) tau_com; loss and burst are ours).
+//
+// What the seed changes: run r of a cell uses scenario seed S + r, the master seed of the run, which
+// the channel model hashes to draw losses and jitter (channel.hpp). The initial state, the waypoints
+// and the controllers are the scenario's and do not depend on it: with loss = 0 and jitter = 0 every
+// seed of a cell gives the same run.
+//
+// Runs are spread over worker threads, one run per thread at a time; every run depends only on its
+// scenario, so results (rows, in grid order) do not depend on the thread count.
+#include "swarmnav/scenario/scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarmnav::tools {
+
+struct SweepOptions {
+  std::vector<double> tau{0.0, 0.1, 0.2, 0.3, 0.5};  ///< s, one-hop delays tau_com (4.2), each finite >= 0
+  std::vector<double> loss{0.0, 0.1, 0.2, 0.4};      ///< message loss probabilities, each in [0, 1)
+  int runs = 3;                  ///< channel seeds per cell, >= 1
+  std::uint64_t seed = 1;        ///< seed of run 0; run r uses seed + r
+  std::optional<double> burst;   ///< mean loss burst length (messages), >= 1; unset: the scenario's channel.burst_length
+  std::optional<double> jitter;  ///< s, delay jitter std-dev, >= 0; unset: the scenario's channel.jitter
+  int threads = 2;               ///< runs in parallel, >= 1
+  bool progress = false;         ///< progress bar with ETA on stderr
+};
+
+/// One run of the grid.
+struct SweepRow {
+  double tau_com = 0.0;       ///< s
+  double loss = 0.0;          ///< probability
+  std::uint64_t seed = 1;     ///< scenario (channel) seed of the run
+  double burst_length = 1.0;  ///< messages, as run
+  double jitter = 0.0;        ///< s, as run
+  bool success = false;       ///< summary.json "success" (false if the run threw)
+  /// "" on success; else the failed criteria joined by '+', in this order: error, collision,
+  /// no_formation, waypoints_missed, not_home, timeout (time limit reached).
+  std::string failure_cause;
+  std::string error;          ///< what() if the run threw
+  nlohmann::json summary;     ///< the run's summary.json (null if it threw)
+};
+
+/// Parses a comma-separated list of numbers for option `option` ("--tau"): throws
+/// std::invalid_argument naming the option and the bad item (empty list, empty item, not a number,
+/// trailing characters, NaN/inf). Does not check ranges.
+std::vector<double> parse_number_list(const std::string& text, const std::string& option);
+
+/// Checks the options against the scenario (outdoor, tau >= 0, 0 <= loss < 1, runs/threads >= 1,
+/// burst >= 1 and >= loss/(1-loss) for every loss when burst > 1 (Gilbert chain), jitter >= 0);
+/// throws std::invalid_argument naming the option and value. Returns the sorted, de-duplicated grid.
+SweepOptions validated(const SweepOptions& o, const scenario::Scenario& base);
+
+/// Runs the grid: for tau in o.tau, loss in o.loss, r in [0, runs): the base scenario with
+/// channel.tau_com = tau, channel.loss = loss (burst, jitter if given), seed = o.seed + r.
+/// Rows in that order. Validates first (throws std::invalid_argument); a run that throws is a
+/// failed row with cause "error".
+std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptions& o);
+
+/// The sweep.csv columns (docs/REPORT.md "sweep.csv"): tau_com, loss, seed, success, then
+/// failure_cause and the numeric metrics.
+std::vector<std::string> sweep_csv_header();
+/// One CSV line per row (no trailing newline), numbers in shortest round-trip form; empty cell when
+/// the metric does not exist (e.g. formation never reached).
+std::string sweep_csv_line(const SweepRow& r);
+void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows);
+
+/// sweep.json: inputs, per-cell aggregate table (runs, successes, success_rate, failure causes,
+/// mean of every metric over the runs where it exists, min of min_distance) and per-run causes.
+nlohmann::json sweep_json(const scenario::Scenario& base, const SweepOptions& o, const std::vector<SweepRow>& rows,
+                          double wall_seconds);
+
+/// The success-rate table (tau rows x loss columns) and the mean-metric table, as printed.
+std::string format_sweep_tables(const nlohmann::json& sweep);
+
+}  // namespace swarmnav::tools

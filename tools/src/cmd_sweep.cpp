@@ -1,0 +1,86 @@
+// `swarmnav sweep [SCENARIO] --tau LIST --loss LIST [--runs R] [--seed S] [--burst L] [--jitter J]
+//  [--threads T] [--out DIR] [--json] [--quiet]`: the outdoor mission (default: the built-in default
+// mission) run in process for every (tau_com, loss) pair and R channel seeds (tools/sweep.hpp).
+// Writes DIR/sweep.csv (docs/REPORT.md format; `swarmnav report DIR` draws the heat maps) and
+// DIR/sweep.json, prints the success-rate and mean-metric tables (or sweep.json with --json).
+#include "swarmnav/tools/command.hpp"
+#include "swarmnav/tools/sweep.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+namespace swarmnav::tools {
+namespace {
+
+struct CmdOptions {
+  std::string scenario_path;
+  std::string tau = "0,0.1,0.2,0.3,0.5";
+  std::string loss = "0,0.1,0.2,0.4";
+  int runs = 3;
+  std::uint64_t seed = 1;
+  double burst = 1.0;
+  double jitter = 0.0;
+  int threads = 2;
+  std::string out;
+  bool json = false;
+  bool quiet = false;
+};
+
+void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given) {
+  const scenario::Scenario base = c.scenario_path.empty() ? scenario::default_outdoor_scenario(8)
+                                                          : scenario::load_scenario_file(c.scenario_path);
+  SweepOptions o;
+  o.tau = parse_number_list(c.tau, "--tau");
+  o.loss = parse_number_list(c.loss, "--loss");
+  o.runs = c.runs;
+  o.seed = c.seed;
+  if (burst_given) o.burst = c.burst;
+  if (jitter_given) o.jitter = c.jitter;
+  o.threads = c.threads;
+  o.progress = !c.quiet;
+  o = validated(o, base);  // before any run: bad options fail at once
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rows = run_sweep(base, o);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const nlohmann::json j = sweep_json(base, o, rows, wall);
+  if (!c.out.empty()) {
+    std::filesystem::create_directories(c.out);
+    write_sweep_csv(std::filesystem::path(c.out) / "sweep.csv", rows);
+    std::ofstream f(std::filesystem::path(c.out) / "sweep.json");
+    f << j.dump(2) << "\n";
+    if (!f) throw std::runtime_error("cannot write " + (std::filesystem::path(c.out) / "sweep.json").string());
+  }
+  if (c.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << format_sweep_tables(j);
+    std::printf("%zu runs in %.1f s wall on %d thread(s)%s\n", rows.size(), wall, o.threads,
+                c.out.empty() ? "" : (", written to " + c.out).c_str());
+  }
+}
+
+CommandRegistrar reg{
+    "sweep", "Sweep communication delay (tau_com) and packet loss on the outdoor mission",
+    [](CLI::App& app) {
+      auto c = std::make_shared<CmdOptions>();
+      app.add_option("scenario", c->scenario_path, "outdoor scenario file (default: the built-in default mission)");
+      app.add_option("--tau", c->tau, "one-hop delays tau_com in s, comma-separated, each >= 0")->capture_default_str();
+      app.add_option("--loss", c->loss, "loss probabilities, comma-separated, each in [0, 1)")->capture_default_str();
+      app.add_option("--runs", c->runs, "channel seeds per (tau, loss) cell")->capture_default_str();
+      app.add_option("--seed", c->seed, "seed of run 0; run r uses seed + r (changes the loss/jitter draws only)")
+          ->capture_default_str();
+      auto* burst = app.add_option("--burst", c->burst,
+                                   "mean loss burst length in messages, >= 1 (default: the scenario's; 1 = independent)");
+      auto* jitter = app.add_option("--jitter", c->jitter, "delay jitter std-dev in s, >= 0 (default: the scenario's)");
+      app.add_option("--threads", c->threads, "runs in parallel")->capture_default_str();
+      app.add_option("--out", c->out, "sweep folder: sweep.csv, sweep.json (none: print only)");
+      app.add_flag("--json", c->json, "print sweep.json instead of the tables");
+      app.add_flag("--quiet", c->quiet, "no progress bar");
+      app.callback([c, burst, jitter] { sweep_command(*c, burst->count() > 0, jitter->count() > 0); });
+    }};
+
+}  // namespace
+}  // namespace swarmnav::tools

@@ -1,0 +1,396 @@
+// `swarmnav sweep` library part: grid validation, parallel runs, sweep.csv / sweep.json, tables.
+#include "swarmnav/tools/sweep.hpp"
+
+#include "swarmnav/tools/progress.hpp"
+#include "swarmnav/tools/run_options.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace swarmnav::tools {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+/// Shortest text that reads back as the same double (0.1 -> "0.1", not "0.10000000000000001").
+std::string num_text(double v) {
+  char b[40];
+  for (int prec = 6; prec <= 17; ++prec) {
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  return b;
+}
+
+std::string fmt_g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+std::string fmt_opt_value(double v) { return std::isfinite(v) ? num_text(v) : (std::isnan(v) ? "nan" : "inf"); }
+
+[[noreturn]] void bad(const std::string& option, const std::string& value, const std::string& what) {
+  throw std::invalid_argument(option + " = " + value + ": " + what);
+}
+
+/// A number of the summary, NaN when null or absent.
+double jnum(const nlohmann::json& j, std::initializer_list<const char*> path) {
+  const nlohmann::json* p = &j;
+  for (const char* k : path) {
+    if (!p->is_object() || !p->contains(k)) return NAN;
+    p = &(*p)[k];
+  }
+  return p->is_number() ? p->get<double>() : NAN;
+}
+
+// The metric columns of sweep.csv, read from summary.json (sim/outdoor_metrics.cpp).
+struct Metric {
+  const char* column;
+  const char* doc;  ///< unit and meaning (sweep.json "metrics")
+  double (*get)(const nlohmann::json&);
+};
+const std::vector<Metric>& metrics() {
+  static const std::vector<Metric> m{
+      {"mission_time", "s, all agents home (times.all_home); empty if never",
+       [](const nlohmann::json& s) { return jnum(s, {"times", "all_home"}); }},
+      {"formation_time", "s, every follower in FLOW (times.formation_reached); empty if never",
+       [](const nlohmann::json& s) { return jnum(s, {"times", "formation_reached"}); }},
+      {"end_time", "s, sim time at the end of the run (time limit when timed out)",
+       [](const nlohmann::json& s) { return jnum(s, {"sim_time"}); }},
+      {"waypoints_visited", "leader waypoints reached (Table 4.2: 5)",
+       [](const nlohmann::json& s) { return jnum(s, {"waypoints_visited"}); }},
+      {"min_distance", "m, closest pair over the whole run (Fig 4.22, > d_q)",
+       [](const nlohmann::json& s) { return jnum(s, {"min_distance", "overall"}); }},
+      {"min_distance_form", "m, closest pair in FORM",
+       [](const nlohmann::json& s) { return jnum(s, {"min_distance", "form"}); }},
+      {"min_distance_flow", "m, closest pair in FLOW",
+       [](const nlohmann::json& s) { return jnum(s, {"min_distance", "flow"}); }},
+      {"nbr_mean", "m, FLOW neighbour distance, mean (Fig 4.21: 5 m)",
+       [](const nlohmann::json& s) { return jnum(s, {"flow", "neighbour_distance", "mean"}); }},
+      {"nbr_min", "m, FLOW neighbour distance, min (Fig 4.21: > 4.2 m)",
+       [](const nlohmann::json& s) { return jnum(s, {"flow", "neighbour_distance", "min"}); }},
+      {"nbr_max", "m, FLOW neighbour distance, max (Fig 4.21: < 5.8 m)",
+       [](const nlohmann::json& s) { return jnum(s, {"flow", "neighbour_distance", "max"}); }},
+      {"track_mean", "m, FLOW tracking error, mean (Fig 4.24: < 0.8 m)",
+       [](const nlohmann::json& s) { return jnum(s, {"flow", "tracking_error", "mean"}); }},
+      {"track_max", "m, FLOW tracking error, max",
+       [](const nlohmann::json& s) { return jnum(s, {"flow", "tracking_error", "max"}); }},
+      {"alive_at_end", "agents alive at the end",
+       [](const nlohmann::json& s) { return jnum(s, {"alive_at_end"}); }},
+      {"ticks", "sim ticks run", [](const nlohmann::json& s) { return jnum(s, {"ticks"}); }},
+  };
+  return m;
+}
+
+std::string failure_cause(const nlohmann::json& s) {
+  std::string c;
+  auto add = [&](const char* what) { c += (c.empty() ? "" : "+") + std::string(what); };
+  if (!s.value("no_collision", false)) add("collision");
+  if (!s.value("formation_reached", false)) add("no_formation");
+  if (!s.value("all_waypoints", false)) add("waypoints_missed");
+  if (!s.value("all_home", false)) add("not_home");
+  if (s.value("timed_out", false)) add("timeout");
+  if (c.empty()) c = "unknown";
+  return c;
+}
+
+}  // namespace
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& option) {
+  std::vector<double> out;
+  if (trim(text).empty()) bad(option, "''", "empty list (expected comma-separated numbers, e.g. 0,0.1,0.2)");
+  std::stringstream ss(text);
+  std::string item;
+  std::size_t n_items = 0;
+  while (std::getline(ss, item, ',')) {
+    ++n_items;
+    const std::string t = trim(item);
+    if (t.empty()) bad(option, "'" + text + "'", "empty item " + std::to_string(n_items));
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (end == t.c_str() || *end != '\0') bad(option, "'" + t + "'", "not a number");
+    if (!std::isfinite(v)) bad(option, "'" + t + "'", "must be a finite number");
+    out.push_back(v);
+  }
+  if (!text.empty() && text.back() == ',') bad(option, "'" + text + "'", "empty item after the last comma");
+  return out;
+}
+
+SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base) {
+  SweepOptions o = o_in;
+  if (base.mode != scenario::Mode::Outdoor)
+    throw std::invalid_argument("sweep: scenario '" + base.name + "' is not outdoor (the sweep runs the outdoor mission)");
+  if (o.tau.empty()) bad("--tau", "''", "empty list");
+  if (o.loss.empty()) bad("--loss", "''", "empty list");
+  for (double t : o.tau)
+    if (!(std::isfinite(t) && t >= 0.0)) bad("--tau", fmt_opt_value(t), "tau_com must be finite and >= 0 s");
+  for (double p : o.loss)
+    if (!(std::isfinite(p) && p >= 0.0 && p < 1.0)) bad("--loss", fmt_opt_value(p), "loss must be in [0, 1)");
+  if (o.runs < 1) bad("--runs", std::to_string(o.runs), "must be >= 1");
+  if (o.threads < 1) bad("--threads", std::to_string(o.threads), "must be >= 1");
+  if (o.burst && !(std::isfinite(*o.burst) && *o.burst >= 1.0))
+    bad("--burst", fmt_opt_value(*o.burst), "mean loss burst length must be finite and >= 1 (1 = independent losses)");
+  if (o.jitter && !(std::isfinite(*o.jitter) && *o.jitter >= 0.0))
+    bad("--jitter", fmt_opt_value(*o.jitter), "jitter must be finite and >= 0 s");
+  const double burst = o.burst.value_or(base.channel.burst_length);
+  std::sort(o.tau.begin(), o.tau.end());
+  o.tau.erase(std::unique(o.tau.begin(), o.tau.end()), o.tau.end());
+  std::sort(o.loss.begin(), o.loss.end());
+  o.loss.erase(std::unique(o.loss.begin(), o.loss.end()), o.loss.end());
+  // Gilbert chain (channel.hpp LinkLoss): a burst length L > 1 needs 1 - 1/L >= q, i.e. L >= p/(1-p).
+  if (burst > 1.0)
+    for (double p : o.loss)
+      if (p > 0.0 && burst < p / (1.0 - p))
+        bad("--burst", num_text(burst),
+            "must be >= loss/(1-loss) = " + num_text(p / (1.0 - p)) + " for --loss " + num_text(p) +
+                " (Gilbert chain), or 1 for independent losses");
+  return o;
+}
+
+std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptions& o_in) {
+  const SweepOptions o = validated(o_in, base);
+  std::vector<SweepRow> rows;
+  std::vector<scenario::Scenario> jobs;
+  for (double tau : o.tau)
+    for (double loss : o.loss)
+      for (int r = 0; r < o.runs; ++r) {
+        scenario::Scenario s = base;
+        s.channel.tau_com = tau;
+        s.channel.loss = loss;
+        if (o.burst) s.channel.burst_length = *o.burst;
+        if (o.jitter) s.channel.jitter = *o.jitter;
+        s.seed = o.seed + static_cast<std::uint64_t>(r);
+        SweepRow row;
+        row.tau_com = tau;
+        row.loss = loss;
+        row.seed = s.seed;
+        row.burst_length = s.channel.burst_length;
+        row.jitter = s.channel.jitter;
+        rows.push_back(std::move(row));
+        jobs.push_back(std::move(s));
+      }
+  Progress progress("sweep", rows.size(), o.progress);
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> ok{0};
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= rows.size()) return;
+      SweepRow& row = rows[i];
+      try {
+        scenario::validate(jobs[i]);
+        RunOptions ro;  // no run folder, no progress line
+        row.summary = run_outdoor_inproc(jobs[i], ro).summary;
+        row.summary.erase("wall_time");  // not a result of the run: keeps rows thread-count independent
+        row.summary.erase("real_time_factor");
+        row.success = row.summary.value("success", false);
+        if (!row.success) row.failure_cause = failure_cause(row.summary);
+      } catch (const std::exception& e) {
+        row.success = false;
+        row.failure_cause = "error";
+        row.error = e.what();
+        row.summary = nullptr;
+      }
+      if (row.success) ++ok;
+      progress.advance(1, std::to_string(ok.load()) + " ok");
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < o.threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  progress.finish();
+  return rows;
+}
+
+std::vector<std::string> sweep_csv_header() {
+  std::vector<std::string> h{"tau_com", "loss", "seed", "success", "failure_cause", "burst_length", "jitter"};
+  for (const auto& m : metrics()) h.push_back(m.column);
+  return h;
+}
+
+std::string sweep_csv_line(const SweepRow& r) {
+  std::string line = num_text(r.tau_com) + "," + num_text(r.loss) + "," + std::to_string(r.seed) + "," +
+                     (r.success ? "1" : "0") + "," + (r.success ? "none" : r.failure_cause) + "," +
+                     num_text(r.burst_length) + "," + num_text(r.jitter);
+  for (const auto& m : metrics()) {
+    const double v = r.summary.is_object() ? m.get(r.summary) : NAN;
+    line += ",";
+    if (std::isfinite(v)) line += num_text(v);
+  }
+  return line;
+}
+
+void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows) {
+  std::ofstream f(file);
+  if (!f) throw std::runtime_error("cannot write " + file.string());
+  const auto h = sweep_csv_header();
+  for (std::size_t i = 0; i < h.size(); ++i) f << (i ? "," : "") << h[i];
+  f << "\n";
+  for (const auto& r : rows) f << sweep_csv_line(r) << "\n";
+  if (!f) throw std::runtime_error("cannot write " + file.string());
+}
+
+nlohmann::json sweep_json(const scenario::Scenario& base, const SweepOptions& o_in, const std::vector<SweepRow>& rows,
+                          double wall_seconds) {
+  const SweepOptions o = validated(o_in, base);
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["scenario"] = base.name;
+  j["source"] = base.source;
+  j["agents"] = base.agents_count();
+  j["Ts"] = base.outdoor.Ts;
+  j["tau"] = o.tau;
+  j["loss"] = o.loss;
+  j["runs_per_cell"] = o.runs;
+  j["seeds"] = {o.seed, o.seed + static_cast<std::uint64_t>(o.runs) - 1};
+  j["seed_changes"] = "the channel model's loss and jitter draws only (run r: scenario seed = seed + r)";
+  j["burst_length"] = o.burst.value_or(base.channel.burst_length);
+  j["jitter"] = o.jitter.value_or(base.channel.jitter);
+  j["d_com"] = base.channel.d_com;
+  j["duration"] = base.duration;
+  j["threads"] = o.threads;
+  j["wall_seconds"] = wall_seconds;
+  j["total_runs"] = rows.size();
+  j["thesis"] =
+      "4.2: tau_ij = dist(i,j) tau_com, observed tau_com <= 3 Ts; 4.5.3: tau_com ~ 0.2 s; Fig 3.14: tracker "
+      "designed for tau_max = 0.3 s. Loss and bursts are not in the thesis.";
+  nlohmann::json mdoc = nlohmann::json::object();
+  for (const auto& m : metrics()) mdoc[m.column] = m.doc;
+  j["metrics"] = mdoc;
+
+  struct Cell {
+    int runs = 0, ok = 0;
+    std::map<std::string, int> causes;
+    std::vector<double> sum, min;
+    std::vector<int> n;
+  };
+  const auto& M = metrics();
+  std::map<std::pair<double, double>, Cell> cells;
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& r : rows) {
+    Cell& c = cells[{r.tau_com, r.loss}];
+    if (c.sum.empty()) c.sum.assign(M.size(), 0.0), c.min.assign(M.size(), INFINITY), c.n.assign(M.size(), 0);
+    ++c.runs;
+    if (r.success) ++c.ok;
+    else ++c.causes[r.failure_cause];
+    for (std::size_t m = 0; m < M.size(); ++m) {
+      const double v = r.summary.is_object() ? M[m].get(r.summary) : NAN;
+      if (!std::isfinite(v)) continue;
+      c.sum[m] += v, ++c.n[m], c.min[m] = std::min(c.min[m], v);
+    }
+    nlohmann::json jr{{"tau_com", r.tau_com}, {"loss", r.loss}, {"seed", r.seed}, {"success", r.success}};
+    if (!r.success) jr["failure_cause"] = r.failure_cause;
+    if (!r.error.empty()) jr["error"] = r.error;
+    if (r.summary.is_object() && !r.summary["incidents"].empty()) jr["incidents"] = r.summary["incidents"];
+    runs.push_back(std::move(jr));
+  }
+  nlohmann::json table = nlohmann::json::array();
+  for (const auto& [key, c] : cells) {
+    nlohmann::json mean = nlohmann::json::object();
+    for (std::size_t m = 0; m < M.size(); ++m) mean[M[m].column] = c.n[m] ? num(c.sum[m] / c.n[m]) : nlohmann::json(nullptr);
+    std::size_t md = 0;
+    while (std::string(M[md].column) != "min_distance") ++md;
+    table.push_back({{"tau_com", key.first},
+                     {"loss", key.second},
+                     {"runs", c.runs},
+                     {"successes", c.ok},
+                     {"success_rate", static_cast<double>(c.ok) / c.runs},
+                     {"failure_causes", c.causes},
+                     {"min_distance_min", c.n[md] ? num(c.min[md]) : nlohmann::json(nullptr)},
+                     {"mean", mean}});
+  }
+  j["table"] = table;
+  j["runs"] = runs;
+  return j;
+}
+
+std::string format_sweep_tables(const nlohmann::json& j) {
+  const auto taus = j["tau"].get<std::vector<double>>();
+  const auto losses = j["loss"].get<std::vector<double>>();
+  std::map<std::pair<double, double>, const nlohmann::json*> cell;
+  for (const auto& c : j["table"]) cell[{c["tau_com"].get<double>(), c["loss"].get<double>()}] = &c;
+  std::ostringstream os;
+  char b[96];
+  auto header = [&](const char* corner) {
+    std::snprintf(b, sizeof b, "%-10s", corner);
+    os << b;
+    for (double p : losses) {
+      std::snprintf(b, sizeof b, " %13s", ("loss " + num_text(p)).c_str());
+      os << b;
+    }
+    os << "\n";
+  };
+  os << "success rate, " << j["agents"].get<int>() << " agents, " << j["runs_per_cell"].get<int>()
+     << " run(s) per cell (rows tau_com, columns loss; thesis 4.2: tau_com <= 3 Ts = "
+     << fmt_g(3.0 * j["Ts"].get<double>()) << " s)\n";
+  header("tau_com");
+  for (double t : taus) {
+    std::snprintf(b, sizeof b, "%-10s", (num_text(t) + " s").c_str());
+    os << b;
+    for (double p : losses) {
+      auto it = cell.find({t, p});
+      if (it == cell.end()) {
+        std::snprintf(b, sizeof b, " %13s", "-");
+      } else {
+        const auto& c = *it->second;
+        std::snprintf(b, sizeof b, " %6d/%-2d%3.0f%%", c["successes"].get<int>(), c["runs"].get<int>(),
+                      100.0 * c["success_rate"].get<double>());
+      }
+      os << b;
+    }
+    os << "\n";
+  }
+  struct Shown { const char* key; const char* title; };
+  const Shown shown[] = {{"mission_time", "mean mission time (s, all home)"},
+                         {"formation_time", "mean formation time (s)"},
+                         {"min_distance", "mean min distance overall (m, d_q = 0.55)"},
+                         {"nbr_mean", "mean FLOW neighbour distance, mean (m, Fig 4.21: 5)"},
+                         {"nbr_max", "mean FLOW neighbour distance, max (m, Fig 4.21: < 5.8)"},
+                         {"track_mean", "mean FLOW tracking error, mean (m, Fig 4.24: < 0.8)"},
+                         {"track_max", "mean FLOW tracking error, max (m)"}};
+  for (const auto& s : shown) {
+    os << s.title << "\n";
+    header("tau_com");
+    for (double t : taus) {
+      std::snprintf(b, sizeof b, "%-10s", (num_text(t) + " s").c_str());
+      os << b;
+      for (double p : losses) {
+        auto it = cell.find({t, p});
+        const nlohmann::json* v = it == cell.end() ? nullptr : &(*it->second)["mean"][s.key];
+        if (!v || v->is_null()) std::snprintf(b, sizeof b, " %13s", "-");
+        else std::snprintf(b, sizeof b, " %13.3f", v->get<double>());
+        os << b;
+      }
+      os << "\n";
+    }
+  }
+  bool any = false;
+  for (const auto& c : j["table"]) any = any || !c["failure_causes"].empty();
+  os << "failure causes:" << (any ? "" : " none") << "\n";
+  for (const auto& c : j["table"]) {
+    if (c["failure_causes"].empty()) continue;
+    os << "  tau " << num_text(c["tau_com"].get<double>()) << " s, loss " << num_text(c["loss"].get<double>()) << ":";
+    for (const auto& [cause, n] : c["failure_causes"].items()) os << " " << cause << " x" << n.get<int>();
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace swarmnav::tools
