@@ -128,6 +128,24 @@ TEST(IndoorRunDeterminism, TwoThreadsGiveTheSameTicksAsOne) {
   fs::remove_all(d2);
 }
 
+TEST(IndoorRun, BuildingStartStatesSurviveTheFirstTicks) {
+  // Building study (5.4), 100 agents, seeds 1-10: the initial states keep pairs >= d_c + 2 u_sat, so
+  // the first ticks cannot bring a pair inside d_c. Seed 10 failed here by a collision at tick 1
+  // when the draw allowed pairs down to d_c (docs/FIDELITY.md "Indoor world and sensing").
+  constexpr int kBuildingAgents = 100;
+  constexpr std::uint64_t kSeeds = 10;
+  constexpr int kTicks = 5;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    const Scenario s = swarmnav::scenario::default_indoor_building(kBuildingAgents, seed);
+    swarmnav::tools::IndoorRunner runner(s, IndoorRunOptions{});
+    for (int k = 0; k < kTicks && runner.step(); ++k) {
+    }
+    const auto r = runner.finish();
+    EXPECT_NE(r.failure_cause, "collision") << "seed " << seed << ": " << r.failure_detail;
+    EXPECT_GE(r.min_pair_distance, s.indoor.d_c) << "seed " << seed;
+  }
+}
+
 TEST(IndoorRun, RejectsOutdoorScenario) {
   EXPECT_THROW(run_indoor(swarmnav::scenario::default_outdoor_scenario(), {}), std::invalid_argument);
 }
