@@ -123,10 +123,23 @@ TEST(RunCommand, PrintsTheTimeline) {
     EXPECT_NE(r.out.find(line), std::string::npos) << line;
 }
 
-TEST(RunCommand, WithoutInprocFailsClearly) {
-  const Cli r = run_cli("run");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("--inproc"), std::string::npos) << r.out;
+TEST(RunCommand, IndoorScenarioRunsInProcessIntoARunFolder) {
+  // A small indoor corridor: `run --inproc` dispatches on the scenario's mode and writes the same
+  // run folder layout (docs/RUN-FOLDER.md) plus edges.csv.
+  constexpr int kAgents = 8;
+  const std::string dir = ::testing::TempDir() + "/swarmnav_run_cli_indoor";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string yaml = dir + "/indoor.yaml";
+  std::ofstream(yaml) << "name: cli_indoor\nmode: indoor\nduration: 120\n"
+                      << "map: {builtin: corridor_straight, width: 0.9, length: 10.0}\n"
+                      << "random_init: {enabled: true, count: " << kAgents << ", seed: 3}\n";
+  const Cli r = run_cli("run --inproc --json " + yaml + " --out " + dir + "/run");
+  ASSERT_TRUE(r.status == 0 || r.status == 2) << r.out;  // 2: ran, mission failed (reported, not an error)
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_EQ(j["mode"].get<std::string>(), "indoor") << r.out;
+  for (const char* f : {"ticks.csv", "edges.csv", "events.csv", "summary.json", "meta.json", "scenario.yaml"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + f)) << f;
 }
 
 TEST(RunCommand, BadScenarioFileNamesIt) {

@@ -2,6 +2,8 @@
 // (docs/RUN-FOLDER.md).
 #include "swarmnav/tools/command.hpp"
 #include "swarmnav/tools/run_options.hpp"
+#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/tools/launcher.hpp"
 
 #include <unistd.h>
 
@@ -111,12 +113,16 @@ void run_command(const RunOptions& o_in) {
   RunOptions o = o_in;
   const scenario::Scenario s =
       o.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(o.scenario_path);
-  if (!o.inproc)
-    throw std::runtime_error(
-        "runs over DDS (separate agent and sim processes) come from the DDS launcher, which is not wired into "
-        "this build yet; use --inproc to run the mission in one process");
-  if (s.mode == scenario::Mode::Indoor) throw std::runtime_error("indoor in-process runs: not in this build");
   if (o.out_dir.empty()) o.out_dir = default_out_dir(s);
+  if (!o.inproc) {
+    // One process per agent + the sim + a discovery server on 127.0.0.1 (tools/launcher.hpp).
+    exit_code() = run_dds(s, o.out_dir, o.json);
+    return;
+  }
+  if (s.mode == scenario::Mode::Indoor) {
+    exit_code() = run_indoor_inproc(s, o.out_dir, o.json);
+    return;
+  }
   o.progress = !o.json && ::isatty(STDERR_FILENO);
   const sim::RunResult r = run_outdoor_inproc(s, o);
   if (o.json) {
@@ -128,11 +134,11 @@ void run_command(const RunOptions& o_in) {
   if (!r.summary["success"].get<bool>()) exit_code() = 2;
 }
 
-CommandRegistrar reg{"run", "Run a mission (in-process with --inproc) and write its run folder", [](CLI::App& app) {
+CommandRegistrar reg{"run", "Run a mission (agent processes over Fast DDS, or in one process with --inproc) and write its run folder", [](CLI::App& app) {
                        auto o = std::make_shared<RunOptions>();
                        app.add_option("scenario", o->scenario_path, "Scenario file (YAML); none: the built-in default "
                                                                     "outdoor mission (8 agents)");
-                       app.add_flag("--inproc", o->inproc, "Run every agent and the sim in this process (MemoryBus)");
+                       app.add_flag("--inproc", o->inproc, "Run every agent and the sim in this process (MemoryBus) instead of one process per agent over DDS");
                        app.add_option("--out", o->out_dir, "Run folder (default runs/<name>-<UTC time>)");
                        app.add_flag("--json", o->json, "Print summary.json instead of the timeline");
                        app.callback([o] { run_command(*o); });
