@@ -130,7 +130,12 @@ const SensingParams& checked(const SensingParams& p) {
 
 // Wall cells of d_s/2: a LOS query (a box of side <= d_s + 2 d_l) touches at most 4 x 4 cells.
 Sensor::Sensor(const Map& map, const SensingParams& p)
-    : p_(checked(p)), walls_(map.walls(), p.d_s / 2.0), grid_(p.d_s) {
+    : p_(checked(p)),
+      walls_(map.walls(), p.d_s / 2.0),
+      grid_(p.d_s),
+      // Cells a hair above d_s / 2: every agent within d_s lies within 2 cells (the margin covers
+      // the rounding of the cell index), and a 5 x 5 block is 25/36 of the area of 3 x 3 cells of d_s.
+      pass_grid_(0.5 * p.d_s * (1.0 + 1e-9)) {
   wall_box_.reserve(walls_.walls().size());
   for (const auto& w : walls_.walls()) wall_box_.push_back(bounding_box(w));
 }
@@ -216,7 +221,7 @@ bool Sensor::los_clear_candidates(const Vec2& a, const Vec2& b, const std::vecto
 }
 
 // One chunk of agents [begin, end): for each live agent i, every j > i within d_s (5.7) is looked
-// for in the 3 x 3 cells around i (cells >= d_s) and its LOS (5.8) tested against the walls near i,
+// for in the cells within d_s of i's cell and its LOS (5.8) tested against the walls near i,
 // gathered once per agent; the sensed pairs are kept in ascending (i, j); and i's closest obstacle
 // point (5.32). So every pair is tested once, with the lower index first, as Sensor::los_clear.
 void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
@@ -224,6 +229,7 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
   auto& out = *in_.out;
   auto& cs = chunks_[static_cast<std::size_t>(chunk)];
   const double r2 = p_.d_s * p_.d_s;
+  const long reach = pass_grid_.cell_size() >= p_.d_s ? 1 : 2;  // the grid may have grown its cells
   if (cs.stamp.size() != walls_.walls().size()) cs.stamp.assign(walls_.walls().size(), 0);
   for (std::size_t i = begin; i < end; ++i) {
     auto& pi = out[i];
@@ -236,7 +242,7 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
     if (!is_alive(in_.alive, i) || !finite(p)) continue;
     cs.row.clear();
     bool gathered = false;
-    grid_.for_each_near(p, [&](std::size_t j) {
+    pass_grid_.for_each_block(p, reach, [&](std::size_t j) {
       if (j <= i) return;
       const double d2 = (p - r[j]).squaredNorm();
       if (d2 > r2) return;  // (5.7)
@@ -272,9 +278,26 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
   }
 }
 
-void Sensor::chunk_sort(std::size_t begin, std::size_t end) const {
+// Rows of the chunk's agents [begin, end) from the pairs in ascending (i, j): row a receives first
+// every i < a (ascending, from the pairs (i, a), which lie in chunks <= this one), then every j > a
+// (ascending, from its own pairs): sorted by index, and the same rows as one serial merge. Also the
+// chunk's G_n edges (its own pairs within the edge radius), in order.
+void Sensor::chunk_merge(int chunk, std::size_t begin, std::size_t end) const {
+  const auto& r = *in_.r;
+  const auto& ids = *in_.ids;
   auto& out = *in_.out;
-  for (std::size_t i = begin; i < end; ++i) sort_by_id(out[i]);
+  auto& cs = chunks_[static_cast<std::size_t>(chunk)];
+  cs.edges.clear();
+  for (int t = 0; t <= chunk; ++t)
+    for (const PairHit& h : chunks_[static_cast<std::size_t>(t)].pairs) {
+      if (h.i >= begin && h.i < end) {
+        out[h.i].agents.push_back({ids[h.j], r[h.j] - r[h.i]});  // (5.6)
+        if (h.d2 <= in_.edge_r2) cs.edges.emplace_back(h.i, h.j);
+      }
+      if (h.j >= begin && h.j < end) out[h.j].agents.push_back({ids[h.i], r[h.i] - r[h.j]});
+    }
+  if (!in_.ids_sorted)  // sorted by index is sorted by id only when the ids ascend with the index
+    for (std::size_t i = begin; i < end; ++i) sort_by_id(out[i]);
 }
 
 void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
@@ -284,7 +307,7 @@ void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
   const std::size_t n = positions.size();
   out.resize(n);
   in_ = PassInputs{&ids, &positions, alive, &out, tick};
-  grid_.build(positions, alive);
+  pass_grid_.build(positions, alive);
   const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
   if (chunks_.size() < T) chunks_.resize(T);
   for (auto& c : chunks_) {
@@ -297,31 +320,26 @@ void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
   else
     pass(0, 0, n);
 
-  // Merge in chunk order = ascending (i, j). Row a then receives first every i < a (ascending, from
-  // the pairs (i, a)), then every j > a (ascending, from its own pairs): sorted by index.
-  double er2 = -1.0;
+  // Rows and G_n edges, split by agents as the pass.
+  in_.edge_r2 = -1.0;
+  if (summary) {
+    const double er = std::min(summary->edge_radius, p_.d_s);
+    if (er >= 0.0) in_.edge_r2 = er * er;
+  }
+  in_.ids_sorted = std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(n));
+  const ParallelFor::Chunk merge = [this](int t, std::size_t b, std::size_t e) { chunk_merge(t, b, e); };
+  for (auto& c : chunks_) c.edges.clear();
+  if (par)
+    par->run(n, merge, kMinParallelAgents);
+  else
+    merge(0, 0, n);
   if (summary) {
     summary->edges.clear();
     summary->closest = ClosestPair{};
-    const double er = std::min(summary->edge_radius, p_.d_s);
-    if (er >= 0.0) er2 = er * er;
-  }
-  for (std::size_t t = 0; t < T; ++t) {
-    for (const PairHit& h : chunks_[t].pairs) {
-      out[h.i].agents.push_back({ids[h.j], positions[h.j] - positions[h.i]});  // (5.6)
-      out[h.j].agents.push_back({ids[h.i], positions[h.i] - positions[h.j]});
-      if (h.d2 <= er2) summary->edges.emplace_back(h.i, h.j);
+    for (std::size_t t = 0; t < T; ++t) {
+      summary->edges.insert(summary->edges.end(), chunks_[t].edges.begin(), chunks_[t].edges.end());
+      if (chunks_[t].best.d2 < summary->closest.d2) summary->closest = chunks_[t].best;
     }
-    if (summary && chunks_[t].best.d2 < summary->closest.d2) summary->closest = chunks_[t].best;
-  }
-  // Sorted by index is sorted by id when the ids ascend with the index (the usual numbering);
-  // otherwise sort every row by id.
-  if (!std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(n))) {
-    const ParallelFor::Chunk sort = [this](int, std::size_t b, std::size_t e) { chunk_sort(b, e); };
-    if (par)
-      par->run(n, sort, kMinParallelAgents);
-    else
-      sort(0, 0, n);
   }
 }
 

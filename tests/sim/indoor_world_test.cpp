@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 namespace swarmnav::sim {
@@ -157,6 +158,72 @@ TEST(Metrics, WallCutsGnEvenWithinDn) {
   EXPECT_FALSE(t.gn_connected);
   EXPECT_EQ(t.gn_components, 2u);
   EXPECT_NEAR(t.min_wall_distance, 0.4, kTol);
+}
+
+TEST(Metrics, FromThePerceptionPassEqualMeasuringAgain) {
+  // A walled 12 m x 12 m room with inner walls, 300 agents at random, some dead: the metrics
+  // from the tick's perception pass equal the ones measure(world) computes on its own.
+  Map m("room");
+  m.add_polygon({{0.0, 0.0}, {12.0, 0.0}, {12.0, 12.0}, {0.0, 12.0}});
+  m.add_segment({4.0, 2.0}, {4.0, 9.0});
+  m.add_segment({7.0, 5.0}, {11.0, 5.0});
+  m.set_goal(Box{{9.0, 0.0}, {12.0, 4.0}});
+  constexpr int kAgents = 300, kSeeds = 5;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    std::mt19937_64 rng(seed + 11);
+    std::uniform_real_distribution<double> u(0.2, 11.8);
+    std::vector<transport::AgentId> ids;
+    std::vector<Vec2> r;
+    for (int i = 0; i < kAgents; ++i) {
+      ids.push_back(static_cast<transport::AgentId>(seed % 2 ? 2 * kAgents - i : i + 1));
+      r.emplace_back(u(rng), u(rng));
+    }
+    IndoorWorld w(m, kThesis, ids, r);
+    for (std::size_t i = 0; i < w.size(); i += 17) w.set_alive(i, false);
+    std::vector<std::pair<std::size_t, std::size_t>> e_ref, e_pass;
+    const IndoorTickMetrics ref = measure(w, &e_ref);
+    std::vector<transport::Perception> perc;
+    SensingSummary summary;
+    summary.edge_radius = kThesis.d_n;
+    w.perceive_all(perc, &summary, nullptr);
+    const IndoorTickMetrics got = measure(w, perc, summary, &e_pass);
+    EXPECT_EQ(e_pass, e_ref);
+    EXPECT_EQ(got.alive, ref.alive);
+    EXPECT_EQ(got.gn_connected, ref.gn_connected);
+    EXPECT_EQ(got.gn_components, ref.gn_components);
+    EXPECT_EQ(got.gn_edges, ref.gn_edges);
+    EXPECT_EQ(got.min_pair_distance, ref.min_pair_distance);
+    EXPECT_EQ(got.closest_a, ref.closest_a);
+    EXPECT_EQ(got.closest_b, ref.closest_b);
+    EXPECT_EQ(got.min_wall_distance, ref.min_wall_distance);
+    EXPECT_EQ(got.closest_to_wall, ref.closest_to_wall);
+    EXPECT_EQ(got.mean_neighbour_distance, ref.mean_neighbour_distance);
+    EXPECT_EQ(got.mean_neighbours, ref.mean_neighbours);
+    EXPECT_EQ(got.in_goal, ref.in_goal);
+  }
+}
+
+TEST(Metrics, FromThePerceptionPassFarFromEveryWallMeasuresTheWalls) {
+  // No agent within d_s of a wall: the pass senses no wall point, the distance is still exact.
+  Map m("far wall");
+  m.add_segment({10.0, -5.0}, {10.0, 5.0});
+  IndoorWorld w(m, kThesis, {1, 2}, {{0.0, 0.0}, {0.8, 0.0}});
+  std::vector<transport::Perception> perc;
+  SensingSummary summary;
+  summary.edge_radius = kThesis.d_n;
+  w.perceive_all(perc, &summary, nullptr);
+  const auto got = measure(w, perc, summary);
+  EXPECT_NEAR(got.min_wall_distance, 9.2, kTol);
+  EXPECT_EQ(got.closest_to_wall, 2u);
+}
+
+TEST(Metrics, FromThePerceptionPassRejectsAnotherEdgeRadius) {
+  IndoorWorld w(Map("empty"), kThesis, {1, 2}, {{0.0, 0.0}, {0.8, 0.0}});
+  std::vector<transport::Perception> perc;
+  SensingSummary summary;
+  summary.edge_radius = kThesis.d_s;  // not d_n: these edges are not G_n
+  w.perceive_all(perc, &summary, nullptr);
+  EXPECT_THROW(measure(w, perc, summary), std::invalid_argument);
 }
 
 Map goal_map() {

@@ -301,6 +301,126 @@ TEST(Grids, PairsEqualBruteForceWhenPointsAreSpreadOut) {
   EXPECT_EQ(pairs, expected);
 }
 
+// ---- one perception pass with its summary, on several chunks ----
+
+// Runs the chunks one after the other, last chunk first: what any thread schedule may do.
+class ReverseChunks final : public ParallelFor {
+ public:
+  explicit ReverseChunks(int chunks) : chunks_(chunks) {}
+  int chunks() const override { return chunks_; }
+  void run(std::size_t n, const Chunk& f, std::size_t min_parallel) override {
+    if (n < min_parallel || chunks_ == 1) {
+      f(0, 0, n);
+      return;
+    }
+    const std::size_t T = static_cast<std::size_t>(chunks_);
+    for (int t = chunks_ - 1; t >= 0; --t)
+      f(t, n * static_cast<std::size_t>(t) / T, n * static_cast<std::size_t>(t + 1) / T);
+  }
+
+ private:
+  int chunks_;
+};
+
+void expect_same_perception(const std::vector<transport::Perception>& a, const std::vector<transport::Perception>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].id, b[i].id);
+    EXPECT_EQ(a[i].tick, b[i].tick);
+    ASSERT_EQ(a[i].agents.size(), b[i].agents.size()) << "agent " << i;
+    for (std::size_t k = 0; k < a[i].agents.size(); ++k) {
+      EXPECT_EQ(a[i].agents[k].id, b[i].agents[k].id);
+      EXPECT_EQ(a[i].agents[k].r_rel, b[i].agents[k].r_rel);  // bit for bit
+    }
+    EXPECT_EQ(a[i].has_obstacle, b[i].has_obstacle);
+    EXPECT_EQ(a[i].obstacle_rel, b[i].obstacle_rel);
+  }
+}
+
+TEST(PerceptionPass, ChunksGiveTheSamePerceptionAsOnePassAndBruteForce) {
+  constexpr int kScenes = 6, kAgents = 400;
+  for (int sc = 0; sc < kScenes; ++sc) {
+    RandomScene s = random_scene(500 + sc, 60, kAgents, 14.0);
+    if (sc % 2 == 0)  // ids ascending with the index (rows need no sort) and not (odd scenes)
+      for (std::size_t i = 0; i < s.ids.size(); ++i) s.ids[i] = static_cast<transport::AgentId>(i + 1);
+    const Map m = map_of(s.walls);
+    const Sensor sensor(m, kThesis);
+    std::vector<char> alive(s.agents.size(), 1);
+    for (std::size_t i = 0; i < alive.size(); i += 13) alive[i] = 0;
+    std::vector<transport::Perception> one, chunked, brute;
+    sensor.perceive_all(s.ids, s.agents, &alive, 3, one);
+    ReverseChunks par(3);
+    SensingSummary summary;
+    summary.edge_radius = 1.0;
+    sensor.perceive_all(s.ids, s.agents, &alive, 3, chunked, &summary, &par);
+    perceive_all_brute_force(s.walls, kThesis, s.ids, s.agents, &alive, 3, brute);
+    expect_same_perception(one, chunked);
+    for (std::size_t i = 0; i < brute.size(); ++i) {
+      ASSERT_EQ(one[i].agents.size(), brute[i].agents.size()) << "scene " << sc << " agent " << i;
+      for (std::size_t k = 0; k < brute[i].agents.size(); ++k) EXPECT_EQ(one[i].agents[k].id, brute[i].agents[k].id);
+    }
+  }
+}
+
+TEST(PerceptionPass, SummaryEdgesEqualSensingEdges) {
+  constexpr double kDn = 1.0;
+  const RandomScene s = random_scene(600, 50, 300, 12.0);
+  const Map m = map_of(s.walls);
+  const Sensor sensor(m, kThesis);
+  std::vector<char> alive(s.agents.size(), 1);
+  alive[5] = 0;
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  sensor.sensing_edges(s.agents, &alive, kDn, edges);
+  for (int chunks : {1, 2, 5}) {
+    ReverseChunks par(chunks);
+    SensingSummary summary;
+    summary.edge_radius = kDn;
+    std::vector<transport::Perception> out;
+    sensor.perceive_all(s.ids, s.agents, &alive, 0, out, &summary, &par);
+    EXPECT_EQ(summary.edges, edges) << chunks << " chunks";
+    EXPECT_FALSE(edges.empty());
+  }
+}
+
+TEST(PerceptionPass, ClosestPairIsTheBruteForceClosestWithinDs) {
+  const RandomScene s = random_scene(700, 20, 250, 15.0);
+  const Map m = map_of(s.walls);
+  const Sensor sensor(m, kThesis);
+  std::vector<char> alive(s.agents.size(), 1);
+  alive[0] = 0;
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t bi = 0, bj = 0;
+  for (std::size_t i = 0; i < s.agents.size(); ++i)
+    for (std::size_t j = i + 1; j < s.agents.size(); ++j) {
+      const double d2 = (s.agents[i] - s.agents[j]).squaredNorm();
+      if (alive[i] && alive[j] && d2 < best) {
+        best = d2;
+        bi = i;
+        bj = j;
+      }
+    }
+  ReverseChunks par(4);
+  SensingSummary summary;
+  std::vector<transport::Perception> out;
+  sensor.perceive_all(s.ids, s.agents, &alive, 0, out, &summary, &par);
+  ASSERT_TRUE(summary.closest.found);
+  EXPECT_EQ(summary.closest.i, bi);
+  EXPECT_EQ(summary.closest.j, bj);
+  EXPECT_EQ(summary.closest.d2, best);
+}
+
+TEST(PerceptionPass, NoPairWithinDsMeansNoClosestPair) {
+  const Map m("empty");
+  const Sensor sensor(m, kThesis);
+  const std::vector<transport::AgentId> ids{1, 2};
+  const std::vector<Vec2> r{{0.0, 0.0}, {kThesis.d_s * 1.5, 0.0}};
+  SensingSummary summary;
+  std::vector<transport::Perception> out;
+  sensor.perceive_all(ids, r, nullptr, 0, out, &summary, nullptr);
+  EXPECT_FALSE(summary.closest.found);
+  EXPECT_TRUE(summary.edges.empty());
+}
+
 TEST(SensorParams, RejectsBadValues) {
   const Map m("empty");
   EXPECT_THROW(Sensor(m, SensingParams{0.0, 0.05}), std::invalid_argument);

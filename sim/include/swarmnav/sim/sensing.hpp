@@ -118,6 +118,7 @@ class Sensor {
     std::vector<std::uint32_t> cand;     // candidate walls near one agent
     std::vector<std::uint32_t> stamp;    // by wall: the mark of the last gather that listed it
     std::uint32_t mark = 0;              // one new mark per gather (0 = never listed)
+    std::vector<std::pair<std::size_t, std::size_t>> edges;  // the chunk's pairs within the edge radius
     ClosestPair best;
   };
   // The pass's inputs, for the chunk function (which captures only `this`).
@@ -127,15 +128,18 @@ class Sensor {
     const std::vector<char>* alive = nullptr;
     std::vector<transport::Perception>* out = nullptr;
     std::uint64_t tick = 0;
+    double edge_r2 = -1.0;  // m^2, squared edge radius of the summary (< 0: none)
+    bool ids_sorted = true;
   };
   void chunk_pass(int chunk, std::size_t begin, std::size_t end) const;
-  void chunk_sort(std::size_t begin, std::size_t end) const;
+  void chunk_merge(int chunk, std::size_t begin, std::size_t end) const;
   bool los_clear_candidates(const Vec2& a, const Vec2& b, const std::vector<std::uint32_t>& cand) const;
 
   SensingParams p_;
   WallGrid walls_;
   std::vector<Box> wall_box_;  // bounding box of each wall, by index
-  mutable SpatialGrid grid_;
+  mutable SpatialGrid grid_;       // cells >= d_s, for sensing_edges
+  mutable SpatialGrid pass_grid_;  // cells just above d_s / 2, for the perception pass
   mutable std::vector<ChunkScratch> chunks_;
   mutable PassInputs in_;
 };

@@ -37,7 +37,12 @@ class SpatialGrid {
   /// Calls f(j) for every bucketed point j in the 3 x 3 block of cells around the cell of p (p
   /// finite): a superset of the points within cell_size() of p, each once, in no useful order.
   template <class F>
-  void for_each_near(const Vec2& p, F&& f) const;
+  void for_each_near(const Vec2& p, F&& f) const { for_each_block(p, 1, f); }
+  /// Calls f(j) for every bucketed point j in the (2 reach + 1)^2 block of cells around the cell of
+  /// p (p finite, reach >= 0): with reach >= radius / cell_size() (and a little margin for
+  /// rounding), a superset of the points within radius of p, each once, in no useful order.
+  template <class F>
+  void for_each_block(const Vec2& p, long reach, F&& f) const;
 
  private:
   std::size_t cell_index(long cx, long cy) const { return static_cast<std::size_t>(cy * nx_ + cx); }
@@ -119,11 +124,11 @@ void SpatialGrid::for_each_pair(double radius, F&& f) const {
 }
 
 template <class F>
-void SpatialGrid::for_each_near(const Vec2& p, F&& f) const {
+void SpatialGrid::for_each_block(const Vec2& p, long reach, F&& f) const {
   if (!points_ || nx_ == 0) return;
   const long cx = cx_of(p.x()), cy = cy_of(p.y());
-  const long y0 = cy > 0 ? cy - 1 : 0, y1 = cy + 1 < ny_ ? cy + 1 : ny_ - 1;
-  const long x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < nx_ ? cx + 1 : nx_ - 1;
+  const long y0 = cy > reach ? cy - reach : 0, y1 = cy + reach < ny_ ? cy + reach : ny_ - 1;
+  const long x0 = cx > reach ? cx - reach : 0, x1 = cx + reach < nx_ ? cx + reach : nx_ - 1;
   for (long y = y0; y <= y1; ++y) {
     // The cells x0..x1 of one row are contiguous in the CSR layout.
     const std::uint32_t b = start_[cell_index(x0, y)], e = start_[cell_index(x1, y) + 1];
