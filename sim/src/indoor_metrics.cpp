@@ -26,7 +26,8 @@ std::size_t find_root(std::vector<std::size_t>& parent, std::size_t x) {
 
 std::size_t count_components(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& edges,
                              const std::vector<char>* alive) {
-  std::vector<std::size_t> parent(n);
+  thread_local std::vector<std::size_t> parent;  // kept: no allocation per tick once grown
+  parent.resize(n);
   std::iota(parent.begin(), parent.end(), std::size_t{0});
   std::size_t components = 0;
   for (std::size_t i = 0; i < n; ++i) components += (!alive || (*alive)[i]) ? 1 : 0;

@@ -4,10 +4,13 @@
 //   1. the world computes every agent's perception from one snapshot r(k);
 //   2. every agent steps from its own perception and the ranks its sensed neighbours broadcast at
 //      tick k-1 (so a rank travels one hop per tick, 5.26), optionally on several threads;
-//   3. the world integrates r(k+1) = r(k) + u(k) (5.1) and the monitor checks the success
-//      criterion from the true state (sim/indoor_metrics.hpp).
-// Results do not depend on the thread count: each agent writes only its own slots, reductions run
-// on one thread in agent order. No allocation in the hot loop once buffers have grown.
+//   3. the world integrates r(k+1) = r(k) + u(k) (5.1), computes the perception of r(k+1) at once
+//      (the one step k+1 uses; redone if an agent is killed before it) and the monitor checks the
+//      success criterion from the true state with that perception pass (sim/indoor_metrics.hpp:
+//      G_n, the closest pair and the wall distances come from the pass, no second LOS search).
+// Results do not depend on the thread count: each agent writes only its own slots, the world's
+// sensing merges its chunks in agent order, reductions are integer sums and maxima over the chunks
+// (tests/tools/indoor_perf_test.cpp). No allocation in the hot loop once buffers have grown.
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sensing.hpp"
 #include "swarmnav/transport/messages.hpp"
