@@ -6,6 +6,8 @@
 #include "swarmnav/tools/indoor_dds.hpp"
 #include "swarmnav/tools/indoor_run.hpp"
 #include "swarmnav/tools/launcher.hpp"
+#include "swarmnav/transport/discovery_server.hpp"
+#include "swarmnav/transport/indoor_dds_bus.hpp"
 #include "swarmnav/transport/process.hpp"
 
 #include <gtest/gtest.h>
@@ -13,16 +15,23 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 
 namespace {
 
 namespace fs = std::filesystem;
 using swarmnav::scenario::Scenario;
+using swarmnav::transport::AgentId;
+using Vec2 = Eigen::Vector2d;
 
 constexpr double kCorridorWidth = 0.9;   // m, Fig. 5.13
 constexpr int kCorridorAgents = 30;      // N of Fig. 5.13
@@ -156,6 +165,67 @@ TEST_F(DdsIndoorCorridor, NeighbourhoodFanoutNeverHeldATickToTimeout) {
     EXPECT_GT(std::stoi(m[1].str()), 0) << name << " stepped no tick\n" << log_tail(dir, name);
     EXPECT_EQ(m[3].str(), "0") << name << "\n" << log_tail(dir, name);
   }
+}
+
+// Three agents on one participant each: 1 and 2 are 1.5 m apart (sensing range d_s = 2 m), 3 is
+// 20 m away. With the cell partitions 1 and 2 hear each other and nobody hears 3; with the
+// all-to-all fan-out everyone hears everyone.
+std::map<AgentId, std::set<AgentId>> heard_after_cells(bool neighbourhood) {
+  constexpr double kSensing = 2.0;     // m, d_s of Table 5.1
+  constexpr double kWaitSeconds = 4.0; // discovery + partition changes on a loaded machine
+  const fs::path dir = temp_dir(neighbourhood ? "cells" : "cells_all");
+  swarmnav::transport::DiscoveryServer server(dir.string());
+  swarmnav::transport::IndoorDdsConfig cfg;
+  cfg.dds.discovery_server = server.locator();
+  cfg.neighbourhood = neighbourhood;
+  cfg.radius = kSensing + 0.55;
+  const std::map<AgentId, Vec2> where = {{1, Vec2(0.2, 0.3)}, {2, Vec2(1.7, 0.3)}, {3, Vec2(20.2, 0.3)}};
+  swarmnav::transport::IndoorDdsBus sim(swarmnav::transport::BusRole::sim(), cfg);
+  std::map<AgentId, std::unique_ptr<swarmnav::transport::IndoorDdsBus>> agents;
+  for (const auto& [id, r] : where) agents[id] = std::make_unique<swarmnav::transport::IndoorDdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
+  std::map<AgentId, std::set<AgentId>> heard;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::uint64_t k = 0;
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < kWaitSeconds) {
+    for (const auto& [id, r] : where) {
+      swarmnav::transport::AgentState st;
+      st.id = id;
+      st.tick = k;
+      st.r_o = swarmnav::transport::Vec3(r.x(), r.y(), 0.0);
+      sim.publish_state(st);
+    }
+    for (auto& [id, bus] : agents) {
+      std::vector<swarmnav::transport::AgentState> states;
+      bus->take_states(states);  // moves the partitions to the agent's cell
+      swarmnav::transport::SwarmEntry e;
+      e.agent_id = id;
+      e.seq = k;
+      bus->publish_entry(e);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (auto& [id, bus] : agents) {
+      std::vector<swarmnav::transport::SwarmEntry> got;
+      bus->take_entries(got);
+      for (const auto& e : got) heard[id].insert(e.agent_id);
+    }
+    ++k;
+  }
+  agents.clear();
+  fs::remove_all(dir);
+  return heard;
+}
+
+TEST(DdsIndoorCells, OnlyAgentsInNearbyCellsAreHeard) {
+  auto heard = heard_after_cells(true);
+  EXPECT_EQ(heard[1], (std::set<AgentId>{2}));
+  EXPECT_EQ(heard[2], (std::set<AgentId>{1}));
+  EXPECT_TRUE(heard[3].empty());
+}
+
+TEST(DdsIndoorCells, AllToAllHearsEveryone) {
+  auto heard = heard_after_cells(false);
+  EXPECT_EQ(heard[1], (std::set<AgentId>{2, 3}));
+  EXPECT_EQ(heard[3], (std::set<AgentId>{1, 2}));
 }
 
 TEST(DdsIndoorMany, FortyAgentProcessesEachHearAllPeers) {
