@@ -106,6 +106,20 @@ void BM_Measure(benchmark::State& state) {
 }
 BENCHMARK(BM_Measure)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 
+// The same metrics from the tick's perception pass (what the runner does): only the measure part is
+// timed, the pass itself is the perception the agents need anyway.
+void BM_MeasureFromPass(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Scene s = scene(n);
+  const swarmnav::sim::IndoorWorld w(big_map(), swarmnav::agent::IndoorParams{}, s.ids, s.r);
+  std::vector<swarmnav::transport::Perception> perc;
+  swarmnav::sim::SensingSummary summary;
+  summary.edge_radius = w.params().d_n;
+  w.perceive_all(perc, &summary, nullptr);
+  for (auto _ : state) benchmark::DoNotOptimize(swarmnav::sim::measure(w, perc, summary));
+}
+BENCHMARK(BM_MeasureFromPass)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
