@@ -198,6 +198,26 @@ TEST_F(ReportBrowser, IndoorRunAndStudyReports) {
   EXPECT_EQ(s["plots"].size(), 4u);  // Fig 5.13 and three heat maps (success, min_pair_distance, time)
 }
 
+TEST_F(ReportBrowser, RealSweepHeatMaps) {
+  // A real delay/loss sweep of the default outdoor mission (swarmnav sweep), then its report.
+  const fs::path sweep = out_dir() / "sweep";
+  fs::remove_all(sweep);
+  swarmnav({"sweep", "--tau", "0.1,0.3", "--loss", "0,0.2", "--runs", "1", "--quiet", "--out", sweep.string()},
+           "sweep");
+  swarmnav({"report", sweep.string(), "--out", (out_dir() / "sweep.html").string()}, "sweep_report");
+  const auto v = browser_verdict(out_dir() / "sweep.html", "sweep");
+  ASSERT_TRUE(v.is_object()) << "sweep: no verdict";
+  EXPECT_TRUE(v["ok"].get<bool>()) << v.dump();
+  ASSERT_GE(v["plots"].size(), 1u);  // at least the success-rate heat map
+  for (const auto& p : v["plots"]) {
+    EXPECT_GT(p["points"].get<int>(), 0) << "sweep plot without data: " << p["title"];
+    // Inputs held constant over the sweep are not plotted as metrics.
+    const std::string title = p["title"].get<std::string>();
+    EXPECT_EQ(title.find("burst_length"), std::string::npos) << title;
+    EXPECT_EQ(title.find("jitter"), std::string::npos) << title;
+  }
+}
+
 TEST_F(ReportBrowser, BuildingStudyReport) {
   const fs::path study = out_dir() / "building_study";
   fs::remove_all(study);

@@ -759,19 +759,24 @@
     return m;
   }
   // Live agents whose drawn centre pixel on the canvas has the agent's colour. Tested: the agents
-  // no other agent (or halo) can cover (none within 2 r + 8 px), and the last one drawn.
+  // no other agent (or halo) can cover (none within 2 r + 8 px); only when every agent is covered,
+  // the last one drawn (labels and halos drawn later may still cover a covered agent).
   function pixelAgreement(view, snap) {
     const ctx = view.canvas.getContext('2d'), dpr = window.devicePixelRatio || 1;
     const probe = document.createElement('canvas').getContext('2d');
-    const clearance = 2 * view.rendered.radius + 8;
+    // Another agent's disk, halo or id/rank label (drawn right of it, up to ~30 px) may cover a centre.
+    const clearance = 2 * view.rendered.radius + 30;
+    // The time stamp (top left) and the north arrow (top right) are drawn over the agents.
+    const underOverlay = p => p[1] < 30 && (p[0] < 280 || p[0] > view.canvas.width / dpr - 40);
     let last = -1;
     snap.positions.forEach((p, i) => { if (p && snap.colors[i] && !snap.failed[i]) last = i; });
+    const isCovered = (p, i) => underOverlay(p) || snap.positions.some((q, j) => j !== i && q && Math.hypot(q[0] - p[0], q[1] - p[1]) < clearance);
+    const anyUncovered = snap.positions.some((p, i) => p && snap.colors[i] && !snap.failed[i] && !isCovered(p, i));
     let tested = 0, matched = 0;
     snap.positions.forEach((p, i) => {
       const c = snap.colors[i];
       if (!p || !c || snap.failed[i]) return;
-      const covered = snap.positions.some((q, j) => j !== i && q && Math.hypot(q[0] - p[0], q[1] - p[1]) < clearance);
-      if (covered && i !== last) return;
+      if (isCovered(p, i) && (anyUncovered || i !== last)) return;
       probe.fillStyle = c; probe.fillRect(0, 0, 1, 1);
       const want = probe.getImageData(0, 0, 1, 1).data;
       const x = Math.round(p[0] * dpr), y = Math.round(p[1] * dpr);

@@ -137,10 +137,12 @@ void add_sweep(const CsvTable& t, nlohmann::json& data) {
   if (c_tau < 0 || c_loss < 0 || c_success < 0)
     throw std::runtime_error(t.file.string() + ": expected columns tau_com, loss, success");
   const int c_seed = find_column(t, {"seed"});
+  // Channel inputs held constant over a sweep (swarmnav sweep writes them per row) are not metrics.
+  const int c_burst = find_column(t, {"burst_length"}), c_jitter = find_column(t, {"jitter"});
   // Every other column whose every non-empty cell is a number is a metric averaged per cell.
   std::vector<int> metric_cols;
   for (int c = 0; c < static_cast<int>(t.header.size()); ++c) {
-    if (c == c_tau || c == c_loss || c == c_success || c == c_seed) continue;
+    if (c == c_tau || c == c_loss || c == c_success || c == c_seed || c == c_burst || c == c_jitter) continue;
     bool numeric = !t.rows.empty();
     for (std::size_t r = 0; r < t.rows.size() && numeric; ++r) {
       double x;
