@@ -139,23 +139,21 @@ TEST_F(DdsIndoorCorridor, NodesOverMemoryBusEqualIndoorRunner) {
   fs::remove_all(dir);
 }
 
-TEST_F(DdsIndoorCorridor, LockstepDdsEqualsInprocessBitForBit) {
+// One test for the three facts of one DDS run (ctest runs every test in its own process, and a
+// 31-process corridor run costs 1.5-2.5 min here): the run folder equals IndoorRunner's bit for bit,
+// the run completes with success, and no agent released a tick by the hold timeout (the only way the
+// neighbourhood fan-out could lose an entry the SensedChannel would deliver).
+TEST_F(DdsIndoorCorridor, LockstepDdsRunEqualsInprocessBitForBitAndCompletes) {
   const fs::path& dir = dds_run();
+  // (1) bit for bit
   expect_same_run_folder(*ref_, dir);
-  if (HasFailure()) std::cerr << "--- sim log tail ---\n" << log_tail(dir, "sim");
-}
-
-TEST_F(DdsIndoorCorridor, LockstepDdsRunCompletes) {
-  const fs::path& dir = dds_run();
+  // (2) completes
   const nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
-  EXPECT_TRUE(s.at("success").get<bool>()) << s.dump(2) << "\n--- sim log tail ---\n" << log_tail(dir, "sim");
+  EXPECT_TRUE(s.at("success").get<bool>()) << s.dump(2);
   EXPECT_EQ(dds_code_, 0);
   EXPECT_EQ(s.at("passed").get<int>(), kCorridorAgents);
-}
-
-TEST_F(DdsIndoorCorridor, NeighbourhoodFanoutNeverHeldATickToTimeout) {
-  // Every entry a tick needs arrived (a hold timeout would be the only way to lose equality).
-  const fs::path& dir = dds_run();
+  if (HasFailure()) std::cerr << "--- sim log tail ---\n" << log_tail(dir, "sim");
+  // (3) every entry a tick needed arrived
   const std::regex stats("indoor stats: ticks=(\\d+) entries_taken=(\\d+) .* hold_timeouts=(\\d+)");
   for (int id = 1; id <= kCorridorAgents; ++id) {
     const std::string name = "agent-" + std::to_string(id);
@@ -163,7 +161,7 @@ TEST_F(DdsIndoorCorridor, NeighbourhoodFanoutNeverHeldATickToTimeout) {
     std::smatch m;
     ASSERT_TRUE(std::regex_search(log, m, stats)) << name << " wrote no stats line\n" << log_tail(dir, name);
     EXPECT_GT(std::stoi(m[1].str()), 0) << name << " stepped no tick\n" << log_tail(dir, name);
-    EXPECT_EQ(m[3].str(), "0") << name << "\n" << log_tail(dir, name);
+    EXPECT_EQ(m[3].str(), "0") << name << " released a tick by the hold timeout\n" << log_tail(dir, name);
   }
 }
 
