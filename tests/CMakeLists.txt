@@ -23,6 +23,11 @@ foreach(dir ${test_dirs})
     target_compile_definitions(${name} PRIVATE
       SWARMNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARMNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    # Tests that run the executables need them built from the same sources.
+    add_dependencies(${name} swarmnav)
+    if(SWARMNAV_WITH_DDS)
+      add_dependencies(${name} swarmnav-agent swarmnav-sim)
+    endif()
     gtest_discover_tests(${name} TEST_PREFIX "${folder}." PROPERTIES LABELS ${label}
                          DISCOVERY_TIMEOUT 60)
   endforeach()
