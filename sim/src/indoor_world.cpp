@@ -78,7 +78,9 @@ transport::Perception IndoorWorld::perceive(std::size_t i) const {
   return sensor_.perceive_one(i, ids_, r_, &alive_, k_);
 }
 
-StepReport IndoorWorld::step(const std::vector<Vec2>& u) {
+StepReport IndoorWorld::step(const std::vector<Vec2>& u) { return step(u, nullptr); }
+
+StepReport IndoorWorld::step(const std::vector<Vec2>& u, ParallelFor* par) {
   if (u.size() != r_.size())
     throw std::invalid_argument("indoor world step: " + std::to_string(u.size()) + " inputs for " +
                                 std::to_string(r_.size()) + " agents");
@@ -101,7 +103,7 @@ StepReport IndoorWorld::step(const std::vector<Vec2>& u) {
   previous_ = r_;
   for (std::size_t i = 0; i < r_.size(); ++i) r_[i] += u_[i];
   ++k_;
-  StepReport rep = check_state(&previous_);
+  StepReport rep = check_state(&previous_, par);
   rep.clamped_inputs = clamped;
   rep.rejected_inputs = rejected;
   collisions_total_ += rep.collisions.size();
@@ -112,24 +114,15 @@ StepReport IndoorWorld::step(const std::vector<Vec2>& u) {
   return rep;
 }
 
-StepReport IndoorWorld::check() const { return check_state(nullptr); }
+StepReport IndoorWorld::check() const { return check_state(nullptr, nullptr); }
 
-StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous) const {
-  StepReport rep;
-  rep.tick = k_;
-  // Collisions (5.2): pairs strictly closer than d_c.
-  grid_.build(r_, &alive_);
-  const double dc2 = p_.d_c * p_.d_c;
-  grid_.for_each_pair(p_.d_c, [&](std::size_t i, std::size_t j, double d2) {
-    if (d2 < dc2)
-      rep.collisions.push_back({k_, std::min(ids_[i], ids_[j]), std::max(ids_[i], ids_[j]), std::sqrt(d2)});
-  });
-  std::sort(rep.collisions.begin(), rep.collisions.end(), [](const Collision& a, const Collision& b) {
-    return a.a != b.a ? a.a < b.a : a.b < b.b;
-  });
-  // Wall contacts (5.3): closer than d_o to a wall, or the step's motion crossed a wall.
+// Wall contacts (5.3) of the agents [begin, end): closer than d_o to a wall, or the step's motion
+// crossed a wall; into the chunk's list, ascending index.
+void IndoorWorld::wall_chunk(int chunk, std::size_t begin, std::size_t end) const {
+  auto& out = contact_chunks_[static_cast<std::size_t>(chunk)];
+  const std::vector<Vec2>* previous = check_previous_;
   const auto& walls = sensor_.wall_grid().walls();
-  for (std::size_t i = 0; i < r_.size(); ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     if (!alive_[i]) continue;
     double d = std::numeric_limits<double>::infinity();
     const Box near{r_[i].array() - p_.d_o, r_[i].array() + p_.d_o};
@@ -145,9 +138,36 @@ StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous) const {
     }
     if (d < p_.d_o || crossed) {
       if (!std::isfinite(d)) d = sensor_.wall_distance(r_[i]);
-      rep.wall_contacts.push_back({k_, ids_[i], d, crossed});
+      out.push_back({k_, ids_[i], d, crossed});
     }
   }
+}
+
+StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous, ParallelFor* par) const {
+  StepReport rep;
+  rep.tick = k_;
+  // Collisions (5.2): pairs strictly closer than d_c.
+  grid_.build(r_, &alive_);
+  const double dc2 = p_.d_c * p_.d_c;
+  grid_.for_each_pair(p_.d_c, [&](std::size_t i, std::size_t j, double d2) {
+    if (d2 < dc2)
+      rep.collisions.push_back({k_, std::min(ids_[i], ids_[j]), std::max(ids_[i], ids_[j]), std::sqrt(d2)});
+  });
+  std::sort(rep.collisions.begin(), rep.collisions.end(), [](const Collision& a, const Collision& b) {
+    return a.a != b.a ? a.a < b.a : a.b < b.b;
+  });
+  // Wall contacts (5.3), per agent on the chunks, concatenated in chunk order (= by index).
+  const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
+  if (contact_chunks_.size() < T) contact_chunks_.resize(T);
+  for (auto& c : contact_chunks_) c.clear();
+  check_previous_ = previous;
+  const ParallelFor::Chunk walls_chunk = [this](int t, std::size_t b, std::size_t e) { wall_chunk(t, b, e); };
+  constexpr std::size_t kMinParallelAgents = 64;  // below this one chunk: the fork-join costs more
+  if (par)
+    par->run(r_.size(), walls_chunk, kMinParallelAgents);
+  else
+    walls_chunk(0, 0, r_.size());
+  for (const auto& c : contact_chunks_) rep.wall_contacts.insert(rep.wall_contacts.end(), c.begin(), c.end());
   std::sort(rep.wall_contacts.begin(), rep.wall_contacts.end(),
             [](const WallContact& a, const WallContact& b) { return a.id < b.id; });
   return rep;

@@ -226,6 +226,60 @@ TEST(Metrics, FromThePerceptionPassRejectsAnotherEdgeRadius) {
   EXPECT_THROW(measure(w, perc, summary), std::invalid_argument);
 }
 
+// Runs the chunks one after the other, last chunk first: what any thread schedule may do.
+class ReverseChunks final : public ParallelFor {
+ public:
+  explicit ReverseChunks(int chunks) : chunks_(chunks) {}
+  int chunks() const override { return chunks_; }
+  void run(std::size_t n, const Chunk& f, std::size_t min_parallel) override {
+    if (n < min_parallel || chunks_ == 1) {
+      f(0, 0, n);
+      return;
+    }
+    const std::size_t T = static_cast<std::size_t>(chunks_);
+    for (int t = chunks_ - 1; t >= 0; --t)
+      f(t, n * static_cast<std::size_t>(t) / T, n * static_cast<std::size_t>(t + 1) / T);
+  }
+
+ private:
+  int chunks_;
+};
+
+TEST(WallContacts, ChunkedStepGivesTheSameReport) {
+  // 200 agents in a walled room, random inputs for a few steps: contacts and crossings happen, and
+  // the chunked checks report exactly what the serial ones do.
+  Map m("room");
+  m.add_polygon({{0.0, 0.0}, {6.0, 0.0}, {6.0, 6.0}, {0.0, 6.0}});
+  m.add_segment({3.0, 1.0}, {3.0, 5.0});
+  constexpr int kAgents = 200, kSteps = 8;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.05, 5.95), du(-0.02, 0.02);
+  std::vector<transport::AgentId> ids;
+  std::vector<Vec2> r;
+  for (int i = 0; i < kAgents; ++i) {
+    ids.push_back(static_cast<transport::AgentId>(i + 1));
+    r.emplace_back(u(rng), u(rng));
+  }
+  IndoorWorld serial(m, kThesis, ids, r), chunked(m, kThesis, ids, r);
+  ReverseChunks par(3);
+  std::size_t contacts = 0;
+  for (int k = 0; k < kSteps; ++k) {
+    std::vector<Vec2> in(kAgents);
+    for (auto& v : in) v = Vec2(du(rng), du(rng));
+    const StepReport a = serial.step(in), b = chunked.step(in, &par);
+    ASSERT_EQ(a.wall_contacts.size(), b.wall_contacts.size());
+    for (std::size_t c = 0; c < a.wall_contacts.size(); ++c) {
+      EXPECT_EQ(a.wall_contacts[c].id, b.wall_contacts[c].id);
+      EXPECT_EQ(a.wall_contacts[c].distance, b.wall_contacts[c].distance);
+      EXPECT_EQ(a.wall_contacts[c].crossed, b.wall_contacts[c].crossed);
+    }
+    EXPECT_EQ(a.collisions.size(), b.collisions.size());
+    contacts += a.wall_contacts.size();
+  }
+  EXPECT_GT(contacts, 0u);  // the case is exercised
+  EXPECT_EQ(serial.positions(), chunked.positions());
+}
+
 Map goal_map() {
   Map m("goal");
   m.set_goal(Box{{10.0, -5.0}, {20.0, 5.0}});

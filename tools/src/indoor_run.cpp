@@ -497,7 +497,7 @@ struct IndoorRunner::Impl {
     if (ticks_csv && rec) write_ticks(k, true);
 
     // Phase 3: integrate (5.1) and check the true state.
-    world->step(u);
+    world->step(u, pool.get());  // its wall-contact checks on the threads too
     perc_valid = false;
     std::swap(rank_now, rank_next);
     progress->advance(1);

@@ -91,6 +91,9 @@ class IndoorWorld {
   /// then checks collisions and wall contacts. u.size() must equal size() (else
   /// std::invalid_argument: a caller bug, not a control-loop condition).
   StepReport step(const std::vector<Vec2>& u);
+  /// The same step (same report, bit for bit) with the per-agent wall-contact checks split over
+  /// par's chunks (par may be null).
+  StepReport step(const std::vector<Vec2>& u, ParallelFor* par);
   /// Collision and wall-contact check of the current state without moving (e.g. at k = 0).
   StepReport check() const;
 
@@ -103,7 +106,8 @@ class IndoorWorld {
   const std::optional<WallContact>& first_wall_contact() const { return first_contact_; }
 
  private:
-  StepReport check_state(const std::vector<Vec2>* previous) const;
+  StepReport check_state(const std::vector<Vec2>* previous, ParallelFor* par) const;
+  void wall_chunk(int chunk, std::size_t begin, std::size_t end) const;
 
   Map map_;
   agent::IndoorParams p_;
@@ -118,6 +122,8 @@ class IndoorWorld {
   std::optional<WallContact> first_contact_;
   mutable SpatialGrid grid_;
   std::vector<Vec2> previous_;
+  mutable std::vector<std::vector<WallContact>> contact_chunks_;  // per-chunk scratch of check_state
+  mutable const std::vector<Vec2>* check_previous_ = nullptr;     // check_state's input for its chunks
 };
 
 }  // namespace swarmnav::sim
