@@ -6,6 +6,13 @@
 // Handshake: once the participant matched every agent's entry writer and reader (N, its own
 // included) and the sim's tick/state writers and command/event readers, the agent publishes the
 // event "ready"; the sim starts tick 0 when every agent is ready.
+//
+// Clock realtime (asynchronous sampling, thesis 2.3.6; *_rt QoS): the agent's timer starts when its
+// first own state (sim tick 0) arrives, at T0; period k is due at T0 + k Ts_wall (Ts_wall = Ts /
+// speed, --speed as for swarmnav-sim) and runs AgentNode::step_realtime(k). The agent's phase is
+// thus its own (the arrival of the first state), not the sim's. A period that starts more than
+// Ts_wall/2 after its due time is missed: it still runs (the counter keeps following the wall
+// clock, which the channel's tick mapping needs) and is reported as an event "missed_period".
 #include "swarmnav/agent/agent_node.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sim_node.hpp"
@@ -20,6 +27,7 @@
 
 #include <csignal>
 #include <chrono>
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <thread>
@@ -52,6 +60,8 @@ int main(int argc, char** argv) {
   unsigned id = 0;
   std::string scenario_file, discovery, profiles, log_dir, level = "info";
   double ready_timeout = 60.0;
+  double speed = 1.0;
+  if (const char* env = std::getenv("SWARMNAV_REALTIME_SPEED")) speed = std::atof(env);
   app.add_option("--id", id, "Agent id (one of the scenario's agents)")->required();
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--discovery", discovery, "Discovery server ipv4:port (default $SWARMNAV_DISCOVERY or the profile's)");
@@ -60,6 +70,8 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_option("--ready-timeout", ready_timeout, "s to wait for every peer to be discovered")->check(CLI::PositiveNumber);
+  app.add_option("--speed", speed, "clock realtime: wall-clock period Ts/speed (default $SWARMNAV_REALTIME_SPEED or 1)")
+      ->check(CLI::Range(0.01, 100.0));
   CLI11_PARSE(app, argc, argv);
 
   const std::string name = "agent-" + std::to_string(id);
@@ -75,7 +87,8 @@ int main(int argc, char** argv) {
     swarmnav::transport::DdsConfig cfg;
     cfg.discovery_server = discovery;
     cfg.profiles_file = profiles;
-    cfg.lockstep = true;  // real time is wall-clock-paced lockstep (docs/TRANSPORT.md)
+    const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;
+    cfg.lockstep = !realtime;  // real time: the *_rt profiles, asynchronous timers
     cfg.name = "swarmnav-" + name;
     swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::agent(id), cfg);
     swarmnav::agent::AgentNode node(swarmnav::sim::agent_node_config(mission, id), bus);
@@ -102,6 +115,51 @@ int main(int argc, char** argv) {
     }
     bus.publish_event({0.0, id, "ready", "discovered " + std::to_string(n) + " agents in " + std::to_string(since(t0)) + " s"});
     log->info("every peer discovered in {:.2f} s: ready", since(t0));
+
+    if (realtime) {
+      if (!(speed >= 0.01 && speed <= 100.0)) throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");
+      const auto Tw = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.outdoor.Ts / speed));
+      // Idle until the first own state: the timer's origin (own phase).
+      auto last_assert = Clock::now();
+      while (!g_stop && !node.has_own_state() && node.alive()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        if (since(last_assert) > 0.1) {
+          bus.assert_liveliness();
+          last_assert = Clock::now();
+        }
+      }
+      const auto T0 = Clock::now();
+      std::uint64_t k = 0, stepped = 0, missed = 0;
+      bool reported_finished = false;
+      while (!g_stop && node.alive()) {
+        const auto due = T0 + Tw * static_cast<long>(k);
+        while (!g_stop && Clock::now() < due)
+          std::this_thread::sleep_for(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(20)));
+        if (g_stop) break;
+        const auto late = Clock::now() - due;
+        if (node.step_realtime(k)) ++stepped;
+        if (late > Tw / 2) {
+          ++missed;
+          bus.publish_event({static_cast<double>(k) * mission.outdoor.Ts, id, "missed_period",
+                             "period " + std::to_string(k) + " started " +
+                                 std::to_string(std::chrono::duration<double>(late).count() * 1e3) + " ms late"});
+        }
+        if (node.finished() && !reported_finished) {
+          log->info("task finished at period {}", k);
+          reported_finished = true;
+        }
+        ++k;
+      }
+      if (!node.alive()) {
+        log->warn("removed from the alive list by the sim: no longer answering");
+        while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      const auto& cs = node.channel_stats();
+      log->info("stopping after {} periods ({} stepped, {} missed); channel: pushed {} delivered {} lost {} unreachable "
+                "{} late {} too late {}", k, stepped, missed, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late,
+                cs.too_late);
+      return 0;
+    }
 
     auto last_assert = Clock::now();
     bool reported_out = false, reported_finished = false;

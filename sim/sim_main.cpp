@@ -5,8 +5,14 @@
 //
 // Clock modes (scenario key clock):
 // - lockstep: tick k+1 is published as soon as every live agent answered tick k;
-// - realtime: the same exchange, paced on the wall clock: tick k+1 is not published before
-//   t0 + (k+1) Ts (an agent that is late delays the tick; the asynchronous variant is not done).
+// - realtime: asynchronous sampling (thesis 2.3.6), the *_rt QoS (DdsConfig::lockstep = false):
+//   tick k+1 is integrated at t0 + (k+1) Ts_wall with the newest command of every agent (zero-order
+//   hold, SimNode::step_realtime), nobody is waited for; the agents step on their own timers.
+//   Ts_wall = Ts / speed (--speed, default $SWARMNAV_REALTIME_SPEED or 1: a faster-than-real-time
+//   wall clock for tests, same protocol). A tick that starts more than Ts_wall/2 after its due time
+//   is a missed period; the due times stay on the grid t0 + k Ts_wall, so a late sim catches up and
+//   sim time keeps following the wall clock. summary.json gets "missed_periods" {sim, agents,
+//   per_agent} (the agents' from their "missed_period" events).
 // Failure detection: an agent that has not answered the current tick and whose command writer has
 // been without liveliness for 0.5 s (kill -9: ~1 s in all), or that has not answered within
 // lockstep_timeout, is declared failed (SimNode::fail_agent).
@@ -26,6 +32,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -76,6 +83,8 @@ int main(int argc, char** argv) {
   CLI::App app{"swarmnav-sim - the world of an outdoor mission over Fast DDS"};
   std::string scenario_file, out_dir, discovery, profiles, log_dir, status_file, level = "info";
   double ready_timeout = 60.0;
+  double speed = 1.0;
+  if (const char* env = std::getenv("SWARMNAV_REALTIME_SPEED")) speed = std::atof(env);
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "Run folder (docs/RUN-FOLDER.md); empty: none");
   app.add_option("--discovery", discovery, "Discovery server ipv4:port (default $SWARMNAV_DISCOVERY or the profile's)");
@@ -85,6 +94,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_option("--status", status_file, "Status file for the launcher");
   app.add_option("--ready-timeout", ready_timeout, "s to wait for every agent's ready")->check(CLI::PositiveNumber);
+  app.add_option("--speed", speed, "clock realtime: wall-clock period Ts/speed (default $SWARMNAV_REALTIME_SPEED or 1)")
+      ->check(CLI::Range(0.01, 100.0));
   CLI11_PARSE(app, argc, argv);
 
   auto log = make_logger(log_dir.empty() ? "" : log_dir + "/sim.log", level);
@@ -102,7 +113,7 @@ int main(int argc, char** argv) {
     swarmnav::transport::DdsConfig cfg;
     cfg.discovery_server = discovery;
     cfg.profiles_file = profiles;
-    cfg.lockstep = true;
+    cfg.lockstep = !realtime;  // real time: the *_rt profiles
     cfg.name = "swarmnav-sim";
     cfg.agents = mission.ids;
     swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::sim(), cfg);
@@ -141,6 +152,54 @@ int main(int argc, char** argv) {
       bus.wait(0.02);
     }
     log->info("all {} agents ready in {:.2f} s: starting", n, since(t_ready));
+
+    if (realtime) {
+      if (!(speed >= 0.01 && speed <= 100.0)) throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");
+      const auto Tw = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.outdoor.Ts / speed));
+      const auto t0 = Clock::now();
+      sim.start();
+      std::uint64_t ticks = 0, missed = 0;
+      auto last_status = Clock::now() - std::chrono::seconds(1);
+      while (!sim.done()) {
+        const auto due = t0 + Tw * static_cast<long>(ticks + 1);
+        while (!g_stop && Clock::now() < due)
+          std::this_thread::sleep_for(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(20)));
+        if (g_stop) {
+          log->warn("signal at t = {:.1f} s: stopping", sim.t());
+          sim.finish(since(t0));
+          status.write("failed", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), since(t0));
+          return 1;
+        }
+        if (Clock::now() - due > Tw / 2) ++missed;
+        // No waiting in real time, so only liveliness tells a dead agent (kill -9: ~1 s).
+        for (auto id : bus.not_alive_agents(kLivelinessGrace)) {
+          const std::size_t i = sim.world().index_of(id);
+          if (i == sim.world().size() || !sim.world().bodies()[i].alive) continue;
+          log->warn("agent {}: liveliness lost at t = {:.1f} s", id, sim.t());
+          sim.fail_agent(id, "liveliness lost (process gone)");
+        }
+        sim.step_realtime();
+        ++ticks;
+        if (since(last_status) > 0.2) {
+          status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), since(t0));
+          last_status = Clock::now();
+        }
+      }
+      nlohmann::json per_agent = nlohmann::json::object();
+      std::uint64_t agents_missed = 0;
+      for (const auto& [id, count] : sim.agent_missed_periods()) {
+        per_agent[std::to_string(id)] = count;
+        agents_missed += count;
+      }
+      sim.note_summary("missed_periods", {{"sim", missed}, {"sim_ticks", ticks}, {"agents", agents_missed},
+                                          {"per_agent", per_agent}, {"speed", speed}});
+      const double wall = since(t0);
+      const auto summary = sim.finish(wall);
+      status.write("done", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), wall);
+      log->info("done at t = {:.1f} s after {:.2f} s wall ({} ticks, speed {}): success {}; missed periods: sim {}, "
+                "agents {}", sim.t(), wall, sim.tick(), speed, summary.value("success", false), missed, agents_missed);
+      return 0;
+    }
 
     const auto t0 = Clock::now();
     sim.start();

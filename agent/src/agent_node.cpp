@@ -60,4 +60,59 @@ int AgentNode::poll() {
   return stepped;
 }
 
+void AgentNode::take_realtime_inputs() {
+  ticks_buf_.clear();
+  states_buf_.clear();
+  entries_buf_.clear();
+  bus_.take_ticks(ticks_buf_);
+  bus_.take_states(states_buf_);
+  bus_.take_entries(entries_buf_);
+  if (!alive_) return;
+  for (const auto& e : entries_buf_) channel_.push(e);
+  for (const auto& s : states_buf_) {
+    if (s.id != id()) continue;
+    if (!have_own_ || s.tick >= own_newest_.tick) own_newest_ = s;  // zero-order hold on the newest
+    have_own_ = true;
+  }
+  // The newest tick's alive list decides: a tick without this agent means it was killed.
+  const transport::Tick* newest = nullptr;
+  for (const auto& tk : ticks_buf_)
+    if (!newest || tk.k > newest->k) newest = &tk;
+  if (newest && (!have_last_tick_ || newest->k > last_tick_)) {
+    have_last_tick_ = true;
+    last_tick_ = newest->k;
+    if (!std::binary_search(newest->alive.begin(), newest->alive.end(), id())) alive_ = false;
+  }
+}
+
+bool AgentNode::has_own_state() {
+  take_realtime_inputs();
+  return alive_ && have_own_;
+}
+
+bool AgentNode::step_realtime(std::uint64_t k) {
+  take_realtime_inputs();
+  if (!alive_ || !have_own_) return false;
+  // The own period counter is this agent's clock: own.tick is broadcast as entry.seq (send tick
+  // of the channel model), t = k Ts is the clock of the entries' stamps.
+  const double Ts = agent_.config().params.Ts;
+  transport::AgentState own = own_newest_;
+  own.tick = k;
+  own.t = static_cast<double>(k) * Ts;
+  channel_.set_own(k, own.r_o);
+  const std::vector<transport::SwarmEntry> delivered = channel_.deliver(k);
+  last_ = agent_.step(own, delivered, own.t);
+
+  bus_.publish_entry(last_.entry);
+  for (const auto& ev : last_.events) bus_.publish_event({own.t, id(), ev.kind, ev.detail});
+  transport::Command c;
+  c.id = id();
+  c.tick = k;
+  c.u_o = last_.u_o;
+  c.state = last_.state;
+  c.finished = last_.finished;
+  bus_.publish_command(c);
+  return true;
+}
+
 }  // namespace swarmnav::agent

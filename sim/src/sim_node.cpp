@@ -169,6 +169,29 @@ bool SimNode::poll() {
   return true;
 }
 
+void SimNode::step_realtime() {
+  if (!started_ || done_) return;
+  cmd_buf_.clear();
+  ev_buf_.clear();
+  bus_.take_commands(cmd_buf_);
+  bus_.take_events(ev_buf_);
+  for (auto& e : ev_buf_) {
+    if (e.kind == "missed_period") ++agent_missed_[e.id];
+    record_event(e);
+  }
+  for (const auto& c : cmd_buf_) {
+    auto it = latest_.find(c.id);
+    if (it == latest_.end() || c.tick >= it->second.tick) latest_[c.id] = c;
+  }
+  answers_.clear();
+  for (const auto& b : world_.bodies()) {
+    if (!b.alive) continue;
+    auto it = latest_.find(b.id);
+    if (it != latest_.end()) answers_[b.id] = it->second;  // zero-order hold
+  }
+  complete_tick();
+}
+
 void SimNode::complete_tick() {
   const std::size_t n = world_.size();
   std::vector<Vec3> u(n, Vec3::Zero());
@@ -242,6 +265,7 @@ nlohmann::json SimNode::finish(double wall_time) {
   s["alive_at_end"] = alive_count();
   s["wall_time"] = wall_time;
   s["real_time_factor"] = wall_time > 0.0 ? nlohmann::json(s["sim_time"].get<double>() / wall_time) : nlohmann::json(nullptr);
+  for (const auto& [key, value] : extra_summary_.items()) s[key] = value;
   if (writer_) {
     writer_->flush();
     writer_->write_json("summary.json", s);

@@ -12,6 +12,15 @@
 //   5. publish the entry (first), the events, then the command for tick k.
 // A tick whose alive list does not contain the agent means it was killed: it never answers again.
 // A tick is handled only once its own state has arrived (buses need not order topics).
+//
+// Real time (asynchronous sampling, thesis 2.3.6): the agent process calls step_realtime(k) from
+// its own timer, every Ts of wall time, k = its own period counter (0 at its first own state).
+// The node then uses the newest own state received (whatever sim tick it belongs to), the tick
+// counter k as the period counter broadcast as entry.seq and the time t = k Ts, and the channel
+// model with send tick = the sender's seq and delivery tick = k: every agent starts counting at
+// its first state of sim tick 0, so tick counts of different agents map to the same wall time to
+// within one period (each agent has its own phase). The newest Tick's alive list tells a kill.
+// poll() and step_realtime() are not meant to be mixed on one node.
 #include "swarmnav/agent/outdoor_agent.hpp"
 #include "swarmnav/transport/bus.hpp"
 #include "swarmnav/transport/channel.hpp"
@@ -38,6 +47,13 @@ class AgentNode {
   /// Handles everything received since the last call. Returns the number of ticks stepped.
   int poll();
 
+  /// Real time: one sampling period with own period counter k (increasing by 1 per call; see the
+  /// file comment). Returns false (nothing published) if no own state arrived yet or the agent
+  /// was killed.
+  bool step_realtime(std::uint64_t k);
+  /// Real time: an own state has arrived (takes what the bus has; the agent's timer starts then).
+  bool has_own_state();
+
   transport::AgentId id() const { return agent_.config().id; }
   bool alive() const { return alive_; }
   bool finished() const { return agent_.finished(); }
@@ -59,6 +75,9 @@ class AgentNode {
   std::vector<transport::AgentState> states_buf_;
   std::vector<transport::SwarmEntry> entries_buf_;
   AgentOutput last_;
+  bool have_own_ = false;                // real time: newest own state received
+  transport::AgentState own_newest_{};
+  void take_realtime_inputs();
 };
 
 }  // namespace swarmnav::agent

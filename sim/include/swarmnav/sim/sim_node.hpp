@@ -12,6 +12,14 @@
 // A fault "kill" removes the agent from the alive list from that tick on (its node stops answering;
 // the DDS launcher also kills its process); the world then lets it hover or land (on_failure).
 // fail_agent() does the same for an agent that stopped answering (DDS lockstep timeout).
+//
+// Real time (asynchronous sampling, thesis 2.3.6; only the swarmnav-sim process, the in-process
+// runner stays lockstep): the process calls step_realtime() every Ts of wall time instead of
+// poll(). It takes the commands and events received so far, keeps each agent's newest command
+// (greatest command tick = the agent's own period counter) and integrates tick k -> k+1 with it
+// (zero-order hold; an agent that has sent nothing yet gets u = 0, hover), writes the rows of tick
+// k exactly as complete_tick() does, then publishes the states and Tick of k+1. Agents report each
+// period they missed as an event "missed_period" (kept in events.csv); they are counted per agent.
 #include "swarmnav/agent/agent_node.hpp"
 #include "swarmnav/agent/params.hpp"
 #include "swarmnav/sim/outdoor_metrics.hpp"
@@ -65,6 +73,12 @@ class SimNode {
 
   void start();   ///< publishes tick 0 (call once)
   bool poll();    ///< true when a tick was completed by this call
+  /// Real time: completes the current tick with the newest command of every agent (see above).
+  void step_realtime();
+  /// Extra key written into summary.json by finish() (e.g. real-time missed periods).
+  /// Real time: "missed_period" events received, per agent id.
+  const std::map<AgentId, std::uint64_t>& agent_missed_periods() const { return agent_missed_; }
+  void note_summary(const std::string& key, nlohmann::json value) { extra_summary_[key] = std::move(value); }
   bool done() const { return done_; }
   /// Declares a live agent failed (stopped answering): removed from the alive list at once.
   void fail_agent(AgentId id, const std::string& reason);
@@ -103,6 +117,9 @@ class SimNode {
   std::vector<transport::RunEvent> pending_events_;   // of the current tick, written sorted
   std::vector<transport::Command> cmd_buf_;
   std::vector<transport::RunEvent> ev_buf_;
+  std::map<AgentId, std::uint64_t> agent_missed_;  // real time: "missed_period" events per agent
+  std::map<AgentId, transport::Command> latest_;      // real time: newest command per agent
+  nlohmann::json extra_summary_ = nlohmann::json::object();
 };
 
 }  // namespace swarmnav::sim
