@@ -10,28 +10,14 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include "../support/cli.hpp"
 
 namespace {
 
 const std::string kBinary = SWARMNAV_BIN_DIR "/swarmnav";
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result run(const std::string& args) {
-  Result result;
-  const std::string command = kBinary + " gains " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using Result = swarmnav::testing::CliResult;
+Result run(const std::string& args) { return swarmnav::testing::run_swarmnav("gains " + args); }
 
 nlohmann::json run_json(const std::string& args) {
   const Result r = run(args + " --json");

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 #include <sys/wait.h>
+#include "../support/cli.hpp"
 
 namespace {
 using namespace swarmnav;
@@ -87,29 +88,15 @@ TEST(DefaultMission, WritesTheRunFolder) {
   EXPECT_EQ(scenario::load_scenario_file(dir + "/scenario.yaml"), scenario::default_outdoor_scenario(8));
 }
 
-struct Cli {
-  int status = -1;
-  std::string out;
-};
-
-Cli run_cli(const std::string& args) {
-  Cli r;
-  const std::string cmd = std::string(SWARMNAV_BIN_DIR) + "/swarmnav " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.out.append(buf.data(), n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using Cli = swarmnav::testing::CliResult;
+Cli run_cli(const std::string& args) { return swarmnav::testing::run_swarmnav(args); }
 
 TEST(RunCommand, InprocJsonPrintsTheSummary) {
   const std::string dir = ::testing::TempDir() + "/swarmnav_run_cli";
   std::filesystem::remove_all(dir);
   const Cli r = run_cli("run --inproc --json --out " + dir);
-  ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
   EXPECT_TRUE(j["success"].get<bool>());
   EXPECT_TRUE(std::filesystem::exists(dir + "/ticks.csv"));
 }
@@ -118,9 +105,9 @@ TEST(RunCommand, PrintsTheTimeline) {
   const std::string dir = ::testing::TempDir() + "/swarmnav_run_cli_text";
   std::filesystem::remove_all(dir);
   const Cli r = run_cli("run --inproc --out " + dir);
-  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* line : {"formation reached", "waypoint 5", "all home", "success yes"})
-    EXPECT_NE(r.out.find(line), std::string::npos) << line;
+    EXPECT_NE(r.output.find(line), std::string::npos) << line;
 }
 
 TEST(RunCommand, IndoorScenarioRunsInProcessIntoARunFolder) {
@@ -135,17 +122,17 @@ TEST(RunCommand, IndoorScenarioRunsInProcessIntoARunFolder) {
                       << "map: {builtin: corridor_straight, width: 0.9, length: 10.0}\n"
                       << "random_init: {enabled: true, count: " << kAgents << ", seed: 3}\n";
   const Cli r = run_cli("run --inproc --json " + yaml + " --out " + dir + "/run");
-  ASSERT_TRUE(r.status == 0 || r.status == 2) << r.out;  // 2: ran, mission failed (reported, not an error)
-  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
-  EXPECT_EQ(j["mode"].get<std::string>(), "indoor") << r.out;
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 2) << r.output;  // 2: ran, mission failed (reported, not an error)
+  const auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  EXPECT_EQ(j["mode"].get<std::string>(), "indoor") << r.output;
   for (const char* f : {"ticks.csv", "edges.csv", "events.csv", "summary.json", "meta.json", "scenario.yaml"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + f)) << f;
 }
 
 TEST(RunCommand, BadScenarioFileNamesIt) {
   const Cli r = run_cli("run --inproc /nonexistent/swarmnav.yaml");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("/nonexistent/swarmnav.yaml"), std::string::npos) << r.out;
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/nonexistent/swarmnav.yaml"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "../support/cli.hpp"
 
 namespace fs = std::filesystem;
 using swarmnav::tools::SweepOptions;
@@ -31,7 +32,6 @@ constexpr double kLossSome = 0.2;
 constexpr double kLossPathological = 0.95;  // 19 of 20 messages lost
 constexpr int kOneRun = 1;
 
-const std::string kBinary = SWARMNAV_BIN_DIR "/swarmnav";
 
 fs::path temp_dir(const std::string& name) {
   fs::path p = fs::temp_directory_path() / ("swarmnav_sweep_test_" + name);
@@ -55,20 +55,8 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-struct Shell {
-  int exit_code = -1;
-  std::string output;
-};
-Shell sh(const std::string& args) {
-  Shell r;
-  FILE* p = ::popen((kBinary + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> b{};
-  for (std::size_t n; (n = std::fread(b.data(), 1, b.size(), p)) > 0;) r.output.append(b.data(), n);
-  const int st = ::pclose(p);
-  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using Shell = swarmnav::testing::CliResult;
+Shell sh(const std::string& args) { return swarmnav::testing::run_swarmnav(args); }
 
 SweepOptions small_grid(int threads) {
   SweepOptions o;
