@@ -3,6 +3,7 @@
 
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
+#include "idl_convert.hpp"
 
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -31,140 +32,11 @@ namespace swarmnav::transport {
 
 namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
+using namespace dds_detail;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// ---- conversions (messages.hpp <-> idl), field for field ----
-std::array<double, 3> arr(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-std::array<double, 2> arr(const Vec2& v) { return {v.x(), v.y()}; }
-Vec3 vec(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
-Vec2 vec(const std::array<double, 2>& a) { return Vec2(a[0], a[1]); }
-TaskState task(std::uint8_t s) { return s <= 4 ? static_cast<TaskState>(s) : TaskState::Init; }
-
-idl::SwarmEntry to_idl(const SwarmEntry& e) {
-  idl::SwarmEntry d;
-  d.agent_id(e.agent_id);
-  d.swarm_id(e.swarm_id);
-  d.stamp(e.stamp);
-  d.seq(e.seq);
-  d.state(static_cast<std::uint8_t>(e.state));
-  d.r_o(arr(e.r_o));
-  d.v_o(arr(e.v_o));
-  d.u_o(arr(e.u_o));
-  d.rank(e.rank);
-  return d;
-}
-SwarmEntry from_idl(const idl::SwarmEntry& d) {
-  SwarmEntry e;
-  e.agent_id = d.agent_id();
-  e.swarm_id = d.swarm_id();
-  e.stamp = d.stamp();
-  e.seq = d.seq();
-  e.state = task(d.state());
-  e.r_o = vec(d.r_o());
-  e.v_o = vec(d.v_o());
-  e.u_o = vec(d.u_o());
-  e.rank = d.rank();
-  return e;
-}
-idl::AgentState to_idl(const AgentState& s) {
-  idl::AgentState d;
-  d.id(s.id);
-  d.tick(s.tick);
-  d.t(s.t);
-  d.r_o(arr(s.r_o));
-  d.v_o(arr(s.v_o));
-  return d;
-}
-AgentState from_idl(const idl::AgentState& d) {
-  AgentState s;
-  s.id = d.id();
-  s.tick = d.tick();
-  s.t = d.t();
-  s.r_o = vec(d.r_o());
-  s.v_o = vec(d.v_o());
-  return s;
-}
-idl::Perception to_idl(const Perception& p) {
-  idl::Perception d;
-  d.id(p.id);
-  d.tick(p.tick);
-  for (const auto& a : p.agents) {
-    idl::SensedAgent s;
-    s.id(a.id);
-    s.r_rel(arr(a.r_rel));
-    d.agents().push_back(s);
-  }
-  d.has_obstacle(p.has_obstacle);
-  d.obstacle_rel(arr(p.obstacle_rel));
-  return d;
-}
-Perception from_idl(const idl::Perception& d) {
-  Perception p;
-  p.id = d.id();
-  p.tick = d.tick();
-  for (const auto& s : d.agents()) p.agents.push_back({s.id(), vec(s.r_rel())});
-  p.has_obstacle = d.has_obstacle();
-  p.obstacle_rel = vec(d.obstacle_rel());
-  return p;
-}
-idl::Command to_idl(const Command& c) {
-  idl::Command d;
-  d.id(c.id);
-  d.tick(c.tick);
-  d.u_o(arr(c.u_o));
-  d.state(static_cast<std::uint8_t>(c.state));
-  d.finished(c.finished);
-  return d;
-}
-Command from_idl(const idl::Command& d) {
-  Command c;
-  c.id = d.id();
-  c.tick = d.tick();
-  c.u_o = vec(d.u_o());
-  c.state = task(d.state());
-  c.finished = d.finished();
-  return c;
-}
-idl::Tick to_idl(const Tick& t) {
-  idl::Tick d;
-  d.k(t.k);
-  d.t(t.t);
-  d.alive(std::vector<std::uint32_t>(t.alive.begin(), t.alive.end()));
-  return d;
-}
-Tick from_idl(const idl::Tick& d) {
-  Tick t;
-  t.k = d.k();
-  t.t = d.t();
-  t.alive.assign(d.alive().begin(), d.alive().end());
-  return t;
-}
-idl::RunEvent to_idl(const RunEvent& e) {
-  idl::RunEvent d;
-  d.t(e.t);
-  d.id(e.id);
-  d.kind(e.kind);
-  d.detail(e.detail);
-  return d;
-}
-RunEvent from_idl(const idl::RunEvent& d) { return {d.t(), d.id(), d.kind(), d.detail()}; }
-
-void parse_locator(const std::string& s, std::string& ip, std::uint16_t& port) {
-  const auto colon = s.rfind(':');
-  if (colon == std::string::npos || colon == 0)
-    throw std::invalid_argument("IndoorDdsConfig.dds.discovery_server = \"" + s + "\": expected ipv4:port");
-  ip = s.substr(0, colon);
-  const long p = std::strtol(s.c_str() + colon + 1, nullptr, 10);
-  if (p <= 0 || p > 65535) throw std::invalid_argument("IndoorDdsConfig.dds.discovery_server = \"" + s + "\": bad port");
-  port = static_cast<std::uint16_t>(p);
-}
-
-std::string env_or(const char* name, const std::string& fallback) {
-  const char* v = std::getenv(name);
-  return (v && *v) ? std::string(v) : fallback;
-}
 
 constexpr int kEntryReplayDepth = 4;
 // Liveliness lease of the agents' writers: longer than the profile's 0.5 s, because 31 processes
@@ -412,7 +284,7 @@ IndoorDdsBus::IndoorDdsBus(BusRole role, IndoorDdsConfig cfg) : impl_(std::make_
   if (!d.discovery_server.empty()) {
     std::string ip;
     std::uint16_t port = 0;
-    parse_locator(d.discovery_server, ip, port);
+    parse_locator(d.discovery_server, ip, port, "IndoorDdsConfig.dds.discovery_server");
     auto& servers = pqos.wire_protocol().builtin.discovery_config.m_DiscoveryServers;
     servers.clear();
     eprosima::fastdds::rtps::RemoteServerAttributes server;
