@@ -36,6 +36,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <memory>
 #include <set>
 #include <thread>
@@ -47,6 +48,7 @@ void on_signal(int) { g_stop = 1; }
 
 using Clock = std::chrono::steady_clock;
 constexpr double kLivelinessGrace = 0.5;  // s an agent's liveliness must stay lost before it is declared failed
+constexpr double kRealtimeSilence = 1.0;  // s of wall time without a new command (real time) before liveliness counts
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::shared_ptr<spdlog::logger> make_logger(const std::string& file, const std::string& level) {
@@ -159,6 +161,7 @@ int main(int argc, char** argv) {
       const auto t0 = Clock::now();
       sim.start();
       std::uint64_t ticks = 0, missed = 0;
+      std::map<swarmnav::transport::AgentId, std::pair<std::uint64_t, Clock::time_point>> last_cmd;  // tick, arrival
       auto last_status = Clock::now() - std::chrono::seconds(1);
       while (!sim.done()) {
         const auto due = t0 + Tw * static_cast<long>(ticks + 1);
@@ -171,15 +174,25 @@ int main(int argc, char** argv) {
           return 1;
         }
         if (Clock::now() - due > Tw / 2) ++missed;
-        // No waiting in real time, so only liveliness tells a dead agent (kill -9: ~1 s).
+        sim.step_realtime();  // drains the commands first: the silence check below sees the newest
+        ++ticks;
+        // No waiting in real time: an agent is dead when its liveliness is lost AND no new command
+        // of it arrived for kRealtimeSilence of wall time (kill -9: ~1.5 s). Liveliness alone is
+        // not enough: a CPU stall of the machine expires the leases of live agents too.
+        const auto now = Clock::now();
+        for (const auto& [id, c] : sim.latest_commands()) {
+          auto it = last_cmd.find(id);
+          if (it == last_cmd.end() || it->second.first != c.tick) last_cmd[id] = {c.tick, now};
+        }
         for (auto id : bus.not_alive_agents(kLivelinessGrace)) {
           const std::size_t i = sim.world().index_of(id);
           if (i == sim.world().size() || !sim.world().bodies()[i].alive) continue;
+          auto it = last_cmd.find(id);
+          if (it != last_cmd.end() && std::chrono::duration<double>(now - it->second.second).count() < kRealtimeSilence)
+            continue;
           log->warn("agent {}: liveliness lost at t = {:.1f} s", id, sim.t());
           sim.fail_agent(id, "liveliness lost (process gone)");
         }
-        sim.step_realtime();
-        ++ticks;
         if (since(last_status) > 0.2) {
           status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), since(t0));
           last_status = Clock::now();
@@ -206,7 +219,6 @@ int main(int argc, char** argv) {
     std::uint64_t tick = sim.tick();
     auto tick_since = Clock::now();
     auto last_status = Clock::now() - std::chrono::seconds(1);
-    const double Ts = mission.outdoor.Ts;
     while (!sim.done()) {
       if (g_stop) {
         log->warn("signal at t = {:.1f} s: stopping", sim.t());
@@ -223,8 +235,7 @@ int main(int argc, char** argv) {
         log->warn("agent {}: liveliness lost at t = {:.1f} s", id, sim.t());
         sim.fail_agent(id, "liveliness lost (process gone)");
       }
-      const bool paced_out = realtime && since(t0) < static_cast<double>(sim.tick() + 1) * Ts;
-      if (!paced_out) sim.poll();
+      sim.poll();  // lockstep: the realtime clock returned above
       if (sim.tick() != tick) {
         tick = sim.tick();
         tick_since = Clock::now();

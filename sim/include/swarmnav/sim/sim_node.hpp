@@ -76,6 +76,8 @@ class SimNode {
   /// Real time: completes the current tick with the newest command of every agent (see above).
   void step_realtime();
   /// Extra key written into summary.json by finish() (e.g. real-time missed periods).
+  /// Real time: the newest command received from each agent (the one held).
+  const std::map<AgentId, transport::Command>& latest_commands() const { return latest_; }
   /// Real time: "missed_period" events received, per agent id.
   const std::map<AgentId, std::uint64_t>& agent_missed_periods() const { return agent_missed_; }
   void note_summary(const std::string& key, nlohmann::json value) { extra_summary_[key] = std::move(value); }
