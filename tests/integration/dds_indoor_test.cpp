@@ -115,11 +115,12 @@ class DdsIndoorCorridor : public ::testing::Test {
       delete dds_;
     }
   }
-  // The lockstep DDS run with the neighbourhood fan-out (run on first use).
+  // The lockstep DDS run with the default (all-to-all) fan-out (run on first use). The cell fan-out
+  // is opt-in: it once lost a sensed neighbour's entries under load (docs/TRANSPORT.md).
   static const fs::path& dds_run() {
     if (!dds_) {
       dds_ = new fs::path(temp_dir("dds"));
-      ::setenv("SWARMNAV_INDOOR_FANOUT", "cell", 1);
+      ::setenv("SWARMNAV_INDOOR_FANOUT", "all", 1);
       dds_code_ = swarmnav::tools::run_dds(corridor(), dds_->string(), true, launch_options());
     }
     return *dds_;
@@ -141,8 +142,8 @@ TEST_F(DdsIndoorCorridor, NodesOverMemoryBusEqualIndoorRunner) {
 
 // One test for the three facts of one DDS run (ctest runs every test in its own process, and a
 // 31-process corridor run costs 1.5-2.5 min here): the run folder equals IndoorRunner's bit for bit,
-// the run completes with success, and no agent released a tick by the hold timeout (the only way the
-// neighbourhood fan-out could lose an entry the SensedChannel would deliver).
+// the run completes with success, and no agent released a tick by the hold timeout (an entry the
+// SensedChannel would deliver did not arrive).
 TEST_F(DdsIndoorCorridor, LockstepDdsRunEqualsInprocessBitForBitAndCompletes) {
   const fs::path& dir = dds_run();
   // (1) bit for bit
@@ -232,7 +233,7 @@ TEST(DdsIndoorMany, FortyAgentProcessesEachHearAllPeers) {
   const fs::path dir = temp_dir("many");
   ::setenv("SWARMNAV_INDOOR_FANOUT", "all", 1);
   const int code = swarmnav::tools::run_dds(s, dir.string(), true, launch_options());
-  ::setenv("SWARMNAV_INDOOR_FANOUT", "cell", 1);
+  ::unsetenv("SWARMNAV_INDOOR_FANOUT");
   EXPECT_EQ(code, 2);  // the time limit ends it: not a success, but a complete run
   const std::regex ready("entry writers matched (\\d+)/(\\d+)");
   const std::regex stats("indoor stats: ticks=(\\d+) .* senders_seen=(\\d+) peers=(\\d+)");

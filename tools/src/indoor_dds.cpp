@@ -156,8 +156,8 @@ sim::IndoorSimResult run_indoor_nodes_inproc(const scenario::Scenario& s, const 
 IndoorFanout indoor_fanout_from_env() {
   const char* v = std::getenv("SWARMNAV_INDOOR_FANOUT");
   const std::string s = v ? v : "";
-  if (s.empty() || s == "cell") return IndoorFanout::Cell;
-  if (s == "all") return IndoorFanout::All;
+  if (s.empty() || s == "all") return IndoorFanout::All;
+  if (s == "cell") return IndoorFanout::Cell;
   throw std::invalid_argument("SWARMNAV_INDOOR_FANOUT = \"" + s + "\": expected \"cell\" or \"all\"");
 }
 

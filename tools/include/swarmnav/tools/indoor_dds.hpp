@@ -4,10 +4,13 @@
 // swarmnav-agent / swarmnav-sim processes for indoor scenarios (agent_main.cpp and sim_main.cpp
 // dispatch here on scenario.mode == Indoor), and an in-process run of the same nodes over MemoryBus.
 //
-// Fan-out (docs/TRANSPORT.md "Indoor fan-out"): $SWARMNAV_INDOOR_FANOUT = "cell" (default) uses
+// Fan-out (docs/TRANSPORT.md "Indoor fan-out"): $SWARMNAV_INDOOR_FANOUT = "all" (default) uses
+// transport::DdsBus (every entry to every agent); "cell" (experimental, opt-in) uses
 // transport::IndoorDdsBus with spatial-cell partitions on the entry topic (each agent hears only
-// the agents around it); "all" uses transport::DdsBus (every entry to every agent). Results are
-// the same (the SensedChannel decides delivery); traffic differs.
+// the agents around it). Results are the same when every needed entry arrives (the SensedChannel
+// decides delivery); traffic differs. The cell mode once left one agent without a sensed
+// neighbour's entries for the last ~50 ticks of a 30-agent corridor run under load (ticks released
+// by the hold timeout), so it is not the default until that is understood.
 #include "swarmnav/agent/indoor_node.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/indoor_sim_node.hpp"
@@ -37,7 +40,7 @@ sim::IndoorSimResult run_indoor_nodes_inproc(const scenario::Scenario& s, const 
 
 /// How the entry topic is fanned out over DDS.
 enum class IndoorFanout { All, Cell };
-/// From $SWARMNAV_INDOOR_FANOUT ("all" | "cell"; unset or empty: Cell). Throws on other values.
+/// From $SWARMNAV_INDOOR_FANOUT ("all" | "cell"; unset or empty: All). Throws on other values.
 IndoorFanout indoor_fanout_from_env();
 
 struct IndoorProcessOptions {
