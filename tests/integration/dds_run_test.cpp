@@ -211,8 +211,8 @@ TEST_F(DdsRun, NoChildProcessLeftAfterRuns) {
   EXPECT_TRUE(no_children_left());
 }
 
-// clock: realtime paces the lockstep exchange on the wall clock: tick k is not published before
-// k Ts of wall time after tick 0, so the sim loop lasts at least the simulated time.
+// clock: realtime runs the sim and every agent on their own wall-clock timers at Ts (speed 1 by
+// default, docs/TRANSPORT.md "Clock modes"), so the run lasts at least the simulated time.
 TEST(DdsRunRealtime, WallClockPacesTheTicks) {
   constexpr double kDuration = 3.0;  // s of sim time: 30 ticks
   scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
