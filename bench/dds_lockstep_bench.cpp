@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -41,7 +42,13 @@ void BM_DdsLockstep(benchmark::State& state) {
   double ticks = 0.0, wall = 0.0, ready = 0.0;
   for (auto _ : state) {
     fs::remove_all(out);
-    swarmnav::tools::run_dds(s, out.string(), false, o);
+    try {
+      swarmnav::tools::run_dds(s, out.string(), false, o);
+    } catch (const std::exception& e) {  // e.g. discovery incomplete at N = 100 (docs/PERFORMANCE.md)
+      state.SkipWithError(e.what());
+      fs::remove_all(out);
+      return;
+    }
     std::ifstream in(out / "summary.json");
     const auto summary = nlohmann::json::parse(in);
     wall = summary["wall_time"].get<double>();
@@ -57,5 +64,5 @@ void BM_DdsLockstep(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_DdsLockstep)->Arg(8)->Arg(20)->Arg(50)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DdsLockstep)->Arg(8)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
