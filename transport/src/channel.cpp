@@ -182,6 +182,15 @@ void validate(const ChannelParams& p, double Ts) {
   }
 }
 
+// The loss chain of the link sender -> self, created on first use (seeded by the link, so that it
+// does not depend on when the first message arrived). Shared by both channels.
+static LinkLoss& link_state(std::map<AgentId, LinkLoss>& links, const ChannelParams& p, std::uint64_t seed, AgentId self,
+                     AgentId sender) {
+  auto it = links.find(sender);
+  if (it == links.end()) it = links.emplace(sender, LinkLoss(p.loss, p.burst_length, seed, self, sender)).first;
+  return it->second;
+}
+
 // ---------------------------------------------------------------------------------------------
 ReceiverChannel::ReceiverChannel(AgentId self, const ChannelParams& p, double Ts, std::uint64_t seed)
     : self_(self), p_(p), Ts_(Ts), seed_(seed) {
@@ -189,11 +198,7 @@ ReceiverChannel::ReceiverChannel(AgentId self, const ChannelParams& p, double Ts
 }
 
 LinkLoss& ReceiverChannel::link(AgentId sender) {
-  auto it = links_.find(sender);
-  if (it == links_.end()) {
-    it = links_.emplace(sender, LinkLoss(p_.loss, p_.burst_length, seed_, self_, sender)).first;
-  }
-  return it->second;
+  return link_state(links_, p_, seed_, self_, sender);
 }
 
 void ReceiverChannel::push(const SwarmEntry& raw) {
@@ -304,11 +309,7 @@ SensedChannel::SensedChannel(AgentId self, const ChannelParams& p, double Ts, st
 }
 
 LinkLoss& SensedChannel::link(AgentId sender) {
-  auto it = links_.find(sender);
-  if (it == links_.end()) {
-    it = links_.emplace(sender, LinkLoss(p_.loss, p_.burst_length, seed_, self_, sender)).first;
-  }
-  return it->second;
+  return link_state(links_, p_, seed_, self_, sender);
 }
 
 void SensedChannel::push(const SwarmEntry& raw) {
