@@ -3,9 +3,10 @@
 // uses; this file only adds the process around it: options, logs, the discovery handshake, the
 // liveliness keep-alive while idle, and a clean end on SIGTERM/SIGINT.
 //
-// Handshake: once the participant matched every agent's entry writer and reader (N, its own
-// included) and the sim's tick/state writers and command/event readers, the agent publishes the
-// event "ready"; the sim starts tick 0 when every agent is ready.
+// Handshake: once the participant matched the sim's endpoints (the sim relays the swarm map, so an
+// agent talks to nobody else: the sim's entry reader and relay writer, its tick/state writers and
+// its command/event readers), the agent publishes the event "ready"; the sim starts tick 0 when
+// every agent is ready and it matched every agent from its side too.
 //
 // Clock realtime (asynchronous sampling, thesis 2.3.6; *_rt QoS): the agent's timer starts when its
 // first own state (sim tick 0) arrives, at T0; period k is due at T0 + k Ts_wall (Ts_wall = Ts /
@@ -61,6 +62,7 @@ int main(int argc, char** argv) {
   std::string scenario_file, discovery, profiles, log_dir, level = "info";
   double ready_timeout = 60.0;
   double speed = 1.0;
+  int participant_id = -1;
   if (const char* env = std::getenv("SWARMNAV_REALTIME_SPEED")) speed = std::atof(env);
   app.add_option("--id", id, "Agent id (one of the scenario's agents)")->required();
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
@@ -70,6 +72,9 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_option("--ready-timeout", ready_timeout, "s to wait for every peer to be discovered")->check(CLI::PositiveNumber);
+  app.add_option("--participant-id", participant_id,
+                 "RTPS participant id (fixes the ports; the launcher gives each process its own); -1: Fast DDS picks")
+      ->check(CLI::Range(-1, swarmnav::transport::max_participant_id(0)));
   app.add_option("--speed", speed, "clock realtime: wall-clock period Ts/speed (default $SWARMNAV_REALTIME_SPEED or 1)")
       ->check(CLI::Range(0.01, 100.0));
   CLI11_PARSE(app, argc, argv);
@@ -90,6 +95,7 @@ int main(int argc, char** argv) {
     const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;
     cfg.lockstep = !realtime;  // real time: the *_rt profiles, asynchronous timers
     cfg.name = "swarmnav-" + name;
+    cfg.participant_id = participant_id;
     swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::agent(id), cfg);
     swarmnav::agent::AgentNode node(swarmnav::sim::agent_node_config(mission, id), bus);
     log->info("participant up (scenario {}, {} agents, discovery {})", s.name, n, discovery.empty() ? "<profile>" : discovery);
@@ -101,20 +107,20 @@ int main(int argc, char** argv) {
         return 0;
       }
       const auto m = bus.matched();
-      if (m.entry_writers >= n && m.entry_readers >= n && m.tick_writers >= 1 && m.state_writers >= 1 &&
+      if (m.entry_readers >= 1 && m.relay_writers >= 1 && m.tick_writers >= 1 && m.state_writers >= 1 &&
           m.command_readers >= 1 && m.event_readers >= 1)
         break;
       if (since(t0) > ready_timeout) {
-        log->error("discovery incomplete after {} s: entry writers {}/{}, entry readers {}/{}, sim tick {} state {} "
-                   "command {} event {}", ready_timeout, m.entry_writers, n, m.entry_readers, n, m.tick_writers,
-                   m.state_writers, m.command_readers, m.event_readers);
+        log->error("discovery of the sim incomplete after {} s: sim's entry reader {}, relay writer {}, tick writer {}, "
+                   "state writer {}, command reader {}, event reader {} (each must be 1)", ready_timeout,
+                   m.entry_readers, m.relay_writers, m.tick_writers, m.state_writers, m.command_readers, m.event_readers);
         return 3;
       }
       bus.assert_liveliness();
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    bus.publish_event({0.0, id, "ready", "discovered " + std::to_string(n) + " agents in " + std::to_string(since(t0)) + " s"});
-    log->info("every peer discovered in {:.2f} s: ready", since(t0));
+    bus.publish_event({0.0, id, "ready", "matched the sim in " + std::to_string(since(t0)) + " s"});
+    log->info("sim matched in {:.2f} s ({} participants discovered): ready", since(t0), bus.discovered_participants());
 
     if (realtime) {
       if (!(speed >= 0.01 && speed <= 100.0)) throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");
@@ -194,7 +200,8 @@ int main(int argc, char** argv) {
     }
     const auto& cs = node.channel_stats();
     log->info("stopping after {} ticks; channel: pushed {} delivered {} lost {} unreachable {} late {}; tick holds "
-              "timed out {}", ticks, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, bus.hold_timeouts());
+              "timed out {}; participants discovered {}", ticks, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late,
+              bus.hold_timeouts(), bus.discovered_participants());
     return 0;
   } catch (const std::exception& e) {
     log->error("{}", e.what());

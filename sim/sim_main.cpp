@@ -17,8 +17,14 @@
 // been without liveliness for 0.5 s (kill -9: ~1 s in all), or that has not answered within
 // lockstep_timeout, is declared failed (SimNode::fail_agent).
 //
+// Readiness (lockstep and real time): every agent sent its "ready" (it matched the sim's endpoints)
+// and the sim matched, from its side, every agent's entry writer, relay (batch) reader, command
+// writer and state and tick readers. The sim's DdsBus relays the swarm map (dds_bus.hpp).
+//
 // Status file (--status): one line "state=<waiting|running|done|failed> k=.. t=.. alive=..
-// agents=.. ready=.. phase=.. wall=..", rewritten atomically about 5 times a second.
+// agents=.. ready=.. phase=.. wall=..", while waiting also "not_ready=<ids,...>" (agents without
+// "ready", at most 20 listed) and "matched=<entry writers>/<relay readers>/<command writers>/<state
+// readers>/<tick readers>", rewritten atomically about 5 times a second.
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sim_node.hpp"
 #include "swarmnav/tools/run_options.hpp"
@@ -67,13 +73,14 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& file, const std::
 struct Status {
   std::string path;
   void write(const std::string& state, std::uint64_t k, double t, std::size_t alive, std::size_t agents,
-             std::size_t ready, const char* phase, double wall) const {
+             std::size_t ready, const char* phase, double wall, const std::string& extra = "") const {
     if (path.empty()) return;
     const std::string tmp = path + ".tmp";
     std::FILE* f = std::fopen(tmp.c_str(), "w");
     if (!f) return;
-    std::fprintf(f, "state=%s k=%llu t=%.3f alive=%zu agents=%zu ready=%zu phase=%s wall=%.3f\n", state.c_str(),
-                 static_cast<unsigned long long>(k), t, alive, agents, ready, phase, wall);
+    std::fprintf(f, "state=%s k=%llu t=%.3f alive=%zu agents=%zu ready=%zu phase=%s wall=%.3f%s%s\n", state.c_str(),
+                 static_cast<unsigned long long>(k), t, alive, agents, ready, phase, wall, extra.empty() ? "" : " ",
+                 extra.c_str());
     std::fclose(f);
     std::rename(tmp.c_str(), path.c_str());
   }
@@ -86,6 +93,7 @@ int main(int argc, char** argv) {
   std::string scenario_file, out_dir, discovery, profiles, log_dir, status_file, level = "info";
   double ready_timeout = 60.0;
   double speed = 1.0;
+  int participant_id = -1;
   if (const char* env = std::getenv("SWARMNAV_REALTIME_SPEED")) speed = std::atof(env);
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "Run folder (docs/RUN-FOLDER.md); empty: none");
@@ -96,6 +104,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_option("--status", status_file, "Status file for the launcher");
   app.add_option("--ready-timeout", ready_timeout, "s to wait for every agent's ready")->check(CLI::PositiveNumber);
+  app.add_option("--participant-id", participant_id,
+                 "RTPS participant id (fixes the ports; the launcher gives each process its own); -1: Fast DDS picks")
+      ->check(CLI::Range(-1, swarmnav::transport::max_participant_id(0)));
   app.add_option("--speed", speed, "clock realtime: wall-clock period Ts/speed (default $SWARMNAV_REALTIME_SPEED or 1)")
       ->check(CLI::Range(0.01, 100.0));
   CLI11_PARSE(app, argc, argv);
@@ -117,6 +128,7 @@ int main(int argc, char** argv) {
     cfg.profiles_file = profiles;
     cfg.lockstep = !realtime;  // real time: the *_rt profiles
     cfg.name = "swarmnav-sim";
+    cfg.participant_id = participant_id;
     cfg.agents = mission.ids;
     swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::sim(), cfg);
     swarmnav::sim::SimNode sim(mission, bus, out_dir);
@@ -141,19 +153,36 @@ int main(int argc, char** argv) {
           log->debug("agent {} ready: {}", e.id, e.detail);
         }
       const auto m = bus.matched();
-      if (ready.size() == n && m.command_writers >= static_cast<int>(n) && m.state_readers >= static_cast<int>(n) &&
-          m.tick_readers >= static_cast<int>(n))
+      const int ni = static_cast<int>(n);
+      if (ready.size() == n && m.entry_writers >= ni && m.relay_readers >= ni && m.command_writers >= ni &&
+          m.state_readers >= ni && m.tick_readers >= ni)
         break;
+      std::string not_ready;  // ids without "ready", the first 20
+      int listed = 0;
+      for (auto id : mission.ids)
+        if (!ready.count(id) && listed++ < 20) not_ready += (not_ready.empty() ? "" : ",") + std::to_string(id);
+      const std::string matched = std::to_string(m.entry_writers) + "/" + std::to_string(m.relay_readers) + "/" +
+                                  std::to_string(m.command_writers) + "/" + std::to_string(m.state_readers) + "/" +
+                                  std::to_string(m.tick_readers);
+      const std::string extra = (not_ready.empty() ? "" : "not_ready=" + not_ready + " ") + "matched=" + matched;
       if (since(t_ready) > ready_timeout) {
-        status.write("failed", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready));
-        log->error("only {}/{} agents ready after {} s (commands matched {}, states {}, ticks {})", ready.size(), n,
-                   ready_timeout, m.command_writers, m.state_readers, m.tick_readers);
+        status.write("failed", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready), extra);
+        log->error("only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {}, "
+                   "command writers {}, state readers {}, tick readers {})", ready.size(), n, ready_timeout,
+                   not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers, m.command_writers,
+                   m.state_readers, m.tick_readers);
         return 3;
       }
-      status.write("waiting", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready));
+      status.write("waiting", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready), extra);
       bus.wait(0.02);
     }
-    log->info("all {} agents ready in {:.2f} s: starting", n, since(t_ready));
+    log->info("all {} agents ready in {:.2f} s: starting ({} participants discovered)", n, since(t_ready),
+              bus.discovered_participants());
+    auto log_relay = [&] {
+      const auto r = bus.relay_stats();
+      log->info("relay: {} entries in {} batches ({:.2f} per batch, largest {}), {} batches refused", r.entries, r.batches,
+                r.batches ? static_cast<double>(r.entries) / static_cast<double>(r.batches) : 0.0, r.max_batch, r.failed);
+    };
 
     if (realtime) {
       if (!(speed >= 0.01 && speed <= 100.0)) throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");
@@ -208,6 +237,7 @@ int main(int argc, char** argv) {
                                           {"per_agent", per_agent}, {"speed", speed}});
       const double wall = since(t0);
       const auto summary = sim.finish(wall);
+      log_relay();
       status.write("done", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), wall);
       log->info("done at t = {:.1f} s after {:.2f} s wall ({} ticks, speed {}): success {}; missed periods: sim {}, "
                 "agents {}", sim.t(), wall, sim.tick(), speed, summary.value("success", false), missed, agents_missed);
@@ -253,6 +283,7 @@ int main(int argc, char** argv) {
     }
     const double wall = since(t0);
     const auto summary = sim.finish(wall);
+    log_relay();
     status.write("done", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), wall);
     log->info("done at t = {:.1f} s after {:.2f} s wall ({} ticks): success {}", sim.t(), wall, sim.tick(),
               summary.value("success", false));

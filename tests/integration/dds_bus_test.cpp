@@ -4,7 +4,14 @@
 #include "swarmnav/transport/discovery_server.hpp"
 #include "swarmnav/transport/process.hpp"
 
+#include "swarmnav/idl/swarmnav.h"
+#include "swarmnav/idl/swarmnavPubSubTypes.h"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <gtest/gtest.h>
 
@@ -14,6 +21,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <thread>
@@ -69,18 +78,19 @@ class DdsBusTest : public ::testing::Test {
     sim_ = std::make_unique<DdsBus>(BusRole::sim(), c);
     return *sim_;
   }
-  // Every agent matched every agent's entry writer/reader (own included) and the sim.
+  // The readiness of swarmnav-agent/-sim: every agent matched the sim's endpoints, the sim matched
+  // all n agents' (the sim relays the entries, so there is always one).
   bool all_matched(int n) const {
+    if (!sim_) return false;
     for (const auto& b : buses_) {
       auto m = b->matched();
-      if (m.entry_writers < n || m.entry_readers < n) return false;
-      if (sim_ && (m.tick_writers < 1 || m.state_writers < 1 || m.command_readers < 1)) return false;
+      if (m.entry_readers < 1 || m.relay_writers < 1 || m.tick_writers < 1 || m.state_writers < 1 ||
+          m.command_readers < 1 || m.event_readers < 1)
+        return false;
     }
-    if (sim_) {
-      auto m = sim_->matched();
-      if (m.command_writers < n || m.state_readers < n || m.tick_readers < n) return false;
-    }
-    return true;
+    auto m = sim_->matched();
+    return m.entry_writers >= n && m.relay_readers >= n && m.command_writers >= n && m.state_readers >= n &&
+           m.tick_readers >= n;
   }
 
   std::string dir_;
@@ -105,6 +115,7 @@ SwarmEntry entry(AgentId id, std::uint64_t seq) {
 TEST_F(DdsBusTest, EntryReachesOtherAgentFieldForField) {
   DdsBus& a = add_agent(1);
   DdsBus& b = add_agent(2);
+  add_sim();  // the relay
   ASSERT_TRUE(eventually([&] { return all_matched(2); }, kMatchTimeout));
   const SwarmEntry sent = entry(1, 5);
   a.publish_entry(sent);
@@ -198,6 +209,7 @@ TEST_F(DdsBusTest, CommandsAndEventsReachTheSim) {
 TEST_F(DdsBusTest, TwelveAgentsAllSeeEveryPeer) {
   constexpr int kAgents = 12;
   for (AgentId id = 1; id <= kAgents; ++id) add_agent(id);
+  add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(kAgents); }, kMatchTimeout));
   for (auto& b : buses_) b->publish_entry(entry(b->role().id, 0));
   for (auto& b : buses_) {
@@ -212,6 +224,112 @@ TEST_F(DdsBusTest, TwelveAgentsAllSeeEveryPeer) {
     EXPECT_EQ(static_cast<int>(seen.size()), kAgents - 1) << "agent " << b->role().id;
     EXPECT_EQ(seen.count(b->role().id), 0u);
   }
+}
+
+// Without the sim nothing relays: agents never hear each other directly (they match only the
+// sim's endpoints).
+TEST_F(DdsBusTest, NoEntryWithoutTheRelay) {
+  constexpr double kSettle = 1.0;  // s: long enough for two local participants to match
+  DdsBus& a = add_agent(1);
+  DdsBus& b = add_agent(2);
+  std::this_thread::sleep_for(std::chrono::duration<double>(kSettle));
+  EXPECT_EQ(a.matched().entry_readers, 0);
+  a.publish_entry(entry(1, 0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::vector<SwarmEntry> got;
+  b.take_entries(got);
+  EXPECT_TRUE(got.empty());
+}
+
+// A burst far bigger than one tick (every agent writes kBurst entries back to back): the relay
+// forwards every entry exactly once to every agent, whatever batches it formed (KEEP_ALL on the
+// relay: no batch replaced before it was read).
+TEST_F(DdsBusTest, RelayLosesNothingInABurst) {
+  constexpr int kAgents = 12;
+  constexpr int kBurst = 40;  // entries per agent: 480 in all, several hundred in flight at once
+  for (AgentId id = 1; id <= kAgents; ++id) add_agent(id);
+  DdsBus& sim = add_sim();
+  ASSERT_TRUE(eventually([&] { return all_matched(kAgents); }, kMatchTimeout));
+  for (int s = 0; s < kBurst; ++s)
+    for (auto& b : buses_) b->publish_entry(entry(b->role().id, static_cast<std::uint64_t>(s)));
+  for (auto& b : buses_) {
+    std::map<AgentId, std::set<std::uint64_t>> seqs;
+    std::size_t total = 0;
+    std::vector<SwarmEntry> got;
+    eventually([&] {
+      b->take_entries(got);
+      for (auto& e : got) seqs[e.agent_id].insert(e.seq);
+      total += got.size();
+      got.clear();
+      return total >= static_cast<std::size_t>((kAgents - 1) * kBurst);
+    }, kDataTimeout);
+    EXPECT_EQ(total, static_cast<std::size_t>((kAgents - 1) * kBurst)) << "agent " << b->role().id;  // no duplicate
+    EXPECT_EQ(seqs.size(), static_cast<std::size_t>(kAgents - 1)) << "agent " << b->role().id;
+    for (const auto& [id, got_seqs] : seqs) EXPECT_EQ(got_seqs.size(), static_cast<std::size_t>(kBurst)) << id;
+  }
+  const auto r = sim.relay_stats();
+  EXPECT_EQ(r.entries, static_cast<std::uint64_t>(kAgents * kBurst));
+  EXPECT_EQ(r.failed, 0u);
+  EXPECT_GE(r.max_batch, 1u);
+  std::cout << "[ measured ] relay: " << r.entries << " entries in " << r.batches << " batches, largest " << r.max_batch
+            << "\n";
+}
+
+// fastddsgen sizes an unbounded sequence for 100 elements (getMaxCdrSerializedSize); a batch of
+// 150 agents' entries must still go through (payloads sized per sample, PREALLOCATED_WITH_REALLOC).
+// Written here by a plain Fast DDS writer with the relay profile, as the sim's relay would.
+TEST_F(DdsBusTest, BatchOfMoreThanAHundredEntriesArrives) {
+  namespace dds = eprosima::fastdds::dds;
+  constexpr int kEntries = 300;  // > 100, the generated size bound
+  DdsBus& a = add_agent(1);
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  ASSERT_EQ(factory->load_XML_profiles_file(default_profiles_file()), ReturnCode_t::RETCODE_OK);
+  dds::DomainParticipantQos pqos;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("swarmnav_participant", pqos), ReturnCode_t::RETCODE_OK);
+  auto& server = pqos.wire_protocol().builtin.discovery_config.m_DiscoveryServers.front();
+  server.metatrafficUnicastLocatorList.begin()->port = server_->port();
+  dds::DomainParticipant* p = factory->create_participant(0, pqos);
+  ASSERT_NE(p, nullptr);
+  dds::TypeSupport type(new idl::EntryBatchPubSubType());
+  ASSERT_EQ(p->register_type(type), ReturnCode_t::RETCODE_OK);
+  dds::Topic* topic = p->create_topic("swarmnav/relay", type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  dds::Publisher* pub = p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  dds::DataWriter* w = pub->create_datawriter_with_profile(topic, "relay_writer");
+  ASSERT_NE(w, nullptr);
+  ASSERT_TRUE(eventually([&] { return a.matched().relay_writers >= 1; }, kMatchTimeout));
+  idl::EntryBatch batch;
+  for (int i = 0; i < kEntries; ++i) {
+    const SwarmEntry e = entry(static_cast<AgentId>(2 + i), 4);
+    idl::SwarmEntry d;
+    d.agent_id(e.agent_id);
+    d.seq(e.seq);
+    d.r_o({e.r_o.x(), e.r_o.y(), e.r_o.z()});
+    batch.entries().push_back(d);
+  }
+  EXPECT_TRUE(w->write(&batch));
+  std::vector<SwarmEntry> got;
+  eventually([&] { a.take_entries(got); return got.size() >= static_cast<std::size_t>(kEntries); }, kDataTimeout);
+  ASSERT_EQ(got.size(), static_cast<std::size_t>(kEntries));
+  EXPECT_EQ(got.back().agent_id, static_cast<AgentId>(1 + kEntries));
+  EXPECT_EQ(got.back().r_o, entry(static_cast<AgentId>(1 + kEntries), 4).r_o);
+  p->delete_contained_entities();
+  factory->delete_participant(p);
+}
+
+// Discovery is O(N): through the discovery server an agent learns only of the participants it has
+// matching endpoints with (the sim), not of its peers.
+TEST_F(DdsBusTest, AgentsDiscoverTheSimNotEachOther) {
+  constexpr int kAgents = 12;
+  constexpr double kSettle = 1.0;  // s after the full match for late discovery data to arrive
+  for (AgentId id = 1; id <= kAgents; ++id) add_agent(id);
+  DdsBus& sim = add_sim();
+  ASSERT_TRUE(eventually([&] { return all_matched(kAgents); }, kMatchTimeout));
+  std::this_thread::sleep_for(std::chrono::duration<double>(kSettle));
+  for (auto& b : buses_) {
+    // The sim and the server itself; the other agents would make it kAgents + 1.
+    EXPECT_LE(b->discovered_participants(), 2) << "agent " << b->role().id;
+  }
+  EXPECT_GE(sim.discovered_participants(), kAgents);
 }
 
 // Lockstep: tick k is held until the own state of k and the entries of k-1 are there.
@@ -313,6 +431,17 @@ TEST(DdsBusConfig, BadDiscoveryLocatorNamed) {
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("discovery_server"), std::string::npos);
+  }
+}
+
+TEST(DdsBusConfig, BadParticipantIdNamed) {
+  DdsConfig c;
+  c.participant_id = max_participant_id(c.domain_id) + 1;
+  try {
+    DdsBus bus(BusRole::agent(1), c);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("participant_id"), std::string::npos);
   }
 }
 

@@ -60,6 +60,8 @@ struct SimStatus {
   double t = 0.0;
   std::size_t alive = 0, agents = 0, ready = 0;
   std::string phase;
+  std::string not_ready;  // ids without "ready" (while waiting)
+  std::string matched;    // sim side: entry writers/relay readers/command writers/state readers/tick readers
 };
 
 SimStatus read_status(const std::string& path) {
@@ -78,6 +80,8 @@ SimStatus read_status(const std::string& path) {
       else if (key == "agents") s.agents = std::stoul(v);
       else if (key == "ready") s.ready = std::stoul(v);
       else if (key == "phase") s.phase = v;
+      else if (key == "not_ready") s.not_ready = v;
+      else if (key == "matched") s.matched = v;
     } catch (const std::exception&) {
     }
   }
@@ -241,12 +245,26 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     llog.line("started " + name + " pid " + std::to_string(c.pid));
     return children.add(std::move(c));
   };
-  start("sim", {bin + "/swarmnav-sim", "--out", out.string(), "--status", status_file});
+  // RTPS participant ids (ports) chosen here: sim 0, the i-th agent 1 + i. Each process then binds
+  // its own ports at the first try instead of 150 processes probing from id 0 (a port taken by
+  // another run is still probed onwards, mutation_tries in the XML). docs/TRANSPORT.md "Relay".
+  // The indoor processes (tools/indoor_dds.hpp) accept the option and keep Fast DDS's own ids.
+  start("sim", {bin + "/swarmnav-sim", "--out", out.string(), "--status", status_file, "--participant-id", "0"});
   std::map<AgentId, std::size_t> agent_index;  // id -> index in children
   for (const auto& a : s.agents) {
     agent_index[a.id] = children.all().size();
-    start("agent-" + std::to_string(a.id), {bin + "/swarmnav-agent", "--id", std::to_string(a.id)});
+    start("agent-" + std::to_string(a.id), {bin + "/swarmnav-agent", "--id", std::to_string(a.id), "--participant-id",
+                                            std::to_string(agent_index.size())});
   }
+  // What the sim's status says about the handshake: who has not sent "ready", what the sim matched.
+  auto readiness = [&](const SimStatus& st) {
+    std::string why = std::to_string(st.ready) + "/" + std::to_string(n) + " agents ready";
+    if (!st.not_ready.empty()) why += "; not ready: agents " + st.not_ready + (n - st.ready > 20 ? ",..." : "");
+    if (!st.matched.empty())
+      why += "; the sim matched (of " + std::to_string(n) + ") entry writers/relay readers/command writers/state "
+             "readers/tick readers " + st.matched;
+    return why;
+  };
   auto fail = [&](const std::string& what, const Child* c) -> std::runtime_error {
     children.stop_all();
     llog.line("failure: " + what);
@@ -282,7 +300,8 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     const SimStatus st = read_status(status_file);
     if (!sim.running) {
       if (sim.status == 0 && st.state == "done") break;
-      throw fail("swarmnav-sim exited with status " + std::to_string(sim.status), &sim);
+      throw fail("swarmnav-sim exited with status " + std::to_string(sim.status) +
+                     (started ? std::string() : " before the run started (" + readiness(st) + ")"), &sim);
     }
     for (auto& c : children.all()) {
       if (c.running || c.killed_by_fault || &c == &sim || c.reported) continue;
@@ -296,8 +315,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
         started = true;
         last_k_change = Clock::now();
       } else if (since(t_launch) > ready_timeout + 10.0) {
-        throw fail("the swarm was not ready after " + std::to_string(ready_timeout) + " s (" +
-                   std::to_string(st.ready) + "/" + std::to_string(n) + " agents ready)", &sim);
+        throw fail("the swarm was not ready after " + std::to_string(ready_timeout) + " s (" + readiness(st) + ")", &sim);
       }
     } else {
       if (st.k != last_k) {

@@ -5,10 +5,12 @@
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
 #include "idl_convert.hpp"
 
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -20,6 +22,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -27,6 +30,7 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 namespace swarmnav::transport {
 
@@ -55,6 +59,80 @@ class LivelinessListener : public dds::DataReaderListener {
   std::mutex mu;
   std::map<dds::InstanceHandle_t, Clock::time_point> not_alive_since;
 };
+
+// Counts the other participants discovered (and not gone since). Installed with the status mask
+// none: a participant listener with data-available in its mask would steal the readers' samples.
+class ParticipantCounter : public dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    if (info.status == S::DISCOVERED_PARTICIPANT) {
+      ++count;
+    } else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
+      --count;
+    }
+  }
+  std::atomic<int> count{0};
+};
+
+// The sim's relay (docs/TRANSPORT.md "Relay"): one thread waits on the entry reader, takes every
+// entry available and writes them as one EntryBatch. While it writes, new entries queue in the
+// reader, so the next batch holds all of them: one entry per batch at low load, bigger batches
+// under load, no timer and no batch size to tune.
+class Relay {
+ public:
+  Relay(dds::DataReader* entries, dds::DataWriter* batches) : r_(entries), w_(batches) {
+    dds::StatusCondition& cond = r_->get_statuscondition();
+    cond.set_enabled_statuses(dds::StatusMask::data_available());
+    ws_.attach_condition(cond);
+    ws_.attach_condition(stop_);
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~Relay() {
+    stop_.set_trigger_value(true);
+    thread_.join();
+    ws_.detach_condition(r_->get_statuscondition());
+    ws_.detach_condition(stop_);
+  }
+  Relay(const Relay&) = delete;
+  Relay& operator=(const Relay&) = delete;
+
+  DdsBus::RelayStats stats() const {
+    return {entries_.load(), batches_.load(), max_batch_.load(), failed_.load()};
+  }
+
+ private:
+  void loop() {
+    idl::EntryBatch batch;
+    idl::SwarmEntry d;
+    dds::SampleInfo info;
+    dds::ConditionSeq active;
+    for (;;) {
+      ws_.wait(active, eprosima::fastrtps::c_TimeInfinite);
+      if (stop_.get_trigger_value()) return;
+      batch.entries().clear();
+      while (r_->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) batch.entries().push_back(d);
+      }
+      if (batch.entries().empty()) continue;
+      const auto size = static_cast<std::uint64_t>(batch.entries().size());
+      if (w_->write(&batch)) {
+        entries_ += size;
+        ++batches_;
+        if (size > max_batch_) max_batch_ = size;
+      } else {
+        ++failed_;
+      }
+    }
+  }
+
+  dds::DataReader* r_;
+  dds::DataWriter* w_;
+  dds::WaitSet ws_;
+  dds::GuardCondition stop_;
+  std::thread thread_;
+  std::atomic<std::uint64_t> entries_{0}, batches_{0}, max_batch_{0}, failed_{0};
+};
 }  // namespace
 
 struct DdsBus::Impl {
@@ -67,12 +145,14 @@ struct DdsBus::Impl {
   std::vector<dds::TypeSupport> types;
 
   dds::DataWriter* w_entry = nullptr;
+  dds::DataWriter* w_relay = nullptr;  // sim: the batches
   dds::DataWriter* w_command = nullptr;
   std::map<AgentId, dds::DataWriter*> w_states;       // sim: one per agent topic
   std::map<AgentId, dds::DataWriter*> w_perceptions;  // sim: one per agent topic
   dds::DataWriter* w_tick = nullptr;
   dds::DataWriter* w_event = nullptr;
-  dds::DataReader* r_entry = nullptr;
+  dds::DataReader* r_entry = nullptr;  // sim: the relay's input
+  dds::DataReader* r_relay = nullptr;  // agent: the batches
   dds::DataReader* r_command = nullptr;
   dds::DataReader* r_state = nullptr;
   dds::DataReader* r_perception = nullptr;
@@ -80,6 +160,8 @@ struct DdsBus::Impl {
   dds::DataReader* r_event = nullptr;
 
   LivelinessListener live_listener;
+  ParticipantCounter participant_counter;
+  std::unique_ptr<Relay> relay;  // sim role
   std::map<dds::InstanceHandle_t, AgentId> writer_ids;  // publication handle -> agent id
   // Wake-ups: `waitset` has every reader; `clock_waitset` every reader but the entries. An agent
   // between ticks waits on the clock set only (its entries pile up in the reader until the tick),
@@ -122,16 +204,20 @@ struct DdsBus::Impl {
     return w;
   }
 
+  // Wake-up sets a reader joins: Tick = `waitset` and `clock_waitset` (the clock topics), All =
+  // `waitset` only (the entry batches), None = neither (the relay's input: its thread waits on it).
+  enum class Wake { Tick, All, None };
   dds::DataReader* reader(const std::string& topic_name, dds::TypeSupport type, const std::string& profile,
-                          dds::DataReaderListener* listener = nullptr,
+                          Wake wake, dds::DataReaderListener* listener = nullptr,
                           dds::StatusMask mask = dds::StatusMask::none()) {
     dds::Topic* t = topic(topic_name, type);
     dds::DataReader* r = subscriber->create_datareader_with_profile(t, profile + suffix(), listener, mask);
     if (!r) fail("reader " + profile + suffix() + " on " + topic_name);
+    if (wake == Wake::None) return r;
     dds::StatusCondition& cond = r->get_statuscondition();
     cond.set_enabled_statuses(dds::StatusMask::data_available());
     waitset.attach_condition(cond);
-    if (topic_name != "swarmnav/entry") clock_waitset.attach_condition(cond);
+    if (wake == Wake::Tick) clock_waitset.attach_condition(cond);
     return r;
   }
 
@@ -152,13 +238,15 @@ struct DdsBus::Impl {
   }
 
   void pull_agent_inputs() {
-    drain<idl::SwarmEntry>(r_entry, [&](const idl::SwarmEntry& d, const dds::SampleInfo&) {
-      if (d.agent_id() == role.id) return;
-      entries.push_back(from_idl(d));
-      if (cfg.lockstep) {
-        auto& seqs = entry_seqs[d.agent_id()];
-        seqs.insert(d.seq());
-        while (seqs.size() > 8) seqs.erase(seqs.begin());
+    drain<idl::EntryBatch>(r_relay, [&](const idl::EntryBatch& b, const dds::SampleInfo&) {
+      for (const idl::SwarmEntry& d : b.entries()) {
+        if (d.agent_id() == role.id) continue;  // the relay sends everyone's entries to everyone
+        entries.push_back(from_idl(d));
+        if (cfg.lockstep) {
+          auto& seqs = entry_seqs[d.agent_id()];
+          seqs.insert(d.seq());
+          while (seqs.size() > 8) seqs.erase(seqs.begin());
+        }
       }
     });
     drain<idl::AgentState>(r_state, [&](const idl::AgentState& d, const dds::SampleInfo&) {
@@ -202,6 +290,10 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     throw std::invalid_argument("DdsConfig.hold_timeout = " + std::to_string(cfg.hold_timeout) + ": must be > 0 s");
   }
   if (cfg.domain_id > 232) throw std::invalid_argument("DdsConfig.domain_id = " + std::to_string(cfg.domain_id) + ": must be <= 232");
+  if (cfg.participant_id < -1 || cfg.participant_id > max_participant_id(cfg.domain_id)) {
+    throw std::invalid_argument("DdsConfig.participant_id = " + std::to_string(cfg.participant_id) + ": must be -1 or in [0, " +
+                                std::to_string(max_participant_id(cfg.domain_id)) + "]");
+  }
   if (cfg.name.empty()) cfg.name = role.kind == BusRole::Kind::Sim ? "swarmnav-sim" : "swarmnav-agent-" + std::to_string(role.id);
   m.cfg = cfg;
 
@@ -215,6 +307,7 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     throw std::runtime_error("DdsBus: no participant profile \"swarmnav_participant\" in " + cfg.profiles_file);
   }
   pqos.name(cfg.name);
+  if (cfg.participant_id >= 0) pqos.wire_protocol().participant_id = cfg.participant_id;
   if (!cfg.discovery_server.empty()) {
     std::string ip;
     std::uint16_t port = 0;
@@ -229,13 +322,14 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     server.metatrafficUnicastLocatorList.push_back(loc);
     servers.push_back(server);
   }
-  m.participant = factory->create_participant(cfg.domain_id, pqos);
+  m.participant = factory->create_participant(cfg.domain_id, pqos, &m.participant_counter, dds::StatusMask::none());
   if (!m.participant) m.fail("participant " + cfg.name + " (see the Fast DDS log above)");
   m.publisher = m.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   m.subscriber = m.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!m.publisher || !m.subscriber) m.fail("publisher/subscriber");
 
   const dds::TypeSupport t_entry(new idl::SwarmEntryPubSubType());
+  const dds::TypeSupport t_batch(new idl::EntryBatchPubSubType());
   const dds::TypeSupport t_state(new idl::AgentStatePubSubType());
   const dds::TypeSupport t_perc(new idl::PerceptionPubSubType());
   const dds::TypeSupport t_cmd(new idl::CommandPubSubType());
@@ -245,30 +339,35 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
   m.w_event = m.writer("swarmnav/event", t_event, "event_writer");
   if (role.kind == BusRole::Kind::Agent) {
     const std::string own = std::to_string(role.id);
+    using W = Impl::Wake;
     m.w_entry = m.writer("swarmnav/entry", t_entry, "entry_writer");
     m.w_command = m.writer("swarmnav/command", t_cmd, "command_writer");
-    m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader");
-    m.r_state = m.reader("swarmnav/state/" + own, t_state, "state_reader");
-    m.r_perception = m.reader("swarmnav/perception/" + own, t_perc, "perception_reader");
-    m.r_tick = m.reader("swarmnav/tick", t_tick, "tick_reader");
+    m.r_relay = m.reader("swarmnav/relay", t_batch, "relay_reader", W::All);
+    m.r_state = m.reader("swarmnav/state/" + own, t_state, "state_reader", W::Tick);
+    m.r_perception = m.reader("swarmnav/perception/" + own, t_perc, "perception_reader", W::Tick);
+    m.r_tick = m.reader("swarmnav/tick", t_tick, "tick_reader", W::Tick);
   } else {
     for (AgentId id : cfg.agents) {
       if (m.w_states.count(id)) continue;
       m.w_states[id] = m.writer("swarmnav/state/" + std::to_string(id), t_state, "state_writer");
       m.w_perceptions[id] = m.writer("swarmnav/perception/" + std::to_string(id), t_perc, "perception_writer");
     }
+    using W = Impl::Wake;
     m.w_tick = m.writer("swarmnav/tick", t_tick, "tick_writer");
-    m.r_command = m.reader("swarmnav/command", t_cmd, "command_reader", &m.live_listener,
+    m.r_command = m.reader("swarmnav/command", t_cmd, "command_reader", W::Tick, &m.live_listener,
                            dds::StatusMask::liveliness_changed());
-    m.r_entry = nullptr;
-    m.r_event = m.reader("swarmnav/event", t_event, "event_reader");
+    m.r_event = m.reader("swarmnav/event", t_event, "event_reader", W::Tick);
+    m.w_relay = m.writer("swarmnav/relay", t_batch, "relay_writer");
+    m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader", W::None);  // the relay thread's only
+    m.relay = std::make_unique<Relay>(m.r_entry, m.w_relay);
   }
 }
 
 DdsBus::~DdsBus() {
   Impl& m = *impl_;
   if (!m.participant) return;
-  for (dds::DataReader* r : {m.r_entry, m.r_command, m.r_state, m.r_perception, m.r_tick, m.r_event}) {
+  m.relay.reset();  // joins the relay thread before its reader and writer go
+  for (dds::DataReader* r : {m.r_relay, m.r_command, m.r_state, m.r_perception, m.r_tick, m.r_event}) {
     if (!r) continue;
     m.waitset.detach_condition(r->get_statuscondition());
     m.clock_waitset.detach_condition(r->get_statuscondition());
@@ -403,6 +502,8 @@ DdsBus::Matched DdsBus::matched() const {
   };
   out.entry_writers = writers(m.r_entry);
   out.entry_readers = readers(m.w_entry);
+  out.relay_writers = writers(m.r_relay);
+  out.relay_readers = readers(m.w_relay);
   out.command_writers = writers(m.r_command);
   out.command_readers = readers(m.w_command);
   for (const auto& [id, w] : m.w_states) out.state_readers += readers(w);
@@ -429,5 +530,9 @@ std::vector<AgentId> DdsBus::not_alive_agents(double for_s) {
 }
 
 std::uint64_t DdsBus::hold_timeouts() const { return impl_->hold_timeouts; }
+
+int DdsBus::discovered_participants() const { return impl_->participant_counter.count.load(); }
+
+DdsBus::RelayStats DdsBus::relay_stats() const { return impl_->relay ? impl_->relay->stats() : RelayStats{}; }
 
 }  // namespace swarmnav::transport

@@ -95,6 +95,44 @@
         <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
       </qos>
     </data_reader>
+    <!-- relayed swarm-map batches, sim -> every agent (lockstep). KEEP_ALL, unlimited: a batch
+         leaves the writer's history only when every reader acknowledged it, so none is ever
+         replaced unread (KEEP_LAST 64 on this unkeyed topic would hold 64 batches, less than one
+         tick of 100+ one-entry batches) and write() never blocks. Memory: unacknowledged batches
+         only, about one heartbeat period of ticks (docs/TRANSPORT.md "Relay"). Payloads sized per
+         sample (a batch has 1 to N entries). -->
+    <data_writer profile_name="relay_writer">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>0</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- relayed swarm-map batches (lockstep): an agent takes them once per tick -->
+    <data_reader profile_name="relay_reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>0</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
     <!-- own states from the sim (lockstep) -->
     <data_writer profile_name="state_writer">
       <topic>
@@ -293,6 +331,40 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
       </qos>
+    </data_reader>
+    <!-- relayed swarm-map batches (real time): best effort like the entries; KEEP_LAST 1024 so
+         that the N one-entry batches of a period are all still there when the agent reads them
+         (the agent reads once per period; one sample per sender per period at low load). -->
+    <data_writer profile_name="relay_writer_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1024</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- relayed swarm-map batches (real time) -->
+    <data_reader profile_name="relay_reader_rt">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>0</max_samples>
+          <max_instances>0</max_instances>
+          <max_samples_per_instance>1024</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
     <!-- own states from the sim (real time) -->
     <data_writer profile_name="state_writer_rt">

@@ -3,10 +3,16 @@
 // and discovery come from an XML profile file shipped in transport/profiles/ (loopback.xml by
 // default, lan.xml for several hosts); docs/TRANSPORT.md justifies every choice.
 //
-// Topics (types in idl/swarmnav.idl): swarmnav/entry, swarmnav/state/<id>, swarmnav/perception/<id>,
-// swarmnav/command, swarmnav/tick, swarmnav/event. An agent reads entries (not its own), its own
-// state and perception topics and ticks; the sim reads commands and events. Everyone may publish
-// events.
+// Topics (types in idl/swarmnav.idl): swarmnav/entry, swarmnav/relay, swarmnav/state/<id>,
+// swarmnav/perception/<id>, swarmnav/command, swarmnav/tick, swarmnav/event. An agent writes its
+// entry on swarmnav/entry, which only the sim reads; the sim relays what it received on
+// swarmnav/relay (EntryBatch), which every agent reads, so every participant matches the sim's
+// endpoints only and discovery and fan-out grow with N, not N^2. The relay runs on a thread of its
+// own in the sim's DdsBus: it waits for entries, takes everything available and writes it as ONE
+// batch (adaptive batching: one entry per batch at low load, so the latency is two hops; batches
+// grow by themselves under load). An agent unpacks batches into take_entries() (never its own
+// entry). An agent also reads its own state and perception topics and ticks; the sim reads
+// commands and events. Everyone may publish events.
 //
 // Lockstep hold (agent role, DdsConfig::lockstep): Fast DDS gives no ordering across topics, so
 // tick k could overtake the entries of tick k-1 or the state of tick k. take_ticks() releases tick
@@ -20,7 +26,8 @@
 // liveliness (0.5 s lease): a kill -9 shows up in not_alive_agents(grace) about 0.5 s + grace
 // later. An idle agent must call assert_liveliness() at least every 0.25 s.
 //
-// Not thread-safe: one thread calls everything (Fast DDS's own threads only touch internal queues).
+// Not thread-safe: one thread calls everything (Fast DDS's own threads and the sim's relay thread
+// touch only internal queues and the relay's own entry reader and batch writer).
 #include "swarmnav/transport/bus.hpp"
 
 #include <cstdint>
@@ -34,6 +41,11 @@ struct DdsConfig {
   std::string profiles_file;       ///< XML profiles; empty: $SWARMNAV_DDS_PROFILES, else default_profiles_file()
   std::string discovery_server;    ///< "ipv4:port" of the discovery server; empty: $SWARMNAV_DISCOVERY, else the XML's
   std::uint32_t domain_id = 0;     ///< DDS domain, [0, 232]
+  /// RTPS participant id: it fixes the participant's UDP/SHM ports (7410 + 250 domain + 2 id and
+  /// +1), so the launcher gives every process its own (sim 0, agent i-th 1 + i) instead of 150
+  /// processes probing for free ports from id 0. -1: Fast DDS picks (probing). A taken port is
+  /// still probed onwards (mutation_tries in the XML). Range [-1, max_participant_id(domain_id)].
+  int participant_id = -1;
   bool lockstep = true;            ///< lockstep QoS (reliable, deep history) and tick hold; false: the *_rt profiles
   bool expect_perception = false;  ///< lockstep indoor: also hold tick k until the perception of tick k arrived
   double hold_timeout = 1.0;       ///< s, lockstep: longest wait for the messages a tick needs, > 0
@@ -44,6 +56,10 @@ struct DdsConfig {
   /// would not be matched yet). A state for an id not listed here is dropped.
   std::vector<AgentId> agents;
 };
+
+/// Largest DdsConfig::participant_id in `domain`: its user unicast port 7411 + 250 domain + 2 id
+/// stays <= 65535 (RTPS port mapping, Fast DDS defaults PB 7400, DG 250, PG 2, d3 11).
+constexpr int max_participant_id(std::uint32_t domain) { return (65535 - 7411 - 250 * static_cast<int>(domain)) / 2; }
 
 /// Path of the shipped transport/profiles/loopback.xml.
 std::string default_profiles_file();
@@ -78,14 +94,17 @@ class DdsBus final : public Bus {
   /// Agent role: assert the liveliness of the entry and command writers (call when idle).
   void assert_liveliness();
 
-  /// Discovery progress. Agent: how many entry writers its entry reader matched (own one
-  /// included), how many entry readers its entry writer matched, and whether the sim's tick and
-  /// state writers and command/event readers are matched. Sim: how many agents' command writers
-  /// its command reader matched, and how many state/tick readers its writers matched (states:
-  /// summed over the per-agent writers).
+  /// Discovery progress (current matches). Agent: entry_readers = readers its entry writer matched
+  /// (the sim's), relay_writers = relay writers its batch reader matched (the sim's), and the sim's
+  /// tick/state writers and command/event readers. Sim: entry_writers = agents' entry writers its
+  /// relay matched, relay_readers = agents' batch readers its relay writer matched, command
+  /// writers, and state/tick readers (states: summed over the per-agent writers). Ready for
+  /// lockstep: agent all >= 1; sim all >= N.
   struct Matched {
     int entry_writers = 0;
     int entry_readers = 0;
+    int relay_writers = 0;
+    int relay_readers = 0;
     int command_writers = 0;
     int command_readers = 0;
     int state_readers = 0;
@@ -101,6 +120,20 @@ class DdsBus final : public Bus {
   /// command, so that the id is known). Under heavy CPU load a live agent can miss its lease for a
   /// moment: the caller should also require that the agent is late (SimNode::waiting_for()).
   std::vector<AgentId> not_alive_agents(double for_s);
+  /// How many other participants this one has discovered (alive now): with the relay an agent
+  /// needs only the sim, and the discovery server sends a client only the participants it shares
+  /// matching endpoints with (measured: docs/TRANSPORT.md "Relay").
+  int discovered_participants() const;
+
+  /// Sim role: what the relay forwarded so far (all zero for an agent).
+  struct RelayStats {
+    std::uint64_t entries = 0;    ///< entries forwarded
+    std::uint64_t batches = 0;    ///< batches written (one per wake-up with data)
+    std::uint64_t max_batch = 0;  ///< most entries in one batch
+    std::uint64_t failed = 0;     ///< batches write() refused (never expected: KEEP_ALL, unlimited)
+  };
+  RelayStats relay_stats() const;
+
   /// Agent role, lockstep: how many ticks were released by hold_timeout rather than complete.
   std::uint64_t hold_timeouts() const;
 
