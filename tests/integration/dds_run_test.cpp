@@ -24,6 +24,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -38,6 +39,8 @@ constexpr transport::AgentId kVictim = 5;
 constexpr double kLoss = 0.05;          // lossy channel: 5 % of the entries lost,
 constexpr double kBurst = 3.0;          // in bursts of 3 on average,
 constexpr double kJitter = 0.05;        // s, delay jitter
+constexpr int kManyAgents = 40;         // > 10 instances (the keyed-reader trap) and far more peers than the 8 above
+constexpr double kShortDuration = 1.0;  // s of sim time: 10 ticks
 
 fs::path temp_root() {
   static const fs::path root = fs::temp_directory_path() / ("swarmnav-ddsrun-" + std::to_string(getpid()));
@@ -209,6 +212,38 @@ TEST_F(DdsRun, UnannouncedCrashDetectedByLiveliness) {
 TEST_F(DdsRun, NoChildProcessLeftAfterRuns) {
   run("base");
   EXPECT_TRUE(no_children_left());
+}
+
+// 40 agent processes through the sim's relay: at the data level, every agent received every tick
+// the entries of all 39 peers (channel "pushed" counts the entries an agent took from the bus, its
+// own never among them; the tick hold waits for exactly these entries and reports a timeout when
+// one is missing), and the run equals the in-process one.
+TEST(DdsRunMany, FortyAgentProcessesEachReceiveAllPeers) {
+  scenario::Scenario s = scenario::default_outdoor_scenario(kManyAgents);
+  s.name = "many";
+  s.duration = kShortDuration;
+  const fs::path dir = temp_root() / "many";
+  fs::remove_all(dir);
+  sim::run_inproc(mission_config(s), (dir / "inproc").string());
+  const int code = run_dds(s, (dir / "dds").string(), false, quiet());
+  EXPECT_EQ(code, 2);  // cut by the time limit: a complete run, not a success
+  const std::regex stop_line("stopping after (\\d+) ticks; channel: pushed (\\d+) .*tick holds timed out (\\d+)");
+  for (int id = 1; id <= kManyAgents; ++id) {
+    const fs::path log = dir / "dds" / "logs" / ("agent-" + std::to_string(id) + ".log");
+    std::string stop;
+    for (const auto& l : lines(log))
+      if (l.find("stopping after") != std::string::npos) stop = l;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(stop, m, stop_line)) << "agent " << id << " wrote no stop line\n"
+                                                       << transport::tail_file(log.string(), 10);
+    const long ticks = std::stol(m[1].str()), pushed = std::stol(m[2].str()), holds = std::stol(m[3].str());
+    EXPECT_GT(ticks, 1) << id;
+    // Entries of ticks 0 .. ticks-2 were all taken before the last step; the last tick's may be.
+    EXPECT_GE(pushed, (kManyAgents - 1) * (ticks - 1)) << "agent " << id;
+    EXPECT_LE(pushed, (kManyAgents - 1) * ticks) << "agent " << id;
+    EXPECT_EQ(holds, 0) << "agent " << id << ": a tick was released without all its entries";
+  }
+  expect_same_ticks(dir / "inproc", dir / "dds");
 }
 
 // clock: realtime runs the sim and every agent on their own wall-clock timers at Ts (speed 1 by
