@@ -1,0 +1,276 @@
+// Real-time scale over DDS processes (issue 4, "Scale"): for N agent processes in clock realtime at
+// Ts = 0.1 s and speed 1 (true wall clock), one run of the default outdoor mission with N agents
+// (thesis 4.5.2 line start, formation then flow; at large N the first kSimTime seconds are the
+// formation phase) cut at --sim-time seconds of sim time, through the launcher of `swarmnav run`
+// (tools/launcher.hpp), i.e. whatever DdsBus / the launcher are at the time it runs.
+//
+// Per N it reports:
+//  - ready_s: launch -> the sim starts tick 0 (discovery server, N + 1 participants, discovery and
+//    the ready handshake), wall time seen by polling the sim's status file;
+//  - sim missed periods: summary.json missed_periods.sim / sim_ticks (a tick that started more
+//    than Ts_wall/2 after its due time, sim/sim_main.cpp);
+//  - agents' missed periods: missed_periods.agents / (N x sim_ticks) (each agent steps once per
+//    Ts_wall on its own timer, so N x sim_ticks is its period count to within one period);
+//  - machine CPU %: busy / total jiffies of /proc/stat between tick 0 and the end of the run (the
+//    whole machine: other users' load is included, so it is an upper bound on ours);
+//  - children CPU s: user + sys of every process the run started (getrusage RUSAGE_CHILDREN,
+//    discovery included), and that per agent and period;
+//  - ok: the run completed, no live agent was declared failed, no collision; formation: whether
+//    the formation was reached by the cut (it is not at N >= 50 within 60 s, in-process either).
+// A failing N (discovery incomplete, hang, crash) is reported in the table, not aborted.
+//
+// One command (build dir of your choice):
+//   BUILD/bin/dds_realtime_bench                       # N = 50, 75, 100, 125, 150, 30 s each
+//   BUILD/bin/dds_realtime_bench --sim-time=60 --ready-timeout=60 --benchmark_filter='/100$'
+// Own flags (before the Google Benchmark ones): --sim-time=S (default 30), --ready-timeout=S
+// (default 40: discovery + ready handshake budget), --keep (keep the run folders in /tmp; a failed
+// run's folder is always kept).
+// Needs swarmnav-sim and swarmnav-agent next to this executable. Heavy: N + 2 processes, one N at
+// a time. Numbers: docs/PERFORMANCE.md "Real-time scale and latency over DDS".
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/tools/launcher.hpp"
+
+#include <benchmark/benchmark.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double g_sim_time = 30.0;       // s of sim time per run (300 periods at Ts = 0.1 s)
+double g_ready_timeout = 40.0;  // s for discovery + ready handshake (launcher adds 10 s of grace)
+bool g_keep = false;
+
+struct CpuTimes {
+  unsigned long long busy = 0, total = 0;
+};
+
+// Aggregate "cpu" line of /proc/stat: user nice system idle iowait irq softirq steal (guest is
+// already counted in user). Busy = total - idle - iowait.
+CpuTimes read_proc_stat() {
+  CpuTimes c;
+  std::ifstream in("/proc/stat");
+  std::string label;
+  in >> label;
+  if (label != "cpu") return c;
+  unsigned long long v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (auto& x : v) in >> x;
+  for (auto x : v) c.total += x;
+  c.busy = c.total - v[3] - v[4];
+  return c;
+}
+
+std::string read_loadavg() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+double children_cpu_s() {
+  rusage ru{};
+  getrusage(RUSAGE_CHILDREN, &ru);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(ru.ru_utime) + s(ru.ru_stime);
+}
+
+std::string status_state(const fs::path& status_file) {
+  std::ifstream in(status_file);
+  std::string tok;
+  while (in >> tok)
+    if (tok.rfind("state=", 0) == 0) return tok.substr(6);
+  return "";
+}
+
+struct Row {
+  int n = 0;
+  bool completed = false;
+  std::string error;
+  double ready_s = -1.0;
+  std::uint64_t sim_ticks = 0, sim_missed = 0, agents_missed = 0, agents_missed_max = 0;
+  double machine_cpu_pct = -1.0;
+  double children_cpu = 0.0;
+  double wall = 0.0;
+  bool no_failure = false, no_collision = false, formation = false;
+  std::string load_before;
+};
+std::vector<Row> g_rows;
+
+void BM_DdsRealtime(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  swarmnav::scenario::Scenario s = swarmnav::scenario::default_outdoor_scenario(n);
+  s.clock = swarmnav::scenario::ClockMode::Realtime;
+  s.duration = g_sim_time;
+  s.name = "rt_bench_n" + std::to_string(n);
+  swarmnav::tools::LaunchOptions o;
+  o.progress = false;
+  o.log_level = "info";
+  o.ready_timeout = g_ready_timeout;
+  const fs::path out = fs::temp_directory_path() / ("swarmnav-bench-rt-" + std::to_string(getpid()) + "-" + std::to_string(n));
+  const fs::path status_file = out / "logs" / "sim.status";
+  Row row;
+  row.n = n;
+  for (auto _ : state) {
+    fs::remove_all(out);
+    row.load_before = read_loadavg();
+    // Watcher: the wall time at which the sim starts tick 0 and the /proc/stat snapshots of the
+    // running phase (tick 0 -> done).
+    std::atomic<bool> stop{false};
+    const auto t_launch = Clock::now();
+    double t_running = -1.0;
+    CpuTimes cpu_start, cpu_end;
+    bool have_start = false, have_end = false;
+    std::thread watcher([&] {
+      while (!stop.load()) {
+        const std::string st = status_state(status_file);
+        if (!have_start && (st == "running" || st == "done")) {
+          cpu_start = read_proc_stat();
+          t_running = std::chrono::duration<double>(Clock::now() - t_launch).count();
+          have_start = true;
+        }
+        if (have_start && !have_end && (st == "done" || st == "failed")) {
+          cpu_end = read_proc_stat();
+          have_end = true;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    });
+    const double cpu0 = children_cpu_s();
+    std::ostringstream timeline;  // run_dds prints the mission timeline on stdout: kept out of the table
+    std::streambuf* cout_buf = std::cout.rdbuf(timeline.rdbuf());
+    try {
+      swarmnav::tools::run_dds(s, out.string(), false, o);
+      row.completed = true;
+    } catch (const std::exception& e) {
+      row.error = e.what();
+    }
+    std::cout.rdbuf(cout_buf);
+    stop = true;
+    watcher.join();
+    if (have_start && !have_end) {
+      cpu_end = read_proc_stat();
+      have_end = true;
+    }
+    row.children_cpu = children_cpu_s() - cpu0;
+    row.ready_s = t_running;
+    if (have_start && cpu_end.total > cpu_start.total)
+      row.machine_cpu_pct = 100.0 * static_cast<double>(cpu_end.busy - cpu_start.busy) /
+                            static_cast<double>(cpu_end.total - cpu_start.total);
+    if (row.completed) {
+      std::ifstream in(out / "summary.json");
+      const auto summary = nlohmann::json::parse(in);
+      const auto& mp = summary.at("missed_periods");
+      row.sim_ticks = mp.at("sim_ticks").get<std::uint64_t>();
+      row.sim_missed = mp.at("sim").get<std::uint64_t>();
+      row.agents_missed = mp.at("agents").get<std::uint64_t>();
+      for (const auto& [id, c] : mp.at("per_agent").items()) row.agents_missed_max = std::max(row.agents_missed_max, c.get<std::uint64_t>());
+      row.wall = summary.value("wall_time", 0.0);
+      row.no_collision = summary.value("no_collision", false);
+      row.formation = summary.value("formation_reached", false);
+      row.no_failure = true;  // a live agent declared failed shows as a "failed" incident
+      for (const auto& inc : summary.value("incidents", nlohmann::json::array()))
+        if (inc.get<std::string>().find(" failed:") != std::string::npos) row.no_failure = false;
+    }
+    state.SetIterationTime(std::max(row.wall, 1e-3));
+  }
+  if (row.completed && !g_keep) fs::remove_all(out);  // a failed run's folder stays for its logs
+  else row.error += "\n(run folder " + out.string() + ")";
+  g_rows.push_back(row);
+  if (!row.completed) {
+    // The run itself failed (e.g. discovery incomplete): reported, the sweep goes on.
+    const std::string first_line = row.error.substr(0, row.error.find('\n'));
+    state.SkipWithError(first_line.c_str());
+    return;
+  }
+  const double periods = static_cast<double>(row.sim_ticks);
+  state.counters["ready_s"] = row.ready_s;
+  state.counters["sim_missed_pct"] = periods > 0 ? 100.0 * static_cast<double>(row.sim_missed) / periods : -1.0;
+  state.counters["agents_missed_pct"] =
+      periods > 0 ? 100.0 * static_cast<double>(row.agents_missed) / (periods * n) : -1.0;
+  state.counters["machine_cpu_pct"] = row.machine_cpu_pct;
+  state.counters["children_cpu_s"] = row.children_cpu;
+  state.counters["ok"] = row.no_failure && row.no_collision ? 1.0 : 0.0;
+}
+
+void print_table() {
+  std::printf("\nReal-time over DDS, Ts = 0.1 s, speed 1, default outdoor mission cut at %.0f s of sim time\n", g_sim_time);
+  std::printf("| N | ready s | sim missed | agents missed (max/agent) | machine CPU %% | children CPU s (ms/agent/period) | "
+              "live agents failed | collision | formation | load before |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : g_rows) {
+    if (!r.completed) {
+      std::string e = r.error.substr(0, r.error.find('\n'));
+      std::printf("| %d | %s | run failed: %s | | %s | %.1f | | | | %s |\n", r.n,
+                  r.ready_s >= 0 ? std::to_string(r.ready_s).c_str() : "-", e.c_str(),
+                  r.machine_cpu_pct >= 0 ? std::to_string(r.machine_cpu_pct).c_str() : "-", r.children_cpu,
+                  r.load_before.c_str());
+      continue;
+    }
+    const double p = static_cast<double>(r.sim_ticks);
+    const double per = p > 0 ? 1e3 * r.children_cpu / (p * r.n) : 0.0;
+    std::printf("| %d | %.2f | %llu / %llu (%.2f %%) | %llu / %.0f (%.2f %%, max %llu) | %.0f | %.1f (%.2f) | %s | %s | %s | %s |\n",
+                r.n, r.ready_s, static_cast<unsigned long long>(r.sim_missed), static_cast<unsigned long long>(r.sim_ticks),
+                p > 0 ? 100.0 * static_cast<double>(r.sim_missed) / p : 0.0,
+                static_cast<unsigned long long>(r.agents_missed), p * r.n,
+                p > 0 ? 100.0 * static_cast<double>(r.agents_missed) / (p * r.n) : 0.0,
+                static_cast<unsigned long long>(r.agents_missed_max), r.machine_cpu_pct, r.children_cpu, per,
+                r.no_failure ? "none" : "YES", r.no_collision ? "no" : "YES", r.formation ? "reached" : "not yet",
+                r.load_before.c_str());
+  }
+  std::printf("missed = periods that started > Ts_wall/2 late; agents: sum over agents / (N x sim ticks). Machine CPU\n"
+              "from /proc/stat over tick 0 -> end (includes anything else running: an upper bound on this run's).\n");
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+BENCHMARK(BM_DdsRealtime)->Arg(50)->Arg(75)->Arg(100)->Arg(125)->Arg(150)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+int main(int argc, char** argv) {
+  // Own flags first; the rest goes to Google Benchmark.
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--sim-time=", 0) == 0) {
+      g_sim_time = std::atof(a.c_str() + 11);
+    } else if (a.rfind("--ready-timeout=", 0) == 0) {
+      g_ready_timeout = std::atof(a.c_str() + 16);
+    } else if (a == "--keep") {
+      g_keep = true;
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  if (!(g_sim_time > 0.0) || !(g_ready_timeout > 0.0)) {
+    std::fprintf(stderr, "dds_realtime_bench: --sim-time and --ready-timeout must be > 0 s\n");
+    return 1;
+  }
+  setenv("SWARMNAV_REALTIME_SPEED", "1", 1);  // true real time in every child
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  if (benchmark::ReportUnrecognizedArguments(n, rest.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  print_table();
+  return 0;
+}
