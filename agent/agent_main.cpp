@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   try {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor agent: tools/indoor_dds.hpp
-      return swarmnav::tools::indoor_agent_process(s, {id, discovery, profiles, ready_timeout, "", ""}, *log, &g_stop);
+      return swarmnav::tools::indoor_agent_process(s, {id, discovery, profiles, ready_timeout, "", "", participant_id}, *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::tools::mission_config(s);
     const int n = static_cast<int>(mission.ids.size());
     swarmnav::transport::DdsConfig cfg;

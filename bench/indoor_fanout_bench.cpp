@@ -1,10 +1,10 @@
-// Indoor over DDS: all-to-all vs neighbourhood (spatial-cell partition) fan-out of the swarm-map
-// entries (docs/PERFORMANCE.md "Indoor over DDS: neighbourhood fan-out"). One iteration = one
+// Indoor over DDS: all-to-all vs neighbourhood fan-out of the swarm-map entries through the sim's
+// relay (docs/PERFORMANCE.md "Indoor over DDS: neighbourhood fan-out"): "all" = every entry to every
+// agent (EntryBatch), "sensed" = the sensed agents' entries on each perception. One iteration = one
 // lockstep run of the straight corridor (w = 0.9 m, random initial state seed 1) with N agent
 // processes + the sim, through tools::run_dds, limited to kDuration of sim time. Counters, parsed from the
-// processes' "indoor stats" log lines: entries received per agent per tick (every sample the entry
-// reader delivered, replays included), CPU seconds per agent process and of the sim during the
-// run, wall ms per tick. Arguments: N, fan-out (0 = all, 1 = cell).
+// processes' "indoor stats" log lines: entries received per agent per tick, CPU seconds per agent
+// process and of the sim during the run, wall ms per tick. Arguments: N, fan-out (0 = all, 1 = sensed).
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/tools/launcher.hpp"
 
@@ -33,11 +33,11 @@ std::string slurp(const fs::path& p) {
 
 void BM_IndoorFanout(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  const bool cell = state.range(1) != 0;
+  const bool sensed = state.range(1) != 0;
   swarmnav::scenario::Scenario s = swarmnav::scenario::default_indoor_corridor("straight", 0.9, n, 1);
   const char* dur = std::getenv("SWARMNAV_FANOUT_DURATION");
   s.duration = dur && *dur ? std::atof(dur) : kDuration;
-  ::setenv("SWARMNAV_INDOOR_FANOUT", cell ? "cell" : "all", 1);
+  ::setenv("SWARMNAV_INDOOR_FANOUT", sensed ? "sensed" : "all", 1);
   swarmnav::tools::LaunchOptions o;
   const char* bin = std::getenv("SWARMNAV_BIN_DIR");
   if (bin) o.bin_dir = bin;
@@ -82,7 +82,7 @@ void BM_IndoorFanout(benchmark::State& state) {
 
 BENCHMARK(BM_IndoorFanout)
     ->ArgsProduct({{30, 60}, {0, 1}})
-    ->ArgNames({"N", "cell"})
+    ->ArgNames({"N", "sensed"})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

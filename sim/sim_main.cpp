@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
   try {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor world: tools/indoor_dds.hpp
-      return swarmnav::tools::indoor_sim_process(s, {0, discovery, profiles, ready_timeout, out_dir, status_file}, *log,
+      return swarmnav::tools::indoor_sim_process(s, {0, discovery, profiles, ready_timeout, out_dir, status_file, participant_id}, *log,
                                                  &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::tools::mission_config(s);
     const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;

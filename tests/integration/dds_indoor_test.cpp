@@ -1,13 +1,14 @@
-// Indoor swarms over Fast DDS processes (tools/indoor_dds.hpp, transport/indoor_dds_bus.hpp):
-// the lockstep DDS run of the w = 0.9 m straight corridor with N = 30 gives the same run folder as
-// the in-process IndoorRunner (bit for bit), it completes, and 40 agent processes with the
-// all-to-all fan-out each hear all 39 peers (the 10-instance trap).
+// Indoor swarms over Fast DDS processes (tools/indoor_dds.hpp, transport/dds_bus.hpp): the lockstep
+// DDS run of the w = 0.9 m straight corridor with N = 30 (fan-out "sensed": the sim attaches the
+// sensed agents' entries to each perception) gives the same run folder as the in-process
+// IndoorRunner (bit for bit) and completes; 40 agent processes with the all-to-all relay each hear
+// all 39 peers (the 10-instance trap); the two relay modes deliver what they promise.
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/tools/indoor_dds.hpp"
 #include "swarmnav/tools/indoor_run.hpp"
 #include "swarmnav/tools/launcher.hpp"
 #include "swarmnav/transport/discovery_server.hpp"
-#include "swarmnav/transport/indoor_dds_bus.hpp"
+#include "swarmnav/transport/dds_bus.hpp"
 #include "swarmnav/transport/process.hpp"
 
 #include <gtest/gtest.h>
@@ -115,12 +116,11 @@ class DdsIndoorCorridor : public ::testing::Test {
       delete dds_;
     }
   }
-  // The lockstep DDS run with the default (all-to-all) fan-out (run on first use). The cell fan-out
-  // is opt-in: it once lost a sensed neighbour's entries under load (docs/TRANSPORT.md).
+  // The lockstep DDS run with the default fan-out ("sensed"), run on first use.
   static const fs::path& dds_run() {
     if (!dds_) {
       dds_ = new fs::path(temp_dir("dds"));
-      ::setenv("SWARMNAV_INDOOR_FANOUT", "all", 1);
+      ::unsetenv("SWARMNAV_INDOOR_FANOUT");
       dds_code_ = swarmnav::tools::run_dds(corridor(), dds_->string(), true, launch_options());
     }
     return *dds_;
@@ -154,8 +154,16 @@ TEST_F(DdsIndoorCorridor, LockstepDdsRunEqualsInprocessBitForBitAndCompletes) {
   EXPECT_EQ(dds_code_, 0);
   EXPECT_EQ(s.at("passed").get<int>(), kCorridorAgents);
   if (HasFailure()) std::cerr << "--- sim log tail ---\n" << log_tail(dir, "sim");
-  // (3) every entry a tick needed arrived
-  const std::regex stats("indoor stats: ticks=(\\d+) entries_taken=(\\d+) .* hold_timeouts=(\\d+)");
+  // (3) every entry a tick needed arrived: no perception went out without a due entry, no agent
+  // released a tick by the hold timeout, and the fan-out was the sensed one
+  const std::regex sim_stats("indoor stats: fanout=sensed .* heard_timeouts=(\\d+)");
+  {
+    const std::string log = slurp(dir / "logs" / "sim.log");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(log, m, sim_stats)) << "sim wrote no sensed stats line\n" << log_tail(dir, "sim");
+    EXPECT_EQ(m[1].str(), "0") << "perceptions went out without a due entry\n" << log_tail(dir, "sim");
+  }
+  const std::regex stats("indoor stats: fanout=sensed ticks=(\\d+) entries_taken=(\\d+) .* hold_timeouts=(\\d+)");
   for (int id = 1; id <= kCorridorAgents; ++id) {
     const std::string name = "agent-" + std::to_string(id);
     const std::string log = slurp(dir / "logs" / (name + ".log"));
@@ -166,40 +174,41 @@ TEST_F(DdsIndoorCorridor, LockstepDdsRunEqualsInprocessBitForBitAndCompletes) {
   }
 }
 
-// Three agents on one participant each: 1 and 2 are 1.5 m apart (sensing range d_s = 2 m), 3 is
-// 20 m away. With the cell partitions 1 and 2 hear each other and nobody hears 3; with the
-// all-to-all fan-out everyone hears everyone.
-std::map<AgentId, std::set<AgentId>> heard_after_cells(bool neighbourhood) {
-  constexpr double kSensing = 2.0;     // m, d_s of Table 5.1
-  constexpr double kWaitSeconds = 4.0; // discovery + partition changes on a loaded machine
-  const fs::path dir = temp_dir(neighbourhood ? "cells" : "cells_all");
+// Three agents on one participant each, and the sim: 1 and 2 sense each other, 3 senses nobody and
+// nobody senses 3. With the relay mode Sensed each agent hears exactly the agents its perception
+// lists (their entries ride on it); with the mode All everyone hears everyone (EntryBatch).
+std::map<AgentId, std::set<AgentId>> heard_through_relay(swarmnav::transport::DdsConfig::Relay mode) {
+  constexpr double kWaitSeconds = 4.0;   // discovery on a loaded machine, then a few ticks
+  constexpr double kHoldTimeout = 0.2;   // s, how long a perception waits for a due entry
+  const bool sensed = mode == swarmnav::transport::DdsConfig::Relay::Sensed;
+  const fs::path dir = temp_dir(sensed ? "relay_sensed" : "relay_all");
   swarmnav::transport::DiscoveryServer server(dir.string());
-  swarmnav::transport::IndoorDdsConfig cfg;
-  cfg.dds.discovery_server = server.locator();
-  cfg.neighbourhood = neighbourhood;
-  cfg.radius = kSensing + 0.55;
-  const std::map<AgentId, Vec2> where = {{1, Vec2(0.2, 0.3)}, {2, Vec2(1.7, 0.3)}, {3, Vec2(20.2, 0.3)}};
-  swarmnav::transport::IndoorDdsBus sim(swarmnav::transport::BusRole::sim(), cfg);
-  std::map<AgentId, std::unique_ptr<swarmnav::transport::IndoorDdsBus>> agents;
-  for (const auto& [id, r] : where) agents[id] = std::make_unique<swarmnav::transport::IndoorDdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
+  swarmnav::transport::DdsConfig cfg;
+  cfg.discovery_server = server.locator();
+  cfg.relay = mode;
+  cfg.expect_perception = true;
+  cfg.hold_timeout = kHoldTimeout;
+  const std::map<AgentId, std::vector<AgentId>> senses = {{1, {2}}, {2, {1}}, {3, {}}};
+  cfg.agents = {1, 2, 3};
+  swarmnav::transport::DdsBus sim(swarmnav::transport::BusRole::sim(), cfg);
+  std::map<AgentId, std::unique_ptr<swarmnav::transport::DdsBus>> agents;
+  for (const auto& [id, s] : senses) agents[id] = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
   std::map<AgentId, std::set<AgentId>> heard;
   const auto t0 = std::chrono::steady_clock::now();
-  std::uint64_t k = 0;
-  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < kWaitSeconds) {
-    for (const auto& [id, r] : where) {
-      swarmnav::transport::AgentState st;
-      st.id = id;
-      st.tick = k;
-      st.r_o = swarmnav::transport::Vec3(r.x(), r.y(), 0.0);
-      sim.publish_state(st);
-    }
+  for (std::uint64_t k = 0; std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < kWaitSeconds; ++k) {
     for (auto& [id, bus] : agents) {
-      std::vector<swarmnav::transport::AgentState> states;
-      bus->take_states(states);  // moves the partitions to the agent's cell
       swarmnav::transport::SwarmEntry e;
       e.agent_id = id;
       e.seq = k;
       bus->publish_entry(e);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (const auto& [id, list] : senses) {
+      swarmnav::transport::Perception p;
+      p.id = id;
+      p.tick = k + 1;
+      for (AgentId j : list) p.agents.push_back({j, Vec2(1.5, 0.0)});
+      sim.publish_perception(p);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     for (auto& [id, bus] : agents) {
@@ -207,22 +216,21 @@ std::map<AgentId, std::set<AgentId>> heard_after_cells(bool neighbourhood) {
       bus->take_entries(got);
       for (const auto& e : got) heard[id].insert(e.agent_id);
     }
-    ++k;
   }
   agents.clear();
   fs::remove_all(dir);
   return heard;
 }
 
-TEST(DdsIndoorCells, OnlyAgentsInNearbyCellsAreHeard) {
-  auto heard = heard_after_cells(true);
+TEST(DdsIndoorRelay, SensedModeDeliversOnlyTheSensedAgentsEntries) {
+  auto heard = heard_through_relay(swarmnav::transport::DdsConfig::Relay::Sensed);
   EXPECT_EQ(heard[1], (std::set<AgentId>{2}));
   EXPECT_EQ(heard[2], (std::set<AgentId>{1}));
   EXPECT_TRUE(heard[3].empty());
 }
 
-TEST(DdsIndoorCells, AllToAllHearsEveryone) {
-  auto heard = heard_after_cells(false);
+TEST(DdsIndoorRelay, AllModeDeliversEveryonesEntries) {
+  auto heard = heard_through_relay(swarmnav::transport::DdsConfig::Relay::All);
   EXPECT_EQ(heard[1], (std::set<AgentId>{2, 3}));
   EXPECT_EQ(heard[3], (std::set<AgentId>{1, 2}));
 }
@@ -235,14 +243,11 @@ TEST(DdsIndoorMany, FortyAgentProcessesEachHearAllPeers) {
   const int code = swarmnav::tools::run_dds(s, dir.string(), true, launch_options());
   ::unsetenv("SWARMNAV_INDOOR_FANOUT");
   EXPECT_EQ(code, 2);  // the time limit ends it: not a success, but a complete run
-  const std::regex ready("entry writers matched (\\d+)/(\\d+)");
-  const std::regex stats("indoor stats: ticks=(\\d+) .* senders_seen=(\\d+) peers=(\\d+)");
+  const std::regex stats("indoor stats: fanout=all ticks=(\\d+) .* senders_seen=(\\d+) peers=(\\d+)");
   for (int id = 1; id <= kManyAgents; ++id) {
     const std::string name = "agent-" + std::to_string(id);
     const std::string log = slurp(dir / "logs" / (name + ".log"));
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(log, m, ready)) << name << "\n" << log_tail(dir, name);
-    EXPECT_EQ(std::stoi(m[1].str()), kManyAgents) << name << "\n" << log_tail(dir, name);
     ASSERT_TRUE(std::regex_search(log, m, stats)) << name << " wrote no stats line\n" << log_tail(dir, name);
     EXPECT_GT(std::stoi(m[1].str()), 0) << name;
     EXPECT_EQ(std::stoi(m[2].str()), kManyAgents - 1) << name << " heard " << m[2].str() << " peers\n" << log_tail(dir, name);

@@ -5,7 +5,7 @@
 #include "swarmnav/tools/indoor_run.hpp"
 #include "swarmnav/transport/memory_bus.hpp"
 #ifdef SWARMNAV_WITH_DDS
-#include "swarmnav/transport/indoor_dds_bus.hpp"
+#include "swarmnav/transport/dds_bus.hpp"
 #endif
 
 #include <spdlog/spdlog.h>
@@ -156,30 +156,34 @@ sim::IndoorSimResult run_indoor_nodes_inproc(const scenario::Scenario& s, const 
 IndoorFanout indoor_fanout_from_env() {
   const char* v = std::getenv("SWARMNAV_INDOOR_FANOUT");
   const std::string s = v ? v : "";
-  if (s.empty() || s == "all") return IndoorFanout::All;
-  if (s == "cell") return IndoorFanout::Cell;
-  throw std::invalid_argument("SWARMNAV_INDOOR_FANOUT = \"" + s + "\": expected \"cell\" or \"all\"");
+  if (s.empty() || s == "sensed") return IndoorFanout::Sensed;
+  if (s == "all") return IndoorFanout::All;
+  throw std::invalid_argument("SWARMNAV_INDOOR_FANOUT = \"" + s + "\": expected \"sensed\" or \"all\"");
 }
 
 #ifdef SWARMNAV_WITH_DDS
 namespace {
 
-constexpr double kHysteresis = 0.25;  // m, movement before a partition change
-constexpr double kCell = 1.0;         // m, partition cell side
 constexpr double kHoldTimeout = 5.0;  // s, longest hold of a tick waiting for its messages
+// s an agent's writers must have been without liveliness (0.5 s lease, loopback.xml) before the sim
+// declares it failed: ~2 s after a kill -9, and no false alarm for a process starved for a moment
+// on a loaded 2-core machine (31 processes; a 0.5 s total once declared live agents failed).
+constexpr double kLivelinessGrace = 1.5;
 
-transport::IndoorDdsConfig bus_config(const scenario::Scenario& s, const IndoorProcessOptions& o, const std::string& name) {
-  transport::IndoorDdsConfig c;
-  c.dds.discovery_server = o.discovery;
-  c.dds.profiles_file = o.profiles;
-  c.dds.lockstep = true;
-  c.dds.hold_timeout = kHoldTimeout;
-  c.dds.name = name;
-  c.neighbourhood = indoor_fanout_from_env() == IndoorFanout::Cell;
-  c.cell = kCell;
-  c.hysteresis = kHysteresis;
-  // Every agent closer than d_s writes in a subscribed cell: d_s + 2 h + 2 u_max (indoor_dds_bus.hpp).
-  c.radius = s.indoor.d_s + 2.0 * kHysteresis + 2.0 * s.indoor.u_max;
+const char* fanout_name(IndoorFanout f) { return f == IndoorFanout::Sensed ? "sensed" : "all"; }
+
+transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcessOptions& o, const std::string& name) {
+  transport::DdsConfig c;
+  c.discovery_server = o.discovery;
+  c.profiles_file = o.profiles;
+  c.participant_id = o.participant_id;
+  c.lockstep = true;
+  c.expect_perception = true;
+  c.hold_timeout = kHoldTimeout;
+  c.name = name;
+  c.relay = indoor_fanout_from_env() == IndoorFanout::Sensed ? transport::DdsConfig::Relay::Sensed
+                                                             : transport::DdsConfig::Relay::All;
+  c.agents = s.ids();  // sim: per-agent state and perception writers
   return c;
 }
 
@@ -189,36 +193,34 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
                          volatile std::sig_atomic_t* stop) {
   const int n = static_cast<int>(s.ids().size());
   const IndoorFanout fanout = indoor_fanout_from_env();
-  transport::IndoorDdsBus bus(transport::BusRole::agent(o.id), bus_config(s, o, "swarmnav-agent-" + std::to_string(o.id)));
+  transport::DdsBus bus(transport::BusRole::agent(o.id), bus_config(s, o, "swarmnav-agent-" + std::to_string(o.id)));
   agent::IndoorNode node(indoor_node_config(s, o.id), bus);
-  log.info("indoor participant up (scenario {}, {} agents, fan-out {}, discovery {})", s.name, n,
-           fanout == IndoorFanout::Cell ? "cell" : "all", o.discovery.empty() ? "<profile>" : o.discovery);
+  log.info("indoor participant up (scenario {}, {} agents, fan-out {}, discovery {})", s.name, n, fanout_name(fanout),
+           o.discovery.empty() ? "<profile>" : o.discovery);
   const auto t0 = Clock::now();
   for (;;) {
     if (*stop) {
       log.info("signal before the run started: exiting");
       return 0;
     }
+    // The sim relays the entries (dds_bus.hpp): an agent needs the sim's endpoints only, the relay
+    // writer only in fan-out "all" (in "sensed" the entries ride on its perception).
     const auto m = bus.matched();
-    const bool sim_ok = m.tick_writers >= 1 && m.state_writers >= 1 && m.command_readers >= 1 && m.event_readers >= 1;
-    // All-to-all: every agent's entry writer and reader (own included). Cell: entries match once
-    // the positions are known (tick 0); transient-local history covers the late match.
-    const bool peers_ok = fanout == IndoorFanout::Cell || (m.entry_writers >= n && m.entry_readers >= n);
-    if (sim_ok && peers_ok) break;
+    const bool relay_ok = fanout == IndoorFanout::Sensed || m.relay_writers >= 1;
+    if (m.entry_readers >= 1 && relay_ok && m.tick_writers >= 1 && m.state_writers >= 1 && m.command_readers >= 1 &&
+        m.event_readers >= 1)
+      break;
     if (since(t0) > o.ready_timeout) {
-      log.error("discovery incomplete after {} s: entry writers {}/{}, entry readers {}/{}, sim tick {} state {} "
-                "command {} event {}", o.ready_timeout, m.entry_writers, n, m.entry_readers, n, m.tick_writers,
-                m.state_writers, m.command_readers, m.event_readers);
+      log.error("discovery of the sim incomplete after {} s: sim's entry reader {}, relay writer {} ({}), tick writer {}, "
+                "state writer {}, command reader {}, event reader {} (each must be 1)", o.ready_timeout, m.entry_readers,
+                m.relay_writers, fanout_name(fanout), m.tick_writers, m.state_writers, m.command_readers, m.event_readers);
       return 3;
     }
     bus.assert_liveliness();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  const auto m0 = bus.matched();
-  bus.publish_event({0.0, o.id, "ready", "matched " + std::to_string(m0.entry_writers) + " entry writers in " +
-                                             std::to_string(since(t0)) + " s"});
-  log.info("ready in {:.2f} s: entry writers matched {}/{}, entry readers {}/{}", since(t0), m0.entry_writers, n,
-           m0.entry_readers, n);
+  bus.publish_event({0.0, o.id, "ready", "matched the sim in " + std::to_string(since(t0)) + " s"});
+  log.info("sim matched in {:.2f} s ({} participants discovered): ready", since(t0), bus.discovered_participants());
 
   const double cpu0 = cpu_seconds();
   auto last_assert = Clock::now();
@@ -226,7 +228,6 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
   while (!*stop) {
     bus.wait(0.05);
     const int stepped = node.poll();
-    if (const std::string h = bus.take_hold_report(); !h.empty()) log.warn("hold timed out: {}", h);
     if (stepped > 0) {
       last_assert = Clock::now();
     } else if (since(last_assert) > 0.1) {
@@ -241,19 +242,19 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
   const auto& cs = node.channel_stats();
   const double ticks = static_cast<double>(std::max<std::uint64_t>(1, node.ticks_stepped()));
   // One machine-readable line for tests and docs/PERFORMANCE.md.
-  log.info("indoor stats: ticks={} entries_taken={} entries_per_tick={:.3f} senders_seen={} peers={} "
-           "partition_changes={} hold_timeouts={} cpu_run={:.3f} cpu_total={:.3f} delivered={} unreachable={} "
-           "duplicate={} too_late={}", node.ticks_stepped(), bus.entries_taken(),
-           static_cast<double>(bus.entries_taken()) / ticks, node.senders_seen(), n - 1, bus.partition_changes(),
-           bus.hold_timeouts(), cpu_seconds() - cpu0, cpu_seconds(), cs.delivered, cs.unreachable, cs.duplicate,
-           cs.too_late);
+  log.info("indoor stats: fanout={} ticks={} entries_taken={} entries_per_tick={:.3f} senders_seen={} peers={} "
+           "hold_timeouts={} cpu_run={:.3f} cpu_total={:.3f} delivered={} unreachable={} duplicate={} too_late={}",
+           fanout_name(fanout), node.ticks_stepped(), node.entries_received(),
+           static_cast<double>(node.entries_received()) / ticks, node.senders_seen(), n - 1, bus.hold_timeouts(),
+           cpu_seconds() - cpu0, cpu_seconds(), cs.delivered, cs.unreachable, cs.duplicate, cs.too_late);
   return 0;
 }
 
 int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
                        volatile std::sig_atomic_t* stop) {
   const std::size_t n = s.ids().size();
-  transport::IndoorDdsBus bus(transport::BusRole::sim(), bus_config(s, o, "swarmnav-sim"));
+  transport::DdsBus bus(transport::BusRole::sim(), bus_config(s, o, "swarmnav-sim"));
+  const IndoorFanout fanout = indoor_fanout_from_env();
   sim::IndoorSimNode sim(indoor_sim_config(s), bus, o.out_dir, indoor_sim_summary_json);
   // An agent may hold a tick up to the bus hold timeout; only then is it late.
   const double answer_timeout = std::max(s.lockstep_timeout, kHoldTimeout + 2.0);
@@ -272,24 +273,34 @@ int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& 
     for (const auto& e : events)
       if (e.kind == "ready") ready.insert(e.id);
     const auto m = bus.matched();
-    if (ready.size() == n && m.command_writers >= static_cast<int>(n) && m.state_readers >= static_cast<int>(n) &&
-        m.tick_readers >= static_cast<int>(n))
+    const int ni = static_cast<int>(n);
+    const bool relay_ok = fanout == IndoorFanout::Sensed || m.relay_readers >= ni;
+    if (ready.size() == n && m.entry_writers >= ni && relay_ok && m.command_writers >= ni && m.state_readers >= ni &&
+        m.tick_readers >= ni)
       break;
     if (since(t_ready) > o.ready_timeout) {
       write_status(o.status_file, "failed", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
-      log.error("only {}/{} agents ready after {} s (commands matched {}, states {}, ticks {})", ready.size(), n,
-                o.ready_timeout, m.command_writers, m.state_readers, m.tick_readers);
+      std::string not_ready;  // the first 20 ids without "ready"
+      int listed = 0;
+      for (AgentId id : s.ids())
+        if (!ready.count(id) && listed++ < 20) not_ready += (not_ready.empty() ? "" : ",") + std::to_string(id);
+      log.error("only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {} "
+                "({}), command writers {}, state readers {}, tick readers {})", ready.size(), n, o.ready_timeout,
+                not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers, fanout_name(fanout),
+                m.command_writers, m.state_readers, m.tick_readers);
       return 3;
     }
     write_status(o.status_file, "waiting", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
     bus.wait(0.02);
   }
-  log.info("all {} agents ready in {:.2f} s: starting", n, since(t_ready));
+  log.info("all {} agents ready in {:.2f} s: starting (fan-out {}, {} participants discovered)", n, since(t_ready),
+           fanout_name(fanout), bus.discovered_participants());
   const double cpu0 = cpu_seconds();
   const auto t0 = Clock::now();
   const bool realtime = s.clock == scenario::ClockMode::Realtime;
   sim.start();
   std::uint64_t tick = sim.tick();
+  std::set<AgentId> lost;
   auto tick_since = Clock::now();
   auto last_status = Clock::now() - std::chrono::seconds(1);
   while (!sim.done()) {
@@ -300,9 +311,15 @@ int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& 
       return 1;
     }
     bus.wait(0.01);
-    for (auto id : bus.take_lost()) {
-      log.warn("agent {}: liveliness lost at t = {:.2f} s", id, sim.t());
-      sim.fail_agent(id, "liveliness lost (process gone)");
+    if (!sim.done()) {
+      // Not alive for kLivelinessGrace and late for the current tick: the process is gone.
+      const auto late = sim.waiting_for();
+      for (auto id : bus.not_alive_agents(kLivelinessGrace)) {
+        if (lost.count(id) || std::find(late.begin(), late.end(), id) == late.end()) continue;
+        lost.insert(id);
+        log.warn("agent {}: liveliness lost at t = {:.2f} s", id, sim.t());
+        sim.fail_agent(id, "liveliness lost (process gone)");
+      }
     }
     const bool paced_out = realtime && since(t0) < static_cast<double>(sim.tick() + 1) * s.indoor.Ts;
     if (!paced_out) sim.poll();
@@ -326,9 +343,11 @@ int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& 
   const double wall = since(t0);
   const auto r = sim.finish(wall);
   write_status(o.status_file, "done", sim.tick(), sim.t(), sim.alive_count(), n, n, "INDOOR", wall);
-  log.info("indoor stats: ticks={} wall={:.3f} ms_per_tick={:.3f} cpu_run={:.3f} success={} cause={}", r.ticks, wall,
+  const auto rs = bus.relay_stats();
+  log.info("indoor stats: fanout={} ticks={} wall={:.3f} ms_per_tick={:.3f} cpu_run={:.3f} success={} cause={} "
+           "relay_entries={} relay_batches={} heard_timeouts={}", fanout_name(fanout), r.ticks, wall,
            1e3 * wall / static_cast<double>(std::max<std::uint64_t>(1, r.ticks)), cpu_seconds() - cpu0, r.success,
-           r.failure_cause);
+           r.failure_cause, rs.entries, rs.batches, bus.hold_timeouts());
   return 0;
 }
 #else

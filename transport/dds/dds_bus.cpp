@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -75,13 +76,69 @@ class ParticipantCounter : public dds::DomainParticipantListener {
   std::atomic<int> count{0};
 };
 
+// The sim's entries in relay mode Sensed: the last kKeep entries of every sender, which
+// publish_perception attaches to the perceptions of the agents that sense it.
+class EntryStore {
+ public:
+  static constexpr std::size_t kKeep = 8;
+
+  void add(const idl::SwarmEntry& d) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      auto& seqs = by_sender_[d.agent_id()];
+      seqs[d.seq()] = d;
+      while (seqs.size() > kKeep) seqs.erase(seqs.begin());
+    }
+    cv_.notify_all();
+  }
+
+  // Lockstep: copies the entry (j, seq) into out. An entry that is due (seq 0, or j sent seq - 1)
+  // and not there yet is waited for until `deadline`; false if it is not due or did not come.
+  bool get(AgentId j, std::uint64_t seq, Clock::time_point deadline, idl::SwarmEntry& out, bool& timed_out) {
+    std::unique_lock<std::mutex> lock(mu_);
+    for (;;) {
+      auto it = by_sender_.find(j);
+      if (it != by_sender_.end()) {
+        auto e = it->second.find(seq);
+        if (e != it->second.end()) {
+          out = e->second;
+          return true;
+        }
+      }
+      const bool due = seq == 0 || (it != by_sender_.end() && it->second.count(seq - 1) > 0);
+      if (!due) return false;
+      if (cv_.wait_until(lock, deadline) == std::cv_status::timeout) {
+        timed_out = true;
+        return false;
+      }
+    }
+  }
+
+  // Real time: the newest entry of j, if any.
+  bool newest(AgentId j, idl::SwarmEntry& out) {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = by_sender_.find(j);
+    if (it == by_sender_.end() || it->second.empty()) return false;
+    out = it->second.rbegin()->second;
+    return true;
+  }
+
+ private:
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::map<AgentId, std::map<std::uint64_t, idl::SwarmEntry>> by_sender_;
+};
+
 // The sim's relay (docs/TRANSPORT.md "Relay"): one thread waits on the entry reader, takes every
-// entry available and writes them as one EntryBatch. While it writes, new entries queue in the
+// entry available and writes them as one EntryBatch (relay mode All) or keeps them in the
+// EntryStore (mode Sensed). While it writes, new entries queue in the
 // reader, so the next batch holds all of them: one entry per batch at low load, bigger batches
 // under load, no timer and no batch size to tune.
 class Relay {
  public:
-  Relay(dds::DataReader* entries, dds::DataWriter* batches) : r_(entries), w_(batches) {
+  // batches == nullptr: relay mode Sensed, entries go to `store`.
+  Relay(dds::DataReader* entries, dds::DataWriter* batches, EntryStore* store)
+      : r_(entries), w_(batches), store_(store) {
     dds::StatusCondition& cond = r_->get_statuscondition();
     cond.set_enabled_statuses(dds::StatusMask::data_available());
     ws_.attach_condition(cond);
@@ -112,7 +169,13 @@ class Relay {
       if (stop_.get_trigger_value()) return;
       batch.entries().clear();
       while (r_->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) batch.entries().push_back(d);
+        if (!info.valid_data) continue;
+        if (store_) {
+          store_->add(d);
+          ++entries_;
+        } else {
+          batch.entries().push_back(d);
+        }
       }
       if (batch.entries().empty()) continue;
       const auto size = static_cast<std::uint64_t>(batch.entries().size());
@@ -128,6 +191,7 @@ class Relay {
 
   dds::DataReader* r_;
   dds::DataWriter* w_;
+  EntryStore* store_;
   dds::WaitSet ws_;
   dds::GuardCondition stop_;
   std::thread thread_;
@@ -161,7 +225,12 @@ struct DdsBus::Impl {
 
   LivelinessListener live_listener;
   ParticipantCounter participant_counter;
+  EntryStore store;              // sim role, relay mode Sensed
   std::unique_ptr<Relay> relay;  // sim role
+  // Sim, relay mode Sensed: the tick whose perceptions are being published and how long they may
+  // wait for the entries they carry.
+  std::uint64_t heard_tick = ~std::uint64_t{0};
+  Clock::time_point heard_deadline{};
   std::map<dds::InstanceHandle_t, AgentId> writer_ids;  // publication handle -> agent id
   // Wake-ups: `waitset` has every reader; `clock_waitset` every reader but the entries. An agent
   // between ticks waits on the clock set only (its entries pile up in the reader until the tick),
@@ -238,16 +307,17 @@ struct DdsBus::Impl {
   }
 
   void pull_agent_inputs() {
-    drain<idl::EntryBatch>(r_relay, [&](const idl::EntryBatch& b, const dds::SampleInfo&) {
-      for (const idl::SwarmEntry& d : b.entries()) {
-        if (d.agent_id() == role.id) continue;  // the relay sends everyone's entries to everyone
-        entries.push_back(from_idl(d));
-        if (cfg.lockstep) {
-          auto& seqs = entry_seqs[d.agent_id()];
-          seqs.insert(d.seq());
-          while (seqs.size() > 8) seqs.erase(seqs.begin());
-        }
+    auto accept = [&](const idl::SwarmEntry& d) {
+      if (d.agent_id() == role.id) return;  // the relay sends everyone's entries to everyone
+      entries.push_back(from_idl(d));
+      if (cfg.lockstep) {
+        auto& seqs = entry_seqs[d.agent_id()];
+        seqs.insert(d.seq());
+        while (seqs.size() > 8) seqs.erase(seqs.begin());
       }
+    };
+    drain<idl::EntryBatch>(r_relay, [&](const idl::EntryBatch& b, const dds::SampleInfo&) {
+      for (const idl::SwarmEntry& d : b.entries()) accept(d);
     });
     drain<idl::AgentState>(r_state, [&](const idl::AgentState& d, const dds::SampleInfo&) {
       if (d.id() != role.id) return;
@@ -256,6 +326,7 @@ struct DdsBus::Impl {
     });
     drain<idl::Perception>(r_perception, [&](const idl::Perception& d, const dds::SampleInfo&) {
       if (d.id() != role.id) return;
+      for (const idl::SwarmEntry& e : d.heard()) accept(e);  // relay mode Sensed
       perceptions.push_back(from_idl(d));
       if (cfg.lockstep) perception_ticks.insert(d.tick());
     });
@@ -271,7 +342,7 @@ struct DdsBus::Impl {
   bool complete(const Tick& t) const {
     if (!state_ticks.count(t.k)) return false;
     if (cfg.expect_perception && !perception_ticks.count(t.k)) return false;
-    if (t.k == 0) return true;
+    if (t.k == 0 || cfg.relay == DdsConfig::Relay::Sensed) return true;  // Sensed: the perception carried them
     for (AgentId j : t.alive) {
       if (j == role.id) continue;
       const bool expected = t.k == 1 || has_entry(j, t.k - 2);
@@ -293,6 +364,9 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
   if (cfg.participant_id < -1 || cfg.participant_id > max_participant_id(cfg.domain_id)) {
     throw std::invalid_argument("DdsConfig.participant_id = " + std::to_string(cfg.participant_id) + ": must be -1 or in [0, " +
                                 std::to_string(max_participant_id(cfg.domain_id)) + "]");
+  }
+  if (cfg.relay == DdsConfig::Relay::Sensed && cfg.lockstep && !cfg.expect_perception) {
+    throw std::invalid_argument("DdsConfig.relay = Sensed in lockstep needs expect_perception = true (the entries ride on the perception)");
   }
   if (cfg.name.empty()) cfg.name = role.kind == BusRole::Kind::Sim ? "swarmnav-sim" : "swarmnav-agent-" + std::to_string(role.id);
   m.cfg = cfg;
@@ -342,7 +416,7 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     using W = Impl::Wake;
     m.w_entry = m.writer("swarmnav/entry", t_entry, "entry_writer");
     m.w_command = m.writer("swarmnav/command", t_cmd, "command_writer");
-    m.r_relay = m.reader("swarmnav/relay", t_batch, "relay_reader", W::All);
+    if (cfg.relay == DdsConfig::Relay::All) m.r_relay = m.reader("swarmnav/relay", t_batch, "relay_reader", W::All);
     m.r_state = m.reader("swarmnav/state/" + own, t_state, "state_reader", W::Tick);
     m.r_perception = m.reader("swarmnav/perception/" + own, t_perc, "perception_reader", W::Tick);
     m.r_tick = m.reader("swarmnav/tick", t_tick, "tick_reader", W::Tick);
@@ -357,9 +431,9 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     m.r_command = m.reader("swarmnav/command", t_cmd, "command_reader", W::Tick, &m.live_listener,
                            dds::StatusMask::liveliness_changed());
     m.r_event = m.reader("swarmnav/event", t_event, "event_reader", W::Tick);
-    m.w_relay = m.writer("swarmnav/relay", t_batch, "relay_writer");
+    if (cfg.relay == DdsConfig::Relay::All) m.w_relay = m.writer("swarmnav/relay", t_batch, "relay_writer");
     m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader", W::None);  // the relay thread's only
-    m.relay = std::make_unique<Relay>(m.r_entry, m.w_relay);
+    m.relay = std::make_unique<Relay>(m.r_entry, m.w_relay, cfg.relay == DdsConfig::Relay::Sensed ? &m.store : nullptr);
   }
 }
 
@@ -385,8 +459,29 @@ void DdsBus::publish_state(const AgentState& s) {
   if (it != impl_->w_states.end()) Impl::write(it->second, to_idl(s));
 }
 void DdsBus::publish_perception(const Perception& p) {
-  auto it = impl_->w_perceptions.find(p.id);
-  if (it != impl_->w_perceptions.end()) Impl::write(it->second, to_idl(p));
+  Impl& m = *impl_;
+  auto it = m.w_perceptions.find(p.id);
+  if (it == m.w_perceptions.end()) return;
+  idl::Perception d = to_idl(p);
+  if (m.cfg.relay == DdsConfig::Relay::Sensed && p.tick > 0) {
+    // Communication follows sensing (5.2.1): agent p.id hears, at tick k, the tick-(k-1) entries
+    // of the agents it senses at k, which is exactly what its node uses (the SensedChannel and
+    // (5.26) take the previous tick's broadcast of the sensed agents only).
+    if (p.tick != m.heard_tick) {
+      m.heard_tick = p.tick;
+      m.heard_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(m.cfg.hold_timeout));
+    }
+    idl::SwarmEntry e;
+    for (const SensedAgent& a : p.agents) {
+      bool timed_out = false;
+      const bool got = m.cfg.lockstep ? m.store.get(a.id, p.tick - 1, m.heard_deadline, e, timed_out)
+                                      : m.store.newest(a.id, e);
+      if (got) d.heard().push_back(e);
+      if (timed_out) ++m.hold_timeouts;
+    }
+  }
+  Impl::write(it->second, d);
 }
 void DdsBus::publish_tick(const Tick& t) { Impl::write(impl_->w_tick, to_idl(t)); }
 void DdsBus::publish_event(const RunEvent& e) { Impl::write(impl_->w_event, to_idl(e)); }

@@ -1,6 +1,6 @@
 #pragma once
 // Conversions between the plain messages (messages.hpp) and the fastddsgen types (idl/swarmnav.idl),
-// field for field, shared by DdsBus and IndoorDdsBus. Internal to transport/dds/.
+// field for field (Perception.heard is filled and read by DdsBus itself). Internal to transport/dds/.
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/transport/messages.hpp"
 

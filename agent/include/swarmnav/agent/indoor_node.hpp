@@ -1,5 +1,5 @@
 #pragma once
-// One indoor agent over any Bus (MemoryBus in one process, DdsBus or IndoorDdsBus in its own
+// One indoor agent over any Bus (MemoryBus in one process, DdsBus in its own
 // process): the adapter between the transport and the indoor algorithm (IndoorLeader /
 // IndoorFollower, thesis 5.3). It only moves data, so a lockstep run over DDS gives the same
 // trajectories as the in-process IndoorRunner with the same seed.
@@ -19,7 +19,7 @@
 //      then the command (u of 5.1, m per step, in u_o.x/y).
 // A tick whose alive list does not contain the agent means it was killed: it never answers again.
 // Followers never use their own state (indoor agents do not know their position, 5.2.4); the bus
-// may use it (IndoorDdsBus picks its spatial partitions from it), the leader uses it in
+// does not use it either (the sim relays entries by sensing), the leader uses it in
 // Algorithm 1.
 #include "swarmnav/agent/indoor_agent.hpp"
 #include "swarmnav/transport/bus.hpp"

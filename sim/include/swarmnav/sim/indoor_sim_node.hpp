@@ -1,5 +1,5 @@
 #pragma once
-// The indoor world over any Bus (MemoryBus in one process, DdsBus / IndoorDdsBus in the
+// The indoor world over any Bus (MemoryBus in one process, DdsBus in the
 // swarmnav-sim process): owns IndoorWorld and IndoorMonitor, is the lockstep clock, applies the
 // scenario's faults and records the run folder exactly as tools::IndoorRunner does (ticks.csv with
 // ranks, edges.csv of G_sigma, events.csv, meta.json, scenario.yaml; summary.json through the

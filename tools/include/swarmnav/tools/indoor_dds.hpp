@@ -4,13 +4,11 @@
 // swarmnav-agent / swarmnav-sim processes for indoor scenarios (agent_main.cpp and sim_main.cpp
 // dispatch here on scenario.mode == Indoor), and an in-process run of the same nodes over MemoryBus.
 //
-// Fan-out (docs/TRANSPORT.md "Indoor fan-out"): $SWARMNAV_INDOOR_FANOUT = "all" (default) uses
-// transport::DdsBus (every entry to every agent); "cell" (experimental, opt-in) uses
-// transport::IndoorDdsBus with spatial-cell partitions on the entry topic (each agent hears only
-// the agents around it). Results are the same when every needed entry arrives (the SensedChannel
-// decides delivery); traffic differs. The cell mode once left one agent without a sensed
-// neighbour's entries for the last ~50 ticks of a 30-agent corridor run under load (ticks released
-// by the hold timeout), so it is not the default until that is understood.
+// Fan-out (docs/TRANSPORT.md "Indoor fan-out"), over transport::DdsBus whose sim relays the entries:
+// $SWARMNAV_INDOOR_FANOUT = "sensed" (default) attaches to each agent's perception the previous
+// tick's entries of the agents it senses (communication follows sensing, 5.2.1: N samples per
+// tick); "all" relays every entry to every agent (EntryBatch, for comparison). Results are the same
+// (the SensedChannel and (5.26) use only the sensed agents' previous-tick entries); traffic differs.
 #include "swarmnav/agent/indoor_node.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/indoor_sim_node.hpp"
@@ -39,8 +37,8 @@ std::string indoor_sim_summary_json(const sim::IndoorSimResult& r);
 sim::IndoorSimResult run_indoor_nodes_inproc(const scenario::Scenario& s, const std::string& out_dir);
 
 /// How the entry topic is fanned out over DDS.
-enum class IndoorFanout { All, Cell };
-/// From $SWARMNAV_INDOOR_FANOUT ("all" | "cell"; unset or empty: All). Throws on other values.
+enum class IndoorFanout { Sensed, All };
+/// From $SWARMNAV_INDOOR_FANOUT ("sensed" | "all"; unset or empty: Sensed). Throws on other values.
 IndoorFanout indoor_fanout_from_env();
 
 struct IndoorProcessOptions {
@@ -50,6 +48,7 @@ struct IndoorProcessOptions {
   double ready_timeout = 60.0; ///< s to wait for discovery / every agent's ready
   std::string out_dir;         ///< sim only: run folder
   std::string status_file;     ///< sim only: status file for the launcher
+  int participant_id = -1;     ///< RTPS participant id (transport::DdsConfig::participant_id); -1: Fast DDS picks
 };
 
 /// Body of `swarmnav-agent` for an indoor scenario; returns the exit code. stop is set by signals.

@@ -48,6 +48,14 @@ struct DdsConfig {
   int participant_id = -1;
   bool lockstep = true;            ///< lockstep QoS (reliable, deep history) and tick hold; false: the *_rt profiles
   bool expect_perception = false;  ///< lockstep indoor: also hold tick k until the perception of tick k arrived
+  /// How the sim relays the swarm-map entries (set the same in every process of a run).
+  /// All: every entry to every agent as EntryBatch on swarmnav/relay. Sensed (indoor; DESIGN.md
+  /// "communication follows sensing", 5.2.1): no batches; the sim attaches to the perception of
+  /// agent i for tick k the entries of tick k-1 of the agents i senses (idl Perception.heard),
+  /// waiting up to hold_timeout for an entry that is due (its sender sent the one of k-2), and the
+  /// agent takes them through take_entries(). The fan-out follows the neighbourhood exactly: N
+  /// perception samples per tick whatever N. Requires expect_perception in lockstep.
+  enum class Relay { All, Sensed } relay = Relay::All;
   double hold_timeout = 1.0;       ///< s, lockstep: longest wait for the messages a tick needs, > 0
   std::string name;                ///< participant name (shows in logs and tools); empty: "swarmnav-<role>"
   /// Sim role: the agents it publishes states/perceptions to. Each agent has its own state and
@@ -134,7 +142,8 @@ class DdsBus final : public Bus {
   };
   RelayStats relay_stats() const;
 
-  /// Agent role, lockstep: how many ticks were released by hold_timeout rather than complete.
+  /// Agent role, lockstep: how many ticks were released by hold_timeout rather than complete. Sim
+  /// role, relay mode Sensed: how many due entries a perception went out without (hold_timeout).
   std::uint64_t hold_timeouts() const;
 
   const BusRole& role() const;
