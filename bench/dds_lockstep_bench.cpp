@@ -1,16 +1,28 @@
 // Lockstep over DDS processes (tools/launcher.hpp): one run of the default outdoor mission with N
-// agent processes, cut at kSimTime of sim time. Reports the wall time per tick of the lockstep loop
-// (sim loop only, discovery excluded) and the discovery + ready handshake time. Needs swarmnav-sim
-// and swarmnav-agent next to this executable (build/bin). Heavy: N + 2 processes on the machine.
-// Numbers: docs/PERFORMANCE.md.
+// agent processes, cut at kSimTime of sim time, through the sim's relay (dds_bus.hpp). Reports:
+// - ready_s: the sim's handshake time (its participant up -> every agent ready and matched);
+// - launch_to_ready_s: the launcher's start of the discovery server -> the sim's "ready" line
+//   (process start-up included);
+// - ms_per_tick / ticks_per_s: wall time of the lockstep loop (sim loop only, discovery excluded);
+// - cpu_ms_per_tick: CPU time (user + sys) of every process of the run (server, sim, agents; the
+//   launcher's own polling loop excluded) over the whole run, per tick: robust to other load;
+// - relay_per_batch / relay_max_batch: entries per batch the relay wrote (adaptive batching);
+// - agent_discovered_max: most participants any agent discovered (O(N) discovery: 1, the sim).
+// Needs swarmnav-sim and swarmnav-agent next to this executable (build/bin). Heavy: N + 2
+// processes on the machine. N = 150 is past the ~101-participants-per-host limit of Fast DDS's
+// default port probing (the launcher gives each process its participant id). Numbers:
+// docs/PERFORMANCE.md "Lockstep over DDS".
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/tools/launcher.hpp"
 
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <ctime>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -22,13 +34,28 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kSimTime = 30.0;  // s of sim time: 300 ticks at Ts = 0.1 s
 
-double ready_time(const fs::path& sim_log) {
-  std::ifstream in(sim_log);
-  const std::regex re("ready in ([0-9.]+) s");
-  std::smatch m;
+// Seconds since the epoch of a spdlog / launcher.log line "YYYY-mm-dd HH:MM:SS.mmm ..." (local time).
+double stamp(const std::string& line) {
+  if (line.size() < 23) return -1.0;
+  std::tm tm{};
+  if (!strptime(line.substr(0, 19).c_str(), "%Y-%m-%d %H:%M:%S", &tm)) return -1.0;
+  tm.tm_isdst = -1;
+  return static_cast<double>(std::mktime(&tm)) + std::stod(line.substr(20, 3)) / 1000.0;
+}
+
+// First line of `file` matching `re`; its captures in m.
+std::string find_line(const fs::path& file, const std::regex& re, std::smatch& m) {
+  std::ifstream in(file);
   for (std::string l; std::getline(in, l);)
-    if (std::regex_search(l, m, re)) return std::stod(m[1]);
-  return -1.0;
+    if (std::regex_search(l, m, re)) return l;
+  return "";
+}
+
+double cpu_of_children() {
+  rusage ru{};
+  getrusage(RUSAGE_CHILDREN, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
 void BM_DdsLockstep(benchmark::State& state) {
@@ -37,32 +64,57 @@ void BM_DdsLockstep(benchmark::State& state) {
   s.duration = kSimTime;
   swarmnav::tools::LaunchOptions o;
   o.progress = false;
-  o.log_level = "info";  // the sim logs its ready time at info
+  o.log_level = "info";  // the sim logs its ready time and relay statistics at info
   const fs::path out = fs::temp_directory_path() / ("swarmnav-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(n));
-  double ticks = 0.0, wall = 0.0, ready = 0.0;
+  double ticks = 0.0, wall = 0.0, ready = -1.0, launch_to_ready = -1.0, cpu = 0.0, per_batch = 0.0, max_batch = 0.0;
+  int discovered_max = 0;
   for (auto _ : state) {
     fs::remove_all(out);
+    const double cpu0 = cpu_of_children();
     try {
       swarmnav::tools::run_dds(s, out.string(), false, o);
-    } catch (const std::exception& e) {  // e.g. discovery incomplete at N = 100 (docs/PERFORMANCE.md)
-      state.SkipWithError(e.what());
-      fs::remove_all(out);
+    } catch (const std::exception& e) {  // the run folder stays for its logs
+      state.SkipWithError((std::string(e.what()) + "\nrun folder kept: " + out.string()).c_str());
       return;
     }
+    cpu = cpu_of_children() - cpu0;
     std::ifstream in(out / "summary.json");
     const auto summary = nlohmann::json::parse(in);
     wall = summary["wall_time"].get<double>();
     ticks = summary["sim_time"].get<double>() / s.outdoor.Ts;
-    ready = ready_time(out / "logs" / "sim.log");
     state.SetIterationTime(wall);
+
+    const fs::path logs = out / "logs";
+    std::smatch m;
+    const std::string ready_line = find_line(logs / "sim.log", std::regex("ready in ([0-9.]+) s"), m);
+    if (!ready_line.empty()) ready = std::stod(m[1]);
+    const std::string first = find_line(logs / "launcher.log", std::regex("discovery server pid"), m);
+    if (!ready_line.empty() && !first.empty()) launch_to_ready = stamp(ready_line) - stamp(first);
+    if (!find_line(logs / "sim.log", std::regex("relay: ([0-9]+) entries in ([0-9]+) batches .*largest ([0-9]+)"), m)
+             .empty()) {
+      per_batch = std::stod(m[1]) / std::max(1.0, std::stod(m[2]));
+      max_batch = std::stod(m[3]);
+    }
+    for (int id = 1; id <= n; ++id)
+      if (!find_line(logs / ("agent-" + std::to_string(id) + ".log"), std::regex("participants discovered ([0-9]+)$"), m)
+               .empty())
+        discovered_max = std::max(discovered_max, std::stoi(m[1]));
   }
   fs::remove_all(out);
   state.counters["ms_per_tick"] = 1e3 * wall / ticks;
+  state.counters["ticks_per_s"] = ticks / wall;
+  state.counters["cpu_ms_per_tick"] = 1e3 * cpu / ticks;
   state.counters["ready_s"] = ready;
+  state.counters["launch_to_ready_s"] = launch_to_ready;
   state.counters["ticks"] = ticks;
+  state.counters["relay_per_batch"] = per_batch;
+  state.counters["relay_max_batch"] = max_batch;
+  state.counters["agent_discovered_max"] = discovered_max;
 }
 
 }  // namespace
 
-BENCHMARK(BM_DdsLockstep)->Arg(8)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DdsLockstep)
+    ->Arg(8)->Arg(10)->Arg(30)->Arg(50)->Arg(100)->Arg(150)
+    ->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
