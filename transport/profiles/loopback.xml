@@ -285,14 +285,15 @@
            (a lockstep tick waits for them). -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
-    <!-- run events (lockstep) -->
+    <!-- run events (lockstep); 4096 kept: indoor agents send one report per tick each, which a
+         KEEP_LAST 256 history would overwrite past ~250 agents before the sim takes them -->
     <data_reader profile_name="event_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples>
           <max_instances>0</max_instances>
-          <max_samples_per_instance>256</max_samples_per_instance>
+          <max_samples_per_instance>4096</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -509,14 +510,14 @@
            (a lockstep tick waits for them). -->
       <times><heartbeatPeriod><sec>0</sec><nanosec>500000000</nanosec></heartbeatPeriod></times>
     </data_writer>
-    <!-- run events (real time) -->
+    <!-- run events (real time); 4096 kept, as event_reader -->
     <data_reader profile_name="event_reader_rt">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
         <resourceLimitsQos>
           <max_samples>0</max_samples>
           <max_instances>0</max_instances>
-          <max_samples_per_instance>256</max_samples_per_instance>
+          <max_samples_per_instance>4096</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>
