@@ -74,44 +74,81 @@ void IndoorWorld::perceive_all(std::vector<transport::Perception>& out, SensingS
   sensor_.perceive_all(ids_, r_, &alive_, k_, out, summary, par);
 }
 
+void IndoorWorld::perceive_all(std::vector<transport::Perception>& out, SensingSummary* summary,
+                               ParallelFor* par, const Sensor::RowDone* row_done) const {
+  sensor_.perceive_all(ids_, r_, &alive_, k_, out, summary, par, row_done);
+}
+
 transport::Perception IndoorWorld::perceive(std::size_t i) const {
   return sensor_.perceive_one(i, ids_, r_, &alive_, k_);
 }
 
 StepReport IndoorWorld::step(const std::vector<Vec2>& u) { return step(u, nullptr); }
 
-StepReport IndoorWorld::step(const std::vector<Vec2>& u, ParallelFor* par) {
+StepReport IndoorWorld::step(const std::vector<Vec2>& u, ParallelFor* par) { return step(u, par, nullptr); }
+
+StepReport IndoorWorld::step(const std::vector<Vec2>& u, ParallelFor* par, const ParallelFor::Chunk* also) {
   if (u.size() != r_.size())
     throw std::invalid_argument("indoor world step: " + std::to_string(u.size()) + " inputs for " +
                                 std::to_string(r_.size()) + " agents");
-  std::size_t clamped = 0, rejected = 0;
-  // Phase 1: every input from the same snapshot, bounded (5.1).
-  for (std::size_t i = 0; i < r_.size(); ++i) {
-    Vec2 ui = alive_[i] ? u[i] : Vec2::Zero();
-    if (!finite(ui)) {
-      ui.setZero();
-      ++rejected;
-    }
-    const double n = ui.norm();
-    if (n > p_.u_max) {
-      ui *= p_.u_max / n;  // |u_i(k)| <= u_max
-      ++clamped;
-    }
-    u_[i] = ui;
-  }
-  // Phase 2: apply all at once, r_i(k+1) = r_i(k) + u_i(k) (5.1).
-  previous_ = r_;
-  for (std::size_t i = 0; i < r_.size(); ++i) r_[i] += u_[i];
+  const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
+  if (contact_chunks_.size() < T) contact_chunks_.resize(T);
+  if (input_counts_.size() < T) input_counts_.resize(T);
+  for (auto& c : contact_chunks_) c.clear();
+  for (auto& c : input_counts_) c = {0, 0};
+  previous_.resize(r_.size());
+  step_inputs_ = &u;
+  check_previous_ = &previous_;
   ++k_;
-  StepReport rep = check_state(&previous_, par);
-  rep.clamped_inputs = clamped;
-  rep.rejected_inputs = rejected;
+  // Every input comes from the caller's one snapshot u(k); agent i's new position depends only on
+  // its own r_i(k) and u_i(k), so the agents integrate (5.1) and check their wall contacts (5.3) in
+  // chunks, then the pairs (5.2) are checked on the new state.
+  const ParallelFor::Chunk move = [this, also](int t, std::size_t b, std::size_t e) {
+    move_chunk(t, b, e);
+    wall_chunk(t, b, e);
+    if (also) (*also)(t, b, e);
+  };
+  constexpr std::size_t kMinParallelAgents = 64;  // below this one chunk: the fork-join costs more
+  if (par)
+    par->run(r_.size(), move, kMinParallelAgents);
+  else
+    move(0, 0, r_.size());
+  StepReport rep;
+  rep.tick = k_;
+  find_collisions(rep);
+  for (std::size_t t = 0; t < T; ++t) {
+    rep.clamped_inputs += input_counts_[t].first;
+    rep.rejected_inputs += input_counts_[t].second;
+  }
+  gather_contacts(rep);
   collisions_total_ += rep.collisions.size();
   contacts_total_ += rep.wall_contacts.size();
   for (const auto& c : rep.wall_contacts) crossings_total_ += c.crossed ? 1 : 0;
   if (!first_collision_ && !rep.collisions.empty()) first_collision_ = rep.collisions.front();
   if (!first_contact_ && !rep.wall_contacts.empty()) first_contact_ = rep.wall_contacts.front();
   return rep;
+}
+
+// (5.1) for the agents [begin, end): u_i(k) bounded to u_max (non-finite: zero; dead: zero), then
+// r_i(k+1) = r_i(k) + u_i(k).
+void IndoorWorld::move_chunk(int chunk, std::size_t begin, std::size_t end) {
+  const auto& u = *step_inputs_;
+  auto& counts = input_counts_[static_cast<std::size_t>(chunk)];
+  for (std::size_t i = begin; i < end; ++i) {
+    Vec2 ui = alive_[i] ? u[i] : Vec2::Zero();
+    if (!finite(ui)) {
+      ui.setZero();
+      ++counts.second;
+    }
+    const double n = ui.norm();
+    if (n > p_.u_max) {
+      ui *= p_.u_max / n;  // |u_i(k)| <= u_max
+      ++counts.first;
+    }
+    u_[i] = ui;
+    previous_[i] = r_[i];
+    r_[i] += ui;
+  }
 }
 
 StepReport IndoorWorld::check() const { return check_state(nullptr, nullptr); }
@@ -143,10 +180,8 @@ void IndoorWorld::wall_chunk(int chunk, std::size_t begin, std::size_t end) cons
   }
 }
 
-StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous, ParallelFor* par) const {
-  StepReport rep;
-  rep.tick = k_;
-  // Collisions (5.2): pairs strictly closer than d_c.
+// Collisions (5.2): pairs strictly closer than d_c, sorted by (a, b).
+void IndoorWorld::find_collisions(StepReport& rep) const {
   grid_.build(r_, &alive_);
   const double dc2 = p_.d_c * p_.d_c;
   grid_.for_each_pair(p_.d_c, [&](std::size_t i, std::size_t j, double d2) {
@@ -156,7 +191,20 @@ StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous, ParallelF
   std::sort(rep.collisions.begin(), rep.collisions.end(), [](const Collision& a, const Collision& b) {
     return a.a != b.a ? a.a < b.a : a.b < b.b;
   });
-  // Wall contacts (5.3), per agent on the chunks, concatenated in chunk order (= by index).
+}
+
+// The chunks' wall contacts concatenated in chunk order (= by index), sorted by id.
+void IndoorWorld::gather_contacts(StepReport& rep) const {
+  for (const auto& c : contact_chunks_) rep.wall_contacts.insert(rep.wall_contacts.end(), c.begin(), c.end());
+  std::sort(rep.wall_contacts.begin(), rep.wall_contacts.end(),
+            [](const WallContact& a, const WallContact& b) { return a.id < b.id; });
+}
+
+StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous, ParallelFor* par) const {
+  StepReport rep;
+  rep.tick = k_;
+  find_collisions(rep);
+  // Wall contacts (5.3), per agent on the chunks.
   const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
   if (contact_chunks_.size() < T) contact_chunks_.resize(T);
   for (auto& c : contact_chunks_) c.clear();
@@ -167,9 +215,7 @@ StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous, ParallelF
     par->run(r_.size(), walls_chunk, kMinParallelAgents);
   else
     walls_chunk(0, 0, r_.size());
-  for (const auto& c : contact_chunks_) rep.wall_contacts.insert(rep.wall_contacts.end(), c.begin(), c.end());
-  std::sort(rep.wall_contacts.begin(), rep.wall_contacts.end(),
-            [](const WallContact& a, const WallContact& b) { return a.id < b.id; });
+  gather_contacts(rep);
   return rep;
 }
 

@@ -220,98 +220,137 @@ bool Sensor::los_clear_candidates(const Vec2& a, const Vec2& b, const std::vecto
   return true;
 }
 
-// One chunk of agents [begin, end): for each live agent i, every j > i within d_s (5.7) is looked
-// for in the cells within d_s of i's cell and its LOS (5.8) tested against the walls near i,
-// gathered once per agent; the sensed pairs are kept in ascending (i, j); and i's closest obstacle
-// point (5.32). So every pair is tested once, with the lower index first, as Sensor::los_clear.
+// One chunk of agents [begin, end), each agent in one go: every j != i within d_s (5.7) from the
+// cells within d_s of i's cell, in ascending index; the LOS (5.8) of each, tested with the lower
+// index first (a = r_min(i,j), b = r_max(i,j), as Sensor::los_clear and the brute force) against
+// the walls near i, gathered once per agent; i's row of the perception; its closest obstacle point
+// (5.32); then row_done(i). A pair is tested from both of its agents, with the same arguments, so
+// both rows agree, and no pass has to merge another chunk's pairs: any chunking gives the same bits.
 void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
-  const auto& r = *in_.r;
-  auto& out = *in_.out;
-  auto& cs = chunks_[static_cast<std::size_t>(chunk)];
-  const double r2 = p_.d_s * p_.d_s;
-  const long reach = pass_grid_.cell_size() >= p_.d_s ? 1 : 2;  // the grid may have grown its cells
-  if (cs.stamp.size() != walls_.walls().size()) cs.stamp.assign(walls_.walls().size(), 0);
-  for (std::size_t i = begin; i < end; ++i) {
-    auto& pi = out[i];
-    pi.id = (*in_.ids)[i];
-    pi.tick = in_.tick;
-    pi.agents.clear();
-    pi.has_obstacle = false;
-    pi.obstacle_rel = Vec2::Zero();
-    const Vec2 p = r[i];
-    if (!is_alive(in_.alive, i) || !finite(p)) continue;
-    cs.row.clear();
-    bool gathered = false;
-    pass_grid_.for_each_block(p, reach, [&](std::size_t j) {
-      if (j <= i) return;
-      const double d2 = (p - r[j]).squaredNorm();
-      if (d2 > r2) return;  // (5.7)
-      // Closest pair: ties to the smallest (i, j); i only grows in this loop.
-      if (d2 < cs.best.d2 || (d2 == cs.best.d2 && i == cs.best.i && j < cs.best.j)) cs.best = {true, i, j, d2};
-      if (!gathered) {
-        // Every wall that can come within d_l of a segment from p to a point within d_s.
-        gathered = true;
-        cs.cand.clear();
-        if (++cs.mark == 0) {  // wrapped: forget every old mark
-          std::fill(cs.stamp.begin(), cs.stamp.end(), 0u);
-          cs.mark = 1;
-        }
-        const std::uint32_t mark = cs.mark;
-        walls_.for_each_candidate(expanded(Box{p, p}, p_.d_s + p_.d_l + prune_margin(p)), [&](std::size_t w) {
-          if (cs.stamp[w] != mark) {
-            cs.stamp[w] = mark;
-            cs.cand.push_back(static_cast<std::uint32_t>(w));
-          }
-        });
-      }
-      if (los_clear_candidates(p, r[j], cs.cand))  // (5.8)
-        cs.row.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), d2});
-    });
-    // Insertion sort by j: rows are short (the agents within d_s).
-    for (std::size_t a = 1; a < cs.row.size(); ++a)
-      for (std::size_t b = a; b > 0 && cs.row[b].j < cs.row[b - 1].j; --b) std::swap(cs.row[b], cs.row[b - 1]);
-    cs.pairs.insert(cs.pairs.end(), cs.row.begin(), cs.row.end());
-    if (const auto o = closest_obstacle(p)) {  // (5.32)
-      pi.has_obstacle = true;
-      pi.obstacle_rel = *o - p;
-    }
-  }
-}
-
-// Rows of the chunk's agents [begin, end) from the pairs in ascending (i, j): row a receives first
-// every i < a (ascending, from the pairs (i, a), which lie in chunks <= this one), then every j > a
-// (ascending, from its own pairs): sorted by index, and the same rows as one serial merge. Also the
-// chunk's G_n edges (its own pairs within the edge radius), in order.
-void Sensor::chunk_merge(int chunk, std::size_t begin, std::size_t end) const {
   const auto& r = *in_.r;
   const auto& ids = *in_.ids;
   auto& out = *in_.out;
   auto& cs = chunks_[static_cast<std::size_t>(chunk)];
-  cs.edges.clear();
-  for (int t = 0; t <= chunk; ++t)
-    for (const PairHit& h : chunks_[static_cast<std::size_t>(t)].pairs) {
-      if (h.i >= begin && h.i < end) {
-        out[h.i].agents.push_back({ids[h.j], r[h.j] - r[h.i]});  // (5.6)
-        if (h.d2 <= in_.edge_r2) cs.edges.emplace_back(h.i, h.j);
-      }
-      if (h.j >= begin && h.j < end) out[h.j].agents.push_back({ids[h.i], r[h.i] - r[h.j]});
+  const double r2 = p_.d_s * p_.d_s;
+  const long reach = pass_grid_.cell_size() >= p_.d_s ? 1 : 2;  // the grid may have grown its cells
+  const auto& walls = walls_.walls();
+  if (cs.stamp.size() != walls.size()) cs.stamp.assign(walls.size(), 0);
+  for (std::size_t i = begin; i < end; ++i) {
+    auto& pi = out[i];
+    pi.id = ids[i];
+    pi.tick = in_.tick;
+    pi.agents.clear();
+    pi.has_obstacle = false;
+    pi.obstacle_rel = Vec2::Zero();
+    cs.sensed.clear();
+    const Vec2 p = r[i];
+    if (!is_alive(in_.alive, i) || !finite(p)) {
+      if (in_.row_done) (*in_.row_done)(chunk, i, cs.sensed.data());
+      continue;
     }
-  if (!in_.ids_sorted)  // sorted by index is sorted by id only when the ids ascend with the index
-    for (std::size_t i = begin; i < end; ++i) sort_by_id(out[i]);
+    auto& nj = cs.near_j;
+    auto& nd = cs.near_d2;
+    nj.clear();
+    nd.clear();
+    pass_grid_.for_each_block(p, reach, [&](std::size_t j) {
+      if (j == i) return;
+      // fl(a - b) = -fl(b - a): the same d2 as the pass from j's side.
+      const double d2 = (p - r[j]).squaredNorm();
+      if (d2 <= r2) {  // (5.7)
+        nj.push_back(static_cast<std::uint32_t>(j));
+        nd.push_back(d2);
+      }
+    });
+    // Insertion sort by index: rows are short (the agents within d_s).
+    for (std::size_t a = 1; a < nj.size(); ++a) {
+      const std::uint32_t xj = nj[a];
+      const double xd = nd[a];
+      std::size_t b = a;
+      for (; b > 0 && nj[b - 1] > xj; --b) {
+        nj[b] = nj[b - 1];
+        nd[b] = nd[b - 1];
+      }
+      nj[b] = xj;
+      nd[b] = xd;
+    }
+    if (!nj.empty()) {
+      // Every wall that can come within d_l of a segment from p to a point within d_s: the box
+      // p +- (d_s + d_l + margin) holds the box of every such segment grown by d_l and by the
+      // margin of either end (prune_margin of a point within d_s of p is at most
+      // prune_margin(p) + 1e-12 d_s); only walls whose own box meets it are kept.
+      cs.cand.clear();
+      if (++cs.mark == 0) {  // wrapped: forget every old mark
+        std::fill(cs.stamp.begin(), cs.stamp.end(), 0u);
+        cs.mark = 1;
+      }
+      const std::uint32_t mark = cs.mark;
+      const Box gather = expanded(Box{p, p}, p_.d_s + p_.d_l + 2.0 * prune_margin(p) + 1e-12 * p_.d_s);
+      walls_.for_each_candidate(gather, [&](std::size_t w) {
+        if (cs.stamp[w] != mark) {
+          cs.stamp[w] = mark;
+          if (boxes_meet(wall_box_[w], gather)) cs.cand.push_back(static_cast<std::uint32_t>(w));
+        }
+      });
+    }
+    for (std::size_t q = 0; q < nj.size(); ++q) {
+      const std::size_t j = nj[q];
+      const double d2 = nd[q];
+      if (j > i) {
+        // Closest pair: ties to the smallest (i, j); i only grows in this loop, j ascends.
+        if (d2 < cs.best.d2) cs.best = {true, i, j, d2};
+      }
+      // No wall near i: no wall near the segment either (its grown box lies in i's gather box).
+      const bool clear = cs.cand.empty() ||
+                         (j > i ? los_clear_candidates(p, r[j], cs.cand) : los_clear_candidates(r[j], p, cs.cand));
+      if (!clear) continue;  // (5.8)
+      pi.agents.push_back({ids[j], r[j] - p});  // (5.6)
+      cs.sensed.push_back(static_cast<std::uint32_t>(j));
+      if (j > i && d2 <= in_.edge_r2) cs.edges.emplace_back(i, j);
+    }
+    if (!in_.ids_sorted) {
+      // Sorted by index is sorted by id only when the ids ascend with the index; ids are unique,
+      // so this gives the one order by id (insertion sort keeps `sensed` aligned).
+      auto& ag = pi.agents;
+      for (std::size_t a = 1; a < ag.size(); ++a)
+        for (std::size_t b = a; b > 0 && ag[b].id < ag[b - 1].id; --b) {
+          std::swap(ag[b], ag[b - 1]);
+          std::swap(cs.sensed[b], cs.sensed[b - 1]);
+        }
+    }
+    if (const auto o = closest_obstacle(p)) {  // (5.32)
+      pi.has_obstacle = true;
+      pi.obstacle_rel = *o - p;
+    }
+    if (in_.row_done) (*in_.row_done)(chunk, i, cs.sensed.data());
+  }
 }
 
 void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
                           const std::vector<Vec2>& positions, const std::vector<char>* alive,
                           std::uint64_t tick, std::vector<transport::Perception>& out,
                           SensingSummary* summary, ParallelFor* par) const {
+  perceive_all(ids, positions, alive, tick, out, summary, par, nullptr);
+}
+
+void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
+                          const std::vector<Vec2>& positions, const std::vector<char>* alive,
+                          std::uint64_t tick, std::vector<transport::Perception>& out,
+                          SensingSummary* summary, ParallelFor* par, const RowDone* row_done) const {
   const std::size_t n = positions.size();
   out.resize(n);
   in_ = PassInputs{&ids, &positions, alive, &out, tick};
+  in_.row_done = row_done;
+  in_.edge_r2 = -1.0;
+  if (summary) {
+    const double er = std::min(summary->edge_radius, p_.d_s);
+    if (er >= 0.0) in_.edge_r2 = er * er;
+  }
+  in_.ids_sorted = std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(n));
   pass_grid_.build(positions, alive);
   const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
   if (chunks_.size() < T) chunks_.resize(T);
   for (auto& c : chunks_) {
-    c.pairs.clear();
+    c.edges.clear();
     c.best = ClosestPair{};
   }
   const ParallelFor::Chunk pass = [this](int t, std::size_t b, std::size_t e) { chunk_pass(t, b, e); };
@@ -319,21 +358,9 @@ void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
     par->run(n, pass, kMinParallelAgents);
   else
     pass(0, 0, n);
-
-  // Rows and G_n edges, split by agents as the pass.
-  in_.edge_r2 = -1.0;
   if (summary) {
-    const double er = std::min(summary->edge_radius, p_.d_s);
-    if (er >= 0.0) in_.edge_r2 = er * er;
-  }
-  in_.ids_sorted = std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(n));
-  const ParallelFor::Chunk merge = [this](int t, std::size_t b, std::size_t e) { chunk_merge(t, b, e); };
-  for (auto& c : chunks_) c.edges.clear();
-  if (par)
-    par->run(n, merge, kMinParallelAgents);
-  else
-    merge(0, 0, n);
-  if (summary) {
+    // Chunks hold ascending agent ranges: concatenated in chunk order the edges ascend, and the
+    // first chunk with the smallest distance holds the smallest (i, j) of the ties.
     summary->edges.clear();
     summary->closest = ClosestPair{};
     for (std::size_t t = 0; t < T; ++t) {

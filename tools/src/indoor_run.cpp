@@ -32,21 +32,27 @@ namespace {
 using agent::Vec2;
 using transport::AgentId;
 
-// Fork-join over [0, n) with a fixed static partition: chunk t of T is [n t / T, n (t+1) / T).
-// The caller runs chunk 0, workers the others. Which thread computes an index never changes what
-// is computed, so results are identical for any thread count.
+// Fork-join over [0, n) in C fixed chunks, chunk c = [n c / C, n (c+1) / C), C = kChunksPerThread
+// x threads. The threads (the caller and the workers) take chunks from a shared counter, so a
+// thread that is slow or descheduled (the machine is shared) holds up at most the chunk it is in,
+// and uneven work evens out. Which thread computes a chunk never changes what is computed, and
+// the sim reduces per-chunk results in chunk order, so results are identical for any thread count.
+// A worker that finishes spins for a short while before it sleeps on the condition variable: the
+// next fork-join of the tick usually comes within that time, and waking a sleeping thread costs
+// far more than the spin.
 class WorkerPool final : public sim::ParallelFor {
  public:
   using Chunk = sim::ParallelFor::Chunk;  // (chunk, begin, end)
 
-  explicit WorkerPool(int threads) : threads_(std::max(1, threads)) {
-    for (int t = 1; t < threads_; ++t) workers_.emplace_back([this, t] { loop(t); });
+  explicit WorkerPool(int threads)
+      : threads_(std::max(1, threads)), chunks_(threads_ == 1 ? 1 : kChunksPerThread * threads_) {
+    for (int t = 1; t < threads_; ++t) workers_.emplace_back([this] { loop(); });
   }
   ~WorkerPool() {
     {
       std::lock_guard<std::mutex> lock(mu_);
-      stop_ = true;
-      ++generation_;
+      stop_.store(true, std::memory_order_relaxed);
+      ticket_.fetch_add(kGenerationOne, std::memory_order_release);
     }
     cv_.notify_all();
     for (auto& w : workers_) w.join();
@@ -55,62 +61,104 @@ class WorkerPool final : public sim::ParallelFor {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int threads() const { return threads_; }
-  int chunks() const override { return threads_; }
+  int chunks() const override { return chunks_; }
   void run(std::size_t n, const Chunk& f, std::size_t min_parallel) override { run_chunks(n, f, min_parallel); }
 
-  /// f(chunk, begin, end) for chunk t in [0, threads) over [n t / T, n (t+1) / T); serial (one chunk
-  /// 0 = [0, n)) when n < min_parallel or there is one thread.
+  /// f(c, n c / C, n (c+1) / C) for every chunk c in [0, C = chunks()); serial (one chunk 0 =
+  /// [0, n)) when n < min_parallel or there is one thread.
   void run_chunks(std::size_t n, const Chunk& f, std::size_t min_parallel) {
     if (threads_ == 1 || n < min_parallel) {
       f(0, 0, n);
       return;
     }
-    {
+    job_ = &f;
+    n_ = n;
+    done_.store(0, std::memory_order_relaxed);
+    // New generation, chunk counter 0: publishes job_ and n_ to the workers that take a chunk.
+    const std::uint64_t gen = (ticket_.load(std::memory_order_relaxed) >> kChunkBits) + 1;
+    ticket_.store(gen << kChunkBits, std::memory_order_seq_cst);  // seq_cst: ordered before the sleepers_ load
+    if (sleepers_.load(std::memory_order_seq_cst) > 0) {
       std::lock_guard<std::mutex> lock(mu_);
-      job_ = &f;
-      n_ = n;
-      pending_ = threads_ - 1;
-      ++generation_;
+      cv_.notify_all();
     }
-    cv_.notify_all();
-    f(0, 0, n / static_cast<std::size_t>(threads_));
-    std::unique_lock<std::mutex> lock(mu_);
-    done_cv_.wait(lock, [this] { return pending_ == 0; });
+    work(gen);
+    // Wait for the chunks other threads took (usually the last one or two).
+    for (unsigned spins = 0; done_.load(std::memory_order_acquire) < chunks_; ++spins) {
+      if (spins < 4096)
+        pause();
+      else
+        std::this_thread::yield();
+    }
     job_ = nullptr;
   }
 
  private:
-  void loop(int t) {
-    std::uint64_t seen = 0;
+  static constexpr int kChunksPerThread = 8;
+  static constexpr int kChunkBits = 16;  // ticket = generation << kChunkBits | next chunk
+  static constexpr std::uint64_t kGenerationOne = std::uint64_t{1} << kChunkBits;
+  static constexpr std::uint64_t kChunkMask = kGenerationOne - 1;
+  static constexpr auto kSpin = std::chrono::microseconds(300);
+
+  static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+
+  // Takes chunks of generation gen until none is left (or a newer generation started).
+  void work(std::uint64_t gen) {
+    std::uint64_t t = ticket_.load(std::memory_order_acquire);
     for (;;) {
-      const Chunk* job;
-      std::size_t n;
-      {
-        std::unique_lock<std::mutex> lock(mu_);
-        cv_.wait(lock, [&] { return generation_ != seen; });
-        seen = generation_;
-        if (stop_) return;
-        job = job_;
-        n = n_;
+      if ((t >> kChunkBits) != gen || static_cast<int>(t & kChunkMask) >= chunks_) return;
+      if (!ticket_.compare_exchange_weak(t, t + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+      // The chunk is ours and unfinished, so the caller is still in run_chunks for gen: job_ and
+      // n_ are this generation's.
+      const std::size_t c = static_cast<std::size_t>(t & kChunkMask), C = static_cast<std::size_t>(chunks_);
+      (*job_)(static_cast<int>(c), n_ * c / C, n_ * (c + 1) / C);
+      done_.fetch_add(1, std::memory_order_release);
+      t = ticket_.load(std::memory_order_acquire);
+    }
+  }
+
+  void loop() {
+    std::uint64_t seen = 0;  // the generation at construction (a job may start before this thread)
+    for (;;) {
+      std::uint64_t gen = ticket_.load(std::memory_order_acquire) >> kChunkBits;
+      if (gen == seen) {
+        // Spin a little, then sleep until a new generation.
+        const auto until = std::chrono::steady_clock::now() + kSpin;
+        for (unsigned spins = 0; gen == seen; ++spins) {
+          pause();
+          gen = ticket_.load(std::memory_order_acquire) >> kChunkBits;
+          if ((spins & 255u) == 255u && std::chrono::steady_clock::now() > until) break;
+        }
+        if (gen == seen) {
+          std::unique_lock<std::mutex> lock(mu_);
+          sleepers_.fetch_add(1, std::memory_order_seq_cst);
+          cv_.wait(lock, [&] {
+            gen = ticket_.load(std::memory_order_acquire) >> kChunkBits;
+            return gen != seen || stop_.load(std::memory_order_relaxed);
+          });
+          sleepers_.fetch_sub(1, std::memory_order_seq_cst);
+        }
       }
-      const std::size_t T = static_cast<std::size_t>(threads_);
-      (*job)(t, n * static_cast<std::size_t>(t) / T, n * static_cast<std::size_t>(t + 1) / T);
-      {
-        std::lock_guard<std::mutex> lock(mu_);
-        if (--pending_ == 0) done_cv_.notify_one();
-      }
+      if (stop_.load(std::memory_order_relaxed)) return;
+      seen = gen;
+      work(gen);
     }
   }
 
   int threads_;
+  int chunks_;
   std::vector<std::thread> workers_;
   std::mutex mu_;
-  std::condition_variable cv_, done_cv_;
+  std::condition_variable cv_;
+  std::atomic<std::uint64_t> ticket_{0};
+  std::atomic<int> done_{0};
+  std::atomic<int> sleepers_{0};
+  std::atomic<bool> stop_{false};
   const Chunk* job_ = nullptr;
   std::size_t n_ = 0;
-  int pending_ = 0;
-  std::uint64_t generation_ = 0;
-  bool stop_ = false;
 };
 
 constexpr std::size_t kMinParallelAgents = 64;  // below this the fork-join costs more than it saves
@@ -223,7 +271,18 @@ struct IndoorRunner::Impl {
   bool over = false;
   WorkerPool::Chunk step_agents;
   WorkerPool::Chunk check_sigma;
+  sim::Sensor::RowDone perceive_and_step;  // the pass's row_done: steps agent i from its fresh row
+  bool stepped = false;  // the agents already stepped from perc (in the pass that made it)
   std::vector<std::uint32_t> asym;
+  // Each agent's G_sigma neighbours (ids, ascending) copied right after its step into one cache
+  // line, so the symmetry check reads one line per neighbour instead of the agent objects; a longer
+  // list is read from the agent.
+  struct alignas(64) SigmaRow {
+    static constexpr std::size_t kCap = 15;
+    std::uint32_t n = 0;
+    AgentId id[kCap];
+  };
+  std::vector<SigmaRow> sigma_rows;
   // Per-chunk integer partial sums of the tick's reductions (exact, so any chunking gives the same).
   struct ChunkStats {
     std::int32_t tick_max = 0;
@@ -313,6 +372,7 @@ struct IndoorRunner::Impl {
     faults = s.faults;
     passed_seen.assign(N, 0);
     asym.assign(N, 0);
+    sigma_rows.assign(N, SigmaRow{});
     check_sigma = [this](int t, std::size_t b, std::size_t e) { count_asymmetric(t, b, e); };
     max_rank = static_cast<std::int32_t>(N);
     last_m = lead->waypoint_index();
@@ -323,44 +383,21 @@ struct IndoorRunner::Impl {
     if (record) open_run_folder();
 
     pool = std::make_unique<WorkerPool>(opts.threads);
-    chunk_stats.resize(static_cast<std::size_t>(pool->threads()));
+    chunk_stats.resize(static_cast<std::size_t>(pool->chunks()));
     summary.edge_radius = P.d_n;  // G_n (5.11-5.12) for the monitor
     monitor = std::make_unique<sim::IndoorMonitor>(s.duration);
     max_ticks = static_cast<std::uint64_t>(std::ceil(s.duration / P.Ts)) + 1;
     progress = std::make_unique<Progress>("indoor " + s.name, static_cast<std::size_t>(max_ticks), opts.progress);
     res.agents = N;
     event(0.0, 0, "start", "indoor run " + s.name + " N=" + std::to_string(N));
+    step_agents = [this](int, std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) step_agent(i, nullptr);
+    };
+    perceive_and_step = [this](int, std::size_t i, const std::uint32_t* sensed) { step_agent(i, sensed); };
     if (opts.metrics_every_tick) {
-      perceive_now();
+      perceive_now_and_step();
       monitor->observe(*world, perc, summary);
     }
-
-    step_agents = [this](int, std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) {
-        if (!world->alive(i)) {
-          u[i] = Vec2::Zero();
-          rank_next[i] = rank_now[i];
-          out[i] = agent::IndoorStep{};
-          out[i].rank = rank_now[i];
-          continue;
-        }
-        // Ranks heard from the sensed agents (communication follows sensing, one hop, 5.2.1), as
-        // broadcast at the previous tick.
-        auto& nr = nbr_ranks[i];
-        nr.clear();
-        for (const auto& a : perc[i].agents) {
-          const std::int32_t j = a.id < index_of_id.size() ? index_of_id[a.id] : -1;
-          nr.push_back(j >= 0 ? rank_now[static_cast<std::size_t>(j)] : agent::kRankUnknown);
-        }
-        if (i == leader) {
-          out[i] = lead->step(perc[i], nr, world->positions()[i]);  // the leader alone knows its position
-        } else {
-          out[i] = followers[i].step(perc[i], nr);
-        }
-        u[i] = out[i].u;
-        rank_next[i] = out[i].rank;
-      }
-    };
   }
 
   // Symmetry of sigma as the agents decided it (read-only over every agent's G_sigma list) and the
@@ -370,16 +407,18 @@ struct IndoorRunner::Impl {
     for (std::size_t i = b; i < e; ++i) {
       std::uint32_t c = 0;
       if (world->alive(i)) {
-        const auto& si = sigma_of(i);
-        for (AgentId jd : si) {
+        const SigmaRow& row = sigma_rows[i];
+        const AgentId* si = row.id;
+        if (row.n > SigmaRow::kCap) si = sigma_of(i).data();
+        for (std::uint32_t q = 0; q < row.n; ++q) {
+          const AgentId jd = si[q];
           const std::int32_t j = jd < index_of_id.size() ? index_of_id[jd] : -1;
           if (j < 0) continue;
-          const auto& sj = sigma_of(static_cast<std::size_t>(j));
-          if (!std::binary_search(sj.begin(), sj.end(), ids[i])) ++c;
+          if (!sigma_has(static_cast<std::size_t>(j), ids[i])) ++c;
         }
         ++st.alive;
         st.tick_max = std::max(st.tick_max, rank_now[i]);
-        st.sigma_deg += si.size();
+        st.sigma_deg += row.n;
         st.asym += c;
       }
       asym[i] = c;
@@ -392,6 +431,64 @@ struct IndoorRunner::Impl {
   void perceive_now() {
     world->perceive_all(perc, &summary, pool.get());
     perc_valid = true;
+    stepped = false;
+  }
+  // The same pass, with every agent's step of tick k (the world's current tick) done as soon as its
+  // row is made (one fork-join instead of two). Only when nothing can change the perception before
+  // the step: no fault is due at the start of tick k (a kill would redo the pass).
+  void perceive_now_and_step() {
+    const double t = static_cast<double>(world->tick()) * P.Ts;
+    if (next_fault < faults.size() && faults[next_fault].t <= t + 1e-12) {
+      perceive_now();
+      return;
+    }
+    world->perceive_all(perc, &summary, pool.get(), &perceive_and_step);
+    perc_valid = true;
+    stepped = true;
+  }
+
+  // Agent i's step of this tick from perc[i] (ranks from k-1, 5.26); sensed[k] is the index of
+  // perc[i].agents[k] when known (else looked up by id).
+  void step_agent(std::size_t i, const std::uint32_t* sensed) {
+    if (!world->alive(i)) {
+      u[i] = Vec2::Zero();
+      rank_next[i] = rank_now[i];
+      out[i] = agent::IndoorStep{};
+      out[i].rank = rank_now[i];
+      return;
+    }
+    // Ranks heard from the sensed agents (communication follows sensing, one hop, 5.2.1), as
+    // broadcast at the previous tick.
+    auto& nr = nbr_ranks[i];
+    nr.clear();
+    const auto& sensed_agents = perc[i].agents;
+    if (sensed) {
+      for (std::size_t q = 0; q < sensed_agents.size(); ++q) nr.push_back(rank_now[sensed[q]]);
+    } else {
+      for (const auto& a : sensed_agents) {
+        const std::int32_t j = a.id < index_of_id.size() ? index_of_id[a.id] : -1;
+        nr.push_back(j >= 0 ? rank_now[static_cast<std::size_t>(j)] : agent::kRankUnknown);
+      }
+    }
+    if (i == leader) {
+      out[i] = lead->step(perc[i], nr, world->positions()[i]);  // the leader alone knows its position
+    } else {
+      out[i] = followers[i].step(perc[i], nr);
+    }
+    u[i] = out[i].u;
+    rank_next[i] = out[i].rank;
+    const auto& si = sigma_of(i);
+    SigmaRow& row = sigma_rows[i];
+    row.n = static_cast<std::uint32_t>(si.size());
+    if (si.size() <= SigmaRow::kCap) std::copy(si.begin(), si.end(), row.id);
+  }
+
+  // Whether agent j kept the edge to `id` in G_sigma at this tick.
+  bool sigma_has(std::size_t j, AgentId id) const {
+    const SigmaRow& row = sigma_rows[j];
+    if (row.n <= SigmaRow::kCap) return std::binary_search(row.id, row.id + row.n, id);
+    const auto& sj = sigma_of(j);
+    return std::binary_search(sj.begin(), sj.end(), id);
   }
 
   void open_run_folder() {
@@ -448,13 +545,19 @@ struct IndoorRunner::Impl {
       }
     }
     // Phase 1: every perception from the snapshot r(k) (the world's sensing model, on the threads),
-    // usually made at the end of the previous step for the monitor.
-    if (!perc_valid) perceive_now();
-    // Phase 2: every agent steps (ranks from k-1, 5.26).
-    pool->run_chunks(N, step_agents, kMinParallelAgents);
-    // Symmetry of sigma and the chunks' sums.
+    // usually made at the end of the previous step for the monitor, the agents' steps with it.
+    if (!perc_valid) perceive_now_and_step();
+    // Phase 2: every agent steps (ranks from k-1, 5.26), unless it did in the pass.
+    if (!stepped) pool->run_chunks(N, step_agents, kMinParallelAgents);
+    stepped = false;
+    const bool rec = recording_tick();
+    if (ticks_csv && rec) write_ticks(k, true);  // r(k), before the world moves
+
+    // Phase 3: integrate (5.1) and check the true state; in the same fork-join, the symmetry of
+    // sigma as the agents decided it and the chunks' sums (they read neither positions nor inputs).
     for (auto& st : chunk_stats) st = ChunkStats{};
-    pool->run_chunks(N, check_sigma, kMinParallelAgents);
+    world->step(u, pool.get(), &check_sigma);
+    perc_valid = false;
 
     // Reductions: integer sums and a max over the chunks (exact in any order).
     std::int32_t tick_max = 0;
@@ -465,7 +568,6 @@ struct IndoorRunner::Impl {
       alive += st.alive;
       res.sigma_asymmetric += st.asym;
     }
-    const bool rec = recording_tick();
     for (std::size_t i = 0; i < N && edges_csv && rec; ++i) {
       if (!world->alive(i)) continue;
       const auto& si = sigma_of(i);
@@ -494,11 +596,6 @@ struct IndoorRunner::Impl {
             "target p" + std::to_string(last_m + 1) + " (" + std::to_string(path[last_m].x()) + " " +
                 std::to_string(path[last_m].y()) + ")");
     }
-    if (ticks_csv && rec) write_ticks(k, true);
-
-    // Phase 3: integrate (5.1) and check the true state.
-    world->step(u, pool.get());  // its wall-contact checks on the threads too
-    perc_valid = false;
     std::swap(rank_now, rank_next);
     progress->advance(1);
     ++k;
@@ -506,9 +603,9 @@ struct IndoorRunner::Impl {
       if (k >= max_ticks) over = true;
       return !over;
     }
-    // The perception of r(k+1), which the next step uses, gives the monitor G_n, the closest pair
-    // and the wall distances without new pair searches or LOS tests.
-    perceive_now();
+    // The perception of r(k+1), which the next step uses (and makes right there), gives the monitor
+    // G_n, the closest pair and the wall distances without new pair searches or LOS tests.
+    perceive_now_and_step();
     const auto& m = monitor->observe(*world, perc, summary);
     ++metric_ticks;
     sum_nn += m.mean_neighbours;

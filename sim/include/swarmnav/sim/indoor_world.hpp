@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace swarmnav::sim {
@@ -84,6 +85,9 @@ class IndoorWorld {
   /// (Sensor::perceive_all).
   void perceive_all(std::vector<transport::Perception>& out, SensingSummary* summary,
                     ParallelFor* par) const;
+  /// The same, calling row_done for each agent as its row is complete (Sensor::perceive_all).
+  void perceive_all(std::vector<transport::Perception>& out, SensingSummary* summary, ParallelFor* par,
+                    const Sensor::RowDone* row_done) const;
   /// Perception of agent i alone at the current tick.
   transport::Perception perceive(std::size_t i) const;
 
@@ -94,6 +98,11 @@ class IndoorWorld {
   /// The same step (same report, bit for bit) with the per-agent wall-contact checks split over
   /// par's chunks (par may be null).
   StepReport step(const std::vector<Vec2>& u, ParallelFor* par);
+  /// The same step, with the integration (5.1) split over par's chunks too and `also` (if not
+  /// null) called for each chunk in the same fork-join, right after that chunk's agents moved and
+  /// were checked: a runner's own per-agent work that reads neither positions nor inputs (it runs
+  /// while other chunks move). `also` must not throw.
+  StepReport step(const std::vector<Vec2>& u, ParallelFor* par, const ParallelFor::Chunk* also);
   /// Collision and wall-contact check of the current state without moving (e.g. at k = 0).
   StepReport check() const;
 
@@ -108,6 +117,9 @@ class IndoorWorld {
  private:
   StepReport check_state(const std::vector<Vec2>* previous, ParallelFor* par) const;
   void wall_chunk(int chunk, std::size_t begin, std::size_t end) const;
+  void move_chunk(int chunk, std::size_t begin, std::size_t end);
+  void find_collisions(StepReport& rep) const;
+  void gather_contacts(StepReport& rep) const;
 
   Map map_;
   agent::IndoorParams p_;
@@ -124,6 +136,8 @@ class IndoorWorld {
   std::vector<Vec2> previous_;
   mutable std::vector<std::vector<WallContact>> contact_chunks_;  // per-chunk scratch of check_state
   mutable const std::vector<Vec2>* check_previous_ = nullptr;     // check_state's input for its chunks
+  const std::vector<Vec2>* step_inputs_ = nullptr;                // step's input for its chunks
+  std::vector<std::pair<std::size_t, std::size_t>> input_counts_; // per chunk: clamped, rejected
 };
 
 }  // namespace swarmnav::sim

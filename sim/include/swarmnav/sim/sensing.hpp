@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -96,6 +97,16 @@ class Sensor {
                     const std::vector<char>* alive, std::uint64_t tick,
                     std::vector<transport::Perception>& out, SensingSummary* summary,
                     ParallelFor* par) const;
+  /// The same pass, calling row_done(chunk, i, sensed) for every agent i (dead ones too) as soon as
+  /// out[i] is complete, on the thread that computed it; sensed[k] is the index of
+  /// out[i].agents[k] (nothing for an agent that senses nobody). A runner can step agent i right
+  /// there, while its perception is in cache, instead of in a fork-join of its own. row_done may
+  /// read out[i] and write only what belongs to agent i; it must not throw. row_done may be null.
+  using RowDone = std::function<void(int chunk, std::size_t i, const std::uint32_t* sensed)>;
+  void perceive_all(const std::vector<transport::AgentId>& ids, const std::vector<Vec2>& positions,
+                    const std::vector<char>* alive, std::uint64_t tick,
+                    std::vector<transport::Perception>& out, SensingSummary* summary,
+                    ParallelFor* par, const RowDone* row_done) const;
   /// Perception of agent i alone (O(N) over agents).
   transport::Perception perceive_one(std::size_t i, const std::vector<transport::AgentId>& ids,
                                      const std::vector<Vec2>& positions,
@@ -106,15 +117,14 @@ class Sensor {
                      double radius, std::vector<std::pair<std::size_t, std::size_t>>& out) const;
 
  private:
-  // One sensed pair of a perception pass (i < j), with its squared distance.
-  struct PairHit {
-    std::uint32_t i, j;
-    double d2;
-  };
   // Per-chunk scratch of a perception pass.
   struct ChunkScratch {
-    std::vector<PairHit> pairs;          // sensed pairs of the chunk's agents, ascending (i, j)
-    std::vector<PairHit> row;            // one agent's pairs before sorting by j
+    // One agent's agents within d_s before the LOS test: index and |r_j - r_i|^2 (m^2, the same
+    // bits whichever of i, j comes first). Two arrays: a {j, d2} struct written as two stores and
+    // read back as one stalls the store-to-load forwarding.
+    std::vector<std::uint32_t> near_j;
+    std::vector<double> near_d2;
+    std::vector<std::uint32_t> sensed;   // their indices after the LOS test, aligned with the row
     std::vector<std::uint32_t> cand;     // candidate walls near one agent
     std::vector<std::uint32_t> stamp;    // by wall: the mark of the last gather that listed it
     std::uint32_t mark = 0;              // one new mark per gather (0 = never listed)
@@ -130,9 +140,9 @@ class Sensor {
     std::uint64_t tick = 0;
     double edge_r2 = -1.0;  // m^2, squared edge radius of the summary (< 0: none)
     bool ids_sorted = true;
+    const RowDone* row_done = nullptr;
   };
   void chunk_pass(int chunk, std::size_t begin, std::size_t end) const;
-  void chunk_merge(int chunk, std::size_t begin, std::size_t end) const;
   bool los_clear_candidates(const Vec2& a, const Vec2& b, const std::vector<std::uint32_t>& cand) const;
 
   SensingParams p_;
