@@ -552,6 +552,9 @@ void BM_DdsLatency(benchmark::State& state) {
   state.counters["hop_p99_us"] = row.hop.p99;
   state.counters["ratio_med"] = row.hop.median / row.bare.median;
   state.counters["ratio_p99"] = row.hop.p99 / row.bare.p99;
+  // Two cold wake-ups (relay thread, receiver) vs one cold + one hot one in a ping-pong: the hop
+  // against two bare one-way legs too.
+  state.counters["ratio_2oneway"] = row.hop.median / (2.0 * row.bare_oneway.median);
   state.counters["children_cpu_s"] = row.cpu_s;  // every process started, background swarm included
 }
 
@@ -559,17 +562,18 @@ void print_table() {
   std::printf("\nLatency over DDS (loopback.xml, *_rt QoS, payload idl::SwarmEntry), %d samples every %d ms, µs\n",
               g_samples, g_period_ms);
   std::printf("| background agents | bare RTT median / p90 / p99 (lost) | bare one way median / p99 | DdsBus one hop median / p90 / p99 (lost) | "
-              "ratio median (p99) | ports free | load before |\n|---|---|---|---|---|---|---|\n");
+              "ratio median (p99) | hop / (2 x bare one way) | ports free | load before |\n|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows) {
     if (!r.error.empty()) {
       std::printf("| %d | failed: %s | | | | %s |\n", r.background, r.error.c_str(), r.load.c_str());
       continue;
     }
-    std::printf("| %d | %.0f / %.0f / %.0f (%d) | %.0f / %.0f | %.0f / %.0f / %.0f (%d) | %.2f (%.2f) | %s | %s |\n", r.background,
+    std::printf("| %d | %.0f / %.0f / %.0f (%d) | %.0f / %.0f | %.0f / %.0f / %.0f (%d) | %.2f (%.2f) | %.2f | %s | %s |\n", r.background,
                 r.bare.median, r.bare.p90, r.bare.p99, r.bare.lost, r.bare_oneway.median, r.bare_oneway.p99, r.hop.median, r.hop.p90, r.hop.p99, r.hop.lost,
-                r.hop.median / r.bare.median, r.hop.p99 / r.bare.p99, r.ports_free ? "yes" : "NO", r.load.c_str());
+                r.hop.median / r.bare.median, r.hop.p99 / r.bare.p99, r.hop.median / (2.0 * r.bare_oneway.median), r.ports_free ? "yes" : "NO", r.load.c_str());
   }
-  std::printf("ratio = one hop / bare round trip (target <= 1.2). Under load these are upper bounds.\n");
+  std::printf("ratio = one hop / bare round trip (target <= 1.2). lost = measured samples never taken (best effort,\n"
+              "KEEP_LAST 1 entry reader: a newer entry of the sender replaces one not yet taken). Under load: upper bounds.\n");
   std::fflush(stdout);
 }
 

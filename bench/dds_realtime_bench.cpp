@@ -15,8 +15,9 @@
 //    whole machine: other users' load is included, so it is an upper bound on ours);
 //  - children CPU s: user + sys of every process the run started (getrusage RUSAGE_CHILDREN,
 //    discovery included), and that per agent and period;
-//  - ok: the run completed, no live agent was declared failed, no collision; formation: whether
-//    the formation was reached by the cut (it is not at N >= 50 within 60 s, in-process either).
+//  - no_failure: no live agent was declared failed; collision / formation: the mission's own
+//    metrics at the cut (min distance < d_q; formation reached), which the in-process lockstep run
+//    of the same cut mission shows too (docs/PERFORMANCE.md): they are the algorithm's, not DDS's.
 // A failing N (discovery incomplete, hang, crash) is reported in the table, not aborted.
 //
 // One command (build dir of your choice):
@@ -209,7 +210,8 @@ void BM_DdsRealtime(benchmark::State& state) {
       periods > 0 ? 100.0 * static_cast<double>(row.agents_missed) / (periods * n) : -1.0;
   state.counters["machine_cpu_pct"] = row.machine_cpu_pct;
   state.counters["children_cpu_s"] = row.children_cpu;
-  state.counters["ok"] = row.no_failure && row.no_collision ? 1.0 : 0.0;
+  state.counters["no_failure"] = row.no_failure ? 1.0 : 0.0;  // no live agent declared failed
+  state.counters["no_collision"] = row.no_collision ? 1.0 : 0.0;  // the mission's own metric (in-process too)
 }
 
 void print_table() {
