@@ -173,7 +173,7 @@ std::vector<KeyInfo> key_reference() {
       {"leader", "integer", "-", "first id outdoor, last id indoor", "one of the agents", "4.5.2, 5.2"},
       {"waypoints", "list of [n, e, d]", "m", "Table 4.2 outdoor, [] indoor", "finite", "Table 4.2, 5.3.3"},
       {"map.builtin", "string", "-", "corridor_straight indoor (no map key), else \"\"",
-       "\"\", corridor_straight, corridor_L or building", "5.4"},
+       "\"\", corridor_straight, corridor_L, building, building_doors or building_open", "5.4"},
       {"map.width", "number", "m", "0.9", "> 0", "5.4, Fig. 5.13"},
       {"map.length", "number", "m", "10", "> 0", "5.4"},
       {"map.segments", "list of [n1, e1, n2, e2]", "m", "[]", "finite, distinct ends", "5.2"},

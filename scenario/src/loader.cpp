@@ -193,7 +193,7 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
   if (const auto n = root["map"]) {
     s.map = MapSpec{};
     p.keys(n, "map", {"builtin", "width", "length", "segments", "polygons"});
-    if (n["builtin"]) s.map.builtin = p.choice(n["builtin"], "map.builtin", {"", "corridor_straight", "corridor_L", "building"});
+    if (n["builtin"]) s.map.builtin = p.choice(n["builtin"], "map.builtin", {"", "corridor_straight", "corridor_L", "building", "building_doors", "building_open"});
     if (n["width"]) s.map.width = p.number(n["width"], "map.width");
     if (n["length"]) s.map.length = p.number(n["length"], "map.length");
     if (n["segments"]) {

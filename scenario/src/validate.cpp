@@ -140,8 +140,9 @@ void validate_impl(const Scenario& s, const Origin& origin) {
 
   // Map.
   const auto& m = s.map;
-  if (!(m.builtin.empty() || m.builtin == "corridor_straight" || m.builtin == "corridor_L" || m.builtin == "building"))
-    c.fail("map.builtin", "unknown built-in map; expected one of \"\", corridor_straight, corridor_L, building",
+  if (!(m.builtin.empty() || m.builtin == "corridor_straight" || m.builtin == "corridor_L" || m.builtin == "building" ||
+        m.builtin == "building_doors" || m.builtin == "building_open"))
+    c.fail("map.builtin", "unknown built-in map; expected one of \"\", corridor_straight, corridor_L, building, building_doors, building_open",
            m.builtin);
   c.in("map.width", m.width, positive());
   c.in("map.length", m.length, positive());

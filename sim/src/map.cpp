@@ -1,6 +1,8 @@
 #include "swarmnav/sim/map.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,6 +21,17 @@ void check_box(const Box& b, const char* field) {
   if (!finite(b.min) || !finite(b.max) || !(b.min.x() < b.max.x()) || !(b.min.y() < b.max.y()))
     throw std::invalid_argument(std::string("map ") + field + ": empty or non-finite box " +
                                 str(b.min) + "-" + str(b.max));
+}
+
+bool env_on(const char* name) {
+  const char* v = std::getenv(name);
+  return v && std::strcmp(v, "1") == 0;
+}
+
+void check_path_offset(double offset, double width) {
+  if (!std::isfinite(offset) || !(offset >= 0.0) || !(offset < width / 2.0))
+    throw std::invalid_argument("map path_offset: must be in [0, width/2) m (got " + std::to_string(offset) +
+                                ", width " + std::to_string(width) + ")");
 }
 
 void check_width_length(double width, double length) {
@@ -100,8 +113,15 @@ void Map::set_goal(const Box& b) {
   goal_ = b;
 }
 
-Map corridor_straight(double w, double l) {
+double default_corridor_path_offset() { return env_on("SWARMNAV_IFID_KEEP_RIGHT") ? 0.1 : 0.0; }
+
+BuildingLayout default_building_layout() {
+  return env_on("SWARMNAV_IFID_BUILDING_OPEN") ? BuildingLayout::Open : BuildingLayout::Doors;
+}
+
+Map corridor_straight(double w, double l, double o) {
   check_width_length(w, l);
+  check_path_offset(o, w);
   Map m("corridor_straight");
   const double h = w / 2.0;
   add_start_room(m, w);
@@ -110,15 +130,17 @@ Map corridor_straight(double w, double l) {
   m.add_segment({0.0, h}, {l, h});
   // Arrival room x in [l, l + 8], y in [-4, 4], open on its south wall for y in [-h, h].
   m.add_polyline({{l, -h}, {l, -4.0}, {l + 8.0, -4.0}, {l + 8.0, 4.0}, {l, 4.0}, {l, h}});
-  // Path: start-room centre, corridor entry, corridor exit, 4 m into the arrival room.
-  m.set_path({{-4.0, 0.0}, {0.0, 0.0}, {l, 0.0}, {l + 4.0, 0.0}});
+  // Path: start-room centre, corridor entry, corridor exit, 4 m into the arrival room, on the
+  // centre line moved o to the right of the direction of travel (+x, so right = +y).
+  m.set_path({{-4.0, o}, {0.0, o}, {l, o}, {l + 4.0, o}});
   // Passed the end of the path = past the corridor exit, inside the arrival room.
   m.set_goal(Box{{l, -4.0}, {l + 8.0, 4.0}});
   return m;
 }
 
-Map corridor_L(double w, double l) {
+Map corridor_L(double w, double l, double o) {
   check_width_length(w, l);
+  check_path_offset(o, w);
   if (!(l > w + 1.0))
     throw std::invalid_argument("map length: corridor_L needs length > width + 1 m (got " +
                                 std::to_string(l) + ")");
@@ -134,27 +156,41 @@ Map corridor_L(double w, double l) {
   const double xa = std::max(0.5, leg - 4.0);
   const double xb = leg + 4.0;
   m.add_polyline({{leg - h, leg}, {xa, leg}, {xa, leg + 8.0}, {xb, leg + 8.0}, {xb, leg}, {leg + h, leg}});
-  m.set_path({{-4.0, 0.0}, {0.0, 0.0}, {leg, 0.0}, {leg, leg}, {leg, leg + 4.0}});
+  // Centre line (-4,0)-(0,0)-(leg,0)-(leg,leg)-(leg,leg+4) moved o to the right of the direction of
+  // travel: +y on the first leg (heading +x), -x on the second (heading +y), i.e. towards the inner
+  // wall of the right turn.
+  m.set_path({{-4.0, o}, {0.0, o}, {leg - o, o}, {leg - o, leg}, {leg - o, leg + 4.0}});
   m.set_goal(Box{{xa, leg}, {xb, leg + 8.0}});
   return m;
 }
 
-Map building() {
+Map building(BuildingLayout layout) {
+  const bool doors = layout == BuildingLayout::Doors;
   Map m("building");
   // Outer walls of the 30 m (north) x 20 m (east) floor.
   m.add_polygon({{0.0, 0.0}, {30.0, 0.0}, {30.0, 20.0}, {0.0, 20.0}});
-  // North wall of rooms S (y in [0, 10]) and F (y in [10, 20]) with a 1.5 m door each.
-  m.add_segment({10.0, 0.0}, {10.0, 0.5});
-  m.add_segment({10.0, 2.0}, {10.0, 18.0});
-  m.add_segment({10.0, 19.5}, {10.0, 20.0});
+  if (doors) {
+    // North wall of rooms S (y in [0, 10]) and F (y in [10, 20]) with a 1.5 m door each.
+    m.add_segment({10.0, 0.0}, {10.0, 0.5});
+    m.add_segment({10.0, 2.0}, {10.0, 18.0});
+    m.add_segment({10.0, 19.5}, {10.0, 20.0});
+  } else {
+    // North wall of S and F; each room open onto the corridor over its full width (y in [0, 2.5],
+    // resp. [17.5, 20]), so the wall's ends are the corners of the central block's south face.
+    m.add_segment({10.0, 2.5}, {10.0, 17.5});
+  }
   // Wall between S and F.
   m.add_segment({0.0, 10.0}, {10.0, 10.0});
   // Central block x in [10, 27.5], y in [2.5, 17.5] (its south side is the rooms' wall): leaves a
   // 2.5 m corridor along y in [0, 2.5], x in [27.5, 30] and y in [17.5, 20]. Its north face has a
   // 1 m door (y in [9.5, 10.5]) into an office x in [22, 27.5], y in [7, 13].
   m.add_segment({10.0, 2.5}, {27.5, 2.5});
-  m.add_segment({27.5, 2.5}, {27.5, 9.5});
-  m.add_segment({27.5, 10.5}, {27.5, 17.5});
+  if (doors) {
+    m.add_segment({27.5, 2.5}, {27.5, 9.5});
+    m.add_segment({27.5, 10.5}, {27.5, 17.5});
+  } else {
+    m.add_segment({27.5, 2.5}, {27.5, 17.5});  // the office's door closed
+  }
   m.add_segment({27.5, 17.5}, {10.0, 17.5});
   m.add_polyline({{27.5, 7.0}, {22.0, 7.0}, {22.0, 13.0}, {27.5, 13.0}});
   // Offices inside the block (closed, not on the path).
@@ -186,9 +222,13 @@ Map build_map(const std::string& builtin, double width, double length,
     m = corridor_L(width, length);
   } else if (builtin == "building") {
     m = building();
+  } else if (builtin == "building_doors") {
+    m = building(BuildingLayout::Doors);
+  } else if (builtin == "building_open") {
+    m = building(BuildingLayout::Open);
   } else {
     throw std::invalid_argument("map builtin: unknown map '" + builtin +
-                                "' (expected \"\", corridor_straight, corridor_L or building)");
+                                "' (expected \"\", corridor_straight, corridor_L, building, building_doors or building_open)");
   }
   for (const auto& s : segments) m.add_segment({s[0], s[1]}, {s[2], s[3]});
   for (const auto& p : polygons) m.add_polygon(p);

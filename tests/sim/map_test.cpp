@@ -114,6 +114,94 @@ TEST(Building, StartsInTheStartAreaAndEndsInTheGoal) {
   EXPECT_GE(m.start_area()->area(), kAreaFor100);
 }
 
+// ---- leader path offset (ours, 5.3.4 leaves the path open) ----
+
+TEST(CorridorStraight, PathOffsetMovesEveryWaypointToTheRight) {
+  constexpr double kWidth = 0.8, kOffset = 0.1;  // m
+  const Map c = corridor_straight(kWidth, kThesisLength, 0.0);
+  const Map m = corridor_straight(kWidth, kThesisLength, kOffset);
+  ASSERT_EQ(m.path().size(), c.path().size());
+  for (std::size_t k = 0; k < m.path().size(); ++k) {
+    EXPECT_NEAR(m.path()[k].x(), c.path()[k].x(), kTol);
+    EXPECT_NEAR(m.path()[k].y(), c.path()[k].y() + kOffset, kTol);  // heading +x: right is +y
+  }
+  EXPECT_EQ(m.walls().size(), c.walls().size());  // the walls do not move
+}
+
+TEST(CorridorStraight, OffsetPathClearsTheNearWallByHalfWidthMinusOffset) {
+  constexpr double kWidth = 0.8, kOffset = 0.1;
+  const Map m = corridor_straight(kWidth, kThesisLength, kOffset);
+  const auto& p = m.path();
+  // The corridor leg (waypoints 1-2) is w/2 - offset from the right wall: 0.3 m = d_c of Table 5.1.
+  EXPECT_NEAR(min_wall_distance(m, {p[1], p[2]}), kWidth / 2 - kOffset, 1e-9);
+}
+
+TEST(CorridorL, PathOffsetIsTowardsTheInnerWallOnBothLegs) {
+  constexpr double kWidth = 0.8, kOffset = 0.1;
+  const double leg = kThesisLength / 2;
+  const Map m = corridor_L(kWidth, kThesisLength, kOffset);
+  const auto& p = m.path();
+  ASSERT_EQ(p.size(), 5u);
+  EXPECT_NEAR(p[1].y(), kOffset, kTol);        // first leg, heading +x: right = +y
+  EXPECT_NEAR(p[2].y(), kOffset, kTol);
+  EXPECT_NEAR(p[2].x(), leg - kOffset, kTol);  // second leg, heading +y: right = -x
+  EXPECT_NEAR(p[3].x(), leg - kOffset, kTol);
+  for (std::size_t k = 1; k < p.size(); ++k)
+    EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kWidth / 2 - kOffset - 1e-9) << "leg " << k;
+  EXPECT_TRUE(m.passed_end(p.back()));
+}
+
+TEST(CorridorPathOffset, OutOfRangeThrowsNamingTheField) {
+  for (double bad : {-0.01, 0.45, 1.0, static_cast<double>(NAN)}) {
+    try {
+      corridor_straight(0.9, kThesisLength, bad);
+      FAIL() << "expected std::invalid_argument for " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("path_offset"), std::string::npos);
+    }
+    EXPECT_THROW(corridor_L(0.9, kThesisLength, bad), std::invalid_argument);
+  }
+}
+
+// ---- building layouts ----
+
+TEST(Building, BothLayoutsKeepAOneMetreTubeAlongThePath) {
+  constexpr double kHalfTube = 0.5;
+  for (BuildingLayout layout : {BuildingLayout::Doors, BuildingLayout::Open}) {
+    const Map m = building(layout);
+    const auto& p = m.path();
+    for (std::size_t k = 1; k < p.size(); ++k)
+      EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kHalfTube) << "leg " << k;
+  }
+}
+
+TEST(Building, OpenLayoutHasNoPassageOnThePathNarrowerThanTheCorridor) {
+  // The corridor is 2.5 m wide with the path on its centre line: in the open layout no wall comes
+  // closer to the path than in the corridor itself; the doors layout's 1.5 m doors do.
+  constexpr double kHalfCorridor = 1.25;  // m
+  const auto narrowest = [](const Map& m) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < m.path().size(); ++k)
+      d = std::min(d, min_wall_distance(m, {m.path()[k - 1], m.path()[k]}));
+    return d;
+  };
+  EXPECT_GE(narrowest(building(BuildingLayout::Open)), kHalfCorridor - 1e-9);
+  EXPECT_LT(narrowest(building(BuildingLayout::Doors)), kHalfCorridor);
+}
+
+TEST(Building, OpenLayoutClosesTheOfficeDoor) {
+  // A point in the doorway of the office off the east corridor: on a wall in the open layout only.
+  const Segment doorway{{27.5, 9.6}, {27.5, 10.4}};
+  EXPECT_LT(min_wall_distance(building(BuildingLayout::Open), doorway), kTol);
+  EXPECT_GT(min_wall_distance(building(BuildingLayout::Doors), doorway), 0.05);
+}
+
+TEST(BuildMap, BuildingLayoutsByName) {
+  EXPECT_EQ(build_map("building_doors", 0, 0, {}, {}).walls().size(), building(BuildingLayout::Doors).walls().size());
+  EXPECT_EQ(build_map("building_open", 0, 0, {}, {}).walls().size(), building(BuildingLayout::Open).walls().size());
+  EXPECT_NE(building(BuildingLayout::Doors).walls().size(), building(BuildingLayout::Open).walls().size());
+}
+
 TEST(BuildMap, BuiltinPlusExtraWalls) {
   const Map base = corridor_straight(0.9, kThesisLength);
   const Map m = build_map("corridor_straight", 0.9, kThesisLength, {{1.0, 2.0, 3.0, 4.0}},

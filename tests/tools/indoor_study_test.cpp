@@ -1,6 +1,7 @@
 // The indoor runner and studies (thesis 5.4): a reduced Fig. 5.13 study at w = 0.9 m, the success
 // criteria of one run, the run folder, determinism across thread counts, the path fillet and the
 // progress bar helpers.
+#include "../support/cli.hpp"
 #include "swarmnav/agent/indoor_path.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/map.hpp"
@@ -249,4 +250,36 @@ TEST(Progress, NonTerminalPrintsAboutOneLinePerTenPercent) {
   std::fclose(f);
   EXPECT_GE(lines, 10);  // 0 %, 10 %, ..., 90 % and the final line
   EXPECT_LE(lines, 12);
+}
+
+// ---- study options for the choices the thesis leaves open (docs/FIDELITY.md "Indoor studies") ----
+
+TEST(StudyCli, PathOffsetOfTheMapsDefaultReproducesTheMapsOwnPath) {
+  // --path-offset hands the leader the built-in map's path with that offset as waypoints; with the
+  // map's own default offset the runs are identical to the runs without the option.
+  const fs::path a = temp_dir("offset_none"), b = temp_dir("offset_default");
+  const std::string common = "study corridor --shape straight,L --widths 0.8 --runs 2 --quiet --threads 1 --out ";
+  char off[32];
+  std::snprintf(off, sizeof off, "%.17g", swarmnav::sim::default_corridor_path_offset());
+  ASSERT_EQ(swarmnav::testing::run_swarmnav(common + a.string()).exit_code, 0);
+  ASSERT_EQ(swarmnav::testing::run_swarmnav(common + b.string() + " --path-offset " + off).exit_code, 0);
+  // wall_seconds (last column) differs between runs; every other column must match.
+  auto strip = [](const std::string& csv) {
+    std::stringstream in(csv), out;
+    for (std::string line; std::getline(in, line);) out << line.substr(0, line.rfind(',')) << "\n";
+    return out.str();
+  };
+  EXPECT_EQ(strip(slurp(a / "runs.csv")), strip(slurp(b / "runs.csv")));
+}
+
+TEST(StudyCli, PathOffsetOfHalfTheWidthIsRejected) {
+  const auto r = swarmnav::testing::run_swarmnav("study corridor --widths 0.8 --runs 1 --quiet --path-offset 0.4");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--path-offset"), std::string::npos) << r.output;
+}
+
+TEST(StudyCli, UnknownBuildingLayoutIsRejected) {
+  const auto r = swarmnav::testing::run_swarmnav("study building --runs 1 --quiet --layout lobby");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("lobby"), std::string::npos) << r.output;
 }

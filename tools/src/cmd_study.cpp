@@ -5,6 +5,7 @@
 // thread): every run depends only on its scenario and seed, so results do not depend on the thread
 // count. Writes DIR/runs.csv (one row per run) and DIR/study.json, prints the success-rate table.
 #include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/map.hpp"
 #include "swarmnav/tools/command.hpp"
 #include "swarmnav/tools/indoor_run.hpp"
 #include "swarmnav/tools/progress.hpp"
@@ -54,6 +55,8 @@ struct StudyOptions {
   std::uint64_t seed = 1;
   bool record = false;
   bool quiet = false;
+  double path_offset = -1.0;  ///< m, corridor leader path right of the centre line; < 0 = the map's default
+  std::string layout;         ///< building: "" (the map's default), "doors" or "open"
 };
 
 std::string fmt_width(double w) {
@@ -255,8 +258,13 @@ void study_corridor(const StudyOptions& o) {
     if (std::find(shapes.begin(), shapes.end(), s) == shapes.end()) shapes.push_back(s);
   }
   std::vector<double> widths = o.widths;
-  for (double w : widths)
+  for (double w : widths) {
     if (!(w > 0.0) || !std::isfinite(w)) throw std::invalid_argument("--widths: " + std::to_string(w) + " must be > 0");
+    if (o.path_offset >= 0.0 && !(o.path_offset < w / 2.0))
+      throw std::invalid_argument("--path-offset " + std::to_string(o.path_offset) + " must be below half the width " +
+                                  std::to_string(w));
+  }
+  if (!std::isfinite(o.path_offset)) throw std::invalid_argument("--path-offset must be finite");
   std::sort(widths.begin(), widths.end());
   widths.erase(std::unique(widths.begin(), widths.end()), widths.end());
   std::vector<StudyJob> jobs;
@@ -268,6 +276,12 @@ void study_corridor(const StudyOptions& o) {
         j.width = w;
         j.seed = o.seed + static_cast<std::uint64_t>(r);
         j.scenario = scenario::default_indoor_corridor(shape, w, o.agents, j.seed);
+        if (o.path_offset >= 0.0) {
+          // The built-in map's path with another lateral offset, given to the leader as waypoints.
+          const sim::Map m = shape == "straight" ? sim::corridor_straight(w, j.scenario.map.length, o.path_offset)
+                                                 : sim::corridor_L(w, j.scenario.map.length, o.path_offset);
+          for (const auto& p : m.path()) j.scenario.waypoints.emplace_back(p.x(), p.y(), 0.0);
+        }
         jobs.push_back(std::move(j));
       }
   const auto t0 = std::chrono::steady_clock::now();
@@ -278,6 +292,8 @@ void study_corridor(const StudyOptions& o) {
 
 void study_building(const StudyOptions& o) {
   check_common(o);
+  if (!o.layout.empty() && o.layout != "doors" && o.layout != "open")
+    throw std::invalid_argument("--layout '" + o.layout + "': expected doors or open");
   std::vector<StudyJob> jobs;
   for (int r = 0; r < o.runs; ++r) {
     StudyJob j;
@@ -285,6 +301,7 @@ void study_building(const StudyOptions& o) {
     j.width = 0.0;
     j.seed = o.seed + static_cast<std::uint64_t>(r);
     j.scenario = scenario::default_indoor_building(o.agents, j.seed);
+    if (!o.layout.empty()) j.scenario.map.builtin = "building_" + o.layout;
     jobs.push_back(std::move(j));
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -307,6 +324,8 @@ CommandRegistrar reg{
         c->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
         c->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
         c->add_option("--threads", o->threads, "runs in parallel");
+        c->add_option("--path-offset", o->path_offset,
+                      "leader path this many m right of the corridor centre line (default: the map's)");
         c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
         c->add_flag("--json", o->json, "print study.json instead of the table");
         c->add_flag("--quiet", o->quiet, "no progress bar");
@@ -322,6 +341,7 @@ CommandRegistrar reg{
         b->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
         b->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
         b->add_option("--threads", o->threads, "runs in parallel");
+        b->add_option("--layout", o->layout, "building door layout: doors or open (default: the map's)");
         b->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
         b->add_flag("--json", o->json, "print study.json instead of the table");
         b->add_flag("--quiet", o->quiet, "no progress bar");

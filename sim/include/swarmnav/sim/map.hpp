@@ -13,9 +13,13 @@
 //   90 degree turn towards +y (east) and a second leg of centre-line length l/2 (total l); an
 //   8 m x 8 m arrival room beyond y = l/2.
 // - building(): a 30 m x 20 m floor: start room S (10 m x 10 m), arrival room F (10 m x 10 m),
-//   1.5 m doors into a 2.5 m wide U-shaped corridor that runs around a central block of offices
-//   (one office opens onto the corridor through a 1 m door). The leader's path leaves S, follows
-//   the corridor around the block and enters F. 100 agents fit in S's start area.
+//   a 2.5 m wide U-shaped corridor that runs around a central block of offices. Layout Doors:
+//   1.5 m doors from S and F into the corridor, one office opens onto the corridor through a 1 m
+//   door. Layout Open: S and F open onto the corridor over its full width, the offices are
+//   closed. The leader's path leaves S, follows the corridor around the block and enters F.
+//   100 agents fit in S's start area.
+// - Corridor paths: on the centre line shifted by a lateral offset to the right of the direction
+//   of travel (default_corridor_path_offset()).
 // In every built-in map the goal region is the room past the end of the path: an agent inside it
 // has "passed the end of the path" (DESIGN.md success criterion).
 #include "swarmnav/sim/geometry.hpp"
@@ -65,17 +69,44 @@ class Map {
   std::optional<Box> goal_;
 };
 
-/// Straight corridor of width `width` and length `length` between two rooms (Fig. 5.11).
-/// Throws std::invalid_argument unless 0 < width <= 6 and length > 0 (finite).
-Map corridor_straight(double width, double length = 10.0);
-/// L-shaped corridor, total centre-line length `length`, width `width` (Fig. 5.12).
-/// Throws std::invalid_argument unless 0 < width <= 6 and length > width + 1 (finite).
-Map corridor_L(double width, double length = 10.0);
+/// Lateral offset of the leader's path in the built-in corridors, m, to the right of the direction
+/// of travel (+y on the first leg, -x on the L's second leg), [0, w/2). The thesis leaves the path
+/// open (5.3.4). 0 = the centre line. A positive offset keeps the leader to one side so that a
+/// follower that has to pass it (5.4: the leader "is not necessarily at the front") has one lane of
+/// width w/2 + offset - d_c - d_o beside it instead of two of w/2 - d_c - d_o; with Table 5.1 the
+/// centre line at w = 0.8 m leaves exactly 0 m on both sides (docs/FIDELITY.md "Indoor studies").
+/// Default path offset of the built-in corridors: 0 m (centre line); 0.1 m when the environment
+/// switch SWARMNAV_IFID_KEEP_RIGHT=1 is set (evaluation switch, see docs/FIDELITY.md).
+double default_corridor_path_offset();
+
+/// Straight corridor of width `width` and length `length` between two rooms (Fig. 5.11), leader
+/// path `path_offset` m right of the centre line. Throws std::invalid_argument unless
+/// 0 < width <= 6, length > 0 and 0 <= path_offset < width / 2 (finite).
+Map corridor_straight(double width, double length = 10.0,
+                      double path_offset = default_corridor_path_offset());
+/// L-shaped corridor, total centre-line length `length`, width `width` (Fig. 5.12), leader path
+/// `path_offset` m right of the centre line (towards the inner wall of the right turn). Throws
+/// std::invalid_argument unless 0 < width <= 6, length > width + 1 and 0 <= path_offset < width / 2.
+Map corridor_L(double width, double length = 10.0, double path_offset = default_corridor_path_offset());
+
+/// Door layout of the building map (ours; the thesis reproduces a building we do not have).
+enum class BuildingLayout {
+  /// 1.5 m doors from S and F into the corridor, and one office open onto the corridor by a 1 m
+  /// door: the map of session 1 (builtin "building_doors").
+  Doors,
+  /// S and F open onto the corridor over its full 2.5 m width, every office closed (builtin
+  /// "building_open"): no passage on the path narrower than the corridor, no opening off it.
+  Open,
+};
+/// Layout of builtin "building": Doors; Open when SWARMNAV_IFID_BUILDING_OPEN=1 is set
+/// (evaluation switch, see docs/FIDELITY.md).
+BuildingLayout default_building_layout();
 /// Building-scale map for the 100-agent test of 5.4 (fixed geometry, see the header comment).
-Map building();
+Map building(BuildingLayout layout = default_building_layout());
 
 /// Map from the plain fields of scenario::MapSpec: `builtin` is "" (custom: walls only),
-/// "corridor_straight", "corridor_L" or "building" (width/length ignored); `segments`
+/// "corridor_straight", "corridor_L", "building" (default layout), "building_doors" or
+/// "building_open" (width/length ignored for the three buildings); `segments`
 /// {x1, y1, x2, y2} and `polygons` are added on top. Throws std::invalid_argument on an unknown
 /// builtin name or bad geometry, naming the field.
 Map build_map(const std::string& builtin, double width, double length,
