@@ -5,7 +5,9 @@
 //
 // Handshake: once the participant matched the sim's endpoints (the sim relays the swarm map, so an
 // agent talks to nobody else: the sim's entry reader and relay writer, its tick/state writers and
-// its command/event readers), the agent publishes the event "ready"; the sim starts tick 0 when
+// its command/event readers), the agent publishes the event "ready" and waits until the sim's
+// event reader acknowledged it (so the sim matched this participant too); a handshake stalled for
+// max(5 s, ready timeout / 3) re-creates the participant (see below). The sim starts tick 0 when
 // every agent is ready and it matched every agent from its side too.
 //
 // Clock realtime (asynchronous sampling, thesis 2.3.6; *_rt QoS): the agent's timer starts when its
@@ -26,6 +28,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <csignal>
 #include <chrono>
 #include <cstdlib>
@@ -96,31 +99,63 @@ int main(int argc, char** argv) {
     cfg.lockstep = !realtime;  // real time: the *_rt profiles, asynchronous timers
     cfg.name = "swarmnav-" + name;
     cfg.participant_id = participant_id;
-    swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::agent(id), cfg);
-    swarmnav::agent::AgentNode node(swarmnav::sim::agent_node_config(mission, id), bus);
+    // Join (see the header): the bus is re-created if the handshake stalls (rejoin below).
+    auto bus_ptr = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
     log->info("participant up (scenario {}, {} agents, discovery {})", s.name, n, discovery.empty() ? "<profile>" : discovery);
 
+    // Handshake: match the sim's endpoints, publish "ready", and wait until the sim acknowledged
+    // it (its event reader matched this participant too). Under load with 150 processes starting
+    // at once the discovery server was seen to drop one participant's endpoints for good ("has no
+    // associated participant" in its log), and another time the sim never learnt of 2 agents that
+    // had matched it: such a participant never completes. After rejoin_after seconds without a
+    // complete handshake the agent deletes its participant and creates a new one (new GUID, same
+    // id and ports), which the server and the sim discover afresh.
+    const double rejoin_after = std::max(5.0, ready_timeout / 3.0);  // s: ~3 tries within the ready timeout
     const auto t0 = Clock::now();
+    auto t_join = t0, t_ready = t0;
+    bool ready_sent = false;
+    int rejoins = 0;
     for (;;) {
       if (g_stop) {
         log->info("signal before the run started: exiting");
         return 0;
       }
-      const auto m = bus.matched();
-      if (m.entry_readers >= 1 && m.relay_writers >= 1 && m.tick_writers >= 1 && m.state_writers >= 1 &&
-          m.command_readers >= 1 && m.event_readers >= 1)
-        break;
+      const auto m = bus_ptr->matched();
+      const bool matched = m.entry_readers >= 1 && m.relay_writers >= 1 && m.tick_writers >= 1 && m.state_writers >= 1 &&
+                           m.command_readers >= 1 && m.event_readers >= 1;
       if (since(t0) > ready_timeout) {
-        log->error("discovery of the sim incomplete after {} s: sim's entry reader {}, relay writer {}, tick writer {}, "
-                   "state writer {}, command reader {}, event reader {} (each must be 1)", ready_timeout,
-                   m.entry_readers, m.relay_writers, m.tick_writers, m.state_writers, m.command_readers, m.event_readers);
+        log->error("discovery of the sim incomplete after {} s ({} rejoins): sim's entry reader {}, relay writer {}, "
+                   "tick writer {}, state writer {}, command reader {}, event reader {} (each must be 1)", ready_timeout,
+                   rejoins, m.entry_readers, m.relay_writers, m.tick_writers, m.state_writers, m.command_readers,
+                   m.event_readers);
         return 3;
       }
-      bus.assert_liveliness();
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (matched && !ready_sent) {
+        bus_ptr->publish_event({0.0, id, "ready", "matched the sim in " + std::to_string(since(t0)) + " s"});
+        ready_sent = true;
+        t_ready = Clock::now();
+      }
+      if (ready_sent && bus_ptr->events_acknowledged(0.05)) break;  // the sim matched us and has "ready"
+      // Stalled: no full match within rejoin_after of joining, or "ready" not acknowledged within
+      // rejoin_after of sending it.
+      if (ready_sent ? since(t_ready) > rejoin_after : since(t_join) > rejoin_after) {
+        ++rejoins;
+        log->warn("handshake with the sim incomplete after {:.1f} s ({}, {} participants discovered): re-creating the "
+                  "participant (rejoin {})", since(t_join), ready_sent ? "ready not acknowledged" : "sim not matched",
+                  bus_ptr->discovered_participants(), rejoins);
+        bus_ptr.reset();
+        bus_ptr = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
+        t_join = Clock::now();
+        ready_sent = false;
+        continue;
+      }
+      bus_ptr->assert_liveliness();
+      if (!ready_sent) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    bus.publish_event({0.0, id, "ready", "matched the sim in " + std::to_string(since(t0)) + " s"});
-    log->info("sim matched in {:.2f} s ({} participants discovered): ready", since(t0), bus.discovered_participants());
+    swarmnav::transport::DdsBus& bus = *bus_ptr;
+    swarmnav::agent::AgentNode node(swarmnav::sim::agent_node_config(mission, id), bus);
+    log->info("sim matched and ready acknowledged in {:.2f} s ({} participants discovered, {} rejoins)", since(t0),
+              bus.discovered_participants(), rejoins);
 
     if (realtime) {
       if (!(speed >= 0.01 && speed <= 100.0)) throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");

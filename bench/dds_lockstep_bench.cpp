@@ -7,7 +7,9 @@
 // - cpu_ms_per_tick: CPU time (user + sys) of every process of the run (server, sim, agents; the
 //   launcher's own polling loop excluded) over the whole run, per tick: robust to other load;
 // - relay_per_batch / relay_max_batch: entries per batch the relay wrote (adaptive batching);
-// - agent_discovered_max: most participants any agent discovered (O(N) discovery: 1, the sim).
+// - agent_discovered_max: most participants any agent discovered (O(N) discovery: 1, the sim);
+// - rejoins: participants the agents re-created because their handshake stalled (agent_main.cpp);
+// - alive_at_end: agents the sim still integrated at the end (< N: declared failed under load).
 // Needs swarmnav-sim and swarmnav-agent next to this executable (build/bin). Heavy: N + 2
 // processes on the machine. N = 150 is past the ~101-participants-per-host limit of Fast DDS's
 // default port probing (the launcher gives each process its participant id). Numbers:
@@ -67,7 +69,7 @@ void BM_DdsLockstep(benchmark::State& state) {
   o.log_level = "info";  // the sim logs its ready time and relay statistics at info
   const fs::path out = fs::temp_directory_path() / ("swarmnav-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(n));
   double ticks = 0.0, wall = 0.0, ready = -1.0, launch_to_ready = -1.0, cpu = 0.0, per_batch = 0.0, max_batch = 0.0;
-  int discovered_max = 0;
+  int discovered_max = 0, rejoins = 0, alive_at_end = 0;
   for (auto _ : state) {
     fs::remove_all(out);
     const double cpu0 = cpu_of_children();
@@ -82,6 +84,7 @@ void BM_DdsLockstep(benchmark::State& state) {
     const auto summary = nlohmann::json::parse(in);
     wall = summary["wall_time"].get<double>();
     ticks = summary["sim_time"].get<double>() / s.outdoor.Ts;
+    alive_at_end = summary.value("alive_at_end", 0);
     state.SetIterationTime(wall);
 
     const fs::path logs = out / "logs";
@@ -95,10 +98,12 @@ void BM_DdsLockstep(benchmark::State& state) {
       per_batch = std::stod(m[1]) / std::max(1.0, std::stod(m[2]));
       max_batch = std::stod(m[3]);
     }
-    for (int id = 1; id <= n; ++id)
-      if (!find_line(logs / ("agent-" + std::to_string(id) + ".log"), std::regex("participants discovered ([0-9]+)$"), m)
-               .empty())
+    for (int id = 1; id <= n; ++id) {
+      const fs::path log = logs / ("agent-" + std::to_string(id) + ".log");
+      if (!find_line(log, std::regex("participants discovered ([0-9]+)$"), m).empty())
         discovered_max = std::max(discovered_max, std::stoi(m[1]));
+      if (!find_line(log, std::regex("discovered, ([0-9]+) rejoins"), m).empty()) rejoins += std::stoi(m[1]);
+    }
   }
   fs::remove_all(out);
   state.counters["ms_per_tick"] = 1e3 * wall / ticks;
@@ -110,6 +115,8 @@ void BM_DdsLockstep(benchmark::State& state) {
   state.counters["relay_per_batch"] = per_batch;
   state.counters["relay_max_batch"] = max_batch;
   state.counters["agent_discovered_max"] = discovered_max;
+  state.counters["rejoins"] = rejoins;
+  state.counters["alive_at_end"] = alive_at_end;
 }
 
 }  // namespace

@@ -166,7 +166,14 @@ int main(int argc, char** argv) {
                                   std::to_string(m.tick_readers);
       const std::string extra = (not_ready.empty() ? "" : "not_ready=" + not_ready + " ") + "matched=" + matched;
       if (since(t_ready) > ready_timeout) {
-        status.write("failed", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready), extra);
+        std::string unknown;  // agents whose participant the sim never discovered (by name)
+        const auto names = bus.discovered_names();
+        for (auto id : mission.ids)
+          if (!std::binary_search(names.begin(), names.end(), "swarmnav-agent-" + std::to_string(id)))
+            unknown += (unknown.empty() ? "" : ",") + std::to_string(id);
+        if (!unknown.empty()) log->error("participants of agents {} never discovered by the sim", unknown);
+        status.write("failed", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready),
+                     extra + (unknown.empty() ? "" : " undiscovered=" + unknown));
         log->error("only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {}, "
                    "command writers {}, state readers {}, tick readers {})", ready.size(), n, ready_timeout,
                    not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers, m.command_writers,

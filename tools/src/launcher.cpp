@@ -62,6 +62,7 @@ struct SimStatus {
   std::string phase;
   std::string not_ready;  // ids without "ready" (while waiting)
   std::string matched;    // sim side: entry writers/relay readers/command writers/state readers/tick readers
+  std::string undiscovered;  // agents whose participant the sim never discovered (when it gave up)
 };
 
 SimStatus read_status(const std::string& path) {
@@ -82,6 +83,7 @@ SimStatus read_status(const std::string& path) {
       else if (key == "phase") s.phase = v;
       else if (key == "not_ready") s.not_ready = v;
       else if (key == "matched") s.matched = v;
+      else if (key == "undiscovered") s.undiscovered = v;
     } catch (const std::exception&) {
     }
   }
@@ -263,6 +265,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     if (!st.matched.empty())
       why += "; the sim matched (of " + std::to_string(n) + ") entry writers/relay readers/command writers/state "
              "readers/tick readers " + st.matched;
+    if (!st.undiscovered.empty()) why += "; participants the sim never discovered: agents " + st.undiscovered;
     return why;
   };
   auto fail = [&](const std::string& what, const Child* c) -> std::runtime_error {

@@ -67,13 +67,19 @@ class ParticipantCounter : public dds::DomainParticipantListener {
  public:
   void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
     using S = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    const std::string name = info.info.m_participantName.to_string();
+    std::lock_guard<std::mutex> lock(mu);
     if (info.status == S::DISCOVERED_PARTICIPANT) {
       ++count;
+      ++names[name];
     } else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
       --count;
+      if (--names[name] <= 0) names.erase(name);
     }
   }
+  std::mutex mu;
   std::atomic<int> count{0};
+  std::map<std::string, int> names;  // participant name -> how many of that name are known
 };
 
 // The sim's entries in relay mode Sensed: the last kKeep entries of every sender, which
@@ -574,6 +580,15 @@ bool DdsBus::wait(double timeout_s) {
   return ws.wait(active, eprosima::fastrtps::Duration_t(sec, nsec)) == ReturnCode_t::RETCODE_OK;
 }
 
+bool DdsBus::events_acknowledged(double timeout_s) {
+  Impl& m = *impl_;
+  if (!m.w_event) return false;
+  const double secs = std::max(0.0, timeout_s);
+  const auto sec = static_cast<std::int32_t>(std::floor(secs));
+  const auto nsec = static_cast<std::uint32_t>((secs - sec) * 1e9);
+  return m.w_event->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(sec, nsec)) == ReturnCode_t::RETCODE_OK;
+}
+
 void DdsBus::assert_liveliness() {
   Impl& m = *impl_;
   if (m.w_entry) m.w_entry->assert_liveliness();
@@ -627,6 +642,14 @@ std::vector<AgentId> DdsBus::not_alive_agents(double for_s) {
 std::uint64_t DdsBus::hold_timeouts() const { return impl_->hold_timeouts; }
 
 int DdsBus::discovered_participants() const { return impl_->participant_counter.count.load(); }
+
+std::vector<std::string> DdsBus::discovered_names() const {
+  auto& c = impl_->participant_counter;
+  std::lock_guard<std::mutex> lock(c.mu);
+  std::vector<std::string> out;
+  for (const auto& [name, n] : c.names) out.push_back(name);
+  return out;
+}
 
 DdsBus::RelayStats DdsBus::relay_stats() const { return impl_->relay ? impl_->relay->stats() : RelayStats{}; }
 

@@ -99,6 +99,10 @@ class DdsBus final : public Bus {
 
   /// Blocks until a reader of this role has data, or timeout_s elapsed. True if data is there.
   bool wait(double timeout_s);
+  /// Blocks until every matched reader acknowledged every event published so far, or timeout_s
+  /// elapsed; true if acknowledged. An agent checks with it that the sim really got its "ready":
+  /// a reader that never matched this writer on its side never acknowledges.
+  bool events_acknowledged(double timeout_s);
   /// Agent role: assert the liveliness of the entry and command writers (call when idle).
   void assert_liveliness();
 
@@ -132,6 +136,9 @@ class DdsBus final : public Bus {
   /// needs only the sim, and the discovery server sends a client only the participants it shares
   /// matching endpoints with (measured: docs/TRANSPORT.md "Relay").
   int discovered_participants() const;
+  /// Names (DdsConfig::name) of the participants discovered and not gone, sorted: the sim names
+  /// with it the agents it has not discovered when the handshake times out.
+  std::vector<std::string> discovered_names() const;
 
   /// Sim role: what the relay forwarded so far (all zero for an agent).
   struct RelayStats {
