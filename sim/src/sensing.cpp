@@ -195,6 +195,7 @@ void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
 namespace {
 
 constexpr std::size_t kMinParallelAgents = 64;  // below this one chunk: the fork-join costs more
+constexpr std::size_t kRankSortMax = 48;        // rows up to this length are sorted by rank
 
 // Pruning margin (m) for the box tests below: far above the rounding of the distances computed
 // at these coordinates, far below any clearance that matters. A wall the margin keeps is tested
@@ -235,7 +236,10 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
   const long reach = pass_grid_.cell_size() >= p_.d_s ? 1 : 2;  // the grid may have grown its cells
   const auto& walls = walls_.walls();
   if (cs.stamp.size() != walls.size()) cs.stamp.assign(walls.size(), 0);
+  cs.blocked.clear();
+  cs.blocked_at.resize(end - begin + 1);
   for (std::size_t i = begin; i < end; ++i) {
+    cs.blocked_at[i - begin] = static_cast<std::uint32_t>(cs.blocked.size());
     auto& pi = out[i];
     pi.id = ids[i];
     pi.tick = in_.tick;
@@ -250,30 +254,52 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
     }
     auto& nj = cs.near_j;
     auto& nd = cs.near_d2;
-    nj.clear();
-    nd.clear();
-    pass_grid_.for_each_block(p, reach, [&](std::size_t j) {
-      if (j == i) return;
-      // fl(a - b) = -fl(b - a): the same d2 as the pass from j's side.
-      const double d2 = (p - r[j]).squaredNorm();
-      if (d2 <= r2) {  // (5.7)
-        nj.push_back(static_cast<std::uint32_t>(j));
-        nd.push_back(d2);
-      }
-    });
-    // Insertion sort by index: rows are short (the agents within d_s).
-    for (std::size_t a = 1; a < nj.size(); ++a) {
-      const std::uint32_t xj = nj[a];
-      const double xd = nd[a];
-      std::size_t b = a;
-      for (; b > 0 && nj[b - 1] > xj; --b) {
-        nj[b] = nj[b - 1];
-        nd[b] = nd[b - 1];
-      }
-      nj[b] = xj;
-      nd[b] = xd;
+    // Every point of the block is written and the count advanced only for the agents within d_s:
+    // no branch to mispredict on (5.7).
+    const std::size_t block = pass_grid_.block_count(p, reach);
+    if (nj.size() < block) {
+      nj.resize(block);
+      nd.resize(block);
     }
-    if (!nj.empty()) {
+    std::size_t cnt = 0;
+    const double px = p.x(), py = p.y();
+    pass_grid_.for_each_block_xy(p, reach, [&](std::size_t j, double xj, double yj) {
+      // |r_i - r_j|^2 as (r_i - r_j).squaredNorm() computes it (dx dx + dy dy); fl(a - b) =
+      // -fl(b - a), so the same bits as from j's side.
+      const double dx = px - xj, dy = py - yj;
+      const double d2 = dx * dx + dy * dy;
+      nj[cnt] = static_cast<std::uint32_t>(j);
+      nd[cnt] = d2;
+      cnt += static_cast<std::size_t>((d2 <= r2) & (j != i));  // (5.7)
+    });
+    // Sort by index. Short rows (the agents within d_s) by rank: each element's place is the number
+    // of smaller indices (indices are distinct), counted without branches.
+    if (cnt <= kRankSortMax) {
+      std::uint32_t sj[kRankSortMax];
+      double sd[kRankSortMax];
+      for (std::size_t a = 0; a < cnt; ++a) {
+        const std::uint32_t x = nj[a];
+        std::size_t rank = 0;
+        for (std::size_t b = 0; b < cnt; ++b) rank += static_cast<std::size_t>(nj[b] < x);
+        sj[rank] = x;
+        sd[rank] = nd[a];
+      }
+      std::copy(sj, sj + cnt, nj.begin());
+      std::copy(sd, sd + cnt, nd.begin());
+    } else {
+      for (std::size_t a = 1; a < cnt; ++a) {
+        const std::uint32_t xj = nj[a];
+        const double xd = nd[a];
+        std::size_t b = a;
+        for (; b > 0 && nj[b - 1] > xj; --b) {
+          nj[b] = nj[b - 1];
+          nd[b] = nd[b - 1];
+        }
+        nj[b] = xj;
+        nd[b] = xd;
+      }
+    }
+    if (cnt > 0) {
       // Every wall that can come within d_l of a segment from p to a point within d_s: the box
       // p +- (d_s + d_l + margin) holds the box of every such segment grown by d_l and by the
       // margin of either end (prune_margin of a point within d_s of p is at most
@@ -292,17 +318,30 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
         }
       });
     }
-    for (std::size_t q = 0; q < nj.size(); ++q) {
+    for (std::size_t q = 0; q < cnt; ++q) {
       const std::size_t j = nj[q];
       const double d2 = nd[q];
       if (j > i) {
         // Closest pair: ties to the smallest (i, j); i only grows in this loop, j ascends.
         if (d2 < cs.best.d2) cs.best = {true, i, j, d2};
       }
-      // No wall near i: no wall near the segment either (its grown box lies in i's gather box).
-      const bool clear = cs.cand.empty() ||
-                         (j > i ? los_clear_candidates(p, r[j], cs.cand) : los_clear_candidates(r[j], p, cs.cand));
-      if (!clear) continue;  // (5.8)
+      // (5.8). No wall near i: no wall near the segment either (its grown box lies in i's gather
+      // box). A pair (j < i) of this chunk was tested from j, with the same arguments (and a wall
+      // near it only if j had one near: j's gather box holds the segment's box too).
+      bool clear = true;
+      if (!cs.cand.empty()) {
+        if (j > i) {
+          clear = los_clear_candidates(p, r[j], cs.cand);
+          if (!clear) cs.blocked.push_back(static_cast<std::uint32_t>(j));
+        } else if (j >= begin) {
+          const auto b0 = cs.blocked.begin() + cs.blocked_at[j - begin];
+          const auto b1 = cs.blocked.begin() + cs.blocked_at[j - begin + 1];
+          clear = std::find(b0, b1, static_cast<std::uint32_t>(i)) == b1;
+        } else {
+          clear = los_clear_candidates(r[j], p, cs.cand);
+        }
+      }
+      if (!clear) continue;
       pi.agents.push_back({ids[j], r[j] - p});  // (5.6)
       cs.sensed.push_back(static_cast<std::uint32_t>(j));
       if (j > i && d2 <= in_.edge_r2) cs.edges.emplace_back(i, j);
@@ -317,9 +356,32 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
           std::swap(cs.sensed[b], cs.sensed[b - 1]);
         }
     }
-    if (const auto o = closest_obstacle(p)) {  // (5.32)
-      pi.has_obstacle = true;
-      pi.obstacle_rel = *o - p;
+    {
+      // (5.32) as closest_obstacle(p), each wall once: a wall the grid reports again gives the same
+      // d2 and point, which changes nothing under its rule (strictly closer, or first).
+      if (++cs.mark == 0) {
+        std::fill(cs.stamp.begin(), cs.stamp.end(), 0u);
+        cs.mark = 1;
+      }
+      const std::uint32_t mark = cs.mark;
+      bool found = false;
+      Vec2 best = Vec2::Zero();
+      double best_d2 = r2;  // (5.9): only points within d_s
+      walls_.for_each_candidate(expanded(Box{p, p}, p_.d_s), [&](std::size_t w) {
+        if (cs.stamp[w] == mark) return;
+        cs.stamp[w] = mark;
+        const Vec2 q = closest_point_on_segment(p, walls[w]);
+        const double d2 = (q - p).squaredNorm();
+        if (d2 < best_d2 || (d2 == best_d2 && !found)) {
+          best_d2 = d2;
+          best = q;
+          found = true;
+        }
+      });
+      if (found) {
+        pi.has_obstacle = true;
+        pi.obstacle_rel = best - p;
+      }
     }
     if (in_.row_done) (*in_.row_done)(chunk, i, cs.sensed.data());
   }

@@ -81,8 +81,15 @@ void SpatialGrid::build(const std::vector<Vec2>& points, const std::vector<char>
   for (std::size_t c = 0; c < ncells; ++c) start_[c + 1] += start_[c];
   items_.resize(count);
   fill_.assign(start_.begin(), start_.end() - 1);
+  xs_.resize(count);
+  ys_.resize(count);
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (used(i)) items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    if (used(i)) {
+      const std::uint32_t u = fill_[cell_of_[i]]++;
+      items_[u] = static_cast<std::uint32_t>(i);
+      xs_[u] = points[i].x();
+      ys_[u] = points[i].y();
+    }
 }
 
 std::vector<std::size_t> SpatialGrid::query(const Vec2& p, double radius) const {

@@ -125,6 +125,11 @@ class Sensor {
     std::vector<std::uint32_t> near_j;
     std::vector<double> near_d2;
     std::vector<std::uint32_t> sensed;   // their indices after the LOS test, aligned with the row
+    // LOS results of the chunk's agents already done: agent i's pairs (i, j > i) found blocked are
+    // blocked[blocked_at[i - begin] .. blocked_at[i - begin + 1]), so the pair is not tested again
+    // from j when j is in the same chunk.
+    std::vector<std::uint32_t> blocked;
+    std::vector<std::uint32_t> blocked_at;
     std::vector<std::uint32_t> cand;     // candidate walls near one agent
     std::vector<std::uint32_t> stamp;    // by wall: the mark of the last gather that listed it
     std::uint32_t mark = 0;              // one new mark per gather (0 = never listed)

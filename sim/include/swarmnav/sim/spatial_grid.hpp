@@ -43,6 +43,12 @@ class SpatialGrid {
   /// rounding), a superset of the points within radius of p, each once, in no useful order.
   template <class F>
   void for_each_block(const Vec2& p, long reach, F&& f) const;
+  /// The same points as for_each_block, as f(j, x_j, y_j) with the point's coordinates read from a
+  /// copy kept in cell order (contiguous along each row of cells, no lookup of points[j]).
+  template <class F>
+  void for_each_block_xy(const Vec2& p, long reach, F&& f) const;
+  /// Number of points for_each_block(p, reach, ...) visits.
+  std::size_t block_count(const Vec2& p, long reach) const;
 
  private:
   std::size_t cell_index(long cx, long cy) const { return static_cast<std::size_t>(cy * nx_ + cx); }
@@ -57,6 +63,7 @@ class SpatialGrid {
   const std::vector<Vec2>* points_ = nullptr;
   std::vector<std::uint32_t> start_;  // CSR: cell c holds items_[start_[c] .. start_[c+1])
   std::vector<std::uint32_t> items_;
+  std::vector<double> xs_, ys_;                 // coordinates of items_[u], same order
   std::vector<std::uint32_t> cell_of_, fill_;  // build() scratch, kept so a rebuild allocates nothing
 };
 
@@ -134,6 +141,31 @@ void SpatialGrid::for_each_block(const Vec2& p, long reach, F&& f) const {
     const std::uint32_t b = start_[cell_index(x0, y)], e = start_[cell_index(x1, y) + 1];
     for (std::uint32_t u = b; u < e; ++u) f(static_cast<std::size_t>(items_[u]));
   }
+}
+
+template <class F>
+void SpatialGrid::for_each_block_xy(const Vec2& p, long reach, F&& f) const {
+  if (!points_ || nx_ == 0) return;
+  const long cx = cx_of(p.x()), cy = cy_of(p.y());
+  const long y0 = cy > reach ? cy - reach : 0, y1 = cy + reach < ny_ ? cy + reach : ny_ - 1;
+  const long x0 = cx > reach ? cx - reach : 0, x1 = cx + reach < nx_ ? cx + reach : nx_ - 1;
+  const std::uint32_t* items = items_.data();
+  const double* xs = xs_.data();
+  const double* ys = ys_.data();
+  for (long y = y0; y <= y1; ++y) {
+    const std::uint32_t b = start_[cell_index(x0, y)], e = start_[cell_index(x1, y) + 1];
+    for (std::uint32_t u = b; u < e; ++u) f(static_cast<std::size_t>(items[u]), xs[u], ys[u]);
+  }
+}
+
+inline std::size_t SpatialGrid::block_count(const Vec2& p, long reach) const {
+  if (!points_ || nx_ == 0) return 0;
+  const long cx = cx_of(p.x()), cy = cy_of(p.y());
+  const long y0 = cy > reach ? cy - reach : 0, y1 = cy + reach < ny_ ? cy + reach : ny_ - 1;
+  const long x0 = cx > reach ? cx - reach : 0, x1 = cx + reach < nx_ ? cx + reach : nx_ - 1;
+  std::size_t n = 0;
+  for (long y = y0; y <= y1; ++y) n += start_[cell_index(x1, y) + 1] - start_[cell_index(x0, y)];
+  return n;
 }
 
 template <class F>
