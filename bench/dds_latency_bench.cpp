@@ -20,7 +20,8 @@
 // that swarm's sim.
 //
 // One command: BUILD/bin/dds_latency_bench   (idle and 50 background agents; a table at the end)
-//   own flags: --samples=K (default 2000), --period-ms=P (default 5: one message every P ms)
+//   own flags: --samples=K (default 2000), --period-ms=P (default 5: one message every P ms),
+//   --rounds=R (default 4: (a) and (b) alternated R times with K/R samples each, pooled)
 // Numbers: docs/PERFORMANCE.md "Real-time scale and latency over DDS".
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
@@ -59,7 +60,9 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -74,7 +77,9 @@ using Clock = std::chrono::steady_clock;  // CLOCK_MONOTONIC on Linux: one clock
 
 int g_samples = 2000;
 int g_period_ms = 5;
+int g_rounds = 4;  // parent only: (a), (b) alternated this many times
 constexpr int kWarmup = 100;                 // exchanges discarded after the path is up (caches, first SHM segments)
+constexpr double kSwarmDuration = 300.0;     // s of sim time of the background swarm (stopped after the measurement)
 constexpr std::uint64_t kMeasured = 1000000;  // entry.seq offset of the measured entries (warm-up ones are below)
 
 // s, longest life of a role process (discovery + the samples, thrice their nominal time)
@@ -368,15 +373,20 @@ double quantile(std::vector<double> v, double q) {  // nearest rank on a sorted 
   return v[i];
 }
 
-Stats read_stats(const fs::path& file) {
+// Pools the samples of several result files (one per round).
+Stats read_stats(const std::vector<fs::path>& files) {
   Stats s;
-  std::ifstream in(file);
-  std::string w;
-  if (!(in >> w >> s.lost) || w != "lost") throw std::runtime_error("no results in " + file.string());
   std::vector<double> v;
-  for (double x; in >> x;) v.push_back(x);
+  for (const auto& file : files) {
+    std::ifstream in(file);
+    std::string w;
+    int lost = 0;
+    if (!(in >> w >> lost) || w != "lost") throw std::runtime_error("no results in " + file.string());
+    s.lost += lost;
+    for (double x; in >> x;) v.push_back(x);
+  }
   s.n = static_cast<int>(v.size());
-  if (v.empty()) throw std::runtime_error("no sample received (" + file.string() + ")");
+  if (v.empty()) throw std::runtime_error("no sample received (" + files.front().string() + ")");
   s.median = quantile(v, 0.5);
   s.p90 = quantile(v, 0.9);
   s.p99 = quantile(v, 0.99);
@@ -442,32 +452,44 @@ std::string read_loadavg() {
   return a + " " + b + " " + c;
 }
 
+// g_rounds rounds of (a) then (b), g_samples / g_rounds samples each, pooled: a change of the
+// machine's load during the run hits both measurements alike.
 void measure(Row& row, const fs::path& dir) {
-  const double timeout = role_timeout() + 10.0;
+  const int per_round = std::max(10, g_samples / g_rounds);
+  const double timeout = 30.0 + 3e-3 * per_round * g_period_ms + 10.0;
   tr::DiscoveryServer server(dir.string());  // its own process group; the roles join it
   const std::string disc = "--discovery=" + server.locator();
-  const std::string k = "--samples=" + std::to_string(g_samples), p = "--period-ms=" + std::to_string(g_period_ms);
+  const std::string k = "--samples=" + std::to_string(per_round), p = "--period-ms=" + std::to_string(g_period_ms);
+  std::vector<fs::path> bare, bare_oneway, hop;
   int st = 0;
-  {  // (a) bare Fast DDS round trip
-    Roles roles(dir.string(), server.pid());
-    const pid_t pong = roles.start("bare-pong", {disc, k, p, "--out=" + (dir / "bare_oneway.txt").string()});
-    const pid_t ping = roles.start("bare-ping", {disc, k, p, "--out=" + (dir / "bare.txt").string()});
-    if (!roles.wait_exit(ping, timeout, st)) throw std::runtime_error("bare ping did not finish in time");
-    ::kill(pong, SIGTERM);  // it writes its one-way samples and exits
-    roles.wait_exit(pong, 5.0, st);
-    roles.stop_all();
-    row.bare = read_stats(dir / "bare.txt");
-    row.bare_oneway = read_stats(dir / "bare_oneway.txt");
+  for (int r = 0; r < g_rounds; ++r) {
+    const std::string tag = std::to_string(r);
+    {  // (a) bare Fast DDS round trip
+      Roles roles(dir.string(), server.pid());
+      bare_oneway.push_back(dir / ("bare_oneway" + tag + ".txt"));
+      bare.push_back(dir / ("bare" + tag + ".txt"));
+      const pid_t pong = roles.start("bare-pong", {disc, k, p, "--out=" + bare_oneway.back().string()});
+      const pid_t ping = roles.start("bare-ping", {disc, k, p, "--out=" + bare.back().string()});
+      if (!roles.wait_exit(ping, timeout, st)) throw std::runtime_error("bare ping did not finish in time");
+      ::kill(pong, SIGTERM);  // it writes its one-way samples and exits
+      roles.wait_exit(pong, 5.0, st);
+      roles.stop_all();
+    }
+    {  // (b) DdsBus one hop, sim-role bus running
+      const fs::path rdir = dir / ("hop" + tag);
+      fs::create_directories(rdir);
+      hop.push_back(dir / ("hop" + tag + ".txt"));
+      Roles roles(dir.string(), server.pid());
+      roles.start("bus-sim", {disc, k, p});
+      const pid_t recv = roles.start("bus-recv", {disc, k, p, "--dir=" + rdir.string(), "--out=" + hop.back().string()});
+      roles.start("bus-send", {disc, k, p, "--dir=" + rdir.string()});
+      if (!roles.wait_exit(recv, timeout, st)) throw std::runtime_error("bus receiver did not finish in time");
+      roles.stop_all();
+    }
   }
-  {  // (b) DdsBus one hop, sim-role bus running
-    Roles roles(dir.string(), server.pid());
-    roles.start("bus-sim", {disc, k, p});
-    const pid_t recv = roles.start("bus-recv", {disc, k, p, "--dir=" + dir.string(), "--out=" + (dir / "hop.txt").string()});
-    roles.start("bus-send", {disc, k, p, "--dir=" + dir.string()});
-    if (!roles.wait_exit(recv, timeout, st)) throw std::runtime_error("bus receiver did not finish in time");
-    roles.stop_all();
-    row.hop = read_stats(dir / "hop.txt");
-  }
+  row.bare = read_stats(bare);
+  row.bare_oneway = read_stats(bare_oneway);
+  row.hop = read_stats(hop);
   const std::uint16_t port = server.port();
   server.stop();
   row.ports_free = !tr::udp_port_bound(port);
@@ -499,17 +521,21 @@ void BM_DdsLatency(benchmark::State& state) {
     row.load = read_loadavg();
     const auto t_start = Clock::now();
     const double cpu0 = children_cpu_s();
-    // Background swarm: a real-time default mission of `background` agents, long enough to cover
-    // the measurement; the measurement starts once it runs.
+    // Background swarm: a real-time default mission of `background` agents (the launcher of
+    // `swarmnav run`); the measurement starts once it runs, and then it is stopped the way Ctrl-C
+    // stops `swarmnav run` (SIGINT: the launcher stops and reaps every child it started).
     std::thread swarm;
-    std::atomic<bool> swarm_failed{false};
+    std::atomic<bool> swarm_failed{false}, swarm_returned{false};
+    std::ostringstream timeline;  // run_dds prints the mission timeline on stdout: kept out of the table
+    std::streambuf* cout_buf = std::cout.rdbuf();
     std::string swarm_error;
     const fs::path swarm_dir = dir / "swarm";
     if (background > 0) {
       swarmnav::scenario::Scenario s = swarmnav::scenario::default_outdoor_scenario(background);
       s.clock = swarmnav::scenario::ClockMode::Realtime;
-      s.duration = 15.0 + 2.5 * g_samples * g_period_ms * 1e-3;
-      swarm = std::thread([s, swarm_dir, &swarm_failed, &swarm_error] {
+      s.duration = kSwarmDuration;
+      std::cout.rdbuf(timeline.rdbuf());
+      swarm = std::thread([s, swarm_dir, &swarm_failed, &swarm_returned, &swarm_error] {
         swarmnav::tools::LaunchOptions o;
         o.progress = false;
         o.ready_timeout = 40.0;
@@ -519,12 +545,14 @@ void BM_DdsLatency(benchmark::State& state) {
           swarm_error = e.what();
           swarm_failed = true;
         }
+        swarm_returned = true;
       });
       const auto t0 = Clock::now();
       while (!swarm_failed && status_state(swarm_dir / "logs" / "sim.status") != "running" && since(t0) < 60.0)
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       if (status_state(swarm_dir / "logs" / "sim.status") != "running") {
         swarm.join();
+        std::cout.rdbuf(cout_buf);
         row.error = "background swarm of " + std::to_string(background) + " did not start: " +
                     swarm_error.substr(0, swarm_error.find('\n'));
         break;
@@ -535,7 +563,15 @@ void BM_DdsLatency(benchmark::State& state) {
     } catch (const std::exception& e) {
       row.error = e.what();
     }
-    if (swarm.joinable()) swarm.join();  // the swarm ends at its duration
+    if (swarm.joinable()) {
+      // Still running (its duration is far longer than the measurement): stop it.
+      const bool ended_early = swarm_returned.load();
+      if (!ended_early) ::kill(getpid(), SIGINT);
+      swarm.join();
+      std::cout.rdbuf(cout_buf);
+      if (ended_early && row.error.empty())
+        row.error = "background swarm ended before the measurement did: " + swarm_error.substr(0, swarm_error.find('\n'));
+    }
     row.cpu_s = children_cpu_s() - cpu0;
     state.SetIterationTime(since(t_start));  // the whole measurement, background swarm included
   }
@@ -559,8 +595,8 @@ void BM_DdsLatency(benchmark::State& state) {
 }
 
 void print_table() {
-  std::printf("\nLatency over DDS (loopback.xml, *_rt QoS, payload idl::SwarmEntry), %d samples every %d ms, µs\n",
-              g_samples, g_period_ms);
+  std::printf("\nLatency over DDS (loopback.xml, *_rt QoS, payload idl::SwarmEntry), %d samples every %d ms in %d rounds, µs\n",
+              g_samples, g_period_ms, g_rounds);
   std::printf("| background agents | bare RTT median / p90 / p99 (lost) | bare one way median / p99 | DdsBus one hop median / p90 / p99 (lost) | "
               "ratio median (p99) | hop / (2 x bare one way) | ports free | load before |\n|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows) {
@@ -591,10 +627,11 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a.rfind("--samples=", 0) == 0) g_samples = std::atoi(a.c_str() + 10);
     else if (a.rfind("--period-ms=", 0) == 0) g_period_ms = std::atoi(a.c_str() + 12);
+    else if (a.rfind("--rounds=", 0) == 0) g_rounds = std::atoi(a.c_str() + 9);
     else rest.push_back(argv[i]);
   }
-  if (g_samples < 10 || g_period_ms < 1) {
-    std::fprintf(stderr, "dds_latency_bench: --samples >= 10 and --period-ms >= 1\n");
+  if (g_samples < 10 || g_period_ms < 1 || g_rounds < 1) {
+    std::fprintf(stderr, "dds_latency_bench: --samples >= 10, --period-ms >= 1, --rounds >= 1\n");
     return 1;
   }
   setenv("SWARMNAV_REALTIME_SPEED", "1", 1);
