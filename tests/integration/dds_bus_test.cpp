@@ -205,6 +205,20 @@ TEST_F(DdsBusTest, CommandsAndEventsReachTheSim) {
   EXPECT_EQ(events[0].t, 1.5);
 }
 
+// The agent's handshake check: once the sim's event reader matched the agent, the "ready" it
+// publishes is acknowledged (swarmnav-agent re-creates its participant when it is not).
+TEST_F(DdsBusTest, ReadyEventAcknowledgedByTheSim) {
+  constexpr double kAckTimeout = 5.0;  // s
+  DdsBus& a = add_agent(6);
+  DdsBus& sim = add_sim();
+  ASSERT_TRUE(eventually([&] { return all_matched(1) && a.matched().event_readers >= 1; }, kMatchTimeout));
+  a.publish_event({0.0, 6, "ready", "test"});
+  EXPECT_TRUE(a.events_acknowledged(kAckTimeout));
+  std::vector<RunEvent> events;
+  ASSERT_TRUE(eventually([&] { sim.take_events(events); return !events.empty(); }, kDataTimeout));
+  EXPECT_EQ(events[0].kind, "ready");
+}
+
 // More agents than Fast DDS's default max_instances (10): every one of them must be seen.
 TEST_F(DdsBusTest, TwelveAgentsAllSeeEveryPeer) {
   constexpr int kAgents = 12;

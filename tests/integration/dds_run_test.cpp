@@ -6,6 +6,7 @@
 #include "swarmnav/sim/inproc_runner.hpp"
 #include "swarmnav/tools/launcher.hpp"
 #include "swarmnav/tools/run_options.hpp"
+#include "swarmnav/transport/discovery_server.hpp"
 #include "swarmnav/transport/process.hpp"
 
 #include <gtest/gtest.h>
@@ -244,6 +245,63 @@ TEST(DdsRunMany, FortyAgentProcessesEachReceiveAllPeers) {
     EXPECT_EQ(holds, 0) << "agent " << id << ": a tick was released without all its entries";
   }
   expect_same_ticks(dir / "inproc", dir / "dds");
+}
+
+// An agent whose handshake stalls re-creates its participant (agent_main.cpp, "rejoin"), and the
+// new participant joins the run normally: here the sim (and the second agent) start only after
+// agent 1's first rejoin.
+TEST(DdsRunRejoin, AgentRejoinsAndTheRunCompletes) {
+  constexpr double kReadyTimeout = 20.0;     // s: the agent rejoins after max(5, 20 / 3) = 6.7 s
+  constexpr double kSimStartsAfter = 8.0;    // s: after the first rejoin, before the second
+  constexpr double kSimTime = 1.0;           // s of sim time
+  constexpr double kRunLimit = 60.0;         // s of wall time for the sim to finish
+  const fs::path dir = temp_root() / "rejoin";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "logs");
+  scenario::Scenario s = scenario::default_outdoor_scenario(2);  // the mission needs 2
+  s.duration = kSimTime;
+  const std::string yaml = (dir / "scenario.yaml").string();
+  std::ofstream(yaml) << scenario::to_yaml(s);
+  transport::DiscoveryServer server((dir / "logs").string());
+  const std::string bin = SWARMNAV_BIN_DIR;
+  auto args = [&](std::vector<std::string> a) {
+    a.insert(a.end(), {"--scenario", yaml, "--discovery", server.locator(), "--log-dir", (dir / "logs").string(),
+                       "--ready-timeout", std::to_string(kReadyTimeout)});
+    return a;
+  };
+  transport::SpawnOptions agent_opt;
+  agent_opt.argv = args({bin + "/swarmnav-agent", "--id", "1", "--participant-id", "1"});
+  agent_opt.log_file = (dir / "logs" / "agent-1.out").string();
+  const pid_t agent = transport::spawn(agent_opt);
+  std::this_thread::sleep_for(std::chrono::duration<double>(kSimStartsAfter));
+  transport::SpawnOptions sim_opt;
+  sim_opt.argv = args({bin + "/swarmnav-sim", "--out", dir.string(), "--participant-id", "0"});
+  sim_opt.log_file = (dir / "logs" / "sim.out").string();
+  const pid_t sim = transport::spawn(sim_opt);
+  transport::SpawnOptions agent2_opt;
+  agent2_opt.argv = args({bin + "/swarmnav-agent", "--id", "2", "--participant-id", "2"});
+  agent2_opt.log_file = (dir / "logs" / "agent-2.out").string();
+  const pid_t agent2 = transport::spawn(agent2_opt);
+  int sim_status = -1;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!transport::reap(sim, sim_status) &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < kRunLimit)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  if (sim_status == -1) sim_status = transport::terminate(sim, 1.0);
+  transport::terminate(agent, 3.0);
+  transport::terminate(agent2, 3.0);
+  server.stop();
+  const std::string agent_log = (dir / "logs" / "agent-1.log").string();
+  EXPECT_EQ(sim_status, 0) << transport::tail_file((dir / "logs" / "sim.log").string(), 10);
+  bool rejoined = false, acknowledged = false;
+  for (const auto& l : lines(agent_log)) {
+    if (l.find("re-creating the participant (rejoin 1)") != std::string::npos) rejoined = true;
+    if (l.find("ready acknowledged") != std::string::npos && l.find("1 rejoins") != std::string::npos) acknowledged = true;
+  }
+  EXPECT_TRUE(rejoined) << transport::tail_file(agent_log, 10);
+  EXPECT_TRUE(acknowledged) << transport::tail_file(agent_log, 10);
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  EXPECT_TRUE(no_children_left());
 }
 
 // clock: realtime runs the sim and every agent on their own wall-clock timers at Ts (speed 1 by
