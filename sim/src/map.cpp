@@ -1,5 +1,7 @@
 #include "swarmnav/sim/map.hpp"
 
+#include "swarmnav/agent/indoor_params.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -28,10 +30,12 @@ bool env_on(const char* name) {
   return v && std::strcmp(v, "1") == 0;
 }
 
-void check_path_offset(double offset, double width) {
-  if (!std::isfinite(offset) || !(offset >= 0.0) || !(offset < width / 2.0))
-    throw std::invalid_argument("map path_offset: must be in [0, width/2) m (got " + std::to_string(offset) +
-                                ", width " + std::to_string(width) + ")");
+// Negative = the default; otherwise [0, w/2).
+double resolve_path_offset(double offset, double width) {
+  if (!std::isfinite(offset) || !(offset < width / 2.0))
+    throw std::invalid_argument("map path_offset: must be below width/2 m (got " + std::to_string(offset) +
+                                ", width " + std::to_string(width) + "); negative = default");
+  return offset < 0.0 ? default_corridor_path_offset(width) : offset;
 }
 
 void check_width_length(double width, double length) {
@@ -113,15 +117,22 @@ void Map::set_goal(const Box& b) {
   goal_ = b;
 }
 
-double default_corridor_path_offset() { return env_on("SWARMNAV_IFID_KEEP_RIGHT") ? 0.1 : 0.0; }
+double keep_right_offset(double width, double d_c) {
+  const double o = width / 2.0 - d_c;
+  return std::isfinite(o) && o > 0.0 ? o : 0.0;
+}
+
+double default_corridor_path_offset(double width) {
+  return env_on("SWARMNAV_IFID_KEEP_RIGHT") ? keep_right_offset(width, agent::IndoorParams{}.d_c) : 0.0;
+}
 
 BuildingLayout default_building_layout() {
   return env_on("SWARMNAV_IFID_BUILDING_OPEN") ? BuildingLayout::Open : BuildingLayout::Doors;
 }
 
-Map corridor_straight(double w, double l, double o) {
+Map corridor_straight(double w, double l, double path_offset) {
   check_width_length(w, l);
-  check_path_offset(o, w);
+  const double o = resolve_path_offset(path_offset, w);
   Map m("corridor_straight");
   const double h = w / 2.0;
   add_start_room(m, w);
@@ -138,9 +149,9 @@ Map corridor_straight(double w, double l, double o) {
   return m;
 }
 
-Map corridor_L(double w, double l, double o) {
+Map corridor_L(double w, double l, double path_offset) {
   check_width_length(w, l);
-  check_path_offset(o, w);
+  const double o = resolve_path_offset(path_offset, w);
   if (!(l > w + 1.0))
     throw std::invalid_argument("map length: corridor_L needs length > width + 1 m (got " +
                                 std::to_string(l) + ")");

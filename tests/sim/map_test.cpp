@@ -151,8 +151,33 @@ TEST(CorridorL, PathOffsetIsTowardsTheInnerWallOnBothLegs) {
   EXPECT_TRUE(m.passed_end(p.back()));
 }
 
+TEST(CorridorPathOffset, KeepRightPutsTheLeaderDcFromTheRightWall) {
+  constexpr double kDc = 0.3;  // m, Table 5.1
+  for (double w : {0.7, 0.8, 0.9, 2.5}) {
+    const Map m = corridor_straight(w, kThesisLength, keep_right_offset(w, kDc));
+    const auto& p = m.path();
+    EXPECT_NEAR(min_wall_distance(m, {p[1], p[2]}), kDc, 1e-9) << "w " << w;
+  }
+}
+
+TEST(CorridorPathOffset, KeepRightIsTheCentreLineWhenBothLanesAreClosed) {
+  constexpr double kDc = 0.3;
+  EXPECT_EQ(keep_right_offset(0.5, kDc), 0.0);
+  EXPECT_EQ(keep_right_offset(2 * kDc, kDc), 0.0);
+  EXPECT_EQ(keep_right_offset(NAN, kDc), 0.0);
+  EXPECT_NEAR(keep_right_offset(0.8, kDc), 0.1, 1e-12);
+}
+
+TEST(CorridorPathOffset, NegativeMeansTheDefault) {
+  constexpr double kWidth = 0.8;
+  EXPECT_EQ(corridor_straight(kWidth, kThesisLength, -1.0).path(),
+            corridor_straight(kWidth, kThesisLength, default_corridor_path_offset(kWidth)).path());
+  EXPECT_EQ(corridor_L(kWidth, kThesisLength, -1.0).path(),
+            corridor_L(kWidth, kThesisLength, default_corridor_path_offset(kWidth)).path());
+}
+
 TEST(CorridorPathOffset, OutOfRangeThrowsNamingTheField) {
-  for (double bad : {-0.01, 0.45, 1.0, static_cast<double>(NAN)}) {
+  for (double bad : {0.45, 1.0, static_cast<double>(NAN)}) {
     try {
       corridor_straight(0.9, kThesisLength, bad);
       FAIL() << "expected std::invalid_argument for " << bad;

@@ -260,7 +260,7 @@ TEST(StudyCli, PathOffsetOfTheMapsDefaultReproducesTheMapsOwnPath) {
   const fs::path a = temp_dir("offset_none"), b = temp_dir("offset_default");
   const std::string common = "study corridor --shape straight,L --widths 0.8 --runs 2 --quiet --threads 1 --out ";
   char off[32];
-  std::snprintf(off, sizeof off, "%.17g", swarmnav::sim::default_corridor_path_offset());
+  std::snprintf(off, sizeof off, "%.17g", swarmnav::sim::default_corridor_path_offset(0.8));
   ASSERT_EQ(swarmnav::testing::run_swarmnav(common + a.string()).exit_code, 0);
   ASSERT_EQ(swarmnav::testing::run_swarmnav(common + b.string() + " --path-offset " + off).exit_code, 0);
   // wall_seconds (last column) differs between runs; every other column must match.

@@ -56,6 +56,7 @@ struct StudyOptions {
   bool record = false;
   bool quiet = false;
   double path_offset = -1.0;  ///< m, corridor leader path right of the centre line; < 0 = the map's default
+  bool keep_right = false;    ///< corridor leader path sim::keep_right_offset(w, d_c) right of the centre line
   std::string layout;         ///< building: "" (the map's default), "doors" or "open"
 };
 
@@ -265,6 +266,8 @@ void study_corridor(const StudyOptions& o) {
                                   std::to_string(w));
   }
   if (!std::isfinite(o.path_offset)) throw std::invalid_argument("--path-offset must be finite");
+  if (o.keep_right && o.path_offset >= 0.0)
+    throw std::invalid_argument("--keep-right and --path-offset are exclusive");
   std::sort(widths.begin(), widths.end());
   widths.erase(std::unique(widths.begin(), widths.end()), widths.end());
   std::vector<StudyJob> jobs;
@@ -276,10 +279,11 @@ void study_corridor(const StudyOptions& o) {
         j.width = w;
         j.seed = o.seed + static_cast<std::uint64_t>(r);
         j.scenario = scenario::default_indoor_corridor(shape, w, o.agents, j.seed);
-        if (o.path_offset >= 0.0) {
+        if (o.path_offset >= 0.0 || o.keep_right) {
           // The built-in map's path with another lateral offset, given to the leader as waypoints.
-          const sim::Map m = shape == "straight" ? sim::corridor_straight(w, j.scenario.map.length, o.path_offset)
-                                                 : sim::corridor_L(w, j.scenario.map.length, o.path_offset);
+          const double off = o.keep_right ? sim::keep_right_offset(w, j.scenario.indoor.d_c) : o.path_offset;
+          const sim::Map m = shape == "straight" ? sim::corridor_straight(w, j.scenario.map.length, off)
+                                                 : sim::corridor_L(w, j.scenario.map.length, off);
           for (const auto& p : m.path()) j.scenario.waypoints.emplace_back(p.x(), p.y(), 0.0);
         }
         jobs.push_back(std::move(j));
@@ -326,6 +330,7 @@ CommandRegistrar reg{
         c->add_option("--threads", o->threads, "runs in parallel");
         c->add_option("--path-offset", o->path_offset,
                       "leader path this many m right of the corridor centre line (default: the map's)");
+        c->add_flag("--keep-right", o->keep_right, "leader path max(0, w/2 - d_c) right of the centre line");
         c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
         c->add_flag("--json", o->json, "print study.json instead of the table");
         c->add_flag("--quiet", o->quiet, "no progress bar");

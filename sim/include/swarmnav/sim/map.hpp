@@ -69,25 +69,32 @@ class Map {
   std::optional<Box> goal_;
 };
 
+/// Keep-right offset of the leader's path in a corridor of width `width`, m: max(0, w/2 - d_c).
+/// The leader has no collision or obstacle term (5.43-5.44), so a follower that has to pass it (5.4:
+/// the leader "is not necessarily at the front") needs a lane beside it at least d_c from the
+/// leader and d_o from the wall. On the centre line each side has w/2 - d_c - d_o of slack: 0 m at
+/// w = 0.8 m with Table 5.1, a lane that is neither open nor closed (the pinch of docs/FIDELITY.md
+/// "Indoor studies"). This offset is the smallest that closes the right-hand lane by the margin
+/// d_o (the leader is d_c from the right wall), which leaves the left lane w - 2 d_c - d_o of
+/// slack. Non-finite or negative inputs give 0.
+double keep_right_offset(double width, double d_c);
+
 /// Lateral offset of the leader's path in the built-in corridors, m, to the right of the direction
-/// of travel (+y on the first leg, -x on the L's second leg), [0, w/2). The thesis leaves the path
-/// open (5.3.4). 0 = the centre line. A positive offset keeps the leader to one side so that a
-/// follower that has to pass it (5.4: the leader "is not necessarily at the front") has one lane of
-/// width w/2 + offset - d_c - d_o beside it instead of two of w/2 - d_c - d_o; with Table 5.1 the
-/// centre line at w = 0.8 m leaves exactly 0 m on both sides (docs/FIDELITY.md "Indoor studies").
-/// Default path offset of the built-in corridors: 0 m (centre line); 0.1 m when the environment
-/// switch SWARMNAV_IFID_KEEP_RIGHT=1 is set (evaluation switch, see docs/FIDELITY.md).
-double default_corridor_path_offset();
+/// of travel (+y on the first leg, -x on the L's second leg), in [0, w/2). The thesis leaves the
+/// path open (5.3.4). Default: 0 m (centre line); keep_right_offset(width, Table 5.1 d_c) when the
+/// environment switch SWARMNAV_IFID_KEEP_RIGHT=1 is set (evaluation switch, docs/FIDELITY.md).
+double default_corridor_path_offset(double width);
 
 /// Straight corridor of width `width` and length `length` between two rooms (Fig. 5.11), leader
-/// path `path_offset` m right of the centre line. Throws std::invalid_argument unless
-/// 0 < width <= 6, length > 0 and 0 <= path_offset < width / 2 (finite).
-Map corridor_straight(double width, double length = 10.0,
-                      double path_offset = default_corridor_path_offset());
+/// path `path_offset` m right of the centre line (< 0: default_corridor_path_offset(width)).
+/// Throws std::invalid_argument unless 0 < width <= 6, length > 0 and path_offset < width / 2
+/// (finite).
+Map corridor_straight(double width, double length = 10.0, double path_offset = -1.0);
 /// L-shaped corridor, total centre-line length `length`, width `width` (Fig. 5.12), leader path
-/// `path_offset` m right of the centre line (towards the inner wall of the right turn). Throws
-/// std::invalid_argument unless 0 < width <= 6, length > width + 1 and 0 <= path_offset < width / 2.
-Map corridor_L(double width, double length = 10.0, double path_offset = default_corridor_path_offset());
+/// `path_offset` m right of the centre line, towards the inner wall of the right turn (< 0: the
+/// default). Throws std::invalid_argument unless 0 < width <= 6, length > width + 1 and
+/// path_offset < width / 2 (finite).
+Map corridor_L(double width, double length = 10.0, double path_offset = -1.0);
 
 /// Door layout of the building map (ours; the thesis reproduces a building we do not have).
 enum class BuildingLayout {
