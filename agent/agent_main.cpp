@@ -108,9 +108,12 @@ int main(int argc, char** argv) {
     // at once the discovery server was seen to drop one participant's endpoints for good ("has no
     // associated participant" in its log), and another time the sim never learnt of 2 agents that
     // had matched it: such a participant never completes. After rejoin_after seconds without a
-    // complete handshake the agent deletes its participant and creates a new one (new GUID, same
-    // id and ports), which the server and the sim discover afresh.
+    // complete handshake the agent deletes its participant and creates a new one, which the server
+    // and the sim discover afresh. The new one gets participant id + kRejoinIdStep * rejoins: a new
+    // GUID (Fast DDS builds the prefix from the process and the participant id, so the same id
+    // would give the same GUID, and one agent stalled twice with it) and new ports.
     const double rejoin_after = std::max(5.0, ready_timeout / 3.0);  // s: ~3 tries within the ready timeout
+    constexpr int kRejoinIdStep = 1000;  // > any run's participant ids (sim 0, agents 1..N)
     const auto t0 = Clock::now();
     auto t_join = t0, t_ready = t0;
     bool ready_sent = false;
@@ -144,7 +147,11 @@ int main(int argc, char** argv) {
                   "participant (rejoin {})", since(t_join), ready_sent ? "ready not acknowledged" : "sim not matched",
                   bus_ptr->discovered_participants(), rejoins);
         bus_ptr.reset();
+        if (participant_id >= 0 &&
+            participant_id + kRejoinIdStep * rejoins <= swarmnav::transport::max_participant_id(cfg.domain_id))
+          cfg.participant_id = participant_id + kRejoinIdStep * rejoins;
         bus_ptr = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
+        log->info("new participant, participant id {}", cfg.participant_id);
         t_join = Clock::now();
         ready_sent = false;
         continue;
