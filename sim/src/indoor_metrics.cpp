@@ -2,6 +2,7 @@
 
 #include "swarmnav/sim/spatial_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -41,6 +42,56 @@ std::size_t count_components(std::size_t n, const std::vector<std::pair<std::siz
   return components;
 }
 
+std::size_t count_components(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& edges,
+                             const std::vector<char>* alive, ParallelFor* par) {
+  const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
+  if (T == 1 || n < 64) return count_components(n, edges, alive);
+  // Components = live nodes - successful joins (every edge joins two live nodes). A chunk's trees
+  // hold only its own nodes, so chunks never touch each other's entries of `parent`.
+  static thread_local std::vector<std::size_t> parent;
+  static thread_local std::vector<std::size_t> joins;
+  static thread_local std::vector<std::vector<std::pair<std::size_t, std::size_t>>> cross;
+  parent.resize(n);
+  joins.assign(T, 0);
+  if (cross.size() < T) cross.resize(T);
+  std::vector<std::size_t>& par_parent = parent;
+  std::vector<std::size_t>& par_joins = joins;
+  auto& par_cross = cross;
+  const ParallelFor::Chunk f = [&](int t, std::size_t b, std::size_t e) {
+    auto& cr = par_cross[static_cast<std::size_t>(t)];
+    cr.clear();
+    for (std::size_t i = b; i < e; ++i) par_parent[i] = i;
+    const auto lo = std::lower_bound(edges.begin(), edges.end(), std::make_pair(b, std::size_t{0}));
+    std::size_t c = 0;
+    for (auto it = lo; it != edges.end() && it->first < e; ++it) {
+      if (it->second >= e) {
+        cr.push_back(*it);
+        continue;
+      }
+      const std::size_t x = find_root(par_parent, it->first), y = find_root(par_parent, it->second);
+      if (x != y) {
+        par_parent[x] = y;
+        ++c;
+      }
+    }
+    par_joins[static_cast<std::size_t>(t)] = c;
+  };
+  par->run(n, f, 0);
+  std::size_t live = 0;
+  for (std::size_t i = 0; i < n; ++i) live += (!alive || (*alive)[i]) ? 1 : 0;
+  std::size_t total = 0;
+  for (std::size_t t = 0; t < T; ++t) total += joins[t];
+  for (std::size_t t = 0; t < T; ++t)
+    for (const auto& [i, j] : cross[t]) {
+      const std::size_t x = find_root(parent, i), y = find_root(parent, j);
+      if (x != y) {
+        parent[x] = y;
+        ++total;
+      }
+    }
+  return live - total;
+}
+
 namespace {
 
 // Everything but G_n, the closest pair and the wall distances.
@@ -54,10 +105,11 @@ IndoorTickMetrics base_metrics(const IndoorWorld& w) {
 
 // G_n numbers (5.11-5.12) from its edges (i < j, ascending).
 void gn_metrics(const IndoorWorld& w, const std::vector<std::pair<std::size_t, std::size_t>>& edges,
-                IndoorTickMetrics& m) {
+                IndoorTickMetrics& m, ParallelFor* par = nullptr) {
   const auto& r = w.positions();
   m.gn_edges = edges.size();
-  m.gn_components = count_components(r.size(), edges, &w.alive_flags());
+  m.gn_components = par ? count_components(r.size(), edges, &w.alive_flags(), par)
+                        : count_components(r.size(), edges, &w.alive_flags());
   m.gn_connected = m.gn_components <= 1;
   double sum = 0.0;
   for (const auto& [i, j] : edges) sum += (r[i] - r[j]).norm();
@@ -131,9 +183,27 @@ IndoorTickMetrics measure(const IndoorWorld& w,
   return m;
 }
 
+namespace {
+IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<transport::Perception>& perception,
+                                    const SensingSummary& summary,
+                                    std::vector<std::pair<std::size_t, std::size_t>>* edges_out, ParallelFor* par);
+}  // namespace
+
 IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<transport::Perception>& perception,
                           const SensingSummary& summary,
                           std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
+  return measure_from_pass(w, perception, summary, edges_out, nullptr);
+}
+
+IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<transport::Perception>& perception,
+                          const SensingSummary& summary, ParallelFor* par) {
+  return measure_from_pass(w, perception, summary, nullptr, par);
+}
+
+namespace {
+IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<transport::Perception>& perception,
+                                    const SensingSummary& summary,
+                                    std::vector<std::pair<std::size_t, std::size_t>>* edges_out, ParallelFor* par) {
   const auto& p = w.params();
   if (perception.size() != w.size())
     throw std::invalid_argument("measure: " + std::to_string(perception.size()) + " perceptions for " +
@@ -142,7 +212,7 @@ IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<transport::Per
     throw std::invalid_argument("measure: summary edge_radius " + std::to_string(summary.edge_radius) +
                                 " m is not d_n = " + std::to_string(p.d_n) + " m");
   IndoorTickMetrics m = base_metrics(w);
-  gn_metrics(w, summary.edges, m);  // G_n as sensed this tick (5.11-5.12)
+  gn_metrics(w, summary.edges, m, par);  // G_n as sensed this tick (5.11-5.12)
   if (edges_out) *edges_out = summary.edges;
   closest_pair_metrics(w, summary.closest, m);
 
@@ -169,6 +239,7 @@ IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<transport::Per
   goal_metrics(w, m);
   return m;
 }
+}  // namespace
 
 const char* to_string(IndoorFailure f) {
   switch (f) {
@@ -207,6 +278,13 @@ const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w,
                                                 const std::vector<transport::Perception>& perception,
                                                 const SensingSummary& summary) {
   last_ = measure(w, perception, summary);
+  return judge(w);
+}
+
+const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w,
+                                                const std::vector<transport::Perception>& perception,
+                                                const SensingSummary& summary, ParallelFor* par) {
+  last_ = measure(w, perception, summary, par);
   return judge(w);
 }
 

@@ -12,6 +12,8 @@ namespace {
 
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
+constexpr std::size_t kMinParallelAgents = 64;  // below this one chunk: the fork-join costs more
+
 void require(bool ok, const char* field, double value, const char* range) {
   if (!ok)
     throw std::invalid_argument(std::string("indoor world ") + field + ": must be " + range +
@@ -108,14 +110,16 @@ StepReport IndoorWorld::step(const std::vector<Vec2>& u, ParallelFor* par, const
     wall_chunk(t, b, e);
     if (also) (*also)(t, b, e);
   };
-  constexpr std::size_t kMinParallelAgents = 64;  // below this one chunk: the fork-join costs more
   if (par)
     par->run(r_.size(), move, kMinParallelAgents);
   else
     move(0, 0, r_.size());
   StepReport rep;
   rep.tick = k_;
-  find_collisions(rep);
+  if (par && T > 1 && r_.size() >= kMinParallelAgents)
+    find_collisions_chunked(rep, par);
+  else
+    find_collisions(rep);
   for (std::size_t t = 0; t < T; ++t) {
     rep.clamped_inputs += input_counts_[t].first;
     rep.rejected_inputs += input_counts_[t].second;
@@ -193,6 +197,33 @@ void IndoorWorld::find_collisions(StepReport& rep) const {
   });
 }
 
+// The same collisions, each agent i looking for j > i in the cells around it on par's chunks (the
+// grid's cells are >= d_c), concatenated and sorted by (a, b): the same list, as the pairs are
+// distinct and d2 = |r_i - r_j|^2 has the same bits from either side.
+void IndoorWorld::find_collisions_chunked(StepReport& rep, ParallelFor* par) const {
+  grid_.build(r_, &alive_);
+  const std::size_t T = static_cast<std::size_t>(std::max(1, par->chunks()));
+  if (collision_chunks_.size() < T) collision_chunks_.resize(T);
+  for (auto& c : collision_chunks_) c.clear();
+  const double dc2 = p_.d_c * p_.d_c;
+  const ParallelFor::Chunk pairs = [&](int t, std::size_t b, std::size_t e) {
+    auto& out = collision_chunks_[static_cast<std::size_t>(t)];
+    for (std::size_t i = b; i < e; ++i) {
+      if (!alive_[i] || !finite(r_[i])) continue;
+      grid_.for_each_near(r_[i], [&](std::size_t j) {
+        if (j <= i) return;
+        const double d2 = (r_[i] - r_[j]).squaredNorm();
+        if (d2 < dc2) out.push_back({k_, std::min(ids_[i], ids_[j]), std::max(ids_[i], ids_[j]), std::sqrt(d2)});
+      });
+    }
+  };
+  par->run(r_.size(), pairs, 0);
+  for (const auto& c : collision_chunks_) rep.collisions.insert(rep.collisions.end(), c.begin(), c.end());
+  std::sort(rep.collisions.begin(), rep.collisions.end(), [](const Collision& a, const Collision& b) {
+    return a.a != b.a ? a.a < b.a : a.b < b.b;
+  });
+}
+
 // The chunks' wall contacts concatenated in chunk order (= by index), sorted by id.
 void IndoorWorld::gather_contacts(StepReport& rep) const {
   for (const auto& c : contact_chunks_) rep.wall_contacts.insert(rep.wall_contacts.end(), c.begin(), c.end());
@@ -210,7 +241,6 @@ StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous, ParallelF
   for (auto& c : contact_chunks_) c.clear();
   check_previous_ = previous;
   const ParallelFor::Chunk walls_chunk = [this](int t, std::size_t b, std::size_t e) { wall_chunk(t, b, e); };
-  constexpr std::size_t kMinParallelAgents = 64;  // below this one chunk: the fork-join costs more
   if (par)
     par->run(r_.size(), walls_chunk, kMinParallelAgents);
   else

@@ -195,7 +195,7 @@ void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
 namespace {
 
 constexpr std::size_t kMinParallelAgents = 64;  // below this one chunk: the fork-join costs more
-constexpr std::size_t kRankSortMax = 48;        // rows up to this length are sorted by rank
+constexpr std::size_t kRankSortMax = 20;        // rows up to this length are sorted by rank
 
 // Pruning margin (m) for the box tests below: far above the rounding of the distances computed
 // at these coordinates, far below any clearance that matters. A wall the margin keeps is tested
@@ -272,8 +272,9 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
       nd[cnt] = d2;
       cnt += static_cast<std::size_t>((d2 <= r2) & (j != i));  // (5.7)
     });
-    // Sort by index. Short rows (the agents within d_s) by rank: each element's place is the number
-    // of smaller indices (indices are distinct), counted without branches.
+    // Sort by index. Short rows by rank: each element's place is the number of smaller indices
+    // (indices are distinct), counted without branches; longer rows (dense swarms, where the
+    // indices often follow the cells) by insertion.
     if (cnt <= kRankSortMax) {
       std::uint32_t sj[kRankSortMax];
       double sd[kRankSortMax];

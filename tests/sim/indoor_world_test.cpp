@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -278,6 +279,71 @@ TEST(WallContacts, ChunkedStepGivesTheSameReport) {
   }
   EXPECT_GT(contacts, 0u);  // the case is exercised
   EXPECT_EQ(serial.positions(), chunked.positions());
+}
+
+TEST(Collisions, ChunkedStepReportsTheSamePairsAndInputCounts) {
+  // 300 agents packed in a 4 m x 4 m room (~0.05 m^2 each): many pairs closer than d_c, some inputs
+  // above u_max and some non-finite; the chunked step reports exactly what the serial one does.
+  const Map m("open");
+  constexpr int kAgents = 300, kSteps = 5;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 4.0), du(-0.04, 0.04);
+  std::vector<transport::AgentId> ids;
+  std::vector<Vec2> r;
+  for (int i = 0; i < kAgents; ++i) {
+    ids.push_back(static_cast<transport::AgentId>(kAgents - i));  // ids not ascending with the index
+    r.emplace_back(u(rng), u(rng));
+  }
+  IndoorWorld serial(m, kThesis, ids, r), chunked(m, kThesis, ids, r);
+  serial.set_alive(7, false);
+  chunked.set_alive(7, false);
+  ReverseChunks par(4);
+  std::size_t collisions = 0, clamped = 0;
+  for (int k = 0; k < kSteps; ++k) {
+    std::vector<Vec2> in(kAgents);
+    for (auto& v : in) v = Vec2(du(rng), du(rng));
+    in[3] = Vec2(std::numeric_limits<double>::quiet_NaN(), 0.0);
+    const StepReport a = serial.step(in), b = chunked.step(in, &par, nullptr);
+    ASSERT_EQ(a.collisions.size(), b.collisions.size());
+    for (std::size_t c = 0; c < a.collisions.size(); ++c) {
+      EXPECT_EQ(a.collisions[c].a, b.collisions[c].a);
+      EXPECT_EQ(a.collisions[c].b, b.collisions[c].b);
+      EXPECT_EQ(a.collisions[c].distance, b.collisions[c].distance);
+    }
+    EXPECT_EQ(a.clamped_inputs, b.clamped_inputs);
+    EXPECT_EQ(a.rejected_inputs, b.rejected_inputs);
+    collisions += a.collisions.size();
+    clamped += a.clamped_inputs;
+  }
+  EXPECT_GT(collisions, 0u);  // the case is exercised
+  EXPECT_GT(clamped, 0u);
+  EXPECT_EQ(serial.positions(), chunked.positions());
+  EXPECT_EQ(serial.collision_count(), chunked.collision_count());
+}
+
+TEST(Metrics, ChunkedComponentCountEqualsTheSerialOne) {
+  // Random graphs on 500 nodes (some dead), edges sorted as a perception pass gives them: the
+  // chunked union-find counts the same components for several chunkings.
+  constexpr std::size_t kNodes = 500;
+  std::mt19937_64 rng(13);
+  for (int g = 0; g < 20; ++g) {
+    std::vector<char> alive(kNodes, 1);
+    for (std::size_t i = 0; i < kNodes; i += 11) alive[i] = 0;
+    std::uniform_int_distribution<std::size_t> span(1, g % 2 == 0 ? 8 : 400), node(0, kNodes - 1);
+    std::vector<std::pair<std::size_t, std::size_t>> edges;
+    const std::size_t m = 150 + 40 * static_cast<std::size_t>(g);
+    for (std::size_t e = 0; e < m; ++e) {
+      const std::size_t i = node(rng), j = std::min(kNodes - 1, i + span(rng));
+      if (i != j && alive[i] && alive[j]) edges.emplace_back(i, j);
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    const std::size_t expected = count_components(kNodes, edges, &alive);
+    for (int chunks : {2, 3, 16}) {
+      ReverseChunks par(chunks);
+      EXPECT_EQ(count_components(kNodes, edges, &alive, &par), expected) << "graph " << g << ", " << chunks << " chunks";
+    }
+  }
 }
 
 Map goal_map() {

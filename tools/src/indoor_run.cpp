@@ -606,7 +606,7 @@ struct IndoorRunner::Impl {
     // The perception of r(k+1), which the next step uses (and makes right there), gives the monitor
     // G_n, the closest pair and the wall distances without new pair searches or LOS tests.
     perceive_now_and_step();
-    const auto& m = monitor->observe(*world, perc, summary);
+    const auto& m = monitor->observe(*world, perc, summary, pool.get());
     ++metric_ticks;
     sum_nn += m.mean_neighbours;
     if (m.gn_edges > 0) {

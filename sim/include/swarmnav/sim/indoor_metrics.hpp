@@ -41,10 +41,18 @@ IndoorTickMetrics measure(const IndoorWorld& world,
 IndoorTickMetrics measure(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
                           const SensingSummary& summary,
                           std::vector<std::pair<std::size_t, std::size_t>>* edges = nullptr);
+/// The same, with G_n's components counted on par's chunks (count_components, same number).
+IndoorTickMetrics measure(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
+                          const SensingSummary& summary, ParallelFor* par);
 
 /// Number of connected components of the graph on the `alive` nodes of [0, n) with `edges`.
 std::size_t count_components(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& edges,
                              const std::vector<char>* alive = nullptr);
+/// The same number with `edges` sorted by their first node (as SensingSummary::edges): each of
+/// par's chunks of nodes joins its edges with both ends inside it, then the edges between chunks
+/// are joined in one thread (par null or one chunk: count_components).
+std::size_t count_components(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& edges,
+                             const std::vector<char>* alive, ParallelFor* par);
 
 enum class IndoorFailure { None, Disconnected, Collision, WallContact, TimeLimit };
 const char* to_string(IndoorFailure f);  ///< "none", "disconnected", "collision", "wall_contact", "time_limit"
@@ -76,6 +84,9 @@ class IndoorMonitor {
   /// perceives the new state right after each step calls, instead of observe(world).
   const IndoorTickMetrics& observe(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
                                    const SensingSummary& summary);
+  /// The same, its G_n components counted on par's chunks.
+  const IndoorTickMetrics& observe(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
+                                   const SensingSummary& summary, ParallelFor* par);
   const IndoorOutcome& outcome() const { return out_; }
   bool done() const { return out_.done; }
   const IndoorTickMetrics& last() const { return last_; }

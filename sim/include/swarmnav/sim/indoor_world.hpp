@@ -119,6 +119,7 @@ class IndoorWorld {
   void wall_chunk(int chunk, std::size_t begin, std::size_t end) const;
   void move_chunk(int chunk, std::size_t begin, std::size_t end);
   void find_collisions(StepReport& rep) const;
+  void find_collisions_chunked(StepReport& rep, ParallelFor* par) const;
   void gather_contacts(StepReport& rep) const;
 
   Map map_;
@@ -135,6 +136,7 @@ class IndoorWorld {
   mutable SpatialGrid grid_;
   std::vector<Vec2> previous_;
   mutable std::vector<std::vector<WallContact>> contact_chunks_;  // per-chunk scratch of check_state
+  mutable std::vector<std::vector<Collision>> collision_chunks_;  // per-chunk scratch of the pair check
   mutable const std::vector<Vec2>* check_previous_ = nullptr;     // check_state's input for its chunks
   const std::vector<Vec2>* step_inputs_ = nullptr;                // step's input for its chunks
   std::vector<std::pair<std::size_t, std::size_t>> input_counts_; // per chunk: clamped, rejected
