@@ -9,8 +9,12 @@
 //    the ready handshake), wall time seen by polling the sim's status file;
 //  - sim missed periods: summary.json missed_periods.sim / sim_ticks (a tick that started more
 //    than Ts_wall/2 after its due time, sim/sim_main.cpp);
-//  - agents' missed periods: missed_periods.agents / (N x sim_ticks) (each agent steps once per
-//    Ts_wall on its own timer, so N x sim_ticks is its period count to within one period);
+//  - agents' missed periods: missed_periods.agents / (N x P), P = max(sim_ticks, sim loop wall /
+//    Ts_wall): each agent steps once per Ts_wall on its own timer, so it runs P periods to within
+//    one even when an overloaded sim falls behind the wall clock (then sim_ticks < wall / Ts_wall);
+//  - sim loop wall s: tick 0 -> end; more than the sim time = the sim could not keep up. A run
+//    whose sim loop exceeds 2 x sim time + 5 s is stopped (SIGINT to the launcher, as Ctrl-C) and
+//    reported as failed, so that no run lasts much longer than planned;
 //  - machine CPU %: busy / total jiffies of /proc/stat between tick 0 and the end of the run (the
 //    whole machine: other users' load is included, so it is an upper bound on ours);
 //  - children CPU s: user + sys of every process the run started (getrusage RUSAGE_CHILDREN,
@@ -24,7 +28,8 @@
 //   BUILD/bin/dds_realtime_bench                       # N = 50, 75, 100, 125, 150, 30 s each
 //   BUILD/bin/dds_realtime_bench --sim-time=60 --ready-timeout=60 --benchmark_filter='/100$'
 // Own flags (before the Google Benchmark ones): --sim-time=S (default 30), --ready-timeout=S
-// (default 40: discovery + ready handshake budget), --keep (keep the run folders in /tmp; a failed
+// (default 40: discovery + ready handshake budget), --stop-after=S (sim loop wall after which a
+// run is stopped, default 2 x sim time + 5 s), --keep (keep the run folders in /tmp; a failed
 // run's folder is always kept).
 // Needs swarmnav-sim and swarmnav-agent next to this executable. Heavy: N + 2 processes, one N at
 // a time. Numbers: docs/PERFORMANCE.md "Real-time scale and latency over DDS".
@@ -34,10 +39,13 @@
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -61,6 +69,7 @@ using Clock = std::chrono::steady_clock;
 double g_sim_time = 30.0;       // s of sim time per run (300 periods at Ts = 0.1 s)
 double g_ready_timeout = 40.0;  // s for discovery + ready handshake (launcher adds 10 s of grace)
 bool g_keep = false;
+double g_stop_after = -1.0;  // s of sim loop wall before a run is stopped; < 0: 2 x sim time + 5 s
 
 struct CpuTimes {
   unsigned long long busy = 0, total = 0;
@@ -109,6 +118,8 @@ struct Row {
   std::string error;
   double ready_s = -1.0;
   std::uint64_t sim_ticks = 0, sim_missed = 0, agents_missed = 0, agents_missed_max = 0;
+  double agent_periods = 0.0;  // per agent
+  bool stopped = false;        // stopped by the bench: the sim fell too far behind
   double machine_cpu_pct = -1.0;
   double children_cpu = 0.0;
   double wall = 0.0;
@@ -136,7 +147,8 @@ void BM_DdsRealtime(benchmark::State& state) {
     row.load_before = read_loadavg();
     // Watcher: the wall time at which the sim starts tick 0 and the /proc/stat snapshots of the
     // running phase (tick 0 -> done).
-    std::atomic<bool> stop{false};
+    std::atomic<bool> stop{false}, stop_requested{false};
+    const double stop_after = g_stop_after > 0.0 ? g_stop_after : 2.0 * g_sim_time + 5.0;
     const auto t_launch = Clock::now();
     double t_running = -1.0;
     CpuTimes cpu_start, cpu_end;
@@ -153,6 +165,13 @@ void BM_DdsRealtime(benchmark::State& state) {
           cpu_end = read_proc_stat();
           have_end = true;
         }
+        if (have_start && !have_end && !stop.load() &&
+            std::chrono::duration<double>(Clock::now() - t_launch).count() - t_running > stop_after) {
+          cpu_end = read_proc_stat();
+          have_end = true;
+          stop_requested = true;
+          ::kill(getpid(), SIGINT);  // the launcher's Ctrl-C: stops and reaps every child
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
     });
@@ -163,7 +182,10 @@ void BM_DdsRealtime(benchmark::State& state) {
       swarmnav::tools::run_dds(s, out.string(), false, o);
       row.completed = true;
     } catch (const std::exception& e) {
-      row.error = e.what();
+      row.stopped = stop_requested.load();
+      row.error = row.stopped ? "stopped: sim loop longer than " + std::to_string(static_cast<int>(stop_after)) +
+                                    " s (the sim could not keep up with the wall clock)\n" + e.what()
+                              : e.what();
     }
     std::cout.rdbuf(cout_buf);
     stop = true;
@@ -186,6 +208,7 @@ void BM_DdsRealtime(benchmark::State& state) {
       row.agents_missed = mp.at("agents").get<std::uint64_t>();
       for (const auto& [id, c] : mp.at("per_agent").items()) row.agents_missed_max = std::max(row.agents_missed_max, c.get<std::uint64_t>());
       row.wall = summary.value("wall_time", 0.0);
+      row.agent_periods = std::max(static_cast<double>(row.sim_ticks), std::round(row.wall / s.outdoor.Ts));
       row.no_collision = summary.value("no_collision", false);
       row.formation = summary.value("formation_reached", false);
       row.no_failure = true;  // a live agent declared failed shows as a "failed" incident
@@ -203,11 +226,12 @@ void BM_DdsRealtime(benchmark::State& state) {
     state.SkipWithError(first_line.c_str());
     return;
   }
-  const double periods = static_cast<double>(row.sim_ticks);
+  const double ticks = static_cast<double>(row.sim_ticks), periods = row.agent_periods;
   state.counters["ready_s"] = row.ready_s;
-  state.counters["sim_missed_pct"] = periods > 0 ? 100.0 * static_cast<double>(row.sim_missed) / periods : -1.0;
+  state.counters["sim_missed_pct"] = ticks > 0 ? 100.0 * static_cast<double>(row.sim_missed) / ticks : -1.0;
   state.counters["agents_missed_pct"] =
       periods > 0 ? 100.0 * static_cast<double>(row.agents_missed) / (periods * n) : -1.0;
+  state.counters["sim_loop_s"] = row.wall;
   state.counters["machine_cpu_pct"] = row.machine_cpu_pct;
   state.counters["children_cpu_s"] = row.children_cpu;
   state.counters["no_failure"] = row.no_failure ? 1.0 : 0.0;  // no live agent declared failed
@@ -216,30 +240,32 @@ void BM_DdsRealtime(benchmark::State& state) {
 
 void print_table() {
   std::printf("\nReal-time over DDS, Ts = 0.1 s, speed 1, default outdoor mission cut at %.0f s of sim time\n", g_sim_time);
-  std::printf("| N | ready s | sim missed | agents missed (max/agent) | machine CPU %% | children CPU s (ms/agent/period) | "
+  std::printf("| N | ready s | sim loop wall s | sim missed | agents missed (max/agent) | machine CPU %% | children CPU s (ms/agent/period) | "
               "live agents failed | collision | formation | load before |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows) {
     if (!r.completed) {
       std::string e = r.error.substr(0, r.error.find('\n'));
-      std::printf("| %d | %s | run failed: %s | | %s | %.1f | | | | %s |\n", r.n,
-                  r.ready_s >= 0 ? std::to_string(r.ready_s).c_str() : "-", e.c_str(),
-                  r.machine_cpu_pct >= 0 ? std::to_string(r.machine_cpu_pct).c_str() : "-", r.children_cpu,
+      char ready[32] = "-", cpu[32] = "-";
+      if (r.ready_s >= 0) std::snprintf(ready, sizeof ready, "%.2f", r.ready_s);
+      if (r.machine_cpu_pct >= 0) std::snprintf(cpu, sizeof cpu, "%.0f", r.machine_cpu_pct);
+      std::printf("| %d | %s | | run failed: %s | | %s | %.1f | | | | %s |\n", r.n, ready, e.c_str(), cpu, r.children_cpu,
                   r.load_before.c_str());
       continue;
     }
-    const double p = static_cast<double>(r.sim_ticks);
+    const double t = static_cast<double>(r.sim_ticks), p = r.agent_periods;
     const double per = p > 0 ? 1e3 * r.children_cpu / (p * r.n) : 0.0;
-    std::printf("| %d | %.2f | %llu / %llu (%.2f %%) | %llu / %.0f (%.2f %%, max %llu) | %.0f | %.1f (%.2f) | %s | %s | %s | %s |\n",
-                r.n, r.ready_s, static_cast<unsigned long long>(r.sim_missed), static_cast<unsigned long long>(r.sim_ticks),
-                p > 0 ? 100.0 * static_cast<double>(r.sim_missed) / p : 0.0,
+    std::printf("| %d | %.2f | %.1f | %llu / %llu (%.2f %%) | %llu / %.0f (%.2f %%, max %llu) | %.0f | %.1f (%.2f) | %s | %s | %s | %s |\n",
+                r.n, r.ready_s, r.wall, static_cast<unsigned long long>(r.sim_missed), static_cast<unsigned long long>(r.sim_ticks),
+                t > 0 ? 100.0 * static_cast<double>(r.sim_missed) / t : 0.0,
                 static_cast<unsigned long long>(r.agents_missed), p * r.n,
                 p > 0 ? 100.0 * static_cast<double>(r.agents_missed) / (p * r.n) : 0.0,
                 static_cast<unsigned long long>(r.agents_missed_max), r.machine_cpu_pct, r.children_cpu, per,
                 r.no_failure ? "none" : "YES", r.no_collision ? "no" : "YES", r.formation ? "reached" : "not yet",
                 r.load_before.c_str());
   }
-  std::printf("missed = periods that started > Ts_wall/2 late; agents: sum over agents / (N x sim ticks). Machine CPU\n"
+  std::printf("missed = periods that started > Ts_wall/2 late; agents: sum over agents / (N x max(sim ticks, sim loop wall / Ts)).\n"
+              "children CPU: every process of the run, discovery included, per agent period. Machine CPU\n"
               "from /proc/stat over tick 0 -> end (includes anything else running: an upper bound on this run's).\n");
   std::fflush(stdout);
 }
@@ -257,6 +283,8 @@ int main(int argc, char** argv) {
       g_sim_time = std::atof(a.c_str() + 11);
     } else if (a.rfind("--ready-timeout=", 0) == 0) {
       g_ready_timeout = std::atof(a.c_str() + 16);
+    } else if (a.rfind("--stop-after=", 0) == 0) {
+      g_stop_after = std::atof(a.c_str() + 13);
     } else if (a == "--keep") {
       g_keep = true;
     } else {
