@@ -105,7 +105,8 @@ void BM_DdsLockstep(benchmark::State& state) {
       if (!find_line(log, std::regex("discovered, ([0-9]+) rejoins"), m).empty()) rejoins += std::stoi(m[1]);
     }
   }
-  fs::remove_all(out);
+  if (alive_at_end == n) fs::remove_all(out);  // agents declared failed: keep the logs, say where
+  else state.SetLabel("agents failed, run folder kept: " + out.string());
   state.counters["ms_per_tick"] = 1e3 * wall / ticks;
   state.counters["ticks_per_s"] = ticks / wall;
   state.counters["cpu_ms_per_tick"] = 1e3 * cpu / ticks;
