@@ -73,6 +73,7 @@ class WorkerPool final : public sim::ParallelFor {
     }
     job_ = &f;
     n_ = n;
+    grab_ = n >= kSmallJob ? 1 : chunks_ / threads_;
     done_.store(0, std::memory_order_relaxed);
     // New generation, chunk counter 0: publishes job_ and n_ to the workers that take a chunk.
     const std::uint64_t gen = (ticket_.load(std::memory_order_relaxed) >> kChunkBits) + 1;
@@ -94,6 +95,7 @@ class WorkerPool final : public sim::ParallelFor {
 
  private:
   static constexpr int kChunksPerThread = 8;
+  static constexpr std::size_t kSmallJob = 2048;  // items; below this each thread takes its share at once
   static constexpr int kChunkBits = 16;  // ticket = generation << kChunkBits | next chunk
   static constexpr std::uint64_t kGenerationOne = std::uint64_t{1} << kChunkBits;
   static constexpr std::uint64_t kChunkMask = kGenerationOne - 1;
@@ -105,17 +107,26 @@ class WorkerPool final : public sim::ParallelFor {
 #endif
   }
 
-  // Takes chunks of generation gen until none is left (or a newer generation started).
+  // Takes chunks of generation gen until none is left (or a newer generation started): one at a
+  // time for large jobs (balance), a thread's share at once for small ones (fewer hand-offs of
+  // the counter's cache line between the cores, which cost more than the chunks themselves).
   void work(std::uint64_t gen) {
     std::uint64_t t = ticket_.load(std::memory_order_acquire);
     for (;;) {
       if ((t >> kChunkBits) != gen || static_cast<int>(t & kChunkMask) >= chunks_) return;
-      if (!ticket_.compare_exchange_weak(t, t + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
-      // The chunk is ours and unfinished, so the caller is still in run_chunks for gen: job_ and
-      // n_ are this generation's.
-      const std::size_t c = static_cast<std::size_t>(t & kChunkMask), C = static_cast<std::size_t>(chunks_);
-      (*job_)(static_cast<int>(c), n_ * c / C, n_ * (c + 1) / C);
-      done_.fetch_add(1, std::memory_order_release);
+      const int first = static_cast<int>(t & kChunkMask);
+      const int take = std::min(grab_, chunks_ - first);
+      if (!ticket_.compare_exchange_weak(t, t + static_cast<std::uint64_t>(take), std::memory_order_acq_rel,
+                                         std::memory_order_acquire))
+        continue;
+      // The chunks are ours and unfinished, so the caller is still in run_chunks for gen: job_,
+      // n_ and grab_ are this generation's.
+      const std::size_t C = static_cast<std::size_t>(chunks_);
+      for (int k = 0; k < take; ++k) {
+        const std::size_t c = static_cast<std::size_t>(first + k);
+        (*job_)(static_cast<int>(c), n_ * c / C, n_ * (c + 1) / C);
+      }
+      done_.fetch_add(take, std::memory_order_release);
       t = ticket_.load(std::memory_order_acquire);
     }
   }
@@ -159,6 +170,7 @@ class WorkerPool final : public sim::ParallelFor {
   std::atomic<bool> stop_{false};
   const Chunk* job_ = nullptr;
   std::size_t n_ = 0;
+  int grab_ = 1;  // chunks taken at once
 };
 
 constexpr std::size_t kMinParallelAgents = 64;  // below this the fork-join costs more than it saves
