@@ -18,7 +18,9 @@
 //  - machine CPU %: busy / total jiffies of /proc/stat between tick 0 and the end of the run (the
 //    whole machine: other users' load is included, so it is an upper bound on ours);
 //  - children CPU s: user + sys of every process the run started (getrusage RUSAGE_CHILDREN,
-//    discovery included), and that per agent and period;
+//    discovery included), and that per agent and period; the sim process's own CPU over the sim
+//    loop in % of one core (/proc/PID/stat, pid from the launcher's log), and the relay's mean and
+//    largest batch from the sim's log when it has a relay;
 //  - no_failure: no live agent was declared failed; collision / formation: the mission's own
 //    metrics at the cut (min distance < d_q; formation reached), which the in-process lockstep run
 //    of the same cut mission shows too (docs/PERFORMANCE.md): they are the algorithm's, not DDS's.
@@ -104,6 +106,47 @@ double children_cpu_s() {
   return s(ru.ru_utime) + s(ru.ru_stime);
 }
 
+// The sim's pid from the launcher's log ("started sim pid P"), -1 if not there yet.
+long sim_pid(const fs::path& launcher_log) {
+  std::ifstream in(launcher_log);
+  const std::regex re("started sim pid ([0-9]+)");
+  std::smatch m;
+  for (std::string l; std::getline(in, l);)
+    if (std::regex_search(l, m, re)) return std::stol(m[1]);
+  return -1;
+}
+
+// utime + stime of a process from /proc/PID/stat, s; -1 if it is gone.
+double process_cpu_s(long pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (pid <= 0 || !std::getline(in, line)) return -1.0;
+  const auto rp = line.rfind(')');  // the command name may hold spaces
+  if (rp == std::string::npos) return -1.0;
+  std::istringstream f(line.substr(rp + 2));
+  std::string tok;
+  unsigned long long ut = 0, st = 0;
+  for (int field = 3; f >> tok; ++field) {  // field 3 = state
+    if (field == 14) ut = std::stoull(tok);
+    if (field == 15) {
+      st = std::stoull(tok);
+      break;
+    }
+  }
+  return static_cast<double>(ut + st) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// "relay: E entries in B batches (x per batch, largest M)" from the sim's log, if it has one.
+std::string relay_line(const fs::path& sim_log) {
+  std::ifstream in(sim_log);
+  const std::regex re("relay: ([0-9]+) entries in ([0-9]+) batches \\(([0-9.]+) per batch, largest ([0-9]+)\\)");
+  std::smatch m;
+  std::string out;
+  for (std::string l; std::getline(in, l);)
+    if (std::regex_search(l, m, re)) out = std::string(m[3]) + " (max " + std::string(m[4]) + ")";
+  return out;
+}
+
 std::string status_state(const fs::path& status_file) {
   std::ifstream in(status_file);
   std::string tok;
@@ -119,6 +162,8 @@ struct Row {
   double ready_s = -1.0;
   std::uint64_t sim_ticks = 0, sim_missed = 0, agents_missed = 0, agents_missed_max = 0;
   double agent_periods = 0.0;  // per agent
+  double sim_cpu = -1.0;       // s, the sim process from tick 0 to its last sample
+  std::string relay;           // entries per relay batch (mean, max), "" without a relay
   bool stopped = false;        // stopped by the bench: the sim fell too far behind
   double machine_cpu_pct = -1.0;
   double children_cpu = 0.0;
@@ -153,13 +198,21 @@ void BM_DdsRealtime(benchmark::State& state) {
     double t_running = -1.0;
     CpuTimes cpu_start, cpu_end;
     bool have_start = false, have_end = false;
+    long spid = -1;
+    double sim_cpu0 = -1.0, sim_cpu_last = -1.0;
     std::thread watcher([&] {
       while (!stop.load()) {
         const std::string st = status_state(status_file);
+        if (spid < 0) spid = sim_pid(out / "logs" / "launcher.log");
         if (!have_start && (st == "running" || st == "done")) {
           cpu_start = read_proc_stat();
+          sim_cpu0 = process_cpu_s(spid);
           t_running = std::chrono::duration<double>(Clock::now() - t_launch).count();
           have_start = true;
+        }
+        if (have_start && !have_end) {
+          const double c = process_cpu_s(spid);  // sampled every 20 ms: the last one before it exits
+          if (c >= 0.0) sim_cpu_last = c;
         }
         if (have_start && !have_end && (st == "done" || st == "failed")) {
           cpu_end = read_proc_stat();
@@ -195,6 +248,8 @@ void BM_DdsRealtime(benchmark::State& state) {
       have_end = true;
     }
     row.children_cpu = children_cpu_s() - cpu0;
+    if (sim_cpu0 >= 0.0 && sim_cpu_last >= sim_cpu0) row.sim_cpu = sim_cpu_last - sim_cpu0;
+    row.relay = relay_line(out / "logs" / "sim.log");
     row.ready_s = t_running;
     if (have_start && cpu_end.total > cpu_start.total)
       row.machine_cpu_pct = 100.0 * static_cast<double>(cpu_end.busy - cpu_start.busy) /
@@ -232,6 +287,7 @@ void BM_DdsRealtime(benchmark::State& state) {
   state.counters["agents_missed_pct"] =
       periods > 0 ? 100.0 * static_cast<double>(row.agents_missed) / (periods * n) : -1.0;
   state.counters["sim_loop_s"] = row.wall;
+  state.counters["sim_cpu_pct"] = row.sim_cpu >= 0 && row.wall > 0 ? 100.0 * row.sim_cpu / row.wall : -1.0;
   state.counters["machine_cpu_pct"] = row.machine_cpu_pct;
   state.counters["children_cpu_s"] = row.children_cpu;
   state.counters["no_failure"] = row.no_failure ? 1.0 : 0.0;  // no live agent declared failed
@@ -241,27 +297,29 @@ void BM_DdsRealtime(benchmark::State& state) {
 void print_table() {
   std::printf("\nReal-time over DDS, Ts = 0.1 s, speed 1, default outdoor mission cut at %.0f s of sim time\n", g_sim_time);
   std::printf("| N | ready s | sim loop wall s | sim missed | agents missed (max/agent) | machine CPU %% | children CPU s (ms/agent/period) | "
-              "live agents failed | collision | formation | load before |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "sim process CPU %% of a core | entries per relay batch (max) | live agents failed | collision | formation | load before |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows) {
     if (!r.completed) {
       std::string e = r.error.substr(0, r.error.find('\n'));
       char ready[32] = "-", cpu[32] = "-";
       if (r.ready_s >= 0) std::snprintf(ready, sizeof ready, "%.2f", r.ready_s);
       if (r.machine_cpu_pct >= 0) std::snprintf(cpu, sizeof cpu, "%.0f", r.machine_cpu_pct);
-      std::printf("| %d | %s | | run failed: %s | | %s | %.1f | | | | %s |\n", r.n, ready, e.c_str(), cpu, r.children_cpu,
+      std::printf("| %d | %s | | run failed: %s | | %s | %.1f | | | | | | %s |\n", r.n, ready, e.c_str(), cpu, r.children_cpu,
                   r.load_before.c_str());
       continue;
     }
     const double t = static_cast<double>(r.sim_ticks), p = r.agent_periods;
     const double per = p > 0 ? 1e3 * r.children_cpu / (p * r.n) : 0.0;
-    std::printf("| %d | %.2f | %.1f | %llu / %llu (%.2f %%) | %llu / %.0f (%.2f %%, max %llu) | %.0f | %.1f (%.2f) | %s | %s | %s | %s |\n",
+    char sim_cpu[32] = "-";
+    if (r.sim_cpu >= 0 && r.wall > 0) std::snprintf(sim_cpu, sizeof sim_cpu, "%.0f", 100.0 * r.sim_cpu / r.wall);
+    std::printf("| %d | %.2f | %.1f | %llu / %llu (%.2f %%) | %llu / %.0f (%.2f %%, max %llu) | %.0f | %.1f (%.2f) | %s | %s | %s | %s | %s | %s |\n",
                 r.n, r.ready_s, r.wall, static_cast<unsigned long long>(r.sim_missed), static_cast<unsigned long long>(r.sim_ticks),
                 t > 0 ? 100.0 * static_cast<double>(r.sim_missed) / t : 0.0,
                 static_cast<unsigned long long>(r.agents_missed), p * r.n,
                 p > 0 ? 100.0 * static_cast<double>(r.agents_missed) / (p * r.n) : 0.0,
-                static_cast<unsigned long long>(r.agents_missed_max), r.machine_cpu_pct, r.children_cpu, per,
-                r.no_failure ? "none" : "YES", r.no_collision ? "no" : "YES", r.formation ? "reached" : "not yet",
+                static_cast<unsigned long long>(r.agents_missed_max), r.machine_cpu_pct, r.children_cpu, per, sim_cpu,
+                r.relay.empty() ? "-" : r.relay.c_str(), r.no_failure ? "none" : "YES", r.no_collision ? "no" : "YES", r.formation ? "reached" : "not yet",
                 r.load_before.c_str());
   }
   std::printf("missed = periods that started > Ts_wall/2 late; agents: sum over agents / (N x max(sim ticks, sim loop wall / Ts)).\n"
