@@ -141,7 +141,11 @@ class WorkerPool final : public sim::ParallelFor {
         for (unsigned spins = 0; gen == seen; ++spins) {
           pause();
           gen = ticket_.load(std::memory_order_acquire) >> kChunkBits;
-          if ((spins & 255u) == 255u && std::chrono::steady_clock::now() > until) break;
+          if ((spins & 63u) == 63u) {
+            // On a busy machine let a runnable thread (the caller's, another process) go first.
+            std::this_thread::yield();
+            if (std::chrono::steady_clock::now() > until) break;
+          }
         }
         if (gen == seen) {
           std::unique_lock<std::mutex> lock(mu_);

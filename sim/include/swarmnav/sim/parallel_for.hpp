@@ -14,7 +14,8 @@ class ParallelFor {
   using Chunk = std::function<void(int, std::size_t, std::size_t)>;
 
   virtual ~ParallelFor() = default;
-  /// Number of chunks a run() may use, >= 1 (the thread count).
+  /// Number of chunks a run() may use, >= 1 (the runner's pool uses several per thread, handed
+  /// out to whichever thread is free, so chunks run in any order on any thread).
   virtual int chunks() const = 0;
   /// Calls f(t, n t / T, n (t + 1) / T) for every chunk t in [0, T = chunks()), possibly
   /// concurrently, and returns when every call has returned; with n < min_parallel (or one chunk)

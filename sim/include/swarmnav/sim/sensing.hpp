@@ -91,7 +91,8 @@ class Sensor {
                     std::vector<transport::Perception>& out) const;
   /// The same perception (bit for bit, for any executor), plus, if summary is not null, the
   /// summary of the pass (summary->edge_radius is read, the rest written). With par, the agents
-  /// are split into par->chunks() chunks run on its threads; the pairs are merged in agent order.
+  /// are split into par->chunks() chunks run on its threads; each agent's row is made whole by the
+  /// chunk that owns the agent (a pair is found from both of its agents).
   /// No allocation once the buffers have grown.
   void perceive_all(const std::vector<transport::AgentId>& ids, const std::vector<Vec2>& positions,
                     const std::vector<char>* alive, std::uint64_t tick,

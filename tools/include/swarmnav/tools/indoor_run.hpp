@@ -8,8 +8,11 @@
 //      (the one step k+1 uses; redone if an agent is killed before it) and the monitor checks the
 //      success criterion from the true state with that perception pass (sim/indoor_metrics.hpp:
 //      G_n, the closest pair and the wall distances come from the pass, no second LOS search).
-// Results do not depend on the thread count: each agent writes only its own slots, the world's
-// sensing merges its chunks in agent order, reductions are integer sums and maxima over the chunks
+// For speed, phases 1 and 2 share one fork-join: agent i steps as soon as its perception row is
+// made (an agent's step reads only its own row and the ranks of tick k-1), unless a fault is due
+// at tick k; and the integration, the wall checks and the G_sigma symmetry count share another.
+// Results do not depend on the thread count: each agent writes only its own slots, each sensing
+// row is made whole by one chunk, reductions are integer sums and maxima over the chunks
 // (tests/tools/indoor_perf_test.cpp). No allocation in the hot loop once buffers have grown.
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sensing.hpp"
