@@ -137,7 +137,9 @@ class DdsRun : public ::testing::Test {
     return cache.emplace(which, std::move(r)).first->second;
   }
   static void TearDownTestSuite() {
-    if (!::testing::Test::HasFailure()) fs::remove_all(temp_root());
+    // Keep the run folders (logs) when a test failed. (Test::HasFailure() here would see only the
+    // suite-level result, never a test's.)
+    if (::testing::UnitTest::GetInstance()->failed_test_count() == 0) fs::remove_all(temp_root());
   }
 };
 
@@ -245,6 +247,7 @@ TEST(DdsRunMany, FortyAgentProcessesEachReceiveAllPeers) {
     EXPECT_EQ(holds, 0) << "agent " << id << ": a tick was released without all its entries";
   }
   expect_same_ticks(dir / "inproc", dir / "dds");
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 // An agent whose handshake stalls re-creates its participant (agent_main.cpp, "rejoin"), and the
@@ -302,6 +305,7 @@ TEST(DdsRunRejoin, AgentRejoinsAndTheRunCompletes) {
   EXPECT_TRUE(acknowledged) << transport::tail_file(agent_log, 10);
   EXPECT_TRUE(fs::exists(dir / "summary.json"));
   EXPECT_TRUE(no_children_left());
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 // clock: realtime runs the sim and every agent on their own wall-clock timers at Ts (speed 1 by
