@@ -222,12 +222,50 @@ IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<tran
   // a wall, or a tie at d_s) every agent is measured.
   double best = kInf;
   transport::AgentId best_id = 0;
-  for (std::size_t i = 0; i < perception.size(); ++i) {
-    if (!w.alive(i) || !perception[i].has_obstacle) continue;
-    const double d = perception[i].obstacle_rel.norm();
-    if (d < best) {
-      best = d;
-      best_id = w.ids()[i];
+  const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
+  bool goal_done = false;
+  if (T > 1 && perception.size() >= 64) {
+    // The same scan on par's chunks: each chunk's first smallest distance, then the chunks' in
+    // order (strictly smaller wins, so the first smallest overall), and the goal count (5.4 end).
+    struct Part {
+      double best = kInf;
+      transport::AgentId id = 0;
+      std::size_t in_goal = 0;
+    };
+    static thread_local std::vector<Part> parts;
+    parts.assign(T, Part{});
+    auto& out = parts;
+    const ParallelFor::Chunk f = [&](int t, std::size_t b, std::size_t e) {
+      Part q;
+      for (std::size_t i = b; i < e; ++i) {
+        if (!w.alive(i)) continue;
+        if (w.map().passed_end(w.positions()[i])) ++q.in_goal;
+        if (!perception[i].has_obstacle) continue;
+        const double d = perception[i].obstacle_rel.norm();
+        if (d < q.best) {
+          q.best = d;
+          q.id = w.ids()[i];
+        }
+      }
+      out[static_cast<std::size_t>(t)] = q;
+    };
+    par->run(perception.size(), f, 0);
+    for (const Part& q : parts) {
+      if (q.best < best) {
+        best = q.best;
+        best_id = q.id;
+      }
+      m.in_goal += q.in_goal;
+    }
+    goal_done = true;
+  } else {
+    for (std::size_t i = 0; i < perception.size(); ++i) {
+      if (!w.alive(i) || !perception[i].has_obstacle) continue;
+      const double d = perception[i].obstacle_rel.norm();
+      if (d < best) {
+        best = d;
+        best_id = w.ids()[i];
+      }
     }
   }
   if (best < p.d_s * (1.0 - 1e-9)) {
@@ -236,7 +274,7 @@ IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<tran
   } else {
     wall_metrics(w, m);
   }
-  goal_metrics(w, m);
+  if (!goal_done) goal_metrics(w, m);
   return m;
 }
 }  // namespace

@@ -346,6 +346,41 @@ TEST(Metrics, ChunkedComponentCountEqualsTheSerialOne) {
   }
 }
 
+TEST(Metrics, ChunkedMetricsFromThePassEqualTheSerialOnes) {
+  // 400 agents in a walled room whose east half is the goal: the chunked scan finds the same
+  // closest-to-wall agent, wall distance, goal count and components as the serial one.
+  Map m("room");
+  m.add_polygon({{0.0, 0.0}, {12.0, 0.0}, {12.0, 12.0}, {0.0, 12.0}});
+  m.add_segment({6.0, 2.0}, {6.0, 10.0});
+  m.set_goal(Box{{7.0, 0.0}, {12.0, 12.0}});
+  constexpr int kAgents = 400;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.2, 11.8);
+  std::vector<transport::AgentId> ids;
+  std::vector<Vec2> r;
+  for (int i = 0; i < kAgents; ++i) {
+    ids.push_back(static_cast<transport::AgentId>(i + 1));
+    r.emplace_back(u(rng), u(rng));
+  }
+  IndoorWorld w(m, kThesis, ids, r);
+  w.set_alive(11, false);
+  std::vector<transport::Perception> perc;
+  SensingSummary summary;
+  summary.edge_radius = kThesis.d_n;
+  w.perceive_all(perc, &summary, nullptr);
+  const IndoorTickMetrics a = measure(w, perc, summary);
+  ReverseChunks par(5);
+  const IndoorTickMetrics b = measure(w, perc, summary, &par);
+  EXPECT_GT(a.in_goal, 0u);  // the goal count is exercised
+  EXPECT_EQ(a.in_goal, b.in_goal);
+  EXPECT_EQ(a.min_wall_distance, b.min_wall_distance);
+  EXPECT_EQ(a.closest_to_wall, b.closest_to_wall);
+  EXPECT_EQ(a.gn_components, b.gn_components);
+  EXPECT_EQ(a.gn_edges, b.gn_edges);
+  EXPECT_EQ(a.mean_neighbour_distance, b.mean_neighbour_distance);
+  EXPECT_EQ(a.min_pair_distance, b.min_pair_distance);
+}
+
 Map goal_map() {
   Map m("goal");
   m.set_goal(Box{{10.0, -5.0}, {20.0, 5.0}});
