@@ -95,7 +95,7 @@ class WorkerPool final : public sim::ParallelFor {
 
  private:
   static constexpr int kChunksPerThread = 8;
-  static constexpr std::size_t kSmallJob = 2048;  // items; below this each thread takes its share at once
+  static constexpr std::size_t kSmallJob = 512;  // items; below this each thread takes its share at once
   static constexpr int kChunkBits = 16;  // ticket = generation << kChunkBits | next chunk
   static constexpr std::uint64_t kGenerationOne = std::uint64_t{1} << kChunkBits;
   static constexpr std::uint64_t kChunkMask = kGenerationOne - 1;
