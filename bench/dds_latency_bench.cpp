@@ -10,6 +10,8 @@
 //      a sim-role DdsBus running (with the relay, entries go through the sim); B wakes on
 //      DdsBus::wait and takes at once. One-way latency = B's CLOCK_MONOTONIC at take minus the send
 //      time A put in entry.stamp (one host: one CLOCK_MONOTONIC for every process).
+//  (c) a bare two-hop chain: source -> forwarder -> sink, bare participants as in (a), one way at
+//      the sink: the relay's path without DdsBus, so hop / chain is DdsBus's own cost.
 // ratio = one-hop median / bare round-trip median (issue target <= 1.2x: with the sim relaying,
 // one hop is two DDS hops, like a round trip).
 // Every role is this executable started again in a child process (--role=...), in the process
@@ -21,7 +23,7 @@
 //
 // One command: BUILD/bin/dds_latency_bench   (idle and 50 background agents; a table at the end)
 //   own flags: --samples=K (default 2000), --period-ms=P (default 5: one message every P ms),
-//   --rounds=R (default 4: (a) and (b) alternated R times with K/R samples each, pooled)
+//   --rounds=R (default 4: (a), (c) and (b) alternated R times with K/R samples each, pooled)
 // Numbers: docs/PERFORMANCE.md "Real-time scale and latency over DDS".
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
@@ -77,7 +79,7 @@ using Clock = std::chrono::steady_clock;  // CLOCK_MONOTONIC on Linux: one clock
 
 int g_samples = 2000;
 int g_period_ms = 5;
-int g_rounds = 4;  // parent only: (a), (b) alternated this many times
+int g_rounds = 4;  // parent only: (a), (c), (b) alternated this many times
 constexpr int kWarmup = 100;                 // exchanges discarded after the path is up (caches, first SHM segments)
 constexpr double kSwarmDuration = 300.0;     // s of sim time of the background swarm (stopped after the measurement)
 constexpr std::uint64_t kMeasured = 1000000;  // entry.seq offset of the measured entries (warm-up ones are below)
@@ -175,7 +177,10 @@ struct BareParticipant {
 // Pong: echoes every sample of swarmnav_bench/ping on swarmnav_bench/pong at once; also records the
 // one-way latency of the measured pings (seq >= kMeasured), written at exit (SIGTERM).
 int role_bare_pong(const std::map<std::string, std::string>& kv) {
-  BareParticipant bp(kv.at("discovery"), "bench-pong", "swarmnav_bench/pong", "swarmnav_bench/ping");
+  // --in/--out: the same forwarder is the middle of the bare two-hop chain (c).
+  const std::string in = kv.count("in") ? kv.at("in") : "swarmnav_bench/ping";
+  const std::string out = kv.count("out-topic") ? kv.at("out-topic") : "swarmnav_bench/pong";
+  BareParticipant bp(kv.at("discovery"), "bench-pong", out, in);
   swarmnav::idl::SwarmEntry e;
   dds::SampleInfo info;
   std::vector<double> oneway_us;
@@ -338,6 +343,77 @@ int role_bus_recv(const std::map<std::string, std::string>& kv) {
   return 0;
 }
 
+// (c) bare two-hop chain, the relay's path without DdsBus: source -> forwarder -> sink, each a
+// bare participant waking on a WaitSet. Source: like bus-send (warm-up until <dir>/recv.ready,
+// kWarmup more, then the measured samples with the send time in the stamp, <dir>/send.done).
+int role_bare_src(const std::map<std::string, std::string>& kv) {
+  const int samples = std::stoi(kv.at("samples"));
+  const auto period = std::chrono::milliseconds(std::stoi(kv.at("period-ms")));
+  const fs::path dir = kv.at("dir");
+  BareParticipant bp(kv.at("discovery"), "bench-src", "swarmnav_bench/chain_in", "swarmnav_bench/unused_src");
+  swarmnav::idl::SwarmEntry e;
+  e.agent_id(1);
+  e.swarm_id(1);
+  std::uint64_t warm = 0;
+  int after_ready = 0, sent = 0;
+  const auto t0 = Clock::now();
+  auto due = Clock::now();
+  while (!g_stop && sent < samples && since(t0) < role_timeout()) {
+    std::this_thread::sleep_until(due);
+    due += period;
+    if (after_ready < kWarmup) {
+      e.seq(++warm);
+      if (fs::exists(dir / "recv.ready")) ++after_ready;
+    } else {
+      e.seq(kMeasured + static_cast<std::uint64_t>(sent++));
+    }
+    e.stamp(mono_now());
+    bp.w->write(&e);
+  }
+  std::ofstream(dir / "send.done") << sent << "\n";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  return sent == samples ? 0 : 4;
+}
+
+// Sink: like bus-recv, on the forwarder's output.
+int role_bare_sink(const std::map<std::string, std::string>& kv) {
+  const int samples = std::stoi(kv.at("samples"));
+  const fs::path dir = kv.at("dir");
+  BareParticipant bp(kv.at("discovery"), "bench-sink", "swarmnav_bench/unused_sink", "swarmnav_bench/chain_out");
+  swarmnav::idl::SwarmEntry e;
+  dds::SampleInfo info;
+  std::vector<double> lat_us;
+  std::uint64_t last_seq = 0;
+  int received = 0;
+  bool ready = false, done = false;
+  const auto t0 = Clock::now();
+  Clock::time_point done_seen{};
+  while (!g_stop && since(t0) < role_timeout()) {
+    bp.wait(0.05);
+    while (bp.r->take_next_sample(&e, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const double now = mono_now();
+      if (!ready) {
+        std::ofstream(dir / "recv.ready") << "1\n";
+        ready = true;
+      }
+      if (e.seq() >= kMeasured && e.seq() > last_seq) {
+        lat_us.push_back(1e6 * (now - e.stamp()));
+        last_seq = e.seq();
+        ++received;
+      }
+    }
+    if (received >= samples) break;
+    if (!done && fs::exists(dir / "send.done")) {
+      done = true;
+      done_seen = Clock::now();
+    }
+    if (done && since(done_seen) > 1.0) break;
+  }
+  write_samples(kv.at("out"), lat_us, samples - received);
+  return 0;
+}
+
 int run_role(const std::string& role, int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
@@ -347,6 +423,8 @@ int run_role(const std::string& role, int argc, char** argv) {
     g_period_ms = std::stoi(kv.at("period-ms"));
     if (role == "bare-ping") return role_bare_ping(kv);
     if (role == "bare-pong") return role_bare_pong(kv);
+    if (role == "bare-src") return role_bare_src(kv);
+    if (role == "bare-sink") return role_bare_sink(kv);
     if (role == "bus-sim") return role_bus_sim(kv);
     if (role == "bus-send") return role_bus_send(kv);
     if (role == "bus-recv") return role_bus_recv(kv);
@@ -438,7 +516,7 @@ class Roles {
 struct Row {
   int background = 0;
   std::string error;
-  Stats bare, bare_oneway, hop;
+  Stats bare, bare_oneway, chain, hop;
   double cpu_s = 0.0;
   bool ports_free = false;
   std::string load;
@@ -452,7 +530,7 @@ std::string read_loadavg() {
   return a + " " + b + " " + c;
 }
 
-// g_rounds rounds of (a) then (b), g_samples / g_rounds samples each, pooled: a change of the
+// g_rounds rounds of (a), (c), (b), g_samples / g_rounds samples each, pooled: a change of the
 // machine's load during the run hits both measurements alike.
 void measure(Row& row, const fs::path& dir) {
   const int per_round = std::max(10, g_samples / g_rounds);
@@ -460,7 +538,7 @@ void measure(Row& row, const fs::path& dir) {
   tr::DiscoveryServer server(dir.string());  // its own process group; the roles join it
   const std::string disc = "--discovery=" + server.locator();
   const std::string k = "--samples=" + std::to_string(per_round), p = "--period-ms=" + std::to_string(g_period_ms);
-  std::vector<fs::path> bare, bare_oneway, hop;
+  std::vector<fs::path> bare, bare_oneway, chain, hop;
   int st = 0;
   for (int r = 0; r < g_rounds; ++r) {
     const std::string tag = std::to_string(r);
@@ -473,6 +551,18 @@ void measure(Row& row, const fs::path& dir) {
       if (!roles.wait_exit(ping, timeout, st)) throw std::runtime_error("bare ping did not finish in time");
       ::kill(pong, SIGTERM);  // it writes its one-way samples and exits
       roles.wait_exit(pong, 5.0, st);
+      roles.stop_all();
+    }
+    {  // (c) bare two-hop chain: source -> forwarder -> sink
+      const fs::path cdir = dir / ("chain" + tag);
+      fs::create_directories(cdir);
+      chain.push_back(dir / ("chain" + tag + ".txt"));
+      Roles roles(dir.string(), server.pid());
+      roles.start("bare-pong", {disc, k, p, "--in=swarmnav_bench/chain_in", "--out-topic=swarmnav_bench/chain_out",
+                                "--out=" + (cdir / "first_leg.txt").string()});
+      const pid_t sink = roles.start("bare-sink", {disc, k, p, "--dir=" + cdir.string(), "--out=" + chain.back().string()});
+      roles.start("bare-src", {disc, k, p, "--dir=" + cdir.string()});
+      if (!roles.wait_exit(sink, timeout, st)) throw std::runtime_error("bare chain sink did not finish in time");
       roles.stop_all();
     }
     {  // (b) DdsBus one hop, sim-role bus running
@@ -489,6 +579,7 @@ void measure(Row& row, const fs::path& dir) {
   }
   row.bare = read_stats(bare);
   row.bare_oneway = read_stats(bare_oneway);
+  row.chain = read_stats(chain);
   row.hop = read_stats(hop);
   const std::uint16_t port = server.port();
   server.stop();
@@ -591,6 +682,8 @@ void BM_DdsLatency(benchmark::State& state) {
   // Two cold wake-ups (relay thread, receiver) vs one cold + one hot one in a ping-pong: the hop
   // against two bare one-way legs too.
   state.counters["ratio_2oneway"] = row.hop.median / (2.0 * row.bare_oneway.median);
+  state.counters["chain_med_us"] = row.chain.median;
+  state.counters["ratio_chain"] = row.hop.median / row.chain.median;  // DdsBus's own cost over a bare 2-hop path
   state.counters["children_cpu_s"] = row.cpu_s;  // every process started, background swarm included
 }
 
@@ -598,15 +691,16 @@ void print_table() {
   std::printf("\nLatency over DDS (loopback.xml, *_rt QoS, payload idl::SwarmEntry), %d samples every %d ms in %d rounds, µs\n",
               g_samples, g_period_ms, g_rounds);
   std::printf("| background agents | bare RTT median / p90 / p99 (lost) | bare one way median / p99 | DdsBus one hop median / p90 / p99 (lost) | "
-              "ratio median (p99) | hop / (2 x bare one way) | ports free | load before |\n|---|---|---|---|---|---|---|---|\n");
+              "ratio median (p99) | hop / (2 x bare one way) | bare 2-hop chain median / p99 | hop / chain | ports free | load before |\n"
+              "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows) {
     if (!r.error.empty()) {
-      std::printf("| %d | failed: %s | | | | %s |\n", r.background, r.error.c_str(), r.load.c_str());
+      std::printf("| %d | failed: %s | | | | | | | | %s |\n", r.background, r.error.c_str(), r.load.c_str());
       continue;
     }
-    std::printf("| %d | %.0f / %.0f / %.0f (%d) | %.0f / %.0f | %.0f / %.0f / %.0f (%d) | %.2f (%.2f) | %.2f | %s | %s |\n", r.background,
+    std::printf("| %d | %.0f / %.0f / %.0f (%d) | %.0f / %.0f | %.0f / %.0f / %.0f (%d) | %.2f (%.2f) | %.2f | %.0f / %.0f | %.2f | %s | %s |\n", r.background,
                 r.bare.median, r.bare.p90, r.bare.p99, r.bare.lost, r.bare_oneway.median, r.bare_oneway.p99, r.hop.median, r.hop.p90, r.hop.p99, r.hop.lost,
-                r.hop.median / r.bare.median, r.hop.p99 / r.bare.p99, r.hop.median / (2.0 * r.bare_oneway.median), r.ports_free ? "yes" : "NO", r.load.c_str());
+                r.hop.median / r.bare.median, r.hop.p99 / r.bare.p99, r.hop.median / (2.0 * r.bare_oneway.median), r.chain.median, r.chain.p99, r.hop.median / r.chain.median, r.ports_free ? "yes" : "NO", r.load.c_str());
   }
   std::printf("ratio = one hop / bare round trip (target <= 1.2). lost = measured samples never taken (best effort,\n"
               "KEEP_LAST 1 entry reader: a newer entry of the sender replaces one not yet taken). Under load: upper bounds.\n");
