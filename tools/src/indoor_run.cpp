@@ -263,7 +263,7 @@ struct IndoorRunner::Impl {
   std::unique_ptr<agent::IndoorLeader> lead;
   std::vector<agent::IndoorFollower> followers;
   std::vector<std::int32_t> rank_now, rank_next;
-  std::vector<std::vector<std::int32_t>> nbr_ranks;
+  std::vector<std::vector<std::int32_t>> chunk_ranks;  // per chunk: the ranks heard by the agent stepping
   std::vector<transport::Perception> perc;
   std::vector<agent::IndoorStep> out;
   std::vector<Vec2> u;
@@ -382,7 +382,6 @@ struct IndoorRunner::Impl {
     rank_now.assign(N, static_cast<std::int32_t>(N) - 1);  // (5.26) followers start at N - 1
     rank_next.assign(N, 0);
     rank_now[leader] = 0;  // (5.23) the leader's rank
-    nbr_ranks.resize(N);
     out.resize(N);
     u.assign(N, Vec2::Zero());
     faults = s.faults;
@@ -400,16 +399,17 @@ struct IndoorRunner::Impl {
 
     pool = std::make_unique<WorkerPool>(opts.threads);
     chunk_stats.resize(static_cast<std::size_t>(pool->chunks()));
+    chunk_ranks.resize(static_cast<std::size_t>(pool->chunks()));
     summary.edge_radius = P.d_n;  // G_n (5.11-5.12) for the monitor
     monitor = std::make_unique<sim::IndoorMonitor>(s.duration);
     max_ticks = static_cast<std::uint64_t>(std::ceil(s.duration / P.Ts)) + 1;
     progress = std::make_unique<Progress>("indoor " + s.name, static_cast<std::size_t>(max_ticks), opts.progress);
     res.agents = N;
     event(0.0, 0, "start", "indoor run " + s.name + " N=" + std::to_string(N));
-    step_agents = [this](int, std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) step_agent(i, nullptr);
+    step_agents = [this](int t, std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) step_agent(t, i, nullptr);
     };
-    perceive_and_step = [this](int, std::size_t i, const std::uint32_t* sensed) { step_agent(i, sensed); };
+    perceive_and_step = [this](int t, std::size_t i, const std::uint32_t* sensed) { step_agent(t, i, sensed); };
     if (opts.metrics_every_tick) {
       perceive_now_and_step();
       monitor->observe(*world, perc, summary);
@@ -465,7 +465,7 @@ struct IndoorRunner::Impl {
 
   // Agent i's step of this tick from perc[i] (ranks from k-1, 5.26); sensed[k] is the index of
   // perc[i].agents[k] when known (else looked up by id).
-  void step_agent(std::size_t i, const std::uint32_t* sensed) {
+  void step_agent(int chunk, std::size_t i, const std::uint32_t* sensed) {
     if (!world->alive(i)) {
       u[i] = Vec2::Zero();
       rank_next[i] = rank_now[i];
@@ -475,7 +475,7 @@ struct IndoorRunner::Impl {
     }
     // Ranks heard from the sensed agents (communication follows sensing, one hop, 5.2.1), as
     // broadcast at the previous tick.
-    auto& nr = nbr_ranks[i];
+    auto& nr = chunk_ranks[static_cast<std::size_t>(chunk)];  // the chunk's scratch: used at once
     nr.clear();
     const auto& sensed_agents = perc[i].agents;
     if (sensed) {
