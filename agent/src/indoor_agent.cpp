@@ -1,6 +1,7 @@
 #include "swarmnav/agent/indoor_agent.hpp"
 
 #include <algorithm>
+#include <vector>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -98,13 +99,19 @@ Vec2 saturate(const Vec2& w, double u_sat) {
 }
 
 void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_t* sigma_out) {
+  // Per edge (i, j): the witnesses m of A_ij ∩ B_ij and their phi (5.17), computed once per j (the
+  // pair test of (5.19)-(5.21) then only compares stored values: O(n^2) per j instead of O(n^3)).
+  thread_local std::vector<std::size_t> wit;
+  thread_local std::vector<double> wit_phi;
   for (std::size_t j = 0; j < n; ++j) {
     const Vec2& r_ji = r_rel[j];
     const double d_ij2 = r_ji.squaredNorm();
+    wit.clear();
+    wit_phi.clear();
     bool off = false;
-    // A_ij ∩ B_ij (5.15-5.16): m closer to both i and j than the edge is long. Witnesses are visited
-    // once; rule 2 needs one from each side of the edge, so remember the first side seen and test
-    // each new witness against all earlier ones of the other side.
+    // A_ij ∩ B_ij (5.15-5.16): m closer to both i and j than the edge is long, visited in index
+    // order. Rule 1 (5.18) deactivates on the first flat triangle; rule 2 needs one witness from
+    // each side of the edge, so each new witness is tested against the earlier ones of the other side.
     for (std::size_t m = 0; m < n && !off; ++m) {
       if (m == j) continue;
       const Vec2& r_mi = r_rel[m];
@@ -115,21 +122,21 @@ void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_
         off = true;
         break;
       }
-      if (f == 0.0) continue;  // on the line: in neither C_ij nor D_ij
-      // (5.19)-(5.21): m in C_ij (f < 0) or D_ij (f > 0); look for a partner on the other side.
-      for (std::size_t q = 0; q < m; ++q) {
-        if (q == j) continue;
-        const Vec2& r_qi = r_rel[q];
-        if (!(r_qi.squaredNorm() < d_ij2)) continue;
-        if (!((r_qi - r_ji).squaredNorm() < d_ij2)) continue;
-        const double g = phi(r_qi, r_ji);
-        if ((f < 0.0 && g > 0.0) || (f > 0.0 && g < 0.0)) {
-          if ((r_qi - r_mi).squaredNorm() < d_ij2) {  // (5.21): |r_nm| < |r_ji|
-            off = true;
-            break;
+      if (f != 0.0) {  // on the line (f = 0): in neither C_ij nor D_ij
+        // (5.19)-(5.21): m in C_ij (f < 0) or D_ij (f > 0); a partner q on the other side with
+        // |r_qm| < |r_ji| deactivates.
+        for (std::size_t w = 0; w < wit.size(); ++w) {
+          const double g = wit_phi[w];
+          if ((f < 0.0 && g > 0.0) || (f > 0.0 && g < 0.0)) {
+            if ((r_rel[wit[w]] - r_mi).squaredNorm() < d_ij2) {  // (5.21): |r_nm| < |r_ji|
+              off = true;
+              break;
+            }
           }
         }
       }
+      wit.push_back(m);
+      wit_phi.push_back(f);
     }
     sigma_out[j] = off ? 0 : 1;  // (5.22)
   }

@@ -330,6 +330,9 @@ TEST(DdsRunRealtime, WallClockPacesTheTicks) {
 TEST(DdsRunFailure, InterruptStopsEverything) {
   static constexpr double kInterruptAfter = 3.0;  // s of wall time: discovery done, mission running
   scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  // Real time at speed 1: the ~130 s mission cannot be over when the interrupt comes (a lockstep
+  // run through the relay finishes the whole mission in ~3 s on an idle machine).
+  s.clock = scenario::ClockMode::Realtime;
   const fs::path out = temp_root() / "interrupted";
   std::thread interrupter([] {
     std::this_thread::sleep_for(std::chrono::duration<double>(kInterruptAfter));

@@ -135,26 +135,37 @@ class EntryStore {
   std::map<AgentId, std::map<std::uint64_t, idl::SwarmEntry>> by_sender_;
 };
 
-// The sim's relay (docs/TRANSPORT.md "Relay"): one thread waits on the entry reader, takes every
-// entry available and writes them as one EntryBatch (relay mode All) or keeps them in the
-// EntryStore (mode Sensed). While it writes, new entries queue in the
-// reader, so the next batch holds all of them: one entry per batch at low load, bigger batches
-// under load, no timer and no batch size to tune.
-class Relay {
+// The sim's relay (docs/TRANSPORT.md "Relay"). Entries arrive on Fast DDS's receive thread, which
+// calls on_data_available. Two paths, chosen per arrival:
+// - idle (nothing forwarded for kIdle): the receive thread forwards at once (take, write one batch),
+//   so an isolated entry costs two DDS hops and no extra thread wake-up (the latency path);
+// - busy: it only wakes the relay thread, which takes every entry available and writes them as one
+//   EntryBatch. While a batch is written new entries queue in the reader, so the next batch holds
+//   all of them: a burst of N entries (a tick) leaves in a few batches, not N (the throughput path).
+// Relay mode Sensed keeps entries in the EntryStore instead (no batches). The relay thread also
+// wakes on the reader's data-available status, so an entry never waits for a later one.
+class Relay : public dds::DataReaderListener {
  public:
+  // Below this gap since the last forward an arrival counts as part of a burst.
+  static constexpr std::int64_t kIdleNs = 2'000'000;
+
   // batches == nullptr: relay mode Sensed, entries go to `store`.
   Relay(dds::DataReader* entries, dds::DataWriter* batches, EntryStore* store)
       : r_(entries), w_(batches), store_(store) {
     dds::StatusCondition& cond = r_->get_statuscondition();
     cond.set_enabled_statuses(dds::StatusMask::data_available());
     ws_.attach_condition(cond);
+    ws_.attach_condition(work_);
     ws_.attach_condition(stop_);
     thread_ = std::thread([this] { loop(); });
+    r_->set_listener(this, dds::StatusMask::data_available());
   }
   ~Relay() {
+    r_->set_listener(nullptr, dds::StatusMask::none());
     stop_.set_trigger_value(true);
     thread_.join();
     ws_.detach_condition(r_->get_statuscondition());
+    ws_.detach_condition(work_);
     ws_.detach_condition(stop_);
   }
   Relay(const Relay&) = delete;
@@ -164,34 +175,58 @@ class Relay {
     return {entries_.load(), batches_.load(), max_batch_.load(), failed_.load()};
   }
 
+  void on_data_available(dds::DataReader*) override {
+    const std::int64_t now = now_ns();
+    if (store_ || now - last_forward_ns_.load() >= kIdleNs) {
+      bool expected = false;
+      if (on_receive_.compare_exchange_strong(expected, true)) {
+        forward(listener_batch_);
+        on_receive_ = false;
+        return;
+      }
+    }
+    work_.set_trigger_value(true);
+  }
+
  private:
-  void loop() {
-    idl::EntryBatch batch;
+  static std::int64_t now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  }
+
+  // Takes every entry available and forwards it (one batch) or stores it (Sensed).
+  void forward(idl::EntryBatch& batch) {
     idl::SwarmEntry d;
     dds::SampleInfo info;
+    batch.entries().clear();
+    while (r_->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (store_) {
+        store_->add(d);
+        ++entries_;
+      } else {
+        batch.entries().push_back(d);
+      }
+    }
+    if (batch.entries().empty()) return;
+    const auto size = static_cast<std::uint64_t>(batch.entries().size());
+    if (w_->write(&batch)) {
+      entries_ += size;
+      ++batches_;
+      if (size > max_batch_) max_batch_ = size;
+    } else {
+      ++failed_;
+    }
+    last_forward_ns_ = now_ns();
+  }
+
+  void loop() {
+    idl::EntryBatch batch;
     dds::ConditionSeq active;
     for (;;) {
       ws_.wait(active, eprosima::fastrtps::c_TimeInfinite);
       if (stop_.get_trigger_value()) return;
-      batch.entries().clear();
-      while (r_->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        if (store_) {
-          store_->add(d);
-          ++entries_;
-        } else {
-          batch.entries().push_back(d);
-        }
-      }
-      if (batch.entries().empty()) continue;
-      const auto size = static_cast<std::uint64_t>(batch.entries().size());
-      if (w_->write(&batch)) {
-        entries_ += size;
-        ++batches_;
-        if (size > max_batch_) max_batch_ = size;
-      } else {
-        ++failed_;
-      }
+      work_.set_trigger_value(false);
+      forward(batch);
     }
   }
 
@@ -199,8 +234,12 @@ class Relay {
   dds::DataWriter* w_;
   EntryStore* store_;
   dds::WaitSet ws_;
+  dds::GuardCondition work_;
   dds::GuardCondition stop_;
   std::thread thread_;
+  idl::EntryBatch listener_batch_;      // used by the receive thread only (under on_receive_)
+  std::atomic<bool> on_receive_{false};  // a receive thread is forwarding
+  std::atomic<std::int64_t> last_forward_ns_{0};
   std::atomic<std::uint64_t> entries_{0}, batches_{0}, max_batch_{0}, failed_{0};
 };
 }  // namespace
