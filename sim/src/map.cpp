@@ -3,8 +3,6 @@
 #include "swarmnav/agent/indoor_params.hpp"
 
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -23,11 +21,6 @@ void check_box(const Box& b, const char* field) {
   if (!finite(b.min) || !finite(b.max) || !(b.min.x() < b.max.x()) || !(b.min.y() < b.max.y()))
     throw std::invalid_argument(std::string("map ") + field + ": empty or non-finite box " +
                                 str(b.min) + "-" + str(b.max));
-}
-
-bool env_on(const char* name) {
-  const char* v = std::getenv(name);
-  return v && std::strcmp(v, "1") == 0;
 }
 
 // Negative = the default; otherwise [0, w/2).
@@ -122,13 +115,10 @@ double keep_right_offset(double width, double d_c) {
   return std::isfinite(o) && o > 0.0 ? o : 0.0;
 }
 
-double default_corridor_path_offset(double width) {
-  return env_on("SWARMNAV_IFID_KEEP_RIGHT") ? keep_right_offset(width, agent::IndoorParams{}.d_c) : 0.0;
-}
+// Table 5.1's d_c: the map is built before (and independently of) a scenario's parameters.
+double default_corridor_path_offset(double width) { return keep_right_offset(width, agent::IndoorParams{}.d_c); }
 
-BuildingLayout default_building_layout() {
-  return env_on("SWARMNAV_IFID_BUILDING_OPEN") ? BuildingLayout::Open : BuildingLayout::Doors;
-}
+BuildingLayout default_building_layout() { return BuildingLayout::Open; }
 
 Map corridor_straight(double w, double l, double path_offset) {
   check_width_length(w, l);

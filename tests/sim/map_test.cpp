@@ -48,9 +48,9 @@ TEST(CorridorStraight, MouthIsASharpCornerOfTheRoomWall) {
   EXPECT_TRUE(has_wall(m, {0.0, 4.0}, {0.0, kWidth / 2}));
 }
 
-TEST(CorridorStraight, PathRunsOnTheCentreLineClearOfWalls) {
+TEST(CorridorStraight, CentreLinePathClearsWallsByHalfTheWidth) {
   constexpr double kWidth = 0.6;
-  const Map m = corridor_straight(kWidth);
+  const Map m = corridor_straight(kWidth, kThesisLength, 0.0);
   const auto& p = m.path();
   ASSERT_GE(p.size(), 2u);
   for (std::size_t k = 1; k < p.size(); ++k)
@@ -68,16 +68,16 @@ TEST(CorridorStraight, StartAreaAndGoalAreOnOppositeEnds) {
 
 TEST(CorridorL, CentreLineTotalLengthIsTheLength) {
   constexpr double kWidth = 0.8;
-  const Map m = corridor_L(kWidth, kThesisLength);
+  const Map m = corridor_L(kWidth, kThesisLength, 0.0);  // centre-line path
   // The path between the corridor entry (0,0) and exit: waypoints 2..4 of the path.
   const auto& p = m.path();
   ASSERT_EQ(p.size(), 5u);
   EXPECT_NEAR(path_length({p[1], p[2], p[3]}), kThesisLength, kTol);
 }
 
-TEST(CorridorL, PathClearsWallsByHalfTheWidth) {
+TEST(CorridorL, CentreLinePathClearsWallsByHalfTheWidth) {
   constexpr double kWidth = 0.5;
-  const Map m = corridor_L(kWidth);
+  const Map m = corridor_L(kWidth, kThesisLength, 0.0);
   const auto& p = m.path();
   for (std::size_t k = 1; k < p.size(); ++k)
     EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kWidth / 2 - kTol);
@@ -168,6 +168,13 @@ TEST(CorridorPathOffset, KeepRightIsTheCentreLineWhenBothLanesAreClosed) {
   EXPECT_NEAR(keep_right_offset(0.8, kDc), 0.1, 1e-12);
 }
 
+TEST(CorridorPathOffset, DefaultIsKeepRightWithTableDc) {
+  constexpr double kDc = 0.3;  // m, Table 5.1
+  for (double w : {0.5, 0.7, 0.8, 0.9}) EXPECT_EQ(default_corridor_path_offset(w), keep_right_offset(w, kDc));
+  const auto& p = corridor_straight(0.9).path();
+  EXPECT_NEAR(p[1].y(), 0.45 - kDc, 1e-12);  // the default map's path is d_c from the right wall
+}
+
 TEST(CorridorPathOffset, NegativeMeansTheDefault) {
   constexpr double kWidth = 0.8;
   EXPECT_EQ(corridor_straight(kWidth, kThesisLength, -1.0).path(),
@@ -219,6 +226,11 @@ TEST(Building, OpenLayoutClosesTheOfficeDoor) {
   const Segment doorway{{27.5, 9.6}, {27.5, 10.4}};
   EXPECT_LT(min_wall_distance(building(BuildingLayout::Open), doorway), kTol);
   EXPECT_GT(min_wall_distance(building(BuildingLayout::Doors), doorway), 0.05);
+}
+
+TEST(BuildMap, DefaultBuildingIsTheOpenLayout) {
+  EXPECT_EQ(default_building_layout(), BuildingLayout::Open);
+  EXPECT_EQ(build_map("building", 0, 0, {}, {}).walls().size(), building(BuildingLayout::Open).walls().size());
 }
 
 TEST(BuildMap, BuildingLayoutsByName) {

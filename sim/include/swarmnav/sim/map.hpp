@@ -81,8 +81,8 @@ double keep_right_offset(double width, double d_c);
 
 /// Lateral offset of the leader's path in the built-in corridors, m, to the right of the direction
 /// of travel (+y on the first leg, -x on the L's second leg), in [0, w/2). The thesis leaves the
-/// path open (5.3.4). Default: 0 m (centre line); keep_right_offset(width, Table 5.1 d_c) when the
-/// environment switch SWARMNAV_IFID_KEEP_RIGHT=1 is set (evaluation switch, docs/FIDELITY.md).
+/// path open (5.3.4). Default: keep_right_offset(width, Table 5.1 d_c) (docs/FIDELITY.md "Indoor
+/// studies"); 0 gives the centre line.
 double default_corridor_path_offset(double width);
 
 /// Straight corridor of width `width` and length `length` between two rooms (Fig. 5.11), leader
@@ -105,8 +105,7 @@ enum class BuildingLayout {
   /// "building_open"): no passage on the path narrower than the corridor, no opening off it.
   Open,
 };
-/// Layout of builtin "building": Doors; Open when SWARMNAV_IFID_BUILDING_OPEN=1 is set
-/// (evaluation switch, see docs/FIDELITY.md).
+/// Layout of builtin "building": Open (docs/FIDELITY.md "Indoor studies").
 BuildingLayout default_building_layout();
 /// Building-scale map for the 100-agent test of 5.4 (fixed geometry, see the header comment).
 Map building(BuildingLayout layout = default_building_layout());
