@@ -11,7 +11,8 @@
 // every agent is ready and it matched every agent from its side too.
 //
 // Clock realtime (asynchronous sampling, thesis 2.3.6; *_rt QoS): the agent's timer starts when its
-// first own state (sim tick 0) arrives, at T0; period k is due at T0 + k Ts_wall (Ts_wall = Ts /
+// first own state (sim tick k0, normally 0) arrives, at T0; period k >= k0 is due at
+// T0 + (k - k0) Ts_wall (Ts_wall = Ts /
 // speed, --speed as for swarmnav-sim) and runs AgentNode::step_realtime(k). The agent's phase is
 // thus its own (the arrival of the first state), not the sim's. A period that starts more than
 // Ts_wall/2 after its due time is missed: it still runs (the counter keeps following the wall
@@ -176,11 +177,15 @@ int main(int argc, char** argv) {
           last_assert = Clock::now();
         }
       }
+      // The counter starts at the tick of that state, not at 0: an agent whose handshake ended
+      // after the sim's tick 0 (it waits for the acknowledgement of its "ready") would otherwise
+      // count behind the others, and its entries would look old to every receiver (channel "late").
       const auto T0 = Clock::now();
-      std::uint64_t k = 0, stepped = 0, missed = 0;
+      const std::uint64_t k0 = node.own_state_tick();
+      std::uint64_t k = k0, stepped = 0, missed = 0;
       bool reported_finished = false;
       while (!g_stop && node.alive()) {
-        const auto due = T0 + Tw * static_cast<long>(k);
+        const auto due = T0 + Tw * static_cast<long>(k - k0);
         while (!g_stop && Clock::now() < due)
           std::this_thread::sleep_for(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(20)));
         if (g_stop) break;
@@ -203,9 +208,9 @@ int main(int argc, char** argv) {
         while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
       const auto& cs = node.channel_stats();
-      log->info("stopping after {} periods ({} stepped, {} missed); channel: pushed {} delivered {} lost {} unreachable "
-                "{} late {} too late {}", k, stepped, missed, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late,
-                cs.too_late);
+      log->info("stopping after {} periods from tick {} ({} stepped, {} missed); channel: pushed {} delivered {} lost {} "
+                "unreachable {} late {} too late {}", k - k0, k0, stepped, missed, cs.pushed, cs.delivered, cs.lost,
+                cs.unreachable, cs.late, cs.too_late);
       return 0;
     }
 

@@ -53,6 +53,10 @@ class AgentNode {
   bool step_realtime(std::uint64_t k);
   /// Real time: an own state has arrived (takes what the bus has; the agent's timer starts then).
   bool has_own_state();
+  /// Real time: the sim tick of the newest own state received (valid once has_own_state()). The
+  /// agent's first period counter: an agent that starts late (its handshake ended after the sim's
+  /// tick 0) still counts on the sim's clock, so its entries' seq and stamps are comparable.
+  std::uint64_t own_state_tick() const { return own_newest_.tick; }
 
   transport::AgentId id() const { return agent_.config().id; }
   bool alive() const { return alive_; }
