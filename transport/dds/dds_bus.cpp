@@ -142,8 +142,10 @@ class EntryStore {
 // - busy: it only wakes the relay thread, which takes every entry available and writes them as one
 //   EntryBatch. While a batch is written new entries queue in the reader, so the next batch holds
 //   all of them: a burst of N entries (a tick) leaves in a few batches, not N (the throughput path).
-// Relay mode Sensed keeps entries in the EntryStore instead (no batches). The relay thread also
-// wakes on the reader's data-available status, so an entry never waits for a later one.
+// Relay mode Sensed keeps entries in the EntryStore instead (no batches). Fast DDS calls
+// on_data_available for every sample it adds, so every arrival is either forwarded or wakes the
+// thread; the thread does not also wait on the data-available status (that woke it once per entry
+// the receive thread had already forwarded).
 class Relay : public dds::DataReaderListener {
  public:
   // Below this gap since the last forward an arrival counts as part of a burst.
@@ -152,9 +154,6 @@ class Relay : public dds::DataReaderListener {
   // batches == nullptr: relay mode Sensed, entries go to `store`.
   Relay(dds::DataReader* entries, dds::DataWriter* batches, EntryStore* store)
       : r_(entries), w_(batches), store_(store) {
-    dds::StatusCondition& cond = r_->get_statuscondition();
-    cond.set_enabled_statuses(dds::StatusMask::data_available());
-    ws_.attach_condition(cond);
     ws_.attach_condition(work_);
     ws_.attach_condition(stop_);
     thread_ = std::thread([this] { loop(); });
@@ -164,7 +163,6 @@ class Relay : public dds::DataReaderListener {
     r_->set_listener(nullptr, dds::StatusMask::none());
     stop_.set_trigger_value(true);
     thread_.join();
-    ws_.detach_condition(r_->get_statuscondition());
     ws_.detach_condition(work_);
     ws_.detach_condition(stop_);
   }
