@@ -32,13 +32,25 @@ const agent::IndoorParams& checked(const agent::IndoorParams& p) {
   return p;
 }
 
+// The perceptions' report range: at least d_n (the agents' G_n, 5.11-5.12, must be whole), at
+// most d_s (nothing is sensed beyond it, 5.7).
+double checked_report_range(double report_range, const agent::IndoorParams& p) {
+  require(std::isfinite(report_range) && report_range >= p.d_n && report_range <= p.d_s, "report_range", report_range,
+          "in [d_n, d_s] m");
+  return report_range;
+}
+
 }  // namespace
 
 IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
                          std::vector<transport::AgentId> ids, std::vector<Vec2> r0)
+    : IndoorWorld(std::move(map), params, std::move(ids), std::move(r0), params.d_n) {}
+
+IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
+                         std::vector<transport::AgentId> ids, std::vector<Vec2> r0, double report_range)
     : map_(std::move(map)),
       p_(checked(params)),
-      sensor_(map_, SensingParams{params.d_s, params.d_l}),
+      sensor_(map_, SensingParams{params.d_s, params.d_l, checked_report_range(report_range, params)}),
       ids_(std::move(ids)),
       r_(std::move(r0)),
       grid_(params.d_c) {

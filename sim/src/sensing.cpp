@@ -124,6 +124,8 @@ const SensingParams& checked(const SensingParams& p) {
     throw std::invalid_argument("sensing d_s: must be > 0 m (got " + std::to_string(p.d_s) + ")");
   if (!std::isfinite(p.d_l) || !(p.d_l >= 0.0))
     throw std::invalid_argument("sensing d_l: must be >= 0 m (got " + std::to_string(p.d_l) + ")");
+  if (!(p.report_range > 0.0))
+    throw std::invalid_argument("sensing report_range: must be > 0 m (got " + std::to_string(p.report_range) + ")");
   return p;
 }
 }  // namespace
@@ -233,7 +235,11 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
   auto& out = *in_.out;
   auto& cs = chunks_[static_cast<std::size_t>(chunk)];
   const double r2 = p_.d_s * p_.d_s;
-  const long reach = pass_grid_.cell_size() >= p_.d_s ? 1 : 2;  // the grid may have grown its cells
+  // Rows hold the sensed agents within row_r (<= d_s): every one lies within 1 cell of i's cell
+  // when row_r <= cell (d_n = 1 m against cells a hair above d_s / 2 = 1 m: a 3 x 3 block), else
+  // within 2 (the grid may also have grown its cells).
+  const double row_r = in_.row_r, row_r2 = in_.row_r2;
+  const long reach = pass_grid_.cell_size() >= row_r ? 1 : 2;
   const auto& walls = walls_.walls();
   if (cs.stamp.size() != walls.size()) cs.stamp.assign(walls.size(), 0);
   cs.blocked.clear();
@@ -270,7 +276,7 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
       const double d2 = dx * dx + dy * dy;
       nj[cnt] = static_cast<std::uint32_t>(j);
       nd[cnt] = d2;
-      cnt += static_cast<std::size_t>((d2 <= r2) & (j != i));  // (5.7)
+      cnt += static_cast<std::size_t>((d2 <= row_r2) & (j != i));  // (5.7), within the row radius
     });
     // Sort by index. Short rows by rank: each element's place is the number of smaller indices
     // (indices are distinct), counted without branches; longer rows (dense swarms, where the
@@ -301,17 +307,17 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
       }
     }
     if (cnt > 0) {
-      // Every wall that can come within d_l of a segment from p to a point within d_s: the box
-      // p +- (d_s + d_l + margin) holds the box of every such segment grown by d_l and by the
-      // margin of either end (prune_margin of a point within d_s of p is at most
-      // prune_margin(p) + 1e-12 d_s); only walls whose own box meets it are kept.
+      // Every wall that can come within d_l of a segment from p to a point within row_r: the box
+      // p +- (row_r + d_l + margin) holds the box of every such segment grown by d_l and by the
+      // margin of either end (prune_margin of a point within row_r of p is at most
+      // prune_margin(p) + 1e-12 row_r); only walls whose own box meets it are kept.
       cs.cand.clear();
       if (++cs.mark == 0) {  // wrapped: forget every old mark
         std::fill(cs.stamp.begin(), cs.stamp.end(), 0u);
         cs.mark = 1;
       }
       const std::uint32_t mark = cs.mark;
-      const Box gather = expanded(Box{p, p}, p_.d_s + p_.d_l + 2.0 * prune_margin(p) + 1e-12 * p_.d_s);
+      const Box gather = expanded(Box{p, p}, row_r + p_.d_l + 2.0 * prune_margin(p) + 1e-12 * row_r);
       walls_.for_each_candidate(gather, [&](std::size_t w) {
         if (cs.stamp[w] != mark) {
           cs.stamp[w] = mark;
@@ -323,7 +329,9 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
       const std::size_t j = nj[q];
       const double d2 = nd[q];
       if (j > i) {
-        // Closest pair: ties to the smallest (i, j); i only grows in this loop, j ascends.
+        // Closest pair: ties to the smallest (i, j); i only grows in this loop, j ascends. Only
+        // pairs within row_r are seen: if the closest pair within d_s is farther, no row holds a
+        // pair at all and perceive_all searches it apart (closest_within_ds).
         if (d2 < cs.best.d2) cs.best = {true, i, j, d2};
       }
       // (5.8). No wall near i: no wall near the segment either (its grown box lies in i's gather
@@ -408,6 +416,15 @@ void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
     const double er = std::min(summary->edge_radius, p_.d_s);
     if (er >= 0.0) in_.edge_r2 = er * er;
   }
+  // Rows reach the report range (5.11-5.12: what the agents consume), and the edge radius so that
+  // the summary's edges are whole; never beyond d_s (5.7). With report_range >= d_s exactly the
+  // d_s of (5.7) (row_r2 = d_s^2, the same bits as before the report range existed).
+  {
+    double rr = std::min(p_.report_range, p_.d_s);
+    if (summary) rr = std::max(rr, std::min(summary->edge_radius, p_.d_s));
+    in_.row_r = rr;
+    in_.row_r2 = rr * rr;
+  }
   in_.ids_sorted = std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(n));
   pass_grid_.build(positions, alive);
   const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
@@ -430,7 +447,30 @@ void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
       summary->edges.insert(summary->edges.end(), chunks_[t].edges.begin(), chunks_[t].edges.end());
       if (chunks_[t].best.d2 < summary->closest.d2) summary->closest = chunks_[t].best;
     }
+    // No pair within the rows' radius, but one may lie within d_s: the exact search (rare: a
+    // swarm with no two agents within d_n).
+    if (!summary->closest.found && in_.row_r2 < p_.d_s * p_.d_s) summary->closest = closest_within_ds(positions, alive);
   }
+}
+
+ClosestPair Sensor::closest_within_ds(const std::vector<Vec2>& r, const std::vector<char>* alive) const {
+  // pass_grid_ holds the live agents with finite positions (built by this pass). |r_i - r_j|^2 is
+  // computed as in chunk_pass from i's side (i < j), so the same bits as a row's d2.
+  ClosestPair best;
+  const double r2 = p_.d_s * p_.d_s;
+  const long reach = pass_grid_.cell_size() >= p_.d_s ? 1 : 2;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!is_alive(alive, i) || !finite(r[i])) continue;
+    const double px = r[i].x(), py = r[i].y();
+    pass_grid_.for_each_block_xy(r[i], reach, [&](std::size_t j, double xj, double yj) {
+      if (j <= i) return;
+      const double dx = px - xj, dy = py - yj;
+      const double d2 = dx * dx + dy * dy;
+      if (!(d2 <= r2)) return;  // (5.7)
+      if (d2 < best.d2 || (d2 == best.d2 && (i < best.i || (i == best.i && j < best.j)))) best = {true, i, j, d2};
+    });
+  }
+  return best;
 }
 
 transport::Perception Sensor::perceive_one(std::size_t i, const std::vector<transport::AgentId>& ids,
@@ -438,10 +478,12 @@ transport::Perception Sensor::perceive_one(std::size_t i, const std::vector<tran
                                            const std::vector<char>* alive, std::uint64_t tick) const {
   transport::Perception out = empty_perception(ids.at(i), tick);
   if (!is_alive(alive, i) || !finite(positions[i])) return out;
+  const double rr = std::min(p_.report_range, p_.d_s);
   for (std::size_t j = 0; j < positions.size(); ++j) {
     if (j == i || !is_alive(alive, j)) continue;
-    if (agent_sensed(positions[i], positions[j]))
-      out.agents.push_back({ids[j], positions[j] - positions[i]});
+    const Vec2 r_ji = positions[j] - positions[i];  // (5.6)
+    if (!(r_ji.squaredNorm() <= rr * rr)) continue;  // reported range (the pass's rows)
+    if (agent_sensed(positions[i], positions[j])) out.agents.push_back({ids[j], r_ji});
   }
   sort_by_id(out);
   if (const auto o = closest_obstacle(positions[i])) {

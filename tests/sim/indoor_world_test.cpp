@@ -137,6 +137,40 @@ TEST(Construction, RejectsBadInputsNamingTheField) {
   EXPECT_THROW(ok.step({}), std::invalid_argument);
 }
 
+// ---- report range of the perceptions (what the agents consume: N_i(G_n), 5.11-5.12) ----
+
+TEST(ReportRange, DefaultIsDnAndRowsStopThere) {
+  const double kBeyondDn = 0.5 * (kThesis.d_n + kThesis.d_s);  // m, sensed (within d_s) but not in G_n
+  IndoorWorld w(Map("empty"), kThesis, {1, 2, 3}, {{0.0, 0.0}, {0.8, 0.0}, {-kBeyondDn, 0.0}});
+  EXPECT_EQ(w.report_range(), kThesis.d_n);
+  std::vector<transport::Perception> out;
+  w.perceive_all(out);
+  ASSERT_EQ(out[0].agents.size(), 1u);  // 3 is sensed by 1 (5.7-5.8) but beyond d_n
+  EXPECT_EQ(out[0].agents[0].id, 2u);
+  EXPECT_TRUE(w.sensor().agent_sensed(w.positions()[0], w.positions()[2]));
+  EXPECT_EQ(w.perceive(0).agents.size(), 1u);
+}
+
+TEST(ReportRange, DsGivesEverySensedAgent) {
+  const double kBeyondDn = 0.5 * (kThesis.d_n + kThesis.d_s);
+  IndoorWorld w(Map("empty"), kThesis, {1, 2, 3}, {{0.0, 0.0}, {0.8, 0.0}, {-kBeyondDn, 0.0}}, kThesis.d_s);
+  std::vector<transport::Perception> out;
+  w.perceive_all(out);
+  ASSERT_EQ(out[0].agents.size(), 2u);
+  EXPECT_EQ(out[0].agents[1].id, 3u);
+}
+
+TEST(ReportRange, OutsideDnDsIsRejectedNamingTheField) {
+  for (double bad : {0.5 * kThesis.d_n, 1.01 * kThesis.d_s, std::numeric_limits<double>::quiet_NaN()}) {
+    try {
+      IndoorWorld(Map("e"), kThesis, {1}, {{0, 0}}, bad);
+      ADD_FAILURE() << "expected std::invalid_argument for " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("report_range"), std::string::npos);
+    }
+  }
+}
+
 // ---- metrics and success monitor ----
 
 TEST(Metrics, ConnectedChainAndItsNumbers) {
@@ -216,6 +250,24 @@ TEST(Metrics, FromThePerceptionPassFarFromEveryWallMeasuresTheWalls) {
   const auto got = measure(w, perc, summary);
   EXPECT_NEAR(got.min_wall_distance, 9.2, kTol);
   EXPECT_EQ(got.closest_to_wall, 2u);
+}
+
+TEST(Metrics, FromThePerceptionPassWithNoPairWithinDnFindsTheClosestPairWithinDs) {
+  // A sparse swarm (every pair beyond d_n, some within d_s): the rows stop at d_n, the closest
+  // pair still equals measure(world)'s.
+  constexpr double kGap = 1.4;  // m, in (d_n, d_s)
+  IndoorWorld w(Map("empty"), kThesis, {5, 6, 7, 8}, {{0.0, 0.0}, {3.0 * kGap, 0.1}, {kGap, 0.05}, {2.0 * kGap, 0.0}});
+  std::vector<transport::Perception> perc;
+  SensingSummary summary;
+  summary.edge_radius = kThesis.d_n;
+  w.perceive_all(perc, &summary, nullptr);
+  const auto got = measure(w, perc, summary);
+  const auto ref = measure(w);
+  EXPECT_EQ(got.gn_edges, 0u);
+  EXPECT_EQ(got.min_pair_distance, ref.min_pair_distance);
+  EXPECT_EQ(got.closest_a, ref.closest_a);
+  EXPECT_EQ(got.closest_b, ref.closest_b);
+  EXPECT_LT(got.min_pair_distance, kThesis.d_s);
 }
 
 TEST(Metrics, FromThePerceptionPassRejectsAnotherEdgeRadius) {

@@ -426,6 +426,137 @@ TEST(SensorParams, RejectsBadValues) {
   EXPECT_THROW(Sensor(m, SensingParams{0.0, 0.05}), std::invalid_argument);
   EXPECT_THROW(Sensor(m, SensingParams{2.0, -0.1}), std::invalid_argument);
   EXPECT_THROW(Sensor(m, SensingParams{NAN, 0.05}), std::invalid_argument);
+  EXPECT_THROW(Sensor(m, SensingParams{2.0, 0.05, 0.0}), std::invalid_argument);
+  EXPECT_THROW(Sensor(m, SensingParams{2.0, 0.05, NAN}), std::invalid_argument);
+}
+
+// ---- report range: rows limited to the sensed agents within it, sensing unchanged ----
+
+constexpr double kReportRange = 1.0;  // m, d_n of Table 5.1: what the indoor agents consume
+
+SensingParams with_report_range(double range) {
+  SensingParams p = kThesis;
+  p.report_range = range;
+  return p;
+}
+
+// Brute-force rows (every sensed agent, 5.7-5.8) cut to |r_rel| <= range.
+std::vector<transport::Perception> cut_rows(std::vector<transport::Perception> full, double range) {
+  for (auto& p : full) {
+    std::vector<transport::SensedAgent> kept;
+    for (const auto& a : p.agents)
+      if (a.r_rel.squaredNorm() <= range * range) kept.push_back(a);
+    p.agents = kept;
+  }
+  return full;
+}
+
+TEST(ReportRange, RowsAreTheBruteForceRowsWithinTheRangeForAnyChunking) {
+  constexpr int kScenes = 4, kAgents = 400;
+  for (int sc = 0; sc < kScenes; ++sc) {
+    RandomScene s = random_scene(900 + sc, 60, kAgents, 14.0);
+    if (sc % 2 == 0)
+      for (std::size_t i = 0; i < s.ids.size(); ++i) s.ids[i] = static_cast<transport::AgentId>(i + 1);
+    const Map m = map_of(s.walls);
+    const Sensor sensor(m, with_report_range(kReportRange));
+    std::vector<char> alive(s.agents.size(), 1);
+    for (std::size_t i = 0; i < alive.size(); i += 11) alive[i] = 0;
+    std::vector<transport::Perception> brute, one, chunked;
+    perceive_all_brute_force(s.walls, kThesis, s.ids, s.agents, &alive, 5, brute);
+    const auto expected = cut_rows(brute, kReportRange);
+    sensor.perceive_all(s.ids, s.agents, &alive, 5, one);
+    ReverseChunks par(3);
+    sensor.perceive_all(s.ids, s.agents, &alive, 5, chunked, nullptr, &par);
+    expect_same_perception(one, chunked);
+    std::size_t cut = 0;
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      cut += brute[i].agents.size() - expected[i].agents.size();
+      ASSERT_EQ(one[i].agents.size(), expected[i].agents.size()) << "scene " << sc << " agent " << i;
+      for (std::size_t k = 0; k < expected[i].agents.size(); ++k) EXPECT_EQ(one[i].agents[k].id, expected[i].agents[k].id);
+      EXPECT_EQ(one[i].has_obstacle, brute[i].has_obstacle);  // (5.32) still within d_s
+      const auto single = sensor.perceive_one(i, s.ids, s.agents, &alive, 5);
+      ASSERT_EQ(single.agents.size(), one[i].agents.size());
+      for (std::size_t k = 0; k < single.agents.size(); ++k) EXPECT_EQ(single.agents[k].r_rel, one[i].agents[k].r_rel);
+    }
+    EXPECT_GT(cut, 0u) << "the scene must have sensed pairs beyond the range";
+  }
+}
+
+TEST(ReportRange, SummaryIsTheFullRangeSummary) {
+  const RandomScene s = random_scene(950, 50, 300, 12.0);
+  const Map m = map_of(s.walls);
+  const Sensor full(m, kThesis), limited(m, with_report_range(kReportRange));
+  std::vector<char> alive(s.agents.size(), 1);
+  alive[3] = 0;
+  for (int chunks : {1, 4}) {
+    ReverseChunks par(chunks);
+    SensingSummary a, b;
+    a.edge_radius = b.edge_radius = kReportRange;
+    std::vector<transport::Perception> out;
+    full.perceive_all(s.ids, s.agents, &alive, 0, out, &a, &par);
+    limited.perceive_all(s.ids, s.agents, &alive, 0, out, &b, &par);
+    EXPECT_EQ(a.edges, b.edges);
+    ASSERT_TRUE(a.closest.found);
+    EXPECT_TRUE(b.closest.found);
+    EXPECT_EQ(a.closest.i, b.closest.i);
+    EXPECT_EQ(a.closest.j, b.closest.j);
+    EXPECT_EQ(a.closest.d2, b.closest.d2);
+  }
+}
+
+TEST(ReportRange, EdgeRadiusBeyondTheRangeStillGivesWholeEdges) {
+  constexpr double kEdgeRadius = 1.6;  // m, > report range
+  const RandomScene s = random_scene(960, 40, 250, 12.0);
+  const Map m = map_of(s.walls);
+  const Sensor limited(m, with_report_range(kReportRange));
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  limited.sensing_edges(s.agents, nullptr, kEdgeRadius, edges);
+  SensingSummary summary;
+  summary.edge_radius = kEdgeRadius;
+  std::vector<transport::Perception> out;
+  limited.perceive_all(s.ids, s.agents, nullptr, 0, out, &summary, nullptr);
+  EXPECT_EQ(summary.edges, edges);
+  EXPECT_FALSE(edges.empty());
+}
+
+// No pair within the range, pairs within d_s: the closest pair comes from its own exact search,
+// ties to the smallest (i, j).
+TEST(ReportRange, ClosestPairBeyondTheRangeIsStillFound) {
+  constexpr double kGap = 1.5;  // m, in (report range, d_s]
+  const Map m("empty");
+  const Sensor limited(m, with_report_range(kReportRange));
+  // Four agents on a line kGap apart (three tied pairs), a fifth far away; index order != x order.
+  const std::vector<Vec2> r{{3 * kGap, 0.0}, {kGap, 0.0}, {50.0, 50.0}, {0.0, 0.0}, {2 * kGap, 0.0}};
+  const std::vector<transport::AgentId> ids{10, 11, 12, 13, 14};
+  for (int chunks : {1, 3}) {
+    ReverseChunks par(chunks);
+    SensingSummary summary;
+    summary.edge_radius = kReportRange;
+    std::vector<transport::Perception> out;
+    limited.perceive_all(ids, r, nullptr, 0, out, &summary, &par);
+    for (const auto& p : out) EXPECT_TRUE(p.agents.empty());
+    EXPECT_TRUE(summary.edges.empty());
+    ASSERT_TRUE(summary.closest.found);
+    EXPECT_EQ(summary.closest.i, 0u);  // (0, 4) ties with (1, 3) and (1, 4): smallest (i, j)
+    EXPECT_EQ(summary.closest.j, 4u);
+    EXPECT_EQ(summary.closest.d2, (r[0] - r[4]).squaredNorm());
+  }
+}
+
+TEST(ReportRange, SensingItselfIsUnchanged) {
+  const RandomScene s = random_scene(970, 60, 200, 10.0);
+  const Map m = map_of(s.walls);
+  const Sensor full(m, kThesis), limited(m, with_report_range(kReportRange));
+  std::vector<std::pair<std::size_t, std::size_t>> a, b;
+  full.sensing_edges(s.agents, nullptr, kThesis.d_s, a);
+  limited.sensing_edges(s.agents, nullptr, kThesis.d_s, b);
+  EXPECT_EQ(a, b);  // G_s
+  for (std::size_t i = 0; i + 1 < s.agents.size(); ++i) {
+    EXPECT_EQ(full.agent_sensed(s.agents[i], s.agents[i + 1]), limited.agent_sensed(s.agents[i], s.agents[i + 1]));
+    const auto oa = full.closest_obstacle(s.agents[i]), ob = limited.closest_obstacle(s.agents[i]);
+    ASSERT_EQ(oa.has_value(), ob.has_value());
+    if (oa) EXPECT_EQ(*oa, *ob);
+  }
 }
 
 }  // namespace

@@ -57,10 +57,19 @@ class IndoorWorld {
   /// d_l >= 0, d_n in (0, d_s]).
   IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<transport::AgentId> ids,
               std::vector<Vec2> r0);
+  /// The same with the perceptions' report range (SensingParams::report_range): m, in [d_n, d_s]
+  /// (throws std::invalid_argument otherwise); the constructor above uses d_n, because the agents'
+  /// algorithm consumes only the sensed agents within d_n, N_i(G_n) (5.11-5.12: every term of
+  /// (5.15)-(5.44) runs over N_i(G_n) or its subgraph G_sigma), so a row beyond d_n changes no
+  /// step. d_s gives every sensed agent (5.7-5.8).
+  IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<transport::AgentId> ids,
+              std::vector<Vec2> r0, double report_range);
 
   const Map& map() const { return map_; }
   const agent::IndoorParams& params() const { return p_; }
   const Sensor& sensor() const { return sensor_; }
+  /// m, the perceptions' report range (SensingParams::report_range), in [d_n, d_s].
+  double report_range() const { return sensor_.params().report_range; }
 
   std::size_t size() const { return r_.size(); }
   const std::vector<transport::AgentId>& ids() const { return ids_; }
@@ -78,7 +87,8 @@ class IndoorWorld {
   double time() const { return static_cast<double>(k_) * p_.Ts; }  ///< s, k*Ts
 
   /// Perception of every agent at the current tick (5.2.4), out[i] for agent index i (a dead
-  /// agent gets an empty perception). Sensed agents sorted by id, positions relative.
+  /// agent gets an empty perception). Sensed agents within the report range (d_n unless the
+  /// constructor said otherwise), sorted by id, positions relative.
   void perceive_all(std::vector<transport::Perception>& out) const;
   /// The same perception (bit for bit) and the pass's summary for the metrics (summary may be
   /// null; summary->edge_radius is read), on par's threads if par is not null

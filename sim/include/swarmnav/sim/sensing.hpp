@@ -29,6 +29,12 @@ namespace swarmnav::sim {
 struct SensingParams {
   double d_s = 2.0;   ///< m, sensing range (5.7, 5.9), > 0, Table 5.1
   double d_l = 0.05;  ///< m, line-of-sight clearance (5.8), >= 0, Table 5.1
+  /// m, > 0 (values above d_s mean d_s): the perceptions made by perceive_all / perceive_one list
+  /// the sensed agents j with |r_j - r_i| <= report_range only. Sensing itself is unchanged (G_s,
+  /// agent_sensed, los_clear, sensing_edges, the obstacle point within d_s); a pair beyond the
+  /// range is simply not written (nor LOS-tested) by the pass. Default: every sensed agent. The
+  /// indoor world sets d_n (IndoorWorld): the agents consume only N_i(G_n) (5.11-5.12).
+  double report_range = std::numeric_limits<double>::infinity();
 };
 
 // ---- reference (brute-force) predicates over a list of walls; exact, O(number of walls) ----
@@ -56,19 +62,20 @@ struct ClosestPair {
 /// What one perception pass learnt besides the perceptions, by agent index, so that the per-tick
 /// metrics (sim/indoor_metrics.hpp) need not repeat its pair search and LOS tests (5.7-5.8).
 struct SensingSummary {
-  /// m, set by the caller before the pass: radius of `edges`, in [0, d_s] (d_n gives G_n).
+  /// m, set by the caller before the pass: radius of `edges`, in [0, d_s] (d_n gives G_n). The
+  /// pass's rows reach at least this far (max(report_range, edge_radius)) so that edges are whole.
   double edge_radius = 0.0;
   /// Sensed pairs (i < j, ascending) with |r_i - r_j| <= edge_radius: exactly what
   /// Sensor::sensing_edges(positions, alive, edge_radius) gives.
   std::vector<std::pair<std::size_t, std::size_t>> edges;
-  ClosestPair closest;  ///< over every live pair within d_s (LOS or not)
+  ClosestPair closest;  ///< over every live pair within d_s (LOS or not), whatever report_range
 };
 
 /// Sensing over a map with the wall grid and a spatial grid: what the sim computes every tick.
 /// Not thread-safe (keeps scratch buffers); one call may run its own work on several threads.
 class Sensor {
  public:
-  /// Throws std::invalid_argument unless d_s > 0, d_l >= 0 (finite).
+  /// Throws std::invalid_argument unless d_s > 0, d_l >= 0 (finite) and report_range > 0 (not NaN).
   Sensor(const Map& map, const SensingParams& p);
 
   const SensingParams& params() const { return p_; }
@@ -85,7 +92,8 @@ class Sensor {
 
   /// Perception of every agent from one snapshot (positions by index, ids by index, alive by index
   /// or nullptr = all alive). out[i] is agent i's perception; a dead agent gets an empty one and
-  /// is sensed by nobody. Sensed agents are sorted by id. Cost ~O(N) at bounded density.
+  /// is sensed by nobody. Sensed agents (those within report_range) are sorted by id. Cost ~O(N)
+  /// at bounded density.
   void perceive_all(const std::vector<transport::AgentId>& ids, const std::vector<Vec2>& positions,
                     const std::vector<char>* alive, std::uint64_t tick,
                     std::vector<transport::Perception>& out) const;
@@ -108,7 +116,7 @@ class Sensor {
                     const std::vector<char>* alive, std::uint64_t tick,
                     std::vector<transport::Perception>& out, SensingSummary* summary,
                     ParallelFor* par, const RowDone* row_done) const;
-  /// Perception of agent i alone (O(N) over agents).
+  /// Perception of agent i alone (O(N) over agents), the same row as perceive_all's.
   transport::Perception perceive_one(std::size_t i, const std::vector<transport::AgentId>& ids,
                                      const std::vector<Vec2>& positions,
                                      const std::vector<char>* alive, std::uint64_t tick) const;
@@ -145,10 +153,15 @@ class Sensor {
     std::vector<transport::Perception>* out = nullptr;
     std::uint64_t tick = 0;
     double edge_r2 = -1.0;  // m^2, squared edge radius of the summary (< 0: none)
+    double row_r = 0.0;     // m, radius of the rows: min(d_s, max(report_range, edge radius))
+    double row_r2 = 0.0;    // m^2, row_r^2
     bool ids_sorted = true;
     const RowDone* row_done = nullptr;
   };
   void chunk_pass(int chunk, std::size_t begin, std::size_t end) const;
+  // Closest live pair within d_s by a search of its own (ties to the smallest (i, j)): the summary's
+  // pair when no row held one (no pair within the rows' radius, which is then below d_s).
+  ClosestPair closest_within_ds(const std::vector<Vec2>& r, const std::vector<char>* alive) const;
   bool los_clear_candidates(const Vec2& a, const Vec2& b, const std::vector<std::uint32_t>& cand) const;
 
   SensingParams p_;
