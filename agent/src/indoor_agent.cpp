@@ -27,6 +27,8 @@ double hyperbola(double x, double eps) { return eps * ((1.0 + eps) / (x + eps) -
 
 }  // namespace
 
+const char* to_string(SigmaAgreement a) { return a == SigmaAgreement::Own ? "own" : "either"; }
+
 void validate_indoor_params(const IndoorParams& p) {
   check(p.Ts > 0.0 && p.Ts <= 1.0, "Ts", p.Ts, "(0, 1] s");
   check(p.u_max > 0.0, "u_max", p.u_max, "> 0 m");
@@ -167,11 +169,13 @@ LeaderDirection leader_direction(const std::vector<Vec2>& path_o, const Vec2& r_
 }
 
 void IndoorLocalGraph::build(const transport::Perception& perception,
-                             const std::vector<std::int32_t>& ranks, const IndoorParams& p) {
+                             const std::vector<std::int32_t>& ranks, const IndoorParams& p,
+                             const PeerKept* peer) {
   n_rel_.clear();
   n_dist_.clear();
   n_rank_.clear();
   n_id_.clear();
+  n_src_.clear();
   const double d_n2 = p.d_n * p.d_n;
   for (std::size_t k = 0; k < perception.agents.size(); ++k) {
     const auto& a = perception.agents[k];
@@ -182,10 +186,22 @@ void IndoorLocalGraph::build(const transport::Perception& perception,
     n_dist_.push_back(std::sqrt(d2));
     n_rank_.push_back(k < ranks.size() ? ranks[k] : kRankUnknown);
     n_id_.push_back(a.id);
+    n_src_.push_back(static_cast<std::uint32_t>(k));
   }
   const std::size_t n = n_rel_.size();
   sigma_.resize(n);
   if (n > 0) edge_activation(n_rel_.data(), n, p.phi_d, sigma_.data());
+  own_kept_.clear();
+  for (std::size_t k = 0; k < n; ++k)
+    if (sigma_[k]) own_kept_.push_back(n_id_[k]);
+  // sigma_ij = sigma_ji (5.13-5.14). The rules are symmetric only when every witness m of
+  // (5.15)-(5.21) is seen by both ends; a wall can hide m from j. With Either the edge leaves
+  // G_sigma only when j's own rules dropped it too (j's broadcast of k - 1 does not list i as kept),
+  // so a witness that j cannot see never takes j's link away: in steady state the edge set is the
+  // union of the two ends' own views, and sigma_ij = sigma_ji again.
+  if (p.sigma_agreement == SigmaAgreement::Either && peer)
+    for (std::size_t k = 0; k < n; ++k)
+      if (!sigma_[k] && peer->kept(n_src_[k])) sigma_[k] = 1;
   s_idx_.clear();
   s_ids_.clear();
   s_ranks_.clear();
@@ -207,8 +223,9 @@ IndoorFollower::IndoorFollower(const IndoorParams& params, std::size_t swarm_siz
 }
 
 IndoorStep IndoorFollower::step(const transport::Perception& perception,
-                                const std::vector<std::int32_t>& ranks) {
-  graph_.build(perception, ranks, p_);
+                                const std::vector<std::int32_t>& ranks,
+                                const PeerKept* peer) {
+  graph_.build(perception, ranks, p_, peer);
   IndoorStep out;
   Vec2 w = Vec2::Zero();
 
@@ -268,8 +285,9 @@ IndoorLeader::IndoorLeader(const IndoorParams& params, std::size_t swarm_size, s
 }
 
 IndoorStep IndoorLeader::step(const transport::Perception& perception,
-                              const std::vector<std::int32_t>& ranks, const Vec2& r_o) {
-  graph_.build(perception, ranks, p_);
+                              const std::vector<std::int32_t>& ranks, const Vec2& r_o,
+                              const PeerKept* peer) {
+  graph_.build(perception, ranks, p_, peer);
   IndoorStep out;
   out.rank = 0;  // rho_N = 0 (5.23)
   if (!r_o.allFinite()) return out;

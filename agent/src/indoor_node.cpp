@@ -156,6 +156,9 @@ int IndoorNode::poll() {
 
     // Neighbours' ranks of (5.26), aligned with perc.agents.
     ranks_.assign(perc.agents.size(), kRankUnknown);
+    // Sigma agreement: whether a sensed agent's broadcast of k - 1 listed me among the edges its own rules kept.
+    const bool agree = cfg_.params.sigma_agreement == SigmaAgreement::Either;
+    peer_kept_.assign(agree ? perc.agents.size() : 0, 0);
     if (tick.k == 0) {
       for (std::size_t a = 0; a < perc.agents.size(); ++a)
         ranks_[a] = perc.agents[a].id == cfg_.leader ? 0 : initial_rank;
@@ -165,22 +168,29 @@ int IndoorNode::poll() {
       channel_.set_sensed(tick.k - 1, sensed_);
       for (const auto& e : channel_.deliver(tick.k)) {
         if (e.seq + 1 != tick.k) continue;  // only the previous tick's broadcast is the neighbour's rank
-        for (std::size_t a = 0; a < perc.agents.size(); ++a)
-          if (perc.agents[a].id == e.agent_id) ranks_[a] = e.rank;
+        for (std::size_t a = 0; a < perc.agents.size(); ++a) {
+          if (perc.agents[a].id != e.agent_id) continue;
+          ranks_[a] = e.rank;
+          if (agree) peer_kept_[a] = std::binary_search(e.sigma_kept.begin(), e.sigma_kept.end(), id());
+        }
       }
     }
 
     IndoorStep out;
     const std::vector<transport::AgentId>* sigma = nullptr;
+    const std::vector<transport::AgentId>* kept = nullptr;
+    const PeerKeptFlags peer(peer_kept_);
     std::uint64_t waypoint = 0;
     if (leader_) {
       const Vec2 r_o(st->second.r_o.x(), st->second.r_o.y());  // the leader alone knows its position
-      out = leader_->step(perc, ranks_, r_o);
+      out = leader_->step(perc, ranks_, r_o, &peer);
       sigma = &leader_->sigma_neighbours();
+      kept = &leader_->own_kept();
       waypoint = leader_->waypoint_index();
     } else {
-      out = follower_->step(perc, ranks_);
+      out = follower_->step(perc, ranks_, &peer);
       sigma = &follower_->sigma_neighbours();
+      kept = &follower_->own_kept();
     }
     rank_ = out.rank;
 
@@ -193,6 +203,7 @@ int IndoorNode::poll() {
     e.v_o = transport::Vec3(out.u.x(), out.u.y(), 0.0) / cfg_.params.Ts;
     e.u_o = transport::Vec3(out.u.x(), out.u.y(), 0.0);
     e.rank = out.rank;
+    e.sigma_kept = *kept;
     bus_.publish_entry(e);
 
     IndoorReport rep;

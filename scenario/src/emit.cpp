@@ -81,6 +81,8 @@ std::string to_yaml(const Scenario& s) {
   emit_table(y, "    ", s.outdoor.control, control_fields());
   y << "indoor:\n";
   emit_table(y, "  ", s.indoor, indoor_fields());
+  y << "  sigma_agreement: " << agent::to_string(s.indoor.sigma_agreement)
+    << "  # either | own: an edge leaves G_sigma when both ends' rules drop it | each end's own rules (swarmnav)\n";
   y << "channel:\n";
   emit_table(y, "  ", s.channel, channel_fields());
   y << "map:\n";
@@ -134,7 +136,8 @@ bool operator==(const Scenario& a, const Scenario& b) {
   if (a.waypoints != b.waypoints) return false;
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
       !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
-      !equal_table(a.indoor, b.indoor, indoor_fields()) || !equal_table(a.channel, b.channel, channel_fields()))
+      !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
+      !equal_table(a.channel, b.channel, channel_fields()))
     return false;
   if (a.map.builtin != b.map.builtin || a.map.width != b.map.width || a.map.length != b.map.length ||
       a.map.segments != b.map.segments || a.map.polygons != b.map.polygons)
@@ -195,6 +198,8 @@ std::vector<KeyInfo> key_reference() {
   add("outdoor.", d.outdoor, outdoor_fields());
   add("outdoor.control.", d.outdoor.control, control_fields());
   add("indoor.", d.indoor, indoor_fields());
+  k.push_back({"indoor.sigma_agreement", "string", "-", agent::to_string(d.indoor.sigma_agreement), "either or own",
+               "swarmnav, (5.13)"});
   add("channel.", d.channel, channel_fields());
   return k;
 }

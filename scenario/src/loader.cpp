@@ -184,7 +184,13 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     p.table(n, "outdoor", s.outdoor, outdoor_fields(), {"control"});
     if (n["control"]) p.table(n["control"], "outdoor.control", s.outdoor.control, control_fields());
   }
-  if (const auto n = root["indoor"]) p.table(n, "indoor", s.indoor, indoor_fields());
+  if (const auto n = root["indoor"]) {
+    p.table(n, "indoor", s.indoor, indoor_fields(), {"sigma_agreement"});
+    if (n["sigma_agreement"])
+      s.indoor.sigma_agreement = p.choice(n["sigma_agreement"], "indoor.sigma_agreement", {"either", "own"}) == "own"
+                                     ? agent::SigmaAgreement::Own
+                                     : agent::SigmaAgreement::Either;
+  }
   if (const auto n = root["channel"]) p.table(n, "channel", s.channel, channel_fields());
   // Indoors communication follows sensing (5.2.1): the range is d_s unless the file sets it.
   if (!outdoor && !(root["channel"] && root["channel"]["d_com"])) s.channel.d_com = s.indoor.d_s;

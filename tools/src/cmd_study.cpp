@@ -58,6 +58,7 @@ struct StudyOptions {
   double path_offset = -1.0;  ///< m, corridor leader path right of the centre line; < 0 = the map's default
   bool keep_right = false;    ///< corridor leader path sim::keep_right_offset(w, d_c) right of the centre line
   std::string layout;         ///< building: "" (the map's default), "doors" or "open"
+  std::string sigma;          ///< "" (IndoorParams' default), "either" or "own": indoor.sigma_agreement
 };
 
 std::string fmt_width(double w) {
@@ -224,6 +225,7 @@ void finish_study(const std::string& kind, const std::vector<StudyRow>& rows, co
   j["runs_per_cell"] = o.runs;
   j["seeds"] = {o.seed, o.seed + static_cast<std::uint64_t>(o.runs) - 1};
   j["threads"] = o.threads;
+  j["sigma_agreement"] = o.sigma.empty() ? agent::to_string(agent::IndoorParams{}.sigma_agreement) : o.sigma;
   j["wall_seconds"] = wall;
   j["total_runs"] = rows.size();
   j["table"] = table;
@@ -245,10 +247,18 @@ void finish_study(const std::string& kind, const std::vector<StudyRow>& rows, co
   }
 }
 
+// --sigma-agreement: every run of the study with that indoor.sigma_agreement (checked in check_common).
+void apply_sigma(const StudyOptions& o, scenario::Scenario& s) {
+  if (o.sigma == "own") s.indoor.sigma_agreement = agent::SigmaAgreement::Own;
+  if (o.sigma == "either") s.indoor.sigma_agreement = agent::SigmaAgreement::Either;
+}
+
 void check_common(const StudyOptions& o) {
   if (o.runs < 1) throw std::invalid_argument("--runs = " + std::to_string(o.runs) + " must be >= 1");
   if (o.agents < 2) throw std::invalid_argument("--agents = " + std::to_string(o.agents) + " must be >= 2");
   if (o.threads < 1) throw std::invalid_argument("--threads = " + std::to_string(o.threads) + " must be >= 1");
+  if (!o.sigma.empty() && o.sigma != "either" && o.sigma != "own")
+    throw std::invalid_argument("--sigma-agreement '" + o.sigma + "': expected either or own");
 }
 
 void study_corridor(const StudyOptions& o) {
@@ -279,6 +289,7 @@ void study_corridor(const StudyOptions& o) {
         j.width = w;
         j.seed = o.seed + static_cast<std::uint64_t>(r);
         j.scenario = scenario::default_indoor_corridor(shape, w, o.agents, j.seed);
+        apply_sigma(o, j.scenario);
         if (o.path_offset >= 0.0 || o.keep_right) {
           // The built-in map's path with another lateral offset, given to the leader as waypoints.
           const double off = o.keep_right ? sim::keep_right_offset(w, j.scenario.indoor.d_c) : o.path_offset;
@@ -305,6 +316,7 @@ void study_building(const StudyOptions& o) {
     j.width = 0.0;
     j.seed = o.seed + static_cast<std::uint64_t>(r);
     j.scenario = scenario::default_indoor_building(o.agents, j.seed);
+    apply_sigma(o, j.scenario);
     if (!o.layout.empty()) j.scenario.map.builtin = "building_" + o.layout;
     jobs.push_back(std::move(j));
   }
@@ -331,6 +343,8 @@ CommandRegistrar reg{
         c->add_option("--path-offset", o->path_offset,
                       "leader path this many m right of the corridor centre line (default: the map's)");
         c->add_flag("--keep-right", o->keep_right, "leader path max(0, w/2 - d_c) right of the centre line");
+        c->add_option("--sigma-agreement", o->sigma,
+                      "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
         c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
         c->add_flag("--json", o->json, "print study.json instead of the table");
         c->add_flag("--quiet", o->quiet, "no progress bar");
@@ -347,6 +361,8 @@ CommandRegistrar reg{
         b->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
         b->add_option("--threads", o->threads, "runs in parallel");
         b->add_option("--layout", o->layout, "building door layout: doors or open (default: the map's)");
+        b->add_option("--sigma-agreement", o->sigma,
+                      "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
         b->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
         b->add_flag("--json", o->json, "print study.json instead of the table");
         b->add_flag("--quiet", o->quiet, "no progress bar");

@@ -264,6 +264,27 @@ struct IndoorRunner::Impl {
   std::vector<agent::IndoorFollower> followers;
   std::vector<std::int32_t> rank_now, rank_next;
   std::vector<std::vector<std::int32_t>> chunk_ranks;  // per chunk: the ranks heard by the agent stepping
+  // Sigma agreement (IndoorParams::sigma_agreement): the edges each agent's own rules kept, as
+  // broadcast at k - 1 (read by its neighbours during the pass) and at k (written by the agent).
+  std::vector<std::vector<AgentId>> kept_now, kept_next;
+  struct KeptLookup final : agent::PeerKept {
+    KeptLookup(const Impl* impl, std::size_t i, const std::uint32_t* sensed) : im(impl), self(i), idx(sensed) {}
+    bool kept(std::size_t k) const override {
+      std::int32_t j = -1;
+      if (idx) {
+        j = static_cast<std::int32_t>(idx[k]);
+      } else {
+        const AgentId jd = im->perc[self].agents[k].id;
+        j = jd < im->index_of_id.size() ? im->index_of_id[jd] : -1;
+      }
+      if (j < 0) return false;
+      const auto& kj = im->kept_now[static_cast<std::size_t>(j)];
+      return std::binary_search(kj.begin(), kj.end(), im->ids[self]);
+    }
+    const Impl* im;
+    std::size_t self;
+    const std::uint32_t* idx;
+  };
   std::vector<transport::Perception> perc;
   std::vector<agent::IndoorStep> out;
   std::vector<Vec2> u;
@@ -400,6 +421,8 @@ struct IndoorRunner::Impl {
     pool = std::make_unique<WorkerPool>(opts.threads);
     chunk_stats.resize(static_cast<std::size_t>(pool->chunks()));
     chunk_ranks.resize(static_cast<std::size_t>(pool->chunks()));
+    kept_now.assign(N, {});
+    kept_next.assign(N, {});
     summary.edge_radius = P.d_n;  // G_n (5.11-5.12) for the monitor
     monitor = std::make_unique<sim::IndoorMonitor>(s.duration);
     max_ticks = static_cast<std::uint64_t>(std::ceil(s.duration / P.Ts)) + 1;
@@ -469,6 +492,7 @@ struct IndoorRunner::Impl {
     if (!world->alive(i)) {
       u[i] = Vec2::Zero();
       rank_next[i] = rank_now[i];
+      kept_next[i] = kept_now[i];
       out[i] = agent::IndoorStep{};
       out[i].rank = rank_now[i];
       return;
@@ -486,11 +510,16 @@ struct IndoorRunner::Impl {
         nr.push_back(j >= 0 ? rank_now[static_cast<std::size_t>(j)] : agent::kRankUnknown);
       }
     }
+    // Whether a sensed agent's broadcast of k - 1 listed i among the edges its own rules kept, looked
+    // up only for the edges i's own rules drop.
+    const KeptLookup peer{this, i, sensed};
     if (i == leader) {
-      out[i] = lead->step(perc[i], nr, world->positions()[i]);  // the leader alone knows its position
+      out[i] = lead->step(perc[i], nr, world->positions()[i], &peer);  // the leader alone knows its position
     } else {
-      out[i] = followers[i].step(perc[i], nr);
+      out[i] = followers[i].step(perc[i], nr, &peer);
     }
+    const auto& own = i == leader ? lead->own_kept() : followers[i].own_kept();
+    kept_next[i].assign(own.begin(), own.end());
     u[i] = out[i].u;
     rank_next[i] = out[i].rank;
     const auto& si = sigma_of(i);
@@ -613,6 +642,7 @@ struct IndoorRunner::Impl {
                 std::to_string(path[last_m].y()) + ")");
     }
     std::swap(rank_now, rank_next);
+    std::swap(kept_now, kept_next);
     progress->advance(1);
     ++k;
     if (!opts.metrics_every_tick) {

@@ -30,6 +30,7 @@ inline idl::SwarmEntry to_idl(const SwarmEntry& e) {
   d.v_o(arr(e.v_o));
   d.u_o(arr(e.u_o));
   d.rank(e.rank);
+  d.sigma_kept(std::vector<std::uint32_t>(e.sigma_kept.begin(), e.sigma_kept.end()));
   return d;
 }
 inline SwarmEntry from_idl(const idl::SwarmEntry& d) {
@@ -43,6 +44,7 @@ inline SwarmEntry from_idl(const idl::SwarmEntry& d) {
   e.v_o = vec(d.v_o());
   e.u_o = vec(d.u_o());
   e.rank = d.rank();
+  e.sigma_kept.assign(d.sigma_kept().begin(), d.sigma_kept().end());
   return e;
 }
 inline idl::AgentState to_idl(const AgentState& s) {

@@ -82,14 +82,37 @@ struct IndoorStep {
   Vec2 target_rel = Vec2::Zero();  ///< m, virtual leader l_i - r_i (5.24) or way-point - r_N
 };
 
+/// What agent i heard from its sensed agents about the edges their own rules kept at the previous
+/// tick (their broadcasts, IndoorParams::sigma_agreement). Asked only for the edges i's own rules
+/// drop, so a caller can look broadcasts up lazily.
+class PeerKept {
+ public:
+  virtual ~PeerKept() = default;
+  /// Whether perception.agents[k]'s broadcast of the previous tick lists i among the edges its own
+  /// rules kept (false when nothing was heard from it).
+  virtual bool kept(std::size_t k) const = 0;
+};
+
+/// PeerKept from flags aligned with perception.agents (1 = kept me; missing entries count as 0).
+class PeerKeptFlags final : public PeerKept {
+ public:
+  explicit PeerKeptFlags(const std::vector<std::uint8_t>& flags) : f_(flags) {}
+  bool kept(std::size_t k) const override { return k < f_.size() && f_[k] != 0; }
+
+ private:
+  const std::vector<std::uint8_t>& f_;
+};
+
 /// Agent i's view of G_n and G_sigma built from one perception (5.11-5.14, 5.22). Reused buffers.
 class IndoorLocalGraph {
  public:
   /// Keeps the sensed agents within d_n (5.12) with finite positions, computes sigma (5.22) and
   /// the G_sigma neighbours (5.14). `ranks` is aligned with perception.agents (missing entries
-  /// count as kRankUnknown).
+  /// count as kRankUnknown). With SigmaAgreement::Either an edge that i's own rules drop stays in
+  /// G_sigma when `peer` says the other end's rules kept it (null: nothing heard); with Own `peer` is
+  /// not read.
   void build(const transport::Perception& perception, const std::vector<std::int32_t>& ranks,
-             const IndoorParams& p);
+             const IndoorParams& p, const PeerKept* peer = nullptr);
 
   std::size_t n_size() const { return n_rel_.size(); }          ///< |N_i(G_n)|
   std::size_t sigma_size() const { return s_idx_.size(); }      ///< |N_i(G_sigma)|
@@ -98,6 +121,9 @@ class IndoorLocalGraph {
   std::int32_t sigma_rank(std::size_t k) const { return n_rank_[s_idx_[k]]; }
   transport::AgentId sigma_id(std::size_t k) const { return n_id_[s_idx_[k]]; }
   const std::vector<transport::AgentId>& sigma_ids() const { return s_ids_; }
+  /// G_n neighbours whose edge this agent's own rules (5.18, 5.21, 5.22) keep (sigma = 1), ascending
+  /// as in the perception: what the agent broadcasts for the sigma agreement (before the agreement).
+  const std::vector<transport::AgentId>& own_kept_ids() const { return own_kept_; }
 
  private:
   std::vector<Vec2> n_rel_;
@@ -108,6 +134,8 @@ class IndoorLocalGraph {
   std::vector<std::size_t> s_idx_;
   std::vector<transport::AgentId> s_ids_;
   std::vector<std::int32_t> s_ranks_;
+  std::vector<transport::AgentId> own_kept_;
+  std::vector<std::uint32_t> n_src_;  // index in perception.agents of each G_n neighbour
   friend class IndoorFollower;
   friend class IndoorLeader;
 };
@@ -118,12 +146,16 @@ class IndoorFollower {
   /// swarm_size = N. Validates the parameters (throws std::invalid_argument). Initial rank N - 1 (5.26).
   IndoorFollower(const IndoorParams& params, std::size_t swarm_size);
 
-  /// One tick. `ranks[k]` is the rank that perception.agents[k] broadcast at the previous tick.
-  IndoorStep step(const transport::Perception& perception, const std::vector<std::int32_t>& ranks);
+  /// One tick. `ranks[k]` is the rank that perception.agents[k] broadcast at the previous tick,
+  /// `peer` what they broadcast about the edges they kept (IndoorLocalGraph::build; null = nothing heard).
+  IndoorStep step(const transport::Perception& perception, const std::vector<std::int32_t>& ranks,
+                  const PeerKept* peer = nullptr);
 
   std::int32_t rank() const { return rank_; }
   /// G_sigma neighbours of the last step (ids, ascending as in the perception).
   const std::vector<transport::AgentId>& sigma_neighbours() const { return graph_.sigma_ids(); }
+  /// Edges the agent's own rules kept at the last step (what it broadcasts, ascending).
+  const std::vector<transport::AgentId>& own_kept() const { return graph_.own_kept_ids(); }
   const IndoorParams& params() const { return p_; }
 
  private:
@@ -141,12 +173,13 @@ class IndoorLeader {
 
   /// One tick from the leader's perception, its neighbours' previous ranks and its own position.
   IndoorStep step(const transport::Perception& perception, const std::vector<std::int32_t>& ranks,
-                  const Vec2& r_o);
+                  const Vec2& r_o, const PeerKept* peer = nullptr);
 
   std::int32_t rank() const { return 0; }
   std::size_t waypoint_index() const { return m_; }
   const std::vector<Vec2>& path() const { return path_; }
   const std::vector<transport::AgentId>& sigma_neighbours() const { return graph_.sigma_ids(); }
+  const std::vector<transport::AgentId>& own_kept() const { return graph_.own_kept_ids(); }
 
  private:
   IndoorParams p_;

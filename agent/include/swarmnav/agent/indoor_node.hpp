@@ -102,6 +102,7 @@ class IndoorNode {
   std::vector<transport::Perception> perc_buf_;
   std::vector<transport::SwarmEntry> entries_buf_;
   std::vector<std::int32_t> ranks_;
+  std::vector<std::uint8_t> peer_kept_;  // aligned with the perception: "that agent's own rules kept me" (k - 1)
   std::vector<transport::AgentId> sensed_;
 };
 

@@ -3,6 +3,18 @@
 // thesis value; each field says its unit, valid range and source.
 namespace swarmnav::agent {
 
+/// How the two ends of a G_n edge agree on sigma (5.13-5.14 require sigma_ij = sigma_ji).
+/// - Own: each agent uses the value its own rules (5.18, 5.21) give from its own perception (the
+///   thesis' claim that the rules are symmetric makes this enough; near walls it is not, because a
+///   witness m seen by i may be hidden from j).
+/// - Either: the edge stays in G_sigma when either end's rules keep it: i keeps (i, j) when its own
+///   rules do or j's broadcast of the previous tick lists i among the edges j's own rules kept; so it
+///   leaves G_sigma only when both ends drop it (a missing broadcast leaves i's own decision). One-hop
+///   communication with sensed agents (5.2.1), like the ranks of (5.26). swarmnav's reading; see
+///   docs/FIDELITY.md "Sigma agreement".
+enum class SigmaAgreement { Own, Either };
+const char* to_string(SigmaAgreement a);  ///< "own" | "either"
+
 struct IndoorParams {
   double Ts = 0.01;          ///< s, sampling period, (0, 1], Table 5.1
   double u_max = 0.025;      ///< m per step, input bound of (5.1), > 0, Table 5.1
@@ -27,6 +39,9 @@ struct IndoorParams {
   double K_led = 0.06;       ///< m, leader traction gain, >= 0, Table 5.1
   double alpha_lsat = 0.7;   ///< leader input saturation level (fraction of u_sat), (0, 1], Table 5.1
   double alpha_lcon = 0.95;  ///< leader connectivity level, (0, 1], Table 5.1
+  /// sigma agreement between an edge's two ends, own | either; swarmnav (the thesis assumes the
+  /// rules symmetric, 5.3.1), default either: docs/FIDELITY.md "Sigma agreement".
+  SigmaAgreement sigma_agreement = SigmaAgreement::Either;
 };
 
 }  // namespace swarmnav::agent

@@ -29,6 +29,9 @@ struct SwarmEntry {
   Vec3 v_o = Vec3::Zero();     ///< m/s, world NED velocity
   Vec3 u_o = Vec3::Zero();     ///< m/s², world NED control input (outdoor); m per step (indoor, 5.1)
   std::int32_t rank = -1;      ///< indoor rank estimate (5.26); -1 outdoors
+  /// Indoor: ids of the G_n neighbours whose edge the sender's own rules (5.18, 5.21, 5.22) kept at
+  /// this tick, ascending (the sigma agreement, agent::IndoorParams::sigma_agreement); empty outdoors.
+  std::vector<AgentId> sigma_kept;
 };
 
 /// An agent's own state as its estimator gives it (the sim publishes it each tick).
