@@ -99,44 +99,78 @@ Vec2 saturate(const Vec2& w, double u_sat) {
 }
 
 void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_t* sigma_out) {
-  // Per edge (i, j): the witnesses m of A_ij ∩ B_ij and their phi (5.17), computed once per j (the
-  // pair test of (5.19)-(5.21) then only compares stored values: O(n^2) per j instead of O(n^3)).
+  // Every squared distance the rules compare is computed once: |r_mi|^2 per neighbour (|r_ji|^2 is
+  // the same number for m = j) and |r_m - r_q|^2 per unordered pair, in a symmetric table
+  // (fl(a - b) = -fl(b - a), so either order gives the same bits as the expressions of (5.15),
+  // (5.16) and (5.21)). Per edge (i, j): the witnesses m of A_ij ∩ B_ij and their phi (5.17), then
+  // the pair test of (5.19)-(5.21) compares stored values only.
+  thread_local std::vector<double> nd2;  // |r_mi|^2 by neighbour
+  thread_local std::vector<double> pd2;  // |r_m - r_q|^2, n x n, symmetric, 0 on the diagonal
   thread_local std::vector<std::size_t> wit;
   thread_local std::vector<double> wit_phi;
+  nd2.resize(n);
+  pd2.resize(n * n);
+  for (std::size_t m = 0; m < n; ++m) nd2[m] = r_rel[m].squaredNorm();
+  for (std::size_t a = 0; a < n; ++a) {
+    pd2[a * n + a] = 0.0;
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const double d = (r_rel[b] - r_rel[a]).squaredNorm();
+      pd2[a * n + b] = d;
+      pd2[b * n + a] = d;
+    }
+  }
+  constexpr std::size_t kMaskBits = 64;
   for (std::size_t j = 0; j < n; ++j) {
     const Vec2& r_ji = r_rel[j];
-    const double d_ij2 = r_ji.squaredNorm();
+    const double d_ij2 = nd2[j];
+    const double* d_j = &pd2[j * n];  // |r_m - r_j|^2 = |r_mj|^2 by m
     wit.clear();
     wit_phi.clear();
     bool off = false;
     // A_ij ∩ B_ij (5.15-5.16): m closer to both i and j than the edge is long, visited in index
     // order. Rule 1 (5.18) deactivates on the first flat triangle; rule 2 needs one witness from
     // each side of the edge, so each new witness is tested against the earlier ones of the other side.
-    for (std::size_t m = 0; m < n && !off; ++m) {
-      if (m == j) continue;
+    auto visit = [&](std::size_t m) {
       const Vec2& r_mi = r_rel[m];
-      if (!(r_mi.squaredNorm() < d_ij2)) continue;         // (5.15)
-      if (!((r_mi - r_ji).squaredNorm() < d_ij2)) continue; // (5.16): r_mj = r_mi - r_ji
       const double f = phi(r_mi, r_ji);
       if (std::abs(f) < phi_d) {  // (5.18): the triangle (i, m, j) is flat
         off = true;
-        break;
+        return;
       }
       if (f != 0.0) {  // on the line (f = 0): in neither C_ij nor D_ij
         // (5.19)-(5.21): m in C_ij (f < 0) or D_ij (f > 0); a partner q on the other side with
         // |r_qm| < |r_ji| deactivates.
+        const double* d_m = &pd2[m * n];
         for (std::size_t w = 0; w < wit.size(); ++w) {
           const double g = wit_phi[w];
           if ((f < 0.0 && g > 0.0) || (f > 0.0 && g < 0.0)) {
-            if ((r_rel[wit[w]] - r_mi).squaredNorm() < d_ij2) {  // (5.21): |r_nm| < |r_ji|
+            if (d_m[wit[w]] < d_ij2) {  // (5.21): |r_nm| < |r_ji|
               off = true;
-              break;
+              return;
             }
           }
         }
       }
       wit.push_back(m);
       wit_phi.push_back(f);
+    };
+    if (n <= kMaskBits) {
+      // The members of A_ij ∩ B_ij as a bit mask, without a branch per m (m = j never qualifies:
+      // |r_ji|^2 < |r_ji|^2 is false), then visited in ascending m as the rules require.
+      std::uint64_t mask = 0;
+      for (std::size_t m = 0; m < n; ++m)
+        mask |= static_cast<std::uint64_t>((nd2[m] < d_ij2) & (d_j[m] < d_ij2)) << m;  // (5.15), (5.16)
+      while (mask != 0 && !off) {
+        visit(static_cast<std::size_t>(__builtin_ctzll(mask)));
+        mask &= mask - 1;
+      }
+    } else {
+      for (std::size_t m = 0; m < n && !off; ++m) {
+        if (m == j) continue;
+        if (!(nd2[m] < d_ij2)) continue;  // (5.15)
+        if (!(d_j[m] < d_ij2)) continue;  // (5.16): r_mj = r_mi - r_ji
+        visit(m);
+      }
     }
     sigma_out[j] = off ? 0 : 1;  // (5.22)
   }
