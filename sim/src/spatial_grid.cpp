@@ -25,14 +25,6 @@ void SpatialGrid::throw_radius(double radius) {
                               std::to_string(radius) + ")");
 }
 
-long SpatialGrid::cx_of(double x) const {
-  const long c = static_cast<long>(std::floor((x - origin_.x()) / cell_));
-  return std::clamp(c, 0L, nx_ - 1);
-}
-long SpatialGrid::cy_of(double y) const {
-  const long c = static_cast<long>(std::floor((y - origin_.y()) / cell_));
-  return std::clamp(c, 0L, ny_ - 1);
-}
 
 void SpatialGrid::build(const std::vector<Vec2>& points, const std::vector<char>* active) {
   points_ = &points;

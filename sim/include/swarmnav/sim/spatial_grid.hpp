@@ -16,6 +16,16 @@
 
 namespace swarmnav::sim {
 
+namespace detail {
+/// clamp(floor(v), 0, hi) for hi >= 0, without a call to floor (not inlined without SSE4.1): for
+/// 0 <= v < hi truncation is floor; below 0 (or NaN) it is 0, at or above hi it is hi.
+inline long clamped_floor(double v, long hi) {
+  if (!(v >= 0.0)) return 0;
+  if (v >= static_cast<double>(hi)) return hi;
+  return static_cast<long>(v);
+}
+}  // namespace detail
+
 class SpatialGrid {
  public:
   /// cell_size in m, > 0 and finite (throws std::invalid_argument).
@@ -52,8 +62,8 @@ class SpatialGrid {
 
  private:
   std::size_t cell_index(long cx, long cy) const { return static_cast<std::size_t>(cy * nx_ + cx); }
-  long cx_of(double x) const;
-  long cy_of(double y) const;
+  long cx_of(double x) const { return detail::clamped_floor((x - origin_.x()) / cell_, nx_ - 1); }
+  long cy_of(double y) const { return detail::clamped_floor((y - origin_.y()) / cell_, ny_ - 1); }
   [[noreturn]] static void throw_radius(double radius);
 
   double base_cell_;
@@ -171,15 +181,14 @@ inline std::size_t SpatialGrid::block_count(const Vec2& p, long reach) const {
 template <class F>
 void WallGrid::for_each_candidate(const Box& q, F&& f) const {
   if (nx_ == 0) return;
-  auto clampi = [](long v, long hi) { return v < 0 ? 0 : (v > hi ? hi : v); };
   const double inv = 1.0 / cell_;
   if (q.max.x() < origin_.x() || q.max.y() < origin_.y() ||
       q.min.x() > origin_.x() + nx_ * cell_ || q.min.y() > origin_.y() + ny_ * cell_)
     return;  // the query is off the grid: no wall there
-  const long x0 = clampi(static_cast<long>(std::floor((q.min.x() - origin_.x()) * inv)), nx_ - 1);
-  const long x1 = clampi(static_cast<long>(std::floor((q.max.x() - origin_.x()) * inv)), nx_ - 1);
-  const long y0 = clampi(static_cast<long>(std::floor((q.min.y() - origin_.y()) * inv)), ny_ - 1);
-  const long y1 = clampi(static_cast<long>(std::floor((q.max.y() - origin_.y()) * inv)), ny_ - 1);
+  const long x0 = detail::clamped_floor((q.min.x() - origin_.x()) * inv, nx_ - 1);
+  const long x1 = detail::clamped_floor((q.max.x() - origin_.x()) * inv, nx_ - 1);
+  const long y0 = detail::clamped_floor((q.min.y() - origin_.y()) * inv, ny_ - 1);
+  const long y1 = detail::clamped_floor((q.max.y() - origin_.y()) * inv, ny_ - 1);
   for (long cy = y0; cy <= y1; ++cy)
     for (long cx = x0; cx <= x1; ++cx) {
       const std::size_t c = static_cast<std::size_t>(cy * nx_ + cx);
