@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -158,7 +161,17 @@ void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_
       // The members of A_ij ∩ B_ij as a bit mask, without a branch per m (m = j never qualifies:
       // |r_ji|^2 < |r_ji|^2 is false), then visited in ascending m as the rules require.
       std::uint64_t mask = 0;
-      for (std::size_t m = 0; m < n; ++m)
+      std::size_t m = 0;
+#if defined(__SSE2__)
+      // Two neighbours per step; _mm_cmplt_pd is the ordered a < b of the scalar code (false on NaN).
+      const __m128d d = _mm_set1_pd(d_ij2);
+      for (; m + 2 <= n; m += 2) {
+        const __m128d in_a = _mm_cmplt_pd(_mm_loadu_pd(&nd2[m]), d);  // (5.15)
+        const __m128d in_b = _mm_cmplt_pd(_mm_loadu_pd(&d_j[m]), d);  // (5.16)
+        mask |= static_cast<std::uint64_t>(_mm_movemask_pd(_mm_and_pd(in_a, in_b))) << m;
+      }
+#endif
+      for (; m < n; ++m)
         mask |= static_cast<std::uint64_t>((nd2[m] < d_ij2) & (d_j[m] < d_ij2)) << m;  // (5.15), (5.16)
       while (mask != 0 && !off) {
         visit(static_cast<std::size_t>(__builtin_ctzll(mask)));
