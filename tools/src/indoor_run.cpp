@@ -263,7 +263,12 @@ struct IndoorRunner::Impl {
   std::unique_ptr<agent::IndoorLeader> lead;
   std::vector<agent::IndoorFollower> followers;
   std::vector<std::int32_t> rank_now, rank_next;
-  std::vector<std::vector<std::int32_t>> chunk_ranks;  // per chunk: the ranks heard by the agent stepping
+  // Per chunk: the ranks heard by the agent stepping; one cache line per chunk's vector (its end is
+  // written for every sensed agent while another chunk runs on the other core).
+  struct alignas(64) RankScratch {
+    std::vector<std::int32_t> v;
+  };
+  std::vector<RankScratch> chunk_ranks;
   std::vector<transport::Perception> perc;
   std::vector<agent::IndoorStep> out;
   std::vector<Vec2> u;
@@ -475,7 +480,7 @@ struct IndoorRunner::Impl {
     }
     // Ranks heard from the sensed agents (communication follows sensing, one hop, 5.2.1), as
     // broadcast at the previous tick.
-    auto& nr = chunk_ranks[static_cast<std::size_t>(chunk)];  // the chunk's scratch: used at once
+    auto& nr = chunk_ranks[static_cast<std::size_t>(chunk)].v;  // the chunk's scratch: used at once
     nr.clear();
     const auto& sensed_agents = perc[i].agents;
     if (sensed) {

@@ -126,8 +126,9 @@ class Sensor {
                      double radius, std::vector<std::pair<std::size_t, std::size_t>>& out) const;
 
  private:
-  // Per-chunk scratch of a perception pass.
-  struct ChunkScratch {
+  // Per-chunk scratch of a perception pass. Its own cache lines: the pass writes the vectors' ends
+  // (push_back) for every pair, and two chunks run at once on different cores.
+  struct alignas(64) ChunkScratch {
     // One agent's agents within d_s before the LOS test: index and |r_j - r_i|^2 (m^2, the same
     // bits whichever of i, j comes first). Two arrays: a {j, d2} struct written as two stores and
     // read back as one stalls the store-to-load forwarding.
