@@ -69,6 +69,30 @@ void BM_PerceiveAll(benchmark::State& state) {
 }
 BENCHMARK(BM_PerceiveAll)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Complexity();
 
+// The pass as the indoor world makes it: rows cut at the report range d_n (what the agents
+// consume, 5.11-5.12), with the summary for the monitor (G_n edges, closest pair within d_s).
+void BM_PerceiveAllReportDn(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Map m = big_map();
+  swarmnav::sim::SensingParams p;
+  p.report_range = swarmnav::agent::IndoorParams{}.d_n;
+  const swarmnav::sim::Sensor sensor(m, p);
+  const Scene s = scene(n);
+  std::vector<swarmnav::transport::Perception> out;
+  swarmnav::sim::SensingSummary summary;
+  summary.edge_radius = p.report_range;
+  std::size_t sensed = 0;
+  for (auto _ : state) {
+    sensor.perceive_all(s.ids, s.r, nullptr, 0, out, &summary, nullptr);
+    benchmark::DoNotOptimize(out.data());
+  }
+  for (const auto& q : out) sensed += q.agents.size();
+  state.counters["agents_reported_mean"] = static_cast<double>(sensed) / static_cast<double>(n);
+  state.counters["time_per_agent"] = benchmark::Counter(static_cast<double>(n) * state.iterations(),
+                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PerceiveAllReportDn)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
 void BM_PerceiveAllBruteForce(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Map m = big_map();
