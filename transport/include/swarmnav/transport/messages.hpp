@@ -53,7 +53,7 @@ struct SensedAgent {
 struct Perception {
   AgentId id = 0;
   std::uint64_t tick = 0;
-  std::vector<SensedAgent> agents;  ///< every agent sensed (5.7-5.8), sorted by id
+  std::vector<SensedAgent> agents;  ///< agents sensed (5.7-5.8) within the report range (d_n by default), sorted by id
   bool has_obstacle = false;        ///< a wall point is visible within d_s
   Vec2 obstacle_rel = Vec2::Zero(); ///< m, closest visible wall point minus own position (5.32)
 };
