@@ -555,7 +555,9 @@ TEST(ReportRange, SensingItselfIsUnchanged) {
     EXPECT_EQ(full.agent_sensed(s.agents[i], s.agents[i + 1]), limited.agent_sensed(s.agents[i], s.agents[i + 1]));
     const auto oa = full.closest_obstacle(s.agents[i]), ob = limited.closest_obstacle(s.agents[i]);
     ASSERT_EQ(oa.has_value(), ob.has_value());
-    if (oa) EXPECT_EQ(*oa, *ob);
+    if (oa) {
+      EXPECT_EQ(*oa, *ob);
+    }
   }
 }
 
