@@ -218,29 +218,42 @@ LeaderDirection leader_direction(const std::vector<Vec2>& path_o, const Vec2& r_
 void IndoorLocalGraph::build(const transport::Perception& perception,
                              const std::vector<std::int32_t>& ranks, const IndoorParams& p,
                              const PeerKept* peer) {
-  n_rel_.clear();
-  n_dist_.clear();
-  n_rank_.clear();
-  n_id_.clear();
-  n_src_.clear();
+  const std::size_t cap = perception.agents.size();
+  if (n_rel_.size() < cap) {
+    n_rel_.resize(cap);
+    n_dist_.resize(cap);
+    n_rank_.resize(cap);
+    n_id_.resize(cap);
+    n_src_.resize(cap);
+    sigma_.resize(cap);
+    s_idx_.resize(cap);
+    s_ranks_.resize(cap);
+  }
+  Vec2* rel = n_rel_.data();
+  double* dist = n_dist_.data();
+  std::int32_t* rank = n_rank_.data();
+  transport::AgentId* id = n_id_.data();
+  std::uint32_t* src = n_src_.data();
   const double d_n2 = p.d_n * p.d_n;
-  for (std::size_t k = 0; k < perception.agents.size(); ++k) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < cap; ++k) {
     const auto& a = perception.agents[k];
     if (!a.r_rel.allFinite()) continue;  // reject non-finite input
     const double d2 = a.r_rel.squaredNorm();
     if (!(d2 <= d_n2) || !(d2 > 0.0)) continue;  // (5.12): G_n keeps sensed agents within d_n
-    n_rel_.push_back(a.r_rel);
-    n_dist_.push_back(std::sqrt(d2));
-    n_rank_.push_back(k < ranks.size() ? ranks[k] : kRankUnknown);
-    n_id_.push_back(a.id);
-    n_src_.push_back(static_cast<std::uint32_t>(k));
+    rel[n] = a.r_rel;
+    dist[n] = std::sqrt(d2);
+    rank[n] = k < ranks.size() ? ranks[k] : kRankUnknown;
+    id[n] = a.id;
+    src[n] = static_cast<std::uint32_t>(k);
+    ++n;
   }
-  const std::size_t n = n_rel_.size();
-  sigma_.resize(n);
-  if (n > 0) edge_activation(n_rel_.data(), n, p.phi_d, sigma_.data());
+  n_ = n;
+  std::uint8_t* sigma = sigma_.data();
+  if (n > 0) edge_activation(rel, n, p.phi_d, sigma);
   own_kept_.clear();
   for (std::size_t k = 0; k < n; ++k)
-    if (sigma_[k]) own_kept_.push_back(n_id_[k]);
+    if (sigma[k]) own_kept_.push_back(id[k]);
   // sigma_ij = sigma_ji (5.13-5.14). The rules are symmetric only when every witness m of
   // (5.15)-(5.21) is seen by both ends; a wall can hide m from j. With Either the edge leaves
   // G_sigma only when j's own rules dropped it too (j's broadcast of k - 1 does not list i as kept),
@@ -248,16 +261,17 @@ void IndoorLocalGraph::build(const transport::Perception& perception,
   // union of the two ends' own views, and sigma_ij = sigma_ji again.
   if (p.sigma_agreement == SigmaAgreement::Either && peer)
     for (std::size_t k = 0; k < n; ++k)
-      if (!sigma_[k] && peer->kept(n_src_[k])) sigma_[k] = 1;
-  s_idx_.clear();
+      if (!sigma[k] && peer->kept(src[k])) sigma[k] = 1;
   s_ids_.clear();
-  s_ranks_.clear();
+  std::size_t ns = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    if (!sigma_[k]) continue;  // (5.14)
-    s_idx_.push_back(k);
-    s_ids_.push_back(n_id_[k]);
-    s_ranks_.push_back(n_rank_[k]);
+    if (!sigma[k]) continue;  // (5.14)
+    s_idx_[ns] = k;
+    s_ranks_[ns] = rank[k];
+    ++ns;
+    s_ids_.push_back(id[k]);
   }
+  ns_ = ns;
 }
 
 IndoorFollower::IndoorFollower(const IndoorParams& params, std::size_t swarm_size)
@@ -314,7 +328,7 @@ IndoorStep IndoorFollower::step(const transport::Perception& perception,
   // (5.30)
   out.u = saturate(w, p_.u_sat);
   // (5.26): the new estimate from the neighbours' previous ranks.
-  rank_ = rank_update(graph_.s_ranks_.data(), graph_.s_ranks_.size(), swarm_size_);
+  rank_ = rank_update(graph_.s_ranks_.data(), graph_.ns_, swarm_size_);
   out.rank = rank_;
   return out;
 }

@@ -114,8 +114,8 @@ class IndoorLocalGraph {
   void build(const transport::Perception& perception, const std::vector<std::int32_t>& ranks,
              const IndoorParams& p, const PeerKept* peer = nullptr);
 
-  std::size_t n_size() const { return n_rel_.size(); }          ///< |N_i(G_n)|
-  std::size_t sigma_size() const { return s_idx_.size(); }      ///< |N_i(G_sigma)|
+  std::size_t n_size() const { return n_; }         ///< |N_i(G_n)|
+  std::size_t sigma_size() const { return ns_; }    ///< |N_i(G_sigma)|
   const Vec2& sigma_rel(std::size_t k) const { return n_rel_[s_idx_[k]]; }
   double sigma_dist(std::size_t k) const { return n_dist_[s_idx_[k]]; }
   std::int32_t sigma_rank(std::size_t k) const { return n_rank_[s_idx_[k]]; }
@@ -126,6 +126,9 @@ class IndoorLocalGraph {
   const std::vector<transport::AgentId>& own_kept_ids() const { return own_kept_; }
 
  private:
+  // The n_* arrays hold n_ entries, s_idx_ and s_ranks_ ns_; all keep the size of the longest
+  // perception seen (written by index, no push_back bookkeeping per neighbour).
+  std::size_t n_ = 0, ns_ = 0;
   std::vector<Vec2> n_rel_;
   std::vector<double> n_dist_;
   std::vector<std::int32_t> n_rank_;
