@@ -132,9 +132,10 @@ void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_
     wit.clear();
     wit_phi.clear();
     bool off = false;
-    // A_ij ∩ B_ij (5.15-5.16): m closer to both i and j than the edge is long, visited in index
-    // order. Rule 1 (5.18) deactivates on the first flat triangle; rule 2 needs one witness from
-    // each side of the edge, so each new witness is tested against the earlier ones of the other side.
+    // More than 64 neighbours: A_ij ∩ B_ij (5.15-5.16), m closer to both i and j than the edge is
+    // long, visited in index order. Rule 1 (5.18) deactivates on the first flat triangle; rule 2
+    // needs one witness from each side of the edge, so each new witness is tested against the
+    // earlier ones of the other side.
     auto visit = [&](std::size_t m) {
       const Vec2& r_mi = r_rel[m];
       const double f = phi(r_mi, r_ji);
@@ -161,7 +162,7 @@ void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_
     };
     if (n <= kMaskBits) {
       // The members of A_ij ∩ B_ij as a bit mask, without a branch per m (m = j never qualifies:
-      // |r_ji|^2 < |r_ji|^2 is false), then visited in ascending m as the rules require.
+      // |r_ji|^2 < |r_ji|^2 is false).
       std::uint64_t mask = 0;
       std::size_t m = 0;
 #if defined(__SSE2__)
@@ -175,9 +176,31 @@ void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_
 #endif
       for (; m < n; ++m)
         mask |= static_cast<std::uint64_t>((nd2[m] < d_ij2) & (d_j[m] < d_ij2)) << m;  // (5.15), (5.16)
-      while (mask != 0 && !off) {
-        visit(static_cast<std::size_t>(__builtin_ctzll(mask)));
+      // sigma_ij = 0 iff (5.18) holds for some witness or (5.21) for some pair of C_ij x D_ij: a
+      // property of the sets, so the order of the tests only decides when the answer is known.
+      // First every witness's phi (5.17): rule 1 on the way, and its side as two bit masks (C: phi
+      // < 0, D: phi > 0; phi = 0 is in neither); then (5.21) over the pairs of C x D.
+      std::uint64_t c_mask = 0, d_mask = 0;
+      while (mask != 0) {
+        const std::size_t w = static_cast<std::size_t>(__builtin_ctzll(mask));
         mask &= mask - 1;
+        const double f = phi(r_rel[w], r_ji);
+        if (std::abs(f) < phi_d) {  // (5.18)
+          off = true;
+          break;
+        }
+        c_mask |= static_cast<std::uint64_t>(f < 0.0) << w;  // (5.19)
+        d_mask |= static_cast<std::uint64_t>(f > 0.0) << w;  // (5.20)
+      }
+      if (!off && d_mask != 0) {
+        for (std::uint64_t cm = c_mask; cm != 0 && !off; cm &= cm - 1) {
+          const double* d_m = &pd2[static_cast<std::size_t>(__builtin_ctzll(cm)) * n];
+          for (std::uint64_t dm = d_mask; dm != 0; dm &= dm - 1)
+            if (d_m[__builtin_ctzll(dm)] < d_ij2) {  // (5.21): |r_nm| < |r_ji|
+              off = true;
+              break;
+            }
+        }
       }
     } else {
       for (std::size_t m = 0; m < n && !off; ++m) {
