@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace {
@@ -50,9 +51,11 @@ Scenario lattice_hall(int n) {
   return s;
 }
 
-void run_bench(benchmark::State& state, bool metrics) {
+void run_bench(benchmark::State& state, bool metrics, std::int64_t from_tick = 0) {
   const int n = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
+  // from_tick: ticks stepped before the timed ones, to time a later phase of the mission (the swarm
+  // compresses as it follows the leader into the hall's far corner).
   const Scenario s = lattice_hall(n);
   swarmnav::tools::IndoorRunOptions o;
   o.record_every = 0;
@@ -61,16 +64,29 @@ void run_bench(benchmark::State& state, bool metrics) {
   o.stop_on_failure = false;
   swarmnav::tools::IndoorRunner runner(s, o);
   runner.step();  // warm-up: buffers grow to their steady size
+  for (std::int64_t k = 1; k < from_tick; ++k) runner.step();
   for (auto _ : state) runner.step();
   const double ticks = static_cast<double>(state.iterations());
   state.counters["agent_steps_per_s"] = benchmark::Counter(ticks * n, benchmark::Counter::kIsRate);
   state.counters["ticks_per_s"] = benchmark::Counter(ticks, benchmark::Counter::kIsRate);
   // realtime_x = ticks_per_s * Ts: > 1 means faster than real time (Ts = 10 ms, Table 5.1).
   state.counters["realtime_x"] = benchmark::Counter(ticks * s.indoor.Ts, benchmark::Counter::kIsRate);
+  if (metrics) {
+    // The state the ticks were timed in: mean G_n degree over the run and the first failure of the
+    // success criterion (-1: none), e.g. a collision (5.2) once the swarm jams in the far corner.
+    const auto r = runner.finish();
+    state.counters["mean_degree"] = r.mean_neighbours;
+    state.counters["failure_tick"] = static_cast<double>(r.failure_tick);
+  }
 }
 
 void BM_IndoorTick(benchmark::State& state) { run_bench(state, false); }
 void BM_IndoorTickWithChecks(benchmark::State& state) { run_bench(state, true); }
+// The same with a fixed phase: 300 timed ticks from tick 0 (the lattice as built), from tick 250
+// and from tick 1,500 (15 s into the mission, the swarm jammed in the far corner; this benchmark
+// mission fails its success criterion before that, see the failure_tick counter), so that the time
+// per tick does not depend on how many ticks --benchmark_min_time lets run.
+void BM_IndoorTickWithChecksPhase(benchmark::State& state) { run_bench(state, true, state.range(2)); }
 
 void args(benchmark::internal::Benchmark* b) {
   for (int n : {100, 1000, 10000})
@@ -82,4 +98,10 @@ void args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_IndoorTick)->Apply(args);
 BENCHMARK(BM_IndoorTickWithChecks)->Apply(args);
+BENCHMARK(BM_IndoorTickWithChecksPhase)
+    ->ArgsProduct({{10000}, {1, 2}, {0, 250, 1500}})
+    ->ArgNames({"N", "threads", "from_tick"})
+    ->Iterations(300)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_MAIN();

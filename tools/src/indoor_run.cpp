@@ -271,7 +271,33 @@ struct IndoorRunner::Impl {
   std::vector<RankScratch> chunk_ranks;
   // Sigma agreement (IndoorParams::sigma_agreement): the edges each agent's own rules kept, as
   // broadcast at k - 1 (read by its neighbours during the pass) and at k (written by the agent).
-  std::vector<std::vector<AgentId>> kept_now, kept_next;
+  // One 64-byte row per agent (a neighbour's row is one cache line to read); longer lists (jammed
+  // swarms) spill into `more`.
+  struct alignas(64) KeptRow {
+    static constexpr std::size_t kCap = 15;
+    std::uint32_t n = 0;
+    AgentId id[kCap];
+  };
+  struct KeptLists {
+    std::vector<KeptRow> rows;
+    std::vector<std::vector<AgentId>> more;
+    bool has(std::size_t j, AgentId id) const {
+      const KeptRow& r = rows[j];
+      if (r.n <= KeptRow::kCap) return std::binary_search(r.id, r.id + r.n, id);
+      return std::binary_search(more[j].begin(), more[j].end(), id);
+    }
+    void set(std::size_t j, const AgentId* b, const AgentId* e) {
+      KeptRow& r = rows[j];
+      r.n = static_cast<std::uint32_t>(e - b);
+      if (r.n <= KeptRow::kCap) std::copy(b, e, r.id);
+      else more[j].assign(b, e);
+    }
+    void copy_from(const KeptLists& o, std::size_t j) {
+      rows[j] = o.rows[j];
+      if (rows[j].n > KeptRow::kCap) more[j] = o.more[j];
+    }
+  };
+  KeptLists kept_now, kept_next;
   struct KeptLookup final : agent::PeerKept {
     KeptLookup(const Impl* impl, std::size_t i, const std::uint32_t* sensed) : im(impl), self(i), idx(sensed) {}
     bool kept(std::size_t k) const override {
@@ -283,8 +309,7 @@ struct IndoorRunner::Impl {
         j = jd < im->index_of_id.size() ? im->index_of_id[jd] : -1;
       }
       if (j < 0) return false;
-      const auto& kj = im->kept_now[static_cast<std::size_t>(j)];
-      return std::binary_search(kj.begin(), kj.end(), im->ids[self]);
+      return im->kept_now.has(static_cast<std::size_t>(j), im->ids[self]);
     }
     const Impl* im;
     std::size_t self;
@@ -426,8 +451,10 @@ struct IndoorRunner::Impl {
     pool = std::make_unique<WorkerPool>(opts.threads);
     chunk_stats.resize(static_cast<std::size_t>(pool->chunks()));
     chunk_ranks.resize(static_cast<std::size_t>(pool->chunks()));
-    kept_now.assign(N, {});
-    kept_next.assign(N, {});
+    for (auto* kl : {&kept_now, &kept_next}) {
+      kl->rows.assign(N, KeptRow{});
+      kl->more.assign(N, {});
+    }
     summary.edge_radius = P.d_n;  // G_n (5.11-5.12) for the monitor
     monitor = std::make_unique<sim::IndoorMonitor>(s.duration);
     max_ticks = static_cast<std::uint64_t>(std::ceil(s.duration / P.Ts)) + 1;
@@ -497,7 +524,7 @@ struct IndoorRunner::Impl {
     if (!world->alive(i)) {
       u[i] = Vec2::Zero();
       rank_next[i] = rank_now[i];
-      kept_next[i] = kept_now[i];
+      kept_next.copy_from(kept_now, i);
       out[i] = agent::IndoorStep{};
       out[i].rank = rank_now[i];
       return;
@@ -524,7 +551,7 @@ struct IndoorRunner::Impl {
       out[i] = followers[i].step(perc[i], nr, &peer);
     }
     const auto& own = i == leader ? lead->own_kept() : followers[i].own_kept();
-    kept_next[i].assign(own.begin(), own.end());
+    kept_next.set(i, own.data(), own.data() + own.size());
     u[i] = out[i].u;
     rank_next[i] = out[i].rank;
     const auto& si = sigma_of(i);
