@@ -157,10 +157,7 @@ int main(int argc, char** argv) {
       if (ready.size() == n && m.entry_writers >= ni && m.relay_readers >= ni && m.command_writers >= ni &&
           m.state_readers >= ni && m.tick_readers >= ni)
         break;
-      std::string not_ready;  // ids without "ready", the first 20
-      int listed = 0;
-      for (auto id : mission.ids)
-        if (!ready.count(id) && listed++ < 20) not_ready += (not_ready.empty() ? "" : ",") + std::to_string(id);
+      const std::string not_ready = swarmnav::tools::missing_ids(mission.ids, ready);  // the first 20
       const std::string matched = std::to_string(m.entry_writers) + "/" + std::to_string(m.relay_readers) + "/" +
                                   std::to_string(m.command_writers) + "/" + std::to_string(m.state_readers) + "/" +
                                   std::to_string(m.tick_readers);

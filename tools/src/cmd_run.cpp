@@ -15,6 +15,18 @@
 
 namespace swarmnav::tools {
 
+std::string missing_ids(const std::vector<transport::AgentId>& ids, const std::set<transport::AgentId>& ready,
+                        std::size_t limit) {
+  std::string out;
+  std::size_t listed = 0;
+  for (const auto id : ids) {
+    if (ready.count(id)) continue;
+    if (listed++ == limit) break;
+    out += (out.empty() ? "" : ",") + std::to_string(id);
+  }
+  return out;
+}
+
 sim::MissionConfig mission_config(const scenario::Scenario& s) {
   if (s.mode != scenario::Mode::Outdoor) throw std::invalid_argument("mission_config: scenario '" + s.name + "' is not outdoor");
   sim::MissionConfig m;

@@ -1,4 +1,5 @@
 #include "swarmnav/tools/indoor_dds.hpp"
+#include "swarmnav/tools/run_options.hpp"
 
 #include "swarmnav/agent/indoor_path.hpp"
 #include "swarmnav/sim/random_init.hpp"
@@ -280,10 +281,7 @@ int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& 
       break;
     if (since(t_ready) > o.ready_timeout) {
       write_status(o.status_file, "failed", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
-      std::string not_ready;  // the first 20 ids without "ready"
-      int listed = 0;
-      for (AgentId id : s.ids())
-        if (!ready.count(id) && listed++ < 20) not_ready += (not_ready.empty() ? "" : ",") + std::to_string(id);
+      const std::string not_ready = missing_ids(s.ids(), ready);  // the first 20 ids without "ready"
       log.error("only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {} "
                 "({}), command writers {}, state readers {}, tick readers {})", ready.size(), n, o.ready_timeout,
                 not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers, fanout_name(fanout),

@@ -5,7 +5,10 @@
 #include "swarmnav/sim/inproc_runner.hpp"
 #include "swarmnav/sim/sim_node.hpp"
 
+#include <cstddef>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace swarmnav::tools {
 
@@ -29,5 +32,10 @@ sim::RunResult run_outdoor_inproc(const scenario::Scenario& s, const RunOptions&
 
 /// Human-readable mission timeline and metrics of a summary (what `swarmnav run` prints).
 std::string format_timeline(const nlohmann::json& summary);
+
+/// The first `limit` of `ids` (in their order) that are not in `ready`, comma-separated; "" when
+/// none is missing. What the sim's readiness error names.
+std::string missing_ids(const std::vector<transport::AgentId>& ids, const std::set<transport::AgentId>& ready,
+                        std::size_t limit = 20);
 
 }  // namespace swarmnav::tools
