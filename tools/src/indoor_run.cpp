@@ -269,35 +269,38 @@ struct IndoorRunner::Impl {
     std::vector<std::int32_t> v;
   };
   std::vector<RankScratch> chunk_ranks;
-  // Sigma agreement (IndoorParams::sigma_agreement): the edges each agent's own rules kept, as
-  // broadcast at k - 1 (read by its neighbours during the pass) and at k (written by the agent).
-  // One 64-byte row per agent (a neighbour's row is one cache line to read); longer lists (jammed
-  // swarms) spill into `more`.
-  struct alignas(64) KeptRow {
+  // An ascending list of ids per agent, read by its neighbours during a parallel pass: one 64-byte
+  // row per agent (a neighbour's list is one cache line to read); a longer list (a jammed swarm)
+  // spills into `more`. No allocation once the spills have grown.
+  struct alignas(64) IdRow {
     static constexpr std::size_t kCap = 15;
     std::uint32_t n = 0;
     AgentId id[kCap];
   };
-  struct KeptLists {
-    std::vector<KeptRow> rows;
+  struct IdRows {
+    std::vector<IdRow> rows;
     std::vector<std::vector<AgentId>> more;
-    bool has(std::size_t j, AgentId id) const {
-      const KeptRow& r = rows[j];
-      if (r.n <= KeptRow::kCap) return std::binary_search(r.id, r.id + r.n, id);
-      return std::binary_search(more[j].begin(), more[j].end(), id);
+    void reset(std::size_t n) {
+      rows.assign(n, IdRow{});
+      more.assign(n, {});
     }
-    void set(std::size_t j, const AgentId* b, const AgentId* e) {
-      KeptRow& r = rows[j];
-      r.n = static_cast<std::uint32_t>(e - b);
-      if (r.n <= KeptRow::kCap) std::copy(b, e, r.id);
-      else more[j].assign(b, e);
+    std::size_t size(std::size_t j) const { return rows[j].n; }
+    const AgentId* ids(std::size_t j) const { return rows[j].n <= IdRow::kCap ? rows[j].id : more[j].data(); }
+    bool has(std::size_t j, AgentId id) const { return std::binary_search(ids(j), ids(j) + size(j), id); }
+    void set(std::size_t j, const std::vector<AgentId>& v) {
+      IdRow& r = rows[j];
+      r.n = static_cast<std::uint32_t>(v.size());
+      if (r.n <= IdRow::kCap) std::copy(v.begin(), v.end(), r.id);
+      else more[j].assign(v.begin(), v.end());
     }
-    void copy_from(const KeptLists& o, std::size_t j) {
+    void copy_from(const IdRows& o, std::size_t j) {
       rows[j] = o.rows[j];
-      if (rows[j].n > KeptRow::kCap) more[j] = o.more[j];
+      if (rows[j].n > IdRow::kCap) more[j] = o.more[j];
     }
   };
-  KeptLists kept_now, kept_next;
+  // Sigma agreement (IndoorParams::sigma_agreement): the edges each agent's own rules kept, as
+  // broadcast at k - 1 (read by its neighbours during the pass) and at k (written by the agent).
+  IdRows kept_now, kept_next;
   struct KeptLookup final : agent::PeerKept {
     KeptLookup(const Impl* impl, std::size_t i, const std::uint32_t* sensed) : im(impl), self(i), idx(sensed) {}
     bool kept(std::size_t k) const override {
@@ -341,15 +344,9 @@ struct IndoorRunner::Impl {
   sim::Sensor::RowDone perceive_and_step;  // the pass's row_done: steps agent i from its fresh row
   bool stepped = false;  // the agents already stepped from perc (in the pass that made it)
   std::vector<std::uint32_t> asym;
-  // Each agent's G_sigma neighbours (ids, ascending) copied right after its step into one cache
-  // line, so the symmetry check reads one line per neighbour instead of the agent objects; a longer
-  // list is read from the agent.
-  struct alignas(64) SigmaRow {
-    static constexpr std::size_t kCap = 15;
-    std::uint32_t n = 0;
-    AgentId id[kCap];
-  };
-  std::vector<SigmaRow> sigma_rows;
+  // Each agent's G_sigma neighbours (ids, ascending) copied right after its step, so the symmetry
+  // check reads one line per neighbour instead of the agent objects.
+  IdRows sigma_rows;
   // Per-chunk integer partial sums of the tick's reductions (exact, so any chunking gives the same).
   struct ChunkStats {
     std::int32_t tick_max = 0;
@@ -438,7 +435,7 @@ struct IndoorRunner::Impl {
     faults = s.faults;
     passed_seen.assign(N, 0);
     asym.assign(N, 0);
-    sigma_rows.assign(N, SigmaRow{});
+    sigma_rows.reset(N);
     check_sigma = [this](int t, std::size_t b, std::size_t e) { count_asymmetric(t, b, e); };
     max_rank = static_cast<std::int32_t>(N);
     last_m = lead->waypoint_index();
@@ -451,10 +448,8 @@ struct IndoorRunner::Impl {
     pool = std::make_unique<WorkerPool>(opts.threads);
     chunk_stats.resize(static_cast<std::size_t>(pool->chunks()));
     chunk_ranks.resize(static_cast<std::size_t>(pool->chunks()));
-    for (auto* kl : {&kept_now, &kept_next}) {
-      kl->rows.assign(N, KeptRow{});
-      kl->more.assign(N, {});
-    }
+    kept_now.reset(N);
+    kept_next.reset(N);
     summary.edge_radius = P.d_n;  // G_n (5.11-5.12) for the monitor
     monitor = std::make_unique<sim::IndoorMonitor>(s.duration);
     max_ticks = static_cast<std::uint64_t>(std::ceil(s.duration / P.Ts)) + 1;
@@ -478,18 +473,17 @@ struct IndoorRunner::Impl {
     for (std::size_t i = b; i < e; ++i) {
       std::uint32_t c = 0;
       if (world->alive(i)) {
-        const SigmaRow& row = sigma_rows[i];
-        const AgentId* si = row.id;
-        if (row.n > SigmaRow::kCap) si = sigma_of(i).data();
-        for (std::uint32_t q = 0; q < row.n; ++q) {
+        const AgentId* si = sigma_rows.ids(i);
+        const std::size_t ns = sigma_rows.size(i);
+        for (std::size_t q = 0; q < ns; ++q) {
           const AgentId jd = si[q];
           const std::int32_t j = jd < index_of_id.size() ? index_of_id[jd] : -1;
           if (j < 0) continue;
-          if (!sigma_has(static_cast<std::size_t>(j), ids[i])) ++c;
+          if (!sigma_rows.has(static_cast<std::size_t>(j), ids[i])) ++c;
         }
         ++st.alive;
         st.tick_max = std::max(st.tick_max, rank_now[i]);
-        st.sigma_deg += row.n;
+        st.sigma_deg += ns;
         st.asym += c;
       }
       asym[i] = c;
@@ -551,21 +545,10 @@ struct IndoorRunner::Impl {
       out[i] = followers[i].step(perc[i], nr, &peer);
     }
     const auto& own = i == leader ? lead->own_kept() : followers[i].own_kept();
-    kept_next.set(i, own.data(), own.data() + own.size());
+    kept_next.set(i, own);
     u[i] = out[i].u;
     rank_next[i] = out[i].rank;
-    const auto& si = sigma_of(i);
-    SigmaRow& row = sigma_rows[i];
-    row.n = static_cast<std::uint32_t>(si.size());
-    if (si.size() <= SigmaRow::kCap) std::copy(si.begin(), si.end(), row.id);
-  }
-
-  // Whether agent j kept the edge to `id` in G_sigma at this tick.
-  bool sigma_has(std::size_t j, AgentId id) const {
-    const SigmaRow& row = sigma_rows[j];
-    if (row.n <= SigmaRow::kCap) return std::binary_search(row.id, row.id + row.n, id);
-    const auto& sj = sigma_of(j);
-    return std::binary_search(sj.begin(), sj.end(), id);
+    sigma_rows.set(i, sigma_of(i));
   }
 
   void open_run_folder() {
