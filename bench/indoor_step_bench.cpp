@@ -72,8 +72,8 @@ void run_bench(benchmark::State& state, bool metrics, std::int64_t from_tick = 0
   // realtime_x = ticks_per_s * Ts: > 1 means faster than real time (Ts = 10 ms, Table 5.1).
   state.counters["realtime_x"] = benchmark::Counter(ticks * s.indoor.Ts, benchmark::Counter::kIsRate);
   if (metrics) {
-    // The state the ticks were timed in: mean G_n degree over the run and the first failure of the
-    // success criterion (-1: none), e.g. a collision (5.2) once the swarm jams in the far corner.
+    // The state the ticks were timed in: mean G_n degree over every tick stepped, and the tick of the
+    // first failure of the success criterion (the last tick stepped when there was none).
     const auto r = runner.finish();
     state.counters["mean_degree"] = r.mean_neighbours;
     state.counters["failure_tick"] = static_cast<double>(r.failure_tick);

@@ -275,14 +275,15 @@ void IndoorLocalGraph::build(const transport::Perception& perception,
   std::uint8_t* sigma = sigma_.data();
   if (n > 0) edge_activation(rel, n, p.phi_d, sigma);
   own_kept_.clear();
-  for (std::size_t k = 0; k < n; ++k)
+  const bool agree = p.sigma_agreement == SigmaAgreement::Either;
+  for (std::size_t k = 0; k < n && agree; ++k)
     if (sigma[k]) own_kept_.push_back(id[k]);
   // sigma_ij = sigma_ji (5.13-5.14). The rules are symmetric only when every witness m of
   // (5.15)-(5.21) is seen by both ends; a wall can hide m from j. With Either the edge leaves
   // G_sigma only when j's own rules dropped it too (j's broadcast of k - 1 does not list i as kept),
   // so a witness that j cannot see never takes j's link away: in steady state the edge set is the
   // union of the two ends' own views, and sigma_ij = sigma_ji again.
-  if (p.sigma_agreement == SigmaAgreement::Either && peer)
+  if (agree && peer)
     for (std::size_t k = 0; k < n; ++k)
       if (!sigma[k] && peer->kept(src[k])) sigma[k] = 1;
   s_ids_.clear();

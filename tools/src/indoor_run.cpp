@@ -518,7 +518,7 @@ struct IndoorRunner::Impl {
     if (!world->alive(i)) {
       u[i] = Vec2::Zero();
       rank_next[i] = rank_now[i];
-      kept_next.copy_from(kept_now, i);
+      if (P.sigma_agreement == agent::SigmaAgreement::Either) kept_next.copy_from(kept_now, i);
       out[i] = agent::IndoorStep{};
       out[i].rank = rank_now[i];
       return;
@@ -544,8 +544,8 @@ struct IndoorRunner::Impl {
     } else {
       out[i] = followers[i].step(perc[i], nr, &peer);
     }
-    const auto& own = i == leader ? lead->own_kept() : followers[i].own_kept();
-    kept_next.set(i, own);
+    if (P.sigma_agreement == agent::SigmaAgreement::Either)
+      kept_next.set(i, i == leader ? lead->own_kept() : followers[i].own_kept());
     u[i] = out[i].u;
     rank_next[i] = out[i].rank;
     sigma_rows.set(i, sigma_of(i));

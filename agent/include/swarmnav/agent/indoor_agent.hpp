@@ -123,6 +123,7 @@ class IndoorLocalGraph {
   const std::vector<transport::AgentId>& sigma_ids() const { return s_ids_; }
   /// G_n neighbours whose edge this agent's own rules (5.18, 5.21, 5.22) keep (sigma = 1), ascending
   /// as in the perception: what the agent broadcasts for the sigma agreement (before the agreement).
+  /// Empty with SigmaAgreement::Own (nothing to agree on).
   const std::vector<transport::AgentId>& own_kept_ids() const { return own_kept_; }
 
  private:

@@ -65,6 +65,15 @@ class SpatialGrid {
   long cx_of(double x) const { return detail::clamped_floor((x - origin_.x()) / cell_, nx_ - 1); }
   long cy_of(double y) const { return detail::clamped_floor((y - origin_.y()) / cell_, ny_ - 1); }
   [[noreturn]] static void throw_radius(double radius);
+  // The cells (clamped to the grid) within `reach` cells of p's cell in x and in y.
+  struct Block {
+    long x0, x1, y0, y1;
+  };
+  Block block_of(const Vec2& p, long reach) const {
+    const long cx = cx_of(p.x()), cy = cy_of(p.y());
+    return {cx > reach ? cx - reach : 0, cx + reach < nx_ ? cx + reach : nx_ - 1, cy > reach ? cy - reach : 0,
+            cy + reach < ny_ ? cy + reach : ny_ - 1};
+  }
 
   double base_cell_;
   double cell_;
@@ -143,9 +152,8 @@ void SpatialGrid::for_each_pair(double radius, F&& f) const {
 template <class F>
 void SpatialGrid::for_each_block(const Vec2& p, long reach, F&& f) const {
   if (!points_ || nx_ == 0) return;
-  const long cx = cx_of(p.x()), cy = cy_of(p.y());
-  const long y0 = cy > reach ? cy - reach : 0, y1 = cy + reach < ny_ ? cy + reach : ny_ - 1;
-  const long x0 = cx > reach ? cx - reach : 0, x1 = cx + reach < nx_ ? cx + reach : nx_ - 1;
+  const Block k = block_of(p, reach);
+  const long x0 = k.x0, x1 = k.x1, y0 = k.y0, y1 = k.y1;
   for (long y = y0; y <= y1; ++y) {
     // The cells x0..x1 of one row are contiguous in the CSR layout.
     const std::uint32_t b = start_[cell_index(x0, y)], e = start_[cell_index(x1, y) + 1];
@@ -156,9 +164,8 @@ void SpatialGrid::for_each_block(const Vec2& p, long reach, F&& f) const {
 template <class F>
 void SpatialGrid::for_each_block_xy(const Vec2& p, long reach, F&& f) const {
   if (!points_ || nx_ == 0) return;
-  const long cx = cx_of(p.x()), cy = cy_of(p.y());
-  const long y0 = cy > reach ? cy - reach : 0, y1 = cy + reach < ny_ ? cy + reach : ny_ - 1;
-  const long x0 = cx > reach ? cx - reach : 0, x1 = cx + reach < nx_ ? cx + reach : nx_ - 1;
+  const Block k = block_of(p, reach);
+  const long x0 = k.x0, x1 = k.x1, y0 = k.y0, y1 = k.y1;
   const std::uint32_t* items = items_.data();
   const double* xs = xs_.data();
   const double* ys = ys_.data();
@@ -170,9 +177,8 @@ void SpatialGrid::for_each_block_xy(const Vec2& p, long reach, F&& f) const {
 
 inline std::size_t SpatialGrid::block_count(const Vec2& p, long reach) const {
   if (!points_ || nx_ == 0) return 0;
-  const long cx = cx_of(p.x()), cy = cy_of(p.y());
-  const long y0 = cy > reach ? cy - reach : 0, y1 = cy + reach < ny_ ? cy + reach : ny_ - 1;
-  const long x0 = cx > reach ? cx - reach : 0, x1 = cx + reach < nx_ ? cx + reach : nx_ - 1;
+  const Block k = block_of(p, reach);
+  const long x0 = k.x0, x1 = k.x1, y0 = k.y0, y1 = k.y1;
   std::size_t n = 0;
   for (long y = y0; y <= y1; ++y) n += start_[cell_index(x1, y) + 1] - start_[cell_index(x0, y)];
   return n;
