@@ -31,6 +31,7 @@ double hyperbola(double x, double eps) { return eps * ((1.0 + eps) / (x + eps) -
 }  // namespace
 
 const char* to_string(SigmaAgreement a) { return a == SigmaAgreement::Own ? "own" : "either"; }
+const char* to_string(LeafCompactness a) { return a == LeafCompactness::Thesis ? "thesis" : "attract"; }
 
 void validate_indoor_params(const IndoorParams& p) {
   check(p.Ts > 0.0 && p.Ts <= 1.0, "Ts", p.Ts, "(0, 1] s");
@@ -322,10 +323,14 @@ IndoorStep IndoorFollower::step(const transport::Perception& perception,
 
   // (5.35), (5.37), (5.39): collision, connectivity and compactness over N_i(G_sigma).
   const std::size_t ns = graph_.sigma_size();
+  // A leaf of G_sigma (one neighbour) with LeafCompactness::Attract keeps only the attractive part
+  // of (5.40): its one link is its last, and shorter links keep line of sight round corners.
+  const bool leaf_attract_only = ns == 1 && p_.leaf_compactness == LeafCompactness::Attract;
   std::int32_t best = std::numeric_limits<std::int32_t>::max();
   for (std::size_t k = 0; k < ns; ++k) {
     const double z = graph_.sigma_dist(k);
-    const double psi = psi_col(z, p_) + psi_con(z, p_) + psi_com(z, p_);
+    const double com = psi_com(z, p_);
+    const double psi = psi_col(z, p_) + psi_con(z, p_) + (leaf_attract_only ? std::max(0.0, com) : com);
     w += psi * (graph_.sigma_rel(k) / z);
     const std::int32_t r = graph_.sigma_rank(k);
     if (r >= 0 && r < best) best = r;

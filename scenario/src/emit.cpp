@@ -83,6 +83,8 @@ std::string to_yaml(const Scenario& s) {
   emit_table(y, "  ", s.indoor, indoor_fields());
   y << "  sigma_agreement: " << agent::to_string(s.indoor.sigma_agreement)
     << "  # either | own: an edge leaves G_sigma when both ends' rules drop it | each end's own rules (swarmnav)\n";
+  y << "  leaf_compactness: " << agent::to_string(s.indoor.leaf_compactness)
+    << "  # attract | thesis: a G_sigma leaf keeps only the attractive part of (5.40) | (5.40) as printed (swarmnav)\n";
   y << "channel:\n";
   emit_table(y, "  ", s.channel, channel_fields());
   y << "map:\n";
@@ -137,6 +139,7 @@ bool operator==(const Scenario& a, const Scenario& b) {
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
       !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
       !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
+      a.indoor.leaf_compactness != b.indoor.leaf_compactness ||
       !equal_table(a.channel, b.channel, channel_fields()))
     return false;
   if (a.map.builtin != b.map.builtin || a.map.width != b.map.width || a.map.length != b.map.length ||
@@ -200,6 +203,8 @@ std::vector<KeyInfo> key_reference() {
   add("indoor.", d.indoor, indoor_fields());
   k.push_back({"indoor.sigma_agreement", "string", "-", agent::to_string(d.indoor.sigma_agreement), "either or own",
                "swarmnav, (5.13)"});
+  k.push_back({"indoor.leaf_compactness", "string", "-", agent::to_string(d.indoor.leaf_compactness),
+               "attract or thesis", "swarmnav, (5.40)"});
   add("channel.", d.channel, channel_fields());
   return k;
 }

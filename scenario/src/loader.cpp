@@ -185,11 +185,16 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     if (n["control"]) p.table(n["control"], "outdoor.control", s.outdoor.control, control_fields());
   }
   if (const auto n = root["indoor"]) {
-    p.table(n, "indoor", s.indoor, indoor_fields(), {"sigma_agreement"});
+    p.table(n, "indoor", s.indoor, indoor_fields(), {"sigma_agreement", "leaf_compactness"});
     if (n["sigma_agreement"])
       s.indoor.sigma_agreement = p.choice(n["sigma_agreement"], "indoor.sigma_agreement", {"either", "own"}) == "own"
                                      ? agent::SigmaAgreement::Own
                                      : agent::SigmaAgreement::Either;
+    if (n["leaf_compactness"])
+      s.indoor.leaf_compactness =
+          p.choice(n["leaf_compactness"], "indoor.leaf_compactness", {"attract", "thesis"}) == "thesis"
+              ? agent::LeafCompactness::Thesis
+              : agent::LeafCompactness::Attract;
   }
   if (const auto n = root["channel"]) p.table(n, "channel", s.channel, channel_fields());
   // Indoors communication follows sensing (5.2.1): the range is d_s unless the file sets it.

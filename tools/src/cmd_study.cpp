@@ -59,6 +59,7 @@ struct StudyOptions {
   bool keep_right = false;    ///< corridor leader path sim::keep_right_offset(w, d_c) right of the centre line
   std::string layout;         ///< building: "" (the map's default), "doors" or "open"
   std::string sigma;          ///< "" (IndoorParams' default), "either" or "own": indoor.sigma_agreement
+  std::string leaf;           ///< "" (IndoorParams' default), "attract" or "thesis": indoor.leaf_compactness
 };
 
 std::string fmt_width(double w) {
@@ -226,6 +227,7 @@ void finish_study(const std::string& kind, const std::vector<StudyRow>& rows, co
   j["seeds"] = {o.seed, o.seed + static_cast<std::uint64_t>(o.runs) - 1};
   j["threads"] = o.threads;
   j["sigma_agreement"] = o.sigma.empty() ? agent::to_string(agent::IndoorParams{}.sigma_agreement) : o.sigma;
+  j["leaf_compactness"] = o.leaf.empty() ? agent::to_string(agent::IndoorParams{}.leaf_compactness) : o.leaf;
   j["wall_seconds"] = wall;
   j["total_runs"] = rows.size();
   j["table"] = table;
@@ -247,10 +249,13 @@ void finish_study(const std::string& kind, const std::vector<StudyRow>& rows, co
   }
 }
 
-// --sigma-agreement: every run of the study with that indoor.sigma_agreement (checked in check_common).
+// --sigma-agreement, --leaf-compactness: every run of the study with that indoor.sigma_agreement /
+// indoor.leaf_compactness (checked in check_common).
 void apply_sigma(const StudyOptions& o, scenario::Scenario& s) {
   if (o.sigma == "own") s.indoor.sigma_agreement = agent::SigmaAgreement::Own;
   if (o.sigma == "either") s.indoor.sigma_agreement = agent::SigmaAgreement::Either;
+  if (o.leaf == "thesis") s.indoor.leaf_compactness = agent::LeafCompactness::Thesis;
+  if (o.leaf == "attract") s.indoor.leaf_compactness = agent::LeafCompactness::Attract;
 }
 
 void check_common(const StudyOptions& o) {
@@ -259,14 +264,18 @@ void check_common(const StudyOptions& o) {
   if (o.threads < 1) throw std::invalid_argument("--threads = " + std::to_string(o.threads) + " must be >= 1");
   if (!o.sigma.empty() && o.sigma != "either" && o.sigma != "own")
     throw std::invalid_argument("--sigma-agreement '" + o.sigma + "': expected either or own");
+  if (!o.leaf.empty() && o.leaf != "attract" && o.leaf != "thesis")
+    throw std::invalid_argument("--leaf-compactness '" + o.leaf + "': expected attract or thesis");
 }
 
 void study_corridor(const StudyOptions& o) {
   check_common(o);
   std::vector<std::string> shapes;
   for (const auto& s : o.shapes) {
-    if (s != "straight" && s != "L") throw std::invalid_argument("--shape '" + s + "': expected straight or L");
-    if (std::find(shapes.begin(), shapes.end(), s) == shapes.end()) shapes.push_back(s);
+    if (s != "straight" && s != "L" && s != "both")
+      throw std::invalid_argument("--shape '" + s + "': expected straight, L or both");
+    for (const std::string& t : s == "both" ? std::vector<std::string>{"straight", "L"} : std::vector<std::string>{s})
+      if (std::find(shapes.begin(), shapes.end(), t) == shapes.end()) shapes.push_back(t);
   }
   std::vector<double> widths = o.widths;
   for (double w : widths) {
@@ -345,6 +354,9 @@ CommandRegistrar reg{
         c->add_flag("--keep-right", o->keep_right, "leader path max(0, w/2 - d_c) right of the centre line");
         c->add_option("--sigma-agreement", o->sigma,
                       "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
+        c->add_option("--leaf-compactness", o->leaf,
+                      "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
+                      "attractive part of 5.40) or thesis (5.40 as printed)");
         c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
         c->add_flag("--json", o->json, "print study.json instead of the table");
         c->add_flag("--quiet", o->quiet, "no progress bar");
@@ -363,6 +375,9 @@ CommandRegistrar reg{
         b->add_option("--layout", o->layout, "building door layout: doors or open (default: the map's)");
         b->add_option("--sigma-agreement", o->sigma,
                       "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
+        b->add_option("--leaf-compactness", o->leaf,
+                      "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
+                      "attractive part of 5.40) or thesis (5.40 as printed)");
         b->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
         b->add_flag("--json", o->json, "print study.json instead of the table");
         b->add_flag("--quiet", o->quiet, "no progress bar");

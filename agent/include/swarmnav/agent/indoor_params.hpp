@@ -15,6 +15,21 @@ namespace swarmnav::agent {
 enum class SigmaAgreement { Own, Either };
 const char* to_string(SigmaAgreement a);  ///< "own" | "either"
 
+/// Compactness (5.39)-(5.40) of a follower that is a leaf of G_sigma (one G_sigma neighbour j, which
+/// is then also its only surrogate, 5.25).
+/// - Thesis: (5.40) as printed for every follower. A leaf settles where the compactness push-back
+///   from j (and the tail of the collision term, 5.36) balances the traction K_led z (5.42):
+///   z = 0.654 m with Table 5.1, more while it moves and when the closest wall point flips between
+///   the walls of a corridor (5.30 shortens the forward step).
+/// - Attract: a leaf keeps only the attractive part of (5.40) (z above the set point
+///   d_c + alpha_com (d_n - d_c)); the repulsive part is dropped, so it closes to where traction meets
+///   the collision term (5.36), 0.467 m. Reason: j is a leaf's last link to the swarm, its loss is
+///   permanent (w_led = 0 with no neighbour, 5.41), and a link of length c round a wall corner at
+///   distance r from both ends keeps the clearance d_l of (5.8) only while r^2 >= (c/2)^2 + d_l^2:
+///   shorter leaf links survive corners. swarmnav's extension; see docs/FIDELITY.md "Leaf compactness".
+enum class LeafCompactness { Thesis, Attract };
+const char* to_string(LeafCompactness a);  ///< "thesis" | "attract"
+
 struct IndoorParams {
   double Ts = 0.01;          ///< s, sampling period, (0, 1], Table 5.1
   double u_max = 0.025;      ///< m per step, input bound of (5.1), > 0, Table 5.1
@@ -42,6 +57,9 @@ struct IndoorParams {
   /// sigma agreement between an edge's two ends, own | either; swarmnav (the thesis assumes the
   /// rules symmetric, 5.3.1), default either: docs/FIDELITY.md "Sigma agreement".
   SigmaAgreement sigma_agreement = SigmaAgreement::Either;
+  /// compactness of a G_sigma leaf, thesis | attract; swarmnav (not in the thesis), default attract:
+  /// docs/FIDELITY.md "Leaf compactness".
+  LeafCompactness leaf_compactness = LeafCompactness::Attract;
 };
 
 }  // namespace swarmnav::agent
