@@ -47,15 +47,18 @@ std::string slurp(const fs::path& p) {
 
 }  // namespace
 
-TEST(IndoorStudy, ReducedStudyAtWidestCorridorSucceedsInBothShapes) {
-  for (const std::string shape : {"straight", "L"}) {
-    for (int seed = 1; seed <= kReducedRuns; ++seed) {
-      const Scenario s = swarmnav::scenario::default_indoor_corridor(shape, kWideCorridor, kAgents, seed);
-      const auto r = run_indoor(s, IndoorRunOptions{"", 0});
-      EXPECT_TRUE(r.success) << shape << " seed " << seed << ": " << r.failure_cause << " at tick "
-                             << r.failure_tick << " (" << r.failure_detail << ")";
+// The widths the acceptance names (>= 0.8 m, both shapes); seeds 1-3 of the study.
+TEST(IndoorStudy, ReducedStudyAtTheAcceptanceWidthsSucceedsInBothShapes) {
+  constexpr double kAcceptanceWidth = 0.8;  // m, narrowest width with >= 90 % required
+  for (const double w : {kAcceptanceWidth, kWideCorridor})
+    for (const std::string shape : {"straight", "L"}) {
+      for (int seed = 1; seed <= kReducedRuns; ++seed) {
+        const Scenario s = swarmnav::scenario::default_indoor_corridor(shape, w, kAgents, seed);
+        const auto r = run_indoor(s, IndoorRunOptions{"", 0});
+        EXPECT_TRUE(r.success) << shape << " w " << w << " seed " << seed << ": " << r.failure_cause << " at tick "
+                               << r.failure_tick << " (" << r.failure_detail << ")";
+      }
     }
-  }
 }
 
 TEST(IndoorStudy, RunAtWidestCorridorMeetsEverySuccessCriterion) {
