@@ -286,3 +286,27 @@ TEST(StudyCli, UnknownBuildingLayoutIsRejected) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("lobby"), std::string::npos) << r.output;
 }
+
+TEST(StudyCli, ShapeBothRunsStraightAndL) {
+  const fs::path d = temp_dir("shape_both");
+  ASSERT_EQ(swarmnav::testing::run_swarmnav("study corridor --shape both --widths 0.8 --runs 1 --quiet --threads 1 "
+                                            "--out " + d.string()).exit_code,
+            0);
+  const std::string csv = slurp(d / "runs.csv");
+  EXPECT_NE(csv.find("\nstraight,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nL,"), std::string::npos) << csv;
+}
+
+TEST(StudyCli, LeafCompactnessIsWrittenToTheStudyJson) {
+  const fs::path d = temp_dir("leaf_thesis");
+  ASSERT_EQ(swarmnav::testing::run_swarmnav("study corridor --shape L --widths 0.9 --runs 1 --quiet --threads 1 "
+                                            "--leaf-compactness thesis --out " + d.string()).exit_code,
+            0);
+  EXPECT_NE(slurp(d / "study.json").find("\"leaf_compactness\": \"thesis\""), std::string::npos);
+}
+
+TEST(StudyCli, UnknownLeafCompactnessIsRejected) {
+  const auto r = swarmnav::testing::run_swarmnav("study corridor --widths 0.8 --runs 1 --quiet --leaf-compactness repel");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--leaf-compactness 'repel'"), std::string::npos) << r.output;
+}
