@@ -135,13 +135,31 @@ void closest_pair_metrics(const IndoorWorld& w, ClosestPair near, IndoorTickMetr
   }
 }
 
-// Exact distance of every live agent to the walls, the first smallest kept; and the goal count.
+// The smallest exact distance of a live agent to the walls, the first smallest (in index order)
+// kept. Only agents whose lower bound (Sensor::wall_distance_lower_bound) does not exceed the best
+// distance known are measured: a skipped agent is strictly farther than the minimum, so it is
+// neither the minimum nor a tie. The bound starts from the agent with the smallest lower bound.
 void wall_metrics(const IndoorWorld& w, IndoorTickMetrics& m) {
   const auto& r = w.positions();
+  const Sensor& sensor = w.sensor();
   m.min_wall_distance = kInf;
+  std::size_t seed = r.size();
+  double seed_lb = kInf;
   for (std::size_t i = 0; i < r.size(); ++i) {
     if (!w.alive(i)) continue;
-    const double d = w.sensor().wall_distance(r[i]);
+    const double lb = sensor.wall_distance_lower_bound(r[i]);
+    if (seed == r.size() || lb < seed_lb) {
+      seed = i;
+      seed_lb = lb;
+    }
+  }
+  if (seed == r.size()) return;
+  double bound = sensor.wall_distance(r[seed]);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!w.alive(i)) continue;
+    if (sensor.wall_distance_lower_bound(r[i]) > bound) continue;
+    const double d = sensor.wall_distance(r[i]);
+    bound = std::min(bound, d);
     if (d < m.min_wall_distance) {
       m.min_wall_distance = d;
       m.closest_to_wall = w.ids()[i];

@@ -140,6 +140,44 @@ Sensor::Sensor(const Map& map, const SensingParams& p)
       pass_grid_(0.5 * p.d_s * (1.0 + 1e-9)) {
   wall_box_.reserve(walls_.walls().size());
   for (const auto& w : walls_.walls()) wall_box_.push_back(bounding_box(w));
+  // The lower-bound field: for a point p in a cell of centre c and half-diagonal h, the triangle
+  // inequality gives d(p) >= d(c) - |p - c| >= d(c) - h. Cells of at least 1 m over the walls'
+  // box grown by d_s, at most ~4e6 / walls of them (one exact distance per cell and wall, once).
+  const auto& walls = walls_.walls();
+  if (!walls.empty()) {
+    Box b = wall_box_[0];
+    for (const auto& wb : wall_box_) {
+      b.min = b.min.cwiseMin(wb.min);
+      b.max = b.max.cwiseMax(wb.max);
+    }
+    b = expanded(b, p_.d_s);
+    const Vec2 ext = b.max - b.min;
+    const double max_cells = std::max(1024.0, 4e6 / static_cast<double>(walls.size()));
+    field_cell_ = std::max(1.0, std::sqrt(ext.x() * ext.y() / max_cells));
+    field_nx_ = static_cast<long>(std::ceil(ext.x() / field_cell_)) + 1;
+    field_ny_ = static_cast<long>(std::ceil(ext.y() / field_cell_)) + 1;
+    field_origin_ = b.min;
+    const double h = 0.5 * std::sqrt(2.0) * field_cell_;
+    field_lb_.assign(static_cast<std::size_t>(field_nx_ * field_ny_), 0.0);
+    for (long cy = 0; cy < field_ny_; ++cy)
+      for (long cx = 0; cx < field_nx_; ++cx) {
+        const Vec2 c = field_origin_ + field_cell_ * Vec2(cx + 0.5, cy + 0.5);
+        double d = std::numeric_limits<double>::infinity();
+        for (const auto& w : walls) d = std::min(d, point_segment_distance(c, w));
+        // Margin far above the rounding of these distances at these coordinates.
+        const double margin = 1e-9 + 1e-12 * (c.cwiseAbs().maxCoeff() + d);
+        field_lb_[static_cast<std::size_t>(cy * field_nx_ + cx)] = std::max(0.0, d - h - margin);
+      }
+  }
+}
+
+double Sensor::wall_distance_lower_bound(const Vec2& p) const {
+  if (field_lb_.empty()) return std::numeric_limits<double>::infinity();  // no wall: distance +inf
+  if (!finite(p)) return 0.0;
+  const double fx = (p.x() - field_origin_.x()) / field_cell_, fy = (p.y() - field_origin_.y()) / field_cell_;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < static_cast<double>(field_nx_) && fy < static_cast<double>(field_ny_)))
+    return 0.0;
+  return field_lb_[static_cast<std::size_t>(static_cast<long>(fy) * field_nx_ + static_cast<long>(fx))];
 }
 
 bool Sensor::los_clear(const Vec2& a, const Vec2& b) const {

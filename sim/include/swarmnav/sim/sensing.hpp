@@ -89,6 +89,11 @@ class Sensor {
   std::optional<Vec2> closest_obstacle(const Vec2& p) const;
   /// Exact distance from p to the nearest wall (+infinity if the map has no wall).
   double wall_distance(const Vec2& p) const;
+  /// A lower bound of wall_distance(p) (never above it), O(1): from a coarse field of the walls'
+  /// distance to cell centres made at construction (minus the cell's half-diagonal and a rounding
+  /// margin); 0 outside the field. Lets a caller that wants the minimum over many points measure
+  /// only the points that can beat the best found so far (sim/indoor_metrics.cpp).
+  double wall_distance_lower_bound(const Vec2& p) const;
 
   /// Perception of every agent from one snapshot (positions by index, ids by index, alive by index
   /// or nullptr = all alive). out[i] is agent i's perception; a dead agent gets an empty one and
@@ -168,6 +173,12 @@ class Sensor {
   SensingParams p_;
   WallGrid walls_;
   std::vector<Box> wall_box_;  // bounding box of each wall, by index
+  // Coarse field for wall_distance_lower_bound: lower bound of the wall distance over each square
+  // cell (m), cells of field_cell_ m from field_origin_, row-major; empty = no wall.
+  Vec2 field_origin_ = Vec2::Zero();
+  double field_cell_ = 1.0;
+  long field_nx_ = 0, field_ny_ = 0;
+  std::vector<double> field_lb_;
   mutable SpatialGrid grid_;       // cells >= d_s, for sensing_edges
   mutable SpatialGrid pass_grid_;  // cells just above d_s / 2, for the perception pass
   mutable std::vector<ChunkScratch> chunks_;

@@ -1,0 +1,91 @@
+// Sensor::wall_distance_lower_bound never exceeds the exact wall distance (the monitor's pruned
+// minimum relies on it), and the monitor's minimum equals the brute-force minimum.
+#include "swarmnav/sim/indoor_metrics.hpp"
+#include "swarmnav/sim/indoor_world.hpp"
+#include "swarmnav/sim/map.hpp"
+#include "swarmnav/sim/sensing.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace swarmnav::sim {
+namespace {
+
+constexpr int kPoints = 20000;
+constexpr double kSpread = 30.0;  // m beyond the map's box: points far from every wall too
+
+Map pillar_hall() {
+  const std::vector<std::array<double, 4>> walls = {{0, 0, 40, 0}, {40, 0, 40, 25}, {40, 25, 0, 25}, {0, 25, 0, 0}};
+  std::vector<std::vector<Vec2>> polys;
+  for (double x = 8; x < 40; x += 8)
+    for (double y = 6; y < 25; y += 6) polys.push_back({{x - 0.5, y - 0.5}, {x + 0.5, y - 0.5}, {x + 0.5, y + 0.5}, {x - 0.5, y + 0.5}});
+  return build_map("", 0.0, 0.0, walls, polys);
+}
+
+TEST(WallLowerBound, NeverAboveTheExactDistance) {
+  for (const Map& map : {pillar_hall(), build_map("corridor_L", 0.8, 10.0, {}, {}), build_map("building", 0.0, 0.0, {}, {})}) {
+    const Sensor sensor(map, SensingParams{});
+    const Box b = map.bounds();
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> ux(b.min.x() - kSpread, b.max.x() + kSpread);
+    std::uniform_real_distribution<double> uy(b.min.y() - kSpread, b.max.y() + kSpread);
+    for (int k = 0; k < kPoints; ++k) {
+      const Vec2 p(ux(rng), uy(rng));
+      const double exact = closest_wall_point(map.walls(), p).has_value()
+                               ? (p - *closest_wall_point(map.walls(), p)).norm()
+                               : std::numeric_limits<double>::infinity();
+      const double lb = sensor.wall_distance_lower_bound(p);
+      ASSERT_LE(lb, sensor.wall_distance(p)) << map.name() << " at " << p.transpose();
+      ASSERT_LE(lb, exact + 1e-12) << map.name() << " at " << p.transpose();
+    }
+  }
+}
+
+TEST(WallLowerBound, TightEnoughToPrune) {
+  // Far inside a hall (10 m from every wall) the bound is within a cell's half-diagonal and margin.
+  const Map map = pillar_hall();
+  const Sensor sensor(map, SensingParams{});
+  const Vec2 p(20.0, 12.5);
+  EXPECT_GT(sensor.wall_distance_lower_bound(p), sensor.wall_distance(p) - 1.5);
+}
+
+TEST(WallLowerBound, NoWallsGiveInfinity) {
+  const Map map = build_map("", 0.0, 0.0, {}, {});
+  const Sensor sensor(map, SensingParams{});
+  EXPECT_EQ(sensor.wall_distance_lower_bound(Vec2(1.0, 2.0)), std::numeric_limits<double>::infinity());
+}
+
+TEST(WallLowerBound, MonitorMinimumEqualsBruteForce) {
+  // Agents all farther than d_s from the walls: the monitor measures the minimum itself.
+  const Map map = pillar_hall();
+  agent::IndoorParams P;
+  std::vector<transport::AgentId> ids;
+  std::vector<Vec2> r;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> ux(11.0, 13.0), uy(8.5, 9.5);
+  for (int k = 0; k < 40; ++k) {
+    ids.push_back(static_cast<transport::AgentId>(k + 1));
+    r.emplace_back(ux(rng), uy(rng));
+  }
+  const IndoorWorld world(map, P, ids, r);
+  double best = std::numeric_limits<double>::infinity();
+  transport::AgentId best_id = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const auto q = closest_wall_point(map.walls(), r[i]);
+    const double d = (r[i] - *q).norm();
+    if (d < best) {
+      best = d;
+      best_id = ids[i];
+    }
+  }
+  const IndoorTickMetrics m = measure(world);
+  EXPECT_DOUBLE_EQ(m.min_wall_distance, best);
+  EXPECT_EQ(m.closest_to_wall, best_id);
+}
+
+}  // namespace
+}  // namespace swarmnav::sim
