@@ -344,18 +344,25 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
         nd[b] = xd;
       }
     }
-    if (cnt > 0) {
+    // Lower bound of p's wall distance (the field made at construction): an agent farther than
+    // the gather radius from every wall needs no wall query below, one farther than d_s none for
+    // (5.32) either (most agents of a large swarm).
+    const double wall_lb = wall_distance_lower_bound(p);
+    const double gather_r = row_r + p_.d_l + 2.0 * prune_margin(p) + 1e-12 * row_r;
+    cs.cand.clear();
+    if (cnt > 0 && !(wall_lb > gather_r)) {
       // Every wall that can come within d_l of a segment from p to a point within row_r: the box
       // p +- (row_r + d_l + margin) holds the box of every such segment grown by d_l and by the
       // margin of either end (prune_margin of a point within row_r of p is at most
-      // prune_margin(p) + 1e-12 row_r); only walls whose own box meets it are kept.
-      cs.cand.clear();
+      // prune_margin(p) + 1e-12 row_r); only walls whose own box meets it are kept. Skipped when
+      // no wall lies within gather_r of p: then none comes within d_l of such a segment (its
+      // points are within row_r of p), so the LOS tests would all pass (an empty list).
       if (++cs.mark == 0) {  // wrapped: forget every old mark
         std::fill(cs.stamp.begin(), cs.stamp.end(), 0u);
         cs.mark = 1;
       }
       const std::uint32_t mark = cs.mark;
-      const Box gather = expanded(Box{p, p}, row_r + p_.d_l + 2.0 * prune_margin(p) + 1e-12 * row_r);
+      const Box gather = expanded(Box{p, p}, gather_r);
       walls_.for_each_candidate(gather, [&](std::size_t w) {
         if (cs.stamp[w] != mark) {
           cs.stamp[w] = mark;
@@ -403,9 +410,10 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
           std::swap(cs.sensed[b], cs.sensed[b - 1]);
         }
     }
-    {
+    if (!(wall_lb > p_.d_s)) {
       // (5.32) as closest_obstacle(p), each wall once: a wall the grid reports again gives the same
-      // d2 and point, which changes nothing under its rule (strictly closer, or first).
+      // d2 and point, which changes nothing under its rule (strictly closer, or first). Skipped
+      // when every wall is farther than d_s (5.9: no point to find).
       if (++cs.mark == 0) {
         std::fill(cs.stamp.begin(), cs.stamp.end(), 0u);
         cs.mark = 1;

@@ -59,6 +59,41 @@ TEST(WallLowerBound, NoWallsGiveInfinity) {
   EXPECT_EQ(sensor.wall_distance_lower_bound(Vec2(1.0, 2.0)), std::numeric_limits<double>::infinity());
 }
 
+TEST(WallLowerBound, PassSkippingFarWallsEqualsBruteForce) {
+  // The pass skips the wall queries of agents whose lower bound is beyond the gather radius or
+  // d_s: in a hall with a few pillars most agents are such, some are near the pillars.
+  constexpr int kAgents = 800;
+  const Map map = pillar_hall();
+  const SensingParams p{};
+  const Sensor sensor(map, p);
+  std::vector<transport::AgentId> ids;
+  std::vector<Vec2> r;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(0.2, 39.8), uy(0.2, 24.8);
+  for (int k = 0; k < kAgents; ++k) {
+    ids.push_back(static_cast<transport::AgentId>(k + 1));
+    r.emplace_back(ux(rng), uy(rng));
+  }
+  std::vector<transport::Perception> fast, brute;
+  sensor.perceive_all(ids, r, nullptr, 3, fast);
+  perceive_all_brute_force(map.walls(), p, ids, r, nullptr, 3, brute);
+  ASSERT_EQ(fast.size(), brute.size());
+  std::size_t far = 0, obstacles = 0;
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    far += sensor.wall_distance_lower_bound(r[i]) > p.d_s ? 1 : 0;
+    obstacles += brute[i].has_obstacle ? 1 : 0;
+    ASSERT_EQ(fast[i].agents.size(), brute[i].agents.size()) << "agent " << i;
+    for (std::size_t k = 0; k < fast[i].agents.size(); ++k) {
+      EXPECT_EQ(fast[i].agents[k].id, brute[i].agents[k].id);
+      EXPECT_EQ(fast[i].agents[k].r_rel, brute[i].agents[k].r_rel);
+    }
+    EXPECT_EQ(fast[i].has_obstacle, brute[i].has_obstacle) << "agent " << i;
+    EXPECT_EQ(fast[i].obstacle_rel, brute[i].obstacle_rel) << "agent " << i;
+  }
+  EXPECT_GT(far, 0u);        // the skip was exercised
+  EXPECT_GT(obstacles, 0u);  // and so was the query
+}
+
 TEST(WallLowerBound, MonitorMinimumEqualsBruteForce) {
   // Agents all farther than d_s from the walls: the monitor measures the minimum itself.
   const Map map = pillar_hall();
