@@ -26,6 +26,10 @@
 #include <stdexcept>
 #include <thread>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace swarmnav::tools {
 namespace {
 
@@ -286,7 +290,25 @@ struct IndoorRunner::Impl {
     }
     std::size_t size(std::size_t j) const { return rows[j].n; }
     const AgentId* ids(std::size_t j) const { return rows[j].n <= IdRow::kCap ? rows[j].id : more[j].data(); }
-    bool has(std::size_t j, AgentId id) const { return std::binary_search(ids(j), ids(j) + size(j), id); }
+    /// Whether row j lists id (rows hold distinct ids, so membership is what a binary search of the
+    /// ascending row answers).
+    bool has(std::size_t j, AgentId id) const {
+      const IdRow& r = rows[j];
+      if (r.n > IdRow::kCap) return std::binary_search(more[j].begin(), more[j].end(), id);
+#if defined(__SSE2__)
+      // The whole 64-byte row in four compares (lane 0 is n, lanes 1..n the ids; the rest are
+      // stale and masked off): no branch per id, which a short binary search mispredicts.
+      const __m128i v = _mm_set1_epi32(static_cast<int>(id));
+      const auto* q = reinterpret_cast<const __m128i*>(&r);
+      unsigned m = 0;
+      for (unsigned k = 0; k < 4; ++k)
+        m |= static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(_mm_load_si128(q + k), v))))
+             << (4 * k);
+      return (m & (((1u << r.n) - 1u) << 1)) != 0;
+#else
+      return std::find(r.id, r.id + r.n, id) != r.id + r.n;
+#endif
+    }
     void set(std::size_t j, const std::vector<AgentId>& v) {
       IdRow& r = rows[j];
       r.n = static_cast<std::uint32_t>(v.size());
