@@ -171,14 +171,6 @@ Sensor::Sensor(const Map& map, const SensingParams& p)
   }
 }
 
-double Sensor::wall_distance_lower_bound(const Vec2& p) const {
-  if (field_lb_.empty()) return std::numeric_limits<double>::infinity();  // no wall: distance +inf
-  if (!finite(p)) return 0.0;
-  const double fx = (p.x() - field_origin_.x()) / field_cell_, fy = (p.y() - field_origin_.y()) / field_cell_;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < static_cast<double>(field_nx_) && fy < static_cast<double>(field_ny_)))
-    return 0.0;
-  return field_lb_[static_cast<std::size_t>(static_cast<long>(fy) * field_nx_ + static_cast<long>(fx))];
-}
 
 bool Sensor::los_clear(const Vec2& a, const Vec2& b) const {
   const Segment los{a, b};

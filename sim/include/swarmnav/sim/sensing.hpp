@@ -93,7 +93,14 @@ class Sensor {
   /// distance to cell centres made at construction (minus the cell's half-diagonal and a rounding
   /// margin); 0 outside the field. Lets a caller that wants the minimum over many points measure
   /// only the points that can beat the best found so far (sim/indoor_metrics.cpp).
-  double wall_distance_lower_bound(const Vec2& p) const;
+  double wall_distance_lower_bound(const Vec2& p) const {
+    if (field_lb_.empty()) return std::numeric_limits<double>::infinity();  // no wall: distance +inf
+    const double fx = (p.x() - field_origin_.x()) / field_cell_, fy = (p.y() - field_origin_.y()) / field_cell_;
+    // Outside the field, or not finite (the comparisons fail for NaN): 0.
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < static_cast<double>(field_nx_) && fy < static_cast<double>(field_ny_)))
+      return 0.0;
+    return field_lb_[static_cast<std::size_t>(static_cast<long>(fy) * field_nx_ + static_cast<long>(fx))];
+  }
 
   /// Perception of every agent from one snapshot (positions by index, ids by index, alive by index
   /// or nullptr = all alive). out[i] is agent i's perception; a dead agent gets an empty one and
