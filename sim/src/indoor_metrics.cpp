@@ -32,10 +32,19 @@ std::size_t count_components(std::size_t n, const std::vector<std::pair<std::siz
   std::iota(parent.begin(), parent.end(), std::size_t{0});
   std::size_t components = 0;
   for (std::size_t i = 0; i < n; ++i) components += (!alive || (*alive)[i]) ? 1 : 0;
+  // Edges sharing their first node come one after another (as SensingSummary::edges): that node's
+  // root is found once and followed through the joins (after parent[a] = b its root is b). Which
+  // node becomes the root does not change which edges join two trees, so the count is the same.
+  std::size_t last = std::numeric_limits<std::size_t>::max(), a = 0;
   for (const auto& [i, j] : edges) {
-    const std::size_t a = find_root(parent, i), b = find_root(parent, j);
+    if (i != last) {
+      a = find_root(parent, i);
+      last = i;
+    }
+    const std::size_t b = find_root(parent, j);
     if (a != b) {
       parent[a] = b;
+      a = b;
       --components;
     }
   }
@@ -63,14 +72,20 @@ std::size_t count_components(std::size_t n, const std::vector<std::pair<std::siz
     for (std::size_t i = b; i < e; ++i) par_parent[i] = i;
     const auto lo = std::lower_bound(edges.begin(), edges.end(), std::make_pair(b, std::size_t{0}));
     std::size_t c = 0;
+    std::size_t last = std::numeric_limits<std::size_t>::max(), x = 0;  // first node's root, as above
     for (auto it = lo; it != edges.end() && it->first < e; ++it) {
       if (it->second >= e) {
         cr.push_back(*it);
         continue;
       }
-      const std::size_t x = find_root(par_parent, it->first), y = find_root(par_parent, it->second);
+      if (it->first != last) {
+        x = find_root(par_parent, it->first);
+        last = it->first;
+      }
+      const std::size_t y = find_root(par_parent, it->second);
       if (x != y) {
         par_parent[x] = y;
+        x = y;
         ++c;
       }
     }

@@ -1,5 +1,6 @@
 // Sensor::wall_distance_lower_bound never exceeds the exact wall distance (the monitor's pruned
-// minimum relies on it), and the monitor's minimum equals the brute-force minimum.
+// minimum and the perception pass's skipped wall queries rely on it); the monitor's minimum and
+// the pass equal their brute-force references; count_components equals a BFS count.
 #include "swarmnav/sim/indoor_metrics.hpp"
 #include "swarmnav/sim/indoor_world.hpp"
 #include "swarmnav/sim/map.hpp"
@@ -7,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <random>
@@ -92,6 +94,49 @@ TEST(WallLowerBound, PassSkippingFarWallsEqualsBruteForce) {
   }
   EXPECT_GT(far, 0u);        // the skip was exercised
   EXPECT_GT(obstacles, 0u);  // and so was the query
+}
+
+// count_components follows the first node's root through its run of edges: against a BFS count on
+// random graphs, sorted (as the pass gives them) and shuffled.
+TEST(ComponentCount, EqualsBreadthFirstSearch) {
+  constexpr std::size_t kNodes = 400;
+  std::mt19937_64 rng(21);
+  for (int g = 0; g < 30; ++g) {
+    std::vector<char> alive(kNodes, 1);
+    for (std::size_t i = 0; i < kNodes; i += 9) alive[i] = 0;
+    std::uniform_int_distribution<std::size_t> node(0, kNodes - 1), span(1, g % 3 == 0 ? 5 : 60);
+    std::vector<std::pair<std::size_t, std::size_t>> edges;
+    for (std::size_t e = 0; e < 100 + 15 * static_cast<std::size_t>(g); ++e) {
+      const std::size_t i = node(rng), j = std::min(kNodes - 1, i + span(rng));
+      if (i != j && alive[i] && alive[j]) edges.emplace_back(i, j);
+    }
+    std::sort(edges.begin(), edges.end());
+    std::vector<std::vector<std::size_t>> adj(kNodes);
+    for (const auto& [i, j] : edges) {
+      adj[i].push_back(j);
+      adj[j].push_back(i);
+    }
+    std::vector<char> seen(kNodes, 0);
+    std::size_t bfs = 0;
+    for (std::size_t s0 = 0; s0 < kNodes; ++s0) {
+      if (!alive[s0] || seen[s0]) continue;
+      ++bfs;
+      std::vector<std::size_t> todo{s0};
+      seen[s0] = 1;
+      while (!todo.empty()) {
+        const std::size_t x = todo.back();
+        todo.pop_back();
+        for (std::size_t y : adj[x])
+          if (!seen[y]) {
+            seen[y] = 1;
+            todo.push_back(y);
+          }
+      }
+    }
+    EXPECT_EQ(count_components(kNodes, edges, &alive), bfs) << "graph " << g;
+    std::shuffle(edges.begin(), edges.end(), rng);
+    EXPECT_EQ(count_components(kNodes, edges, &alive), bfs) << "graph " << g << " shuffled";
+  }
 }
 
 TEST(WallLowerBound, MonitorMinimumEqualsBruteForce) {
