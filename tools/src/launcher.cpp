@@ -287,6 +287,8 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   std::uint64_t last_k = 0;
   auto last_k_change = Clock::now();
   bool started = false;
+  bool done_seen = false;  // the sim wrote "done": its run folder and summary.json are complete
+  auto t_done = Clock::now();
   Child& sim = children.all()[0];
 
   for (;;) {
@@ -305,6 +307,23 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
       if (sim.status == 0 && st.state == "done") break;
       throw fail("swarmnav-sim exited with status " + std::to_string(sim.status) +
                      (started ? std::string() : " before the run started (" + readiness(st) + ")"), &sim);
+    }
+    if (st.state == "done") {
+      // The run is over and written; the sim is deleting its DDS entities. No tick will come, so the
+      // hang check does not apply; a teardown that outlasts hang_timeout (seen once on a loaded
+      // 2-core machine) is logged, and the sim is stopped with the agents below. The run counts.
+      if (!done_seen) {
+        done_seen = true;
+        t_done = Clock::now();
+      } else if (since(t_done) > hang_timeout) {
+        const std::string msg = "swarmnav-sim wrote done but had not exited " + std::to_string(hang_timeout) +
+                                " s later (DDS teardown): stopping it; the run folder is complete";
+        llog.line(msg);
+        std::cerr << (tty ? "\n" : "") << "swarmnav run: warning: " << msg << "\n";
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
     }
     for (auto& c : children.all()) {
       if (c.running || c.killed_by_fault || &c == &sim || c.reported) continue;
@@ -355,7 +374,9 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (opt.progress && tty) std::fprintf(stderr, "\n");
-  llog.line("sim done after " + std::to_string(since(t_launch)) + " s: stopping the agents");
+  llog.line("sim done after " + std::to_string(since(t_launch)) + " s" +
+            (done_seen ? " (exited " + std::to_string(since(t_done)) + " s after writing done)" : std::string()) +
+            ": stopping the agents");
   children.stop_all();
   server.stop();
   if (any_kill9) shm_clean((logs / "shm_clean.out").string());
