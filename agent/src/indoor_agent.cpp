@@ -104,12 +104,139 @@ Vec2 saturate(const Vec2& w, double u_sat) {
   return w;
 }
 
+namespace {
+
+// edge_activation for n <= 64 neighbours, one bit per neighbour. The n x n table of squared
+// distances of the general path is not built: for each edge (i, j) one pass over the neighbours m,
+// with their coordinates in two flat arrays (x, y), forms |r_m - r_j|^2 and tests (5.15) and (5.16)
+// together, two neighbours per SSE2 step. The values are the general path's bit for bit:
+// |r_m - r_j|^2 = dx dx + dy dy with dx = fl(x_m - x_j) (the table's fl(x_j - x_m) = -dx squares to
+// the same number; no FMA in the baseline x86-64 instruction set, so no contraction), |r_mi|^2 is
+// Eigen's squaredNorm (x x + y y), phi (5.17) the same expression with the same divisor |r_ji|^2.
+// The pair distances of (5.21) are formed on demand by the same expression (only edges with
+// witnesses on both sides and no flat triangle get there).
+constexpr std::size_t kMaskBits = 64;
+
+void edge_activation_masked(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_t* sigma_out) {
+  // Padded to an even length; the pad's |r|^2 = +inf never passes (5.15).
+  alignas(16) double x[kMaskBits], y[kMaskBits], s2[kMaskBits];
+  const std::size_t n_pad = (n + 1) & ~std::size_t{1};
+  std::size_t m0 = 0;
+#if defined(__SSE2__)
+  // Two neighbours per step with 16-byte stores: the pass below loads 16 bytes at a time, and a load
+  // that spans two recent 8-byte stores cannot be forwarded from the store buffer (it stalls).
+  for (; m0 + 2 <= n; m0 += 2) {
+    const __m128d a = _mm_loadu_pd(r_rel[m0].data()), b = _mm_loadu_pd(r_rel[m0 + 1].data());
+    const __m128d vx = _mm_unpacklo_pd(a, b), vy = _mm_unpackhi_pd(a, b);
+    _mm_store_pd(&x[m0], vx);
+    _mm_store_pd(&y[m0], vy);
+    _mm_store_pd(&s2[m0], _mm_add_pd(_mm_mul_pd(vx, vx), _mm_mul_pd(vy, vy)));  // |r_mi|^2 = x x + y y
+  }
+#endif
+  for (std::size_t m = m0; m < n_pad; ++m) {
+    const bool pad = m >= n;
+    x[m] = pad ? 0.0 : r_rel[m].x();
+    y[m] = pad ? 0.0 : r_rel[m].y();
+    s2[m] = pad ? std::numeric_limits<double>::infinity() : r_rel[m].squaredNorm();  // |r_mi|^2
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    const double xj = x[j], yj = y[j], d_ij2 = s2[j];  // |r_ji|^2
+    // A_ij ∩ B_ij (5.15-5.16) as a bit mask: |r_mi|^2 < |r_ji|^2 and |r_mj|^2 < |r_ji|^2 (strict; m = j
+    // never qualifies, |r_ji|^2 < |r_ji|^2 is false).
+    std::uint64_t mask = 0;
+    std::size_t m = 0;
+#if defined(__SSE2__)
+    {
+      // _mm_cmplt_pd is the ordered a < b of the scalar code (false on NaN).
+      const __m128d vx = _mm_set1_pd(xj), vy = _mm_set1_pd(yj), vd = _mm_set1_pd(d_ij2);
+      for (; m < n_pad; m += 2) {
+        const __m128d dx = _mm_sub_pd(_mm_load_pd(&x[m]), vx);
+        const __m128d dy = _mm_sub_pd(_mm_load_pd(&y[m]), vy);
+        const __m128d dmj2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));       // |r_mj|^2
+        const __m128d in_a = _mm_cmplt_pd(_mm_load_pd(&s2[m]), vd);                   // (5.15)
+        const __m128d in_b = _mm_cmplt_pd(dmj2, vd);                                  // (5.16)
+        mask |= static_cast<std::uint64_t>(_mm_movemask_pd(_mm_and_pd(in_a, in_b))) << m;
+      }
+    }
+#endif
+    for (; m < n; ++m) {
+      const double dx = x[m] - xj, dy = y[m] - yj;
+      mask |= static_cast<std::uint64_t>((s2[m] < d_ij2) & (dx * dx + dy * dy < d_ij2)) << m;  // (5.15), (5.16)
+    }
+    // sigma_ij = 0 iff (5.18) holds for some witness or (5.21) for some pair of C_ij x D_ij: a
+    // property of the sets, so the order of the tests only decides when the answer is known.
+    // First every witness's phi (5.17): rule 1 on the way, and its side as two bit masks (C: phi
+    // < 0, D: phi > 0; phi = 0 is in neither); then (5.21) over the pairs of C x D.
+    //
+    // phi = fl(num / |r_ji|^2) with num = y_m x_j - x_m y_j. The division is decided without being
+    // done when |num| is clearly away from phi_d |r_ji|^2: with b = fl(phi_d |r_ji|^2) and the
+    // relative margin 1e-12 (far above the unit round-off 2^-53 of the three roundings involved),
+    // |num| < b (1 - 1e-12) gives |num| / |r_ji|^2 < phi_d (1 - 1e-12 + 3 2^-53), so its rounding
+    // fl(.) < phi_d: (5.18) holds; |num| > b (1 + 1e-12) gives fl(.) > phi_d: it does not, and phi's
+    // sign is num's (phi is not 0 there). In the band between, or when b is not a normal number far
+    // from under/overflow, phi is computed as the definition does. Same decisions, bit for bit.
+    bool off = false;
+    std::uint64_t c_mask = 0, d_mask = 0;
+    const double b = phi_d * d_ij2;
+    const bool filter = b > 1e-280 && b < 1e280;
+    const double b_lo = b * (1.0 - 1e-12), b_hi = b * (1.0 + 1e-12);
+    while (mask != 0) {
+      const std::size_t w = static_cast<std::size_t>(__builtin_ctzll(mask));
+      mask &= mask - 1;
+      const double num = y[w] * xj - x[w] * yj;
+      const double a = std::abs(num);
+      bool flat, neg, pos;
+      if (filter && a < b_lo) {
+        flat = true;
+        neg = pos = false;
+      } else if (filter && a > b_hi) {
+        flat = false;
+        neg = num < 0.0;
+        pos = num > 0.0;
+      } else {
+        const double f = num / d_ij2;  // phi(r_mi, r_ji) (5.17); d_ij2 > 0 here
+        flat = std::abs(f) < phi_d;
+        neg = f < 0.0;
+        pos = f > 0.0;
+      }
+      if (flat) {  // (5.18)
+        off = true;
+        break;
+      }
+      c_mask |= static_cast<std::uint64_t>(neg) << w;  // (5.19): phi < 0
+      d_mask |= static_cast<std::uint64_t>(pos) << w;  // (5.20): phi > 0
+    }
+    if (!off && d_mask != 0) {
+      for (std::uint64_t cm = c_mask; cm != 0 && !off; cm &= cm - 1) {
+        const std::size_t c = static_cast<std::size_t>(__builtin_ctzll(cm));
+        for (std::uint64_t dm = d_mask; dm != 0; dm &= dm - 1) {
+          const std::size_t d = static_cast<std::size_t>(__builtin_ctzll(dm));
+          const double dx = x[d] - x[c], dy = y[d] - y[c];
+          if (dx * dx + dy * dy < d_ij2) {  // (5.21): |r_nm| < |r_ji|
+            off = true;
+            break;
+          }
+        }
+      }
+    }
+    sigma_out[j] = off ? 0 : 1;  // (5.22)
+  }
+}
+
+}  // namespace
+
 void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_t* sigma_out) {
-  // Every squared distance the rules compare is computed once: |r_mi|^2 per neighbour (|r_ji|^2 is
-  // the same number for m = j) and |r_m - r_q|^2 per unordered pair, in a symmetric table
-  // (fl(a - b) = -fl(b - a), so either order gives the same bits as the expressions of (5.15),
-  // (5.16) and (5.21)). Per edge (i, j): the witnesses m of A_ij ∩ B_ij and their phi (5.17), then
-  // the pair test of (5.19)-(5.21) compares stored values only.
+  if (n <= kMaskBits) {
+    edge_activation_masked(r_rel, n, phi_d, sigma_out);
+    return;
+  }
+  // More than 64 neighbours. Every squared distance the rules compare is computed once: |r_mi|^2
+  // per neighbour (|r_ji|^2 is the same number for m = j) and |r_m - r_q|^2 per unordered pair, in
+  // a symmetric table (fl(a - b) = -fl(b - a), so either order gives the same bits as the
+  // expressions of (5.15), (5.16) and (5.21)). Per edge (i, j): the witnesses m of A_ij ∩ B_ij
+  // (m closer to both i and j than the edge is long), visited in index order. Rule 1 (5.18)
+  // deactivates on the first flat triangle; rule 2 needs one witness from each side of the edge,
+  // so each new witness is tested against the earlier ones of the other side.
   thread_local std::vector<double> nd2;  // |r_mi|^2 by neighbour
   thread_local std::vector<double> pd2;  // |r_m - r_q|^2, n x n, symmetric, 0 on the diagonal
   thread_local std::vector<std::size_t> wit;
@@ -125,7 +252,6 @@ void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_
       pd2[b * n + a] = d;
     }
   }
-  constexpr std::size_t kMaskBits = 64;
   for (std::size_t j = 0; j < n; ++j) {
     const Vec2& r_ji = r_rel[j];
     const double d_ij2 = nd2[j];
@@ -133,83 +259,28 @@ void edge_activation(const Vec2* r_rel, std::size_t n, double phi_d, std::uint8_
     wit.clear();
     wit_phi.clear();
     bool off = false;
-    // More than 64 neighbours: A_ij ∩ B_ij (5.15-5.16), m closer to both i and j than the edge is
-    // long, visited in index order. Rule 1 (5.18) deactivates on the first flat triangle; rule 2
-    // needs one witness from each side of the edge, so each new witness is tested against the
-    // earlier ones of the other side.
-    auto visit = [&](std::size_t m) {
-      const Vec2& r_mi = r_rel[m];
-      const double f = phi(r_mi, r_ji);
+    for (std::size_t m = 0; m < n && !off; ++m) {
+      if (m == j) continue;
+      if (!(nd2[m] < d_ij2)) continue;  // (5.15)
+      if (!(d_j[m] < d_ij2)) continue;  // (5.16): r_mj = r_mi - r_ji
+      const double f = phi(r_rel[m], r_ji);
       if (std::abs(f) < phi_d) {  // (5.18): the triangle (i, m, j) is flat
         off = true;
-        return;
+        break;
       }
       if (f != 0.0) {  // on the line (f = 0): in neither C_ij nor D_ij
         // (5.19)-(5.21): m in C_ij (f < 0) or D_ij (f > 0); a partner q on the other side with
         // |r_qm| < |r_ji| deactivates.
         const double* d_m = &pd2[m * n];
-        for (std::size_t w = 0; w < wit.size(); ++w) {
+        for (std::size_t w = 0; w < wit.size() && !off; ++w) {
           const double g = wit_phi[w];
-          if ((f < 0.0 && g > 0.0) || (f > 0.0 && g < 0.0)) {
-            if (d_m[wit[w]] < d_ij2) {  // (5.21): |r_nm| < |r_ji|
-              off = true;
-              return;
-            }
-          }
+          if ((f < 0.0 && g > 0.0) || (f > 0.0 && g < 0.0))
+            if (d_m[wit[w]] < d_ij2) off = true;  // (5.21): |r_nm| < |r_ji|
         }
+        if (off) break;
       }
       wit.push_back(m);
       wit_phi.push_back(f);
-    };
-    if (n <= kMaskBits) {
-      // The members of A_ij ∩ B_ij as a bit mask, without a branch per m (m = j never qualifies:
-      // |r_ji|^2 < |r_ji|^2 is false).
-      std::uint64_t mask = 0;
-      std::size_t m = 0;
-#if defined(__SSE2__)
-      // Two neighbours per step; _mm_cmplt_pd is the ordered a < b of the scalar code (false on NaN).
-      const __m128d d = _mm_set1_pd(d_ij2);
-      for (; m + 2 <= n; m += 2) {
-        const __m128d in_a = _mm_cmplt_pd(_mm_loadu_pd(&nd2[m]), d);  // (5.15)
-        const __m128d in_b = _mm_cmplt_pd(_mm_loadu_pd(&d_j[m]), d);  // (5.16)
-        mask |= static_cast<std::uint64_t>(_mm_movemask_pd(_mm_and_pd(in_a, in_b))) << m;
-      }
-#endif
-      for (; m < n; ++m)
-        mask |= static_cast<std::uint64_t>((nd2[m] < d_ij2) & (d_j[m] < d_ij2)) << m;  // (5.15), (5.16)
-      // sigma_ij = 0 iff (5.18) holds for some witness or (5.21) for some pair of C_ij x D_ij: a
-      // property of the sets, so the order of the tests only decides when the answer is known.
-      // First every witness's phi (5.17): rule 1 on the way, and its side as two bit masks (C: phi
-      // < 0, D: phi > 0; phi = 0 is in neither); then (5.21) over the pairs of C x D.
-      std::uint64_t c_mask = 0, d_mask = 0;
-      while (mask != 0) {
-        const std::size_t w = static_cast<std::size_t>(__builtin_ctzll(mask));
-        mask &= mask - 1;
-        const double f = phi(r_rel[w], r_ji);
-        if (std::abs(f) < phi_d) {  // (5.18)
-          off = true;
-          break;
-        }
-        c_mask |= static_cast<std::uint64_t>(f < 0.0) << w;  // (5.19)
-        d_mask |= static_cast<std::uint64_t>(f > 0.0) << w;  // (5.20)
-      }
-      if (!off && d_mask != 0) {
-        for (std::uint64_t cm = c_mask; cm != 0 && !off; cm &= cm - 1) {
-          const double* d_m = &pd2[static_cast<std::size_t>(__builtin_ctzll(cm)) * n];
-          for (std::uint64_t dm = d_mask; dm != 0; dm &= dm - 1)
-            if (d_m[__builtin_ctzll(dm)] < d_ij2) {  // (5.21): |r_nm| < |r_ji|
-              off = true;
-              break;
-            }
-        }
-      }
-    } else {
-      for (std::size_t m = 0; m < n && !off; ++m) {
-        if (m == j) continue;
-        if (!(nd2[m] < d_ij2)) continue;  // (5.15)
-        if (!(d_j[m] < d_ij2)) continue;  // (5.16): r_mj = r_mi - r_ji
-        visit(m);
-      }
     }
     sigma_out[j] = off ? 0 : 1;  // (5.22)
   }
@@ -259,6 +330,8 @@ void IndoorLocalGraph::build(const transport::Perception& perception,
   transport::AgentId* id = n_id_.data();
   std::uint32_t* src = n_src_.data();
   const double d_n2 = p.d_n * p.d_n;
+  const std::int32_t* in_rank = ranks.data();
+  const std::size_t n_ranks = ranks.size();
   std::size_t n = 0;
   for (std::size_t k = 0; k < cap; ++k) {
     const auto& a = perception.agents[k];
@@ -266,8 +339,8 @@ void IndoorLocalGraph::build(const transport::Perception& perception,
     const double d2 = a.r_rel.squaredNorm();
     if (!(d2 <= d_n2) || !(d2 > 0.0)) continue;  // (5.12): G_n keeps sensed agents within d_n
     rel[n] = a.r_rel;
-    dist[n] = std::sqrt(d2);
-    rank[n] = k < ranks.size() ? ranks[k] : kRankUnknown;
+    dist[n] = d2;  // |r_ji|^2 here; the distance itself only for the G_sigma neighbours below
+    rank[n] = k < n_ranks ? in_rank[k] : kRankUnknown;
     id[n] = a.id;
     src[n] = static_cast<std::uint32_t>(k);
     ++n;
@@ -291,6 +364,7 @@ void IndoorLocalGraph::build(const transport::Perception& perception,
   std::size_t ns = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (!sigma[k]) continue;  // (5.14)
+    dist[k] = std::sqrt(dist[k]);  // |r_ji| (the same sqrt of the same |r_ji|^2 as for every edge)
     s_idx_[ns] = k;
     s_ranks_[ns] = rank[k];
     ++ns;

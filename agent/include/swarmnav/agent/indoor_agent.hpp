@@ -128,7 +128,8 @@ class IndoorLocalGraph {
 
  private:
   // The n_* arrays hold n_ entries, s_idx_ and s_ranks_ ns_; all keep the size of the longest
-  // perception seen (written by index, no push_back bookkeeping per neighbour).
+  // perception seen (written by index, no push_back bookkeeping per neighbour). n_dist_ holds the
+  // distance |r_ji| for the G_sigma neighbours (the only ones read) and |r_ji|^2 for the others.
   std::size_t n_ = 0, ns_ = 0;
   std::vector<Vec2> n_rel_;
   std::vector<double> n_dist_;
