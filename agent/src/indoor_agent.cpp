@@ -66,12 +66,17 @@ double psi_obs(double z, const IndoorParams& p) {
   return -p.K_obs * hyperbola(x, p.eps_obs);
 }
 
-// (5.36) with x = (z - d_c) / (l_c - d_c): psi_col(d_c) = -K_col, psi_col(l_c) = 0.
-double psi_col(double z, const IndoorParams& p) {
+namespace {
+// (5.36) with x = (z - d_c) / (l_c - d_c): psi_col(d_c) = -K_col, psi_col(l_c) = 0. Forced inline
+// into the follower's neighbour loop (as a call it made the loop keep its sum w in memory).
+[[gnu::always_inline]] inline double psi_col_inline(double z, const IndoorParams& p) {
   if (!(z <= p.l_c)) return 0.0;
   const double x = std::max(0.0, (z - p.d_c) / (p.l_c - p.d_c));
   return -p.K_col * hyperbola(x, p.eps_col);
 }
+}  // namespace
+
+double psi_col(double z, const IndoorParams& p) { return psi_col_inline(z, p); }
 
 // (5.38) with x = (d_n - z) / (d_n - l_n): psi_con(l_n) = 0, psi_con(d_n) = K_con (attractive).
 double psi_con(double z, const IndoorParams& p) {
@@ -404,7 +409,7 @@ IndoorStep IndoorFollower::step(const transport::Perception& perception,
   for (std::size_t k = 0; k < ns; ++k) {
     const double z = graph_.sigma_dist(k);
     const double com = psi_com(z, p_);
-    const double psi = psi_col(z, p_) + psi_con(z, p_) + (leaf_attract_only ? std::max(0.0, com) : com);
+    const double psi = psi_col_inline(z, p_) + psi_con(z, p_) + (leaf_attract_only ? std::max(0.0, com) : com);
     w += psi * (graph_.sigma_rel(k) / z);
     const std::int32_t r = graph_.sigma_rank(k);
     if (r >= 0 && r < best) best = r;
