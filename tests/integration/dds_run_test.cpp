@@ -367,5 +367,46 @@ TEST(DdsRunFailure, ChildrenReapedWhenTheRunFails) {
   EXPECT_TRUE(no_children_left());
 }
 
+// A sim that has written its run (status "done", summary.json) but never finishes its teardown
+// (seen once: DDS entity deletion on a loaded machine): the run counts, the stall is logged, and the
+// sim is stopped with the agents. Fake swarmnav-sim / swarmnav-agent scripts stand in for the real
+// ones (the discovery server is real): the sim ignores SIGTERM after "done", so only SIGKILL ends it.
+TEST(DdsRunTeardown, SimStuckAfterDoneIsStoppedAndTheRunCounts) {
+  constexpr double kHang = 1.0;  // s, hang_timeout
+  const fs::path bin = temp_root() / "fake_bin";
+  fs::create_directories(bin);
+  auto script = [&](const std::string& name, const std::string& body) {
+    const fs::path f = bin / name;
+    std::ofstream(f) << "#!/bin/sh\n" << body;
+    fs::permissions(f, fs::perms::owner_all);
+  };
+  script("swarmnav-agent", "exec sleep 60\n");
+  script("swarmnav-sim",
+         "while [ $# -gt 0 ]; do case \"$1\" in --out) out=\"$2\"; shift;; --status) st=\"$2\"; shift;; esac; "
+         "shift; done\n"
+         "status() { echo \"state=$1 k=1 t=0.1 alive=8 agents=8 ready=8 phase=FLOW wall=0.1\" > \"$st.tmp\"; "
+         "mv \"$st.tmp\" \"$st\"; }\n"
+         "status running\nsleep 0.3\n"
+         "echo '{\"success\": true}' > \"$out/summary.json\"\n"
+         "status done\ntrap '' TERM\nwhile :; do sleep 1; done\n");
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  LaunchOptions o = quiet();
+  o.bin_dir = bin.string();
+  o.hang_timeout = kHang;
+  const fs::path out = temp_root() / "stuck_teardown";
+  int code = -1;
+  try {
+    code = run_dds(s, out.string(), true, o);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "run_dds threw: " << e.what();
+  }
+  EXPECT_EQ(code, 0);
+  const auto log = lines(out / "logs" / "launcher.log");
+  EXPECT_TRUE(std::any_of(log.begin(), log.end(),
+                          [](const std::string& l) { return l.find("wrote done but had not exited") != std::string::npos; }))
+      << transport::tail_file((out / "logs" / "launcher.log").string(), 10);
+  EXPECT_TRUE(no_children_left());
+}
+
 }  // namespace
 }  // namespace swarmnav::tools
