@@ -388,7 +388,7 @@ TEST(DdsRunTeardown, SimStuckAfterDoneIsStoppedAndTheRunCounts) {
          "mv \"$st.tmp\" \"$st\"; }\n"
          "status running\nsleep 0.3\n"
          "echo '{\"success\": true}' > \"$out/summary.json\"\n"
-         "status done\ntrap '' TERM\nwhile :; do sleep 1; done\n");
+         "status done\ntrap '' TERM\nexec sleep 60\n");  // the ignored SIGTERM carries over exec
   scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
   LaunchOptions o = quiet();
   o.bin_dir = bin.string();
