@@ -171,7 +171,6 @@ Sensor::Sensor(const Map& map, const SensingParams& p)
   }
 }
 
-
 bool Sensor::los_clear(const Vec2& a, const Vec2& b) const {
   const Segment los{a, b};
   bool clear = true;
