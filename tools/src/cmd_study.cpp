@@ -251,7 +251,7 @@ void finish_study(const std::string& kind, const std::vector<StudyRow>& rows, co
 
 // --sigma-agreement, --leaf-compactness: every run of the study with that indoor.sigma_agreement /
 // indoor.leaf_compactness (checked in check_common).
-void apply_sigma(const StudyOptions& o, scenario::Scenario& s) {
+void apply_indoor_options(const StudyOptions& o, scenario::Scenario& s) {
   if (o.sigma == "own") s.indoor.sigma_agreement = agent::SigmaAgreement::Own;
   if (o.sigma == "either") s.indoor.sigma_agreement = agent::SigmaAgreement::Either;
   if (o.leaf == "thesis") s.indoor.leaf_compactness = agent::LeafCompactness::Thesis;
@@ -298,7 +298,7 @@ void study_corridor(const StudyOptions& o) {
         j.width = w;
         j.seed = o.seed + static_cast<std::uint64_t>(r);
         j.scenario = scenario::default_indoor_corridor(shape, w, o.agents, j.seed);
-        apply_sigma(o, j.scenario);
+        apply_indoor_options(o, j.scenario);
         if (o.path_offset >= 0.0 || o.keep_right) {
           // The built-in map's path with another lateral offset, given to the leader as waypoints.
           const double off = o.keep_right ? sim::keep_right_offset(w, j.scenario.indoor.d_c) : o.path_offset;
@@ -325,7 +325,7 @@ void study_building(const StudyOptions& o) {
     j.width = 0.0;
     j.seed = o.seed + static_cast<std::uint64_t>(r);
     j.scenario = scenario::default_indoor_building(o.agents, j.seed);
-    apply_sigma(o, j.scenario);
+    apply_indoor_options(o, j.scenario);
     if (!o.layout.empty()) j.scenario.map.builtin = "building_" + o.layout;
     jobs.push_back(std::move(j));
   }
