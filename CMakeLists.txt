@@ -17,7 +17,6 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-option(SWARMNAV_WITH_DDS "Build the Fast DDS transport, agent and sim processes" ON)
 option(SWARMNAV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SWARMNAV_BUILD_BENCH "Build the Google Benchmark executables" ON)
 
@@ -28,11 +27,9 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
-if(SWARMNAV_WITH_DDS)
-  find_package(fastcdr REQUIRED)
-  find_package(fastrtps REQUIRED)
-  find_program(FASTDDSGEN fastddsgen REQUIRED)
-endif()
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(SWARMNAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter)
 
@@ -41,16 +38,21 @@ set(SWARMNAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-
 function(swarmnav_library name dir)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/src/*.cpp)
   add_library(${name} STATIC ${srcs})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/${dir}/include)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/${dir}/include>
+                                            $<INSTALL_INTERFACE:include>)
   target_compile_options(${name} PRIVATE ${SWARMNAV_WARNINGS})
   target_link_libraries(${name} PUBLIC ${ARGN})
 endfunction()
 
+# Layers, bottom up; each library links only the layers below it (docs/DESIGN.md "Layers").
+add_subdirectory(core)
+add_subdirectory(agent)
 add_subdirectory(idl)
 add_subdirectory(transport)
-add_subdirectory(agent)
+add_subdirectory(node)
 add_subdirectory(sim)
 add_subdirectory(scenario)
+add_subdirectory(process)
 add_subdirectory(tools)
 
 if(SWARMNAV_BUILD_TESTS)

@@ -5,6 +5,6 @@ foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${SWARMNAV_WARNINGS})
-  target_link_libraries(${name} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,swarmnav_tools>"
+  target_link_libraries(${name} PRIVATE swarmnav_tools
                         benchmark::benchmark)
 endforeach()

@@ -10,10 +10,10 @@
 
 namespace {
 
-using swarmnav::transport::ChannelParams;
+using swarmnav::core::ChannelParams;
 using swarmnav::transport::ReceiverChannel;
-using swarmnav::transport::SwarmEntry;
-using swarmnav::transport::Vec3;
+using swarmnav::core::SwarmEntry;
+using swarmnav::core::Vec3;
 
 constexpr double kTs = 0.1;
 constexpr double kSpacing = 5.0;  // m, d_r of Table 4.3: neighbours of a formation

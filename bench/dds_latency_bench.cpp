@@ -28,10 +28,10 @@
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/launcher.hpp"
+#include "swarmnav/process/launcher.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
-#include "swarmnav/transport/discovery_server.hpp"
-#include "swarmnav/transport/process.hpp"
+#include "swarmnav/process/discovery_server.hpp"
+#include "swarmnav/process/spawn.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -75,6 +75,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace dds = eprosima::fastdds::dds;
 namespace tr = swarmnav::transport;
+namespace core = swarmnav::core;
+namespace proc = swarmnav::process;
 using Clock = std::chrono::steady_clock;  // CLOCK_MONOTONIC on Linux: one clock for every process of the host
 
 int g_samples = 2000;
@@ -252,8 +254,8 @@ int role_bus_sim(const std::map<std::string, std::string>& kv) {
   tr::DdsConfig c = bus_config(kv, "bench-sim");
   c.agents = {1, 2};
   tr::DdsBus bus(tr::BusRole::sim(), c);
-  std::vector<tr::Command> cmds;
-  std::vector<tr::RunEvent> events;
+  std::vector<core::Command> cmds;
+  std::vector<core::RunEvent> events;
   const auto t0 = Clock::now();
   while (!g_stop && since(t0) < role_timeout()) {
     bus.wait(0.05);
@@ -273,15 +275,15 @@ int role_bus_send(const std::map<std::string, std::string>& kv) {
   const auto period = std::chrono::milliseconds(std::stoi(kv.at("period-ms")));
   const fs::path dir = kv.at("dir");
   tr::DdsBus bus(tr::BusRole::agent(1), bus_config(kv, "bench-agent-1"));
-  tr::SwarmEntry e;
+  core::SwarmEntry e;
   e.agent_id = 1;
   e.swarm_id = 1;
-  e.state = tr::TaskState::Flow;
+  e.state = core::TaskState::Flow;
   std::uint64_t warm = 0;
   int after_ready = 0, sent = 0;
   const auto t0 = Clock::now();
   auto due = Clock::now();
-  std::vector<tr::SwarmEntry> ignored;
+  std::vector<core::SwarmEntry> ignored;
   while (!g_stop && sent < samples && since(t0) < role_timeout()) {
     std::this_thread::sleep_until(due);
     due += period;
@@ -307,7 +309,7 @@ int role_bus_recv(const std::map<std::string, std::string>& kv) {
   const int samples = std::stoi(kv.at("samples"));
   const fs::path dir = kv.at("dir");
   tr::DdsBus bus(tr::BusRole::agent(2), bus_config(kv, "bench-agent-2"));
-  std::vector<tr::SwarmEntry> got;
+  std::vector<core::SwarmEntry> got;
   std::vector<double> lat_us;
   std::uint64_t last_seq = 0;
   int received = 0;
@@ -481,12 +483,12 @@ class Roles {
   Roles(std::string dir, pid_t pgid) : dir_(std::move(dir)), pgid_(pgid) {}
   ~Roles() { stop_all(); }
   pid_t start(const std::string& role, std::vector<std::string> args) {
-    tr::SpawnOptions o;
+    proc::SpawnOptions o;
     o.argv = {self_exe(), "--role=" + role};
     o.argv.insert(o.argv.end(), args.begin(), args.end());
     o.log_file = dir_ + "/" + role + ".out";
     o.pgid = pgid_;
-    const pid_t pid = tr::spawn(o);
+    const pid_t pid = proc::spawn(o);
     pids_.push_back(pid);
     return pid;
   }
@@ -494,7 +496,7 @@ class Roles {
   bool wait_exit(pid_t pid, double timeout_s, int& status) {
     const auto t0 = Clock::now();
     while (since(t0) < timeout_s) {
-      if (tr::reap(pid, status)) {
+      if (proc::reap(pid, status)) {
         pids_.erase(std::remove(pids_.begin(), pids_.end(), pid), pids_.end());
         return true;
       }
@@ -503,7 +505,7 @@ class Roles {
     return false;
   }
   void stop_all() {
-    for (pid_t p : pids_) tr::terminate(p, 2.0);
+    for (pid_t p : pids_) proc::terminate(p, 2.0);
     pids_.clear();
   }
 
@@ -535,7 +537,7 @@ std::string read_loadavg() {
 void measure(Row& row, const fs::path& dir) {
   const int per_round = std::max(10, g_samples / g_rounds);
   const double timeout = 30.0 + 3e-3 * per_round * g_period_ms + 10.0;
-  tr::DiscoveryServer server(dir.string());  // its own process group; the roles join it
+  proc::DiscoveryServer server(dir.string());  // its own process group; the roles join it
   const std::string disc = "--discovery=" + server.locator();
   const std::string k = "--samples=" + std::to_string(per_round), p = "--period-ms=" + std::to_string(g_period_ms);
   std::vector<fs::path> bare, bare_oneway, chain, hop;
@@ -583,7 +585,7 @@ void measure(Row& row, const fs::path& dir) {
   row.hop = read_stats(hop);
   const std::uint16_t port = server.port();
   server.stop();
-  row.ports_free = !tr::udp_port_bound(port);
+  row.ports_free = !proc::udp_port_bound(port);
 }
 
 double children_cpu_s() {
@@ -627,11 +629,11 @@ void BM_DdsLatency(benchmark::State& state) {
       s.duration = kSwarmDuration;
       std::cout.rdbuf(timeline.rdbuf());
       swarm = std::thread([s, swarm_dir, &swarm_failed, &swarm_returned, &swarm_error] {
-        swarmnav::tools::LaunchOptions o;
+        swarmnav::process::LaunchOptions o;
         o.progress = false;
         o.ready_timeout = 40.0;
         try {
-          swarmnav::tools::run_dds(s, swarm_dir.string(), false, o);
+          swarmnav::process::run_dds(s, swarm_dir.string(), false, o);
         } catch (const std::exception& e) {
           swarm_error = e.what();
           swarm_failed = true;

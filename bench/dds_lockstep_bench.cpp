@@ -15,7 +15,7 @@
 // default port probing (the launcher gives each process its participant id). Numbers:
 // docs/PERFORMANCE.md "Lockstep over DDS".
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/launcher.hpp"
+#include "swarmnav/process/launcher.hpp"
 
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
@@ -64,7 +64,7 @@ void BM_DdsLockstep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   swarmnav::scenario::Scenario s = swarmnav::scenario::default_outdoor_scenario(n);
   s.duration = kSimTime;
-  swarmnav::tools::LaunchOptions o;
+  swarmnav::process::LaunchOptions o;
   o.progress = false;
   o.log_level = "info";  // the sim logs its ready time and relay statistics at info
   const fs::path out = fs::temp_directory_path() / ("swarmnav-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(n));
@@ -74,7 +74,7 @@ void BM_DdsLockstep(benchmark::State& state) {
     fs::remove_all(out);
     const double cpu0 = cpu_of_children();
     try {
-      swarmnav::tools::run_dds(s, out.string(), false, o);
+      swarmnav::process::run_dds(s, out.string(), false, o);
     } catch (const std::exception& e) {  // the run folder stays for its logs
       state.SkipWithError((std::string(e.what()) + "\nrun folder kept: " + out.string()).c_str());
       return;

@@ -36,7 +36,7 @@
 // Needs swarmnav-sim and swarmnav-agent next to this executable. Heavy: N + 2 processes, one N at
 // a time. Numbers: docs/PERFORMANCE.md "Real-time scale and latency over DDS".
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/launcher.hpp"
+#include "swarmnav/process/launcher.hpp"
 
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
@@ -179,7 +179,7 @@ void BM_DdsRealtime(benchmark::State& state) {
   s.clock = swarmnav::scenario::ClockMode::Realtime;
   s.duration = g_sim_time;
   s.name = "rt_bench_n" + std::to_string(n);
-  swarmnav::tools::LaunchOptions o;
+  swarmnav::process::LaunchOptions o;
   o.progress = false;
   o.log_level = "info";
   o.ready_timeout = g_ready_timeout;
@@ -232,7 +232,7 @@ void BM_DdsRealtime(benchmark::State& state) {
     std::ostringstream timeline;  // run_dds prints the mission timeline on stdout: kept out of the table
     std::streambuf* cout_buf = std::cout.rdbuf(timeline.rdbuf());
     try {
-      swarmnav::tools::run_dds(s, out.string(), false, o);
+      swarmnav::process::run_dds(s, out.string(), false, o);
       row.completed = true;
     } catch (const std::exception& e) {
       row.stopped = stop_requested.load();

@@ -2,11 +2,11 @@
 // relay (docs/PERFORMANCE.md "Indoor over DDS: neighbourhood fan-out"): "all" = every entry to every
 // agent (EntryBatch), "sensed" = the sensed agents' entries on each perception. One iteration = one
 // lockstep run of the straight corridor (w = 0.9 m, random initial state seed 1) with N agent
-// processes + the sim, through tools::run_dds, limited to kDuration of sim time. Counters, parsed from the
+// processes + the sim, through swarmnav::process::run_dds, limited to kDuration of sim time. Counters, parsed from the
 // processes' "indoor stats" log lines: entries received per agent per tick, CPU seconds per agent
 // process and of the sim during the run, wall ms per tick. Arguments: N, fan-out (0 = all, 1 = sensed).
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/launcher.hpp"
+#include "swarmnav/process/launcher.hpp"
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -38,7 +38,7 @@ void BM_IndoorFanout(benchmark::State& state) {
   const char* dur = std::getenv("SWARMNAV_FANOUT_DURATION");
   s.duration = dur && *dur ? std::atof(dur) : kDuration;
   ::setenv("SWARMNAV_INDOOR_FANOUT", sensed ? "sensed" : "all", 1);
-  swarmnav::tools::LaunchOptions o;
+  swarmnav::process::LaunchOptions o;
   const char* bin = std::getenv("SWARMNAV_BIN_DIR");
   if (bin) o.bin_dir = bin;
   o.progress = false;
@@ -47,7 +47,7 @@ void BM_IndoorFanout(benchmark::State& state) {
   int runs = 0;
   for (auto _ : state) {
     fs::remove_all(dir);
-    swarmnav::tools::run_dds(s, dir.string(), true, o);
+    swarmnav::process::run_dds(s, dir.string(), true, o);
     const std::regex a("entries_per_tick=([0-9.]+) senders_seen=(\\d+) .* cpu_run=([0-9.]+)");
     double sum_pt = 0.0, sum_cpu = 0.0, sum_snd = 0.0;
     for (int id = 1; id <= n; ++id) {

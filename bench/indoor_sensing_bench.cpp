@@ -34,7 +34,7 @@ Map big_map() {
 }
 
 struct Scene {
-  std::vector<swarmnav::transport::AgentId> ids;
+  std::vector<swarmnav::core::AgentId> ids;
   std::vector<Vec2> r;
 };
 
@@ -44,7 +44,7 @@ Scene scene(std::size_t n) {
   std::uniform_real_distribution<double> u(0.5, 0.5 + side);
   Scene s;
   for (std::size_t i = 0; i < n; ++i) {
-    s.ids.push_back(static_cast<swarmnav::transport::AgentId>(i + 1));
+    s.ids.push_back(static_cast<swarmnav::core::AgentId>(i + 1));
     s.r.emplace_back(u(rng), u(rng));
   }
   return s;
@@ -55,7 +55,7 @@ void BM_PerceiveAll(benchmark::State& state) {
   const Map m = big_map();
   const swarmnav::sim::Sensor sensor(m, swarmnav::sim::SensingParams{});
   const Scene s = scene(n);
-  std::vector<swarmnav::transport::Perception> out;
+  std::vector<swarmnav::core::Perception> out;
   std::size_t sensed = 0;
   for (auto _ : state) {
     sensor.perceive_all(s.ids, s.r, nullptr, 0, out);
@@ -78,7 +78,7 @@ void BM_PerceiveAllReportDn(benchmark::State& state) {
   p.report_range = swarmnav::agent::IndoorParams{}.d_n;
   const swarmnav::sim::Sensor sensor(m, p);
   const Scene s = scene(n);
-  std::vector<swarmnav::transport::Perception> out;
+  std::vector<swarmnav::core::Perception> out;
   swarmnav::sim::SensingSummary summary;
   summary.edge_radius = p.report_range;
   std::size_t sensed = 0;
@@ -97,7 +97,7 @@ void BM_PerceiveAllBruteForce(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Map m = big_map();
   const Scene s = scene(n);
-  std::vector<swarmnav::transport::Perception> out;
+  std::vector<swarmnav::core::Perception> out;
   for (auto _ : state) {
     swarmnav::sim::perceive_all_brute_force(m.walls(), swarmnav::sim::SensingParams{}, s.ids, s.r, nullptr, 0, out);
     benchmark::DoNotOptimize(out.data());
@@ -136,7 +136,7 @@ void BM_MeasureFromPass(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Scene s = scene(n);
   const swarmnav::sim::IndoorWorld w(big_map(), swarmnav::agent::IndoorParams{}, s.ids, s.r);
-  std::vector<swarmnav::transport::Perception> perc;
+  std::vector<swarmnav::core::Perception> perc;
   swarmnav::sim::SensingSummary summary;
   summary.edge_radius = w.params().d_n;
   w.perceive_all(perc, &summary, nullptr);

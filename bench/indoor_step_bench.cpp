@@ -27,7 +27,8 @@
 // Counters: ms_per_step, agent_steps_per_s, realtime_x = Ts / (time of one tick); with checks also
 // mean_degree (mean G_n degree over the ticks stepped) and failure_tick.
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
+#include "swarmnav/scenario/configs.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -71,7 +72,7 @@ Scenario nave_mission(int n) {
   for (int r = 0; static_cast<int>(s.agents.size()) < n; ++r)
     for (int c = 0; c < cols && static_cast<int>(s.agents.size()) < n; ++c) {
       const double x = 1.0 + r * row, y = kMargin + c * kSpacing + (r % 2) * 0.5 * kSpacing;
-      s.agents.push_back({static_cast<swarmnav::transport::AgentId>(s.agents.size() + 1), {x, y, 0.0}});
+      s.agents.push_back({static_cast<swarmnav::core::AgentId>(s.agents.size() + 1), {x, y, 0.0}});
     }
   // Leader: the agent of the front (northmost) row nearest the centre line.
   const double front = s.agents.back().home_o.x();
@@ -91,12 +92,18 @@ Scenario nave_mission(int n) {
   return s;
 }
 
-swarmnav::tools::IndoorRunOptions options(int threads, bool metrics) {
-  swarmnav::tools::IndoorRunOptions o;
+// The benchmark's configuration: run on after a failure (the window is timed whole).
+swarmnav::sim::IndoorSimConfig config(const swarmnav::scenario::Scenario& s) {
+  auto c = swarmnav::scenario::indoor_sim_config(s);
+  c.stop_on_failure = false;
+  return c;
+}
+
+swarmnav::sim::IndoorRunOptions options(int threads, bool metrics) {
+  swarmnav::sim::IndoorRunOptions o;
   o.record_every = 0;
   o.threads = threads;
   o.metrics_every_tick = metrics;
-  o.stop_on_failure = false;
   return o;
 }
 
@@ -109,7 +116,7 @@ void rate_counters(benchmark::State& state, double ticks, int n, double Ts) {
 
 // The state the ticks were timed in: mean G_n degree over every tick stepped, and the tick of the
 // first failure of the success criterion (-1: none in the ticks stepped).
-void validity_counters(benchmark::State& state, const swarmnav::tools::IndoorRunResult& r) {
+void validity_counters(benchmark::State& state, const swarmnav::sim::IndoorResult& r) {
   state.counters["mean_degree"] = r.mean_neighbours;
   const bool failed = r.failure_cause != "time_limit" && r.failure_cause != "not_checked" && !r.success;
   state.counters["failure_tick"] = failed ? static_cast<double>(r.failure_tick) : -1.0;
@@ -121,7 +128,7 @@ void run_bench(benchmark::State& state, bool metrics, std::int64_t from_tick = 0
   // from_tick: ticks stepped before the timed ones, to time a later phase of the mission (the swarm
   // contracts as it follows the leader, so later ticks have more neighbours per agent).
   const Scenario s = nave_mission(n);
-  swarmnav::tools::IndoorRunner runner(s, options(threads, metrics));
+  swarmnav::sim::IndoorRunner runner(config(s), options(threads, metrics));
   runner.step();  // warm-up: buffers grow to their steady size
   for (std::int64_t k = 1; k < from_tick; ++k) runner.step();
   for (auto _ : state) runner.step();
@@ -142,9 +149,9 @@ void BM_IndoorMission(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   const Scenario s = nave_mission(n);
   double seconds = 0.0, ticks = 0.0;
-  swarmnav::tools::IndoorRunResult last;
+  swarmnav::sim::IndoorResult last;
   for (auto _ : state) {
-    swarmnav::tools::IndoorRunner runner(s, options(threads, true));
+    swarmnav::sim::IndoorRunner runner(config(s), options(threads, true));
     const auto t0 = std::chrono::steady_clock::now();
     for (std::int64_t k = 0; k < kMissionTicks; ++k) runner.step();
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -18,16 +18,13 @@ foreach(dir ${test_dirs})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_compile_options(${name} PRIVATE ${SWARMNAV_WARNINGS})
-    target_link_libraries(${name} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,swarmnav_tools>"
+    target_link_libraries(${name} PRIVATE swarmnav_tools
                           GTest::gtest GTest::gtest_main GTest::gmock)
     target_compile_definitions(${name} PRIVATE
       SWARMNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARMNAV_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
     # Tests that run the executables need them built from the same sources.
-    add_dependencies(${name} swarmnav)
-    if(SWARMNAV_WITH_DDS)
-      add_dependencies(${name} swarmnav-agent swarmnav-sim)
-    endif()
+    add_dependencies(${name} swarmnav swarmnav-agent swarmnav-sim)
     gtest_discover_tests(${name} TEST_PREFIX "${folder}." PROPERTIES LABELS ${label}
                          DISCOVERY_TIMEOUT 60)
   endforeach()

@@ -1,9 +1,9 @@
-swarmnav_library(swarmnav_tools tools swarmnav_scenario swarmnav_sim swarmnav_agent swarmnav_transport
-                 CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads)
-# The command files register themselves; link the whole archive so none is dropped.
+# The `swarmnav` command line (subcommands listed in src/command.cpp) and the report.
+swarmnav_library(swarmnav_tools tools swarmnav_process swarmnav_scenario swarmnav_sim
+                 CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 add_executable(swarmnav main.cpp)
 target_compile_options(swarmnav PRIVATE ${SWARMNAV_WARNINGS})
-target_link_libraries(swarmnav PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,swarmnav_tools>")
+target_link_libraries(swarmnav PRIVATE swarmnav_tools)
 
 # `swarmnav report`: the HTML/JS/CSS viewer template (tools/report/) is embedded into the binary as
 # a generated header (swarmnav/tools/report_assets.hpp), so that a report needs nothing but the

@@ -1,10 +1,11 @@
-swarmnav_library(swarmnav_transport transport Eigen3::Eigen)
-# The Fast DDS bus lives outside src/ (globbed recursively) so that it is built only with DDS.
-if(SWARMNAV_WITH_DDS)
-  file(GLOB dds_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/*.cpp)
-  target_sources(swarmnav_transport PRIVATE ${dds_srcs})
-  target_link_libraries(swarmnav_transport PUBLIC swarmnav_idl fastrtps fastcdr)
-  target_compile_definitions(swarmnav_transport
-    PUBLIC SWARMNAV_WITH_DDS=1
-    PRIVATE SWARMNAV_PROFILES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
-endif()
+# The Bus interface, MemoryBus and the injected channel model: no DDS.
+swarmnav_library(swarmnav_transport transport swarmnav_core)
+
+# The Fast DDS bus (transport/dds/): DdsBus over the generated IDL types and the XML QoS profiles.
+file(GLOB dds_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/src/*.cpp)
+add_library(swarmnav_dds STATIC ${dds_srcs})
+target_include_directories(swarmnav_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/dds/include>
+                           $<INSTALL_INTERFACE:include>)
+target_compile_options(swarmnav_dds PRIVATE ${SWARMNAV_WARNINGS})
+target_link_libraries(swarmnav_dds PUBLIC swarmnav_transport swarmnav_idl fastrtps fastcdr)
+target_compile_definitions(swarmnav_dds PRIVATE SWARMNAV_PROFILES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")

@@ -314,7 +314,7 @@ std::vector<int> assign_slots(const std::vector<Eigen::Vector2d>& followers_r_o,
   return assign_slots(followers_r_o, leader_r_o, f, f.d_r);
 }
 
-std::vector<int> assign_slots(const std::vector<transport::AgentId>& follower_ids,
+std::vector<int> assign_slots(const std::vector<core::AgentId>& follower_ids,
                               const std::vector<Eigen::Vector2d>& followers_r_o, const Eigen::Vector2d& leader_r_o,
                               const Formation& f) {
   if (follower_ids.size() != followers_r_o.size()) {
@@ -332,6 +332,34 @@ std::vector<int> assign_slots(const std::vector<transport::AgentId>& follower_id
   std::vector<int> slot(order.size(), -1);
   for (std::size_t k = 0; k < order.size(); ++k) slot[order[k]] = slot_sorted[k];
   return slot;
+}
+
+const std::vector<int>& SlotCache::get(const std::vector<Eigen::Vector2d>& followers, const Eigen::Vector2d& leader,
+                                       const Formation& f, const std::vector<int>& slot_ids, double d_r) {
+  key_.clear();
+  key_.reserve(2 * followers.size() + slot_ids.size() + 6);
+  key_.push_back(double(f.n_agents));
+  key_.push_back(double(slot_ids.size()));
+  for (int j : slot_ids) key_.push_back(double(j));
+  key_.push_back(f.alpha_rad);
+  key_.push_back(d_r);
+  key_.push_back(leader.x());
+  key_.push_back(leader.y());
+  for (const auto& r : followers) {
+    key_.push_back(r.x());
+    key_.push_back(r.y());
+  }
+  for (auto& e : entries_)
+    if (e.key == key_) {
+      ++hits_;
+      return e.slots;
+    }
+  Entry& e = entries_[next_];
+  next_ = (next_ + 1) % entries_.size();
+  e.key = key_;
+  e.slots = assign_slots(followers, leader, f, d_r);
+  ++solves_;
+  return e.slots;
 }
 
 }  // namespace swarmnav::agent

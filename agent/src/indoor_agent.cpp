@@ -315,7 +315,7 @@ LeaderDirection leader_direction(const std::vector<Vec2>& path_o, const Vec2& r_
   return out;
 }
 
-void IndoorLocalGraph::build(const transport::Perception& perception,
+void IndoorLocalGraph::build(const core::Perception& perception,
                              const std::vector<std::int32_t>& ranks, const IndoorParams& p,
                              const PeerKept* peer) {
   const std::size_t cap = perception.agents.size();
@@ -332,7 +332,7 @@ void IndoorLocalGraph::build(const transport::Perception& perception,
   Vec2* rel = n_rel_.data();
   double* dist = n_dist_.data();
   std::int32_t* rank = n_rank_.data();
-  transport::AgentId* id = n_id_.data();
+  core::AgentId* id = n_id_.data();
   std::uint32_t* src = n_src_.data();
   const double d_n2 = p.d_n * p.d_n;
   const std::int32_t* in_rank = ranks.data();
@@ -387,7 +387,7 @@ IndoorFollower::IndoorFollower(const IndoorParams& params, std::size_t swarm_siz
   rank_ = swarm_size_ - 1;  // (5.26) initial value
 }
 
-IndoorStep IndoorFollower::step(const transport::Perception& perception,
+IndoorStep IndoorFollower::step(const core::Perception& perception,
                                 const std::vector<std::int32_t>& ranks,
                                 const PeerKept* peer) {
   graph_.build(perception, ranks, p_, peer);
@@ -453,7 +453,7 @@ IndoorLeader::IndoorLeader(const IndoorParams& params, std::size_t swarm_size, s
   }
 }
 
-IndoorStep IndoorLeader::step(const transport::Perception& perception,
+IndoorStep IndoorLeader::step(const core::Perception& perception,
                               const std::vector<std::int32_t>& ranks, const Vec2& r_o,
                               const PeerKept* peer) {
   graph_.build(perception, ranks, p_, peer);

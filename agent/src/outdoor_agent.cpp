@@ -84,7 +84,7 @@ OutdoorAgent::OutdoorAgent(const OutdoorAgentConfig& config)
 void OutdoorAgent::set_state(TaskState s, AgentOutput& out) {
   if (s == state_) return;
   state_ = s;
-  out.events.push_back({"state", transport::to_string(s)});
+  out.events.push_back({"state", core::to_string(s)});
 }
 
 namespace {
@@ -97,7 +97,7 @@ double position_equilibrium(const PositionGains& g, double r) { return g.K_I != 
 double velocity_equilibrium(const VelocityGains& g, double v) { return g.K_I != 0.0 ? (g.K_F - g.K_P) * v / g.K_I : 0.0; }
 }  // namespace
 
-void OutdoorAgent::switch_law(Law law, const transport::AgentState& own) {
+void OutdoorAgent::switch_law(Law law, const core::AgentState& own) {
   if (law == law_) return;
   // A new law starts from its equilibrium integrator (bumpless), except the vertical position law,
   // which is the same law in APF velocity mode and in 3D position mode (only its reference changes
@@ -125,14 +125,14 @@ void OutdoorAgent::switch_law(Law law, const transport::AgentState& own) {
   law_ = law;
 }
 
-Vec3 OutdoorAgent::law_position(const transport::AgentState& own, const Vec3& r_ref, double v_lim) {
+Vec3 OutdoorAgent::law_position(const core::AgentState& own, const Vec3& r_ref, double v_lim) {
   switch_law(Law::Position, own);
   Vec3 u;
   for (int a = 0; a < 3; ++a) u[a] = pos_[a].step(own.r_o[a], own.v_o[a], r_ref[a], cfg_.params.u_sat, v_lim);
   return u;
 }
 
-Vec3 OutdoorAgent::law_apf(const transport::AgentState& own, const Vec3& target, AgentOutput& out, bool& arrived) {
+Vec3 OutdoorAgent::law_apf(const core::AgentState& own, const Vec3& target, AgentOutput& out, bool& arrived) {
   const ApfReference ref = apf_step(cfg_.id, own.r_o, target, neighbours(), apf_);
   arrived = ref.arrived;
   out.has_target = true;
@@ -147,7 +147,7 @@ Vec3 OutdoorAgent::law_apf(const transport::AgentState& own, const Vec3& target,
   return u;
 }
 
-Vec3 OutdoorAgent::law_tracker(const transport::AgentState& own, const Vec3& r_ref, const Vec3& v_ref,
+Vec3 OutdoorAgent::law_tracker(const core::AgentState& own, const Vec3& r_ref, const Vec3& v_ref,
                                const Vec3& u_ref) {
   switch_law(Law::Tracker, own);
   Vec3 u;
@@ -164,7 +164,7 @@ std::vector<Neighbour> OutdoorAgent::neighbours() const {
   return n;
 }
 
-AgentOutput OutdoorAgent::step(const transport::AgentState& own, const std::vector<transport::SwarmEntry>& received,
+AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received,
                                double t) {
   AgentOutput out;
   if (!started_) {
@@ -205,10 +205,10 @@ AgentOutput OutdoorAgent::step(const transport::AgentState& own, const std::vect
   return out;
 }
 
-void OutdoorAgent::step_leader(const transport::AgentState& own, double t, AgentOutput& out) {
+void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutput& out) {
   const OutdoorParams& p = cfg_.params;
   // Followers the leader still waits for: same swarm, not ignored (4.3.1).
-  std::vector<const transport::SwarmEntry*> followers;
+  std::vector<const core::SwarmEntry*> followers;
   for (const auto& [id, e] : map_.entries())
     if (id != cfg_.id && e.swarm_id == cfg_.swarm_id && !ignored_.count(id)) followers.push_back(&e);
   if (!followers.empty()) t_followers_seen_ = t;
@@ -357,55 +357,10 @@ void OutdoorAgent::step_leader(const transport::AgentState& own, double t, Agent
 
 namespace {
 
-/// Memo of assign_slots (a pure function of its inputs) shared by the agents of one thread: in a
-/// lockstep run every follower builds the same snapshot, so one solve per period serves all of them.
-/// A hit returns exactly what the solve would return, so results never depend on the cache (a DDS
-/// process with one agent computes the same slots).
-class SlotMemo {
- public:
-  const std::vector<int>& get(const std::vector<Eigen::Vector2d>& followers, const Eigen::Vector2d& leader,
-                              const Formation& f, const std::vector<int>& slot_ids, double d_r) {
-    key_.clear();
-    key_.reserve(2 * followers.size() + slot_ids.size() + 6);
-    key_.push_back(double(f.n_agents));
-    key_.push_back(double(slot_ids.size()));
-    for (int j : slot_ids) key_.push_back(double(j));
-    key_.push_back(f.alpha_rad);
-    key_.push_back(d_r);
-    key_.push_back(leader.x());
-    key_.push_back(leader.y());
-    for (const auto& r : followers) {
-      key_.push_back(r.x());
-      key_.push_back(r.y());
-    }
-    for (auto& e : entries_)
-      if (e.key == key_) return e.slots;
-    Entry& e = entries_[next_];
-    next_ = (next_ + 1) % entries_.size();
-    e.key = key_;
-    e.slots = assign_slots(followers, leader, f, d_r);
-    return e.slots;
-  }
-
- private:
-  struct Entry {
-    std::vector<double> key;
-    std::vector<int> slots;
-  };
-  std::array<Entry, 4> entries_;
-  std::size_t next_ = 0;
-  std::vector<double> key_;
-};
-
-SlotMemo& slot_memo() {
-  thread_local SlotMemo memo;
-  return memo;
-}
-
 }  // namespace
 
-std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& own) {
-  const transport::SwarmEntry* leader = leader_id_ ? map_.find(*leader_id_) : nullptr;
+std::optional<Vec3> OutdoorAgent::formation_target(const core::AgentState& own) {
+  const core::SwarmEntry* leader = leader_id_ ? map_.find(*leader_id_) : nullptr;
   if (!leader) return std::nullopt;
   // The followers of the map ordered by id (4.3.2). The agent's own row is its own position at the
   // send tick of the newest entry it uses (its own broadcast of that tick), not its current one, so
@@ -485,7 +440,9 @@ std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& 
     r_followers.push_back(e.r_o.head<2>());
   }
   if (!self_done) add_self();
-  const std::vector<int>& slots = slot_memo().get(r_followers, r_leader, free_formation_, free_slot_index_, cfg_.params.d_r);
+  const std::vector<int>& slots =
+      cfg_.slot_cache ? cfg_.slot_cache->get(r_followers, r_leader, free_formation_, free_slot_index_, cfg_.params.d_r)
+                      : (slots_ = assign_slots(r_followers, r_leader, free_formation_, cfg_.params.d_r));
   const int free_slot = slots.at(static_cast<std::size_t>(self_row));
   if (free_slot < 0) return std::nullopt;
   const int slot = free_slot_index_[static_cast<std::size_t>(free_slot)];
@@ -494,10 +451,10 @@ std::optional<Vec3> OutdoorAgent::formation_target(const transport::AgentState& 
   return Vec3(leader->r_o.x() + off.x(), leader->r_o.y() + off.y(), leader->r_o.z());
 }
 
-void OutdoorAgent::step_follower(const transport::AgentState& own, double t, AgentOutput& out) {
+void OutdoorAgent::step_follower(const core::AgentState& own, double t, AgentOutput& out) {
   const OutdoorParams& p = cfg_.params;
   bool any_lead = false, any_stop = false;
-  const transport::SwarmEntry* first_lead = nullptr;
+  const core::SwarmEntry* first_lead = nullptr;
   for (const auto& [id, e] : map_.entries()) {
     if (e.swarm_id != cfg_.swarm_id) continue;
     if (e.state == TaskState::Lead) {
@@ -511,7 +468,7 @@ void OutdoorAgent::step_follower(const transport::AgentState& own, double t, Age
     t_leader_seen_ = t;
     out.events.push_back({"leader", std::to_string(*leader_id_)});
   }
-  const transport::SwarmEntry* leader = leader_id_ ? map_.find(*leader_id_) : nullptr;
+  const core::SwarmEntry* leader = leader_id_ ? map_.find(*leader_id_) : nullptr;
   if (leader && leader->state == TaskState::Lead) {
     t_leader_seen_ = t;
     last_leader_entry_ = *leader;
@@ -564,7 +521,7 @@ void OutdoorAgent::step_follower(const transport::AgentState& own, double t, Age
     }
     case Phase::Flow: {
       // Tracker (3.41) on the leader's entry: r_bar = r_N + offset, v_bar = v_N, u_bar = u_N.
-      const transport::SwarmEntry& L = last_leader_entry_;
+      const core::SwarmEntry& L = last_leader_entry_;
       const Vec3 r_ref(L.r_o.x() + flow_offset_->x(), L.r_o.y() + flow_offset_->y(), L.r_o.z());
       const bool fresh = leader && leader->state == TaskState::Lead;
       out.u_o = fresh ? law_tracker(own, r_ref, L.v_o, L.u_o) : law_tracker(own, r_ref, Vec3::Zero(), Vec3::Zero());

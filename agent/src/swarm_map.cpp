@@ -14,12 +14,12 @@ SwarmMap::SwarmMap(double T_msg) : T_msg_(T_msg) {
 
 namespace {
 template <class V>
-auto by_id(V& v, transport::AgentId id) {
-  return std::lower_bound(v.begin(), v.end(), id, [](const auto& p, transport::AgentId x) { return p.first < x; });
+auto by_id(V& v, core::AgentId id) {
+  return std::lower_bound(v.begin(), v.end(), id, [](const auto& p, core::AgentId x) { return p.first < x; });
 }
 }  // namespace
 
-bool SwarmMap::update(const transport::SwarmEntry& e) {
+bool SwarmMap::update(const core::SwarmEntry& e) {
   if (!std::isfinite(e.stamp) || !e.r_o.allFinite() || !e.v_o.allFinite() || !e.u_o.allFinite()) return false;
   auto it = by_id(entries_, e.agent_id);
   if (it == entries_.end() || it->first != e.agent_id) {
@@ -41,7 +41,7 @@ std::size_t SwarmMap::expire(double t) {
   return before - entries_.size();
 }
 
-const transport::SwarmEntry* SwarmMap::find(transport::AgentId id) const {
+const core::SwarmEntry* SwarmMap::find(core::AgentId id) const {
   auto it = by_id(entries_, id);
   return it == entries_.end() || it->first != id ? nullptr : &it->second;
 }

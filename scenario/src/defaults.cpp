@@ -25,8 +25,8 @@ Scenario indoor_base(int n_agents, std::uint64_t seed) {
   s.random_init.enabled = true;
   s.random_init.count = n_agents;
   s.random_init.seed = seed;
-  for (int k = 0; k < n_agents; ++k) s.agents.push_back({static_cast<transport::AgentId>(k + 1), Eigen::Vector3d::Zero()});
-  s.leader = static_cast<transport::AgentId>(n_agents);  // the leader is agent N (5.2)
+  for (int k = 0; k < n_agents; ++k) s.agents.push_back({static_cast<core::AgentId>(k + 1), Eigen::Vector3d::Zero()});
+  s.leader = static_cast<core::AgentId>(n_agents);  // the leader is agent N (5.2)
   return s;
 }
 }  // namespace
@@ -45,7 +45,7 @@ Scenario default_outdoor_scenario(int n_agents) {
   // every home at the mission altitude 4 m (NED down = -4).
   constexpr double kAltitude = 4.0;
   for (int k = 0; k < n_agents; ++k)
-    s.agents.push_back({static_cast<transport::AgentId>(k + 1), Eigen::Vector3d(0.0, s.outdoor.d_i * k, -kAltitude)});
+    s.agents.push_back({static_cast<core::AgentId>(k + 1), Eigen::Vector3d(0.0, s.outdoor.d_i * k, -kAltitude)});
   s.leader = 1;
   // Table 4.2, local coordinates (m) of the 5 waypoints, altitude 4.0 m.
   s.waypoints = {{0.0, 0.0, -kAltitude},

@@ -162,8 +162,8 @@ std::vector<KeyInfo> key_reference() {
   const Scenario d = default_outdoor_scenario(8);
   std::vector<KeyInfo> k = {
       {"name", "string", "-", "file stem", "any", "swarmnav"},
-      {"mode", "string", "-", "required", "outdoor or indoor", "DESIGN.md"},
-      {"clock", "string", "-", "lockstep", "lockstep or realtime", "DESIGN.md"},
+      {"mode", "string", "-", "required", "outdoor or indoor", "docs/DESIGN.md"},
+      {"clock", "string", "-", "lockstep", "lockstep or realtime", "docs/DESIGN.md \"Clocks\""},
       {"seed", "integer", "-", "1", ">= 0", "swarmnav"},
       {"duration", "number", "s", "300 outdoor, 120 corridor, 600 building", "> 0", "swarmnav"},
       {"swarm_id", "integer", "-", "1", ">= 0", "4.3.1"},

@@ -31,7 +31,7 @@ namespace {
 using agent::ControlTuning;
 using agent::IndoorParams;
 using agent::OutdoorParams;
-using transport::ChannelParams;
+using core::ChannelParams;
 }  // namespace
 
 const std::vector<DoubleField<OutdoorParams>>& outdoor_fields() {

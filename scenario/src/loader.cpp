@@ -279,7 +279,7 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     }
     std::stable_sort(s.agents.begin(), s.agents.end(), [](const AgentSpec& a, const AgentSpec& b) { return a.id < b.id; });
     // Report a duplicate id at the second entry that carries it, in file order.
-    std::set<transport::AgentId> ids;
+    std::set<core::AgentId> ids;
     for (std::size_t k = 0; k < seq.size(); ++k) {
       const auto id = p.unsigned32(seq[k]["id"], "agents.list[" + std::to_string(k) + "].id");
       if (!ids.insert(id).second)
@@ -288,7 +288,7 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
   } else {
     origin.agents_generated = true;
     int count = s.random_init.enabled ? s.random_init.count : (outdoor ? 8 : s.random_init.count);
-    transport::AgentId first_id = 1;
+    core::AgentId first_id = 1;
     double spacing = outdoor ? s.outdoor.d_i : 0.5;
     Eigen::Vector3d origin_o = outdoor ? Eigen::Vector3d(0.0, 0.0, -4.0) : Eigen::Vector3d::Zero();
     if (agents_node) {
@@ -319,7 +319,7 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     s.agents.clear();
     for (int k = 0; k < count; ++k) {
       AgentSpec a;
-      a.id = first_id + static_cast<transport::AgentId>(k);
+      a.id = first_id + static_cast<core::AgentId>(k);
       // Homes along East, d_i apart (4.5.2); placeholders (zero) when the world draws them.
       a.home_o = s.random_init.enabled ? Eigen::Vector3d::Zero()
                                        : Eigen::Vector3d(origin_o + Eigen::Vector3d(0.0, spacing * k, 0.0));

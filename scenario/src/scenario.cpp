@@ -10,14 +10,14 @@ const char* to_string(Mode m) { return m == Mode::Outdoor ? "outdoor" : "indoor"
 const char* to_string(ClockMode c) { return c == ClockMode::Lockstep ? "lockstep" : "realtime"; }
 const char* to_string(FailurePolicy p) { return p == FailurePolicy::Hover ? "hover" : "land"; }
 
-std::vector<transport::AgentId> Scenario::ids() const {
-  std::vector<transport::AgentId> out;
+std::vector<core::AgentId> Scenario::ids() const {
+  std::vector<core::AgentId> out;
   out.reserve(agents.size());
   for (const auto& a : agents) out.push_back(a.id);
   return out;
 }
 
-const AgentSpec* Scenario::find_agent(transport::AgentId id) const {
+const AgentSpec* Scenario::find_agent(core::AgentId id) const {
   auto it = std::find_if(agents.begin(), agents.end(), [id](const AgentSpec& a) { return a.id == id; });
   return it == agents.end() ? nullptr : &*it;
 }

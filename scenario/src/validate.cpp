@@ -99,7 +99,7 @@ void validate_impl(const Scenario& s, const Origin& origin) {
   if (!outdoor && s.agents.size() < 2)
     c.fail(origin.agents_generated ? "agents.count" : "agents.list", "an indoor swarm needs a leader and at least one follower",
            std::to_string(s.agents.size()));
-  std::set<transport::AgentId> ids;
+  std::set<core::AgentId> ids;
   for (std::size_t k = 0; k < s.agents.size(); ++k) {
     const auto& a = s.agents[k];
     const std::string base = "agents.list[" + std::to_string(k) + "]";

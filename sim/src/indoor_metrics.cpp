@@ -217,24 +217,24 @@ IndoorTickMetrics measure(const IndoorWorld& w,
 }
 
 namespace {
-IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<transport::Perception>& perception,
+IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<core::Perception>& perception,
                                     const SensingSummary& summary,
                                     std::vector<std::pair<std::size_t, std::size_t>>* edges_out, ParallelFor* par);
 }  // namespace
 
-IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<transport::Perception>& perception,
+IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<core::Perception>& perception,
                           const SensingSummary& summary,
                           std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
   return measure_from_pass(w, perception, summary, edges_out, nullptr);
 }
 
-IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<transport::Perception>& perception,
+IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<core::Perception>& perception,
                           const SensingSummary& summary, ParallelFor* par) {
   return measure_from_pass(w, perception, summary, nullptr, par);
 }
 
 namespace {
-IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<transport::Perception>& perception,
+IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<core::Perception>& perception,
                                     const SensingSummary& summary,
                                     std::vector<std::pair<std::size_t, std::size_t>>* edges_out, ParallelFor* par) {
   const auto& p = w.params();
@@ -254,7 +254,7 @@ IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<tran
   // the smallest sensed distance is clearly below d_s it is the minimum; otherwise (no agent near
   // a wall, or a tie at d_s) every agent is measured.
   double best = kInf;
-  transport::AgentId best_id = 0;
+  core::AgentId best_id = 0;
   const std::size_t T = par ? static_cast<std::size_t>(std::max(1, par->chunks())) : 1;
   bool goal_done = false;
   if (T > 1 && perception.size() >= 64) {
@@ -262,7 +262,7 @@ IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<tran
     // order (strictly smaller wins, so the first smallest overall), and the goal count (5.4 end).
     struct Part {
       double best = kInf;
-      transport::AgentId id = 0;
+      core::AgentId id = 0;
       std::size_t in_goal = 0;
     };
     static thread_local std::vector<Part> parts;
@@ -346,14 +346,14 @@ const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w) {
 }
 
 const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w,
-                                                const std::vector<transport::Perception>& perception,
+                                                const std::vector<core::Perception>& perception,
                                                 const SensingSummary& summary) {
   last_ = measure(w, perception, summary);
   return judge(w);
 }
 
 const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w,
-                                                const std::vector<transport::Perception>& perception,
+                                                const std::vector<core::Perception>& perception,
                                                 const SensingSummary& summary, ParallelFor* par) {
   last_ = measure(w, perception, summary, par);
   return judge(w);

@@ -43,11 +43,11 @@ double checked_report_range(double report_range, const agent::IndoorParams& p) {
 }  // namespace
 
 IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
-                         std::vector<transport::AgentId> ids, std::vector<Vec2> r0)
+                         std::vector<core::AgentId> ids, std::vector<Vec2> r0)
     : IndoorWorld(std::move(map), params, std::move(ids), std::move(r0), params.d_n) {}
 
 IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
-                         std::vector<transport::AgentId> ids, std::vector<Vec2> r0, double report_range)
+                         std::vector<core::AgentId> ids, std::vector<Vec2> r0, double report_range)
     : map_(std::move(map)),
       p_(checked(params)),
       sensor_(map_, SensingParams{params.d_s, params.d_l, checked_report_range(report_range, params)}),
@@ -57,7 +57,7 @@ IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
   if (ids_.size() != r_.size())
     throw std::invalid_argument("indoor world r0: " + std::to_string(r_.size()) +
                                 " positions for " + std::to_string(ids_.size()) + " ids");
-  std::set<transport::AgentId> seen;
+  std::set<core::AgentId> seen;
   for (auto id : ids_)
     if (!seen.insert(id).second)
       throw std::invalid_argument("indoor world ids: duplicate id " + std::to_string(id));
@@ -69,7 +69,7 @@ IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
   alive_.assign(r_.size(), 1);
 }
 
-std::optional<std::size_t> IndoorWorld::index_of(transport::AgentId id) const {
+std::optional<std::size_t> IndoorWorld::index_of(core::AgentId id) const {
   for (std::size_t i = 0; i < ids_.size(); ++i)
     if (ids_[i] == id) return i;
   return std::nullopt;
@@ -79,21 +79,21 @@ std::size_t IndoorWorld::alive_count() const {
   return static_cast<std::size_t>(std::count(alive_.begin(), alive_.end(), 1));
 }
 
-void IndoorWorld::perceive_all(std::vector<transport::Perception>& out) const {
+void IndoorWorld::perceive_all(std::vector<core::Perception>& out) const {
   sensor_.perceive_all(ids_, r_, &alive_, k_, out);
 }
 
-void IndoorWorld::perceive_all(std::vector<transport::Perception>& out, SensingSummary* summary,
+void IndoorWorld::perceive_all(std::vector<core::Perception>& out, SensingSummary* summary,
                                ParallelFor* par) const {
   sensor_.perceive_all(ids_, r_, &alive_, k_, out, summary, par);
 }
 
-void IndoorWorld::perceive_all(std::vector<transport::Perception>& out, SensingSummary* summary,
+void IndoorWorld::perceive_all(std::vector<core::Perception>& out, SensingSummary* summary,
                                ParallelFor* par, const Sensor::RowDone* row_done) const {
   sensor_.perceive_all(ids_, r_, &alive_, k_, out, summary, par, row_done);
 }
 
-transport::Perception IndoorWorld::perceive(std::size_t i) const {
+core::Perception IndoorWorld::perceive(std::size_t i) const {
   return sensor_.perceive_one(i, ids_, r_, &alive_, k_);
 }
 

@@ -1,6 +1,6 @@
 #include "swarmnav/sim/inproc_runner.hpp"
 
-#include "swarmnav/agent/agent_node.hpp"
+#include "swarmnav/node/agent_node.hpp"
 #include "swarmnav/transport/memory_bus.hpp"
 
 #include <chrono>
@@ -15,10 +15,15 @@ RunResult run_inproc(const MissionConfig& m, const std::string& out_dir, const s
   transport::MemoryHub hub;
   transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
   std::vector<std::unique_ptr<transport::MemoryBus>> buses;
-  std::vector<std::unique_ptr<agent::AgentNode>> agents;
+  std::vector<std::unique_ptr<node::AgentNode>> agents;
+  // Every follower of a lockstep run solves (4.12) on the same snapshot: one solve per period
+  // serves them all (agent::SlotCache; same slots as solving each).
+  agent::SlotCache slots;
   for (AgentId id : m.ids) {
     buses.push_back(std::make_unique<transport::MemoryBus>(hub, transport::BusRole::agent(id)));
-    agents.push_back(std::make_unique<agent::AgentNode>(agent_node_config(m, id), *buses.back()));
+    node::AgentNodeConfig c = agent_node_config(m, id);
+    c.agent.slot_cache = &slots;
+    agents.push_back(std::make_unique<node::AgentNode>(c, *buses.back()));
   }
   SimNode sim(m, sim_bus, out_dir);
   const auto ticks_per_report = static_cast<std::uint64_t>(1.0 / m.outdoor.Ts + 0.5);

@@ -130,7 +130,7 @@ void OutdoorMetrics::on_tick(std::uint64_t k, double t, const std::vector<AgentS
   (void)k;
 }
 
-void OutdoorMetrics::on_event(const transport::RunEvent& e) {
+void OutdoorMetrics::on_event(const core::RunEvent& e) {
   if (e.id == c_.leader && e.kind == "waypoint") t_waypoints_.push_back(e.t);
   if (e.kind == "killed" || e.kind == "failed" || e.kind == "aborted" || e.kind == "ignored")
     failures_.push_back(std::to_string(e.id) + " " + e.kind + ": " + e.detail);

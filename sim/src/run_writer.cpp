@@ -11,6 +11,7 @@ namespace {
 std::FILE* open_or_throw(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + path);
+  std::setvbuf(f, nullptr, _IOFBF, 1 << 20);  // rows come by the thousand per tick indoors
   return f;
 }
 
@@ -33,7 +34,7 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-RunWriter::RunWriter(const std::string& dir) : dir_(dir) {
+RunWriter::RunWriter(const std::string& dir, bool edges) : dir_(dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create run folder " + dir + ": " + ec.message());
@@ -41,11 +42,16 @@ RunWriter::RunWriter(const std::string& dir) : dir_(dir) {
   events_ = open_or_throw(dir + "/events.csv");
   std::fputs("tick,t,id,state,alive,rn,re,rd,vn,ve,vd,un,ue,ud,tn,te,td,rank\n", ticks_);
   std::fputs("t,id,kind,detail\n", events_);
+  if (edges) {
+    edges_ = open_or_throw(dir + "/edges.csv");
+    std::fputs("tick,i,j\n", edges_);
+  }
 }
 
 RunWriter::~RunWriter() {
   if (ticks_) std::fclose(ticks_);
   if (events_) std::fclose(events_);
+  if (edges_) std::fclose(edges_);
 }
 
 void RunWriter::write_text(const std::string& file, const std::string& content) {
@@ -77,13 +83,20 @@ void RunWriter::tick_row(const TickRow& r) {
   std::fwrite(buf, 1, static_cast<std::size_t>(p - buf), ticks_);
 }
 
-void RunWriter::event(const transport::RunEvent& e) {
-  std::fprintf(events_, "%.17g,%u,%s,%s\n", e.t, e.id, csv_field(e.kind).c_str(), csv_field(e.detail).c_str());
+void RunWriter::event(const core::RunEvent& e) { event(e.t, e.id, e.kind, e.detail); }
+
+void RunWriter::event(double t, core::AgentId id, const std::string& kind, const std::string& detail) {
+  std::fprintf(events_, "%.17g,%u,%s,%s\n", t, id, csv_field(kind).c_str(), csv_field(detail).c_str());
+}
+
+void RunWriter::edge_row(std::uint64_t tick, core::AgentId i, core::AgentId j) {
+  if (edges_) std::fprintf(edges_, "%llu,%u,%u\n", static_cast<unsigned long long>(tick), i, j);
 }
 
 void RunWriter::flush() {
   std::fflush(ticks_);
   std::fflush(events_);
+  if (edges_) std::fflush(edges_);
 }
 
 }  // namespace swarmnav::sim

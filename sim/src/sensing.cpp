@@ -35,13 +35,13 @@ bool wall_blocks(const Segment& los, const Segment& wall, double d_l) {
 
 Box expanded(const Box& b, double m) { return Box{b.min.array() - m, b.max.array() + m}; }
 
-void sort_by_id(transport::Perception& p) {
+void sort_by_id(core::Perception& p) {
   std::sort(p.agents.begin(), p.agents.end(),
-            [](const transport::SensedAgent& a, const transport::SensedAgent& b) { return a.id < b.id; });
+            [](const core::SensedAgent& a, const core::SensedAgent& b) { return a.id < b.id; });
 }
 
-transport::Perception empty_perception(transport::AgentId id, std::uint64_t tick) {
-  transport::Perception p;
+core::Perception empty_perception(core::AgentId id, std::uint64_t tick) {
+  core::Perception p;
   p.id = id;
   p.tick = tick;
   return p;
@@ -94,11 +94,11 @@ std::optional<Vec2> closest_wall_point(const std::vector<Segment>& walls, const 
 }
 
 void perceive_all_brute_force(const std::vector<Segment>& walls, const SensingParams& p,
-                              const std::vector<transport::AgentId>& ids,
+                              const std::vector<core::AgentId>& ids,
                               const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                              std::uint64_t tick, std::vector<transport::Perception>& out) {
+                              std::uint64_t tick, std::vector<core::Perception>& out) {
   const std::size_t n = positions.size();
-  out.assign(n, transport::Perception{});
+  out.assign(n, core::Perception{});
   for (std::size_t i = 0; i < n; ++i) out[i] = empty_perception(ids[i], tick);
   for (std::size_t i = 0; i < n; ++i) {
     if (!is_alive(alive, i) || !finite(positions[i])) continue;
@@ -217,9 +217,9 @@ double Sensor::wall_distance(const Vec2& p) const {
   return best;
 }
 
-void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
+void Sensor::perceive_all(const std::vector<core::AgentId>& ids,
                           const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                          std::uint64_t tick, std::vector<transport::Perception>& out) const {
+                          std::uint64_t tick, std::vector<core::Perception>& out) const {
   perceive_all(ids, positions, alive, tick, out, nullptr, nullptr);
 }
 
@@ -433,16 +433,16 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
   }
 }
 
-void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
+void Sensor::perceive_all(const std::vector<core::AgentId>& ids,
                           const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                          std::uint64_t tick, std::vector<transport::Perception>& out,
+                          std::uint64_t tick, std::vector<core::Perception>& out,
                           SensingSummary* summary, ParallelFor* par) const {
   perceive_all(ids, positions, alive, tick, out, summary, par, nullptr);
 }
 
-void Sensor::perceive_all(const std::vector<transport::AgentId>& ids,
+void Sensor::perceive_all(const std::vector<core::AgentId>& ids,
                           const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                          std::uint64_t tick, std::vector<transport::Perception>& out,
+                          std::uint64_t tick, std::vector<core::Perception>& out,
                           SensingSummary* summary, ParallelFor* par, const RowDone* row_done) const {
   const std::size_t n = positions.size();
   out.resize(n);
@@ -510,10 +510,10 @@ ClosestPair Sensor::closest_within_ds(const std::vector<Vec2>& r, const std::vec
   return best;
 }
 
-transport::Perception Sensor::perceive_one(std::size_t i, const std::vector<transport::AgentId>& ids,
+core::Perception Sensor::perceive_one(std::size_t i, const std::vector<core::AgentId>& ids,
                                            const std::vector<Vec2>& positions,
                                            const std::vector<char>* alive, std::uint64_t tick) const {
-  transport::Perception out = empty_perception(ids.at(i), tick);
+  core::Perception out = empty_perception(ids.at(i), tick);
   if (!is_alive(alive, i) || !finite(positions[i])) return out;
   const double rr = std::min(p_.report_range, p_.d_s);
   for (std::size_t j = 0; j < positions.size(); ++j) {

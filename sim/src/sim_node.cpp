@@ -1,5 +1,7 @@
 #include "swarmnav/sim/sim_node.hpp"
 
+#include "swarmnav/core/version.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -36,10 +38,10 @@ nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), 
 
 }  // namespace
 
-agent::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id) {
+node::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id) {
   if (std::find(m.ids.begin(), m.ids.end(), id) == m.ids.end())
     throw std::invalid_argument("mission: agent " + std::to_string(id) + " is not among the agents");
-  agent::AgentNodeConfig c;
+  node::AgentNodeConfig c;
   c.agent.id = id;
   c.agent.swarm_id = m.swarm_id;
   c.agent.is_leader = id == m.leader;
@@ -68,6 +70,8 @@ SimNode::SimNode(const MissionConfig& m, transport::Bus& bus, const std::string&
     writer_->write_text("scenario.yaml", m_.scenario_yaml);
     nlohmann::json meta;
     meta["mode"] = "outdoor";
+    meta["swarmnav_version"] = core::version();
+    meta["git_commit"] = core::git_commit();
     meta["clock"] = m_.clock;
     meta["name"] = m_.name;
     meta["Ts"] = m_.outdoor.Ts;
@@ -96,7 +100,7 @@ std::size_t SimNode::alive_count() const {
   return n;
 }
 
-void SimNode::record_event(const transport::RunEvent& e) { pending_events_.push_back(e); }
+void SimNode::record_event(const core::RunEvent& e) { pending_events_.push_back(e); }
 
 void SimNode::apply_faults() {
   const double tk = t();
@@ -111,13 +115,13 @@ void SimNode::apply_faults() {
 }
 
 void SimNode::publish_tick() {
-  transport::Tick tick;
+  core::Tick tick;
   tick.k = k_;
   tick.t = t();
   for (const auto& b : world_.bodies()) {
     if (!b.alive) continue;
     tick.alive.push_back(b.id);
-    transport::AgentState s;
+    core::AgentState s;
     s.id = b.id;
     s.tick = k_;
     s.t = tick.t;
@@ -210,7 +214,7 @@ void SimNode::complete_tick() {
   }
   metrics_.on_tick(k_, t(), samples);
   // Events of this tick in a bus-independent order: by time, then agent id, publication order kept.
-  std::stable_sort(pending_events_.begin(), pending_events_.end(), [](const transport::RunEvent& a, const transport::RunEvent& b) {
+  std::stable_sort(pending_events_.begin(), pending_events_.end(), [](const core::RunEvent& a, const core::RunEvent& b) {
     return a.t < b.t || (a.t == b.t && a.id < b.id);
   });
   for (const auto& e : pending_events_) metrics_.on_event(e);
@@ -221,7 +225,7 @@ void SimNode::complete_tick() {
       r.tick = k_;
       r.t = t();
       r.id = b.id;
-      r.state = transport::to_string(state_[i]);
+      r.state = core::to_string(state_[i]);
       r.alive = b.alive;
       r.r_o = b.r_o;
       r.v_o = b.v_o;

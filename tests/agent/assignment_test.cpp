@@ -417,15 +417,15 @@ TEST(SlotAssignment, SameAnswerWhateverTheOrderOfTheMap) {
   std::mt19937_64 rng(12);
   const sa::Formation f = sa::make_formation(kAgents, kSpacing, 0.2);
   const Eigen::Vector2d leader(-7.0, 9.0);
-  std::vector<swarmnav::transport::AgentId> ids(kAgents - 1);
-  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<swarmnav::transport::AgentId>(3 * k + 2);
+  std::vector<swarmnav::core::AgentId> ids(kAgents - 1);
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<swarmnav::core::AgentId>(3 * k + 2);
   const auto positions = random_followers(rng, kAgents - 1, 40.0);
   const std::vector<int> reference = sa::assign_slots(ids, positions, leader, f);
   for (int trial = 0; trial < 10; ++trial) {
     std::vector<std::size_t> perm(ids.size());
     std::iota(perm.begin(), perm.end(), std::size_t{0});
     std::shuffle(perm.begin(), perm.end(), rng);
-    std::vector<swarmnav::transport::AgentId> ids_p;
+    std::vector<swarmnav::core::AgentId> ids_p;
     std::vector<Eigen::Vector2d> pos_p;
     for (const std::size_t k : perm) {
       ids_p.push_back(ids[k]);
@@ -445,9 +445,9 @@ TEST(SlotAssignment, DeterministicUnderTies) {
   const Eigen::Vector2d leader(0.0, 0.0);
   const std::vector<Eigen::Vector2d> positions = {{2, 2}, {-2, 2}, {2, -2}, {-2, -2},
                                                   {4, 0}, {-4, 0}, {0, 4}, {0, -4}};
-  const std::vector<swarmnav::transport::AgentId> ids = {1, 2, 3, 4, 5, 6, 7, 8};
+  const std::vector<swarmnav::core::AgentId> ids = {1, 2, 3, 4, 5, 6, 7, 8};
   const std::vector<int> reference = sa::assign_slots(ids, positions, leader, f);
-  std::vector<swarmnav::transport::AgentId> ids_r(ids.rbegin(), ids.rend());
+  std::vector<swarmnav::core::AgentId> ids_r(ids.rbegin(), ids.rend());
   std::vector<Eigen::Vector2d> pos_r(positions.rbegin(), positions.rend());
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(sa::assign_slots(ids, positions, leader, f), reference);

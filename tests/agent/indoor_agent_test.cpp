@@ -11,8 +11,8 @@
 
 namespace sa = swarmnav::agent;
 using sa::Vec2;
-using swarmnav::transport::Perception;
-using swarmnav::transport::SensedAgent;
+using swarmnav::core::Perception;
+using swarmnav::core::SensedAgent;
 
 namespace {
 

@@ -24,7 +24,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace sa = swarmnav::agent;
-using swarmnav::transport::Perception;
+using swarmnav::core::Perception;
 
 TEST(IndoorHotLoop, StepsAllocateNothingAfterTheFirst) {
   constexpr int kAgents = 60, kTicks = 100;

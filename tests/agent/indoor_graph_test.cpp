@@ -13,7 +13,7 @@
 
 namespace sa = swarmnav::agent;
 using sa::Vec2;
-using swarmnav::transport::Perception;
+using swarmnav::core::Perception;
 
 namespace {
 

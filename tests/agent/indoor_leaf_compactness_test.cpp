@@ -4,7 +4,8 @@
 // Also the scenario key and the L-corridor run where the thesis' law loses its tail agent.
 #include "swarmnav/agent/indoor_agent.hpp"
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
+#include "swarmnav/scenario/configs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,8 +15,8 @@
 namespace sa = swarmnav::agent;
 namespace sc = swarmnav::scenario;
 using sa::Vec2;
-using swarmnav::transport::AgentId;
-using swarmnav::transport::Perception;
+using swarmnav::core::AgentId;
+using swarmnav::core::Perception;
 
 namespace {
 
@@ -145,10 +146,10 @@ TEST(LeafCompactnessRun, LCorridorTailAgentStaysConnected) {
   auto run = [](sa::LeafCompactness l) {
     auto s = sc::default_indoor_corridor("L", kWidth, 30, kSeed);
     s.indoor.leaf_compactness = l;
-    swarmnav::tools::IndoorRunOptions o;
+    swarmnav::sim::IndoorRunOptions o;
     o.record_every = 0;
     o.threads = 1;
-    return swarmnav::tools::run_indoor(s, o);
+    return swarmnav::sim::run_indoor(swarmnav::scenario::indoor_sim_config(s), o);
   };
   const auto thesis = run(sa::LeafCompactness::Thesis);
   const auto attract = run(sa::LeafCompactness::Attract);

@@ -18,7 +18,7 @@ constexpr std::size_t kSwarm = 50;
 constexpr int kCases = 400, kTicks = 4, kMaxSensed = 24;
 
 struct Input {
-  transport::Perception full, cut;
+  core::Perception full, cut;
   std::vector<std::int32_t> full_ranks, cut_ranks;
 };
 
@@ -32,7 +32,7 @@ Input random_input(std::mt19937_64& rng) {
   for (int k = 0; k < n; ++k) {
     const double rho = on_dn(rng) ? kThesis.d_n : radius(rng), a = angle(rng);
     const Vec2 r_rel(rho * std::cos(a), rho * std::sin(a));
-    const auto id = static_cast<transport::AgentId>(k + 1);
+    const auto id = static_cast<core::AgentId>(k + 1);
     const std::int32_t rk = rank(rng);
     in.full.agents.push_back({id, r_rel});
     in.full_ranks.push_back(rk);

@@ -4,7 +4,8 @@
 // rules. Also the scenario key and the runner's asymmetry count.
 #include "swarmnav/agent/indoor_agent.hpp"
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
+#include "swarmnav/scenario/configs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,8 +15,8 @@
 namespace sa = swarmnav::agent;
 namespace sc = swarmnav::scenario;
 using sa::Vec2;
-using swarmnav::transport::AgentId;
-using swarmnav::transport::Perception;
+using swarmnav::core::AgentId;
+using swarmnav::core::Perception;
 
 namespace {
 
@@ -170,10 +171,10 @@ TEST(SigmaAgreementRun, FewerAsymmetricEdgesThanOwnRules) {
   auto run = [](sa::SigmaAgreement a) {
     auto s = sc::default_indoor_corridor("straight", 0.9, 30, 1);
     s.indoor.sigma_agreement = a;
-    swarmnav::tools::IndoorRunOptions o;
+    swarmnav::sim::IndoorRunOptions o;
     o.record_every = 0;
     o.threads = 1;
-    return swarmnav::tools::run_indoor(s, o);
+    return swarmnav::sim::run_indoor(swarmnav::scenario::indoor_sim_config(s), o);
   };
   const auto own = run(sa::SigmaAgreement::Own);
   const auto either = run(sa::SigmaAgreement::Either);

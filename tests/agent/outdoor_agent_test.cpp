@@ -9,8 +9,8 @@
 
 namespace {
 using namespace swarmnav::agent;
-using swarmnav::transport::AgentState;
-using swarmnav::transport::SwarmEntry;
+using swarmnav::core::AgentState;
+using swarmnav::core::SwarmEntry;
 
 constexpr double kTs = 0.1;
 constexpr AgentId kLeader = 1;

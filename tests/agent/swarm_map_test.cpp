@@ -8,7 +8,7 @@
 
 namespace {
 using swarmnav::agent::SwarmMap;
-using swarmnav::transport::SwarmEntry;
+using swarmnav::core::SwarmEntry;
 
 constexpr double kTmsg = 2.0;
 

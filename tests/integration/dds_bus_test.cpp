@@ -1,8 +1,8 @@
 // DdsBus over a real Fast DDS discovery server on 127.0.0.1 (started by the test on a free port),
 // several participants in this process. Label integration: spawns a process, takes seconds.
 #include "swarmnav/transport/dds_bus.hpp"
-#include "swarmnav/transport/discovery_server.hpp"
-#include "swarmnav/transport/process.hpp"
+#include "swarmnav/process/discovery_server.hpp"
+#include "swarmnav/process/spawn.hpp"
 
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
@@ -54,12 +54,12 @@ class DdsBusTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = temp_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    server_ = std::make_unique<DiscoveryServer>(dir_);
+    server_ = std::make_unique<process::DiscoveryServer>(dir_);
   }
   void TearDown() override {
     buses_.clear();
     sim_.reset();
-    if (HasFailure()) std::cerr << "discovery server log:\n" << tail_file(server_->log_file(), 20);
+    if (HasFailure()) std::cerr << "discovery server log:\n" << process::tail_file(server_->log_file(), 20);
     server_.reset();
     std::filesystem::remove_all(dir_);
   }
@@ -68,7 +68,7 @@ class DdsBusTest : public ::testing::Test {
     c.discovery_server = server_->locator();
     return c;
   }
-  DdsBus& add_agent(AgentId id) {
+  DdsBus& add_agent(core::AgentId id) {
     buses_.push_back(std::make_unique<DdsBus>(BusRole::agent(id), config()));
     return *buses_.back();
   }
@@ -94,20 +94,20 @@ class DdsBusTest : public ::testing::Test {
   }
 
   std::string dir_;
-  std::unique_ptr<DiscoveryServer> server_;
+  std::unique_ptr<process::DiscoveryServer> server_;
   std::vector<std::unique_ptr<DdsBus>> buses_;
   std::unique_ptr<DdsBus> sim_;
 };
 
-SwarmEntry entry(AgentId id, std::uint64_t seq) {
-  SwarmEntry e;
+core::SwarmEntry entry(core::AgentId id, std::uint64_t seq) {
+  core::SwarmEntry e;
   e.agent_id = id;
   e.seq = seq;
   e.stamp = 0.1 * static_cast<double>(seq);
-  e.state = TaskState::Flow;
-  e.r_o = Vec3(1.0 * id, 2.0, -3.0);
-  e.v_o = Vec3(0.5, -0.25, 0.125);
-  e.u_o = Vec3(0.01, 0.02, 0.03);
+  e.state = core::TaskState::Flow;
+  e.r_o = core::Vec3(1.0 * id, 2.0, -3.0);
+  e.v_o = core::Vec3(0.5, -0.25, 0.125);
+  e.u_o = core::Vec3(0.01, 0.02, 0.03);
   e.rank = 7;
   return e;
 }
@@ -117,12 +117,12 @@ TEST_F(DdsBusTest, EntryReachesOtherAgentFieldForField) {
   DdsBus& b = add_agent(2);
   add_sim();  // the relay
   ASSERT_TRUE(eventually([&] { return all_matched(2); }, kMatchTimeout));
-  const SwarmEntry sent = entry(1, 5);
+  const core::SwarmEntry sent = entry(1, 5);
   a.publish_entry(sent);
-  std::vector<SwarmEntry> got_b, got_a;
+  std::vector<core::SwarmEntry> got_b, got_a;
   ASSERT_TRUE(eventually([&] { b.take_entries(got_b); return !got_b.empty(); }, kDataTimeout));
   ASSERT_EQ(got_b.size(), 1u);
-  const SwarmEntry& r = got_b[0];
+  const core::SwarmEntry& r = got_b[0];
   EXPECT_EQ(r.agent_id, sent.agent_id);
   EXPECT_EQ(r.seq, sent.seq);
   EXPECT_EQ(r.stamp, sent.stamp);
@@ -142,14 +142,14 @@ TEST_F(DdsBusTest, StateReachesOnlyItsAgent) {
   DdsBus& b = add_agent(2);
   DdsBus& sim = add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(2); }, kMatchTimeout));
-  AgentState s;
+  core::AgentState s;
   s.id = 2;
   s.tick = 3;
   s.t = 0.3;
-  s.r_o = Vec3(1, 2, 3);
-  s.v_o = Vec3(4, 5, 6);
+  s.r_o = core::Vec3(1, 2, 3);
+  s.v_o = core::Vec3(4, 5, 6);
   sim.publish_state(s);
-  std::vector<AgentState> got_a, got_b;
+  std::vector<core::AgentState> got_a, got_b;
   ASSERT_TRUE(eventually([&] { b.take_states(got_b); return !got_b.empty(); }, kDataTimeout));
   EXPECT_EQ(got_b[0].tick, 3u);
   EXPECT_EQ(got_b[0].r_o, s.r_o);
@@ -163,14 +163,14 @@ TEST_F(DdsBusTest, PerceptionRoundTrips) {
   DdsBus& a = add_agent(4);
   DdsBus& sim = add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(1); }, kMatchTimeout));
-  Perception p;
+  core::Perception p;
   p.id = 4;
   p.tick = 9;
-  p.agents = {{2, Vec2(0.5, -0.5)}, {7, Vec2(1.0, 0.25)}};
+  p.agents = {{2, core::Vec2(0.5, -0.5)}, {7, core::Vec2(1.0, 0.25)}};
   p.has_obstacle = true;
-  p.obstacle_rel = Vec2(-0.3, 0.1);
+  p.obstacle_rel = core::Vec2(-0.3, 0.1);
   sim.publish_perception(p);
-  std::vector<Perception> got;
+  std::vector<core::Perception> got;
   ASSERT_TRUE(eventually([&] { a.take_perceptions(got); return !got.empty(); }, kDataTimeout));
   ASSERT_EQ(got[0].agents.size(), 2u);
   EXPECT_EQ(got[0].agents[1].id, 7u);
@@ -183,21 +183,21 @@ TEST_F(DdsBusTest, CommandsAndEventsReachTheSim) {
   DdsBus& a = add_agent(3);
   DdsBus& sim = add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(1) && a.matched().event_readers >= 1; }, kMatchTimeout));
-  Command c;
+  core::Command c;
   c.id = 3;
   c.tick = 11;
-  c.u_o = Vec3(0.1, -0.2, 0.3);
-  c.state = TaskState::Lead;
+  c.u_o = core::Vec3(0.1, -0.2, 0.3);
+  c.state = core::TaskState::Lead;
   c.finished = true;
   a.publish_command(c);
   a.publish_event({1.5, 3, "state", "FORM -> FLOW"});
-  std::vector<Command> cmds;
-  std::vector<RunEvent> events;
+  std::vector<core::Command> cmds;
+  std::vector<core::RunEvent> events;
   ASSERT_TRUE(eventually([&] { sim.take_commands(cmds); return !cmds.empty(); }, kDataTimeout));
   EXPECT_EQ(cmds[0].id, 3u);
   EXPECT_EQ(cmds[0].tick, 11u);
   EXPECT_EQ(cmds[0].u_o, c.u_o);
-  EXPECT_EQ(cmds[0].state, TaskState::Lead);
+  EXPECT_EQ(cmds[0].state, core::TaskState::Lead);
   EXPECT_TRUE(cmds[0].finished);
   ASSERT_TRUE(eventually([&] { sim.take_events(events); return !events.empty(); }, kDataTimeout));
   EXPECT_EQ(events[0].kind, "state");
@@ -214,7 +214,7 @@ TEST_F(DdsBusTest, ReadyEventAcknowledgedByTheSim) {
   ASSERT_TRUE(eventually([&] { return all_matched(1) && a.matched().event_readers >= 1; }, kMatchTimeout));
   a.publish_event({0.0, 6, "ready", "test"});
   EXPECT_TRUE(a.events_acknowledged(kAckTimeout));
-  std::vector<RunEvent> events;
+  std::vector<core::RunEvent> events;
   ASSERT_TRUE(eventually([&] { sim.take_events(events); return !events.empty(); }, kDataTimeout));
   EXPECT_EQ(events[0].kind, "ready");
 }
@@ -222,13 +222,13 @@ TEST_F(DdsBusTest, ReadyEventAcknowledgedByTheSim) {
 // More agents than Fast DDS's default max_instances (10): every one of them must be seen.
 TEST_F(DdsBusTest, TwelveAgentsAllSeeEveryPeer) {
   constexpr int kAgents = 12;
-  for (AgentId id = 1; id <= kAgents; ++id) add_agent(id);
+  for (core::AgentId id = 1; id <= kAgents; ++id) add_agent(id);
   add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(kAgents); }, kMatchTimeout));
   for (auto& b : buses_) b->publish_entry(entry(b->role().id, 0));
   for (auto& b : buses_) {
-    std::set<AgentId> seen;
-    std::vector<SwarmEntry> got;
+    std::set<core::AgentId> seen;
+    std::vector<core::SwarmEntry> got;
     eventually([&] {
       b->take_entries(got);
       for (auto& e : got) seen.insert(e.agent_id);
@@ -250,7 +250,7 @@ TEST_F(DdsBusTest, NoEntryWithoutTheRelay) {
   EXPECT_EQ(a.matched().entry_readers, 0);
   a.publish_entry(entry(1, 0));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  std::vector<SwarmEntry> got;
+  std::vector<core::SwarmEntry> got;
   b.take_entries(got);
   EXPECT_TRUE(got.empty());
 }
@@ -261,15 +261,15 @@ TEST_F(DdsBusTest, NoEntryWithoutTheRelay) {
 TEST_F(DdsBusTest, RelayLosesNothingInABurst) {
   constexpr int kAgents = 12;
   constexpr int kBurst = 40;  // entries per agent: 480 in all, several hundred in flight at once
-  for (AgentId id = 1; id <= kAgents; ++id) add_agent(id);
+  for (core::AgentId id = 1; id <= kAgents; ++id) add_agent(id);
   DdsBus& sim = add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(kAgents); }, kMatchTimeout));
   for (int s = 0; s < kBurst; ++s)
     for (auto& b : buses_) b->publish_entry(entry(b->role().id, static_cast<std::uint64_t>(s)));
   for (auto& b : buses_) {
-    std::map<AgentId, std::set<std::uint64_t>> seqs;
+    std::map<core::AgentId, std::set<std::uint64_t>> seqs;
     std::size_t total = 0;
-    std::vector<SwarmEntry> got;
+    std::vector<core::SwarmEntry> got;
     eventually([&] {
       b->take_entries(got);
       for (auto& e : got) seqs[e.agent_id].insert(e.seq);
@@ -313,7 +313,7 @@ TEST_F(DdsBusTest, BatchOfMoreThanAHundredEntriesArrives) {
   ASSERT_TRUE(eventually([&] { return a.matched().relay_writers >= 1; }, kMatchTimeout));
   idl::EntryBatch batch;
   for (int i = 0; i < kEntries; ++i) {
-    const SwarmEntry e = entry(static_cast<AgentId>(2 + i), 4);
+    const core::SwarmEntry e = entry(static_cast<core::AgentId>(2 + i), 4);
     idl::SwarmEntry d;
     d.agent_id(e.agent_id);
     d.seq(e.seq);
@@ -321,11 +321,11 @@ TEST_F(DdsBusTest, BatchOfMoreThanAHundredEntriesArrives) {
     batch.entries().push_back(d);
   }
   EXPECT_TRUE(w->write(&batch));
-  std::vector<SwarmEntry> got;
+  std::vector<core::SwarmEntry> got;
   eventually([&] { a.take_entries(got); return got.size() >= static_cast<std::size_t>(kEntries); }, kDataTimeout);
   ASSERT_EQ(got.size(), static_cast<std::size_t>(kEntries));
-  EXPECT_EQ(got.back().agent_id, static_cast<AgentId>(1 + kEntries));
-  EXPECT_EQ(got.back().r_o, entry(static_cast<AgentId>(1 + kEntries), 4).r_o);
+  EXPECT_EQ(got.back().agent_id, static_cast<core::AgentId>(1 + kEntries));
+  EXPECT_EQ(got.back().r_o, entry(static_cast<core::AgentId>(1 + kEntries), 4).r_o);
   p->delete_contained_entities();
   factory->delete_participant(p);
 }
@@ -335,7 +335,7 @@ TEST_F(DdsBusTest, BatchOfMoreThanAHundredEntriesArrives) {
 TEST_F(DdsBusTest, AgentsDiscoverTheSimNotEachOther) {
   constexpr int kAgents = 12;
   constexpr double kSettle = 1.0;  // s after the full match for late discovery data to arrive
-  for (AgentId id = 1; id <= kAgents; ++id) add_agent(id);
+  for (core::AgentId id = 1; id <= kAgents; ++id) add_agent(id);
   DdsBus& sim = add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(kAgents); }, kMatchTimeout));
   std::this_thread::sleep_for(std::chrono::duration<double>(kSettle));
@@ -352,17 +352,17 @@ TEST_F(DdsBusTest, LockstepHoldsTickUntilItsInputsArrived) {
   DdsBus& b = add_agent(2);
   DdsBus& sim = add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(2); }, kMatchTimeout));
-  Tick t1;
+  core::Tick t1;
   t1.k = 1;
   t1.t = 0.1;
   t1.alive = {1, 2};
   sim.publish_tick(t1);
-  std::vector<Tick> ticks;
+  std::vector<core::Tick> ticks;
   // Neither the state of tick 1 nor agent 2's entry of tick 0 is there: held.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   a.take_ticks(ticks);
   EXPECT_TRUE(ticks.empty());
-  AgentState s;
+  core::AgentState s;
   s.id = 1;
   s.tick = 1;
   sim.publish_state(s);
@@ -373,7 +373,7 @@ TEST_F(DdsBusTest, LockstepHoldsTickUntilItsInputsArrived) {
   ASSERT_TRUE(eventually([&] { a.take_ticks(ticks); return !ticks.empty(); }, kDataTimeout));
   EXPECT_EQ(ticks[0].k, 1u);
   EXPECT_EQ(a.hold_timeouts(), 0u);
-  std::vector<SwarmEntry> entries;
+  std::vector<core::SwarmEntry> entries;
   a.take_entries(entries);  // the entry that released the tick is there for the step
   ASSERT_EQ(entries.size(), 1u);
   EXPECT_EQ(entries[0].agent_id, 2u);
@@ -387,11 +387,11 @@ TEST_F(DdsBusTest, LockstepHoldGivesUpAfterTimeout) {
   DdsBus& a = *buses_.back();
   DdsBus& sim = add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(1); }, kMatchTimeout));
-  Tick t0;
+  core::Tick t0;
   t0.k = 0;
   t0.alive = {1};
   sim.publish_tick(t0);  // no state of tick 0 ever comes
-  std::vector<Tick> ticks;
+  std::vector<core::Tick> ticks;
   const auto start = Clock::now();
   ASSERT_TRUE(eventually([&] { a.take_ticks(ticks); return !ticks.empty(); }, kDataTimeout));
   EXPECT_GE(std::chrono::duration<double>(Clock::now() - start).count(), kHold * 0.9);
@@ -405,19 +405,19 @@ TEST_F(DdsBusTest, IndoorHoldWaitsForThePerception) {
   DdsBus& a = *buses_.back();
   DdsBus& sim = add_sim();
   ASSERT_TRUE(eventually([&] { return all_matched(1); }, kMatchTimeout));
-  Tick t0;
+  core::Tick t0;
   t0.k = 0;
   t0.alive = {1};
-  AgentState s;
+  core::AgentState s;
   s.id = 1;
   s.tick = 0;
   sim.publish_state(s);
   sim.publish_tick(t0);
-  std::vector<Tick> ticks;
+  std::vector<core::Tick> ticks;
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   a.take_ticks(ticks);
   EXPECT_TRUE(ticks.empty());  // state there, perception of tick 0 not yet
-  Perception p;
+  core::Perception p;
   p.id = 1;
   p.tick = 0;
   sim.publish_perception(p);

@@ -4,12 +4,13 @@
 // IndoorRunner (bit for bit) and completes; 40 agent processes with the all-to-all relay each hear
 // all 39 peers (the 10-instance trap); the two relay modes deliver what they promise.
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/indoor_dds.hpp"
-#include "swarmnav/tools/indoor_run.hpp"
-#include "swarmnav/tools/launcher.hpp"
-#include "swarmnav/transport/discovery_server.hpp"
+#include "swarmnav/process/indoor_dds.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/process/launcher.hpp"
+#include "swarmnav/process/discovery_server.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
-#include "swarmnav/transport/process.hpp"
+#include "swarmnav/process/spawn.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -31,7 +32,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using swarmnav::scenario::Scenario;
-using swarmnav::transport::AgentId;
+using swarmnav::core::AgentId;
 using Vec2 = Eigen::Vector2d;
 
 constexpr double kCorridorWidth = 0.9;   // m, Fig. 5.13
@@ -56,8 +57,8 @@ fs::path temp_dir(const std::string& name) {
 
 Scenario corridor() { return swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kCorridorAgents, kSeed); }
 
-swarmnav::tools::LaunchOptions launch_options() {
-  swarmnav::tools::LaunchOptions o;
+swarmnav::process::LaunchOptions launch_options() {
+  swarmnav::process::LaunchOptions o;
   o.bin_dir = SWARMNAV_BIN_DIR;
   o.progress = false;
   return o;
@@ -91,7 +92,7 @@ void expect_same_run_folder(const fs::path& ref, const fs::path& got) {
 }
 
 std::string log_tail(const fs::path& dir, const std::string& name) {
-  return swarmnav::transport::tail_file((dir / "logs" / (name + ".log")).string(), 20);
+  return swarmnav::process::tail_file((dir / "logs" / (name + ".log")).string(), 20);
 }
 
 // The in-process reference (IndoorRunner) and the DDS run of the corridor, computed once.
@@ -99,11 +100,11 @@ class DdsIndoorCorridor : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ref_ = new fs::path(temp_dir("ref"));
-    swarmnav::tools::IndoorRunOptions o;
+    swarmnav::sim::IndoorRunOptions o;
     o.out_dir = ref_->string();
     o.record_every = 1;
     o.threads = 1;
-    swarmnav::tools::run_indoor(corridor(), o);
+    swarmnav::sim::run_indoor(swarmnav::scenario::indoor_sim_config(corridor()), o);
   }
   static void TearDownTestSuite() {
     // Folders of a failed suite stay for inspection (their paths are printed).
@@ -121,7 +122,7 @@ class DdsIndoorCorridor : public ::testing::Test {
     if (!dds_) {
       dds_ = new fs::path(temp_dir("dds"));
       ::unsetenv("SWARMNAV_INDOOR_FANOUT");
-      dds_code_ = swarmnav::tools::run_dds(corridor(), dds_->string(), true, launch_options());
+      dds_code_ = swarmnav::process::run_dds(corridor(), dds_->string(), true, launch_options());
     }
     return *dds_;
   }
@@ -135,7 +136,7 @@ int DdsIndoorCorridor::dds_code_ = -1;
 
 TEST_F(DdsIndoorCorridor, NodesOverMemoryBusEqualIndoorRunner) {
   const fs::path dir = temp_dir("mem");
-  swarmnav::tools::run_indoor_nodes_inproc(corridor(), dir.string());
+  swarmnav::process::run_indoor_nodes_inproc(corridor(), dir.string());
   expect_same_run_folder(*ref_, dir);
   fs::remove_all(dir);
 }
@@ -182,7 +183,7 @@ std::map<AgentId, std::set<AgentId>> heard_through_relay(swarmnav::transport::Dd
   constexpr double kHoldTimeout = 0.2;   // s, how long a perception waits for a due entry
   const bool sensed = mode == swarmnav::transport::DdsConfig::Relay::Sensed;
   const fs::path dir = temp_dir(sensed ? "relay_sensed" : "relay_all");
-  swarmnav::transport::DiscoveryServer server(dir.string());
+  swarmnav::process::DiscoveryServer server(dir.string());
   swarmnav::transport::DdsConfig cfg;
   cfg.discovery_server = server.locator();
   cfg.relay = mode;
@@ -197,14 +198,14 @@ std::map<AgentId, std::set<AgentId>> heard_through_relay(swarmnav::transport::Dd
   const auto t0 = std::chrono::steady_clock::now();
   for (std::uint64_t k = 0; std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < kWaitSeconds; ++k) {
     for (auto& [id, bus] : agents) {
-      swarmnav::transport::SwarmEntry e;
+      swarmnav::core::SwarmEntry e;
       e.agent_id = id;
       e.seq = k;
       bus->publish_entry(e);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     for (const auto& [id, list] : senses) {
-      swarmnav::transport::Perception p;
+      swarmnav::core::Perception p;
       p.id = id;
       p.tick = k + 1;
       for (AgentId j : list) p.agents.push_back({j, Vec2(1.5, 0.0)});
@@ -212,7 +213,7 @@ std::map<AgentId, std::set<AgentId>> heard_through_relay(swarmnav::transport::Dd
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     for (auto& [id, bus] : agents) {
-      std::vector<swarmnav::transport::SwarmEntry> got;
+      std::vector<swarmnav::core::SwarmEntry> got;
       bus->take_entries(got);
       for (const auto& e : got) heard[id].insert(e.agent_id);
     }
@@ -240,7 +241,7 @@ TEST(DdsIndoorMany, FortyAgentProcessesEachHearAllPeers) {
   s.duration = kShortDuration;
   const fs::path dir = temp_dir("many");
   ::setenv("SWARMNAV_INDOOR_FANOUT", "all", 1);
-  const int code = swarmnav::tools::run_dds(s, dir.string(), true, launch_options());
+  const int code = swarmnav::process::run_dds(s, dir.string(), true, launch_options());
   ::unsetenv("SWARMNAV_INDOOR_FANOUT");
   EXPECT_EQ(code, 2);  // the time limit ends it: not a success, but a complete run
   const std::regex stats("indoor stats: fanout=all ticks=(\\d+) .* senders_seen=(\\d+) peers=(\\d+)");

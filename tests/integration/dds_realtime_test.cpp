@@ -6,7 +6,7 @@
 // the children) so that the ~130 s mission fits in the test budget; the protocol is the same.
 // Every wait is bounded by the launcher's timeouts; run_dds reaps every child.
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/launcher.hpp"
+#include "swarmnav/process/launcher.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace swarmnav::tools {
+namespace swarmnav::process {
 namespace {
 
 namespace fs = std::filesystem;
@@ -81,4 +81,4 @@ TEST(DdsRealtime, DefaultMissionCompletesAndReportsMissedPeriods) {
 }
 
 }  // namespace
-}  // namespace swarmnav::tools
+}  // namespace swarmnav::process

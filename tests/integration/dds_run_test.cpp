@@ -4,10 +4,10 @@
 // SWARMNAV_BIN_DIR (build them first). Every wait is bounded by the launcher's timeouts.
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/inproc_runner.hpp"
-#include "swarmnav/tools/launcher.hpp"
-#include "swarmnav/tools/run_options.hpp"
-#include "swarmnav/transport/discovery_server.hpp"
-#include "swarmnav/transport/process.hpp"
+#include "swarmnav/process/launcher.hpp"
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/process/discovery_server.hpp"
+#include "swarmnav/process/spawn.hpp"
 
 #include <gtest/gtest.h>
 
@@ -29,14 +29,14 @@
 #include <sstream>
 #include <vector>
 
-namespace swarmnav::tools {
+namespace swarmnav::process {
 namespace {
 
 namespace fs = std::filesystem;
 
 constexpr int kAgents = 8;              // the thesis outdoor test (4.5.2)
 constexpr double kFaultTime = 30.0;     // s, during the mission
-constexpr transport::AgentId kVictim = 5;
+constexpr core::AgentId kVictim = 5;
 constexpr double kLoss = 0.05;          // lossy channel: 5 % of the entries lost,
 constexpr double kBurst = 3.0;          // in bursts of 3 on average,
 constexpr double kJitter = 0.05;        // s, delay jitter
@@ -86,11 +86,11 @@ void expect_same_ticks(const fs::path& inproc, const fs::path& dds) {
       const std::string id = id_of(a[i]);
       ADD_FAILURE() << "ticks.csv differs at line " << i + 1 << "\n in-process: " << a[i] << "\n DDS:        " << b[i]
                     << "\n--- log tail of agent-" << id << " ---\n"
-                    << transport::tail_file((dds / "logs" / ("agent-" + id + ".log")).string(), 15);
+                    << swarmnav::process::tail_file((dds / "logs" / ("agent-" + id + ".log")).string(), 15);
       return;
     }
   }
-  EXPECT_EQ(a.size(), b.size()) << "--- sim log tail ---\n" << transport::tail_file((dds / "logs" / "sim.log").string(), 15);
+  EXPECT_EQ(a.size(), b.size()) << "--- sim log tail ---\n" << swarmnav::process::tail_file((dds / "logs" / "sim.log").string(), 15);
 }
 
 bool no_children_left() {
@@ -127,7 +127,7 @@ class DdsRun : public ::testing::Test {
     RunOutcome r;
     r.dir = temp_root() / s.name;
     fs::remove_all(r.dir);
-    if (which != "crash") sim::run_inproc(mission_config(s), (r.dir / "inproc").string());
+    if (which != "crash") sim::run_inproc(scenario::mission_config(s), (r.dir / "inproc").string());
     try {
       r.code = run_dds(s, (r.dir / "dds").string(), false, o);
     } catch (const std::exception& e) {
@@ -190,7 +190,7 @@ TEST_F(DdsRun, UnannouncedCrashDetectedByLiveliness) {
   for (const auto& l : lines(run("crash").dir / "dds" / "events.csv"))
     if (l.find("," + std::to_string(kVictim) + ",failed,") != std::string::npos) failed = l;
   ASSERT_FALSE(failed.empty()) << "no failed event for agent " << kVictim << "\n--- sim log tail ---\n"
-                               << transport::tail_file((run("crash").dir / "dds" / "logs" / "sim.log").string(), 15);
+                               << swarmnav::process::tail_file((run("crash").dir / "dds" / "logs" / "sim.log").string(), 15);
   EXPECT_NE(failed.find("liveliness"), std::string::npos) << failed;
   // Detection latency (wall clock), reported, never asserted: kill line of launcher.log to the
   // sim's "liveliness lost" line.
@@ -227,7 +227,7 @@ TEST(DdsRunMany, FortyAgentProcessesEachReceiveAllPeers) {
   s.duration = kShortDuration;
   const fs::path dir = temp_root() / "many";
   fs::remove_all(dir);
-  sim::run_inproc(mission_config(s), (dir / "inproc").string());
+  sim::run_inproc(scenario::mission_config(s), (dir / "inproc").string());
   const int code = run_dds(s, (dir / "dds").string(), false, quiet());
   EXPECT_EQ(code, 2);  // cut by the time limit: a complete run, not a success
   const std::regex stop_line("stopping after (\\d+) ticks; channel: pushed (\\d+) .*tick holds timed out (\\d+)");
@@ -238,7 +238,7 @@ TEST(DdsRunMany, FortyAgentProcessesEachReceiveAllPeers) {
       if (l.find("stopping after") != std::string::npos) stop = l;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(stop, m, stop_line)) << "agent " << id << " wrote no stop line\n"
-                                                       << transport::tail_file(log.string(), 10);
+                                                       << swarmnav::process::tail_file(log.string(), 10);
     const long ticks = std::stol(m[1].str()), pushed = std::stol(m[2].str()), holds = std::stol(m[3].str());
     EXPECT_GT(ticks, 1) << id;
     // Entries of ticks 0 .. ticks-2 were all taken before the last step; the last tick's may be.
@@ -265,44 +265,44 @@ TEST(DdsRunRejoin, AgentRejoinsAndTheRunCompletes) {
   s.duration = kSimTime;
   const std::string yaml = (dir / "scenario.yaml").string();
   std::ofstream(yaml) << scenario::to_yaml(s);
-  transport::DiscoveryServer server((dir / "logs").string());
+  swarmnav::process::DiscoveryServer server((dir / "logs").string());
   const std::string bin = SWARMNAV_BIN_DIR;
   auto args = [&](std::vector<std::string> a) {
     a.insert(a.end(), {"--scenario", yaml, "--discovery", server.locator(), "--log-dir", (dir / "logs").string(),
                        "--ready-timeout", std::to_string(kReadyTimeout)});
     return a;
   };
-  transport::SpawnOptions agent_opt;
+  swarmnav::process::SpawnOptions agent_opt;
   agent_opt.argv = args({bin + "/swarmnav-agent", "--id", "1", "--participant-id", "1"});
   agent_opt.log_file = (dir / "logs" / "agent-1.out").string();
-  const pid_t agent = transport::spawn(agent_opt);
+  const pid_t agent = swarmnav::process::spawn(agent_opt);
   std::this_thread::sleep_for(std::chrono::duration<double>(kSimStartsAfter));
-  transport::SpawnOptions sim_opt;
+  swarmnav::process::SpawnOptions sim_opt;
   sim_opt.argv = args({bin + "/swarmnav-sim", "--out", dir.string(), "--participant-id", "0"});
   sim_opt.log_file = (dir / "logs" / "sim.out").string();
-  const pid_t sim = transport::spawn(sim_opt);
-  transport::SpawnOptions agent2_opt;
+  const pid_t sim = swarmnav::process::spawn(sim_opt);
+  swarmnav::process::SpawnOptions agent2_opt;
   agent2_opt.argv = args({bin + "/swarmnav-agent", "--id", "2", "--participant-id", "2"});
   agent2_opt.log_file = (dir / "logs" / "agent-2.out").string();
-  const pid_t agent2 = transport::spawn(agent2_opt);
+  const pid_t agent2 = swarmnav::process::spawn(agent2_opt);
   int sim_status = -1;
   const auto t0 = std::chrono::steady_clock::now();
-  while (!transport::reap(sim, sim_status) &&
+  while (!swarmnav::process::reap(sim, sim_status) &&
          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < kRunLimit)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  if (sim_status == -1) sim_status = transport::terminate(sim, 1.0);
-  transport::terminate(agent, 3.0);
-  transport::terminate(agent2, 3.0);
+  if (sim_status == -1) sim_status = swarmnav::process::terminate(sim, 1.0);
+  swarmnav::process::terminate(agent, 3.0);
+  swarmnav::process::terminate(agent2, 3.0);
   server.stop();
   const std::string agent_log = (dir / "logs" / "agent-1.log").string();
-  EXPECT_EQ(sim_status, 0) << transport::tail_file((dir / "logs" / "sim.log").string(), 10);
+  EXPECT_EQ(sim_status, 0) << swarmnav::process::tail_file((dir / "logs" / "sim.log").string(), 10);
   bool rejoined = false, acknowledged = false;
   for (const auto& l : lines(agent_log)) {
     if (l.find("re-creating the participant (rejoin 1)") != std::string::npos) rejoined = true;
     if (l.find("ready acknowledged") != std::string::npos && l.find("1 rejoins") != std::string::npos) acknowledged = true;
   }
-  EXPECT_TRUE(rejoined) << transport::tail_file(agent_log, 10);
-  EXPECT_TRUE(acknowledged) << transport::tail_file(agent_log, 10);
+  EXPECT_TRUE(rejoined) << swarmnav::process::tail_file(agent_log, 10);
+  EXPECT_TRUE(acknowledged) << swarmnav::process::tail_file(agent_log, 10);
   EXPECT_TRUE(fs::exists(dir / "summary.json"));
   EXPECT_TRUE(no_children_left());
   if (!HasFailure()) fs::remove_all(dir);
@@ -404,9 +404,9 @@ TEST(DdsRunTeardown, SimStuckAfterDoneIsStoppedAndTheRunCounts) {
   const auto log = lines(out / "logs" / "launcher.log");
   EXPECT_TRUE(std::any_of(log.begin(), log.end(),
                           [](const std::string& l) { return l.find("wrote done but had not exited") != std::string::npos; }))
-      << transport::tail_file((out / "logs" / "launcher.log").string(), 10);
+      << swarmnav::process::tail_file((out / "logs" / "launcher.log").string(), 10);
   EXPECT_TRUE(no_children_left());
 }
 
 }  // namespace
-}  // namespace swarmnav::tools
+}  // namespace swarmnav::process

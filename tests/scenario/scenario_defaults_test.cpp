@@ -16,7 +16,7 @@ constexpr double kTauCom = 0.2;         // s, 4.5.3
 TEST(DefaultOutdoor, HasEightAgentsWithIdsOneToN) {
   const auto s = sc::default_outdoor_scenario();
   ASSERT_EQ(s.agents_count(), kDefaultAgents);
-  for (int k = 0; k < kDefaultAgents; ++k) EXPECT_EQ(s.agents[k].id, static_cast<swarmnav::transport::AgentId>(k + 1));
+  for (int k = 0; k < kDefaultAgents; ++k) EXPECT_EQ(s.agents[k].id, static_cast<swarmnav::core::AgentId>(k + 1));
   EXPECT_EQ(s.mode, sc::Mode::Outdoor);
 }
 
@@ -112,7 +112,7 @@ TEST(DefaultIndoorCorridor, LeaderIsAgentN) {
   constexpr int kAgents = 12;
   const auto s = sc::default_indoor_corridor("L", 0.7, kAgents, 1);
   EXPECT_EQ(s.map.builtin, "corridor_L");
-  EXPECT_EQ(s.leader, static_cast<swarmnav::transport::AgentId>(kAgents));
+  EXPECT_EQ(s.leader, static_cast<swarmnav::core::AgentId>(kAgents));
 }
 
 TEST(DefaultIndoorCorridor, CommunicationFollowsSensing) {

@@ -172,7 +172,7 @@ TEST(ScenarioLoad, CountAndSpacingGenerateHomesAlongEast) {
       "mode: outdoor\nagents:\n  count: 4\n  first_id: 10\n  spacing: 2.5\n  origin: [1, 2, -6]\n", "a.yaml");
   ASSERT_EQ(s.agents_count(), 4);
   for (int k = 0; k < 4; ++k) {
-    EXPECT_EQ(s.agents[k].id, static_cast<swarmnav::transport::AgentId>(10 + k));
+    EXPECT_EQ(s.agents[k].id, static_cast<swarmnav::core::AgentId>(10 + k));
     EXPECT_EQ(s.agents[k].home_o, Eigen::Vector3d(1.0, 2.0 + kSpacing * k, -6.0));
   }
   EXPECT_EQ(s.leader, 10u);

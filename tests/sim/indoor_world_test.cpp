@@ -1,5 +1,5 @@
 // Indoor world (5.1-5.3): single-integrator dynamics with the input bound, collision and wall
-// contact detection (never resolved), perception, and the success monitor of DESIGN.md.
+// contact detection (never resolved), perception, and the success monitor of docs/DESIGN.md.
 #include "swarmnav/sim/indoor_metrics.hpp"
 #include "swarmnav/sim/indoor_world.hpp"
 
@@ -57,7 +57,7 @@ TEST(Dynamics, DeadAgentDoesNotMoveAndIsNotSensed) {
   w.set_alive(1, false);
   w.step({Vec2(0.01, 0.0), Vec2(0.01, 0.0)});
   EXPECT_EQ(w.positions()[1], Vec2(1.0, 0.0));
-  std::vector<transport::Perception> out;
+  std::vector<core::Perception> out;
   w.perceive_all(out);
   EXPECT_TRUE(out[0].agents.empty());
   EXPECT_TRUE(out[1].agents.empty());
@@ -108,7 +108,7 @@ TEST(WallContacts, CrossingAWallIsRecordedAndTheWallIsNotSolid) {
 
 TEST(Perception, MatchesTheSensorAndIsRelative) {
   IndoorWorld w(wall_map(), kThesis, {7, 3, 5}, {{0.0, 0.0}, {0.5, 0.5}, {1.5, 0.0}});
-  std::vector<transport::Perception> out;
+  std::vector<core::Perception> out;
   w.perceive_all(out);
   // Agent 7 senses 3 (clear) but not 5 (behind the wall x = 1).
   ASSERT_EQ(out[0].agents.size(), 1u);
@@ -143,7 +143,7 @@ TEST(ReportRange, DefaultIsDnAndRowsStopThere) {
   const double kBeyondDn = 0.5 * (kThesis.d_n + kThesis.d_s);  // m, sensed (within d_s) but not in G_n
   IndoorWorld w(Map("empty"), kThesis, {1, 2, 3}, {{0.0, 0.0}, {0.8, 0.0}, {-kBeyondDn, 0.0}});
   EXPECT_EQ(w.report_range(), kThesis.d_n);
-  std::vector<transport::Perception> out;
+  std::vector<core::Perception> out;
   w.perceive_all(out);
   ASSERT_EQ(out[0].agents.size(), 1u);  // 3 is sensed by 1 (5.7-5.8) but beyond d_n
   EXPECT_EQ(out[0].agents[0].id, 2u);
@@ -154,7 +154,7 @@ TEST(ReportRange, DefaultIsDnAndRowsStopThere) {
 TEST(ReportRange, DsGivesEverySensedAgent) {
   const double kBeyondDn = 0.5 * (kThesis.d_n + kThesis.d_s);
   IndoorWorld w(Map("empty"), kThesis, {1, 2, 3}, {{0.0, 0.0}, {0.8, 0.0}, {-kBeyondDn, 0.0}}, kThesis.d_s);
-  std::vector<transport::Perception> out;
+  std::vector<core::Perception> out;
   w.perceive_all(out);
   ASSERT_EQ(out[0].agents.size(), 2u);
   EXPECT_EQ(out[0].agents[1].id, 3u);
@@ -207,17 +207,17 @@ TEST(Metrics, FromThePerceptionPassEqualMeasuringAgain) {
   for (int seed = 0; seed < kSeeds; ++seed) {
     std::mt19937_64 rng(seed + 11);
     std::uniform_real_distribution<double> u(0.2, 11.8);
-    std::vector<transport::AgentId> ids;
+    std::vector<core::AgentId> ids;
     std::vector<Vec2> r;
     for (int i = 0; i < kAgents; ++i) {
-      ids.push_back(static_cast<transport::AgentId>(seed % 2 ? 2 * kAgents - i : i + 1));
+      ids.push_back(static_cast<core::AgentId>(seed % 2 ? 2 * kAgents - i : i + 1));
       r.emplace_back(u(rng), u(rng));
     }
     IndoorWorld w(m, kThesis, ids, r);
     for (std::size_t i = 0; i < w.size(); i += 17) w.set_alive(i, false);
     std::vector<std::pair<std::size_t, std::size_t>> e_ref, e_pass;
     const IndoorTickMetrics ref = measure(w, &e_ref);
-    std::vector<transport::Perception> perc;
+    std::vector<core::Perception> perc;
     SensingSummary summary;
     summary.edge_radius = kThesis.d_n;
     w.perceive_all(perc, &summary, nullptr);
@@ -243,7 +243,7 @@ TEST(Metrics, FromThePerceptionPassFarFromEveryWallMeasuresTheWalls) {
   Map m("far wall");
   m.add_segment({10.0, -5.0}, {10.0, 5.0});
   IndoorWorld w(m, kThesis, {1, 2}, {{0.0, 0.0}, {0.8, 0.0}});
-  std::vector<transport::Perception> perc;
+  std::vector<core::Perception> perc;
   SensingSummary summary;
   summary.edge_radius = kThesis.d_n;
   w.perceive_all(perc, &summary, nullptr);
@@ -257,7 +257,7 @@ TEST(Metrics, FromThePerceptionPassWithNoPairWithinDnFindsTheClosestPairWithinDs
   // pair still equals measure(world)'s.
   constexpr double kGap = 1.4;  // m, in (d_n, d_s)
   IndoorWorld w(Map("empty"), kThesis, {5, 6, 7, 8}, {{0.0, 0.0}, {3.0 * kGap, 0.1}, {kGap, 0.05}, {2.0 * kGap, 0.0}});
-  std::vector<transport::Perception> perc;
+  std::vector<core::Perception> perc;
   SensingSummary summary;
   summary.edge_radius = kThesis.d_n;
   w.perceive_all(perc, &summary, nullptr);
@@ -272,7 +272,7 @@ TEST(Metrics, FromThePerceptionPassWithNoPairWithinDnFindsTheClosestPairWithinDs
 
 TEST(Metrics, FromThePerceptionPassRejectsAnotherEdgeRadius) {
   IndoorWorld w(Map("empty"), kThesis, {1, 2}, {{0.0, 0.0}, {0.8, 0.0}});
-  std::vector<transport::Perception> perc;
+  std::vector<core::Perception> perc;
   SensingSummary summary;
   summary.edge_radius = kThesis.d_s;  // not d_n: these edges are not G_n
   w.perceive_all(perc, &summary, nullptr);
@@ -307,10 +307,10 @@ TEST(WallContacts, ChunkedStepGivesTheSameReport) {
   constexpr int kAgents = 200, kSteps = 8;
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.05, 5.95), du(-0.02, 0.02);
-  std::vector<transport::AgentId> ids;
+  std::vector<core::AgentId> ids;
   std::vector<Vec2> r;
   for (int i = 0; i < kAgents; ++i) {
-    ids.push_back(static_cast<transport::AgentId>(i + 1));
+    ids.push_back(static_cast<core::AgentId>(i + 1));
     r.emplace_back(u(rng), u(rng));
   }
   IndoorWorld serial(m, kThesis, ids, r), chunked(m, kThesis, ids, r);
@@ -340,10 +340,10 @@ TEST(Collisions, ChunkedStepReportsTheSamePairsAndInputCounts) {
   constexpr int kAgents = 300, kSteps = 5;
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(0.0, 4.0), du(-0.04, 0.04);
-  std::vector<transport::AgentId> ids;
+  std::vector<core::AgentId> ids;
   std::vector<Vec2> r;
   for (int i = 0; i < kAgents; ++i) {
-    ids.push_back(static_cast<transport::AgentId>(kAgents - i));  // ids not ascending with the index
+    ids.push_back(static_cast<core::AgentId>(kAgents - i));  // ids not ascending with the index
     r.emplace_back(u(rng), u(rng));
   }
   IndoorWorld serial(m, kThesis, ids, r), chunked(m, kThesis, ids, r);
@@ -408,15 +408,15 @@ TEST(Metrics, ChunkedMetricsFromThePassEqualTheSerialOnes) {
   constexpr int kAgents = 400;
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(0.2, 11.8);
-  std::vector<transport::AgentId> ids;
+  std::vector<core::AgentId> ids;
   std::vector<Vec2> r;
   for (int i = 0; i < kAgents; ++i) {
-    ids.push_back(static_cast<transport::AgentId>(i + 1));
+    ids.push_back(static_cast<core::AgentId>(i + 1));
     r.emplace_back(u(rng), u(rng));
   }
   IndoorWorld w(m, kThesis, ids, r);
   w.set_alive(11, false);
-  std::vector<transport::Perception> perc;
+  std::vector<core::Perception> perc;
   SensingSummary summary;
   summary.edge_radius = kThesis.d_n;
   w.perceive_all(perc, &summary, nullptr);

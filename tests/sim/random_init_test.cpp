@@ -23,8 +23,8 @@ void expect_eligible(const Map& m, const std::vector<Vec2>& r, std::size_t n) {
   for (const auto& p : r) EXPECT_TRUE(m.start_area()->contains(p));
   EXPECT_TRUE(eligible_initial_state(m, r, kThesis));
   // Independently of eligible_initial_state: through the world's own metrics.
-  std::vector<transport::AgentId> ids;
-  for (std::size_t i = 0; i < n; ++i) ids.push_back(static_cast<transport::AgentId>(i + 1));
+  std::vector<core::AgentId> ids;
+  for (std::size_t i = 0; i < n; ++i) ids.push_back(static_cast<core::AgentId>(i + 1));
   IndoorWorld w(m, kThesis, ids, r);
   const auto t = measure(w);
   EXPECT_TRUE(t.gn_connected);

@@ -2,7 +2,7 @@
 // SimNode::step_realtime (zero-order hold on each agent's newest command, hover before the first)
 // and AgentNode::step_realtime (own period counter as entry seq and command tick, newest own state,
 // killed by the alive list). The wall clock is the process's business, not tested here.
-#include "swarmnav/agent/agent_node.hpp"
+#include "swarmnav/node/agent_node.hpp"
 #include "swarmnav/sim/sim_node.hpp"
 #include "swarmnav/transport/memory_bus.hpp"
 
@@ -18,7 +18,7 @@ constexpr double kTs = 0.1;  // s, Table 4.3 default of OutdoorParams::Ts
 sim::MissionConfig small_mission(int n) {
   sim::MissionConfig m;
   for (int k = 0; k < n; ++k) {
-    m.ids.push_back(static_cast<transport::AgentId>(k + 1));
+    m.ids.push_back(static_cast<core::AgentId>(k + 1));
     m.homes_o.push_back(sim::Vec3(0.0, 1.5 * k, -4.0));
   }
   m.leader = 1;
@@ -27,8 +27,8 @@ sim::MissionConfig small_mission(int n) {
   return m;
 }
 
-transport::Command command(transport::AgentId id, std::uint64_t tick, double u_n) {
-  return {id, tick, sim::Vec3(u_n, 0, 0), transport::TaskState::Init, false};
+core::Command command(core::AgentId id, std::uint64_t tick, double u_n) {
+  return {id, tick, sim::Vec3(u_n, 0, 0), core::TaskState::Init, false};
 }
 
 TEST(SimNodeRealtime, IntegratesWithoutWaitingForAnyAgent) {
@@ -109,10 +109,10 @@ TEST(AgentNodeRealtime, DoesNothingBeforeTheFirstOwnState) {
   transport::MemoryHub hub;
   transport::MemoryBus bus(hub, transport::BusRole::agent(2));
   transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
-  agent::AgentNode node(sim::agent_node_config(m, 2), bus);
+  node::AgentNode node(sim::agent_node_config(m, 2), bus);
   EXPECT_FALSE(node.has_own_state());
   EXPECT_FALSE(node.step_realtime(0));
-  std::vector<transport::Command> cmds;
+  std::vector<core::Command> cmds;
   sim_bus.take_commands(cmds);
   EXPECT_TRUE(cmds.empty());
 }
@@ -124,14 +124,14 @@ TEST(AgentNodeRealtime, OwnPeriodCounterIsEntrySeqAndCommandTick) {
   transport::MemoryBus bus(hub, transport::BusRole::agent(2));
   transport::MemoryBus peer(hub, transport::BusRole::agent(1));
   transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
-  agent::AgentNode node(sim::agent_node_config(m, 2), bus);
+  node::AgentNode node(sim::agent_node_config(m, 2), bus);
   sim_bus.publish_state({2, kSimTick, kSimTick * kTs, m.homes_o[1], sim::Vec3::Zero()});
   ASSERT_TRUE(node.step_realtime(kOwnPeriod));
-  std::vector<transport::Command> cmds;
+  std::vector<core::Command> cmds;
   sim_bus.take_commands(cmds);
   ASSERT_EQ(cmds.size(), 1u);
   EXPECT_EQ(cmds[0].tick, kOwnPeriod);
-  std::vector<transport::SwarmEntry> entries;
+  std::vector<core::SwarmEntry> entries;
   peer.take_entries(entries);
   ASSERT_EQ(entries.size(), 1u);
   EXPECT_EQ(entries[0].seq, kOwnPeriod);
@@ -144,10 +144,10 @@ TEST(AgentNodeRealtime, TickWithoutItInTheAliveListStopsIt) {
   transport::MemoryHub hub;
   transport::MemoryBus bus(hub, transport::BusRole::agent(2));
   transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
-  agent::AgentNode node(sim::agent_node_config(m, 2), bus);
+  node::AgentNode node(sim::agent_node_config(m, 2), bus);
   sim_bus.publish_state({2, 0, 0.0, m.homes_o[1], sim::Vec3::Zero()});
   ASSERT_TRUE(node.step_realtime(0));
-  transport::Tick tick;
+  core::Tick tick;
   tick.k = 1;
   tick.t = kTs;
   tick.alive = {1};

@@ -69,7 +69,7 @@ TEST(RunWriter, NumbersAreFormattedAsPercent17g) {
   r.r_o = {123456789.123, -0.0, 5e-300};
   r.v_o = {1.0, 0.1, 1e21};
   r.u_o = {-2.0, 2.0 / 3.0, 0.0};
-  r.target_o = swarmnav::transport::Vec3(0.5, -7.25, 1e-5);
+  r.target_o = swarmnav::core::Vec3(0.5, -7.25, 1e-5);
   {
     RunWriter w(d);
     w.tick_row(r);

@@ -55,9 +55,9 @@ TEST(AgentSensing, WallCornerNearTheLineBlocksWithinDl) {
 TEST(AgentSensing, AgentBehindAThirdAgentIsStillSensed) {
   const Map m("empty");
   const Sensor s(m, kThesis);
-  const std::vector<transport::AgentId> ids{1, 2, 3};
+  const std::vector<core::AgentId> ids{1, 2, 3};
   const std::vector<Vec2> r{{0.0, 0.0}, {0.5, 0.0}, {1.0, 0.0}};  // 2 is between 1 and 3
-  std::vector<transport::Perception> out;
+  std::vector<core::Perception> out;
   s.perceive_all(ids, r, nullptr, 0, out);
   ASSERT_EQ(out[0].agents.size(), 2u);
   EXPECT_EQ(out[0].agents[1].id, 3u);
@@ -112,7 +112,7 @@ TEST(ObstacleSensing, ClosestObstacleIsTheNearestWallPoint) {
 struct RandomScene {
   std::vector<Segment> walls;
   std::vector<Vec2> agents;
-  std::vector<transport::AgentId> ids;
+  std::vector<core::AgentId> ids;
 };
 
 RandomScene random_scene(std::uint64_t seed, int n_walls, int n_agents, double size) {
@@ -130,7 +130,7 @@ RandomScene random_scene(std::uint64_t seed, int n_walls, int n_agents, double s
   }
   for (int k = 0; k < n_agents; ++k) {
     s.agents.emplace_back(u(rng), u(rng));
-    s.ids.push_back(static_cast<transport::AgentId>(1000 - 3 * k));  // ids not in index order
+    s.ids.push_back(static_cast<core::AgentId>(1000 - 3 * k));  // ids not in index order
   }
   return s;
 }
@@ -184,7 +184,7 @@ TEST(Grids, PerceptionWithGridsEqualsBruteForce) {
     const Sensor sensor(m, kThesis);
     std::vector<char> alive(s.agents.size(), 1);
     alive[3] = 0;  // a dead agent is sensed by nobody
-    std::vector<transport::Perception> grid_out, brute_out;
+    std::vector<core::Perception> grid_out, brute_out;
     sensor.perceive_all(s.ids, s.agents, &alive, 7, grid_out);
     perceive_all_brute_force(s.walls, kThesis, s.ids, s.agents, &alive, 7, brute_out);
     ASSERT_EQ(grid_out.size(), brute_out.size());
@@ -215,7 +215,7 @@ TEST(Grids, PerceiveOneEqualsPerceiveAll) {
   Map m("random");
   for (const auto& w : s.walls) m.add_segment(w.a, w.b);
   const Sensor sensor(m, kThesis);
-  std::vector<transport::Perception> all;
+  std::vector<core::Perception> all;
   sensor.perceive_all(s.ids, s.agents, nullptr, 0, all);
   for (std::size_t i = 0; i < s.agents.size(); ++i) {
     const auto one = sensor.perceive_one(i, s.ids, s.agents, nullptr, 0);
@@ -322,7 +322,7 @@ class ReverseChunks final : public ParallelFor {
   int chunks_;
 };
 
-void expect_same_perception(const std::vector<transport::Perception>& a, const std::vector<transport::Perception>& b) {
+void expect_same_perception(const std::vector<core::Perception>& a, const std::vector<core::Perception>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].id, b[i].id);
@@ -342,12 +342,12 @@ TEST(PerceptionPass, ChunksGiveTheSamePerceptionAsOnePassAndBruteForce) {
   for (int sc = 0; sc < kScenes; ++sc) {
     RandomScene s = random_scene(500 + sc, 60, kAgents, 14.0);
     if (sc % 2 == 0)  // ids ascending with the index (rows need no sort) and not (odd scenes)
-      for (std::size_t i = 0; i < s.ids.size(); ++i) s.ids[i] = static_cast<transport::AgentId>(i + 1);
+      for (std::size_t i = 0; i < s.ids.size(); ++i) s.ids[i] = static_cast<core::AgentId>(i + 1);
     const Map m = map_of(s.walls);
     const Sensor sensor(m, kThesis);
     std::vector<char> alive(s.agents.size(), 1);
     for (std::size_t i = 0; i < alive.size(); i += 13) alive[i] = 0;
-    std::vector<transport::Perception> one, chunked, brute;
+    std::vector<core::Perception> one, chunked, brute;
     sensor.perceive_all(s.ids, s.agents, &alive, 3, one);
     ReverseChunks par(3);
     SensingSummary summary;
@@ -375,7 +375,7 @@ TEST(PerceptionPass, SummaryEdgesEqualSensingEdges) {
     ReverseChunks par(chunks);
     SensingSummary summary;
     summary.edge_radius = kDn;
-    std::vector<transport::Perception> out;
+    std::vector<core::Perception> out;
     sensor.perceive_all(s.ids, s.agents, &alive, 0, out, &summary, &par);
     EXPECT_EQ(summary.edges, edges) << chunks << " chunks";
     EXPECT_FALSE(edges.empty());
@@ -401,7 +401,7 @@ TEST(PerceptionPass, ClosestPairIsTheBruteForceClosestWithinDs) {
     }
   ReverseChunks par(4);
   SensingSummary summary;
-  std::vector<transport::Perception> out;
+  std::vector<core::Perception> out;
   sensor.perceive_all(s.ids, s.agents, &alive, 0, out, &summary, &par);
   ASSERT_TRUE(summary.closest.found);
   EXPECT_EQ(summary.closest.i, bi);
@@ -412,10 +412,10 @@ TEST(PerceptionPass, ClosestPairIsTheBruteForceClosestWithinDs) {
 TEST(PerceptionPass, NoPairWithinDsMeansNoClosestPair) {
   const Map m("empty");
   const Sensor sensor(m, kThesis);
-  const std::vector<transport::AgentId> ids{1, 2};
+  const std::vector<core::AgentId> ids{1, 2};
   const std::vector<Vec2> r{{0.0, 0.0}, {kThesis.d_s * 1.5, 0.0}};
   SensingSummary summary;
-  std::vector<transport::Perception> out;
+  std::vector<core::Perception> out;
   sensor.perceive_all(ids, r, nullptr, 0, out, &summary, nullptr);
   EXPECT_FALSE(summary.closest.found);
   EXPECT_TRUE(summary.edges.empty());
@@ -441,9 +441,9 @@ SensingParams with_report_range(double range) {
 }
 
 // Brute-force rows (every sensed agent, 5.7-5.8) cut to |r_rel| <= range.
-std::vector<transport::Perception> cut_rows(std::vector<transport::Perception> full, double range) {
+std::vector<core::Perception> cut_rows(std::vector<core::Perception> full, double range) {
   for (auto& p : full) {
-    std::vector<transport::SensedAgent> kept;
+    std::vector<core::SensedAgent> kept;
     for (const auto& a : p.agents)
       if (a.r_rel.squaredNorm() <= range * range) kept.push_back(a);
     p.agents = kept;
@@ -456,12 +456,12 @@ TEST(ReportRange, RowsAreTheBruteForceRowsWithinTheRangeForAnyChunking) {
   for (int sc = 0; sc < kScenes; ++sc) {
     RandomScene s = random_scene(900 + sc, 60, kAgents, 14.0);
     if (sc % 2 == 0)
-      for (std::size_t i = 0; i < s.ids.size(); ++i) s.ids[i] = static_cast<transport::AgentId>(i + 1);
+      for (std::size_t i = 0; i < s.ids.size(); ++i) s.ids[i] = static_cast<core::AgentId>(i + 1);
     const Map m = map_of(s.walls);
     const Sensor sensor(m, with_report_range(kReportRange));
     std::vector<char> alive(s.agents.size(), 1);
     for (std::size_t i = 0; i < alive.size(); i += 11) alive[i] = 0;
-    std::vector<transport::Perception> brute, one, chunked;
+    std::vector<core::Perception> brute, one, chunked;
     perceive_all_brute_force(s.walls, kThesis, s.ids, s.agents, &alive, 5, brute);
     const auto expected = cut_rows(brute, kReportRange);
     sensor.perceive_all(s.ids, s.agents, &alive, 5, one);
@@ -492,7 +492,7 @@ TEST(ReportRange, SummaryIsTheFullRangeSummary) {
     ReverseChunks par(chunks);
     SensingSummary a, b;
     a.edge_radius = b.edge_radius = kReportRange;
-    std::vector<transport::Perception> out;
+    std::vector<core::Perception> out;
     full.perceive_all(s.ids, s.agents, &alive, 0, out, &a, &par);
     limited.perceive_all(s.ids, s.agents, &alive, 0, out, &b, &par);
     EXPECT_EQ(a.edges, b.edges);
@@ -513,7 +513,7 @@ TEST(ReportRange, EdgeRadiusBeyondTheRangeStillGivesWholeEdges) {
   limited.sensing_edges(s.agents, nullptr, kEdgeRadius, edges);
   SensingSummary summary;
   summary.edge_radius = kEdgeRadius;
-  std::vector<transport::Perception> out;
+  std::vector<core::Perception> out;
   limited.perceive_all(s.ids, s.agents, nullptr, 0, out, &summary, nullptr);
   EXPECT_EQ(summary.edges, edges);
   EXPECT_FALSE(edges.empty());
@@ -527,12 +527,12 @@ TEST(ReportRange, ClosestPairBeyondTheRangeIsStillFound) {
   const Sensor limited(m, with_report_range(kReportRange));
   // Four agents on a line kGap apart (three tied pairs), a fifth far away; index order != x order.
   const std::vector<Vec2> r{{3 * kGap, 0.0}, {kGap, 0.0}, {50.0, 50.0}, {0.0, 0.0}, {2 * kGap, 0.0}};
-  const std::vector<transport::AgentId> ids{10, 11, 12, 13, 14};
+  const std::vector<core::AgentId> ids{10, 11, 12, 13, 14};
   for (int chunks : {1, 3}) {
     ReverseChunks par(chunks);
     SensingSummary summary;
     summary.edge_radius = kReportRange;
-    std::vector<transport::Perception> out;
+    std::vector<core::Perception> out;
     limited.perceive_all(ids, r, nullptr, 0, out, &summary, &par);
     for (const auto& p : out) EXPECT_TRUE(p.agents.empty());
     EXPECT_TRUE(summary.edges.empty());

@@ -16,7 +16,7 @@ using sim::MissionConfig;
 MissionConfig small_mission(int n) {
   MissionConfig m;
   for (int k = 0; k < n; ++k) {
-    m.ids.push_back(static_cast<transport::AgentId>(k + 1));
+    m.ids.push_back(static_cast<core::AgentId>(k + 1));
     m.homes_o.push_back(sim::Vec3(0.0, 1.5 * k, -4.0));
   }
   m.leader = 1;
@@ -31,13 +31,13 @@ TEST(SimNode, PublishesStatesAndTickZeroOnStart) {
   transport::MemoryBus a1(hub, transport::BusRole::agent(1)), a2(hub, transport::BusRole::agent(2));
   sim::SimNode node(small_mission(2), sim_bus);
   node.start();
-  std::vector<transport::Tick> ticks;
-  std::vector<transport::AgentState> states;
+  std::vector<core::Tick> ticks;
+  std::vector<core::AgentState> states;
   a2.take_ticks(ticks);
   a2.take_states(states);
   ASSERT_EQ(ticks.size(), 1u);
   EXPECT_EQ(ticks[0].k, 0u);
-  EXPECT_EQ(ticks[0].alive, (std::vector<transport::AgentId>{1, 2}));
+  EXPECT_EQ(ticks[0].alive, (std::vector<core::AgentId>{1, 2}));
   ASSERT_EQ(states.size(), 1u);  // only its own state
   EXPECT_EQ(states[0].id, 2u);
 }
@@ -48,10 +48,10 @@ TEST(SimNode, IntegratesOnlyWhenEveryLiveAgentAnswered) {
   transport::MemoryBus a1(hub, transport::BusRole::agent(1)), a2(hub, transport::BusRole::agent(2));
   sim::SimNode node(small_mission(2), sim_bus);
   node.start();
-  a1.publish_command({1, 0, sim::Vec3(1, 0, 0), transport::TaskState::Lead, false});
+  a1.publish_command({1, 0, sim::Vec3(1, 0, 0), core::TaskState::Lead, false});
   EXPECT_FALSE(node.poll());
-  EXPECT_EQ(node.waiting_for(), (std::vector<transport::AgentId>{2}));
-  a2.publish_command({2, 0, sim::Vec3::Zero(), transport::TaskState::Init, false});
+  EXPECT_EQ(node.waiting_for(), (std::vector<core::AgentId>{2}));
+  a2.publish_command({2, 0, sim::Vec3::Zero(), core::TaskState::Init, false});
   EXPECT_TRUE(node.poll());
   EXPECT_EQ(node.tick(), 1u);
   EXPECT_NEAR(node.world().bodies()[0].r_o.x(), 0.5 * 1.0 * 0.01, 1e-15);  // (3.21)
@@ -66,13 +66,13 @@ TEST(SimNode, KillFaultRemovesAgentFromAliveList) {
   sim::SimNode node(m, sim_bus);
   node.start();
   for (std::uint64_t k = 0; k < 2; ++k) {
-    for (transport::AgentId id : {1u, 2u, 3u}) sim_bus.publish_command({id, k, sim::Vec3::Zero(), transport::TaskState::Init, false});
+    for (core::AgentId id : {1u, 2u, 3u}) sim_bus.publish_command({id, k, sim::Vec3::Zero(), core::TaskState::Init, false});
     ASSERT_TRUE(node.poll());
   }
-  std::vector<transport::Tick> ticks;
+  std::vector<core::Tick> ticks;
   a3.take_ticks(ticks);
   ASSERT_EQ(ticks.size(), 3u);
-  EXPECT_EQ(ticks[2].alive, (std::vector<transport::AgentId>{1, 2}));
+  EXPECT_EQ(ticks[2].alive, (std::vector<core::AgentId>{1, 2}));
   EXPECT_EQ(node.alive_count(), 2u);
 }
 
@@ -81,7 +81,7 @@ TEST(SimNode, FailedAgentNoLongerBlocksTheTick) {
   transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
   sim::SimNode node(small_mission(2), sim_bus);
   node.start();
-  sim_bus.publish_command({1, 0, sim::Vec3::Zero(), transport::TaskState::Lead, false});
+  sim_bus.publish_command({1, 0, sim::Vec3::Zero(), core::TaskState::Lead, false});
   EXPECT_FALSE(node.poll());
   node.fail_agent(2, "lockstep timeout");
   EXPECT_TRUE(node.poll());

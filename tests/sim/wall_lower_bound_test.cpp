@@ -68,15 +68,15 @@ TEST(WallLowerBound, PassSkippingFarWallsEqualsBruteForce) {
   const Map map = pillar_hall();
   const SensingParams p{};
   const Sensor sensor(map, p);
-  std::vector<transport::AgentId> ids;
+  std::vector<core::AgentId> ids;
   std::vector<Vec2> r;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> ux(0.2, 39.8), uy(0.2, 24.8);
   for (int k = 0; k < kAgents; ++k) {
-    ids.push_back(static_cast<transport::AgentId>(k + 1));
+    ids.push_back(static_cast<core::AgentId>(k + 1));
     r.emplace_back(ux(rng), uy(rng));
   }
-  std::vector<transport::Perception> fast, brute;
+  std::vector<core::Perception> fast, brute;
   sensor.perceive_all(ids, r, nullptr, 3, fast);
   perceive_all_brute_force(map.walls(), p, ids, r, nullptr, 3, brute);
   ASSERT_EQ(fast.size(), brute.size());
@@ -143,17 +143,17 @@ TEST(WallLowerBound, MonitorMinimumEqualsBruteForce) {
   // Agents all farther than d_s from the walls: the monitor measures the minimum itself.
   const Map map = pillar_hall();
   agent::IndoorParams P;
-  std::vector<transport::AgentId> ids;
+  std::vector<core::AgentId> ids;
   std::vector<Vec2> r;
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> ux(11.0, 13.0), uy(8.5, 9.5);
   for (int k = 0; k < 40; ++k) {
-    ids.push_back(static_cast<transport::AgentId>(k + 1));
+    ids.push_back(static_cast<core::AgentId>(k + 1));
     r.emplace_back(ux(rng), uy(rng));
   }
   const IndoorWorld world(map, P, ids, r);
   double best = std::numeric_limits<double>::infinity();
-  transport::AgentId best_id = 0;
+  core::AgentId best_id = 0;
   for (std::size_t i = 0; i < r.size(); ++i) {
     const auto q = closest_wall_point(map.walls(), r[i]);
     const double d = (r[i] - *q).norm();

@@ -3,7 +3,8 @@
 // every tick's work is split over the threads; ticks.csv, edges.csv and the summary stay equal for
 // 1 and 2 threads.
 #include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
+#include "swarmnav/scenario/configs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,9 +16,9 @@
 
 namespace fs = std::filesystem;
 using swarmnav::scenario::Scenario;
-using swarmnav::tools::IndoorRunOptions;
-using swarmnav::tools::IndoorRunResult;
-using swarmnav::tools::run_indoor;
+using swarmnav::sim::IndoorRunOptions;
+using swarmnav::sim::IndoorResult;
+using swarmnav::sim::run_indoor;
 
 namespace {
 
@@ -40,7 +41,7 @@ std::string slurp(const fs::path& p) {
 }
 
 struct RunOutput {
-  IndoorRunResult result;
+  IndoorResult result;
   std::string ticks, edges;
 };
 
@@ -49,8 +50,9 @@ RunOutput run_with(const Scenario& s, int threads, const std::string& name) {
   IndoorRunOptions o;
   o.out_dir = d.string();
   o.threads = threads;
-  o.stop_on_failure = false;
-  RunOutput r{run_indoor(s, o), slurp(d / "ticks.csv"), slurp(d / "edges.csv")};
+  auto c = swarmnav::scenario::indoor_sim_config(s);
+  c.stop_on_failure = false;
+  RunOutput r{run_indoor(c, o), slurp(d / "ticks.csv"), slurp(d / "edges.csv")};
   fs::remove_all(d);
   return r;
 }

@@ -6,7 +6,8 @@
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/sim/sensing.hpp"
-#include "swarmnav/tools/indoor_run.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/tools/progress.hpp"
 
 #include <gtest/gtest.h>
@@ -22,8 +23,8 @@
 
 namespace fs = std::filesystem;
 using swarmnav::scenario::Scenario;
-using swarmnav::tools::IndoorRunOptions;
-using swarmnav::tools::run_indoor;
+using swarmnav::sim::IndoorRunOptions;
+using swarmnav::sim::run_indoor;
 using Vec2 = Eigen::Vector2d;
 
 namespace {
@@ -54,7 +55,7 @@ TEST(IndoorStudy, ReducedStudyAtTheAcceptanceWidthsSucceedsInBothShapes) {
     for (const std::string shape : {"straight", "L"}) {
       for (int seed = 1; seed <= kReducedRuns; ++seed) {
         const Scenario s = swarmnav::scenario::default_indoor_corridor(shape, w, kAgents, seed);
-        const auto r = run_indoor(s, IndoorRunOptions{"", 0});
+        const auto r = run_indoor(swarmnav::scenario::indoor_sim_config(s), IndoorRunOptions{"", 0});
         EXPECT_TRUE(r.success) << shape << " w " << w << " seed " << seed << ": " << r.failure_cause << " at tick "
                                << r.failure_tick << " (" << r.failure_detail << ")";
       }
@@ -63,7 +64,7 @@ TEST(IndoorStudy, ReducedStudyAtTheAcceptanceWidthsSucceedsInBothShapes) {
 
 TEST(IndoorStudy, RunAtWidestCorridorMeetsEverySuccessCriterion) {
   const Scenario s = swarmnav::scenario::default_indoor_corridor("straight", kWideCorridor, kAgents, 1);
-  const auto r = run_indoor(s, IndoorRunOptions{"", 0});
+  const auto r = run_indoor(swarmnav::scenario::indoor_sim_config(s), IndoorRunOptions{"", 0});
   ASSERT_TRUE(r.success) << r.failure_detail;
   EXPECT_EQ(r.passed, static_cast<std::size_t>(kAgents));      // every agent passed the end
   EXPECT_GE(r.min_pair_distance, s.indoor.d_c);                 // (5.2) at every tick
@@ -79,7 +80,7 @@ TEST(IndoorRunFolder, WritesEveryFileOfTheRunFolder) {
   const fs::path dir = temp_dir("folder");
   IndoorRunOptions o;
   o.out_dir = dir.string();
-  const auto r = run_indoor(s, o);
+  const auto r = run_indoor(swarmnav::scenario::indoor_sim_config(s), o);
   for (const char* f : {"scenario.yaml", "meta.json", "ticks.csv", "edges.csv", "events.csv", "summary.json"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   const auto meta = nlohmann::json::parse(slurp(dir / "meta.json"));
@@ -122,8 +123,8 @@ TEST(IndoorRunDeterminism, TwoThreadsGiveTheSameTicksAsOne) {
   o1.out_dir = d1.string();
   o2.out_dir = d2.string();
   o2.threads = 2;
-  run_indoor(s, o1);
-  run_indoor(s, o2);
+  run_indoor(swarmnav::scenario::indoor_sim_config(s), o1);
+  run_indoor(swarmnav::scenario::indoor_sim_config(s), o2);
   const std::string a = slurp(d1 / "ticks.csv"), b = slurp(d2 / "ticks.csv");
   EXPECT_FALSE(a.empty());
   EXPECT_TRUE(a == b) << "ticks.csv differs between 1 and 2 threads";
@@ -141,7 +142,7 @@ TEST(IndoorRun, BuildingStartStatesSurviveTheFirstTicks) {
   constexpr int kTicks = 5;
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
     const Scenario s = swarmnav::scenario::default_indoor_building(kBuildingAgents, seed);
-    swarmnav::tools::IndoorRunner runner(s, IndoorRunOptions{});
+    swarmnav::sim::IndoorRunner runner(swarmnav::scenario::indoor_sim_config(s), IndoorRunOptions{});
     for (int k = 0; k < kTicks && runner.step(); ++k) {
     }
     const auto r = runner.finish();
@@ -151,7 +152,7 @@ TEST(IndoorRun, BuildingStartStatesSurviveTheFirstTicks) {
 }
 
 TEST(IndoorRun, RejectsOutdoorScenario) {
-  EXPECT_THROW(run_indoor(swarmnav::scenario::default_outdoor_scenario(), {}), std::invalid_argument);
+  EXPECT_THROW(run_indoor(swarmnav::scenario::indoor_sim_config(swarmnav::scenario::default_outdoor_scenario()), {}), std::invalid_argument);
 }
 
 // ---- parallel perception == the world's perception ----
@@ -163,17 +164,17 @@ TEST(IndoorParallelPerception, EqualsTheWorldsPerceptionOnRandomSwarms) {
   std::uniform_real_distribution<double> ux(0.2, 29.8), uy(0.2, 19.8);
   constexpr int kConfigs = 20, kAgents = 600;
   for (int c = 0; c < kConfigs; ++c) {
-    std::vector<swarmnav::transport::AgentId> ids;
+    std::vector<swarmnav::core::AgentId> ids;
     std::vector<Vec2> r;
     std::vector<char> alive;
     for (int i = 0; i < kAgents; ++i) {
-      ids.push_back(static_cast<swarmnav::transport::AgentId>(kAgents - i));  // ids not in index order
+      ids.push_back(static_cast<swarmnav::core::AgentId>(kAgents - i));  // ids not in index order
       r.emplace_back(ux(rng), uy(rng));
       alive.push_back(i % 17 != 0);  // some dead agents
     }
-    std::vector<swarmnav::transport::Perception> ref, par;
+    std::vector<swarmnav::core::Perception> ref, par;
     sensor.perceive_all(ids, r, &alive, 7, ref);
-    swarmnav::tools::perceive_all_parallel(sensor, ids, r, &alive, 7, 2, par);
+    swarmnav::sim::perceive_all_parallel(sensor, ids, r, &alive, 7, 2, par);
     ASSERT_EQ(ref.size(), par.size());
     for (std::size_t i = 0; i < ref.size(); ++i) {
       ASSERT_EQ(ref[i].id, par[i].id);

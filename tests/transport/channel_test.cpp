@@ -19,17 +19,17 @@ constexpr double kTauCom = 0.2;      // s, one-hop delay (4.5.3) = 2 ticks
 constexpr double kRange = 10.0;      // m, d_com of the hand-built graphs
 constexpr double kSpacing = 8.0;     // m, < kRange: neighbours on a chain are one hop apart
 constexpr std::uint64_t kSeed = 42;
-constexpr AgentId kSelf = 1;
+constexpr core::AgentId kSelf = 1;
 
-ChannelParams params(double tau_com = kTauCom, double d_com = kRange) {
-  ChannelParams p;
+core::ChannelParams params(double tau_com = kTauCom, double d_com = kRange) {
+  core::ChannelParams p;
   p.tau_com = tau_com;
   p.d_com = d_com;
   return p;
 }
 
-SwarmEntry entry(AgentId id, std::uint64_t s, const Vec3& r_o) {
-  SwarmEntry e;
+core::SwarmEntry entry(core::AgentId id, std::uint64_t s, const core::Vec3& r_o) {
+  core::SwarmEntry e;
   e.agent_id = id;
   e.seq = s;
   e.stamp = static_cast<double>(s) * kTs;
@@ -37,20 +37,20 @@ SwarmEntry entry(AgentId id, std::uint64_t s, const Vec3& r_o) {
   return e;
 }
 
-Vec3 on_chain(int i) { return Vec3(0.0, i * kSpacing, 0.0); }
+core::Vec3 on_chain(int i) { return core::Vec3(0.0, i * kSpacing, 0.0); }
 
 // Runs ticks 0..last: own position fixed at the origin; `senders` push entries at `send_tick`.
 // Returns (delivery tick, sender) pairs.
 struct Delivery {
   std::uint64_t k;
-  AgentId id;
+  core::AgentId id;
   std::uint64_t s;
 };
-std::vector<Delivery> run(ReceiverChannel& ch, const std::vector<SwarmEntry>& raw, std::uint64_t last) {
+std::vector<Delivery> run(ReceiverChannel& ch, const std::vector<core::SwarmEntry>& raw, std::uint64_t last) {
   for (const auto& e : raw) ch.push(e);
   std::vector<Delivery> out;
   for (std::uint64_t k = 0; k <= last; ++k) {
-    ch.set_own(k, Vec3::Zero());
+    ch.set_own(k, core::Vec3::Zero());
     for (const auto& e : ch.deliver(k)) out.push_back({k, e.agent_id, e.seq});
   }
   return out;
@@ -97,7 +97,7 @@ TEST(Channel, RelayAbsentAtSendTickBreaksThePath) {
 TEST(Channel, ExactlyAtRangeIsNotOneHop) {
   ReceiverChannel ch(kSelf, params(kTauCom, kRange), kTs, kSeed);
   // (4.2) neighbours when the distance is below d_com: exactly d_com is not a link.
-  auto d = run(ch, {entry(2, 0, Vec3(kRange, 0.0, 0.0))}, 20);
+  auto d = run(ch, {entry(2, 0, core::Vec3(kRange, 0.0, 0.0))}, 20);
   EXPECT_TRUE(d.empty());
 }
 
@@ -119,7 +119,7 @@ TEST(Channel, ZeroDelayStillTakesOneTick) {
 
 TEST(Channel, DeliveryAtOrBeforeKWhenTicksAreSkipped) {
   ReceiverChannel ch(kSelf, params(), kTs, kSeed);
-  ch.set_own(0, Vec3::Zero());
+  ch.set_own(0, core::Vec3::Zero());
   ch.push(entry(2, 0, on_chain(1)));
   EXPECT_TRUE(ch.deliver(1).empty());
   const auto out = ch.deliver(10);  // due at 2, returned at the first call past it
@@ -129,8 +129,8 @@ TEST(Channel, DeliveryAtOrBeforeKWhenTicksAreSkipped) {
 
 TEST(Channel, OutputSortedBySendTickThenSender) {
   ReceiverChannel ch(kSelf, params(0.0), kTs, kSeed);
-  ch.set_own(0, Vec3::Zero());
-  ch.set_own(1, Vec3::Zero());
+  ch.set_own(0, core::Vec3::Zero());
+  ch.set_own(1, core::Vec3::Zero());
   ch.push(entry(4, 1, on_chain(1)));
   ch.push(entry(3, 0, on_chain(1)));
   ch.push(entry(2, 1, on_chain(1)));
@@ -155,13 +155,13 @@ TEST(Channel, OwnAndDuplicateEntriesIgnored) {
 TEST(Channel, UsesOwnPositionOfTheSendTick) {
   ReceiverChannel ch(kSelf, params(), kTs, kSeed);
   // Receiver far away at tick 0, next to the sender at tick 1: only the tick-1 entry arrives.
-  ch.set_own(0, Vec3(0.0, 100.0, 0.0));
-  ch.set_own(1, Vec3::Zero());
+  ch.set_own(0, core::Vec3(0.0, 100.0, 0.0));
+  ch.set_own(1, core::Vec3::Zero());
   ch.push(entry(2, 0, on_chain(1)));
   ch.push(entry(2, 1, on_chain(1)));
-  std::vector<SwarmEntry> got;
+  std::vector<core::SwarmEntry> got;
   for (std::uint64_t k = 2; k < 10; ++k) {
-    ch.set_own(k, Vec3::Zero());
+    ch.set_own(k, core::Vec3::Zero());
     for (auto& e : ch.deliver(k)) got.push_back(e);
   }
   ASSERT_EQ(got.size(), 1u);
@@ -170,24 +170,24 @@ TEST(Channel, UsesOwnPositionOfTheSendTick) {
 
 TEST(Channel, NonFinitePositionIsUnreachable) {
   ReceiverChannel ch(kSelf, params(), kTs, kSeed);
-  auto d = run(ch, {entry(2, 0, Vec3(std::nan(""), 0.0, 0.0))}, 10);
+  auto d = run(ch, {entry(2, 0, core::Vec3(std::nan(""), 0.0, 0.0))}, 10);
   EXPECT_TRUE(d.empty());
 }
 
 TEST(Channel, LossZeroDeliversAll) {
   constexpr std::uint64_t kTicks = 1000;
   ReceiverChannel ch(kSelf, params(), kTs, kSeed);
-  std::vector<SwarmEntry> raw;
+  std::vector<core::SwarmEntry> raw;
   for (std::uint64_t s = 0; s < kTicks; ++s) raw.push_back(entry(2, s, on_chain(1)));
   EXPECT_EQ(run(ch, raw, kTicks + 10).size(), kTicks);
 }
 
 TEST(Channel, LossOneDeliversNothing) {
   constexpr std::uint64_t kTicks = 1000;
-  ChannelParams p = params();
+  core::ChannelParams p = params();
   p.loss = 1.0;
   ReceiverChannel ch(kSelf, p, kTs, kSeed);
-  std::vector<SwarmEntry> raw;
+  std::vector<core::SwarmEntry> raw;
   for (std::uint64_t s = 0; s < kTicks; ++s) raw.push_back(entry(2, s, on_chain(1)));
   EXPECT_TRUE(run(ch, raw, kTicks + 10).empty());
   EXPECT_EQ(ch.stats().lost, kTicks);
@@ -291,31 +291,31 @@ TEST(Channel, LossDependsOnSeedAndLink) {
 TEST(Channel, IndependentOfPushOrder) {
   constexpr std::uint64_t kTicks = 200;
   constexpr int kAgents = 8;
-  ChannelParams p = params(0.15, 12.0);
+  core::ChannelParams p = params(0.15, 12.0);
   p.loss = 0.2;
   p.burst_length = 2.0;
   p.jitter = 0.05;
-  std::vector<SwarmEntry> raw;
+  std::vector<core::SwarmEntry> raw;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> pos(-15.0, 15.0);
   for (std::uint64_t s = 0; s < kTicks; ++s)
-    for (AgentId j = 2; j < 2 + kAgents; ++j) raw.push_back(entry(j, s, Vec3(pos(rng), pos(rng), 0.0)));
+    for (core::AgentId j = 2; j < 2 + kAgents; ++j) raw.push_back(entry(j, s, core::Vec3(pos(rng), pos(rng), 0.0)));
 
-  auto collect = [&](std::vector<SwarmEntry> order) {
+  auto collect = [&](std::vector<core::SwarmEntry> order) {
     ReceiverChannel ch(kSelf, p, kTs, kSeed);
     std::vector<Delivery> out;
     // Push each tick's entries (shuffled) just before the deliver that evaluates it.
     std::size_t next = 0;
     std::stable_sort(order.begin(), order.end(), [](auto& a, auto& b) { return a.seq < b.seq; });
     for (std::uint64_t k = 0; k <= kTicks + 20; ++k) {
-      ch.set_own(k, Vec3::Zero());
+      ch.set_own(k, core::Vec3::Zero());
       while (next < order.size() && order[next].seq < k) ch.push(order[next++]);
       for (const auto& e : ch.deliver(k)) out.push_back({k, e.agent_id, e.seq});
     }
     return out;
   };
   auto ref = collect(raw);
-  std::vector<SwarmEntry> shuffled = raw;
+  std::vector<core::SwarmEntry> shuffled = raw;
   std::shuffle(shuffled.begin(), shuffled.end(), rng);
   auto other = collect(shuffled);
   ASSERT_EQ(ref.size(), other.size());
@@ -332,8 +332,8 @@ TEST(Channel, HopsAreSymmetric) {
   constexpr double kDcom = 4.0;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> pos(0.0, 20.0);
-  std::vector<Vec3> r(kNodes);
-  for (auto& x : r) x = Vec3(pos(rng), pos(rng), pos(rng) * 0.1);
+  std::vector<core::Vec3> r(kNodes);
+  for (auto& x : r) x = core::Vec3(pos(rng), pos(rng), pos(rng) * 0.1);
   std::vector<std::vector<int>> h;
   for (int i = 0; i < kNodes; ++i) h.push_back(hop_counts(r, i, kDcom));
   for (int i = 0; i < kNodes; ++i)
@@ -345,8 +345,8 @@ TEST(Channel, GridBfsMatchesBruteForce) {
   constexpr double kDcom = 3.0;
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> pos(0.0, 40.0);
-  std::vector<Vec3> r(kNodes);
-  for (auto& x : r) x = Vec3(pos(rng), pos(rng), 0.0);
+  std::vector<core::Vec3> r(kNodes);
+  for (auto& x : r) x = core::Vec3(pos(rng), pos(rng), 0.0);
   const auto h = hop_counts(r, 0, kDcom);
   // Brute-force BFS by relaxation.
   std::vector<int> ref(kNodes, -1);
@@ -366,7 +366,7 @@ TEST(Channel, GridBfsMatchesBruteForce) {
 
 TEST(Channel, JitterNeverDeliversBeforeOneTick) {
   constexpr std::uint64_t kTicks = 2000;
-  ChannelParams p = params(0.0);
+  core::ChannelParams p = params(0.0);
   p.jitter = 0.5;
   ReceiverChannel ch(kSelf, p, kTs, kSeed);
   for (std::uint64_t s = 0; s < kTicks; ++s) EXPECT_GE(ch.delay_ticks(2, s, 1), 1u);
@@ -375,7 +375,7 @@ TEST(Channel, JitterNeverDeliversBeforeOneTick) {
 TEST(Channel, JitterSpreadsTheDelay) {
   constexpr std::uint64_t kTicks = 20000;
   constexpr double kJitter = 0.1;  // s
-  ChannelParams p = params(1.0);   // 10 ticks mean: clamping at 0 is negligible
+  core::ChannelParams p = params(1.0);   // 10 ticks mean: clamping at 0 is negligible
   p.jitter = kJitter;
   ReceiverChannel ch(kSelf, p, kTs, kSeed);
   double sum = 0.0, sum2 = 0.0;
@@ -393,8 +393,8 @@ TEST(Channel, JitterSpreadsTheDelay) {
 
 TEST(Channel, LateEntryStillDelivered) {
   ReceiverChannel ch(kSelf, params(), kTs, kSeed);
-  ch.set_own(0, Vec3::Zero());
-  ch.set_own(1, Vec3::Zero());
+  ch.set_own(0, core::Vec3::Zero());
+  ch.set_own(1, core::Vec3::Zero());
   EXPECT_TRUE(ch.deliver(1).empty());  // tick 0 evaluated with no entry
   ch.push(entry(2, 0, on_chain(1)));   // arrives after
   const auto out = ch.deliver(2);
@@ -405,13 +405,13 @@ TEST(Channel, LateEntryStillDelivered) {
 TEST(Channel, EntriesBeforeFirstOwnPositionDropped) {
   ReceiverChannel ch(kSelf, params(), kTs, kSeed);
   ch.push(entry(2, 0, on_chain(1)));
-  ch.set_own(1, Vec3::Zero());
+  ch.set_own(1, core::Vec3::Zero());
   EXPECT_TRUE(ch.deliver(5).empty());
   EXPECT_EQ(ch.stats().no_own, 1u);
 }
 
 TEST(Channel, InvalidParamsNamed) {
-  ChannelParams p;
+  core::ChannelParams p;
   p.d_com = -1.0;
   try {
     ReceiverChannel ch(kSelf, p, kTs, kSeed);
@@ -419,19 +419,19 @@ TEST(Channel, InvalidParamsNamed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("d_com"), std::string::npos);
   }
-  ChannelParams q;
+  core::ChannelParams q;
   q.loss = 0.9;
   q.burst_length = 2.0;  // < 0.9 / 0.1 = 9: no Gilbert chain has this rate and burst
   EXPECT_THROW(ReceiverChannel(kSelf, q, kTs, kSeed), std::invalid_argument);
-  EXPECT_THROW(ReceiverChannel(kSelf, ChannelParams{}, 0.0, kSeed), std::invalid_argument);
-  ChannelParams r;
+  EXPECT_THROW(ReceiverChannel(kSelf, core::ChannelParams{}, 0.0, kSeed), std::invalid_argument);
+  core::ChannelParams r;
   r.loss = std::nan("");
   EXPECT_THROW(ReceiverChannel(kSelf, r, kTs, kSeed), std::invalid_argument);
 }
 
 // ---- indoor: one hop to sensed agents, one tick ----
 TEST(SensedChannel, SensedAgentDeliveredNextTick) {
-  SensedChannel ch(kSelf, ChannelParams{}, 0.01, kSeed);
+  SensedChannel ch(kSelf, core::ChannelParams{}, 0.01, kSeed);
   ch.push(entry(2, 4, on_chain(5)));  // position irrelevant indoors
   ch.push(entry(3, 4, on_chain(1)));
   ch.set_sensed(4, {2});
@@ -443,7 +443,7 @@ TEST(SensedChannel, SensedAgentDeliveredNextTick) {
 }
 
 TEST(SensedChannel, LossAppliesIndoors) {
-  ChannelParams p;
+  core::ChannelParams p;
   p.loss = 1.0;
   SensedChannel ch(kSelf, p, 0.01, kSeed);
   ch.push(entry(2, 0, on_chain(1)));
@@ -453,12 +453,12 @@ TEST(SensedChannel, LossAppliesIndoors) {
 }
 
 TEST(SensedChannel, SensedSetOfTheSendTickCounts) {
-  SensedChannel ch(kSelf, ChannelParams{}, 0.01, kSeed);
+  SensedChannel ch(kSelf, core::ChannelParams{}, 0.01, kSeed);
   ch.push(entry(2, 0, on_chain(1)));
   ch.push(entry(2, 1, on_chain(1)));
   ch.set_sensed(0, {});
   ch.set_sensed(1, {2});
-  std::vector<SwarmEntry> got;
+  std::vector<core::SwarmEntry> got;
   for (std::uint64_t k = 0; k < 4; ++k)
     for (auto& e : ch.deliver(k)) got.push_back(e);
   ASSERT_EQ(got.size(), 1u);

@@ -3,14 +3,15 @@
 #include <gtest/gtest.h>
 
 using namespace swarmnav::transport;
+namespace core = swarmnav::core;
 
 TEST(MemoryBus, EntryReachesEveryOtherAgentButNotItself) {
   MemoryHub hub;
   MemoryBus a(hub, BusRole::agent(1)), b(hub, BusRole::agent(2)), c(hub, BusRole::agent(3));
-  SwarmEntry e;
+  core::SwarmEntry e;
   e.agent_id = 2;
   b.publish_entry(e);
-  std::vector<SwarmEntry> got_a, got_b, got_c;
+  std::vector<core::SwarmEntry> got_a, got_b, got_c;
   a.take_entries(got_a);
   b.take_entries(got_b);
   c.take_entries(got_c);
@@ -22,10 +23,10 @@ TEST(MemoryBus, EntryReachesEveryOtherAgentButNotItself) {
 TEST(MemoryBus, StateGoesOnlyToTheAddressedAgent) {
   MemoryHub hub;
   MemoryBus sim(hub, BusRole::sim()), a(hub, BusRole::agent(1)), b(hub, BusRole::agent(2));
-  AgentState s;
+  core::AgentState s;
   s.id = 2;
   sim.publish_state(s);
-  std::vector<AgentState> got_a, got_b;
+  std::vector<core::AgentState> got_a, got_b;
   a.take_states(got_a);
   b.take_states(got_b);
   EXPECT_TRUE(got_a.empty());
@@ -36,10 +37,10 @@ TEST(MemoryBus, StateGoesOnlyToTheAddressedAgent) {
 TEST(MemoryBus, CommandsReachTheSimOnly) {
   MemoryHub hub;
   MemoryBus sim(hub, BusRole::sim()), a(hub, BusRole::agent(1));
-  Command c;
+  core::Command c;
   c.id = 1;
   a.publish_command(c);
-  std::vector<Command> got;
+  std::vector<core::Command> got;
   sim.take_commands(got);
   EXPECT_EQ(got.size(), 1u);
 }

@@ -118,7 +118,7 @@ sa::CostMatrix read_costs(const std::string& path) {
 }
 
 struct AgentRow {
-  swarmnav::transport::AgentId id = 0;
+  swarmnav::core::AgentId id = 0;
   Eigen::Vector2d r_o = Eigen::Vector2d::Zero();
   int line = 0;
 };
@@ -138,7 +138,7 @@ std::vector<AgentRow> read_positions(const std::string& path) {
     lines.erase(lines.begin());
   }
   std::vector<AgentRow> agents;
-  std::map<swarmnav::transport::AgentId, int> seen;  // id -> line
+  std::map<swarmnav::core::AgentId, int> seen;  // id -> line
   for (const CsvLine& l : lines) {
     if (l.fields.size() != 3) {
       fail_at(path, l.number, static_cast<int>(std::min<std::size_t>(l.fields.size(), 3)) + 1,
@@ -153,7 +153,7 @@ std::vector<AgentRow> read_positions(const std::string& path) {
       fail_at(path, l.number, id_field.column, fmt::format("'{}' is not an agent id (integer 0..4294967295)", id_field.text));
     }
     AgentRow a;
-    a.id = static_cast<swarmnav::transport::AgentId>(id);
+    a.id = static_cast<swarmnav::core::AgentId>(id);
     a.line = l.number;
     a.r_o = Eigen::Vector2d(parse_number(path, l.number, l.fields[1], "a north position in m"),
                             parse_number(path, l.number, l.fields[2], "an east position in m"));
@@ -206,7 +206,7 @@ void run_positions(const AssignOptions& o) {
   for (std::size_t i = 0; i < slot.size(); ++i) total_dm += c_dm(static_cast<Eigen::Index>(i), slot[i]);
   if (o.json) {
     nlohmann::json rows = nlohmann::json::array();
-    std::vector<swarmnav::transport::AgentId> ids;
+    std::vector<swarmnav::core::AgentId> ids;
     for (std::size_t i = 0; i < followers.size(); ++i) {
       const auto& h = f.offsets[static_cast<std::size_t>(slot[i])];
       const Eigen::Vector2d target = leader.r_o + h.r_o;
@@ -234,9 +234,11 @@ void run_positions(const AssignOptions& o) {
   }
 }
 
-swarmnav::tools::CommandRegistrar reg_assign{
-    "assign", "Solve an assignment problem or assign followers to formation slots (thesis 4.3.2)",
-    [](CLI::App& app) {
+}  // namespace
+
+namespace swarmnav::tools {
+
+void setup_assign(CLI::App& app, int& code) {
       auto opts = std::make_shared<AssignOptions>();
       auto* costs = app.add_option("--costs", opts->costs,
                                    "CSV cost matrix: one row per agent, one column per task, rows <= columns; "
@@ -269,6 +271,6 @@ swarmnav::tools::CommandRegistrar reg_assign{
           run_costs(*opts);
         }
       });
-    }};
+    }
 
-}  // namespace
+}  // namespace swarmnav::tools

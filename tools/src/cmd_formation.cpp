@@ -24,8 +24,11 @@ struct FormationOptions {
   bool json = false;
 };
 
-swarmnav::tools::CommandRegistrar reg_formation{
-    "formation", "Print the hexagonal formation offsets for a swarm size (thesis 4.3.2)", [](CLI::App& app) {
+}  // namespace
+
+namespace swarmnav::tools {
+
+void setup_formation(CLI::App& app, int& code) {
       auto opts = std::make_shared<FormationOptions>();
       app.add_option("--agents", opts->agents, "swarm size N, leader included (>= 2)")->required();
       app.add_option("--spacing", opts->spacing, "formation spacing d_r in m (> 0)")->capture_default_str();
@@ -64,6 +67,6 @@ swarmnav::tools::CommandRegistrar reg_formation{
                                    clean(h.r_o.y(), f.d_r), h.rho);
         }
       });
-    }};
+    }
 
-}  // namespace
+}  // namespace swarmnav::tools

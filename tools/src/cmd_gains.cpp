@@ -134,8 +134,11 @@ void run(const Options& o) {
   std::cout << "\n";
 }
 
-swarmnav::tools::CommandRegistrar reg{
-    "gains", "Synthesize controller gains by pole placement (thesis 3.2)", [](CLI::App& app) {
+}  // namespace
+
+namespace swarmnav::tools {
+
+void setup_gains(CLI::App& app, int& code) {
       auto opts = std::make_shared<Options>();
       app.add_option("--law", opts->law, "control law: velocity (3.28), position or tracker (3.36-3.40)")
           ->required()
@@ -148,6 +151,6 @@ swarmnav::tools::CommandRegistrar reg{
       opts->kw_opt = app.add_option("--kw", opts->K_W, "anti-windup gain K_W to include (s for velocity, s^2 otherwise)");
       app.add_flag("--json", opts->json, "print the gains as one JSON object");
       app.callback([opts] { run(*opts); });
-    }};
+    }
 
-}  // namespace
+}  // namespace swarmnav::tools

@@ -24,8 +24,11 @@ struct Options {
   report::ReportLimits limits;
 };
 
-swarmnav::tools::CommandRegistrar reg{
-    "report", "Write a self-contained HTML replay and plots of a run or study folder", [](CLI::App& app) {
+}  // namespace
+
+namespace swarmnav::tools {
+
+void setup_report(CLI::App& app, int& code) {
       auto opts = std::make_shared<Options>();
       app.add_option("DIR", opts->dir, "run folder (ticks.csv, meta.json) or study folder (runs.csv, sweep.csv)");
       app.add_flag("--controllers", opts->controllers, "report the controller responses, Figs 3.5-3.17 (no DIR)");
@@ -67,6 +70,6 @@ swarmnav::tools::CommandRegistrar reg{
           std::cout << "wrote " << file.string() << " (" << bytes / 1024 << " KiB)\n";
         }
       });
-    }};
+    }
 
-}  // namespace
+}  // namespace swarmnav::tools

@@ -4,10 +4,11 @@
 // Runs are spread over --threads worker threads (one run per thread at a time, each run on one
 // thread): every run depends only on its scenario and seed, so results do not depend on the thread
 // count. Writes DIR/runs.csv (one row per run) and DIR/study.json, prints the success-rate table.
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/tools/command.hpp"
-#include "swarmnav/tools/indoor_run.hpp"
 #include "swarmnav/tools/progress.hpp"
 
 #include <nlohmann/json.hpp>
@@ -40,7 +41,7 @@ struct StudyJob {
 
 struct StudyRow {
   StudyJob job;
-  IndoorRunResult result;
+  sim::IndoorResult result;
   std::string error;  ///< the run threw (e.g. no eligible initial state): counted as a failure
 };
 
@@ -79,7 +80,7 @@ std::vector<StudyRow> run_jobs(std::vector<StudyJob> jobs, const StudyOptions& o
       const std::size_t i = next.fetch_add(1);
       if (i >= rows.size()) return;
       auto& row = rows[i];
-      IndoorRunOptions ro;
+      sim::IndoorRunOptions ro;
       ro.threads = 1;
       if (o.record && !o.out.empty()) {
         ro.out_dir = (std::filesystem::path(o.out) / "runs" /
@@ -90,7 +91,7 @@ std::vector<StudyRow> run_jobs(std::vector<StudyJob> jobs, const StudyOptions& o
         ro.record_every = 0;
       }
       try {
-        row.result = run_indoor(row.job.scenario, ro);
+        row.result = sim::run_indoor(scenario::indoor_sim_config(row.job.scenario), ro);
       } catch (const std::exception& e) {
         row.error = e.what();
         row.result.success = false;
@@ -335,9 +336,9 @@ void study_building(const StudyOptions& o) {
   finish_study("building", rows, o, wall, {"building"}, {0.0});
 }
 
-CommandRegistrar reg{
-    "study", "Monte-Carlo indoor studies of thesis 5.4 (corridor: Fig. 5.13; building: 100 agents)",
-    [](CLI::App& app) {
+}  // namespace
+
+void setup_study(CLI::App& app, int& code) {
       app.require_subcommand(1);
       {
         auto o = std::make_shared<StudyOptions>();
@@ -383,7 +384,6 @@ CommandRegistrar reg{
         b->add_flag("--quiet", o->quiet, "no progress bar");
         b->callback([o] { study_building(*o); });
       }
-    }};
+    }
 
-}  // namespace
 }  // namespace swarmnav::tools

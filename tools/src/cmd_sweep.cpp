@@ -62,9 +62,9 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given) {
   }
 }
 
-CommandRegistrar reg{
-    "sweep", "Sweep communication delay (tau_com) and packet loss on the outdoor mission",
-    [](CLI::App& app) {
+}  // namespace
+
+void setup_sweep(CLI::App& app, int& code) {
       auto c = std::make_shared<CmdOptions>();
       app.add_option("scenario", c->scenario_path, "outdoor scenario file (default: the built-in default mission)");
       app.add_option("--tau", c->tau, "one-hop delays tau_com in s, comma-separated, each >= 0")->capture_default_str();
@@ -80,7 +80,6 @@ CommandRegistrar reg{
       app.add_flag("--json", c->json, "print sweep.json instead of the tables");
       app.add_flag("--quiet", c->quiet, "no progress bar");
       app.callback([c, burst, jitter] { sweep_command(*c, burst->count() > 0, jitter->count() > 0); });
-    }};
+    }
 
-}  // namespace
 }  // namespace swarmnav::tools

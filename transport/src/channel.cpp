@@ -28,14 +28,14 @@ std::uint64_t splitmix64(std::uint64_t x) {
   throw std::invalid_argument("channel: " + field + " = " + std::to_string(value) + " " + why);
 }
 
-bool finite(const Vec3& v) { return v.allFinite(); }
+bool finite(const core::Vec3& v) { return v.allFinite(); }
 
-bool by_tick_then_sender(const SwarmEntry& a, const SwarmEntry& b) {
+bool by_tick_then_sender(const core::SwarmEntry& a, const core::SwarmEntry& b) {
   return a.seq != b.seq ? a.seq < b.seq : a.agent_id < b.agent_id;
 }
 
-std::vector<SwarmEntry> take_due(std::map<std::uint64_t, std::vector<SwarmEntry>>& pending, std::uint64_t k) {
-  std::vector<SwarmEntry> out;
+std::vector<core::SwarmEntry> take_due(std::map<std::uint64_t, std::vector<core::SwarmEntry>>& pending, std::uint64_t k) {
+  std::vector<core::SwarmEntry> out;
   auto end = pending.upper_bound(k);
   for (auto it = pending.begin(); it != end; ++it) {
     out.insert(out.end(), it->second.begin(), it->second.end());
@@ -61,14 +61,14 @@ double channel_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std
   return static_cast<double>(channel_hash(seed, a, b, c, stream) >> 11) * 0x1.0p-53;
 }
 
-std::vector<int> hop_counts(const std::vector<Vec3>& r_o, std::size_t source, double d_com) {
+std::vector<int> hop_counts(const std::vector<core::Vec3>& r_o, std::size_t source, double d_com) {
   const std::size_t n = r_o.size();
   std::vector<int> hops(n, -1);
   if (source >= n || !finite(r_o[source])) return hops;
   // Nodes usable in the graph: finite positions only.
   std::vector<std::size_t> nodes;
   nodes.reserve(n);
-  Vec3 lo = r_o[source], hi = r_o[source];
+  core::Vec3 lo = r_o[source], hi = r_o[source];
   for (std::size_t i = 0; i < n; ++i) {
     if (!finite(r_o[i])) continue;
     nodes.push_back(i);
@@ -98,7 +98,7 @@ std::vector<int> hop_counts(const std::vector<Vec3>& r_o, std::size_t source, do
     return hops;
   }
   // Uniform grid of cell d_com: neighbours of a node lie in the 27 surrounding cells.
-  auto cell = [&](const Vec3& r) {
+  auto cell = [&](const core::Vec3& r) {
     return Eigen::Vector3i(static_cast<int>(std::floor((r.x() - lo.x()) / d_com)),
                            static_cast<int>(std::floor((r.y() - lo.y()) / d_com)),
                            static_cast<int>(std::floor((r.z() - lo.z()) / d_com)));
@@ -131,7 +131,7 @@ std::vector<int> hop_counts(const std::vector<Vec3>& r_o, std::size_t source, do
 }
 
 // ---------------------------------------------------------------------------------------------
-LinkLoss::LinkLoss(double p, double burst_length, std::uint64_t seed, AgentId receiver, AgentId sender)
+LinkLoss::LinkLoss(double p, double burst_length, std::uint64_t seed, core::AgentId receiver, core::AgentId sender)
     : p_(p),
       stay_bad_(burst_length > 1.0 ? 1.0 - 1.0 / burst_length : 0.0),
       to_bad_(burst_length > 1.0 && p < 1.0 ? p / (burst_length * (1.0 - p)) : p),
@@ -169,7 +169,7 @@ bool LinkLoss::lost(std::uint64_t s) {
   return state;
 }
 
-void validate(const ChannelParams& p, double Ts) {
+void validate(const core::ChannelParams& p, double Ts) {
   if (!(std::isfinite(Ts) && Ts > 0.0)) bad("Ts", Ts, "must be finite and > 0 s");
   if (!(std::isfinite(p.tau_com) && p.tau_com >= 0.0)) bad("tau_com", p.tau_com, "must be finite and >= 0 s");
   if (!(std::isfinite(p.jitter) && p.jitter >= 0.0)) bad("jitter", p.jitter, "must be finite and >= 0 s");
@@ -184,24 +184,24 @@ void validate(const ChannelParams& p, double Ts) {
 
 // The loss chain of the link sender -> self, created on first use (seeded by the link, so that it
 // does not depend on when the first message arrived). Shared by both channels.
-static LinkLoss& link_state(std::map<AgentId, LinkLoss>& links, const ChannelParams& p, std::uint64_t seed, AgentId self,
-                     AgentId sender) {
+static LinkLoss& link_state(std::map<core::AgentId, LinkLoss>& links, const core::ChannelParams& p, std::uint64_t seed, core::AgentId self,
+                     core::AgentId sender) {
   auto it = links.find(sender);
   if (it == links.end()) it = links.emplace(sender, LinkLoss(p.loss, p.burst_length, seed, self, sender)).first;
   return it->second;
 }
 
 // ---------------------------------------------------------------------------------------------
-ReceiverChannel::ReceiverChannel(AgentId self, const ChannelParams& p, double Ts, std::uint64_t seed)
+ReceiverChannel::ReceiverChannel(core::AgentId self, const core::ChannelParams& p, double Ts, std::uint64_t seed)
     : self_(self), p_(p), Ts_(Ts), seed_(seed) {
   validate(p, Ts);
 }
 
-LinkLoss& ReceiverChannel::link(AgentId sender) {
+LinkLoss& ReceiverChannel::link(core::AgentId sender) {
   return link_state(links_, p_, seed_, self_, sender);
 }
 
-void ReceiverChannel::push(const SwarmEntry& raw) {
+void ReceiverChannel::push(const core::SwarmEntry& raw) {
   if (raw.agent_id == self_) return;
   if (raw.seq < forgotten_before_) {
     ++stats_.too_late;
@@ -216,7 +216,7 @@ void ReceiverChannel::push(const SwarmEntry& raw) {
   if (raw.seq >= evaluated_before_) return;
   // Late: its tick's graph was already used; place it in that graph (with its own position).
   ++stats_.late;
-  Vec3 own;
+  core::Vec3 own;
   if (!own_at(raw.seq, own)) {
     ++stats_.no_own;
     return;
@@ -226,9 +226,9 @@ void ReceiverChannel::push(const SwarmEntry& raw) {
   schedule(raw.seq, raw, hops[idx + 1]);
 }
 
-void ReceiverChannel::set_own(std::uint64_t tick, const Vec3& r_o) { own_[tick] = r_o; }
+void ReceiverChannel::set_own(std::uint64_t tick, const core::Vec3& r_o) { own_[tick] = r_o; }
 
-bool ReceiverChannel::own_at(std::uint64_t s, Vec3& r_o) const {
+bool ReceiverChannel::own_at(std::uint64_t s, core::Vec3& r_o) const {
   auto it = own_.upper_bound(s);
   if (it == own_.begin()) return false;
   r_o = std::prev(it)->second;
@@ -236,15 +236,15 @@ bool ReceiverChannel::own_at(std::uint64_t s, Vec3& r_o) const {
 }
 
 // Node 0 is the receiver, node 1 + i the i-th sender of tick s in id order.
-std::vector<int> ReceiverChannel::hops_of_tick(std::uint64_t, const TickData& td, const Vec3& own) const {
-  std::vector<Vec3> r_o;
+std::vector<int> ReceiverChannel::hops_of_tick(std::uint64_t, const TickData& td, const core::Vec3& own) const {
+  std::vector<core::Vec3> r_o;
   r_o.reserve(td.raw.size() + 1);
   r_o.push_back(own);
   for (const auto& [id, e] : td.raw) r_o.push_back(e.r_o);
   return hop_counts(r_o, 0, p_.d_com);
 }
 
-std::uint64_t ReceiverChannel::delay_ticks(AgentId sender, std::uint64_t s, int hops) const {
+std::uint64_t ReceiverChannel::delay_ticks(core::AgentId sender, std::uint64_t s, int hops) const {
   double tau = hops * p_.tau_com;  // (4.2): tau_ij = dist(i, j) * tau_com
   if (p_.jitter > 0.0) {
     // Box-Muller from two hashed uniforms; 1 - u1 in (0, 1] keeps the log finite.
@@ -257,7 +257,7 @@ std::uint64_t ReceiverChannel::delay_ticks(AgentId sender, std::uint64_t s, int 
   return ticks < 1.0 ? 1u : static_cast<std::uint64_t>(ticks);
 }
 
-void ReceiverChannel::schedule(std::uint64_t s, const SwarmEntry& e, int hops) {
+void ReceiverChannel::schedule(std::uint64_t s, const core::SwarmEntry& e, int hops) {
   if (hops < 0) {
     ++stats_.unreachable;
     return;
@@ -270,7 +270,7 @@ void ReceiverChannel::schedule(std::uint64_t s, const SwarmEntry& e, int hops) {
 }
 
 void ReceiverChannel::evaluate(std::uint64_t s, TickData& td) {
-  Vec3 own;
+  core::Vec3 own;
   if (!own_at(s, own)) {
     stats_.no_own += td.raw.size();
     return;
@@ -280,13 +280,13 @@ void ReceiverChannel::evaluate(std::uint64_t s, TickData& td) {
   for (const auto& [id, e] : td.raw) schedule(s, e, hops[i++]);
 }
 
-std::vector<SwarmEntry> ReceiverChannel::deliver(std::uint64_t k) {
+std::vector<core::SwarmEntry> ReceiverChannel::deliver(std::uint64_t k) {
   // Every tick s < k may deliver at k (one tick minimum): evaluate its graph now, in tick order.
   for (auto it = ticks_.lower_bound(evaluated_before_); it != ticks_.end() && it->first < k; ++it) {
     evaluate(it->first, it->second);
   }
   evaluated_before_ = std::max(evaluated_before_, k);
-  std::vector<SwarmEntry> out = take_due(pending_, k);
+  std::vector<core::SwarmEntry> out = take_due(pending_, k);
   stats_.delivered += out.size();
   prune(k);
   return out;
@@ -303,16 +303,16 @@ void ReceiverChannel::prune(std::uint64_t k) {
 }
 
 // ---------------------------------------------------------------------------------------------
-SensedChannel::SensedChannel(AgentId self, const ChannelParams& p, double Ts, std::uint64_t seed)
+SensedChannel::SensedChannel(core::AgentId self, const core::ChannelParams& p, double Ts, std::uint64_t seed)
     : self_(self), p_(p), seed_(seed) {
   validate(p, Ts);
 }
 
-LinkLoss& SensedChannel::link(AgentId sender) {
+LinkLoss& SensedChannel::link(core::AgentId sender) {
   return link_state(links_, p_, seed_, self_, sender);
 }
 
-void SensedChannel::push(const SwarmEntry& raw) {
+void SensedChannel::push(const core::SwarmEntry& raw) {
   if (raw.agent_id == self_) return;
   if (raw.seq < forgotten_before_) {
     ++stats_.too_late;
@@ -330,12 +330,12 @@ void SensedChannel::push(const SwarmEntry& raw) {
   }
 }
 
-void SensedChannel::set_sensed(std::uint64_t tick, std::vector<AgentId> ids) {
+void SensedChannel::set_sensed(std::uint64_t tick, std::vector<core::AgentId> ids) {
   std::sort(ids.begin(), ids.end());
   sensed_[tick] = std::move(ids);
 }
 
-void SensedChannel::consider(std::uint64_t s, const SwarmEntry& e) {
+void SensedChannel::consider(std::uint64_t s, const core::SwarmEntry& e) {
   auto it = sensed_.find(s);
   if (it == sensed_.end()) {
     ++stats_.no_own;
@@ -353,12 +353,12 @@ void SensedChannel::consider(std::uint64_t s, const SwarmEntry& e) {
   pending_[s + 1].push_back(e);
 }
 
-std::vector<SwarmEntry> SensedChannel::deliver(std::uint64_t k) {
+std::vector<core::SwarmEntry> SensedChannel::deliver(std::uint64_t k) {
   for (auto it = ticks_.lower_bound(evaluated_before_); it != ticks_.end() && it->first < k; ++it) {
     for (const auto& [id, e] : it->second.raw) consider(it->first, e);
   }
   evaluated_before_ = std::max(evaluated_before_, k);
-  std::vector<SwarmEntry> out = take_due(pending_, k);
+  std::vector<core::SwarmEntry> out = take_due(pending_, k);
   stats_.delivered += out.size();
   prune(k);
   return out;

@@ -5,17 +5,6 @@
 
 namespace swarmnav::transport {
 
-const char* to_string(TaskState s) {
-  switch (s) {
-    case TaskState::Init: return "INIT";
-    case TaskState::Form: return "FORM";
-    case TaskState::Flow: return "FLOW";
-    case TaskState::Lead: return "LEAD";
-    case TaskState::Stop: return "STOP";
-  }
-  return "?";
-}
-
 MemoryHub::Inbox& MemoryHub::attach(const BusRole& role) {
   if (role.kind == BusRole::Kind::Sim) {
     if (sim_) throw std::invalid_argument("MemoryHub: a sim is already attached");
@@ -36,31 +25,31 @@ void MemoryHub::detach(const BusRole& role) {
   }
 }
 
-void MemoryHub::broadcast_entry(const SwarmEntry& e) {
+void MemoryHub::broadcast_entry(const core::SwarmEntry& e) {
   for (auto& [id, inbox] : agents_) {
     if (id != e.agent_id) inbox->entries.push_back(e);
   }
 }
 
-void MemoryHub::send_state(const AgentState& s) {
+void MemoryHub::send_state(const core::AgentState& s) {
   auto it = agents_.find(s.id);
   if (it != agents_.end()) it->second->states.push_back(s);
 }
 
-void MemoryHub::send_perception(const Perception& p) {
+void MemoryHub::send_perception(const core::Perception& p) {
   auto it = agents_.find(p.id);
   if (it != agents_.end()) it->second->perceptions.push_back(p);
 }
 
-void MemoryHub::broadcast_tick(const Tick& t) {
+void MemoryHub::broadcast_tick(const core::Tick& t) {
   for (auto& [id, inbox] : agents_) inbox->ticks.push_back(t);
 }
 
-void MemoryHub::to_sim(const Command& c) {
+void MemoryHub::to_sim(const core::Command& c) {
   if (sim_) sim_->commands.push_back(c);
 }
 
-void MemoryHub::to_sim(const RunEvent& e) {
+void MemoryHub::to_sim(const core::RunEvent& e) {
   if (sim_) sim_->events.push_back(e);
 }
 

@@ -8,15 +8,15 @@
 // agents already in place (which sit at the target altitude) instead of manoeuvring around them.
 //
 // Pure functions, no state: the caller owns the controllers that turn the reference into u.
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <vector>
 
 namespace swarmnav::agent {
 
-using transport::AgentId;
-using transport::Vec2;
-using transport::Vec3;
+using core::AgentId;
+using core::Vec2;
+using core::Vec3;
 
 /// Parameters of the APF navigation (all from Table 4.3).
 struct ApfParams {

@@ -21,10 +21,11 @@
 // are exact in binary (e.g. whole decimetres as in assign_slots) every agent that builds the
 // same matrix gets the same assignment.
 #include "swarmnav/agent/formation.hpp"
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <Eigen/Core>
 
+#include <array>
 #include <vector>
 
 namespace swarmnav::agent {
@@ -82,8 +83,34 @@ std::vector<int> assign_slots(const std::vector<Eigen::Vector2d>& followers_r_o,
 /// slot of each follower in the order given. Ids should be distinct (duplicates keep the order in
 /// which they are given). Throws std::invalid_argument only when the two vectors differ in size
 /// (a programming error, not a run-time condition).
-std::vector<int> assign_slots(const std::vector<transport::AgentId>& follower_ids,
+std::vector<int> assign_slots(const std::vector<core::AgentId>& follower_ids,
                               const std::vector<Eigen::Vector2d>& followers_r_o,
                               const Eigen::Vector2d& leader_r_o, const Formation& f);
+
+/// A memo of assign_slots(followers, leader, f, d_r) for whoever runs many agents in one process
+/// (sim::run_inproc owns one and hands it to every agent it runs): in a lockstep run every follower
+/// builds the same snapshot of the swarm (4.3.2), so one solve per period serves all of them. A hit
+/// returns exactly what the solve returns (the key is every input, compared exactly), so results
+/// never depend on the cache: an agent without one (one agent per process) computes the same slots.
+/// Not thread-safe: one cache per thread of agents.
+class SlotCache {
+ public:
+  /// assign_slots(followers, leader, f, d_r); slot_ids names f's slots in the key (the formation's
+  /// free slots are a subset of the full one, so its size alone does not identify it).
+  const std::vector<int>& get(const std::vector<Eigen::Vector2d>& followers, const Eigen::Vector2d& leader,
+                              const Formation& f, const std::vector<int>& slot_ids, double d_r);
+  std::size_t hits() const { return hits_; }
+  std::size_t solves() const { return solves_; }
+
+ private:
+  struct Entry {
+    std::vector<double> key;
+    std::vector<int> slots;
+  };
+  std::array<Entry, 4> entries_;  // the last four distinct problems (several swarms, FORM and FLOW)
+  std::size_t next_ = 0;
+  std::vector<double> key_;
+  std::size_t hits_ = 0, solves_ = 0;
+};
 
 }  // namespace swarmnav::agent

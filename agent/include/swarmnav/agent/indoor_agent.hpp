@@ -10,7 +10,7 @@
 // G_sigma neighbours is kept for the recorder. No I/O, no clock, no randomness, no allocation once
 // the scratch buffers have grown to the neighbourhood size.
 #include "swarmnav/agent/indoor_params.hpp"
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <Eigen/Core>
 
@@ -111,7 +111,7 @@ class IndoorLocalGraph {
   /// count as kRankUnknown). With SigmaAgreement::Either an edge that i's own rules drop stays in
   /// G_sigma when `peer` says the other end's rules kept it (null: nothing heard); with Own `peer` is
   /// not read.
-  void build(const transport::Perception& perception, const std::vector<std::int32_t>& ranks,
+  void build(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
              const IndoorParams& p, const PeerKept* peer = nullptr);
 
   std::size_t n_size() const { return n_; }         ///< |N_i(G_n)|
@@ -119,12 +119,12 @@ class IndoorLocalGraph {
   const Vec2& sigma_rel(std::size_t k) const { return n_rel_[s_idx_[k]]; }
   double sigma_dist(std::size_t k) const { return n_dist_[s_idx_[k]]; }
   std::int32_t sigma_rank(std::size_t k) const { return n_rank_[s_idx_[k]]; }
-  transport::AgentId sigma_id(std::size_t k) const { return n_id_[s_idx_[k]]; }
-  const std::vector<transport::AgentId>& sigma_ids() const { return s_ids_; }
+  core::AgentId sigma_id(std::size_t k) const { return n_id_[s_idx_[k]]; }
+  const std::vector<core::AgentId>& sigma_ids() const { return s_ids_; }
   /// G_n neighbours whose edge this agent's own rules (5.18, 5.21, 5.22) keep (sigma = 1), ascending
   /// as in the perception: what the agent broadcasts for the sigma agreement (before the agreement).
   /// Empty with SigmaAgreement::Own (nothing to agree on).
-  const std::vector<transport::AgentId>& own_kept_ids() const { return own_kept_; }
+  const std::vector<core::AgentId>& own_kept_ids() const { return own_kept_; }
 
  private:
   // The n_* arrays hold n_ entries, s_idx_ and s_ranks_ ns_; all keep the size of the longest
@@ -134,12 +134,12 @@ class IndoorLocalGraph {
   std::vector<Vec2> n_rel_;
   std::vector<double> n_dist_;
   std::vector<std::int32_t> n_rank_;
-  std::vector<transport::AgentId> n_id_;
+  std::vector<core::AgentId> n_id_;
   std::vector<std::uint8_t> sigma_;
   std::vector<std::size_t> s_idx_;
-  std::vector<transport::AgentId> s_ids_;
+  std::vector<core::AgentId> s_ids_;
   std::vector<std::int32_t> s_ranks_;
-  std::vector<transport::AgentId> own_kept_;
+  std::vector<core::AgentId> own_kept_;
   std::vector<std::uint32_t> n_src_;  // index in perception.agents of each G_n neighbour
   friend class IndoorFollower;
   friend class IndoorLeader;
@@ -153,14 +153,14 @@ class IndoorFollower {
 
   /// One tick. `ranks[k]` is the rank that perception.agents[k] broadcast at the previous tick,
   /// `peer` what they broadcast about the edges they kept (IndoorLocalGraph::build; null = nothing heard).
-  IndoorStep step(const transport::Perception& perception, const std::vector<std::int32_t>& ranks,
+  IndoorStep step(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
                   const PeerKept* peer = nullptr);
 
   std::int32_t rank() const { return rank_; }
   /// G_sigma neighbours of the last step (ids, ascending as in the perception).
-  const std::vector<transport::AgentId>& sigma_neighbours() const { return graph_.sigma_ids(); }
+  const std::vector<core::AgentId>& sigma_neighbours() const { return graph_.sigma_ids(); }
   /// Edges the agent's own rules kept at the last step (what it broadcasts, ascending).
-  const std::vector<transport::AgentId>& own_kept() const { return graph_.own_kept_ids(); }
+  const std::vector<core::AgentId>& own_kept() const { return graph_.own_kept_ids(); }
   const IndoorParams& params() const { return p_; }
 
  private:
@@ -177,14 +177,14 @@ class IndoorLeader {
   IndoorLeader(const IndoorParams& params, std::size_t swarm_size, std::vector<Vec2> path_o);
 
   /// One tick from the leader's perception, its neighbours' previous ranks and its own position.
-  IndoorStep step(const transport::Perception& perception, const std::vector<std::int32_t>& ranks,
+  IndoorStep step(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
                   const Vec2& r_o, const PeerKept* peer = nullptr);
 
   std::int32_t rank() const { return 0; }
   std::size_t waypoint_index() const { return m_; }
   const std::vector<Vec2>& path() const { return path_; }
-  const std::vector<transport::AgentId>& sigma_neighbours() const { return graph_.sigma_ids(); }
-  const std::vector<transport::AgentId>& own_kept() const { return graph_.own_kept_ids(); }
+  const std::vector<core::AgentId>& sigma_neighbours() const { return graph_.sigma_ids(); }
+  const std::vector<core::AgentId>& own_kept() const { return graph_.own_kept_ids(); }
 
  private:
   IndoorParams p_;

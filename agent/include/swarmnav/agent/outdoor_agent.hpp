@@ -38,11 +38,12 @@
 // set W; to know WHICH followers to ignore after T_del the leader runs the same filter on each
 // follower alone, Delta_i(k+1) = (Delta_i(k) + eps_i(k+1) - eps_i(k)) / 2 with eps_i = r_i - r_N.
 #include "swarmnav/agent/apf.hpp"
+#include "swarmnav/agent/assignment.hpp"
 #include "swarmnav/agent/control.hpp"
 #include "swarmnav/agent/formation.hpp"
 #include "swarmnav/agent/params.hpp"
 #include "swarmnav/agent/swarm_map.hpp"
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <array>
 #include <cstdint>
@@ -55,7 +56,7 @@
 
 namespace swarmnav::agent {
 
-using transport::TaskState;
+using core::TaskState;
 
 /// Who the agent is and what its mission is.
 struct OutdoorAgentConfig {
@@ -64,6 +65,9 @@ struct OutdoorAgentConfig {
   bool is_leader = false;        ///< the user-selected leader (4.3.1)
   std::vector<Vec3> waypoints_o; ///< m, world NED, leader path (Table 4.2); leader only, non-empty
   OutdoorParams params{};        ///< Table 4.3 + chapter 3 tuning
+  /// Shared memo of the slot assignment, owned by whoever runs many agents in one process (the
+  /// in-process runner); null: every agent solves (4.12) itself. Same slots either way.
+  SlotCache* slot_cache = nullptr;
 };
 
 /// Something worth logging (state change, waypoint, formation reached, ...).
@@ -76,7 +80,7 @@ struct AgentEvent {
 /// Output of one step.
 struct AgentOutput {
   Vec3 u_o = Vec3::Zero();       ///< m/s², world NED control input to apply (3.18), |u_axis| <= u_sat
-  transport::SwarmEntry entry;   ///< swarm-map entry to broadcast this period (4.3.1)
+  core::SwarmEntry entry;   ///< swarm-map entry to broadcast this period (4.3.1)
   TaskState state = TaskState::Init;
   bool finished = false;         ///< task over: home reached (follower) / T_end elapsed (leader)
   bool has_target = false;       ///< debug: target_o is meaningful
@@ -93,7 +97,7 @@ class OutdoorAgent {
   /// One sampling period. own: estimated own state (own.tick is the period counter, broadcast as
   /// entry.seq); received: entries delivered this period (any order); t: s, current time (clock of
   /// the entries' stamps). Never throws.
-  AgentOutput step(const transport::AgentState& own, const std::vector<transport::SwarmEntry>& received, double t);
+  AgentOutput step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received, double t);
 
   TaskState state() const { return state_; }
   bool finished() const { return finished_; }
@@ -108,17 +112,17 @@ class OutdoorAgent {
   enum class Phase { Init, Wait, Move, Form, Flow, Stop, Done };
   enum class Law { None, Position, ApfVelocity, Tracker };
 
-  void step_leader(const transport::AgentState& own, double t, AgentOutput& out);
-  void step_follower(const transport::AgentState& own, double t, AgentOutput& out);
+  void step_leader(const core::AgentState& own, double t, AgentOutput& out);
+  void step_follower(const core::AgentState& own, double t, AgentOutput& out);
   void set_state(TaskState s, AgentOutput& out);
 
-  Vec3 law_position(const transport::AgentState& own, const Vec3& r_ref, double v_lim);
-  Vec3 law_apf(const transport::AgentState& own, const Vec3& target, AgentOutput& out, bool& arrived);
-  Vec3 law_tracker(const transport::AgentState& own, const Vec3& r_ref, const Vec3& v_ref, const Vec3& u_ref);
-  void switch_law(Law law, const transport::AgentState& own);
+  Vec3 law_position(const core::AgentState& own, const Vec3& r_ref, double v_lim);
+  Vec3 law_apf(const core::AgentState& own, const Vec3& target, AgentOutput& out, bool& arrived);
+  Vec3 law_tracker(const core::AgentState& own, const Vec3& r_ref, const Vec3& v_ref, const Vec3& u_ref);
+  void switch_law(Law law, const core::AgentState& own);
 
   /// Follower FORM: target from the formation and the assignment of the current map.
-  std::optional<Vec3> formation_target(const transport::AgentState& own);
+  std::optional<Vec3> formation_target(const core::AgentState& own);
   std::vector<Neighbour> neighbours() const;
 
   OutdoorAgentConfig cfg_;
@@ -144,7 +148,7 @@ class OutdoorAgent {
   double t_composition_ = 0.0;  ///< last time an agent was added to or removed from the map
   std::optional<Vec2> flow_offset_;
   std::optional<Vec3> last_target_;
-  transport::SwarmEntry last_leader_entry_;
+  core::SwarmEntry last_leader_entry_;
   bool have_leader_entry_ = false;
   static constexpr std::size_t kOwnHistory = 64;  ///< periods of own positions kept (6.4 s at Ts = 0.1 s)
   std::deque<std::pair<std::uint64_t, Eigen::Vector2d>> own_history_;
@@ -154,6 +158,7 @@ class OutdoorAgent {
   std::map<std::pair<int, int>, int> slot_of_node_;  ///< formation_ slot index of each axial node (a, b)
   Formation free_formation_{};         ///< formation_ without the slots of followers already FLOW
   std::vector<int> free_slot_index_;   ///< index in formation_ of each slot of free_formation_
+  std::vector<int> slots_;             ///< the last solve of (4.12) when there is no slot cache
 
   // Leader.
   std::size_t waypoint_ = 0;

@@ -5,7 +5,7 @@
 // The thesis uses an unordered map; this one is a vector sorted by agent id so that every iteration
 // over it (barycentres, assignment rows, collision sums) has the same order on every run and every
 // bus (and stays cache-friendly for hundreds of agents).
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <cstddef>
 #include <utility>
@@ -21,14 +21,14 @@ class SwarmMap {
   /// Inserts or replaces the entry of e.agent_id. An entry older than the stored one (smaller seq, or
   /// same seq and smaller stamp) is ignored. Entries with a non-finite stamp or position are ignored.
   /// Returns true when the id was not in the map (the composition changed).
-  bool update(const transport::SwarmEntry& e);
+  bool update(const core::SwarmEntry& e);
 
   /// Removes the entries whose timeStamp is more than T_msg before t (t - stamp > T_msg).
   /// Returns how many were removed (the composition changed when > 0).
   std::size_t expire(double t);
 
-  const transport::SwarmEntry* find(transport::AgentId id) const;
-  using Entries = std::vector<std::pair<transport::AgentId, transport::SwarmEntry>>;
+  const core::SwarmEntry* find(core::AgentId id) const;
+  using Entries = std::vector<std::pair<core::AgentId, core::SwarmEntry>>;
   /// (id, entry) pairs in increasing id order.
   const Entries& entries() const { return entries_; }
   std::size_t size() const { return entries_.size(); }

@@ -1,5 +1,5 @@
 #pragma once
-// Scenario files (YAML): one file describes one run (DESIGN.md "Scenario files"). The loader fills
+// Scenario files (YAML): one file describes one run (docs/SCENARIO.md). The loader fills
 // every key that is absent with its thesis default (Tables 4.2, 4.3, 5.1), validates the whole
 // scenario once and throws ScenarioError on the first problem, so nothing runs on a bad file.
 // Every key, its type, unit, default, range and source: docs/SCENARIO.md.
@@ -10,8 +10,8 @@
 // - indoors the leader is agent N (thesis 5.2: "the leader, whose index is set as N").
 #include "swarmnav/agent/indoor_params.hpp"
 #include "swarmnav/agent/params.hpp"
-#include "swarmnav/transport/channel_params.hpp"
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/channel_params.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <Eigen/Core>
 
@@ -34,7 +34,7 @@ const char* to_string(ClockMode c);      ///< "lockstep" | "realtime"
 const char* to_string(FailurePolicy p);  ///< "hover" | "land"
 
 struct AgentSpec {
-  transport::AgentId id = 0;
+  core::AgentId id = 0;
   /// m, home (initial position), world NED. Indoors d = 0 (2D). With random_init.enabled the
   /// homes are placeholders (zero): the world draws the initial states.
   Eigen::Vector3d home_o = Eigen::Vector3d::Zero();
@@ -42,7 +42,7 @@ struct AgentSpec {
 
 struct FaultSpec {
   double t = 0.0;              ///< s, sim time at which the fault is applied, >= 0
-  transport::AgentId agent = 0;  ///< the agent hit, must be one of `agents`
+  core::AgentId agent = 0;  ///< the agent hit, must be one of `agents`
   std::string kind = "kill";   ///< "kill" = kill -9 of the agent's process (in-process: agent removed)
 };
 
@@ -78,7 +78,7 @@ struct Scenario {
   double duration = 600.0;  ///< s sim time, time limit: a swarm still flying then is a failure, > 0
   std::uint32_t swarm_id = 1;  ///< swarm id carried in every swarm-map entry (4.3.1)
   std::vector<AgentSpec> agents;  ///< in id order
-  transport::AgentId leader = 1;
+  core::AgentId leader = 1;
   /// Leader path, m, world NED frame of the run. Table 4.2 gives them in the leader's initial local
   /// frame; the default scenario makes the two frames equal (leader home at n = e = 0, origin on
   /// the ground below it, homes at the 4 m mission altitude). Outdoors: the waypoints to visit.
@@ -86,7 +86,7 @@ struct Scenario {
   std::vector<Eigen::Vector3d> waypoints;
   agent::OutdoorParams outdoor;     ///< Table 4.3 + chapter 3 tuning
   agent::IndoorParams indoor;       ///< Table 5.1
-  transport::ChannelParams channel;  ///< injected channel model
+  core::ChannelParams channel;  ///< injected channel model
   MapSpec map;
   RandomInit random_init;
   std::vector<FaultSpec> faults;  ///< sorted by t
@@ -96,9 +96,9 @@ struct Scenario {
   int agents_count() const { return static_cast<int>(agents.size()); }
   /// Sampling period of the active mode (outdoor.Ts or indoor.Ts), s.
   double Ts() const { return mode == Mode::Outdoor ? outdoor.Ts : indoor.Ts; }
-  std::vector<transport::AgentId> ids() const;
+  std::vector<core::AgentId> ids() const;
   /// The agent with this id, or nullptr.
-  const AgentSpec* find_agent(transport::AgentId id) const;
+  const AgentSpec* find_agent(core::AgentId id) const;
 };
 
 /// A problem in a scenario. what() = "FILE:LINE: key 'a.b.c': <what> (got <value>)"; LINE is

@@ -1,6 +1,6 @@
 #pragma once
 // Indoor metrics from the true state (agents never see them) and the success criterion of
-// DESIGN.md ("What the thesis leaves open"): within the time limit every agent has passed the end
+// docs/DESIGN.md ("What the thesis leaves open"): within the time limit every agent has passed the end
 // of the path (is in the map's goal region), and at every tick G_n was connected (5.11-5.12, the
 // thesis' "max rank < N"), no pair was closer than d_c (5.2) and no agent was closer than d_o to a
 // wall (5.3) nor crossed one. A failure records its cause and tick.
@@ -23,9 +23,9 @@ struct IndoorTickMetrics {
   std::size_t gn_components = 0;         ///< connected components of G_n
   std::size_t gn_edges = 0;              ///< edges of G_n
   double min_pair_distance = 0.0;        ///< m, min |r_i - r_j| over live pairs (+inf if < 2 agents)
-  transport::AgentId closest_a = 0, closest_b = 0;  ///< ids of that pair (a < b)
+  core::AgentId closest_a = 0, closest_b = 0;  ///< ids of that pair (a < b)
   double min_wall_distance = 0.0;        ///< m, min distance of a live agent to a wall (+inf: no wall)
-  transport::AgentId closest_to_wall = 0;  ///< id of that agent
+  core::AgentId closest_to_wall = 0;  ///< id of that agent
   double mean_neighbour_distance = 0.0;  ///< m, mean length of G_n edges (0 if none), Fig. 5.14
   double mean_neighbours = 0.0;          ///< mean degree in G_n, Fig. 5.17
   std::size_t in_goal = 0;               ///< live agents in the goal region now
@@ -38,11 +38,11 @@ IndoorTickMetrics measure(const IndoorWorld& world,
 /// state, `world.perceive_all(perception, &summary, ...)` with summary.edge_radius = d_n: G_n, the
 /// closest pair and the wall distances come from the pass instead of new pair searches and LOS
 /// tests, O(N + edges). Throws std::invalid_argument if the sizes or edge_radius do not match.
-IndoorTickMetrics measure(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
+IndoorTickMetrics measure(const IndoorWorld& world, const std::vector<core::Perception>& perception,
                           const SensingSummary& summary,
                           std::vector<std::pair<std::size_t, std::size_t>>* edges = nullptr);
 /// The same, with G_n's components counted on par's chunks (count_components, same number).
-IndoorTickMetrics measure(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
+IndoorTickMetrics measure(const IndoorWorld& world, const std::vector<core::Perception>& perception,
                           const SensingSummary& summary, ParallelFor* par);
 
 /// Number of connected components of the graph on the `alive` nodes of [0, n) with `edges`.
@@ -82,10 +82,10 @@ class IndoorMonitor {
   const IndoorTickMetrics& observe(const IndoorWorld& world);
   /// The same from this tick's perception pass (see the second measure()): what a runner that
   /// perceives the new state right after each step calls, instead of observe(world).
-  const IndoorTickMetrics& observe(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
+  const IndoorTickMetrics& observe(const IndoorWorld& world, const std::vector<core::Perception>& perception,
                                    const SensingSummary& summary);
   /// The same, its G_n components counted on par's chunks.
-  const IndoorTickMetrics& observe(const IndoorWorld& world, const std::vector<transport::Perception>& perception,
+  const IndoorTickMetrics& observe(const IndoorWorld& world, const std::vector<core::Perception>& perception,
                                    const SensingSummary& summary, ParallelFor* par);
   const IndoorOutcome& outcome() const { return out_; }
   bool done() const { return out_.done; }

@@ -1,17 +1,16 @@
 #pragma once
 // The indoor world over any Bus (MemoryBus in one process, DdsBus in the
 // swarmnav-sim process): owns IndoorWorld and IndoorMonitor, is the lockstep clock, applies the
-// scenario's faults and records the run folder exactly as tools::IndoorRunner does (ticks.csv with
-// ranks, edges.csv of G_sigma, events.csv, meta.json, scenario.yaml; summary.json through the
-// formatter given by the caller), so that a lockstep run of IndoorNodes over any bus gives the same
-// files as the in-process runner.
+// scenario's faults and records the run through IndoorRecord (indoor_record.hpp), as IndoorRunner
+// does, so that a lockstep run of IndoorNodes over any bus gives the same files as the in-process
+// runner.
 //
 // Lockstep protocol, tick k (t = k Ts):
 //   publish: apply the faults due at t (event "killed"), compute every perception from one snapshot
 //            r(k) (5.2.4), publish for every live agent its AgentState (true position: the bus may
 //            use it for its spatial partitions, the leader for Algorithm 1) and its Perception, then
 //            Tick{k, t, alive}.
-//   poll():  takes commands and report events (agent::kIndoorReportKind); once every live agent
+//   poll():  takes commands and report events (node::kIndoorReportKind); once every live agent
 //            sent both for tick k: reductions in agent order (rank convergence, G_sigma degree and
 //            asymmetry, edges.csv), the leader's way-point event, the rows of tick k, then
 //            r(k+1) = r(k) + u(k) (5.1), the monitor (success criterion from the true state), the
@@ -21,6 +20,7 @@
 // fail_agent() removes an agent that stopped answering (DDS lockstep timeout, liveliness lost).
 #include "swarmnav/agent/indoor_params.hpp"
 #include "swarmnav/sim/indoor_metrics.hpp"
+#include "swarmnav/sim/indoor_record.hpp"
 #include "swarmnav/sim/indoor_world.hpp"
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/sim/sim_node.hpp"
@@ -36,8 +36,8 @@
 
 namespace swarmnav::sim {
 
-/// Everything an indoor run needs, independent of the scenario file format (tools/ builds it from a
-/// scenario: swarmnav::tools::indoor_sim_config()).
+/// Everything an indoor run needs, independent of the scenario file format (built from a scenario by
+/// scenario::indoor_sim_config()).
 struct IndoorSimConfig {
   std::string name = "indoor";
   std::string scenario_yaml;           ///< written as scenario.yaml (the scenario as run)
@@ -50,36 +50,18 @@ struct IndoorSimConfig {
   std::vector<Vec2> path_o;            ///< m, the leader's path (meta.json way-points, way-point events)
   double duration = 120.0;             ///< s, time limit, > 0
   std::vector<FaultConfig> faults;     ///< kill at t (sorted here)
-  bool stop_on_failure = true;         ///< stop at the first failure (as IndoorRunner's default)
+  bool stop_on_failure = true;         ///< stop at the first failure (else run to success or the time limit)
 };
 
-/// What the run found (the fields of tools::IndoorRunResult; wall_seconds set by finish()).
-struct IndoorSimResult {
-  bool success = false;
-  std::string failure_cause;
-  std::int64_t failure_tick = -1;
-  std::string failure_detail;
-  std::uint64_t ticks = 0;
-  double time = 0.0;
-  std::size_t agents = 0;
-  double min_pair_distance = 0.0;
-  double min_wall_distance = 0.0;
-  std::int32_t max_rank = 0;
-  std::int64_t rank_converged_tick = -1;
-  double mean_neighbour_distance = 0.0;
-  double mean_neighbours = 0.0;
-  double mean_sigma_neighbours = 0.0;
-  std::size_t sigma_asymmetric = 0;
-  std::size_t passed = 0;
-  double wall_seconds = 0.0;
-};
+/// c checked (throws std::invalid_argument naming the field and its value), its faults sorted by
+/// time (stable): what IndoorSimNode and IndoorRunner run.
+IndoorSimConfig checked(IndoorSimConfig c);
 
 class IndoorSimNode {
  public:
-  /// out_dir empty: no run folder. summary_json formats summary.json (empty: none written).
-  /// Throws std::invalid_argument on a bad config, std::runtime_error if the folder cannot be written.
-  IndoorSimNode(const IndoorSimConfig& c, transport::Bus& bus, const std::string& out_dir = "",
-                std::function<std::string(const IndoorSimResult&)> summary_json = {});
+  /// out_dir empty: no run folder. Throws std::invalid_argument on a bad config,
+  /// std::runtime_error if the folder cannot be written.
+  IndoorSimNode(const IndoorSimConfig& c, transport::Bus& bus, const std::string& out_dir = "");
   ~IndoorSimNode();
   IndoorSimNode(const IndoorSimNode&) = delete;
   IndoorSimNode& operator=(const IndoorSimNode&) = delete;
@@ -93,7 +75,7 @@ class IndoorSimNode {
   bool has_command(AgentId id) const;
   bool has_report(AgentId id) const;
   /// Closes the run folder (final row, success/failure event, summary.json) and returns the result.
-  IndoorSimResult finish(double wall_seconds);
+  IndoorResult finish(double wall_seconds);
 
   std::uint64_t tick() const { return k_; }
   double t() const { return static_cast<double>(k_) * c_.params.Ts; }
@@ -105,21 +87,16 @@ class IndoorSimNode {
  private:
   void publish_tick();
   void complete_tick();
-  void event(double t, AgentId id, const char* kind, const std::string& detail);
   void write_ticks(std::uint64_t tick, bool with_input);
 
   IndoorSimConfig c_;
   transport::Bus& bus_;
-  std::function<std::string(const IndoorSimResult&)> summary_json_;
   std::unique_ptr<IndoorWorld> world_;
   std::unique_ptr<IndoorMonitor> monitor_;
   std::size_t N_ = 0;
   std::size_t leader_ = 0;
   std::map<AgentId, std::size_t> index_;
-  std::string dir_;
-  std::FILE* ticks_ = nullptr;
-  std::FILE* edges_ = nullptr;
-  std::FILE* events_ = nullptr;
+  std::unique_ptr<IndoorRecord> record_;
   std::uint64_t k_ = 0;
   std::uint64_t max_ticks_ = 0;
   bool started_ = false;
@@ -134,17 +111,11 @@ class IndoorSimNode {
   std::vector<Vec2> target_rel_;
   std::vector<std::vector<AgentId>> sigma_;
   std::vector<char> have_cmd_, have_rep_;
-  std::uint64_t last_waypoint_ = 0;
   std::uint64_t leader_waypoint_ = 0;
-  std::vector<transport::Perception> perc_;
-  std::vector<char> passed_seen_;
-  IndoorSimResult res_;
-  double sum_nd_ = 0.0, sum_nn_ = 0.0, sum_sn_ = 0.0;
-  std::size_t metric_ticks_ = 0, nd_ticks_ = 0;
-  std::int32_t max_rank_ = 0;
-  bool converged_ = false;
-  std::vector<transport::Command> cmd_buf_;
-  std::vector<transport::RunEvent> ev_buf_;
+  std::vector<core::Perception> perc_;
+  IndoorResult res_;
+  std::vector<core::Command> cmd_buf_;
+  std::vector<core::RunEvent> ev_buf_;
 };
 
 }  // namespace swarmnav::sim

@@ -14,7 +14,7 @@
 #include "swarmnav/agent/indoor_params.hpp"
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/sim/sensing.hpp"
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -27,7 +27,7 @@ namespace swarmnav::sim {
 /// Pair a < b (ids) closer than d_c at the end of `tick` (5.2 violated).
 struct Collision {
   std::uint64_t tick = 0;
-  transport::AgentId a = 0, b = 0;
+  core::AgentId a = 0, b = 0;
   double distance = 0.0;  ///< m
 };
 
@@ -35,7 +35,7 @@ struct Collision {
 /// during the step that led to `tick`.
 struct WallContact {
   std::uint64_t tick = 0;
-  transport::AgentId id = 0;
+  core::AgentId id = 0;
   double distance = 0.0;  ///< m, distance to the nearest wall after the step
   bool crossed = false;   ///< the motion segment r(k-1) -> r(k) intersects a wall
 };
@@ -55,14 +55,14 @@ class IndoorWorld {
   /// Throws std::invalid_argument naming the field on: sizes that differ, duplicate ids,
   /// non-finite positions, or parameters out of range (u_max > 0, d_c > 0, d_o >= 0, d_s > 0,
   /// d_l >= 0, d_n in (0, d_s]).
-  IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<transport::AgentId> ids,
+  IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<core::AgentId> ids,
               std::vector<Vec2> r0);
   /// The same with the perceptions' report range (SensingParams::report_range): m, in [d_n, d_s]
   /// (throws std::invalid_argument otherwise); the constructor above uses d_n, because the agents'
   /// algorithm consumes only the sensed agents within d_n, N_i(G_n) (5.11-5.12: every term of
   /// (5.15)-(5.44) runs over N_i(G_n) or its subgraph G_sigma), so a row beyond d_n changes no
   /// step. d_s gives every sensed agent (5.7-5.8).
-  IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<transport::AgentId> ids,
+  IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<core::AgentId> ids,
               std::vector<Vec2> r0, double report_range);
 
   const Map& map() const { return map_; }
@@ -72,8 +72,8 @@ class IndoorWorld {
   double report_range() const { return sensor_.params().report_range; }
 
   std::size_t size() const { return r_.size(); }
-  const std::vector<transport::AgentId>& ids() const { return ids_; }
-  std::optional<std::size_t> index_of(transport::AgentId id) const;
+  const std::vector<core::AgentId>& ids() const { return ids_; }
+  std::optional<std::size_t> index_of(core::AgentId id) const;
   /// True positions r_i(k), m, world frame, by index.
   const std::vector<Vec2>& positions() const { return r_; }
   /// Inputs u_i(k-1) applied by the last step (after clamping), m per step, by index.
@@ -89,17 +89,17 @@ class IndoorWorld {
   /// Perception of every agent at the current tick (5.2.4), out[i] for agent index i (a dead
   /// agent gets an empty perception). Sensed agents within the report range (d_n unless the
   /// constructor said otherwise), sorted by id, positions relative.
-  void perceive_all(std::vector<transport::Perception>& out) const;
+  void perceive_all(std::vector<core::Perception>& out) const;
   /// The same perception (bit for bit) and the pass's summary for the metrics (summary may be
   /// null; summary->edge_radius is read), on par's threads if par is not null
   /// (Sensor::perceive_all).
-  void perceive_all(std::vector<transport::Perception>& out, SensingSummary* summary,
+  void perceive_all(std::vector<core::Perception>& out, SensingSummary* summary,
                     ParallelFor* par) const;
   /// The same, calling row_done for each agent as its row is complete (Sensor::perceive_all).
-  void perceive_all(std::vector<transport::Perception>& out, SensingSummary* summary, ParallelFor* par,
+  void perceive_all(std::vector<core::Perception>& out, SensingSummary* summary, ParallelFor* par,
                     const Sensor::RowDone* row_done) const;
   /// Perception of agent i alone at the current tick.
-  transport::Perception perceive(std::size_t i) const;
+  core::Perception perceive(std::size_t i) const;
 
   /// (5.1): applies u (by index, m per step, world frame) to every live agent, advances the tick,
   /// then checks collisions and wall contacts. u.size() must equal size() (else
@@ -135,7 +135,7 @@ class IndoorWorld {
   Map map_;
   agent::IndoorParams p_;
   Sensor sensor_;
-  std::vector<transport::AgentId> ids_;
+  std::vector<core::AgentId> ids_;
   std::vector<Vec2> r_;
   std::vector<Vec2> u_;
   std::vector<char> alive_;

@@ -21,7 +21,7 @@
 // - Corridor paths: on the centre line shifted by a lateral offset to the right of the direction
 //   of travel (default_corridor_path_offset()).
 // In every built-in map the goal region is the room past the end of the path: an agent inside it
-// has "passed the end of the path" (DESIGN.md success criterion).
+// has "passed the end of the path" (docs/DESIGN.md "What the thesis leaves open").
 #include "swarmnav/sim/geometry.hpp"
 
 #include <array>

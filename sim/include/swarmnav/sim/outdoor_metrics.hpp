@@ -18,7 +18,7 @@
 // Minimum inter-agent distance (Fig 4.22): 3D, over every pair of agents that are alive or dead but
 // still in the air (landed ones excluded), per phase and overall.
 #include "swarmnav/agent/formation.hpp"
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -31,9 +31,9 @@
 
 namespace swarmnav::sim {
 
-using transport::AgentId;
-using transport::TaskState;
-using transport::Vec3;
+using core::AgentId;
+using core::TaskState;
+using core::Vec3;
 
 struct OutdoorMetricsConfig {
   std::vector<AgentId> ids;  ///< every agent of the mission, in id order
@@ -79,7 +79,7 @@ class OutdoorMetrics {
   /// One tick: samples in the order of config.ids.
   void on_tick(std::uint64_t k, double t, const std::vector<AgentSample>& samples);
   /// Agent or sim events (waypoints, finished, killed, ...).
-  void on_event(const transport::RunEvent& e);
+  void on_event(const core::RunEvent& e);
 
   MissionPhase phase() const { return phase_; }
   bool formation_reached() const { return t_formation_.has_value(); }

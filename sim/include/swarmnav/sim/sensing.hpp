@@ -14,7 +14,7 @@
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/sim/parallel_for.hpp"
 #include "swarmnav/sim/spatial_grid.hpp"
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -106,17 +106,17 @@ class Sensor {
   /// or nullptr = all alive). out[i] is agent i's perception; a dead agent gets an empty one and
   /// is sensed by nobody. Sensed agents (those within report_range) are sorted by id. Cost ~O(N)
   /// at bounded density.
-  void perceive_all(const std::vector<transport::AgentId>& ids, const std::vector<Vec2>& positions,
+  void perceive_all(const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
                     const std::vector<char>* alive, std::uint64_t tick,
-                    std::vector<transport::Perception>& out) const;
+                    std::vector<core::Perception>& out) const;
   /// The same perception (bit for bit, for any executor), plus, if summary is not null, the
   /// summary of the pass (summary->edge_radius is read, the rest written). With par, the agents
   /// are split into par->chunks() chunks run on its threads; each agent's row is made whole by the
   /// chunk that owns the agent (a pair is found from both of its agents).
   /// No allocation once the buffers have grown.
-  void perceive_all(const std::vector<transport::AgentId>& ids, const std::vector<Vec2>& positions,
+  void perceive_all(const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
                     const std::vector<char>* alive, std::uint64_t tick,
-                    std::vector<transport::Perception>& out, SensingSummary* summary,
+                    std::vector<core::Perception>& out, SensingSummary* summary,
                     ParallelFor* par) const;
   /// The same pass, calling row_done(chunk, i, sensed) for every agent i (dead ones too) as soon as
   /// out[i] is complete, on the thread that computed it; sensed[k] is the index of
@@ -124,12 +124,12 @@ class Sensor {
   /// there, while its perception is in cache, instead of in a fork-join of its own. row_done may
   /// read out[i] and write only what belongs to agent i; it must not throw. row_done may be null.
   using RowDone = std::function<void(int chunk, std::size_t i, const std::uint32_t* sensed)>;
-  void perceive_all(const std::vector<transport::AgentId>& ids, const std::vector<Vec2>& positions,
+  void perceive_all(const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
                     const std::vector<char>* alive, std::uint64_t tick,
-                    std::vector<transport::Perception>& out, SensingSummary* summary,
+                    std::vector<core::Perception>& out, SensingSummary* summary,
                     ParallelFor* par, const RowDone* row_done) const;
   /// Perception of agent i alone (O(N) over agents), the same row as perceive_all's.
-  transport::Perception perceive_one(std::size_t i, const std::vector<transport::AgentId>& ids,
+  core::Perception perceive_one(std::size_t i, const std::vector<core::AgentId>& ids,
                                      const std::vector<Vec2>& positions,
                                      const std::vector<char>* alive, std::uint64_t tick) const;
   /// Edges (i < j, by index, ascending) of the sensing graph G_s restricted to |r_j - r_i| <= radius
@@ -160,10 +160,10 @@ class Sensor {
   };
   // The pass's inputs, for the chunk function (which captures only `this`).
   struct PassInputs {
-    const std::vector<transport::AgentId>* ids = nullptr;
+    const std::vector<core::AgentId>* ids = nullptr;
     const std::vector<Vec2>* r = nullptr;
     const std::vector<char>* alive = nullptr;
-    std::vector<transport::Perception>* out = nullptr;
+    std::vector<core::Perception>* out = nullptr;
     std::uint64_t tick = 0;
     double edge_r2 = -1.0;  // m^2, squared edge radius of the summary (< 0: none)
     double row_r = 0.0;     // m, radius of the rows: min(d_s, max(report_range, edge radius))
@@ -195,8 +195,8 @@ class Sensor {
 /// Brute-force perception of every agent (all pairs, all walls): the reference for tests and
 /// benchmarks. Same output contract as Sensor::perceive_all.
 void perceive_all_brute_force(const std::vector<Segment>& walls, const SensingParams& p,
-                              const std::vector<transport::AgentId>& ids,
+                              const std::vector<core::AgentId>& ids,
                               const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                              std::uint64_t tick, std::vector<transport::Perception>& out);
+                              std::uint64_t tick, std::vector<core::Perception>& out);
 
 }  // namespace swarmnav::sim

@@ -20,13 +20,13 @@
 // (zero-order hold; an agent that has sent nothing yet gets u = 0, hover), writes the rows of tick
 // k exactly as complete_tick() does, then publishes the states and Tick of k+1. Agents report each
 // period they missed as an event "missed_period" (kept in events.csv); they are counted per agent.
-#include "swarmnav/agent/agent_node.hpp"
+#include "swarmnav/node/agent_node.hpp"
 #include "swarmnav/agent/params.hpp"
 #include "swarmnav/sim/outdoor_metrics.hpp"
 #include "swarmnav/sim/run_writer.hpp"
 #include "swarmnav/sim/world3d.hpp"
 #include "swarmnav/transport/bus.hpp"
-#include "swarmnav/transport/channel_params.hpp"
+#include "swarmnav/core/channel_params.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -57,13 +57,13 @@ struct MissionConfig {
   AgentId leader = 1;
   std::vector<Vec3> waypoints_o;      ///< m, world NED
   agent::OutdoorParams outdoor{};
-  transport::ChannelParams channel{};
+  core::ChannelParams channel{};
   std::vector<FaultConfig> faults;    ///< sorted by t
   DeadBehaviour on_failure = DeadBehaviour::Hover;
 };
 
 /// The configuration of the node of agent `id` (throws std::invalid_argument if id is unknown).
-agent::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id);
+node::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id);
 
 class SimNode {
  public:
@@ -77,7 +77,7 @@ class SimNode {
   void step_realtime();
   /// Extra key written into summary.json by finish() (e.g. real-time missed periods).
   /// Real time: the newest command received from each agent (the one held).
-  const std::map<AgentId, transport::Command>& latest_commands() const { return latest_; }
+  const std::map<AgentId, core::Command>& latest_commands() const { return latest_; }
   /// Real time: "missed_period" events received, per agent id.
   const std::map<AgentId, std::uint64_t>& agent_missed_periods() const { return agent_missed_; }
   void note_summary(const std::string& key, nlohmann::json value) { extra_summary_[key] = std::move(value); }
@@ -101,7 +101,7 @@ class SimNode {
   void publish_tick();
   void apply_faults();
   void complete_tick();
-  void record_event(const transport::RunEvent& e);
+  void record_event(const core::RunEvent& e);
 
   MissionConfig m_;
   transport::Bus& bus_;
@@ -113,14 +113,14 @@ class SimNode {
   bool done_ = false;
   bool timed_out_ = false;
   std::size_t next_fault_ = 0;
-  std::map<AgentId, transport::Command> answers_;     // commands of tick k_
+  std::map<AgentId, core::Command> answers_;     // commands of tick k_
   std::vector<TaskState> state_;                      // last reported, per body
   std::vector<bool> finished_;                        // last reported, per body
-  std::vector<transport::RunEvent> pending_events_;   // of the current tick, written sorted
-  std::vector<transport::Command> cmd_buf_;
-  std::vector<transport::RunEvent> ev_buf_;
+  std::vector<core::RunEvent> pending_events_;   // of the current tick, written sorted
+  std::vector<core::Command> cmd_buf_;
+  std::vector<core::RunEvent> ev_buf_;
   std::map<AgentId, std::uint64_t> agent_missed_;  // real time: "missed_period" events per agent
-  std::map<AgentId, transport::Command> latest_;      // real time: newest command per agent
+  std::map<AgentId, core::Command> latest_;      // real time: newest command per agent
   nlohmann::json extra_summary_ = nlohmann::json::object();
 };
 

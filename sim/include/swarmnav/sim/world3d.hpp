@@ -4,14 +4,14 @@
 // (3.26: the attitude controller cannot give more). Agents the sim declared dead no longer take
 // commands: they hover in place (velocity zero) or land (straight down at land_speed until the
 // ground d = ground_d).
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <vector>
 
 namespace swarmnav::sim {
 
-using transport::AgentId;
-using transport::Vec3;
+using core::AgentId;
+using core::Vec3;
 
 struct World3DParams {
   double Ts = 0.1;          ///< s, integration period, > 0 (Table 4.3)

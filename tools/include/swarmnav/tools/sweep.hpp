@@ -1,6 +1,6 @@
 #pragma once
 // `swarmnav sweep`: the outdoor mission run in process for every (tau_com, loss) pair of a grid and
-// R channel seeds (DESIGN.md "Sweep communication delay and packet loss"). The channel model is the
+// R channel seeds (docs/FIDELITY.md "Delay and loss sweep"). The channel model is the
 // one of transport/channel.hpp (thesis 4.2: tau_ij = dist(i, j) tau_com; loss and burst are ours).
 //
 // What the seed changes: run r of a cell uses scenario seed S + r, the master seed of the run, which

@@ -1,7 +1,7 @@
 #pragma once
 // The injected channel model, applied by each receiver on top of whatever bus carries the entries
-// (MemoryBus or DdsBus), so that a run gives the same deliveries over every bus (DESIGN.md
-// "Communication"; thesis 4.2 for the hop delay, 5.2.1 for the indoor one-hop rule).
+// (MemoryBus or DdsBus), so that a run gives the same deliveries over every bus (docs/TRANSPORT.md
+// section 1; thesis 4.2 for the hop delay, 5.2.1 for the indoor one-hop rule).
 //
 // ReceiverChannel (outdoor, thesis 4.2):
 // - entry.seq is the send tick s (lockstep: the sim tick at which the sender made the entry).
@@ -37,8 +37,8 @@
 //
 // Neither class throws after construction (control loops never throw): non-finite positions make a
 // node unreachable, stray inputs are counted in stats().
-#include "swarmnav/transport/channel_params.hpp"
-#include "swarmnav/transport/messages.hpp"
+#include "swarmnav/core/channel_params.hpp"
+#include "swarmnav/core/messages.hpp"
 
 #include <cstdint>
 #include <map>
@@ -68,7 +68,7 @@ double channel_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std
 /// Hop counts from `source` in the graph whose edges join points closer than d_com (strictly).
 /// Result[i] = number of hops, or -1 if unreachable (non-finite points are never reachable,
 /// except the source itself when finite).
-std::vector<int> hop_counts(const std::vector<Vec3>& r_o, std::size_t source, double d_com);
+std::vector<int> hop_counts(const std::vector<core::Vec3>& r_o, std::size_t source, double d_com);
 
 /// Loss process of one link (receiver, sender) over send ticks s = 0, 1, 2, ...
 /// - burst_length == 1: independent losses, lost(s) iff U(s) < p.
@@ -81,7 +81,7 @@ std::vector<int> hop_counts(const std::vector<Vec3>& r_o, std::size_t source, do
 /// step; a query for an earlier s recomputes from s = 0 (same answer, only slower).
 class LinkLoss {
  public:
-  LinkLoss(double p, double burst_length, std::uint64_t seed, AgentId receiver, AgentId sender);
+  LinkLoss(double p, double burst_length, std::uint64_t seed, core::AgentId receiver, core::AgentId sender);
   bool lost(std::uint64_t s);
 
  private:
@@ -91,52 +91,52 @@ class LinkLoss {
   double to_bad_;    // q
   bool independent_;
   std::uint64_t seed_;
-  AgentId receiver_, sender_;
+  core::AgentId receiver_, sender_;
   bool cached_ = false;
   std::uint64_t cache_s_ = 0;
   bool cache_bad_ = false;
 };
 
 /// Throws std::invalid_argument naming the field and value if p (or Ts) is out of range.
-void validate(const ChannelParams& p, double Ts);
+void validate(const core::ChannelParams& p, double Ts);
 
 /// Outdoor receiver-side channel (see the file comment).
 class ReceiverChannel {
  public:
   /// Ts: s, sampling period, > 0. seed: the run's seed. Throws std::invalid_argument on bad params.
-  ReceiverChannel(AgentId self, const ChannelParams& p, double Ts, std::uint64_t seed);
+  ReceiverChannel(core::AgentId self, const core::ChannelParams& p, double Ts, std::uint64_t seed);
 
   /// A raw entry as received from the bus (any order, any time).
-  void push(const SwarmEntry& raw);
+  void push(const core::SwarmEntry& raw);
   /// The receiver's own world NED position at tick `tick` (call before deliver(tick + 1)).
-  void set_own(std::uint64_t tick, const Vec3& r_o);
+  void set_own(std::uint64_t tick, const core::Vec3& r_o);
   /// Entries due at or before tick k, sorted by (send tick, sender id); each is returned once.
-  std::vector<SwarmEntry> deliver(std::uint64_t k);
+  std::vector<core::SwarmEntry> deliver(std::uint64_t k);
 
   const ChannelStats& stats() const { return stats_; }
   /// Delay in ticks for a message of `hops` hops sent by `sender` at tick s (jitter included),
   /// i.e. delivery tick - s. Exposed for tests and reports.
-  std::uint64_t delay_ticks(AgentId sender, std::uint64_t s, int hops) const;
+  std::uint64_t delay_ticks(core::AgentId sender, std::uint64_t s, int hops) const;
 
  private:
   struct TickData {
-    std::map<AgentId, SwarmEntry> raw;  // by sender id
+    std::map<core::AgentId, core::SwarmEntry> raw;  // by sender id
   };
   void evaluate(std::uint64_t s, TickData& td);
-  void schedule(std::uint64_t s, const SwarmEntry& e, int hops);
-  bool own_at(std::uint64_t s, Vec3& r_o) const;
-  std::vector<int> hops_of_tick(std::uint64_t s, const TickData& td, const Vec3& own) const;
-  LinkLoss& link(AgentId sender);
+  void schedule(std::uint64_t s, const core::SwarmEntry& e, int hops);
+  bool own_at(std::uint64_t s, core::Vec3& r_o) const;
+  std::vector<int> hops_of_tick(std::uint64_t s, const TickData& td, const core::Vec3& own) const;
+  LinkLoss& link(core::AgentId sender);
   void prune(std::uint64_t k);
 
-  AgentId self_;
-  ChannelParams p_;
+  core::AgentId self_;
+  core::ChannelParams p_;
   double Ts_;
   std::uint64_t seed_;
   std::map<std::uint64_t, TickData> ticks_;
-  std::map<std::uint64_t, Vec3> own_;
-  std::map<std::uint64_t, std::vector<SwarmEntry>> pending_;  // by delivery tick
-  std::map<AgentId, LinkLoss> links_;
+  std::map<std::uint64_t, core::Vec3> own_;
+  std::map<std::uint64_t, std::vector<core::SwarmEntry>> pending_;  // by delivery tick
+  std::map<core::AgentId, LinkLoss> links_;
   std::uint64_t forgotten_before_ = 0;  // ticks < this were pruned
   std::uint64_t evaluated_before_ = 0;  // ticks < this had their graph evaluated
   ChannelStats stats_;
@@ -145,30 +145,30 @@ class ReceiverChannel {
 /// Indoor receiver-side channel: one hop to sensed agents only, one tick delay (see file comment).
 class SensedChannel {
  public:
-  SensedChannel(AgentId self, const ChannelParams& p, double Ts, std::uint64_t seed);
+  SensedChannel(core::AgentId self, const core::ChannelParams& p, double Ts, std::uint64_t seed);
 
-  void push(const SwarmEntry& raw);
+  void push(const core::SwarmEntry& raw);
   /// The ids the receiver senses at tick `tick` (any order; call before deliver(tick + 1)).
-  void set_sensed(std::uint64_t tick, std::vector<AgentId> ids);
-  std::vector<SwarmEntry> deliver(std::uint64_t k);
+  void set_sensed(std::uint64_t tick, std::vector<core::AgentId> ids);
+  std::vector<core::SwarmEntry> deliver(std::uint64_t k);
 
   const ChannelStats& stats() const { return stats_; }
 
  private:
   struct TickData {
-    std::map<AgentId, SwarmEntry> raw;
+    std::map<core::AgentId, core::SwarmEntry> raw;
   };
-  void consider(std::uint64_t s, const SwarmEntry& e);
-  LinkLoss& link(AgentId sender);
+  void consider(std::uint64_t s, const core::SwarmEntry& e);
+  LinkLoss& link(core::AgentId sender);
   void prune(std::uint64_t k);
 
-  AgentId self_;
-  ChannelParams p_;
+  core::AgentId self_;
+  core::ChannelParams p_;
   std::uint64_t seed_;
   std::map<std::uint64_t, TickData> ticks_;
-  std::map<std::uint64_t, std::vector<AgentId>> sensed_;  // sorted ids per tick
-  std::map<std::uint64_t, std::vector<SwarmEntry>> pending_;
-  std::map<AgentId, LinkLoss> links_;
+  std::map<std::uint64_t, std::vector<core::AgentId>> sensed_;  // sorted ids per tick
+  std::map<std::uint64_t, std::vector<core::SwarmEntry>> pending_;
+  std::map<core::AgentId, LinkLoss> links_;
   std::uint64_t forgotten_before_ = 0;
   std::uint64_t evaluated_before_ = 0;
   ChannelStats stats_;

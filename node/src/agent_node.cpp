@@ -1,0 +1,118 @@
+#include "swarmnav/node/agent_node.hpp"
+
+#include <algorithm>
+
+namespace swarmnav::node {
+
+AgentNode::AgentNode(const AgentNodeConfig& config, transport::Bus& bus)
+    : bus_(bus),
+      agent_(config.agent),
+      channel_(config.agent.id, config.channel, config.agent.params.Ts, config.seed) {}
+
+int AgentNode::poll() {
+  ticks_buf_.clear();
+  states_buf_.clear();
+  entries_buf_.clear();
+  bus_.take_ticks(ticks_buf_);
+  bus_.take_states(states_buf_);
+  bus_.take_entries(entries_buf_);
+  if (!alive_) return 0;
+  for (const auto& e : entries_buf_) channel_.push(e);
+  for (const auto& s : states_buf_)
+    if (s.id == id()) states_[s.tick] = s;
+  for (auto& tk : ticks_buf_) pending_ticks_.push_back(std::move(tk));
+
+  int stepped = 0;
+  while (!pending_ticks_.empty()) {
+    const core::Tick& tick = pending_ticks_.front();
+    if (have_last_tick_ && tick.k <= last_tick_) {  // duplicate or stale tick
+      pending_ticks_.pop_front();
+      continue;
+    }
+    if (!std::binary_search(tick.alive.begin(), tick.alive.end(), id())) {
+      alive_ = false;  // killed by the sim: never answers again
+      pending_ticks_.clear();
+      break;
+    }
+    auto st = states_.find(tick.k);
+    if (st == states_.end()) break;  // own state of this tick not there yet
+    const core::AgentState own = st->second;
+    channel_.set_own(tick.k, own.r_o);
+    const std::vector<core::SwarmEntry> delivered = channel_.deliver(tick.k);
+    last_ = agent_.step(own, delivered, tick.t);
+
+    bus_.publish_entry(last_.entry);
+    for (const auto& ev : last_.events) bus_.publish_event({tick.t, id(), ev.kind, ev.detail});
+    core::Command c;
+    c.id = id();
+    c.tick = tick.k;
+    c.u_o = last_.u_o;
+    c.state = last_.state;
+    c.finished = last_.finished;
+    bus_.publish_command(c);
+
+    have_last_tick_ = true;
+    last_tick_ = tick.k;
+    states_.erase(states_.begin(), states_.upper_bound(tick.k));
+    pending_ticks_.pop_front();
+    ++stepped;
+  }
+  return stepped;
+}
+
+void AgentNode::take_realtime_inputs() {
+  ticks_buf_.clear();
+  states_buf_.clear();
+  entries_buf_.clear();
+  bus_.take_ticks(ticks_buf_);
+  bus_.take_states(states_buf_);
+  bus_.take_entries(entries_buf_);
+  if (!alive_) return;
+  for (const auto& e : entries_buf_) channel_.push(e);
+  for (const auto& s : states_buf_) {
+    if (s.id != id()) continue;
+    if (!have_own_ || s.tick >= own_newest_.tick) own_newest_ = s;  // zero-order hold on the newest
+    have_own_ = true;
+  }
+  // The newest tick's alive list decides: a tick without this agent means it was killed.
+  const core::Tick* newest = nullptr;
+  for (const auto& tk : ticks_buf_)
+    if (!newest || tk.k > newest->k) newest = &tk;
+  if (newest && (!have_last_tick_ || newest->k > last_tick_)) {
+    have_last_tick_ = true;
+    last_tick_ = newest->k;
+    if (!std::binary_search(newest->alive.begin(), newest->alive.end(), id())) alive_ = false;
+  }
+}
+
+bool AgentNode::has_own_state() {
+  take_realtime_inputs();
+  return alive_ && have_own_;
+}
+
+bool AgentNode::step_realtime(std::uint64_t k) {
+  take_realtime_inputs();
+  if (!alive_ || !have_own_) return false;
+  // The own period counter is this agent's clock: own.tick is broadcast as entry.seq (send tick
+  // of the channel model), t = k Ts is the clock of the entries' stamps.
+  const double Ts = agent_.config().params.Ts;
+  core::AgentState own = own_newest_;
+  own.tick = k;
+  own.t = static_cast<double>(k) * Ts;
+  channel_.set_own(k, own.r_o);
+  const std::vector<core::SwarmEntry> delivered = channel_.deliver(k);
+  last_ = agent_.step(own, delivered, own.t);
+
+  bus_.publish_entry(last_.entry);
+  for (const auto& ev : last_.events) bus_.publish_event({own.t, id(), ev.kind, ev.detail});
+  core::Command c;
+  c.id = id();
+  c.tick = k;
+  c.u_o = last_.u_o;
+  c.state = last_.state;
+  c.finished = last_.finished;
+  bus_.publish_command(c);
+  return true;
+}
+
+}  // namespace swarmnav::node

@@ -1,0 +1,51 @@
+#pragma once
+// Indoor runs as separate processes (configurations from scenario/configs.hpp, the values
+// sim::IndoorRunner runs too): the bodies of the
+// swarmnav-agent / swarmnav-sim processes for indoor scenarios (agent_main.cpp and sim_main.cpp
+// dispatch here on scenario.mode == Indoor), and an in-process run of the same nodes over MemoryBus.
+//
+// Fan-out (docs/TRANSPORT.md "Indoor fan-out"), over transport::DdsBus whose sim relays the entries:
+// $SWARMNAV_INDOOR_FANOUT = "sensed" (default) attaches to each agent's perception the previous
+// tick's entries of the agents it senses (communication follows sensing, 5.2.1: N samples per
+// tick); "all" relays every entry to every agent (EntryBatch, for comparison). Results are the same
+// (the SensedChannel and (5.26) use only the sensed agents' previous-tick entries); traffic differs.
+#include "swarmnav/node/indoor_node.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/indoor_sim_node.hpp"
+
+#include <csignal>
+#include <string>
+
+namespace spdlog {
+class logger;
+}
+
+namespace swarmnav::process {
+
+/// Runs the scenario in one process with IndoorSimNode + N IndoorNodes over MemoryBus (two-phase
+/// lockstep); the run folder equals IndoorRunner's. Returns the result.
+sim::IndoorResult run_indoor_nodes_inproc(const scenario::Scenario& s, const std::string& out_dir);
+
+/// How the entry topic is fanned out over DDS.
+enum class IndoorFanout { Sensed, All };
+/// From $SWARMNAV_INDOOR_FANOUT ("sensed" | "all"; unset or empty: Sensed). Throws on other values.
+IndoorFanout indoor_fanout_from_env();
+
+struct IndoorProcessOptions {
+  core::AgentId id = 0;   ///< agent process only
+  std::string discovery;       ///< ipv4:port of the discovery server ("" = $SWARMNAV_DISCOVERY / profile)
+  std::string profiles;        ///< XML profiles ("" = default)
+  double ready_timeout = 60.0; ///< s to wait for discovery / every agent's ready
+  std::string out_dir;         ///< sim only: run folder
+  std::string status_file;     ///< sim only: status file for the launcher
+  int participant_id = -1;     ///< RTPS participant id (transport::DdsConfig::participant_id); -1: Fast DDS picks
+};
+
+/// Body of `swarmnav-agent` for an indoor scenario; returns the exit code. stop is set by signals.
+int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
+                         volatile std::sig_atomic_t* stop);
+/// Body of `swarmnav-sim` for an indoor scenario; returns the exit code.
+int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
+                       volatile std::sig_atomic_t* stop);
+
+}  // namespace swarmnav::process

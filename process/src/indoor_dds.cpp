@@ -1,0 +1,266 @@
+#include "swarmnav/process/indoor_dds.hpp"
+
+#include "swarmnav/process/run_text.hpp"
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/transport/memory_bus.hpp"
+#include "swarmnav/transport/dds_bus.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+namespace swarmnav::process {
+
+using core::AgentId;
+using Vec2 = Eigen::Vector2d;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// CPU time (user + system) of this process, s.
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+// The launcher's status-file format (sim_main.cpp): one line of key=value, replaced atomically.
+void write_status(const std::string& path, const std::string& state, std::uint64_t k, double t, std::size_t alive,
+                  std::size_t agents, std::size_t ready, const char* phase, double wall) {
+  if (path.empty()) return;
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) return;
+  std::fprintf(f, "state=%s k=%llu t=%.3f alive=%zu agents=%zu ready=%zu phase=%s wall=%.3f\n", state.c_str(),
+               static_cast<unsigned long long>(k), t, alive, agents, ready, phase, wall);
+  std::fclose(f);
+  std::rename(tmp.c_str(), path.c_str());
+}
+
+}  // namespace
+
+sim::IndoorResult run_indoor_nodes_inproc(const scenario::Scenario& s, const std::string& out_dir) {
+  const auto t0 = Clock::now();
+  transport::MemoryHub hub;
+  transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
+  sim::IndoorSimNode sim(scenario::indoor_sim_config(s), sim_bus, out_dir);
+  std::vector<std::unique_ptr<transport::MemoryBus>> buses;
+  std::vector<std::unique_ptr<node::IndoorNode>> nodes;
+  for (AgentId id : s.ids()) {
+    buses.push_back(std::make_unique<transport::MemoryBus>(hub, transport::BusRole::agent(id)));
+    nodes.push_back(std::make_unique<node::IndoorNode>(scenario::indoor_node_config(s, id), *buses.back()));
+  }
+  sim.start();
+  while (!sim.done()) {
+    for (auto& n : nodes) n->poll();  // phase 2: every agent from the tick-k messages
+    if (!sim.poll()) throw std::runtime_error("run_indoor_nodes_inproc: tick " + std::to_string(sim.tick()) + " incomplete");
+  }
+  return sim.finish(since(t0));
+}
+
+IndoorFanout indoor_fanout_from_env() {
+  const char* v = std::getenv("SWARMNAV_INDOOR_FANOUT");
+  const std::string s = v ? v : "";
+  if (s.empty() || s == "sensed") return IndoorFanout::Sensed;
+  if (s == "all") return IndoorFanout::All;
+  throw std::invalid_argument("SWARMNAV_INDOOR_FANOUT = \"" + s + "\": expected \"sensed\" or \"all\"");
+}
+
+namespace {
+
+constexpr double kHoldTimeout = 5.0;  // s, longest hold of a tick waiting for its messages
+// s an agent's writers must have been without liveliness (0.5 s lease, loopback.xml) before the sim
+// declares it failed: ~2 s after a kill -9, and no false alarm for a process starved for a moment
+// on a loaded 2-core machine (31 processes; a 0.5 s total once declared live agents failed).
+constexpr double kLivelinessGrace = 1.5;
+
+const char* fanout_name(IndoorFanout f) { return f == IndoorFanout::Sensed ? "sensed" : "all"; }
+
+transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcessOptions& o, const std::string& name) {
+  transport::DdsConfig c;
+  c.discovery_server = o.discovery;
+  c.profiles_file = o.profiles;
+  c.participant_id = o.participant_id;
+  c.lockstep = true;
+  c.expect_perception = true;
+  c.hold_timeout = kHoldTimeout;
+  c.name = name;
+  c.relay = indoor_fanout_from_env() == IndoorFanout::Sensed ? transport::DdsConfig::Relay::Sensed
+                                                             : transport::DdsConfig::Relay::All;
+  c.agents = s.ids();  // sim: per-agent state and perception writers
+  return c;
+}
+
+}  // namespace
+
+int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
+                         volatile std::sig_atomic_t* stop) {
+  const int n = static_cast<int>(s.ids().size());
+  const IndoorFanout fanout = indoor_fanout_from_env();
+  transport::DdsBus bus(transport::BusRole::agent(o.id), bus_config(s, o, "swarmnav-agent-" + std::to_string(o.id)));
+  node::IndoorNode node(scenario::indoor_node_config(s, o.id), bus);
+  log.info("indoor participant up (scenario {}, {} agents, fan-out {}, discovery {})", s.name, n, fanout_name(fanout),
+           o.discovery.empty() ? "<profile>" : o.discovery);
+  const auto t0 = Clock::now();
+  for (;;) {
+    if (*stop) {
+      log.info("signal before the run started: exiting");
+      return 0;
+    }
+    // The sim relays the entries (dds_bus.hpp): an agent needs the sim's endpoints only, the relay
+    // writer only in fan-out "all" (in "sensed" the entries ride on its perception).
+    const auto m = bus.matched();
+    const bool relay_ok = fanout == IndoorFanout::Sensed || m.relay_writers >= 1;
+    if (m.entry_readers >= 1 && relay_ok && m.tick_writers >= 1 && m.state_writers >= 1 && m.command_readers >= 1 &&
+        m.event_readers >= 1)
+      break;
+    if (since(t0) > o.ready_timeout) {
+      log.error("discovery of the sim incomplete after {} s: sim's entry reader {}, relay writer {} ({}), tick writer {}, "
+                "state writer {}, command reader {}, event reader {} (each must be 1)", o.ready_timeout, m.entry_readers,
+                m.relay_writers, fanout_name(fanout), m.tick_writers, m.state_writers, m.command_readers, m.event_readers);
+      return 3;
+    }
+    bus.assert_liveliness();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  bus.publish_event({0.0, o.id, "ready", "matched the sim in " + std::to_string(since(t0)) + " s"});
+  log.info("sim matched in {:.2f} s ({} participants discovered): ready", since(t0), bus.discovered_participants());
+
+  const double cpu0 = cpu_seconds();
+  auto last_assert = Clock::now();
+  bool reported_out = false;
+  while (!*stop) {
+    bus.wait(0.05);
+    const int stepped = node.poll();
+    if (stepped > 0) {
+      last_assert = Clock::now();
+    } else if (since(last_assert) > 0.1) {
+      bus.assert_liveliness();
+      last_assert = Clock::now();
+    }
+    if (!node.alive() && !reported_out) {
+      log.warn("removed from the alive list by the sim: no longer answering");
+      reported_out = true;
+    }
+  }
+  const auto& cs = node.channel_stats();
+  const double ticks = static_cast<double>(std::max<std::uint64_t>(1, node.ticks_stepped()));
+  // One machine-readable line for tests and docs/PERFORMANCE.md.
+  log.info("indoor stats: fanout={} ticks={} entries_taken={} entries_per_tick={:.3f} senders_seen={} peers={} "
+           "hold_timeouts={} cpu_run={:.3f} cpu_total={:.3f} delivered={} unreachable={} duplicate={} too_late={}",
+           fanout_name(fanout), node.ticks_stepped(), node.entries_received(),
+           static_cast<double>(node.entries_received()) / ticks, node.senders_seen(), n - 1, bus.hold_timeouts(),
+           cpu_seconds() - cpu0, cpu_seconds(), cs.delivered, cs.unreachable, cs.duplicate, cs.too_late);
+  return 0;
+}
+
+int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
+                       volatile std::sig_atomic_t* stop) {
+  const std::size_t n = s.ids().size();
+  transport::DdsBus bus(transport::BusRole::sim(), bus_config(s, o, "swarmnav-sim"));
+  const IndoorFanout fanout = indoor_fanout_from_env();
+  sim::IndoorSimNode sim(scenario::indoor_sim_config(s), bus, o.out_dir);
+  // An agent may hold a tick up to the bus hold timeout; only then is it late.
+  const double answer_timeout = std::max(s.lockstep_timeout, kHoldTimeout + 2.0);
+  log.info("indoor participant up: scenario {} ({} agents, answer timeout {} s)", s.name, n, answer_timeout);
+  const auto t_ready = Clock::now();
+  std::set<AgentId> ready;
+  std::vector<core::RunEvent> events;
+  for (;;) {
+    if (*stop) {
+      write_status(o.status_file, "failed", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
+      log.warn("signal before the run started");
+      return 1;
+    }
+    events.clear();
+    bus.take_events(events);
+    for (const auto& e : events)
+      if (e.kind == "ready") ready.insert(e.id);
+    const auto m = bus.matched();
+    const int ni = static_cast<int>(n);
+    const bool relay_ok = fanout == IndoorFanout::Sensed || m.relay_readers >= ni;
+    if (ready.size() == n && m.entry_writers >= ni && relay_ok && m.command_writers >= ni && m.state_readers >= ni &&
+        m.tick_readers >= ni)
+      break;
+    if (since(t_ready) > o.ready_timeout) {
+      write_status(o.status_file, "failed", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
+      const std::string not_ready = missing_ids(s.ids(), ready);  // the first 20 ids without "ready"
+      log.error("only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {} "
+                "({}), command writers {}, state readers {}, tick readers {})", ready.size(), n, o.ready_timeout,
+                not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers, fanout_name(fanout),
+                m.command_writers, m.state_readers, m.tick_readers);
+      return 3;
+    }
+    write_status(o.status_file, "waiting", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
+    bus.wait(0.02);
+  }
+  log.info("all {} agents ready in {:.2f} s: starting (fan-out {}, {} participants discovered)", n, since(t_ready),
+           fanout_name(fanout), bus.discovered_participants());
+  const double cpu0 = cpu_seconds();
+  const auto t0 = Clock::now();
+  const bool realtime = s.clock == scenario::ClockMode::Realtime;
+  sim.start();
+  std::uint64_t tick = sim.tick();
+  std::set<AgentId> lost;
+  auto tick_since = Clock::now();
+  auto last_status = Clock::now() - std::chrono::seconds(1);
+  while (!sim.done()) {
+    if (*stop) {
+      log.warn("signal at t = {:.2f} s: stopping", sim.t());
+      sim.finish(since(t0));
+      write_status(o.status_file, "failed", sim.tick(), sim.t(), sim.alive_count(), n, n, "INDOOR", since(t0));
+      return 1;
+    }
+    bus.wait(0.01);
+    if (!sim.done()) {
+      // Not alive for kLivelinessGrace and late for the current tick: the process is gone.
+      const auto late = sim.waiting_for();
+      for (auto id : bus.not_alive_agents(kLivelinessGrace)) {
+        if (lost.count(id) || std::find(late.begin(), late.end(), id) == late.end()) continue;
+        lost.insert(id);
+        log.warn("agent {}: liveliness lost at t = {:.2f} s", id, sim.t());
+        sim.fail_agent(id, "liveliness lost (process gone)");
+      }
+    }
+    const bool paced_out = realtime && since(t0) < static_cast<double>(sim.tick() + 1) * s.indoor.Ts;
+    if (!paced_out) sim.poll();
+    if (sim.tick() != tick) {
+      tick = sim.tick();
+      tick_since = Clock::now();
+    } else if (!sim.done() && since(tick_since) > answer_timeout) {
+      for (auto id : sim.waiting_for()) {
+        log.warn("agent {}: no answer to tick {} within {} s (command {}, report {})", id, tick, answer_timeout,
+                 sim.has_command(id) ? "arrived" : "missing", sim.has_report(id) ? "arrived" : "missing");
+        sim.fail_agent(id, "no answer within the answer timeout");
+      }
+      sim.poll();
+      tick_since = Clock::now();
+    }
+    if (since(last_status) > 0.2) {
+      write_status(o.status_file, "running", sim.tick(), sim.t(), sim.alive_count(), n, n, "INDOOR", since(t0));
+      last_status = Clock::now();
+    }
+  }
+  const double wall = since(t0);
+  const auto r = sim.finish(wall);
+  write_status(o.status_file, "done", sim.tick(), sim.t(), sim.alive_count(), n, n, "INDOOR", wall);
+  const auto rs = bus.relay_stats();
+  log.info("indoor stats: fanout={} ticks={} wall={:.3f} ms_per_tick={:.3f} cpu_run={:.3f} success={} cause={} "
+           "relay_entries={} relay_batches={} heard_timeouts={}", fanout_name(fanout), r.ticks, wall,
+           1e3 * wall / static_cast<double>(std::max<std::uint64_t>(1, r.ticks)), cpu_seconds() - cpu0, r.success,
+           r.failure_cause, rs.entries, rs.batches, bus.hold_timeouts());
+  return 0;
+}
+
+}  // namespace swarmnav::process

@@ -1,0 +1,163 @@
+#pragma once
+// DdsBus: the Bus over eProsima Fast DDS 2.9 (one DomainParticipant per process). QoS, transports
+// and discovery come from an XML profile file shipped in transport/profiles/ (loopback.xml by
+// default, lan.xml for several hosts); docs/TRANSPORT.md justifies every choice.
+//
+// Topics (types in idl/swarmnav.idl): swarmnav/entry, swarmnav/relay, swarmnav/state/<id>,
+// swarmnav/perception/<id>, swarmnav/command, swarmnav/tick, swarmnav/event. An agent writes its
+// entry on swarmnav/entry, which only the sim reads; the sim relays what it received on
+// swarmnav/relay (EntryBatch), which every agent reads, so every participant matches the sim's
+// endpoints only and discovery and fan-out grow with N, not N^2. The relay runs on a thread of its
+// own in the sim's DdsBus: it waits for entries, takes everything available and writes it as ONE
+// batch (adaptive batching: one entry per batch at low load, so the latency is two hops; batches
+// grow by themselves under load). An agent unpacks batches into take_entries() (never its own
+// entry). An agent also reads its own state and perception topics and ticks; the sim reads
+// commands and events. Everyone may publish events.
+//
+// Lockstep hold (agent role, DdsConfig::lockstep): Fast DDS gives no ordering across topics, so
+// tick k could overtake the entries of tick k-1 or the state of tick k. take_ticks() releases tick
+// k only when (a) the own state of tick k arrived (and the perception, if expect_perception), and
+// (b) every agent in tick.alive (but self) that sent an entry for tick k-2 (every alive agent for
+// k = 1) has sent its entry for tick k-1 — or after hold_timeout. So a caller that, per released
+// tick, first calls take_ticks() and then take_states/take_perceptions/take_entries sees the same
+// messages as over MemoryBus, which makes lockstep DDS runs equal to in-process runs.
+//
+// Failure detection (sim role): the agents' entry and command writers use MANUAL_BY_TOPIC
+// liveliness (0.5 s lease): a kill -9 shows up in not_alive_agents(grace) about 0.5 s + grace
+// later. An idle agent must call assert_liveliness() at least every 0.25 s.
+//
+// Not thread-safe: one thread calls everything (Fast DDS's own threads and the sim's relay thread
+// touch only internal queues and the relay's own entry reader and batch writer).
+#include "swarmnav/transport/bus.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace swarmnav::transport {
+
+struct DdsConfig {
+  std::string profiles_file;       ///< XML profiles; empty: $SWARMNAV_DDS_PROFILES, else default_profiles_file()
+  std::string discovery_server;    ///< "ipv4:port" of the discovery server; empty: $SWARMNAV_DISCOVERY, else the XML's
+  std::uint32_t domain_id = 0;     ///< DDS domain, [0, 232]
+  /// RTPS participant id: it fixes the participant's UDP/SHM ports (7410 + 250 domain + 2 id and
+  /// +1), so the launcher gives every process its own (sim 0, agent i-th 1 + i) instead of 150
+  /// processes probing for free ports from id 0. -1: Fast DDS picks (probing). A taken port is
+  /// still probed onwards (mutation_tries in the XML). Range [-1, max_participant_id(domain_id)].
+  int participant_id = -1;
+  bool lockstep = true;            ///< lockstep QoS (reliable, deep history) and tick hold; false: the *_rt profiles
+  bool expect_perception = false;  ///< lockstep indoor: also hold tick k until the perception of tick k arrived
+  /// How the sim relays the swarm-map entries (set the same in every process of a run).
+  /// All: every entry to every agent as EntryBatch on swarmnav/relay. Sensed (indoor; communication follows
+  /// sensing, 5.2.1, docs/DESIGN.md "What the thesis leaves open"): no batches; the sim attaches to the perception of
+  /// agent i for tick k the entries of tick k-1 of the agents i senses (idl Perception.heard),
+  /// waiting up to hold_timeout for an entry that is due (its sender sent the one of k-2), and the
+  /// agent takes them through take_entries(). The fan-out follows the neighbourhood exactly: N
+  /// perception samples per tick whatever N. Requires expect_perception in lockstep.
+  enum class Relay { All, Sensed } relay = Relay::All;
+  double hold_timeout = 1.0;       ///< s, lockstep: longest wait for the messages a tick needs, > 0
+  std::string name;                ///< participant name (shows in logs and tools); empty: "swarmnav-<role>"
+  /// Sim role: the agents it publishes states/perceptions to. Each agent has its own state and
+  /// perception topic ("swarmnav/state/<id>"), so an agent receives only its own samples (N, not
+  /// N^2, per tick); the sim creates their writers up front (a writer created at the first publish
+  /// would not be matched yet). A state for an id not listed here is dropped.
+  std::vector<core::AgentId> agents;
+};
+
+/// Largest DdsConfig::participant_id in `domain`: its user unicast port 7411 + 250 domain + 2 id
+/// stays <= 65535 (RTPS port mapping, Fast DDS defaults PB 7400, DG 250, PG 2, d3 11).
+constexpr int max_participant_id(std::uint32_t domain) { return (65535 - 7411 - 250 * static_cast<int>(domain)) / 2; }
+
+/// Path of the shipped transport/profiles/loopback.xml.
+std::string default_profiles_file();
+/// Path of the shipped transport/profiles/lan.xml.
+std::string lan_profiles_file();
+
+class DdsBus final : public Bus {
+ public:
+  /// Creates the participant, topics and endpoints. Throws std::runtime_error (with the profile file
+  /// and the failing entity) if anything cannot be created, std::invalid_argument on a bad config.
+  DdsBus(BusRole role, DdsConfig cfg);
+  ~DdsBus() override;
+  DdsBus(const DdsBus&) = delete;
+  DdsBus& operator=(const DdsBus&) = delete;
+
+  void publish_entry(const core::SwarmEntry& e) override;
+  void publish_command(const core::Command& c) override;
+  void publish_state(const core::AgentState& s) override;
+  void publish_perception(const core::Perception& p) override;
+  void publish_tick(const core::Tick& t) override;
+  void publish_event(const core::RunEvent& e) override;
+
+  void take_entries(std::vector<core::SwarmEntry>& out) override;
+  void take_commands(std::vector<core::Command>& out) override;
+  void take_states(std::vector<core::AgentState>& out) override;
+  void take_perceptions(std::vector<core::Perception>& out) override;
+  void take_ticks(std::vector<core::Tick>& out) override;
+  void take_events(std::vector<core::RunEvent>& out) override;
+
+  /// Blocks until a reader of this role has data, or timeout_s elapsed. True if data is there.
+  bool wait(double timeout_s);
+  /// Blocks until every matched reader acknowledged every event published so far, or timeout_s
+  /// elapsed; true if acknowledged. An agent checks with it that the sim really got its "ready":
+  /// a reader that never matched this writer on its side never acknowledges.
+  bool events_acknowledged(double timeout_s);
+  /// Agent role: assert the liveliness of the entry and command writers (call when idle).
+  void assert_liveliness();
+
+  /// Discovery progress (current matches). Agent: entry_readers = readers its entry writer matched
+  /// (the sim's), relay_writers = relay writers its batch reader matched (the sim's), and the sim's
+  /// tick/state writers and command/event readers. Sim: entry_writers = agents' entry writers its
+  /// relay matched, relay_readers = agents' batch readers its relay writer matched, command
+  /// writers, and state/tick readers (states: summed over the per-agent writers). Ready for
+  /// lockstep: agent all >= 1; sim all >= N.
+  struct Matched {
+    int entry_writers = 0;
+    int entry_readers = 0;
+    int relay_writers = 0;
+    int relay_readers = 0;
+    int command_writers = 0;
+    int command_readers = 0;
+    int state_readers = 0;
+    int state_writers = 0;
+    int tick_readers = 0;
+    int tick_writers = 0;
+    int event_readers = 0;
+  };
+  Matched matched() const;
+
+  /// Sim role: ids of agents whose command writer has been not alive (liveliness lease expired,
+  /// not asserted again) for at least for_s seconds, sorted (only agents that sent at least one
+  /// command, so that the id is known). Under heavy CPU load a live agent can miss its lease for a
+  /// moment: the caller should also require that the agent is late (SimNode::waiting_for()).
+  std::vector<core::AgentId> not_alive_agents(double for_s);
+  /// How many other participants this one has discovered (alive now): with the relay an agent
+  /// needs only the sim, and the discovery server sends a client only the participants it shares
+  /// matching endpoints with (measured: docs/TRANSPORT.md "Relay").
+  int discovered_participants() const;
+  /// Names (DdsConfig::name) of the participants discovered and not gone, sorted: the sim names
+  /// with it the agents it has not discovered when the handshake times out.
+  std::vector<std::string> discovered_names() const;
+
+  /// Sim role: what the relay forwarded so far (all zero for an agent).
+  struct RelayStats {
+    std::uint64_t entries = 0;    ///< entries forwarded
+    std::uint64_t batches = 0;    ///< batches written (one per wake-up with data)
+    std::uint64_t max_batch = 0;  ///< most entries in one batch
+    std::uint64_t failed = 0;     ///< batches write() refused (never expected: KEEP_ALL, unlimited)
+  };
+  RelayStats relay_stats() const;
+
+  /// Agent role, lockstep: how many ticks were released by hold_timeout rather than complete. Sim
+  /// role, relay mode Sensed: how many due entries a perception went out without (hold_timeout).
+  std::uint64_t hold_timeouts() const;
+
+  const BusRole& role() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace swarmnav::transport

@@ -1,0 +1,693 @@
+// DdsBus over Fast DDS 2.9 (see dds_bus.hpp and docs/TRANSPORT.md).
+#include "swarmnav/transport/dds_bus.hpp"
+
+#include "swarmnav/idl/swarmnav.h"
+#include "swarmnav/idl/swarmnavPubSubTypes.h"
+#include "idl_convert.hpp"
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+namespace swarmnav::transport {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using namespace dds_detail;
+using Clock = std::chrono::steady_clock;
+
+std::string default_profiles_file() { return std::string(SWARMNAV_PROFILES_DIR) + "/loopback.xml"; }
+std::string lan_profiles_file() { return std::string(SWARMNAV_PROFILES_DIR) + "/lan.xml"; }
+
+namespace {
+// Tracks the liveliness of the agents' command writers (sim side): since when each one has been
+// not alive (lease expired without an assertion). A writer that asserts again is alive again; one
+// that unmatched cleanly is forgotten. Data is polled, never here.
+class LivelinessListener : public dds::DataReaderListener {
+ public:
+  void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& st) override {
+    std::lock_guard<std::mutex> lock(mu);
+    if (st.not_alive_count_change > 0) {
+      not_alive_since.emplace(st.last_publication_handle, Clock::now());
+    } else if (st.alive_count_change != 0) {
+      not_alive_since.erase(st.last_publication_handle);  // asserted again, newly matched, or gone cleanly
+    }
+  }
+  std::mutex mu;
+  std::map<dds::InstanceHandle_t, Clock::time_point> not_alive_since;
+};
+
+// Counts the other participants discovered (and not gone since). Installed with the status mask
+// none: a participant listener with data-available in its mask would steal the readers' samples.
+class ParticipantCounter : public dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    const std::string name = info.info.m_participantName.to_string();
+    std::lock_guard<std::mutex> lock(mu);
+    if (info.status == S::DISCOVERED_PARTICIPANT) {
+      ++count;
+      ++names[name];
+    } else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
+      --count;
+      if (--names[name] <= 0) names.erase(name);
+    }
+  }
+  std::mutex mu;
+  std::atomic<int> count{0};
+  std::map<std::string, int> names;  // participant name -> how many of that name are known
+};
+
+// The sim's entries in relay mode Sensed: the last kKeep entries of every sender, which
+// publish_perception attaches to the perceptions of the agents that sense it.
+class EntryStore {
+ public:
+  static constexpr std::size_t kKeep = 8;
+
+  void add(const idl::SwarmEntry& d) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      auto& seqs = by_sender_[d.agent_id()];
+      seqs[d.seq()] = d;
+      while (seqs.size() > kKeep) seqs.erase(seqs.begin());
+    }
+    cv_.notify_all();
+  }
+
+  // Lockstep: copies the entry (j, seq) into out. An entry that is due (seq 0, or j sent seq - 1)
+  // and not there yet is waited for until `deadline`; false if it is not due or did not come.
+  bool get(core::AgentId j, std::uint64_t seq, Clock::time_point deadline, idl::SwarmEntry& out, bool& timed_out) {
+    std::unique_lock<std::mutex> lock(mu_);
+    for (;;) {
+      auto it = by_sender_.find(j);
+      if (it != by_sender_.end()) {
+        auto e = it->second.find(seq);
+        if (e != it->second.end()) {
+          out = e->second;
+          return true;
+        }
+      }
+      const bool due = seq == 0 || (it != by_sender_.end() && it->second.count(seq - 1) > 0);
+      if (!due) return false;
+      if (cv_.wait_until(lock, deadline) == std::cv_status::timeout) {
+        timed_out = true;
+        return false;
+      }
+    }
+  }
+
+  // Real time: the newest entry of j, if any.
+  bool newest(core::AgentId j, idl::SwarmEntry& out) {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = by_sender_.find(j);
+    if (it == by_sender_.end() || it->second.empty()) return false;
+    out = it->second.rbegin()->second;
+    return true;
+  }
+
+ private:
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::map<core::AgentId, std::map<std::uint64_t, idl::SwarmEntry>> by_sender_;
+};
+
+// The sim's relay (docs/TRANSPORT.md "Relay"). Entries arrive on Fast DDS's receive thread, which
+// calls on_data_available. Two paths, chosen per arrival:
+// - idle (nothing forwarded for kIdle): the receive thread forwards at once (take, write one batch),
+//   so an isolated entry costs two DDS hops and no extra thread wake-up (the latency path);
+// - busy: it only wakes the relay thread, which takes every entry available and writes them as one
+//   EntryBatch. While a batch is written new entries queue in the reader, so the next batch holds
+//   all of them: a burst of N entries (a tick) leaves in a few batches, not N (the throughput path).
+// Relay mode Sensed keeps entries in the EntryStore instead (no batches). Fast DDS calls
+// on_data_available for every sample it adds, so every arrival is either forwarded or wakes the
+// thread; the thread does not also wait on the data-available status (that woke it once per entry
+// the receive thread had already forwarded).
+class Relay : public dds::DataReaderListener {
+ public:
+  // Below this gap since the last forward an arrival counts as part of a burst.
+  static constexpr std::int64_t kIdleNs = 2'000'000;
+
+  // batches == nullptr: relay mode Sensed, entries go to `store`.
+  Relay(dds::DataReader* entries, dds::DataWriter* batches, EntryStore* store)
+      : r_(entries), w_(batches), store_(store) {
+    ws_.attach_condition(work_);
+    ws_.attach_condition(stop_);
+    thread_ = std::thread([this] { loop(); });
+    r_->set_listener(this, dds::StatusMask::data_available());
+  }
+  ~Relay() {
+    r_->set_listener(nullptr, dds::StatusMask::none());
+    stop_.set_trigger_value(true);
+    thread_.join();
+    ws_.detach_condition(work_);
+    ws_.detach_condition(stop_);
+  }
+  Relay(const Relay&) = delete;
+  Relay& operator=(const Relay&) = delete;
+
+  DdsBus::RelayStats stats() const {
+    return {entries_.load(), batches_.load(), max_batch_.load(), failed_.load()};
+  }
+
+  void on_data_available(dds::DataReader*) override {
+    const std::int64_t now = now_ns();
+    if (store_ || now - last_forward_ns_.load() >= kIdleNs) {
+      bool expected = false;
+      if (on_receive_.compare_exchange_strong(expected, true)) {
+        forward(listener_batch_);
+        on_receive_ = false;
+        return;
+      }
+    }
+    work_.set_trigger_value(true);
+  }
+
+ private:
+  static std::int64_t now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  }
+
+  // Takes every entry available and forwards it (one batch) or stores it (Sensed).
+  void forward(idl::EntryBatch& batch) {
+    idl::SwarmEntry d;
+    dds::SampleInfo info;
+    batch.entries().clear();
+    while (r_->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (store_) {
+        store_->add(d);
+        ++entries_;
+      } else {
+        batch.entries().push_back(d);
+      }
+    }
+    if (batch.entries().empty()) return;
+    const auto size = static_cast<std::uint64_t>(batch.entries().size());
+    if (w_->write(&batch)) {
+      entries_ += size;
+      ++batches_;
+      if (size > max_batch_) max_batch_ = size;
+    } else {
+      ++failed_;
+    }
+    last_forward_ns_ = now_ns();
+  }
+
+  void loop() {
+    idl::EntryBatch batch;
+    dds::ConditionSeq active;
+    for (;;) {
+      ws_.wait(active, eprosima::fastrtps::c_TimeInfinite);
+      if (stop_.get_trigger_value()) return;
+      work_.set_trigger_value(false);
+      forward(batch);
+    }
+  }
+
+  dds::DataReader* r_;
+  dds::DataWriter* w_;
+  EntryStore* store_;
+  dds::WaitSet ws_;
+  dds::GuardCondition work_;
+  dds::GuardCondition stop_;
+  std::thread thread_;
+  idl::EntryBatch listener_batch_;      // used by the receive thread only (under on_receive_)
+  std::atomic<bool> on_receive_{false};  // a receive thread is forwarding
+  std::atomic<std::int64_t> last_forward_ns_{0};
+  std::atomic<std::uint64_t> entries_{0}, batches_{0}, max_batch_{0}, failed_{0};
+};
+}  // namespace
+
+struct DdsBus::Impl {
+  BusRole role;
+  DdsConfig cfg;
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  std::map<std::string, dds::Topic*> topics;
+  std::vector<dds::TypeSupport> types;
+
+  dds::DataWriter* w_entry = nullptr;
+  dds::DataWriter* w_relay = nullptr;  // sim: the batches
+  dds::DataWriter* w_command = nullptr;
+  std::map<core::AgentId, dds::DataWriter*> w_states;       // sim: one per agent topic
+  std::map<core::AgentId, dds::DataWriter*> w_perceptions;  // sim: one per agent topic
+  dds::DataWriter* w_tick = nullptr;
+  dds::DataWriter* w_event = nullptr;
+  dds::DataReader* r_entry = nullptr;  // sim: the relay's input
+  dds::DataReader* r_relay = nullptr;  // agent: the batches
+  dds::DataReader* r_command = nullptr;
+  dds::DataReader* r_state = nullptr;
+  dds::DataReader* r_perception = nullptr;
+  dds::DataReader* r_tick = nullptr;
+  dds::DataReader* r_event = nullptr;
+
+  LivelinessListener live_listener;
+  ParticipantCounter participant_counter;
+  EntryStore store;              // sim role, relay mode Sensed
+  std::unique_ptr<Relay> relay;  // sim role
+  // Sim, relay mode Sensed: the tick whose perceptions are being published and how long they may
+  // wait for the entries they carry.
+  std::uint64_t heard_tick = ~std::uint64_t{0};
+  Clock::time_point heard_deadline{};
+  std::map<dds::InstanceHandle_t, core::AgentId> writer_ids;  // publication handle -> agent id
+  // Wake-ups: `waitset` has every reader; `clock_waitset` every reader but the entries. An agent
+  // between ticks waits on the clock set only (its entries pile up in the reader until the tick),
+  // so it wakes ~2 times per tick instead of once per peer entry; a held tick waits on all.
+  dds::WaitSet waitset;
+  dds::WaitSet clock_waitset;
+
+  // Lockstep hold (agent role).
+  std::vector<core::SwarmEntry> entries;
+  std::vector<core::AgentState> states;
+  std::vector<core::Perception> perceptions;
+  std::map<std::uint64_t, core::Tick> held;  // by k
+  Clock::time_point hold_since{};
+  bool holding = false;
+  std::map<core::AgentId, std::set<std::uint64_t>> entry_seqs;  // seqs received per sender (recent)
+  std::set<std::uint64_t> state_ticks, perception_ticks;
+  std::uint64_t hold_timeouts = 0;
+
+  std::string suffix() const { return cfg.lockstep ? "" : "_rt"; }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("DdsBus: cannot create " + what + " (profiles " + cfg.profiles_file + ")");
+  }
+
+  dds::Topic* topic(const std::string& name, dds::TypeSupport type) {
+    auto it = topics.find(name);
+    if (it != topics.end()) return it->second;
+    if (participant->register_type(type) != ReturnCode_t::RETCODE_OK) fail("type " + type.get_type_name());
+    types.push_back(type);
+    dds::Topic* t = participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!t) fail("topic " + name);
+    topics[name] = t;
+    return t;
+  }
+
+  dds::DataWriter* writer(const std::string& topic_name, dds::TypeSupport type, const std::string& profile) {
+    dds::Topic* t = topic(topic_name, type);
+    dds::DataWriter* w = publisher->create_datawriter_with_profile(t, profile + suffix());
+    if (!w) fail("writer " + profile + suffix() + " on " + topic_name);
+    return w;
+  }
+
+  // Wake-up sets a reader joins: Tick = `waitset` and `clock_waitset` (the clock topics), All =
+  // `waitset` only (the entry batches), None = neither (the relay's input: its thread waits on it).
+  enum class Wake { Tick, All, None };
+  dds::DataReader* reader(const std::string& topic_name, dds::TypeSupport type, const std::string& profile,
+                          Wake wake, dds::DataReaderListener* listener = nullptr,
+                          dds::StatusMask mask = dds::StatusMask::none()) {
+    dds::Topic* t = topic(topic_name, type);
+    dds::DataReader* r = subscriber->create_datareader_with_profile(t, profile + suffix(), listener, mask);
+    if (!r) fail("reader " + profile + suffix() + " on " + topic_name);
+    if (wake == Wake::None) return r;
+    dds::StatusCondition& cond = r->get_statuscondition();
+    cond.set_enabled_statuses(dds::StatusMask::data_available());
+    waitset.attach_condition(cond);
+    if (wake == Wake::Tick) clock_waitset.attach_condition(cond);
+    return r;
+  }
+
+  template <class Idl>
+  static void write(dds::DataWriter* w, const Idl& d) {
+    if (w) w->write(const_cast<Idl*>(&d));
+  }
+
+  // Takes every valid sample; f(sample, info).
+  template <class Idl, class F>
+  static void drain(dds::DataReader* r, F&& f) {
+    if (!r) return;
+    Idl d;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) f(d, info);
+    }
+  }
+
+  void pull_agent_inputs() {
+    auto accept = [&](const idl::SwarmEntry& d) {
+      if (d.agent_id() == role.id) return;  // the relay sends everyone's entries to everyone
+      entries.push_back(from_idl(d));
+      if (cfg.lockstep) {
+        auto& seqs = entry_seqs[d.agent_id()];
+        seqs.insert(d.seq());
+        while (seqs.size() > 8) seqs.erase(seqs.begin());
+      }
+    };
+    drain<idl::EntryBatch>(r_relay, [&](const idl::EntryBatch& b, const dds::SampleInfo&) {
+      for (const idl::SwarmEntry& d : b.entries()) accept(d);
+    });
+    drain<idl::AgentState>(r_state, [&](const idl::AgentState& d, const dds::SampleInfo&) {
+      if (d.id() != role.id) return;
+      states.push_back(from_idl(d));
+      if (cfg.lockstep) state_ticks.insert(d.tick());
+    });
+    drain<idl::Perception>(r_perception, [&](const idl::Perception& d, const dds::SampleInfo&) {
+      if (d.id() != role.id) return;
+      for (const idl::SwarmEntry& e : d.heard()) accept(e);  // relay mode Sensed
+      perceptions.push_back(from_idl(d));
+      if (cfg.lockstep) perception_ticks.insert(d.tick());
+    });
+  }
+
+  bool has_entry(core::AgentId j, std::uint64_t s) const {
+    auto it = entry_seqs.find(j);
+    return it != entry_seqs.end() && it->second.count(s) > 0;
+  }
+
+  // Tick k may go when its own state (and perception) arrived and every agent expected to have
+  // sent an entry for k-1 did (see dds_bus.hpp).
+  bool complete(const core::Tick& t) const {
+    if (!state_ticks.count(t.k)) return false;
+    if (cfg.expect_perception && !perception_ticks.count(t.k)) return false;
+    if (t.k == 0 || cfg.relay == DdsConfig::Relay::Sensed) return true;  // Sensed: the perception carried them
+    for (core::AgentId j : t.alive) {
+      if (j == role.id) continue;
+      const bool expected = t.k == 1 || has_entry(j, t.k - 2);
+      if (expected && !has_entry(j, t.k - 1)) return false;
+    }
+    return true;
+  }
+};
+
+DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.role = role;
+  if (cfg.profiles_file.empty()) cfg.profiles_file = env_or("SWARMNAV_DDS_PROFILES", default_profiles_file());
+  if (cfg.discovery_server.empty()) cfg.discovery_server = env_or("SWARMNAV_DISCOVERY", "");
+  if (!(cfg.hold_timeout > 0.0) || !std::isfinite(cfg.hold_timeout)) {
+    throw std::invalid_argument("DdsConfig.hold_timeout = " + std::to_string(cfg.hold_timeout) + ": must be > 0 s");
+  }
+  if (cfg.domain_id > 232) throw std::invalid_argument("DdsConfig.domain_id = " + std::to_string(cfg.domain_id) + ": must be <= 232");
+  if (cfg.participant_id < -1 || cfg.participant_id > max_participant_id(cfg.domain_id)) {
+    throw std::invalid_argument("DdsConfig.participant_id = " + std::to_string(cfg.participant_id) + ": must be -1 or in [0, " +
+                                std::to_string(max_participant_id(cfg.domain_id)) + "]");
+  }
+  if (cfg.relay == DdsConfig::Relay::Sensed && cfg.lockstep && !cfg.expect_perception) {
+    throw std::invalid_argument("DdsConfig.relay = Sensed in lockstep needs expect_perception = true (the entries ride on the perception)");
+  }
+  if (cfg.name.empty()) cfg.name = role.kind == BusRole::Kind::Sim ? "swarmnav-sim" : "swarmnav-agent-" + std::to_string(role.id);
+  m.cfg = cfg;
+
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // Profiles first: get_default_participant_qos() ignores the XML until they are loaded.
+  if (factory->load_XML_profiles_file(cfg.profiles_file) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DdsBus: cannot load XML profiles " + cfg.profiles_file);
+  }
+  dds::DomainParticipantQos pqos;
+  if (factory->get_participant_qos_from_profile("swarmnav_participant", pqos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("DdsBus: no participant profile \"swarmnav_participant\" in " + cfg.profiles_file);
+  }
+  pqos.name(cfg.name);
+  if (cfg.participant_id >= 0) pqos.wire_protocol().participant_id = cfg.participant_id;
+  if (!cfg.discovery_server.empty()) {
+    std::string ip;
+    std::uint16_t port = 0;
+    parse_locator(cfg.discovery_server, ip, port);
+    auto& servers = pqos.wire_protocol().builtin.discovery_config.m_DiscoveryServers;
+    servers.clear();
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+    rtps::Locator_t loc;
+    rtps::IPLocator::setIPv4(loc, ip);
+    loc.port = port;
+    server.metatrafficUnicastLocatorList.push_back(loc);
+    servers.push_back(server);
+  }
+  m.participant = factory->create_participant(cfg.domain_id, pqos, &m.participant_counter, dds::StatusMask::none());
+  if (!m.participant) m.fail("participant " + cfg.name + " (see the Fast DDS log above)");
+  m.publisher = m.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  m.subscriber = m.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (!m.publisher || !m.subscriber) m.fail("publisher/subscriber");
+
+  const dds::TypeSupport t_entry(new idl::SwarmEntryPubSubType());
+  const dds::TypeSupport t_batch(new idl::EntryBatchPubSubType());
+  const dds::TypeSupport t_state(new idl::AgentStatePubSubType());
+  const dds::TypeSupport t_perc(new idl::PerceptionPubSubType());
+  const dds::TypeSupport t_cmd(new idl::CommandPubSubType());
+  const dds::TypeSupport t_tick(new idl::TickPubSubType());
+  const dds::TypeSupport t_event(new idl::RunEventPubSubType());
+
+  m.w_event = m.writer("swarmnav/event", t_event, "event_writer");
+  if (role.kind == BusRole::Kind::Agent) {
+    const std::string own = std::to_string(role.id);
+    using W = Impl::Wake;
+    m.w_entry = m.writer("swarmnav/entry", t_entry, "entry_writer");
+    m.w_command = m.writer("swarmnav/command", t_cmd, "command_writer");
+    if (cfg.relay == DdsConfig::Relay::All) m.r_relay = m.reader("swarmnav/relay", t_batch, "relay_reader", W::All);
+    m.r_state = m.reader("swarmnav/state/" + own, t_state, "state_reader", W::Tick);
+    m.r_perception = m.reader("swarmnav/perception/" + own, t_perc, "perception_reader", W::Tick);
+    m.r_tick = m.reader("swarmnav/tick", t_tick, "tick_reader", W::Tick);
+  } else {
+    for (core::AgentId id : cfg.agents) {
+      if (m.w_states.count(id)) continue;
+      m.w_states[id] = m.writer("swarmnav/state/" + std::to_string(id), t_state, "state_writer");
+      m.w_perceptions[id] = m.writer("swarmnav/perception/" + std::to_string(id), t_perc, "perception_writer");
+    }
+    using W = Impl::Wake;
+    m.w_tick = m.writer("swarmnav/tick", t_tick, "tick_writer");
+    m.r_command = m.reader("swarmnav/command", t_cmd, "command_reader", W::Tick, &m.live_listener,
+                           dds::StatusMask::liveliness_changed());
+    m.r_event = m.reader("swarmnav/event", t_event, "event_reader", W::Tick);
+    if (cfg.relay == DdsConfig::Relay::All) m.w_relay = m.writer("swarmnav/relay", t_batch, "relay_writer");
+    m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader", W::None);  // the relay thread's only
+    m.relay = std::make_unique<Relay>(m.r_entry, m.w_relay, cfg.relay == DdsConfig::Relay::Sensed ? &m.store : nullptr);
+  }
+}
+
+DdsBus::~DdsBus() {
+  Impl& m = *impl_;
+  if (!m.participant) return;
+  m.relay.reset();  // joins the relay thread before its reader and writer go
+  for (dds::DataReader* r : {m.r_relay, m.r_command, m.r_state, m.r_perception, m.r_tick, m.r_event}) {
+    if (!r) continue;
+    m.waitset.detach_condition(r->get_statuscondition());
+    m.clock_waitset.detach_condition(r->get_statuscondition());
+  }
+  m.participant->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(m.participant);
+}
+
+const BusRole& DdsBus::role() const { return impl_->role; }
+
+void DdsBus::publish_entry(const core::SwarmEntry& e) { Impl::write(impl_->w_entry, to_idl(e)); }
+void DdsBus::publish_command(const core::Command& c) { Impl::write(impl_->w_command, to_idl(c)); }
+void DdsBus::publish_state(const core::AgentState& s) {
+  auto it = impl_->w_states.find(s.id);
+  if (it != impl_->w_states.end()) Impl::write(it->second, to_idl(s));
+}
+void DdsBus::publish_perception(const core::Perception& p) {
+  Impl& m = *impl_;
+  auto it = m.w_perceptions.find(p.id);
+  if (it == m.w_perceptions.end()) return;
+  idl::Perception d = to_idl(p);
+  if (m.cfg.relay == DdsConfig::Relay::Sensed && p.tick > 0) {
+    // Communication follows sensing (5.2.1): agent p.id hears, at tick k, the tick-(k-1) entries
+    // of the agents it senses at k, which is exactly what its node uses (the SensedChannel and
+    // (5.26) take the previous tick's broadcast of the sensed agents only).
+    if (p.tick != m.heard_tick) {
+      m.heard_tick = p.tick;
+      m.heard_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(m.cfg.hold_timeout));
+    }
+    idl::SwarmEntry e;
+    for (const core::SensedAgent& a : p.agents) {
+      bool timed_out = false;
+      const bool got = m.cfg.lockstep ? m.store.get(a.id, p.tick - 1, m.heard_deadline, e, timed_out)
+                                      : m.store.newest(a.id, e);
+      if (got) d.heard().push_back(e);
+      if (timed_out) ++m.hold_timeouts;
+    }
+  }
+  Impl::write(it->second, d);
+}
+void DdsBus::publish_tick(const core::Tick& t) { Impl::write(impl_->w_tick, to_idl(t)); }
+void DdsBus::publish_event(const core::RunEvent& e) { Impl::write(impl_->w_event, to_idl(e)); }
+
+void DdsBus::take_entries(std::vector<core::SwarmEntry>& out) {
+  Impl& m = *impl_;
+  m.pull_agent_inputs();
+  out.insert(out.end(), m.entries.begin(), m.entries.end());
+  m.entries.clear();
+}
+
+void DdsBus::take_states(std::vector<core::AgentState>& out) {
+  Impl& m = *impl_;
+  m.pull_agent_inputs();
+  out.insert(out.end(), m.states.begin(), m.states.end());
+  m.states.clear();
+}
+
+void DdsBus::take_perceptions(std::vector<core::Perception>& out) {
+  Impl& m = *impl_;
+  m.pull_agent_inputs();
+  out.insert(out.end(), m.perceptions.begin(), m.perceptions.end());
+  m.perceptions.clear();
+}
+
+void DdsBus::take_commands(std::vector<core::Command>& out) {
+  Impl& m = *impl_;
+  Impl::drain<idl::Command>(m.r_command, [&](const idl::Command& d, const dds::SampleInfo& info) {
+    m.writer_ids[info.publication_handle] = d.id();
+    out.push_back(from_idl(d));
+  });
+}
+
+void DdsBus::take_events(std::vector<core::RunEvent>& out) {
+  Impl::drain<idl::RunEvent>(impl_->r_event, [&](const idl::RunEvent& d, const dds::SampleInfo&) {
+    out.push_back(from_idl(d));
+  });
+}
+
+void DdsBus::take_ticks(std::vector<core::Tick>& out) {
+  Impl& m = *impl_;
+  std::vector<core::Tick> fresh;
+  Impl::drain<idl::Tick>(m.r_tick, [&](const idl::Tick& d, const dds::SampleInfo&) { fresh.push_back(from_idl(d)); });
+  if (!m.cfg.lockstep) {
+    out.insert(out.end(), fresh.begin(), fresh.end());
+    return;
+  }
+  for (auto& t : fresh) m.held.emplace(t.k, std::move(t));
+  m.pull_agent_inputs();
+  while (!m.held.empty()) {
+    const core::Tick& t = m.held.begin()->second;
+    if (!m.complete(t)) {
+      const auto now = Clock::now();
+      if (!m.holding) {
+        m.holding = true;
+        m.hold_since = now;
+        break;
+      }
+      if (std::chrono::duration<double>(now - m.hold_since).count() < m.cfg.hold_timeout) break;
+      ++m.hold_timeouts;
+    }
+    m.holding = false;
+    // Forget bookkeeping older than what the next ticks can ask for.
+    const std::uint64_t k = t.k;
+    m.state_ticks.erase(m.state_ticks.begin(), m.state_ticks.lower_bound(k));
+    m.perception_ticks.erase(m.perception_ticks.begin(), m.perception_ticks.lower_bound(k));
+    out.push_back(t);
+    m.held.erase(m.held.begin());
+  }
+}
+
+bool DdsBus::wait(double timeout_s) {
+  Impl& m = *impl_;
+  if (!m.entries.empty() || !m.states.empty() || !m.perceptions.empty()) return true;
+  bool all = !m.cfg.lockstep || m.role.kind == BusRole::Kind::Sim;
+  if (m.cfg.lockstep && !m.held.empty()) {
+    all = true;
+    if (m.complete(m.held.begin()->second)) return true;
+    // A held tick waits for new samples (they wake the waitset) or for its hold timeout.
+    if (m.holding) {
+      const double left = m.cfg.hold_timeout - std::chrono::duration<double>(Clock::now() - m.hold_since).count();
+      timeout_s = std::min(timeout_s, std::max(0.0, left) + 1e-3);
+    }
+  }
+  dds::ConditionSeq active;
+  const double secs = std::max(0.0, timeout_s);
+  const auto sec = static_cast<std::int32_t>(std::floor(secs));
+  const auto nsec = static_cast<std::uint32_t>((secs - sec) * 1e9);
+  dds::WaitSet& ws = all ? m.waitset : m.clock_waitset;
+  return ws.wait(active, eprosima::fastrtps::Duration_t(sec, nsec)) == ReturnCode_t::RETCODE_OK;
+}
+
+bool DdsBus::events_acknowledged(double timeout_s) {
+  Impl& m = *impl_;
+  if (!m.w_event) return false;
+  const double secs = std::max(0.0, timeout_s);
+  const auto sec = static_cast<std::int32_t>(std::floor(secs));
+  const auto nsec = static_cast<std::uint32_t>((secs - sec) * 1e9);
+  return m.w_event->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(sec, nsec)) == ReturnCode_t::RETCODE_OK;
+}
+
+void DdsBus::assert_liveliness() {
+  Impl& m = *impl_;
+  if (m.w_entry) m.w_entry->assert_liveliness();
+  if (m.w_command) m.w_command->assert_liveliness();
+}
+
+DdsBus::Matched DdsBus::matched() const {
+  const Impl& m = *impl_;
+  Matched out;
+  auto readers = [](dds::DataWriter* w) {
+    if (!w) return 0;
+    dds::PublicationMatchedStatus st;
+    w->get_publication_matched_status(st);
+    return st.current_count;
+  };
+  auto writers = [](dds::DataReader* r) {
+    if (!r) return 0;
+    dds::SubscriptionMatchedStatus st;
+    r->get_subscription_matched_status(st);
+    return st.current_count;
+  };
+  out.entry_writers = writers(m.r_entry);
+  out.entry_readers = readers(m.w_entry);
+  out.relay_writers = writers(m.r_relay);
+  out.relay_readers = readers(m.w_relay);
+  out.command_writers = writers(m.r_command);
+  out.command_readers = readers(m.w_command);
+  for (const auto& [id, w] : m.w_states) out.state_readers += readers(w);
+  out.state_writers = writers(m.r_state);
+  out.tick_readers = readers(m.w_tick);
+  out.tick_writers = writers(m.r_tick);
+  out.event_readers = readers(m.w_event);
+  return out;
+}
+
+std::vector<core::AgentId> DdsBus::not_alive_agents(double for_s) {
+  Impl& m = *impl_;
+  std::vector<core::AgentId> ids;
+  const auto now = Clock::now();
+  std::lock_guard<std::mutex> lock(m.live_listener.mu);
+  for (const auto& [h, since] : m.live_listener.not_alive_since) {
+    if (std::chrono::duration<double>(now - since).count() < for_s) continue;
+    auto it = m.writer_ids.find(h);
+    if (it != m.writer_ids.end()) ids.push_back(it->second);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+std::uint64_t DdsBus::hold_timeouts() const { return impl_->hold_timeouts; }
+
+int DdsBus::discovered_participants() const { return impl_->participant_counter.count.load(); }
+
+std::vector<std::string> DdsBus::discovered_names() const {
+  auto& c = impl_->participant_counter;
+  std::lock_guard<std::mutex> lock(c.mu);
+  std::vector<std::string> out;
+  for (const auto& [name, n] : c.names) out.push_back(name);
+  return out;
+}
+
+DdsBus::RelayStats DdsBus::relay_stats() const { return impl_->relay ? impl_->relay->stats() : RelayStats{}; }
+
+}  // namespace swarmnav::transport
