@@ -33,6 +33,17 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(SWARMNAV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+# swarmnav_install(TARGET): installed and exported as swarmnav::<name without "swarmnav_">.
+function(swarmnav_install name)
+  string(REPLACE "swarmnav_" "" short ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${short})
+  add_library(swarmnav::${short} ALIAS ${name})
+  install(TARGETS ${name} EXPORT swarmnavTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
 # swarmnav_library(NAME DIR [DEPS ...]): one static library per top-level folder, sources globbed
 # from DIR/src, public headers in DIR/include.
 function(swarmnav_library name dir)
@@ -42,6 +53,8 @@ function(swarmnav_library name dir)
                                             $<INSTALL_INTERFACE:include>)
   target_compile_options(${name} PRIVATE ${SWARMNAV_WARNINGS})
   target_link_libraries(${name} PUBLIC ${ARGN})
+  swarmnav_install(${name})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
 # Layers, bottom up; each library links only the layers below it (docs/DESIGN.md "Layers").
@@ -54,6 +67,18 @@ add_subdirectory(sim)
 add_subdirectory(scenario)
 add_subdirectory(process)
 add_subdirectory(tools)
+
+# The installable package: headers, static libraries, executables, QoS profiles and a CMake package
+# (find_package(swarmnav CONFIG) gives swarmnav::core, swarmnav::agent, ..., swarmnav::tools).
+install(FILES ${PROJECT_SOURCE_DIR}/transport/profiles/loopback.xml ${PROJECT_SOURCE_DIR}/transport/profiles/lan.xml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/swarmnav/profiles)
+install(EXPORT swarmnavTargets NAMESPACE swarmnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swarmnav)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/swarmnavConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/swarmnavConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swarmnav PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/swarmnavConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/swarmnavConfig.cmake ${CMAKE_BINARY_DIR}/swarmnavConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swarmnav)
 
 if(SWARMNAV_BUILD_TESTS)
   enable_testing()

@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
     cfg.agents = mission.ids;
     swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::sim(), cfg);
     swarmnav::sim::SimNode sim(mission, bus, out_dir);
+    log->info("profiles {}", bus.profiles_file());
     log->info("participant up: scenario {} ({} agents, clock {}, lockstep timeout {} s)", s.name, n,
               swarmnav::scenario::to_string(s.clock), s.lockstep_timeout);
 

@@ -7,8 +7,10 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   python3 python3-numpy python3-scipy
+  chromium
 )
-# Extra packages a caller may ask for (e.g. CI installs the browser for the report test).
+# Extra packages a caller may ask for. (chromium, above, runs the report's browser tests: `make test`
+# on a fresh machine runs the same tests as CI.)
 if [[ -n "${SWARMNAV_EXTRA_PKGS:-}" ]]; then
   read -r -a extra <<<"${SWARMNAV_EXTRA_PKGS}"
   PKGS+=("${extra[@]}")

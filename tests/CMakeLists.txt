@@ -29,3 +29,9 @@ foreach(dir ${test_dirs})
                          DISCOVERY_TIMEOUT 60)
   endforeach()
 endforeach()
+
+# The installed package: cmake --install into a fresh prefix, a consumer project built with
+# find_package(swarmnav CONFIG), the installed executables run from the prefix (tests/install/).
+add_test(NAME install.PackageBuildsAConsumerAndRunsFromThePrefix
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.PackageBuildsAConsumerAndRunsFromThePrefix PROPERTIES LABELS integration TIMEOUT 600)

@@ -4,6 +4,7 @@ swarmnav_library(swarmnav_tools tools swarmnav_process swarmnav_scenario swarmna
 add_executable(swarmnav main.cpp)
 target_compile_options(swarmnav PRIVATE ${SWARMNAV_WARNINGS})
 target_link_libraries(swarmnav PRIVATE swarmnav_tools)
+install(TARGETS swarmnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # `swarmnav report`: the HTML/JS/CSS viewer template (tools/report/) is embedded into the binary as
 # a generated header (swarmnav/tools/report_assets.hpp), so that a report needs nothing but the

@@ -365,7 +365,7 @@ struct IndoorRunner::Impl {
   void count_asymmetric(int t, std::size_t b, std::size_t e) {
     ChunkStats st;
     for (std::size_t i = b; i < e; ++i) {
-      std::uint32_t c = 0;
+      std::uint32_t n_asym = 0;
       if (world->alive(i)) {
         const AgentId* si = sigma_rows.ids(i);
         const std::size_t ns = sigma_rows.size(i);
@@ -373,14 +373,14 @@ struct IndoorRunner::Impl {
           const AgentId jd = si[q];
           const std::int32_t j = jd < index_of_id.size() ? index_of_id[jd] : -1;
           if (j < 0) continue;
-          if (!sigma_rows.has(static_cast<std::size_t>(j), ids[i])) ++c;
+          if (!sigma_rows.has(static_cast<std::size_t>(j), ids[i])) ++n_asym;
         }
         ++st.alive;
         st.tick_max = std::max(st.tick_max, rank_now[i]);
         st.sigma_deg += ns;
-        st.asym += c;
+        st.asym += n_asym;
       }
-      asym[i] = c;
+      asym[i] = n_asym;
     }
     chunk_stats[static_cast<std::size_t>(t)] = st;
   }

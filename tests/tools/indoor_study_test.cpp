@@ -29,6 +29,12 @@ using Vec2 = Eigen::Vector2d;
 
 namespace {
 
+const IndoorRunOptions kNoRecord = [] {
+  IndoorRunOptions o;
+  o.record_every = 0;  // no run folder
+  return o;
+}();
+
 constexpr double kWideCorridor = 0.9;  // m, the widest width of Fig. 5.13
 constexpr int kAgents = 30;            // N of Fig. 5.13
 constexpr int kReducedRuns = 3;        // seeds 1..3 per shape (the full study: docs/FIDELITY.md)
@@ -55,7 +61,7 @@ TEST(IndoorStudy, ReducedStudyAtTheAcceptanceWidthsSucceedsInBothShapes) {
     for (const std::string shape : {"straight", "L"}) {
       for (int seed = 1; seed <= kReducedRuns; ++seed) {
         const Scenario s = swarmnav::scenario::default_indoor_corridor(shape, w, kAgents, seed);
-        const auto r = run_indoor(swarmnav::scenario::indoor_sim_config(s), IndoorRunOptions{"", 0});
+        const auto r = run_indoor(swarmnav::scenario::indoor_sim_config(s), kNoRecord);
         EXPECT_TRUE(r.success) << shape << " w " << w << " seed " << seed << ": " << r.failure_cause << " at tick "
                                << r.failure_tick << " (" << r.failure_detail << ")";
       }
@@ -64,7 +70,7 @@ TEST(IndoorStudy, ReducedStudyAtTheAcceptanceWidthsSucceedsInBothShapes) {
 
 TEST(IndoorStudy, RunAtWidestCorridorMeetsEverySuccessCriterion) {
   const Scenario s = swarmnav::scenario::default_indoor_corridor("straight", kWideCorridor, kAgents, 1);
-  const auto r = run_indoor(swarmnav::scenario::indoor_sim_config(s), IndoorRunOptions{"", 0});
+  const auto r = run_indoor(swarmnav::scenario::indoor_sim_config(s), kNoRecord);
   ASSERT_TRUE(r.success) << r.failure_detail;
   EXPECT_EQ(r.passed, static_cast<std::size_t>(kAgents));      // every agent passed the end
   EXPECT_GE(r.min_pair_distance, s.indoor.d_c);                 // (5.2) at every tick

@@ -32,6 +32,19 @@ int run_cli(int argc, char** argv) {
   app.require_subcommand(1);
   int code = kExitSuccess;
   for (const Command& c : commands()) c.setup(*app.add_subcommand(c.name, c.description), code);
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string first = argv[1];
+    bool known = false;
+    std::string names;
+    for (const Command& c : commands()) {
+      known = known || first == c.name;
+      names += (names.empty() ? "" : ", ") + std::string(c.name);
+    }
+    if (!known) {
+      std::cerr << "swarmnav: unknown subcommand '" << first << "' (subcommands: " << names << "; see swarmnav --help)\n";
+      return kExitUsage;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

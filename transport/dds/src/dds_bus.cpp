@@ -27,6 +27,7 @@
 #include <condition_variable>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
@@ -40,8 +41,20 @@ namespace rtps = eprosima::fastrtps::rtps;
 using namespace dds_detail;
 using Clock = std::chrono::steady_clock;
 
-std::string default_profiles_file() { return std::string(SWARMNAV_PROFILES_DIR) + "/loopback.xml"; }
-std::string lan_profiles_file() { return std::string(SWARMNAV_PROFILES_DIR) + "/lan.xml"; }
+std::string profiles_dir() {
+  // An installed executable (<prefix>/bin) finds <prefix>/share/swarmnav/profiles; anything else
+  // (the build tree, tests, benchmarks) the source tree's transport/profiles.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "swarmnav" / "profiles";
+    if (std::filesystem::exists(installed / "loopback.xml", ec)) return installed.string();
+  }
+  return SWARMNAV_PROFILES_DIR;
+}
+
+std::string default_profiles_file() { return profiles_dir() + "/loopback.xml"; }
+std::string lan_profiles_file() { return profiles_dir() + "/lan.xml"; }
 
 namespace {
 // Tracks the liveliness of the agents' command writers (sim side): since when each one has been
@@ -394,6 +407,8 @@ struct DdsBus::Impl {
     return true;
   }
 };
+
+const std::string& DdsBus::profiles_file() const { return impl_->cfg.profiles_file; }
 
 DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;

@@ -69,9 +69,12 @@ struct DdsConfig {
 /// stays <= 65535 (RTPS port mapping, Fast DDS defaults PB 7400, DG 250, PG 2, d3 11).
 constexpr int max_participant_id(std::uint32_t domain) { return (65535 - 7411 - 250 * static_cast<int>(domain)) / 2; }
 
-/// Path of the shipped transport/profiles/loopback.xml.
+/// The folder of the shipped QoS profiles: <prefix>/share/swarmnav/profiles beside an installed
+/// executable (<prefix>/bin), else the source tree's transport/profiles.
+std::string profiles_dir();
+/// profiles_dir() + "/loopback.xml".
 std::string default_profiles_file();
-/// Path of the shipped transport/profiles/lan.xml.
+/// profiles_dir() + "/lan.xml".
 std::string lan_profiles_file();
 
 class DdsBus final : public Bus {
@@ -81,6 +84,8 @@ class DdsBus final : public Bus {
   DdsBus(BusRole role, DdsConfig cfg);
   ~DdsBus() override;
   DdsBus(const DdsBus&) = delete;
+  /// The XML profiles file this bus loaded (DdsConfig::profiles_file once resolved).
+  const std::string& profiles_file() const;
   DdsBus& operator=(const DdsBus&) = delete;
 
   void publish_entry(const core::SwarmEntry& e) override;
