@@ -355,10 +355,6 @@ void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutpu
   }
 }
 
-namespace {
-
-}  // namespace
-
 std::optional<Vec3> OutdoorAgent::formation_target(const core::AgentState& own) {
   const core::SwarmEntry* leader = leader_id_ ? map_.find(*leader_id_) : nullptr;
   if (!leader) return std::nullopt;
