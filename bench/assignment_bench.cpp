@@ -133,10 +133,11 @@ int solve_mode(int argc, char** argv, bool scalar) {
   }
   std::sort(wall.begin(), wall.end());
   std::sort(cpu.begin(), cpu.end());
-  std::printf("{\"n\": %d, \"m\": %d, \"seed\": %llu, \"cost\": %.17g, \"best_s\": %.9g, \"median_s\": %.9g, "
-              "\"best_cpu_s\": %.9g, \"median_cpu_s\": %.9g, \"repeats\": %d}\n",
-              n, m, static_cast<unsigned long long>(seed), cost, wall.front(), wall[wall.size() / 2], cpu.front(),
-              cpu[cpu.size() / 2], repeats);
+  std::printf(
+      "{\"n\": %d, \"m\": %d, \"seed\": %llu, \"cost\": %.17g, \"best_s\": %.9g, \"median_s\": %.9g, "
+      "\"best_cpu_s\": %.9g, \"median_cpu_s\": %.9g, \"repeats\": %d}\n",
+      n, m, static_cast<unsigned long long>(seed), cost, wall.front(), wall[wall.size() / 2], cpu.front(),
+      cpu[cpu.size() / 2], repeats);
   return 0;
 }
 

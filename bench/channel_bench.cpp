@@ -11,9 +11,9 @@
 namespace {
 
 using swarmnav::core::ChannelParams;
-using swarmnav::transport::ReceiverChannel;
 using swarmnav::core::SwarmEntry;
 using swarmnav::core::Vec3;
+using swarmnav::transport::ReceiverChannel;
 
 constexpr double kTs = 0.1;
 constexpr double kSpacing = 5.0;  // m, d_r of Table 4.3: neighbours of a formation
@@ -49,7 +49,8 @@ void run_channel(benchmark::State& state, double d_com) {
     ++k;
   }
   benchmark::DoNotOptimize(delivered);
-  state.counters["entries/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * (n - 1), benchmark::Counter::kIsRate);
+  state.counters["entries/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * (n - 1), benchmark::Counter::kIsRate);
 }
 
 void BM_ChannelTickOneHop(benchmark::State& state) { run_channel(state, 1e6); }

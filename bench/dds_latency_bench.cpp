@@ -27,14 +27,16 @@
 // Numbers: docs/PERFORMANCE.md "Real-time scale and latency over DDS".
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
-#include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/process/launcher.hpp"
-#include "swarmnav/transport/dds_bus.hpp"
 #include "swarmnav/process/discovery_server.hpp"
+#include "swarmnav/process/launcher.hpp"
 #include "swarmnav/process/spawn.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/transport/dds_bus.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -45,8 +47,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/rtps/attributes/ServerAttributes.h>
-#include <fastrtps/utils/IPLocator.h>
 
 #include <signal.h>
 #include <sys/resource.h>
@@ -81,9 +81,9 @@ using Clock = std::chrono::steady_clock;  // CLOCK_MONOTONIC on Linux: one clock
 
 int g_samples = 2000;
 int g_period_ms = 5;
-int g_rounds = 4;  // parent only: (a), (c), (b) alternated this many times
-constexpr int kWarmup = 100;                 // exchanges discarded after the path is up (caches, first SHM segments)
-constexpr double kSwarmDuration = 300.0;     // s of sim time of the background swarm (stopped after the measurement)
+int g_rounds = 4;                             // parent only: (a), (c), (b) alternated this many times
+constexpr int kWarmup = 100;                  // exchanges discarded after the path is up (caches, first SHM segments)
+constexpr double kSwarmDuration = 300.0;      // s of sim time of the background swarm (stopped after the measurement)
 constexpr std::uint64_t kMeasured = 1000000;  // entry.seq offset of the measured entries (warm-up ones are below)
 
 // s, longest life of a role process (discovery + the samples, thrice their nominal time)
@@ -449,7 +449,8 @@ struct Stats {
 double quantile(std::vector<double> v, double q) {  // nearest rank on a sorted copy
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size())));
+  const auto i =
+      static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size())));
   return v[i];
 }
 
@@ -562,7 +563,8 @@ void measure(Row& row, const fs::path& dir) {
       Roles roles(dir.string(), server.pid());
       roles.start("bare-pong", {disc, k, p, "--in=swarmnav_bench/chain_in", "--out-topic=swarmnav_bench/chain_out",
                                 "--out=" + (cdir / "first_leg.txt").string()});
-      const pid_t sink = roles.start("bare-sink", {disc, k, p, "--dir=" + cdir.string(), "--out=" + chain.back().string()});
+      const pid_t sink =
+          roles.start("bare-sink", {disc, k, p, "--dir=" + cdir.string(), "--out=" + chain.back().string()});
       roles.start("bare-src", {disc, k, p, "--dir=" + cdir.string()});
       if (!roles.wait_exit(sink, timeout, st)) throw std::runtime_error("bare chain sink did not finish in time");
       roles.stop_all();
@@ -573,7 +575,8 @@ void measure(Row& row, const fs::path& dir) {
       hop.push_back(dir / ("hop" + tag + ".txt"));
       Roles roles(dir.string(), server.pid());
       roles.start("bus-sim", {disc, k, p});
-      const pid_t recv = roles.start("bus-recv", {disc, k, p, "--dir=" + rdir.string(), "--out=" + hop.back().string()});
+      const pid_t recv =
+          roles.start("bus-recv", {disc, k, p, "--dir=" + rdir.string(), "--out=" + hop.back().string()});
       roles.start("bus-send", {disc, k, p, "--dir=" + rdir.string()});
       if (!roles.wait_exit(recv, timeout, st)) throw std::runtime_error("bus receiver did not finish in time");
       roles.stop_all();
@@ -605,7 +608,8 @@ std::string status_state(const fs::path& status_file) {
 
 void BM_DdsLatency(benchmark::State& state) {
   const int background = static_cast<int>(state.range(0));
-  const fs::path dir = fs::temp_directory_path() / ("swarmnav-bench-lat-" + std::to_string(getpid()) + "-" + std::to_string(background));
+  const fs::path dir =
+      fs::temp_directory_path() / ("swarmnav-bench-lat-" + std::to_string(getpid()) + "-" + std::to_string(background));
   Row row;
   row.background = background;
   for (auto _ : state) {
@@ -646,8 +650,8 @@ void BM_DdsLatency(benchmark::State& state) {
       if (status_state(swarm_dir / "logs" / "sim.status") != "running") {
         swarm.join();
         std::cout.rdbuf(cout_buf);
-        row.error = "background swarm of " + std::to_string(background) + " did not start: " +
-                    swarm_error.substr(0, swarm_error.find('\n'));
+        row.error = "background swarm of " + std::to_string(background) +
+                    " did not start: " + swarm_error.substr(0, swarm_error.find('\n'));
         break;
       }
     }
@@ -663,7 +667,8 @@ void BM_DdsLatency(benchmark::State& state) {
       swarm.join();
       std::cout.rdbuf(cout_buf);
       if (ended_early && row.error.empty())
-        row.error = "background swarm ended before the measurement did: " + swarm_error.substr(0, swarm_error.find('\n'));
+        row.error =
+            "background swarm ended before the measurement did: " + swarm_error.substr(0, swarm_error.find('\n'));
     }
     row.cpu_s = children_cpu_s() - cpu0;
     state.SetIterationTime(since(t_start));  // the whole measurement, background swarm included
@@ -690,22 +695,31 @@ void BM_DdsLatency(benchmark::State& state) {
 }
 
 void print_table() {
-  std::printf("\nLatency over DDS (loopback.xml, *_rt QoS, payload idl::SwarmEntry), %d samples every %d ms in %d rounds, µs\n",
-              g_samples, g_period_ms, g_rounds);
-  std::printf("| background agents | bare RTT median / p90 / p99 (lost) | bare one way median / p99 | DdsBus one hop median / p90 / p99 (lost) | "
-              "ratio median (p99) | hop / (2 x bare one way) | bare 2-hop chain median / p99 | hop / chain | ports free | load before |\n"
-              "|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\nLatency over DDS (loopback.xml, *_rt QoS, payload idl::SwarmEntry), %d samples every %d ms in %d rounds, µs\n",
+      g_samples, g_period_ms, g_rounds);
+  std::printf(
+      "| background agents | bare RTT median / p90 / p99 (lost) | bare one way median / p99 | DdsBus one hop median / "
+      "p90 / p99 (lost) | "
+      "ratio median (p99) | hop / (2 x bare one way) | bare 2-hop chain median / p99 | hop / chain | ports free | load "
+      "before |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows) {
     if (!r.error.empty()) {
       std::printf("| %d | failed: %s | | | | | | | | %s |\n", r.background, r.error.c_str(), r.load.c_str());
       continue;
     }
-    std::printf("| %d | %.0f / %.0f / %.0f (%d) | %.0f / %.0f | %.0f / %.0f / %.0f (%d) | %.2f (%.2f) | %.2f | %.0f / %.0f | %.2f | %s | %s |\n", r.background,
-                r.bare.median, r.bare.p90, r.bare.p99, r.bare.lost, r.bare_oneway.median, r.bare_oneway.p99, r.hop.median, r.hop.p90, r.hop.p99, r.hop.lost,
-                r.hop.median / r.bare.median, r.hop.p99 / r.bare.p99, r.hop.median / (2.0 * r.bare_oneway.median), r.chain.median, r.chain.p99, r.hop.median / r.chain.median, r.ports_free ? "yes" : "NO", r.load.c_str());
+    std::printf(
+        "| %d | %.0f / %.0f / %.0f (%d) | %.0f / %.0f | %.0f / %.0f / %.0f (%d) | %.2f (%.2f) | %.2f | %.0f / %.0f | "
+        "%.2f | %s | %s |\n",
+        r.background, r.bare.median, r.bare.p90, r.bare.p99, r.bare.lost, r.bare_oneway.median, r.bare_oneway.p99,
+        r.hop.median, r.hop.p90, r.hop.p99, r.hop.lost, r.hop.median / r.bare.median, r.hop.p99 / r.bare.p99,
+        r.hop.median / (2.0 * r.bare_oneway.median), r.chain.median, r.chain.p99, r.hop.median / r.chain.median,
+        r.ports_free ? "yes" : "NO", r.load.c_str());
   }
-  std::printf("ratio = one hop / bare round trip (target <= 1.2). lost = measured samples never taken (best effort,\n"
-              "KEEP_LAST 1 entry reader: a newer entry of the sender replaces one not yet taken). Under load: upper bounds.\n");
+  std::printf(
+      "ratio = one hop / bare round trip (target <= 1.2). lost = measured samples never taken (best effort,\n"
+      "KEEP_LAST 1 entry reader: a newer entry of the sender replaces one not yet taken). Under load: upper bounds.\n");
   std::fflush(stdout);
 }
 

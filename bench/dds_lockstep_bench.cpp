@@ -14,8 +14,8 @@
 // processes on the machine. N = 150 is past the ~101-participants-per-host limit of Fast DDS's
 // default port probing (the launcher gives each process its participant id). Numbers:
 // docs/PERFORMANCE.md "Lockstep over DDS".
-#include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/process/launcher.hpp"
+#include "swarmnav/scenario/scenario.hpp"
 
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
@@ -67,7 +67,8 @@ void BM_DdsLockstep(benchmark::State& state) {
   swarmnav::process::LaunchOptions o;
   o.progress = false;
   o.log_level = "info";  // the sim logs its ready time and relay statistics at info
-  const fs::path out = fs::temp_directory_path() / ("swarmnav-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(n));
+  const fs::path out =
+      fs::temp_directory_path() / ("swarmnav-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(n));
   double ticks = 0.0, wall = 0.0, ready = -1.0, launch_to_ready = -1.0, cpu = 0.0, per_batch = 0.0, max_batch = 0.0;
   int discovered_max = 0, rejoins = 0, alive_at_end = 0;
   for (auto _ : state) {
@@ -123,6 +124,13 @@ void BM_DdsLockstep(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_DdsLockstep)
-    ->Arg(8)->Arg(10)->Arg(30)->Arg(50)->Arg(100)->Arg(150)
-    ->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+    ->Arg(8)
+    ->Arg(10)
+    ->Arg(30)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(150)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

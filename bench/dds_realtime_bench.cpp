@@ -35,8 +35,8 @@
 // run's folder is always kept).
 // Needs swarmnav-sim and swarmnav-agent next to this executable. Heavy: N + 2 processes, one N at
 // a time. Numbers: docs/PERFORMANCE.md "Real-time scale and latency over DDS".
-#include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/process/launcher.hpp"
+#include "swarmnav/scenario/scenario.hpp"
 
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
@@ -46,9 +46,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -183,7 +183,8 @@ void BM_DdsRealtime(benchmark::State& state) {
   o.progress = false;
   o.log_level = "info";
   o.ready_timeout = g_ready_timeout;
-  const fs::path out = fs::temp_directory_path() / ("swarmnav-bench-rt-" + std::to_string(getpid()) + "-" + std::to_string(n));
+  const fs::path out =
+      fs::temp_directory_path() / ("swarmnav-bench-rt-" + std::to_string(getpid()) + "-" + std::to_string(n));
   const fs::path status_file = out / "logs" / "sim.status";
   Row row;
   row.n = n;
@@ -261,7 +262,8 @@ void BM_DdsRealtime(benchmark::State& state) {
       row.sim_ticks = mp.at("sim_ticks").get<std::uint64_t>();
       row.sim_missed = mp.at("sim").get<std::uint64_t>();
       row.agents_missed = mp.at("agents").get<std::uint64_t>();
-      for (const auto& [id, c] : mp.at("per_agent").items()) row.agents_missed_max = std::max(row.agents_missed_max, c.get<std::uint64_t>());
+      for (const auto& [id, c] : mp.at("per_agent").items())
+        row.agents_missed_max = std::max(row.agents_missed_max, c.get<std::uint64_t>());
       row.wall = summary.value("wall_time", 0.0);
       row.agent_periods = std::max(static_cast<double>(row.sim_ticks), std::round(row.wall / s.outdoor.Ts));
       row.no_collision = summary.value("no_collision", false);
@@ -290,14 +292,18 @@ void BM_DdsRealtime(benchmark::State& state) {
   state.counters["sim_cpu_pct"] = row.sim_cpu >= 0 && row.wall > 0 ? 100.0 * row.sim_cpu / row.wall : -1.0;
   state.counters["machine_cpu_pct"] = row.machine_cpu_pct;
   state.counters["children_cpu_s"] = row.children_cpu;
-  state.counters["no_failure"] = row.no_failure ? 1.0 : 0.0;  // no live agent declared failed
+  state.counters["no_failure"] = row.no_failure ? 1.0 : 0.0;      // no live agent declared failed
   state.counters["no_collision"] = row.no_collision ? 1.0 : 0.0;  // the mission's own metric (in-process too)
 }
 
 void print_table() {
-  std::printf("\nReal-time over DDS, Ts = 0.1 s, speed 1, default outdoor mission cut at %.0f s of sim time\n", g_sim_time);
-  std::printf("| N | ready s | sim loop wall s | sim missed | agents missed (max/agent) | machine CPU %% | children CPU s (ms/agent/period) | "
-              "sim process CPU %% of a core | entries per relay batch (max) | live agents failed | collision | formation | load before |\n");
+  std::printf("\nReal-time over DDS, Ts = 0.1 s, speed 1, default outdoor mission cut at %.0f s of sim time\n",
+              g_sim_time);
+  std::printf(
+      "| N | ready s | sim loop wall s | sim missed | agents missed (max/agent) | machine CPU %% | children CPU s "
+      "(ms/agent/period) | "
+      "sim process CPU %% of a core | entries per relay batch (max) | live agents failed | collision | formation | "
+      "load before |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows) {
     if (!r.completed) {
@@ -305,32 +311,44 @@ void print_table() {
       char ready[32] = "-", cpu[32] = "-";
       if (r.ready_s >= 0) std::snprintf(ready, sizeof ready, "%.2f", r.ready_s);
       if (r.machine_cpu_pct >= 0) std::snprintf(cpu, sizeof cpu, "%.0f", r.machine_cpu_pct);
-      std::printf("| %d | %s | | run failed: %s | | %s | %.1f | | | | | | %s |\n", r.n, ready, e.c_str(), cpu, r.children_cpu,
-                  r.load_before.c_str());
+      std::printf("| %d | %s | | run failed: %s | | %s | %.1f | | | | | | %s |\n", r.n, ready, e.c_str(), cpu,
+                  r.children_cpu, r.load_before.c_str());
       continue;
     }
     const double t = static_cast<double>(r.sim_ticks), p = r.agent_periods;
     const double per = p > 0 ? 1e3 * r.children_cpu / (p * r.n) : 0.0;
     char sim_cpu[32] = "-";
     if (r.sim_cpu >= 0 && r.wall > 0) std::snprintf(sim_cpu, sizeof sim_cpu, "%.0f", 100.0 * r.sim_cpu / r.wall);
-    std::printf("| %d | %.2f | %.1f | %llu / %llu (%.2f %%) | %llu / %.0f (%.2f %%, max %llu) | %.0f | %.1f (%.2f) | %s | %s | %s | %s | %s | %s |\n",
-                r.n, r.ready_s, r.wall, static_cast<unsigned long long>(r.sim_missed), static_cast<unsigned long long>(r.sim_ticks),
-                t > 0 ? 100.0 * static_cast<double>(r.sim_missed) / t : 0.0,
-                static_cast<unsigned long long>(r.agents_missed), p * r.n,
-                p > 0 ? 100.0 * static_cast<double>(r.agents_missed) / (p * r.n) : 0.0,
-                static_cast<unsigned long long>(r.agents_missed_max), r.machine_cpu_pct, r.children_cpu, per, sim_cpu,
-                r.relay.empty() ? "-" : r.relay.c_str(), r.no_failure ? "none" : "YES", r.no_collision ? "no" : "YES", r.formation ? "reached" : "not yet",
-                r.load_before.c_str());
+    std::printf(
+        "| %d | %.2f | %.1f | %llu / %llu (%.2f %%) | %llu / %.0f (%.2f %%, max %llu) | %.0f | %.1f (%.2f) | %s | %s | "
+        "%s | %s | %s | %s |\n",
+        r.n, r.ready_s, r.wall, static_cast<unsigned long long>(r.sim_missed),
+        static_cast<unsigned long long>(r.sim_ticks), t > 0 ? 100.0 * static_cast<double>(r.sim_missed) / t : 0.0,
+        static_cast<unsigned long long>(r.agents_missed), p * r.n,
+        p > 0 ? 100.0 * static_cast<double>(r.agents_missed) / (p * r.n) : 0.0,
+        static_cast<unsigned long long>(r.agents_missed_max), r.machine_cpu_pct, r.children_cpu, per, sim_cpu,
+        r.relay.empty() ? "-" : r.relay.c_str(), r.no_failure ? "none" : "YES", r.no_collision ? "no" : "YES",
+        r.formation ? "reached" : "not yet", r.load_before.c_str());
   }
-  std::printf("missed = periods that started > Ts_wall/2 late; agents: sum over agents / (N x max(sim ticks, sim loop wall / Ts)).\n"
-              "children CPU: every process of the run, discovery included, per agent period. Machine CPU\n"
-              "from /proc/stat over tick 0 -> end (includes anything else running: an upper bound on this run's).\n");
+  std::printf(
+      "missed = periods that started > Ts_wall/2 late; agents: sum over agents / (N x max(sim ticks, sim loop wall / "
+      "Ts)).\n"
+      "children CPU: every process of the run, discovery included, per agent period. Machine CPU\n"
+      "from /proc/stat over tick 0 -> end (includes anything else running: an upper bound on this run's).\n");
   std::fflush(stdout);
 }
 
 }  // namespace
 
-BENCHMARK(BM_DdsRealtime)->Arg(50)->Arg(75)->Arg(100)->Arg(125)->Arg(150)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_DdsRealtime)
+    ->Arg(50)
+    ->Arg(75)
+    ->Arg(100)
+    ->Arg(125)
+    ->Arg(150)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond);
 
 int main(int argc, char** argv) {
   // Own flags first; the rest goes to Google Benchmark.

@@ -5,8 +5,8 @@
 // processes + the sim, through swarmnav::process::run_dds, limited to kDuration of sim time. Counters, parsed from the
 // processes' "indoor stats" log lines: entries received per agent per tick, CPU seconds per agent
 // process and of the sim during the run, wall ms per tick. Arguments: N, fan-out (0 = all, 1 = sensed).
-#include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/process/launcher.hpp"
+#include "swarmnav/scenario/scenario.hpp"
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>

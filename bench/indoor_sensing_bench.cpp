@@ -64,7 +64,7 @@ void BM_PerceiveAll(benchmark::State& state) {
   for (const auto& p : out) sensed += p.agents.size();
   state.counters["agents_sensed_mean"] = static_cast<double>(sensed) / static_cast<double>(n);
   state.counters["time_per_agent"] = benchmark::Counter(static_cast<double>(n) * state.iterations(),
-                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetComplexityN(state.range(0));
 }
 BENCHMARK(BM_PerceiveAll)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Complexity();
@@ -89,7 +89,7 @@ void BM_PerceiveAllReportDn(benchmark::State& state) {
   for (const auto& q : out) sensed += q.agents.size();
   state.counters["agents_reported_mean"] = static_cast<double>(sensed) / static_cast<double>(n);
   state.counters["time_per_agent"] = benchmark::Counter(static_cast<double>(n) * state.iterations(),
-                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PerceiveAllReportDn)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 

@@ -26,9 +26,9 @@
 // all three sizes stay valid for the whole window (N = 10,000: 1,500 ticks, no failure).
 // Counters: ms_per_step, agent_steps_per_s, realtime_x = Ts / (time of one tick); with checks also
 // mean_degree (mean G_n degree over the ticks stepped) and failure_tick.
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/indoor_runner.hpp"
-#include "swarmnav/scenario/configs.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -45,12 +45,12 @@ using swarmnav::scenario::Scenario;
 constexpr std::int64_t kMissionTicks = 1500;  // 15 s at Ts = 10 ms: the mission's timed window
 
 Scenario nave_mission(int n) {
-  constexpr double kSpacing = 0.7;        // m, = l_n < d_n: the lattice is connected
-  constexpr double kMargin = 3.0;         // m, side wall to the lattice (the colonnade in between)
-  constexpr double kPillarPitch = 4.0;    // m, along the hall
-  constexpr double kPillarHalf = 0.5;     // m, half side of a pillar
-  constexpr double kPillarInset = 1.5;    // m, side wall to a pillar's centre
-  constexpr double kAhead = 25.0;         // m, free hall ahead of the lattice (> 21 m walked)
+  constexpr double kSpacing = 0.7;      // m, = l_n < d_n: the lattice is connected
+  constexpr double kMargin = 3.0;       // m, side wall to the lattice (the colonnade in between)
+  constexpr double kPillarPitch = 4.0;  // m, along the hall
+  constexpr double kPillarHalf = 0.5;   // m, half side of a pillar
+  constexpr double kPillarInset = 1.5;  // m, side wall to a pillar's centre
+  constexpr double kAhead = 25.0;       // m, free hall ahead of the lattice (> 21 m walked)
   const double row = kSpacing * std::sqrt(3.0) / 2.0;
   // About as many columns as rows in metres (a square-ish block), rows advancing north.
   const int cols = static_cast<int>(std::ceil(std::sqrt(n * 1.1 * row / kSpacing)));
@@ -67,8 +67,10 @@ Scenario nave_mission(int n) {
   s.map.segments = {{0, 0, length, 0}, {length, 0, length, width}, {length, width, 0, width}, {0, width, 0, 0}};
   for (double x = kPillarPitch; x < length - 1.0; x += kPillarPitch)
     for (const double y : {kPillarInset, width - kPillarInset})
-      s.map.polygons.push_back({{x - kPillarHalf, y - kPillarHalf}, {x + kPillarHalf, y - kPillarHalf},
-                                {x + kPillarHalf, y + kPillarHalf}, {x - kPillarHalf, y + kPillarHalf}});
+      s.map.polygons.push_back({{x - kPillarHalf, y - kPillarHalf},
+                                {x + kPillarHalf, y - kPillarHalf},
+                                {x + kPillarHalf, y + kPillarHalf},
+                                {x - kPillarHalf, y + kPillarHalf}});
   for (int r = 0; static_cast<int>(s.agents.size()) < n; ++r)
     for (int c = 0; c < cols && static_cast<int>(s.agents.size()) < n; ++c) {
       const double x = 1.0 + r * row, y = kMargin + c * kSpacing + (r % 2) * 0.5 * kSpacing;

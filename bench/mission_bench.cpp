@@ -19,7 +19,8 @@ void report(benchmark::State& state, const nlohmann::json& s, double wall) {
   state.counters["sim_s"] = s["sim_time"].get<double>();
   state.counters["rt_factor"] = s["sim_time"].get<double>() / wall;
   state.counters["success"] = s["success"].get<bool>() ? 1.0 : 0.0;
-  state.counters["formation_s"] = s["times"]["formation_reached"].is_null() ? -1.0 : s["times"]["formation_reached"].get<double>();
+  state.counters["formation_s"] =
+      s["times"]["formation_reached"].is_null() ? -1.0 : s["times"]["formation_reached"].get<double>();
   state.counters["wall_s"] = wall;
 }
 

@@ -6,8 +6,8 @@
 #include "../tests/tools/report_fixture.hpp"
 
 #include <benchmark/benchmark.h>
-#include <map>
 #include <unistd.h>
+#include <map>
 
 namespace fs = std::filesystem;
 namespace rp = swarmnav::tools::report;

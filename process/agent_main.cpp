@@ -18,20 +18,20 @@
 // Ts_wall/2 after its due time is missed: it still runs (the counter keeps following the wall
 // clock, which the channel's tick mapping needs) and is reported as an event "missed_period".
 #include "swarmnav/node/agent_node.hpp"
+#include "swarmnav/process/indoor_dds.hpp"
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sim_node.hpp"
-#include "swarmnav/scenario/configs.hpp"
-#include "swarmnav/process/indoor_dds.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <csignal>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <memory>
@@ -45,7 +45,8 @@ void on_signal(int) { g_stop = 1; }
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& file, const std::string& level) {
+std::shared_ptr<spdlog::logger> make_logger(const std::string& name, const std::string& file,
+                                            const std::string& level) {
   std::vector<spdlog::sink_ptr> sinks;
   auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
   err->set_level(spdlog::level::warn);
@@ -75,7 +76,8 @@ int main(int argc, char** argv) {
   app.add_option("--log-dir", log_dir, "Write the log to DIR/agent-ID.log (default: stderr only)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  app.add_option("--ready-timeout", ready_timeout, "s to wait for every peer to be discovered")->check(CLI::PositiveNumber);
+  app.add_option("--ready-timeout", ready_timeout, "s to wait for every peer to be discovered")
+      ->check(CLI::PositiveNumber);
   app.add_option("--participant-id", participant_id,
                  "RTPS participant id (fixes the ports; the launcher gives each process its own); -1: Fast DDS picks")
       ->check(CLI::Range(-1, swarmnav::transport::max_participant_id(0)));
@@ -90,7 +92,8 @@ int main(int argc, char** argv) {
   try {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor agent: tools/indoor_dds.hpp
-      return swarmnav::process::indoor_agent_process(s, {id, discovery, profiles, ready_timeout, "", "", participant_id}, *log, &g_stop);
+      return swarmnav::process::indoor_agent_process(
+          s, {id, discovery, profiles, ready_timeout, "", "", participant_id}, *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const int n = static_cast<int>(mission.ids.size());
     swarmnav::transport::DdsConfig cfg;
@@ -102,7 +105,8 @@ int main(int argc, char** argv) {
     cfg.participant_id = participant_id;
     // Join (see the header): the bus is re-created if the handshake stalls (rejoin below).
     auto bus_ptr = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
-    log->info("participant up (scenario {}, {} agents, discovery {})", s.name, n, discovery.empty() ? "<profile>" : discovery);
+    log->info("participant up (scenario {}, {} agents, discovery {})", s.name, n,
+              discovery.empty() ? "<profile>" : discovery);
 
     // Handshake: match the sim's endpoints, publish "ready", and wait until the sim acknowledged
     // it (its event reader matched this participant too). Under load with 150 processes starting
@@ -114,7 +118,7 @@ int main(int argc, char** argv) {
     // GUID (Fast DDS builds the prefix from the process and the participant id, so the same id
     // would give the same GUID, and one agent stalled twice with it) and new ports.
     const double rejoin_after = std::max(5.0, ready_timeout / 3.0);  // s: ~3 tries within the ready timeout
-    constexpr int kRejoinIdStep = 1000;  // > any run's participant ids (sim 0, agents 1..N)
+    constexpr int kRejoinIdStep = 1000;                              // > any run's participant ids (sim 0, agents 1..N)
     const auto t0 = Clock::now();
     auto t_join = t0, t_ready = t0;
     bool ready_sent = false;
@@ -125,13 +129,14 @@ int main(int argc, char** argv) {
         return 0;
       }
       const auto m = bus_ptr->matched();
-      const bool matched = m.entry_readers >= 1 && m.relay_writers >= 1 && m.tick_writers >= 1 && m.state_writers >= 1 &&
-                           m.command_readers >= 1 && m.event_readers >= 1;
+      const bool matched = m.entry_readers >= 1 && m.relay_writers >= 1 && m.tick_writers >= 1 &&
+                           m.state_writers >= 1 && m.command_readers >= 1 && m.event_readers >= 1;
       if (since(t0) > ready_timeout) {
-        log->error("discovery of the sim incomplete after {} s ({} rejoins): sim's entry reader {}, relay writer {}, "
-                   "tick writer {}, state writer {}, command reader {}, event reader {} (each must be 1)", ready_timeout,
-                   rejoins, m.entry_readers, m.relay_writers, m.tick_writers, m.state_writers, m.command_readers,
-                   m.event_readers);
+        log->error(
+            "discovery of the sim incomplete after {} s ({} rejoins): sim's entry reader {}, relay writer {}, "
+            "tick writer {}, state writer {}, command reader {}, event reader {} (each must be 1)",
+            ready_timeout, rejoins, m.entry_readers, m.relay_writers, m.tick_writers, m.state_writers,
+            m.command_readers, m.event_readers);
         return 3;
       }
       if (matched && !ready_sent) {
@@ -144,9 +149,11 @@ int main(int argc, char** argv) {
       // rejoin_after of sending it.
       if (ready_sent ? since(t_ready) > rejoin_after : since(t_join) > rejoin_after) {
         ++rejoins;
-        log->warn("handshake with the sim incomplete after {:.1f} s ({}, {} participants discovered): re-creating the "
-                  "participant (rejoin {})", since(t_join), ready_sent ? "ready not acknowledged" : "sim not matched",
-                  bus_ptr->discovered_participants(), rejoins);
+        log->warn(
+            "handshake with the sim incomplete after {:.1f} s ({}, {} participants discovered): re-creating the "
+            "participant (rejoin {})",
+            since(t_join), ready_sent ? "ready not acknowledged" : "sim not matched",
+            bus_ptr->discovered_participants(), rejoins);
         bus_ptr.reset();
         if (participant_id >= 0 &&
             participant_id + kRejoinIdStep * rejoins <= swarmnav::transport::max_participant_id(cfg.domain_id))
@@ -166,8 +173,10 @@ int main(int argc, char** argv) {
               bus.discovered_participants(), rejoins);
 
     if (realtime) {
-      if (!(speed >= 0.01 && speed <= 100.0)) throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");
-      const auto Tw = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.outdoor.Ts / speed));
+      if (!(speed >= 0.01 && speed <= 100.0))
+        throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");
+      const auto Tw =
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.outdoor.Ts / speed));
       // Idle until the first own state: the timer's origin (own phase).
       auto last_assert = Clock::now();
       while (!g_stop && !node.has_own_state() && node.alive()) {
@@ -208,9 +217,10 @@ int main(int argc, char** argv) {
         while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
       const auto& cs = node.channel_stats();
-      log->info("stopping after {} periods from tick {} ({} stepped, {} missed); channel: pushed {} delivered {} lost {} "
-                "unreachable {} late {} too late {}", k - k0, k0, stepped, missed, cs.pushed, cs.delivered, cs.lost,
-                cs.unreachable, cs.late, cs.too_late);
+      log->info(
+          "stopping after {} periods from tick {} ({} stepped, {} missed); channel: pushed {} delivered {} lost {} "
+          "unreachable {} late {} too late {}",
+          k - k0, k0, stepped, missed, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, cs.too_late);
       return 0;
     }
 
@@ -226,8 +236,9 @@ int main(int argc, char** argv) {
         // one. Say so in events.csv rather than only here.
         holds_reported = bus.hold_timeouts();
         log->warn("tick released by hold timeout ({} so far): inputs missing", holds_reported);
-        bus.publish_event({node.last_output().entry.stamp, id, "hold_timeout", "a lockstep tick was released without all its inputs (" +
-                                                        std::to_string(holds_reported) + " so far)"});
+        bus.publish_event(
+            {node.last_output().entry.stamp, id, "hold_timeout",
+             "a lockstep tick was released without all its inputs (" + std::to_string(holds_reported) + " so far)"});
       }
       if (stepped > 0) {
         last_assert = Clock::now();  // every write asserted liveliness
@@ -246,9 +257,11 @@ int main(int argc, char** argv) {
       }
     }
     const auto& cs = node.channel_stats();
-    log->info("stopping after {} ticks; channel: pushed {} delivered {} lost {} unreachable {} late {}; tick holds "
-              "timed out {}; participants discovered {}", ticks, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late,
-              bus.hold_timeouts(), bus.discovered_participants());
+    log->info(
+        "stopping after {} ticks; channel: pushed {} delivered {} lost {} unreachable {} late {}; tick holds "
+        "timed out {}; participants discovered {}",
+        ticks, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, bus.hold_timeouts(),
+        bus.discovered_participants());
     return 0;
   } catch (const std::exception& e) {
     log->error("{}", e.what());

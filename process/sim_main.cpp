@@ -25,23 +25,23 @@
 // agents=.. ready=.. phase=.. wall=..", while waiting also "not_ready=<ids,...>" (agents without
 // "ready", at most 20 listed) and "matched=<entry writers>/<relay readers>/<command writers>/<state
 // readers>/<tick readers>", rewritten atomically about 5 times a second.
-#include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/sim/sim_node.hpp"
-#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/process/indoor_dds.hpp"
 #include "swarmnav/process/run_text.hpp"
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/sim_node.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
 #include <memory>
@@ -119,8 +119,8 @@ int main(int argc, char** argv) {
   try {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor world: tools/indoor_dds.hpp
-      return swarmnav::process::indoor_sim_process(s, {0, discovery, profiles, ready_timeout, out_dir, status_file, participant_id}, *log,
-                                                 &g_stop);
+      return swarmnav::process::indoor_sim_process(
+          s, {0, discovery, profiles, ready_timeout, out_dir, status_file, participant_id}, *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;
     const std::size_t n = mission.ids.size();
@@ -173,10 +173,11 @@ int main(int argc, char** argv) {
         if (!unknown.empty()) log->error("participants of agents {} never discovered by the sim", unknown);
         status.write("failed", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready),
                      extra + (unknown.empty() ? "" : " undiscovered=" + unknown));
-        log->error("only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {}, "
-                   "command writers {}, state readers {}, tick readers {})", ready.size(), n, ready_timeout,
-                   not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers, m.command_writers,
-                   m.state_readers, m.tick_readers);
+        log->error(
+            "only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {}, "
+            "command writers {}, state readers {}, tick readers {})",
+            ready.size(), n, ready_timeout, not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers,
+            m.command_writers, m.state_readers, m.tick_readers);
         return 3;
       }
       status.write("waiting", 0, 0.0, 0, n, ready.size(), "INIT", since(t_ready), extra);
@@ -186,13 +187,16 @@ int main(int argc, char** argv) {
               bus.discovered_participants());
     auto log_relay = [&] {
       const auto r = bus.relay_stats();
-      log->info("relay: {} entries in {} batches ({:.2f} per batch, largest {}), {} batches refused", r.entries, r.batches,
-                r.batches ? static_cast<double>(r.entries) / static_cast<double>(r.batches) : 0.0, r.max_batch, r.failed);
+      log->info("relay: {} entries in {} batches ({:.2f} per batch, largest {}), {} batches refused", r.entries,
+                r.batches, r.batches ? static_cast<double>(r.entries) / static_cast<double>(r.batches) : 0.0,
+                r.max_batch, r.failed);
     };
 
     if (realtime) {
-      if (!(speed >= 0.01 && speed <= 100.0)) throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");
-      const auto Tw = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.outdoor.Ts / speed));
+      if (!(speed >= 0.01 && speed <= 100.0))
+        throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");
+      const auto Tw =
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.outdoor.Ts / speed));
       const auto t0 = Clock::now();
       sim.start();
       std::uint64_t ticks = 0, missed = 0;
@@ -205,7 +209,8 @@ int main(int argc, char** argv) {
         if (g_stop) {
           log->warn("signal at t = {:.1f} s: stopping", sim.t());
           sim.finish(since(t0));
-          status.write("failed", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), since(t0));
+          status.write("failed", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()),
+                       since(t0));
           return 1;
         }
         if (Clock::now() - due > Tw / 2) ++missed;
@@ -229,7 +234,8 @@ int main(int argc, char** argv) {
           sim.fail_agent(id, "liveliness lost (process gone)");
         }
         if (since(last_status) > 0.2) {
-          status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), since(t0));
+          status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()),
+                       since(t0));
           last_status = Clock::now();
         }
       }
@@ -239,14 +245,19 @@ int main(int argc, char** argv) {
         per_agent[std::to_string(id)] = count;
         agents_missed += count;
       }
-      sim.note_summary("missed_periods", {{"sim", missed}, {"sim_ticks", ticks}, {"agents", agents_missed},
-                                          {"per_agent", per_agent}, {"speed", speed}});
+      sim.note_summary("missed_periods", {{"sim", missed},
+                                          {"sim_ticks", ticks},
+                                          {"agents", agents_missed},
+                                          {"per_agent", per_agent},
+                                          {"speed", speed}});
       const double wall = since(t0);
       const auto summary = sim.finish(wall);
       log_relay();
       status.write("done", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), wall);
-      log->info("done at t = {:.1f} s after {:.2f} s wall ({} ticks, speed {}): success {}; missed periods: sim {}, "
-                "agents {}", sim.t(), wall, sim.tick(), speed, summary.value("success", false), missed, agents_missed);
+      log->info(
+          "done at t = {:.1f} s after {:.2f} s wall ({} ticks, speed {}): success {}; missed periods: sim {}, "
+          "agents {}",
+          sim.t(), wall, sim.tick(), speed, summary.value("success", false), missed, agents_missed);
       return 0;
     }
 
@@ -259,7 +270,8 @@ int main(int argc, char** argv) {
       if (g_stop) {
         log->warn("signal at t = {:.1f} s: stopping", sim.t());
         sim.finish(since(t0));
-        status.write("failed", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), since(t0));
+        status.write("failed", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()),
+                     since(t0));
         return 1;
       }
       bus.wait(0.01);
@@ -283,7 +295,8 @@ int main(int argc, char** argv) {
         tick_since = Clock::now();
       }
       if (since(last_status) > 0.2) {
-        status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), since(t0));
+        status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()),
+                     since(t0));
         last_status = Clock::now();
       }
     }

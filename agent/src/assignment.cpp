@@ -1,8 +1,8 @@
 #include "swarmnav/agent/assignment.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -29,14 +29,18 @@ constexpr double kMaxAbsCost = 1e100;
 // Workspace of the shortest-path phase, O(m), allocated once per solve.
 struct PathWorkspace {
   explicit PathWorkspace(int m)
-      : d(static_cast<std::size_t>(m)), ready_v(static_cast<std::size_t>(m)), ready_d(static_cast<std::size_t>(m)),
-        pred(static_cast<std::size_t>(m)), ties(static_cast<std::size_t>(m)), ready_col(static_cast<std::size_t>(m)) {}
-  std::vector<double> d;            // tentative distance of each column (+inf once settled)
-  std::vector<double> ready_v;      // v of each settled column, saved while v holds -inf for it
-  std::vector<double> ready_d;      // final distance of each settled column
-  std::vector<std::int64_t> pred;   // row through which each column was reached (64-bit: same lane width as d)
-  std::vector<int> ties;            // unsettled columns at the least distance
-  std::vector<int> ready_col;       // settled columns, in the order they were settled
+      : d(static_cast<std::size_t>(m)),
+        ready_v(static_cast<std::size_t>(m)),
+        ready_d(static_cast<std::size_t>(m)),
+        pred(static_cast<std::size_t>(m)),
+        ties(static_cast<std::size_t>(m)),
+        ready_col(static_cast<std::size_t>(m)) {}
+  std::vector<double> d;           // tentative distance of each column (+inf once settled)
+  std::vector<double> ready_v;     // v of each settled column, saved while v holds -inf for it
+  std::vector<double> ready_d;     // final distance of each settled column
+  std::vector<std::int64_t> pred;  // row through which each column was reached (64-bit: same lane width as d)
+  std::vector<int> ties;           // unsettled columns at the least distance
+  std::vector<int> ready_col;      // settled columns, in the order they were settled
 };
 
 // Relaxation sweep of one scanned row i: d_j <- min(d_j, c_ij - v_j - h) (pred_j <- i where it
@@ -214,12 +218,12 @@ namespace {
 
 AssignmentResult solve_with(const double* c, int n, int m, const Kernels& kern) {
   if (n <= 0 || m <= 0 || c == nullptr) {
-    throw std::invalid_argument("assignment: empty cost matrix (" + std::to_string(n) + " rows x " +
-                                std::to_string(m) + " columns)");
+    throw std::invalid_argument("assignment: empty cost matrix (" + std::to_string(n) + " rows x " + std::to_string(m) +
+                                " columns)");
   }
   if (n > m) {
-    throw std::invalid_argument("assignment: more rows (" + std::to_string(n) + ") than columns (" +
-                                std::to_string(m) + "); every row needs its own column");
+    throw std::invalid_argument("assignment: more rows (" + std::to_string(n) + ") than columns (" + std::to_string(m) +
+                                "); every row needs its own column");
   }
   const std::ptrdiff_t total = static_cast<std::ptrdiff_t>(n) * m;
   for (std::ptrdiff_t k = 0; k < total; ++k) {
@@ -256,9 +260,7 @@ AssignmentResult solve_with(const double* c, int n, int m, const Kernels& kern) 
 
 }  // namespace
 
-AssignmentResult solve_assignment(const double* c, int n, int m) {
-  return solve_with(c, n, m, kernels());
-}
+AssignmentResult solve_assignment(const double* c, int n, int m) { return solve_with(c, n, m, kernels()); }
 
 namespace detail {
 AssignmentResult solve_assignment_scalar(const CostMatrix& cost) {
@@ -270,9 +272,7 @@ AssignmentResult solve_assignment(const CostMatrix& cost) {
   return solve_assignment(cost.data(), static_cast<int>(cost.rows()), static_cast<int>(cost.cols()));
 }
 
-double ceil_decimetres(double cost_m) {
-  return std::ceil(cost_m * 10.0 - 1e-9);
-}
+double ceil_decimetres(double cost_m) { return std::ceil(cost_m * 10.0 - 1e-9); }
 
 CostMatrix slot_cost_matrix(const std::vector<Eigen::Vector2d>& followers_r_o, const Eigen::Vector2d& leader_r_o,
                             const Formation& f, double d_r) {
@@ -284,7 +284,7 @@ CostMatrix slot_cost_matrix(const std::vector<Eigen::Vector2d>& followers_r_o, c
     const Eigen::Vector2d rel = leader_r_o - followers_r_o[static_cast<std::size_t>(i)];
     for (int j = 0; j < m; ++j) {
       const HexOffset& h = f.offsets[static_cast<std::size_t>(j)];
-      const double gamma = h.rho == f.rho_max ? 1.0 : 0.0;                         // (4.12)
+      const double gamma = h.rho == f.rho_max ? 1.0 : 0.0;                                 // (4.12)
       const double c_m = (h.r_o + rel).norm() + gamma * static_cast<double>(h.rho) * d_r;  // (4.12)
       const double c_dm = ceil_decimetres(c_m);
       // std::min returns the sentinel for NaN too (the comparison is false).

@@ -36,8 +36,7 @@ void require_limiter(const LimiterParams& p) {
   if (!(std::isfinite(p.eps_lim) && p.eps_lim >= 0.0)) fail("eps_lim", p.eps_lim, "must be finite and >= 0 m/s");
 }
 
-void require_omega_xi(double Ts, double omega, double xi, const std::string& omega_name,
-                      const std::string& xi_name) {
+void require_omega_xi(double Ts, double omega, double xi, const std::string& omega_name, const std::string& xi_name) {
   require_Ts(Ts);
   const double omega_max = 2.0 * kPi / Ts;
   if (!(omega > 0.0 && omega < omega_max)) {
@@ -189,7 +188,7 @@ double VelocityController::step(double v, double v_ref, double u_sat) noexcept {
     last_.valid = false;
     return 0.0;
   }
-  const double u = saturate(u_inf, u_sat);                            // (3.26)
+  const double u = saturate(u_inf, u_sat);                         // (3.26)
   x_I_ = integrate(x_I_, (v - v_ref) + gains_.K_W * (u_inf - u));  // (3.24)
   last_.u_inf = u_inf;
   last_.u_lim = u_inf;
@@ -217,14 +216,13 @@ PositionController::PositionController(const PositionGains& gains, const Limiter
 double PositionController::step(double r, double v, double r_ref, double u_sat, double v_lim) noexcept {
   last_ = ControlStep{};
   const double u_inf = -gains_.K_I * x_I_ - gains_.K_P * r - gains_.K_D * v + gains_.K_F * r_ref;  // (3.29)
-  if (!std::isfinite(r) || !std::isfinite(v) || !std::isfinite(r_ref) || !(u_sat > 0.0) ||
-      !std::isfinite(u_inf)) {
+  if (!std::isfinite(r) || !std::isfinite(v) || !std::isfinite(r_ref) || !(u_sat > 0.0) || !std::isfinite(u_inf)) {
     last_.valid = false;
     return 0.0;
   }
   const LimiterOutput lim = limit_velocity(u_inf, v, v_lim, limiter_);  // (3.45)
-  const double u = saturate(lim.u_lim, u_sat);                            // (3.26)
-  x_I_ = integrate(x_I_, (r - r_ref) + gains_.K_W * (u_inf - u));     // (3.30)
+  const double u = saturate(lim.u_lim, u_sat);                          // (3.26)
+  x_I_ = integrate(x_I_, (r - r_ref) + gains_.K_W * (u_inf - u));       // (3.30)
   last_ = {u_inf, lim.u_lim, u, lim.term, true};
   return u;
 }
@@ -251,14 +249,13 @@ double TrackerController::step(double r, double v, double r_ref, double v_ref, d
   const double e_r = r - r_ref;
   const double e_v = v - v_ref;
   const double u_inf = -gains_.K_I * x_I_ - gains_.K_P * e_r - gains_.K_D * e_v + u_ref;  // (3.41)
-  if (!std::isfinite(e_r) || !std::isfinite(e_v) || !std::isfinite(u_ref) || !(u_sat > 0.0) ||
-      !std::isfinite(u_inf)) {
+  if (!std::isfinite(e_r) || !std::isfinite(e_v) || !std::isfinite(u_ref) || !(u_sat > 0.0) || !std::isfinite(u_inf)) {
     last_.valid = false;
     return 0.0;
   }
   const LimiterOutput lim = limit_velocity(u_inf, v, v_lim, limiter_);  // (3.45)
-  const double u = saturate(lim.u_lim, u_sat);                            // (3.26)
-  x_I_ = integrate(x_I_, e_r + gains_.K_W * (u_inf - u));              // (3.42)
+  const double u = saturate(lim.u_lim, u_sat);                          // (3.26)
+  x_I_ = integrate(x_I_, e_r + gains_.K_W * (u_inf - u));               // (3.42)
   last_ = {u_inf, lim.u_lim, u, lim.term, true};
   return u;
 }
@@ -300,8 +297,7 @@ void PositionController3d::reset() noexcept {
 }
 
 TrackerController3d::TrackerController3d(const TrackerGains& gains, const LimiterParams& limiter)
-    : axes_{TrackerController(gains, limiter), TrackerController(gains, limiter),
-            TrackerController(gains, limiter)} {}
+    : axes_{TrackerController(gains, limiter), TrackerController(gains, limiter), TrackerController(gains, limiter)} {}
 
 Eigen::Vector3d TrackerController3d::step(const Eigen::Vector3d& r, const Eigen::Vector3d& v,
                                           const Eigen::Vector3d& r_ref, const Eigen::Vector3d& v_ref,

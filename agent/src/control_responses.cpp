@@ -131,16 +131,18 @@ ResponseSeries tracker_initial_error(const char* figure, const char* title, doub
 
 const char* to_string(ControlLaw law) noexcept {
   switch (law) {
-    case ControlLaw::Velocity: return "velocity";
-    case ControlLaw::Position: return "position";
-    case ControlLaw::Tracker: return "tracker";
+    case ControlLaw::Velocity:
+      return "velocity";
+    case ControlLaw::Position:
+      return "position";
+    case ControlLaw::Tracker:
+      return "tracker";
   }
   return "unknown";
 }
 
 ResponseSeries fig_3_5_velocity_step(const ControlTuning& tuning) {
-  return velocity_step("3.5", "Maximal velocity step response", fs::velocity_step, fs::velocity_u_sat, 2.0,
-                       tuning);
+  return velocity_step("3.5", "Maximal velocity step response", fs::velocity_step, fs::velocity_u_sat, 2.0, tuning);
 }
 
 ResponseSeries fig_3_6_velocity_step_saturated(const ControlTuning& tuning) {
@@ -165,8 +167,8 @@ ResponseSeries fig_3_9_position_step_saturated(const ControlTuning& tuning) {
 }
 
 ResponseSeries fig_3_11_tracker_error_unsaturated(const ControlTuning& tuning) {
-  return tracker_initial_error("3.11", "Maximal initial position error response without saturation",
-                               fs::tracker_error, kUnbounded, 10.0, tuning);
+  return tracker_initial_error("3.11", "Maximal initial position error response without saturation", fs::tracker_error,
+                               kUnbounded, 10.0, tuning);
 }
 
 ResponseSeries fig_3_12_tracker_error_saturated_excessive(const ControlTuning& tuning) {
@@ -175,13 +177,12 @@ ResponseSeries fig_3_12_tracker_error_saturated_excessive(const ControlTuning& t
 }
 
 ResponseSeries fig_3_13_tracker_error_saturated(const ControlTuning& tuning) {
-  return tracker_initial_error("3.13", "Maximal initial position error response with saturation",
-                               fs::tracker_error, fs::tracker_u_sat, 10.0, tuning);
+  return tracker_initial_error("3.13", "Maximal initial position error response with saturation", fs::tracker_error,
+                               fs::tracker_u_sat, 10.0, tuning);
 }
 
 ResponseSeries fig_3_14_tracker_following_delayed(const ControlTuning& tuning) {
-  const PositionGains target_gains =
-      synthesize_position_gains(fs::Ts, tuning.omega_r, tuning.xi_r, tuning.K_Wr);
+  const PositionGains target_gains = synthesize_position_gains(fs::Ts, tuning.omega_r, tuning.xi_r, tuning.K_Wr);
   const TrackerGains gains = synthesize_tracker_gains(fs::Ts, tuning.omega_t, tuning.xi_t, tuning.K_Wt);
   const LimiterParams limiter{tuning.K_lim, tuning.eps_lim};
   PositionController target_ctrl(target_gains, limiter);
@@ -202,8 +203,7 @@ ResponseSeries fig_3_14_tracker_following_delayed(const ControlTuning& tuning) {
   const std::size_t n = samples(60.0, fs::Ts);
   for (std::size_t k = 0; k < n; ++k) {
     // Two phases: both laws use the states of sample k, then both axes advance.
-    const double u_target =
-        target_ctrl.step(target.r, target.v, fs::position_step, fs::position_u_sat, kUnbounded);
+    const double u_target = target_ctrl.step(target.r, target.v, fs::position_step, fs::position_u_sat, kUnbounded);
     in_flight.push_back({target.r, target.v, u_target});
     const Broadcast seen = in_flight.front();
     in_flight.pop_front();

@@ -15,17 +15,14 @@ const double kPi = std::acos(-1.0);
 // Largest swarm accepted: keeps M_max = 3 rho_max (rho_max + 1) far inside int (about 1e7).
 constexpr int kMaxAgents = 10'000'000;
 
-std::string num(double x) {
-  return std::to_string(x);
-}
+std::string num(double x) { return std::to_string(x); }
 
 }  // namespace
 
 HexFrame::HexFrame(double d_r, double alpha_rad) : d_r_(d_r), alpha_rad_(alpha_rad) {
   if (!std::isfinite(d_r) || d_r <= 0.0)
     throw std::invalid_argument("formation: d_r must be finite and > 0 m, got " + num(d_r));
-  if (!std::isfinite(alpha_rad))
-    throw std::invalid_argument("formation: alpha must be finite, got " + num(alpha_rad));
+  if (!std::isfinite(alpha_rad)) throw std::invalid_argument("formation: alpha must be finite, got " + num(alpha_rad));
   const double c = std::cos(alpha_rad), s = std::sin(alpha_rad);
   const double c60 = std::cos(alpha_rad + kPi / 3.0), s60 = std::sin(alpha_rad + kPi / 3.0);
   // (4.3): x_h = d_r R_a x_o, y_h = d_r/2 R_a (x_o + sqrt3 y_o) = d_r R_{a+pi/3} x_o.

@@ -157,9 +157,9 @@ void edge_activation_masked(const Vec2* r_rel, std::size_t n, double phi_d, std:
       for (; m < n_pad; m += 2) {
         const __m128d dx = _mm_sub_pd(_mm_load_pd(&x[m]), vx);
         const __m128d dy = _mm_sub_pd(_mm_load_pd(&y[m]), vy);
-        const __m128d dmj2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));       // |r_mj|^2
-        const __m128d in_a = _mm_cmplt_pd(_mm_load_pd(&s2[m]), vd);                   // (5.15)
-        const __m128d in_b = _mm_cmplt_pd(dmj2, vd);                                  // (5.16)
+        const __m128d dmj2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));  // |r_mj|^2
+        const __m128d in_a = _mm_cmplt_pd(_mm_load_pd(&s2[m]), vd);               // (5.15)
+        const __m128d in_b = _mm_cmplt_pd(dmj2, vd);                              // (5.16)
         mask |= static_cast<std::uint64_t>(_mm_movemask_pd(_mm_and_pd(in_a, in_b))) << m;
       }
     }
@@ -315,9 +315,8 @@ LeaderDirection leader_direction(const std::vector<Vec2>& path_o, const Vec2& r_
   return out;
 }
 
-void IndoorLocalGraph::build(const core::Perception& perception,
-                             const std::vector<std::int32_t>& ranks, const IndoorParams& p,
-                             const PeerKept* peer) {
+void IndoorLocalGraph::build(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
+                             const IndoorParams& p, const PeerKept* peer) {
   const std::size_t cap = perception.agents.size();
   if (n_rel_.size() < cap) {
     n_rel_.resize(cap);
@@ -368,7 +367,7 @@ void IndoorLocalGraph::build(const core::Perception& perception,
   s_ids_.clear();
   std::size_t ns = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    if (!sigma[k]) continue;  // (5.14)
+    if (!sigma[k]) continue;       // (5.14)
     dist[k] = std::sqrt(dist[k]);  // |r_ji| (the same sqrt of the same |r_ji|^2 as for every edge)
     s_idx_[ns] = k;
     s_ranks_[ns] = rank[k];
@@ -382,13 +381,11 @@ IndoorFollower::IndoorFollower(const IndoorParams& params, std::size_t swarm_siz
     : p_(params), swarm_size_(static_cast<std::int32_t>(swarm_size)) {
   validate_indoor_params(p_);
   if (swarm_size < 2 || swarm_size > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 2))
-    throw std::invalid_argument("indoor follower: swarm_size = " + std::to_string(swarm_size) +
-                                " must be >= 2");
+    throw std::invalid_argument("indoor follower: swarm_size = " + std::to_string(swarm_size) + " must be >= 2");
   rank_ = swarm_size_ - 1;  // (5.26) initial value
 }
 
-IndoorStep IndoorFollower::step(const core::Perception& perception,
-                                const std::vector<std::int32_t>& ranks,
+IndoorStep IndoorFollower::step(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
                                 const PeerKept* peer) {
   graph_.build(perception, ranks, p_, peer);
   IndoorStep out;
@@ -444,8 +441,7 @@ IndoorStep IndoorFollower::step(const core::Perception& perception,
 IndoorLeader::IndoorLeader(const IndoorParams& params, std::size_t swarm_size, std::vector<Vec2> path_o)
     : p_(params), path_(std::move(path_o)) {
   validate_indoor_params(p_);
-  if (swarm_size < 1)
-    throw std::invalid_argument("indoor leader: swarm_size = 0 must be >= 1");
+  if (swarm_size < 1) throw std::invalid_argument("indoor leader: swarm_size = 0 must be >= 1");
   if (path_.empty()) throw std::invalid_argument("indoor leader: path has no way-point");
   for (std::size_t k = 0; k < path_.size(); ++k) {
     if (!path_[k].allFinite())
@@ -453,9 +449,8 @@ IndoorLeader::IndoorLeader(const IndoorParams& params, std::size_t swarm_size, s
   }
 }
 
-IndoorStep IndoorLeader::step(const core::Perception& perception,
-                              const std::vector<std::int32_t>& ranks, const Vec2& r_o,
-                              const PeerKept* peer) {
+IndoorStep IndoorLeader::step(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
+                              const Vec2& r_o, const PeerKept* peer) {
   graph_.build(perception, ranks, p_, peer);
   IndoorStep out;
   out.rank = 0;  // rho_N = 0 (5.23)

@@ -46,7 +46,8 @@ void validate_params(const OutdoorParams& p) {
 const OutdoorAgentConfig& validated(const OutdoorAgentConfig& c) {
   validate_params(c.params);
   if (c.is_leader) {
-    if (c.waypoints_o.empty()) throw std::invalid_argument("OutdoorAgent: waypoints_o must not be empty for the leader");
+    if (c.waypoints_o.empty())
+      throw std::invalid_argument("OutdoorAgent: waypoints_o must not be empty for the leader");
     for (std::size_t i = 0; i < c.waypoints_o.size(); ++i)
       if (!c.waypoints_o[i].allFinite())
         throw std::invalid_argument("OutdoorAgent: waypoints_o[" + std::to_string(i) + "] is not finite");
@@ -93,8 +94,12 @@ namespace {
 // r (3.29) and v (3.23), not the error, so with x_I = 0 an agent at rest at r != 0 would get
 // u_inf = (K_F - K_P) r. Equivalently: the law runs in coordinates whose origin is where the agent
 // was when the law started, as in the step responses of 3.2.3-3.2.4 (which start at rest from 0).
-double position_equilibrium(const PositionGains& g, double r) { return g.K_I != 0.0 ? (g.K_F - g.K_P) * r / g.K_I : 0.0; }
-double velocity_equilibrium(const VelocityGains& g, double v) { return g.K_I != 0.0 ? (g.K_F - g.K_P) * v / g.K_I : 0.0; }
+double position_equilibrium(const PositionGains& g, double r) {
+  return g.K_I != 0.0 ? (g.K_F - g.K_P) * r / g.K_I : 0.0;
+}
+double velocity_equilibrium(const VelocityGains& g, double v) {
+  return g.K_I != 0.0 ? (g.K_F - g.K_P) * v / g.K_I : 0.0;
+}
 }  // namespace
 
 void OutdoorAgent::switch_law(Law law, const core::AgentState& own) {
@@ -102,8 +107,8 @@ void OutdoorAgent::switch_law(Law law, const core::AgentState& own) {
   // A new law starts from its equilibrium integrator (bumpless), except the vertical position law,
   // which is the same law in APF velocity mode and in 3D position mode (only its reference changes
   // at 4.27) and keeps its integrator.
-  const bool keep_z = (law_ == Law::ApfVelocity && law == Law::Position) ||
-                      (law_ == Law::Position && law == Law::ApfVelocity);
+  const bool keep_z =
+      (law_ == Law::ApfVelocity && law == Law::Position) || (law_ == Law::Position && law == Law::ApfVelocity);
   const bool finite = own.r_o.allFinite() && own.v_o.allFinite();
   auto reset_pos = [&](int a) { pos_[a].reset(finite ? position_equilibrium(gains_.position, own.r_o[a]) : 0.0); };
   switch (law) {
@@ -147,8 +152,7 @@ Vec3 OutdoorAgent::law_apf(const core::AgentState& own, const Vec3& target, Agen
   return u;
 }
 
-Vec3 OutdoorAgent::law_tracker(const core::AgentState& own, const Vec3& r_ref, const Vec3& v_ref,
-                               const Vec3& u_ref) {
+Vec3 OutdoorAgent::law_tracker(const core::AgentState& own, const Vec3& r_ref, const Vec3& v_ref, const Vec3& u_ref) {
   switch_law(Law::Tracker, own);
   Vec3 u;
   for (int a = 0; a < 3; ++a)
@@ -164,8 +168,7 @@ std::vector<Neighbour> OutdoorAgent::neighbours() const {
   return n;
 }
 
-AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received,
-                               double t) {
+AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received, double t) {
   AgentOutput out;
   if (!started_) {
     started_ = true;
@@ -255,7 +258,7 @@ void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutpu
     }
     per_follower_.swap(filters);
     if (n_flow > 0) {
-      const Vec3 eps = sum / n_flow - own.r_o;  // (4.2)
+      const Vec3 eps = sum / n_flow - own.r_o;                    // (4.2)
       if (have_eps_) delta_w_ = 0.5 * (delta_w_ + eps - eps_w_);  // (4.1)
       eps_w_ = eps;
       have_eps_ = true;
@@ -318,7 +321,8 @@ void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutpu
     case Phase::Move: {
       const Vec3& wp = cfg_.waypoints_o[waypoint_];
       if (arrived(wp, own.r_o, p.eps_r)) {  // (4.28) for the leader's waypoints
-        out.events.push_back({"waypoint", std::to_string(waypoint_ + 1) + "/" + std::to_string(cfg_.waypoints_o.size())});
+        out.events.push_back(
+            {"waypoint", std::to_string(waypoint_ + 1) + "/" + std::to_string(cfg_.waypoints_o.size())});
         ++waypoint_;
         if (waypoint_ == cfg_.waypoints_o.size()) {
           waypoint_ = cfg_.waypoints_o.size() - 1;
@@ -407,7 +411,8 @@ std::optional<Vec3> OutdoorAgent::formation_target(const core::AgentState& own) 
     else if (db > dc) rb = -ra - rc;
     const auto it = slot_of_node_.find({static_cast<int>(ra), static_cast<int>(rb)});
     if (it == slot_of_node_.end()) continue;
-    const double dist = (formation_.offsets[static_cast<std::size_t>(it->second)].r_o - (e.r_o.head<2>() - r_leader)).norm();
+    const double dist =
+        (formation_.offsets[static_cast<std::size_t>(it->second)].r_o - (e.r_o.head<2>() - r_leader)).norm();
     if (dist < cfg_.params.d_r / 2.0) taken[static_cast<std::size_t>(it->second)] = true;
   }
   free_formation_ = formation_;
@@ -505,7 +510,8 @@ void OutdoorAgent::step_follower(const core::AgentState& own, double t, AgentOut
       out.u_o = law_apf(own, *last_target_, out, arrived_on_target);
       if (arrived_on_target && have_leader_entry_) {
         // (4.28): in place. The offset is fixed for the rest of the flight (4.3.1).
-        flow_offset_ = Vec2(last_target_->x() - last_leader_entry_.r_o.x(), last_target_->y() - last_leader_entry_.r_o.y());
+        flow_offset_ =
+            Vec2(last_target_->x() - last_leader_entry_.r_o.x(), last_target_->y() - last_leader_entry_.r_o.y());
         std::ostringstream os;
         os << "offset " << flow_offset_->x() << " " << flow_offset_->y();
         out.events.push_back({"slot", os.str()});

@@ -35,9 +35,9 @@ bool SwarmMap::update(const core::SwarmEntry& e) {
 std::size_t SwarmMap::expire(double t) {
   const std::size_t before = entries_.size();
   // Not updated for more than T_msg (4.3.1).
-  entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
-                                [&](const auto& p) { return t - p.second.stamp > T_msg_; }),
-                 entries_.end());
+  entries_.erase(
+      std::remove_if(entries_.begin(), entries_.end(), [&](const auto& p) { return t - p.second.stamp > T_msg_; }),
+      entries_.end());
   return before - entries_.size();
 }
 

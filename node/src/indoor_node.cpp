@@ -109,10 +109,8 @@ IndoorNode::IndoorNode(const IndoorNodeConfig& config, transport::Bus& bus)
       channel_(config.id, config.channel, config.params.Ts, config.seed),
       // (5.26) initial estimates: N - 1 for followers, 0 for the leader (5.23).
       rank_(config.id == config.leader ? 0 : static_cast<std::int32_t>(config.swarm_size) - 1) {
-  if (is_leader())
-    leader_ = std::make_unique<agent::IndoorLeader>(cfg_.params, cfg_.swarm_size, cfg_.path_o);
-  else
-    follower_ = std::make_unique<agent::IndoorFollower>(cfg_.params, cfg_.swarm_size);
+  if (is_leader()) leader_ = std::make_unique<agent::IndoorLeader>(cfg_.params, cfg_.swarm_size, cfg_.path_o);
+  else follower_ = std::make_unique<agent::IndoorFollower>(cfg_.params, cfg_.swarm_size);
 }
 
 int IndoorNode::poll() {

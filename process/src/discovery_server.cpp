@@ -18,7 +18,8 @@ std::string discovery_server_xml(const std::string& address, std::uint16_t port)
       <transport_descriptor>
         <transport_id>swarmnav_udp_lo</transport_id>
         <type>UDPv4</type>
-        <interfaceWhiteList><address>)" + address + R"(</address></interfaceWhiteList>
+        <interfaceWhiteList><address>)" +
+         address + R"(</address></interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="swarmnav_discovery_server" is_default_profile="true">
@@ -27,7 +28,8 @@ std::string discovery_server_xml(const std::string& address, std::uint16_t port)
         <userTransports><transport_id>swarmnav_udp_lo</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <defaultUnicastLocatorList>
-          <locator><udpv4><address>)" + address + R"(</address></udpv4></locator>
+          <locator><udpv4><address>)" +
+         address + R"(</address></udpv4></locator>
         </defaultUnicastLocatorList>
         <builtin>
           <discovery_config>
@@ -36,7 +38,8 @@ std::string discovery_server_xml(const std::string& address, std::uint16_t port)
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
           <metatrafficUnicastLocatorList>
-            <locator><udpv4><address>)" + address + R"(</address><port>)" + p + R"(</port></udpv4></locator>
+            <locator><udpv4><address>)" +
+         address + R"(</address><port>)" + p + R"(</port></udpv4></locator>
           </metatrafficUnicastLocatorList>
         </builtin>
       </rtps>

@@ -2,8 +2,8 @@
 
 #include "swarmnav/process/run_text.hpp"
 #include "swarmnav/scenario/configs.hpp"
-#include "swarmnav/transport/memory_bus.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
+#include "swarmnav/transport/memory_bus.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -64,7 +64,8 @@ sim::IndoorResult run_indoor_nodes_inproc(const scenario::Scenario& s, const std
   sim.start();
   while (!sim.done()) {
     for (auto& n : nodes) n->poll();  // phase 2: every agent from the tick-k messages
-    if (!sim.poll()) throw std::runtime_error("run_indoor_nodes_inproc: tick " + std::to_string(sim.tick()) + " incomplete");
+    if (!sim.poll())
+      throw std::runtime_error("run_indoor_nodes_inproc: tick " + std::to_string(sim.tick()) + " incomplete");
   }
   return sim.finish(since(t0));
 }
@@ -126,9 +127,11 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
         m.event_readers >= 1)
       break;
     if (since(t0) > o.ready_timeout) {
-      log.error("discovery of the sim incomplete after {} s: sim's entry reader {}, relay writer {} ({}), tick writer {}, "
-                "state writer {}, command reader {}, event reader {} (each must be 1)", o.ready_timeout, m.entry_readers,
-                m.relay_writers, fanout_name(fanout), m.tick_writers, m.state_writers, m.command_readers, m.event_readers);
+      log.error(
+          "discovery of the sim incomplete after {} s: sim's entry reader {}, relay writer {} ({}), tick writer {}, "
+          "state writer {}, command reader {}, event reader {} (each must be 1)",
+          o.ready_timeout, m.entry_readers, m.relay_writers, fanout_name(fanout), m.tick_writers, m.state_writers,
+          m.command_readers, m.event_readers);
       return 3;
     }
     bus.assert_liveliness();
@@ -157,11 +160,12 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
   const auto& cs = node.channel_stats();
   const double ticks = static_cast<double>(std::max<std::uint64_t>(1, node.ticks_stepped()));
   // One machine-readable line for tests and docs/PERFORMANCE.md.
-  log.info("indoor stats: fanout={} ticks={} entries_taken={} entries_per_tick={:.3f} senders_seen={} peers={} "
-           "hold_timeouts={} cpu_run={:.3f} cpu_total={:.3f} delivered={} unreachable={} duplicate={} too_late={}",
-           fanout_name(fanout), node.ticks_stepped(), node.entries_received(),
-           static_cast<double>(node.entries_received()) / ticks, node.senders_seen(), n - 1, bus.hold_timeouts(),
-           cpu_seconds() - cpu0, cpu_seconds(), cs.delivered, cs.unreachable, cs.duplicate, cs.too_late);
+  log.info(
+      "indoor stats: fanout={} ticks={} entries_taken={} entries_per_tick={:.3f} senders_seen={} peers={} "
+      "hold_timeouts={} cpu_run={:.3f} cpu_total={:.3f} delivered={} unreachable={} duplicate={} too_late={}",
+      fanout_name(fanout), node.ticks_stepped(), node.entries_received(),
+      static_cast<double>(node.entries_received()) / ticks, node.senders_seen(), n - 1, bus.hold_timeouts(),
+      cpu_seconds() - cpu0, cpu_seconds(), cs.delivered, cs.unreachable, cs.duplicate, cs.too_late);
   return 0;
 }
 
@@ -196,10 +200,11 @@ int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& 
     if (since(t_ready) > o.ready_timeout) {
       write_status(o.status_file, "failed", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
       const std::string not_ready = missing_ids(s.ids(), ready);  // the first 20 ids without "ready"
-      log.error("only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {} "
-                "({}), command writers {}, state readers {}, tick readers {})", ready.size(), n, o.ready_timeout,
-                not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers, fanout_name(fanout),
-                m.command_writers, m.state_readers, m.tick_readers);
+      log.error(
+          "only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {} "
+          "({}), command writers {}, state readers {}, tick readers {})",
+          ready.size(), n, o.ready_timeout, not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers,
+          fanout_name(fanout), m.command_writers, m.state_readers, m.tick_readers);
       return 3;
     }
     write_status(o.status_file, "waiting", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
@@ -256,10 +261,11 @@ int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& 
   const auto r = sim.finish(wall);
   write_status(o.status_file, "done", sim.tick(), sim.t(), sim.alive_count(), n, n, "INDOOR", wall);
   const auto rs = bus.relay_stats();
-  log.info("indoor stats: fanout={} ticks={} wall={:.3f} ms_per_tick={:.3f} cpu_run={:.3f} success={} cause={} "
-           "relay_entries={} relay_batches={} heard_timeouts={}", fanout_name(fanout), r.ticks, wall,
-           1e3 * wall / static_cast<double>(std::max<std::uint64_t>(1, r.ticks)), cpu_seconds() - cpu0, r.success,
-           r.failure_cause, rs.entries, rs.batches, bus.hold_timeouts());
+  log.info(
+      "indoor stats: fanout={} ticks={} wall={:.3f} ms_per_tick={:.3f} cpu_run={:.3f} success={} cause={} "
+      "relay_entries={} relay_batches={} heard_timeouts={}",
+      fanout_name(fanout), r.ticks, wall, 1e3 * wall / static_cast<double>(std::max<std::uint64_t>(1, r.ticks)),
+      cpu_seconds() - cpu0, r.success, r.failure_cause, rs.entries, rs.batches, bus.hold_timeouts());
   return 0;
 }
 

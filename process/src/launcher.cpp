@@ -1,9 +1,9 @@
 #include "swarmnav/process/launcher.hpp"
 
-#include "swarmnav/process/run_text.hpp"
-#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/process/discovery_server.hpp"
+#include "swarmnav/process/run_text.hpp"
 #include "swarmnav/process/spawn.hpp"
+#include "swarmnav/scenario/configs.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -44,7 +44,8 @@ std::string find_bin_dir(const std::string& given) {
     return given;
   }
   if (const char* env = std::getenv("SWARMNAV_BIN_DIR"); env && *env) {
-    if (!has(env)) throw std::runtime_error(std::string("run_dds: no swarmnav-sim/swarmnav-agent in $SWARMNAV_BIN_DIR = ") + env);
+    if (!has(env))
+      throw std::runtime_error(std::string("run_dds: no swarmnav-sim/swarmnav-agent in $SWARMNAV_BIN_DIR = ") + env);
     return env;
   }
   std::error_code ec;
@@ -61,8 +62,8 @@ struct SimStatus {
   double t = 0.0;
   std::size_t alive = 0, agents = 0, ready = 0;
   std::string phase;
-  std::string not_ready;  // ids without "ready" (while waiting)
-  std::string matched;    // sim side: entry writers/relay readers/command writers/state readers/tick readers
+  std::string not_ready;     // ids without "ready" (while waiting)
+  std::string matched;       // sim side: entry writers/relay readers/command writers/state readers/tick readers
   std::string undiscovered;  // agents whose participant the sim never discovered (when it gave up)
 };
 
@@ -211,7 +212,8 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   const double hang_timeout = opt.hang_timeout > 0.0 ? opt.hang_timeout : std::max(10.0, 5.0 * s.lockstep_timeout);
 
   g_interrupted = 0;
-  struct sigaction sa {}, old_int {}, old_term {};
+  struct sigaction sa {
+  }, old_int{}, old_term{};
   sa.sa_handler = on_interrupt;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
@@ -264,8 +266,10 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     std::string why = std::to_string(st.ready) + "/" + std::to_string(n) + " agents ready";
     if (!st.not_ready.empty()) why += "; not ready: agents " + st.not_ready + (n - st.ready > 20 ? ",..." : "");
     if (!st.matched.empty())
-      why += "; the sim matched (of " + std::to_string(n) + ") entry writers/relay readers/command writers/state "
-             "readers/tick readers " + st.matched;
+      why += "; the sim matched (of " + std::to_string(n) +
+             ") entry writers/relay readers/command writers/state "
+             "readers/tick readers " +
+             st.matched;
     if (!st.undiscovered.empty()) why += "; participants the sim never discovered: agents " + st.undiscovered;
     return why;
   };
@@ -277,7 +281,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     return std::runtime_error(msg);
   };
 
-  std::vector<scenario::FaultSpec> faults = s.faults;  // the sim knows these (it applies them first)
+  std::vector<scenario::FaultSpec> faults = s.faults;                   // the sim knows these (it applies them first)
   faults.insert(faults.end(), opt.crashes.begin(), opt.crashes.end());  // these it must detect
   std::stable_sort(faults.begin(), faults.end(), [](auto& a, auto& b) { return a.t < b.t; });
   std::size_t next_fault = 0;
@@ -295,19 +299,22 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   for (;;) {
     if (g_interrupted) {
       if (tty) std::fprintf(stderr, "\n");
-      throw fail("interrupted (Ctrl-C / SIGTERM): every process stopped; partial run folder in " + out.string(), nullptr);
+      throw fail("interrupted (Ctrl-C / SIGTERM): every process stopped; partial run folder in " + out.string(),
+                 nullptr);
     }
     children.reap_all();
     int server_status = 0;
     if (reap(server.pid(), server_status)) {
       throw fail("the discovery server exited (status " + std::to_string(server_status) + "):\n" +
-                 tail_file(server.log_file(), 10), nullptr);
+                     tail_file(server.log_file(), 10),
+                 nullptr);
     }
     const SimStatus st = read_status(status_file);
     if (!sim.running) {
       if (sim.status == 0 && st.state == "done") break;
       throw fail("swarmnav-sim exited with status " + std::to_string(sim.status) +
-                     (started ? std::string() : " before the run started (" + readiness(st) + ")"), &sim);
+                     (started ? std::string() : " before the run started (" + readiness(st) + ")"),
+                 &sim);
     }
     if (st.state == "done") {
       // The run is over and written; the sim is deleting its DDS entities. No tick will come, so the
@@ -328,7 +335,8 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     }
     for (auto& c : children.all()) {
       if (c.running || c.killed_by_fault || &c == &sim || c.reported) continue;
-      if (!started) throw fail(c.name + " exited with status " + std::to_string(c.status) + " before the run started", &c);
+      if (!started)
+        throw fail(c.name + " exited with status " + std::to_string(c.status) + " before the run started", &c);
       std::cerr << (tty ? "\n" : "") << "swarmnav run: " << c.name << " exited with status " << c.status
                 << " at t = " << st.t << " s (the sim declares it failed)\n";
       c.reported = true;
@@ -338,7 +346,8 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
         started = true;
         last_k_change = Clock::now();
       } else if (since(t_launch) > ready_timeout + 10.0) {
-        throw fail("the swarm was not ready after " + std::to_string(ready_timeout) + " s (" + readiness(st) + ")", &sim);
+        throw fail("the swarm was not ready after " + std::to_string(ready_timeout) + " s (" + readiness(st) + ")",
+                   &sim);
       }
     } else {
       if (st.k != last_k) {
@@ -365,8 +374,9 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
       }
     }
     if (opt.progress && since(last_progress) > (tty ? 0.2 : 10.0)) {
-      std::fprintf(stderr, tty ? "\r  %-8s t = %7.1f s  tick %6llu  phase %-5s  alive %zu/%zu  wall %6.1f s " :
-                                 "  %-8s t = %7.1f s  tick %6llu  phase %-5s  alive %zu/%zu  wall %6.1f s\n",
+      std::fprintf(stderr,
+                   tty ? "\r  %-8s t = %7.1f s  tick %6llu  phase %-5s  alive %zu/%zu  wall %6.1f s "
+                       : "  %-8s t = %7.1f s  tick %6llu  phase %-5s  alive %zu/%zu  wall %6.1f s\n",
                    st.state.empty() ? "starting" : st.state.c_str(), st.t, static_cast<unsigned long long>(st.k),
                    st.phase.c_str(), st.alive, n, since(t_launch));
       std::fflush(stderr);
@@ -389,9 +399,11 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   if (json) {
     std::cout << summary.dump(2) << "\n";
   } else if (s.mode == scenario::Mode::Indoor) {  // indoor summary (tools/indoor_dds.hpp)
-    std::cout << "scenario " << s.name << " over DDS (" << n << " indoor agent processes, leader " << s.leader
-              << "): " << (summary.value("success", false) ? "SUCCESS" : "FAILURE " + summary.value("failure_cause", std::string()))
-              << "\n" << summary.dump(2) << "\nrun folder: " << out.string() << "\n";
+    std::cout << "scenario " << s.name << " over DDS (" << n << " indoor agent processes, leader " << s.leader << "): "
+              << (summary.value("success", false) ? "SUCCESS"
+                                                  : "FAILURE " + summary.value("failure_cause", std::string()))
+              << "\n"
+              << summary.dump(2) << "\nrun folder: " << out.string() << "\n";
   } else {
     std::cout << "scenario " << s.name << " over DDS (" << n << " agent processes, leader " << s.leader << ")\n"
               << format_timeline(summary) << "run folder: " << out.string() << "\n";

@@ -44,7 +44,8 @@ std::vector<Vec2> indoor_leader_path(const Scenario& s, const sim::Map& map) {
   std::vector<Vec2> path;
   for (const auto& w : s.waypoints) path.emplace_back(w.x(), w.y());
   if (path.empty()) path = map.path();
-  if (path.empty()) throw std::invalid_argument("indoor run: no leader path (scenario waypoints and map path are empty)");
+  if (path.empty())
+    throw std::invalid_argument("indoor run: no leader path (scenario waypoints and map path are empty)");
   return agent::indoor_leader_path(path);
 }
 
@@ -61,7 +62,8 @@ sim::IndoorSimConfig indoor_sim_config(const Scenario& s) {
   if (s.random_init.enabled) {
     if (s.random_init.area) {
       const auto& a = *s.random_init.area;
-      c.r0 = sim::random_initial_positions(c.map, sim::Box{Vec2(a[0], a[1]), Vec2(a[2], a[3])}, n, s.indoor, s.random_init.seed);
+      c.r0 = sim::random_initial_positions(c.map, sim::Box{Vec2(a[0], a[1]), Vec2(a[2], a[3])}, n, s.indoor,
+                                           s.random_init.seed);
     } else {
       c.r0 = sim::random_initial_positions(c.map, n, s.indoor, s.random_init.seed);
     }
@@ -77,10 +79,12 @@ sim::IndoorSimConfig indoor_sim_config(const Scenario& s) {
 }
 
 node::IndoorNodeConfig indoor_node_config(const Scenario& s, AgentId id) {
-  if (s.mode != Mode::Indoor) throw std::invalid_argument("indoor_node_config: scenario '" + s.name + "' is not indoor");
+  if (s.mode != Mode::Indoor)
+    throw std::invalid_argument("indoor_node_config: scenario '" + s.name + "' is not indoor");
   const auto ids = s.ids();
   if (std::find(ids.begin(), ids.end(), id) == ids.end())
-    throw std::invalid_argument("indoor_node_config: agent " + std::to_string(id) + " is not in scenario '" + s.name + "'");
+    throw std::invalid_argument("indoor_node_config: agent " + std::to_string(id) + " is not in scenario '" + s.name +
+                                "'");
   node::IndoorNodeConfig c;
   c.id = id;
   c.leader = s.leader;

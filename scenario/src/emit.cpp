@@ -12,10 +12,18 @@ std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (char ch : s) {
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(ch) < 0x20) {
           char buf[8];
@@ -113,8 +121,7 @@ std::string to_yaml(const Scenario& s) {
   y << "  seed: " << s.random_init.seed << "\n";
   if (s.random_init.area)
     y << "  area: " << format_vec(s.random_init.area->data(), 4) << "  # [n_min, e_min, n_max, e_max] m\n";
-  else
-    y << "  area: ~  # the built-in map's start area\n";
+  else y << "  area: ~  # the built-in map's start area\n";
   y << "  trials: " << s.random_init.trials << "\n";
   if (s.faults.empty()) {
     y << "faults: []\n";
@@ -139,8 +146,7 @@ bool operator==(const Scenario& a, const Scenario& b) {
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
       !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
       !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
-      a.indoor.leaf_compactness != b.indoor.leaf_compactness ||
-      !equal_table(a.channel, b.channel, channel_fields()))
+      a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()))
     return false;
   if (a.map.builtin != b.map.builtin || a.map.width != b.map.width || a.map.length != b.map.length ||
       a.map.segments != b.map.segments || a.map.polygons != b.map.polygons)
@@ -152,7 +158,8 @@ bool operator==(const Scenario& a, const Scenario& b) {
     return false;
   if (a.faults.size() != b.faults.size()) return false;
   for (std::size_t k = 0; k < a.faults.size(); ++k)
-    if (a.faults[k].t != b.faults[k].t || a.faults[k].agent != b.faults[k].agent || a.faults[k].kind != b.faults[k].kind)
+    if (a.faults[k].t != b.faults[k].t || a.faults[k].agent != b.faults[k].agent ||
+        a.faults[k].kind != b.faults[k].kind)
       return false;
   return true;
 }

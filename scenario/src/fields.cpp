@@ -2,8 +2,8 @@
 #include "fields.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 
 namespace swarmnav::scenario::detail {
@@ -87,9 +87,12 @@ const std::vector<DoubleField<IndoorParams>>& indoor_fields() {
       {"d_o", &IndoorParams::d_o, positive(), "m", "Table 5.1", "obstacle-free distance (5.3)"},
       {"d_s", &IndoorParams::d_s, positive(), "m", "Table 5.1", "sensing range (5.7, 5.9); d_n < d_s"},
       {"d_l", &IndoorParams::d_l, non_negative(), "m", "Table 5.1", "line-of-sight clearance (5.8)"},
-      {"d_n", &IndoorParams::d_n, positive(), "m", "Table 5.1",
-       "neighbour maximum distance (5.12); d_c < d_n < d_s"},
-      {"phi_d", &IndoorParams::phi_d, {0.0, 1.0 / std::sqrt(2.0), false, false}, "-", "Table 5.1, (5.18)",
+      {"d_n", &IndoorParams::d_n, positive(), "m", "Table 5.1", "neighbour maximum distance (5.12); d_c < d_n < d_s"},
+      {"phi_d",
+       &IndoorParams::phi_d,
+       {0.0, 1.0 / std::sqrt(2.0), false, false},
+       "-",
+       "Table 5.1, (5.18)",
        "edge deactivation threshold, 0 < phi_d < 1/sqrt(2)"},
       {"u_sat", &IndoorParams::u_sat, positive(), "m/step", "Table 5.1, (5.30)",
        "follower input saturation; u_sat < u_max"},
@@ -100,8 +103,7 @@ const std::vector<DoubleField<IndoorParams>>& indoor_fields() {
       {"eps_col", &IndoorParams::eps_col, open01(), "-", "Table 5.1", "collision avoidance slope, 0 < eps << 1"},
       {"l_c", &IndoorParams::l_c, positive(), "m", "Table 5.1", "collision avoidance range; d_c < l_c"},
       {"K_con", &IndoorParams::K_con, positive(), "m", "Table 5.1", "connectivity maintenance gain"},
-      {"eps_con", &IndoorParams::eps_con, open01(), "-", "Table 5.1",
-       "connectivity maintenance slope, 0 < eps << 1"},
+      {"eps_con", &IndoorParams::eps_con, open01(), "-", "Table 5.1", "connectivity maintenance slope, 0 < eps << 1"},
       {"l_n", &IndoorParams::l_n, positive(), "m", "Table 5.1", "connectivity maintenance range; l_n < d_n"},
       {"K_com", &IndoorParams::K_com, positive(), "m", "Table 5.1", "compactness gain"},
       {"alpha_com", &IndoorParams::alpha_com, open01(), "-", "Table 5.1", "compactness level, 0 < alpha_com < 1"},
@@ -122,7 +124,11 @@ const std::vector<DoubleField<ChannelParams>>& channel_fields() {
        "std-dev of a Gaussian added to each delivery delay"},
       {"d_com", &ChannelParams::d_com, positive(), "m", "4.2, 4.4.1", "one-hop communication range"},
       {"loss", &ChannelParams::loss, {0.0, 1.0, true, false}, "-", "swarmnav", "probability a message is lost"},
-      {"burst_length", &ChannelParams::burst_length, {1.0, kInf, true, false}, "messages", "swarmnav",
+      {"burst_length",
+       &ChannelParams::burst_length,
+       {1.0, kInf, true, false},
+       "messages",
+       "swarmnav",
        "mean length of a loss burst (Gilbert-Elliott); 1 = independent losses"},
   };
   return f;

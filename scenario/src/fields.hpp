@@ -23,10 +23,10 @@ struct Range {
   std::string text() const;  ///< "> 0", ">= 1", "in (0, 1)", "in [-180, 180]"
 };
 
-Range positive();     ///< (0, inf)
-Range non_negative(); ///< [0, inf)
-Range open01();       ///< (0, 1)
-Range period();       ///< (0, 1] s
+Range positive();      ///< (0, inf)
+Range non_negative();  ///< [0, inf)
+Range open01();        ///< (0, 1)
+Range period();        ///< (0, 1] s
 
 template <class T>
 struct DoubleField {

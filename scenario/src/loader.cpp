@@ -23,11 +23,16 @@ std::string stem_of(const std::string& path) {
 
 const char* kind_of(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Scalar: return "a scalar";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "an undefined node";
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Scalar:
+      return "a scalar";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    default:
+      return "an undefined node";
   }
 }
 
@@ -97,7 +102,8 @@ class Parser {
   }
 
   bool boolean(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar() || n.Tag() == "!") fail(n, key, std::string("expected true or false, got ") + kind_of(n), text(n));
+    if (!n.IsScalar() || n.Tag() == "!")
+      fail(n, key, std::string("expected true or false, got ") + kind_of(n), text(n));
     try {
       return n.as<bool>();
     } catch (const YAML::Exception&) {
@@ -161,23 +167,27 @@ Eigen::Vector3d point(const Parser& p, const YAML::Node& n, const std::string& k
 Scenario parse(const YAML::Node& root, Origin& origin, const std::string& default_name) {
   Parser p(origin);
   if (!root || root.IsNull()) throw ScenarioError(origin.file, 1, "mode", "missing required key (empty scenario)", "");
-  p.keys(root, "", {"name", "mode", "clock", "seed", "duration", "swarm_id", "lockstep_timeout", "on_failure",
-                    "agents", "leader", "waypoints", "outdoor", "indoor", "channel", "map", "random_init", "faults"});
-  if (!root["mode"]) throw ScenarioError(origin.file, p.line(root), "mode", "missing required key (outdoor or indoor)", "");
+  p.keys(root, "",
+         {"name", "mode", "clock", "seed", "duration", "swarm_id", "lockstep_timeout", "on_failure", "agents", "leader",
+          "waypoints", "outdoor", "indoor", "channel", "map", "random_init", "faults"});
+  if (!root["mode"])
+    throw ScenarioError(origin.file, p.line(root), "mode", "missing required key (outdoor or indoor)", "");
   const bool outdoor = p.choice(root["mode"], "mode", {"outdoor", "indoor"}) == "outdoor";
 
   // Start from the built-in default of the mode, then override what the file gives.
   Scenario s = outdoor ? default_outdoor_scenario(8) : default_indoor_corridor("straight", 0.9, 30, 1);
   s.source = origin.file;
   s.name = root["name"] ? p.string(root["name"], "name") : default_name;
-  if (root["clock"]) s.clock = p.choice(root["clock"], "clock", {"lockstep", "realtime"}) == "lockstep"
-                                   ? ClockMode::Lockstep : ClockMode::Realtime;
+  if (root["clock"])
+    s.clock = p.choice(root["clock"], "clock", {"lockstep", "realtime"}) == "lockstep" ? ClockMode::Lockstep
+                                                                                       : ClockMode::Realtime;
   if (root["seed"]) s.seed = p.unsigned64(root["seed"], "seed");
   if (root["duration"]) s.duration = p.number(root["duration"], "duration");
   if (root["swarm_id"]) s.swarm_id = p.unsigned32(root["swarm_id"], "swarm_id");
   if (root["lockstep_timeout"]) s.lockstep_timeout = p.number(root["lockstep_timeout"], "lockstep_timeout");
-  if (root["on_failure"]) s.on_failure = p.choice(root["on_failure"], "on_failure", {"hover", "land"}) == "hover"
-                                             ? FailurePolicy::Hover : FailurePolicy::Land;
+  if (root["on_failure"])
+    s.on_failure = p.choice(root["on_failure"], "on_failure", {"hover", "land"}) == "hover" ? FailurePolicy::Hover
+                                                                                            : FailurePolicy::Land;
 
   // Parameters.
   if (const auto n = root["outdoor"]) {
@@ -204,7 +214,9 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
   if (const auto n = root["map"]) {
     s.map = MapSpec{};
     p.keys(n, "map", {"builtin", "width", "length", "segments", "polygons"});
-    if (n["builtin"]) s.map.builtin = p.choice(n["builtin"], "map.builtin", {"", "corridor_straight", "corridor_L", "building", "building_doors", "building_open"});
+    if (n["builtin"])
+      s.map.builtin = p.choice(n["builtin"], "map.builtin",
+                               {"", "corridor_straight", "corridor_L", "building", "building_doors", "building_open"});
     if (n["width"]) s.map.width = p.number(n["width"], "map.width");
     if (n["length"]) s.map.length = p.number(n["length"], "map.length");
     if (n["segments"]) {
@@ -258,7 +270,8 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     if (has_list) {
       for (const char* k : {"count", "first_id", "spacing", "origin"})
         if (agents_node[k])
-          p.fail(agents_node[k], std::string("agents.") + k, "give either agents.list or agents.count/first_id/spacing/origin", k);
+          p.fail(agents_node[k], std::string("agents.") + k,
+                 "give either agents.list or agents.count/first_id/spacing/origin", k);
       if (s.random_init.enabled)
         p.fail(agents_node["list"], "agents.list", "explicit homes conflict with random_init.enabled: true", "list");
     }
@@ -277,7 +290,8 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
       a.home_o = point(p, seq[k]["home"], base + ".home", !outdoor);
       s.agents.push_back(a);
     }
-    std::stable_sort(s.agents.begin(), s.agents.end(), [](const AgentSpec& a, const AgentSpec& b) { return a.id < b.id; });
+    std::stable_sort(s.agents.begin(), s.agents.end(),
+                     [](const AgentSpec& a, const AgentSpec& b) { return a.id < b.id; });
     // Report a duplicate id at the second entry that carries it, in file order.
     std::set<core::AgentId> ids;
     for (std::size_t k = 0; k < seq.size(); ++k) {
@@ -310,8 +324,9 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
       }
       if (agents_node["origin"]) origin_o = point(p, agents_node["origin"], "agents.origin", !outdoor);
     }
-    if (count < 1) throw ScenarioError(origin.file, origin.line_of("random_init.count"), "random_init.count",
-                                       "must be >= 1", std::to_string(count));
+    if (count < 1)
+      throw ScenarioError(origin.file, origin.line_of("random_init.count"), "random_init.count", "must be >= 1",
+                          std::to_string(count));
     if (static_cast<std::uint64_t>(first_id) + static_cast<std::uint64_t>(count) - 1 > 0xFFFFFFFFull)
       throw ScenarioError(origin.file, origin.line_of("agents.first_id"), "agents.first_id",
                           "ids first_id..first_id+count-1 overflow 32 bits", std::to_string(first_id));

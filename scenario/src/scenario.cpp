@@ -23,8 +23,8 @@ const AgentSpec* Scenario::find_agent(core::AgentId id) const {
 }
 
 namespace {
-std::string format_error(const std::string& file, int line, const std::string& key,
-                         const std::string& what, const std::string& value) {
+std::string format_error(const std::string& file, int line, const std::string& key, const std::string& what,
+                         const std::string& value) {
   std::string msg = file;
   if (line > 0) msg += ":" + std::to_string(line);
   msg += ": ";
@@ -35,8 +35,7 @@ std::string format_error(const std::string& file, int line, const std::string& k
 }
 }  // namespace
 
-ScenarioError::ScenarioError(std::string file, int line, std::string key, std::string what,
-                             std::string value)
+ScenarioError::ScenarioError(std::string file, int line, std::string key, std::string what, std::string value)
     : std::runtime_error(format_error(file, line, key, what, value)),
       file_(std::move(file)),
       line_(line),

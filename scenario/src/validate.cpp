@@ -34,13 +34,11 @@ class Checker {
   /// a < b, both named; reported on key `key` (the one the condition is about).
   void less(const std::string& key, double v, const std::string& other_key, double other, const char* why) const {
     if (!(v < other))
-      fail(key, std::string("must be < ") + other_key + " = " + format_double(other) + "; " + why,
-           format_double(v));
+      fail(key, std::string("must be < ") + other_key + " = " + format_double(other) + "; " + why, format_double(v));
   }
   void greater(const std::string& key, double v, const std::string& other_key, double other, const char* why) const {
     if (!(v > other))
-      fail(key, std::string("must be > ") + other_key + " = " + format_double(other) + "; " + why,
-           format_double(v));
+      fail(key, std::string("must be > ") + other_key + " = " + format_double(other) + "; " + why, format_double(v));
   }
 
  private:
@@ -94,11 +92,12 @@ void validate_impl(const Scenario& s, const Origin& origin) {
            "true");
 
   // Agents.
-  if (s.agents.empty()) c.fail(origin.agents_generated ? "agents.count" : "agents", "at least one agent is needed", "0");
+  if (s.agents.empty())
+    c.fail(origin.agents_generated ? "agents.count" : "agents", "at least one agent is needed", "0");
   // Indoors the swarm is a leader (agent N) and followers (5.2): N >= 2.
   if (!outdoor && s.agents.size() < 2)
-    c.fail(origin.agents_generated ? "agents.count" : "agents.list", "an indoor swarm needs a leader and at least one follower",
-           std::to_string(s.agents.size()));
+    c.fail(origin.agents_generated ? "agents.count" : "agents.list",
+           "an indoor swarm needs a leader and at least one follower", std::to_string(s.agents.size()));
   std::set<core::AgentId> ids;
   for (std::size_t k = 0; k < s.agents.size(); ++k) {
     const auto& a = s.agents[k];
@@ -118,10 +117,11 @@ void validate_impl(const Scenario& s, const Origin& origin) {
       for (std::size_t j = i + 1; j < s.agents.size(); ++j) {
         const double d = (s.agents[i].home_o - s.agents[j].home_o).norm();
         if (d < o.d_q)
-          c.fail(origin.agents_generated ? std::string("agents.spacing") : "agents.list[" + std::to_string(j) + "].home",
-                 "homes of agents " + std::to_string(s.agents[i].id) + " and " + std::to_string(s.agents[j].id) +
-                     " are " + format_double(d) + " m apart, less than outdoor.d_q = " + format_double(o.d_q),
-                 vec_text(s.agents[j].home_o));
+          c.fail(
+              origin.agents_generated ? std::string("agents.spacing") : "agents.list[" + std::to_string(j) + "].home",
+              "homes of agents " + std::to_string(s.agents[i].id) + " and " + std::to_string(s.agents[j].id) + " are " +
+                  format_double(d) + " m apart, less than outdoor.d_q = " + format_double(o.d_q),
+              vec_text(s.agents[j].home_o));
       }
   }
   if (ids.count(s.leader) == 0) c.fail("leader", "the leader must be one of the agents", std::to_string(s.leader));
@@ -142,7 +142,9 @@ void validate_impl(const Scenario& s, const Origin& origin) {
   const auto& m = s.map;
   if (!(m.builtin.empty() || m.builtin == "corridor_straight" || m.builtin == "corridor_L" || m.builtin == "building" ||
         m.builtin == "building_doors" || m.builtin == "building_open"))
-    c.fail("map.builtin", "unknown built-in map; expected one of \"\", corridor_straight, corridor_L, building, building_doors, building_open",
+    c.fail("map.builtin",
+           "unknown built-in map; expected one of \"\", corridor_straight, corridor_L, building, building_doors, "
+           "building_open",
            m.builtin);
   c.in("map.width", m.width, positive());
   c.in("map.length", m.length, positive());
@@ -161,7 +163,8 @@ void validate_impl(const Scenario& s, const Origin& origin) {
     if (m.polygons[k].size() < 3)
       c.fail(key, "a polygon needs at least 3 vertices", std::to_string(m.polygons[k].size()) + " vertices");
     for (const auto& p : m.polygons[k])
-      if (!std::isfinite(p.x()) || !std::isfinite(p.y())) c.fail(key, "must be finite numbers", format_vec(p.data(), 2));
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
+        c.fail(key, "must be finite numbers", format_vec(p.data(), 2));
   }
 
   // The world builds the map exactly as it will at run time: geometry it cannot build (e.g. a
@@ -173,8 +176,10 @@ void validate_impl(const Scenario& s, const Origin& origin) {
       const std::string msg = e.what();  // "map <field>: <what>"
       std::string key = "map";
       for (const auto& [word, k] : {std::pair<const char*, const char*>{"map width", "map.width"},
-                                    {"map length", "map.length"}, {"map builtin", "map.builtin"},
-                                    {"map segment", "map.segments"}, {"map polygon", "map.polygons"}})
+                                    {"map length", "map.length"},
+                                    {"map builtin", "map.builtin"},
+                                    {"map segment", "map.segments"},
+                                    {"map polygon", "map.polygons"}})
         if (msg.rfind(word, 0) == 0) key = k;
       const auto colon = msg.find(": ");
       c.fail(key, "the map cannot be built: " + (colon == std::string::npos ? msg : msg.substr(colon + 2)), "");

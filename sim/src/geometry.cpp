@@ -13,8 +13,8 @@ int sign(double v) { return (v > 0.0) - (v < 0.0); }
 
 // c collinear with segment ab lies within its bounding box, hence on the segment.
 bool on_segment(const Vec2& a, const Vec2& b, const Vec2& c) {
-  return c.x() >= std::min(a.x(), b.x()) && c.x() <= std::max(a.x(), b.x()) &&
-         c.y() >= std::min(a.y(), b.y()) && c.y() <= std::max(a.y(), b.y());
+  return c.x() >= std::min(a.x(), b.x()) && c.x() <= std::max(a.x(), b.x()) && c.y() >= std::min(a.y(), b.y()) &&
+         c.y() <= std::max(a.y(), b.y());
 }
 
 }  // namespace
@@ -28,9 +28,7 @@ Vec2 closest_point_on_segment(const Vec2& p, const Segment& s) {
   return s.a + t * e;
 }
 
-double point_segment_distance(const Vec2& p, const Segment& s) {
-  return (p - closest_point_on_segment(p, s)).norm();
-}
+double point_segment_distance(const Vec2& p, const Segment& s) { return (p - closest_point_on_segment(p, s)).norm(); }
 
 bool segments_intersect(const Segment& s, const Segment& t) {
   const int o1 = sign(orient(s.a, s.b, t.a));
@@ -50,8 +48,8 @@ bool segments_intersect(const Segment& s, const Segment& t) {
 
 double segment_segment_distance(const Segment& s, const Segment& t) {
   if (segments_intersect(s, t)) return 0.0;
-  return std::min({point_segment_distance(s.a, t), point_segment_distance(s.b, t),
-                   point_segment_distance(t.a, s), point_segment_distance(t.b, s)});
+  return std::min({point_segment_distance(s.a, t), point_segment_distance(s.b, t), point_segment_distance(t.a, s),
+                   point_segment_distance(t.b, s)});
 }
 
 std::optional<double> ray_segment_hit(const Vec2& origin, const Vec2& dir, const Segment& s) {
@@ -80,8 +78,8 @@ Box bounding_box(const Segment& s) { return Box{s.a.cwiseMin(s.b), s.a.cwiseMax(
 bool segment_meets_box(const Segment& s, const Box& b) {
   if (b.contains(s.a) || b.contains(s.b)) return true;
   const Vec2 c00 = b.min, c11 = b.max, c01{b.min.x(), b.max.y()}, c10{b.max.x(), b.min.y()};
-  return segments_intersect(s, {c00, c10}) || segments_intersect(s, {c10, c11}) ||
-         segments_intersect(s, {c11, c01}) || segments_intersect(s, {c01, c00});
+  return segments_intersect(s, {c00, c10}) || segments_intersect(s, {c10, c11}) || segments_intersect(s, {c11, c01}) ||
+         segments_intersect(s, {c01, c00});
 }
 
 }  // namespace swarmnav::sim

@@ -140,7 +140,8 @@ void closest_pair_metrics(const IndoorWorld& w, ClosestPair near, IndoorTickMetr
   if (!near.found) {
     for (std::size_t i = 0; i < r.size(); ++i)
       for (std::size_t j = i + 1; j < r.size(); ++j)
-        if (alive[i] && alive[j] && (r[i] - r[j]).squaredNorm() < near.d2) near = {true, i, j, (r[i] - r[j]).squaredNorm()};
+        if (alive[i] && alive[j] && (r[i] - r[j]).squaredNorm() < near.d2)
+          near = {true, i, j, (r[i] - r[j]).squaredNorm()};
   }
   m.min_pair_distance = kInf;
   if (near.found && std::isfinite(near.d2)) {
@@ -190,8 +191,7 @@ void goal_metrics(const IndoorWorld& w, IndoorTickMetrics& m) {
 
 }  // namespace
 
-IndoorTickMetrics measure(const IndoorWorld& w,
-                          std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
+IndoorTickMetrics measure(const IndoorWorld& w, std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
   IndoorTickMetrics m = base_metrics(w);
   const auto& r = w.positions();
   const auto& alive = w.alive_flags();
@@ -223,8 +223,7 @@ IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<core
 }  // namespace
 
 IndoorTickMetrics measure(const IndoorWorld& w, const std::vector<core::Perception>& perception,
-                          const SensingSummary& summary,
-                          std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
+                          const SensingSummary& summary, std::vector<std::pair<std::size_t, std::size_t>>* edges_out) {
   return measure_from_pass(w, perception, summary, edges_out, nullptr);
 }
 
@@ -314,19 +313,23 @@ IndoorTickMetrics measure_from_pass(const IndoorWorld& w, const std::vector<core
 
 const char* to_string(IndoorFailure f) {
   switch (f) {
-    case IndoorFailure::None: return "none";
-    case IndoorFailure::Disconnected: return "disconnected";
-    case IndoorFailure::Collision: return "collision";
-    case IndoorFailure::WallContact: return "wall_contact";
-    case IndoorFailure::TimeLimit: return "time_limit";
+    case IndoorFailure::None:
+      return "none";
+    case IndoorFailure::Disconnected:
+      return "disconnected";
+    case IndoorFailure::Collision:
+      return "collision";
+    case IndoorFailure::WallContact:
+      return "wall_contact";
+    case IndoorFailure::TimeLimit:
+      return "time_limit";
   }
   return "unknown";
 }
 
 IndoorMonitor::IndoorMonitor(double time_limit) : time_limit_(time_limit) {
   if (!std::isfinite(time_limit) || !(time_limit > 0.0))
-    throw std::invalid_argument("indoor monitor time_limit: must be > 0 s (got " +
-                                std::to_string(time_limit) + ")");
+    throw std::invalid_argument("indoor monitor time_limit: must be > 0 s (got " + std::to_string(time_limit) + ")");
   out_.min_pair_distance = kInf;
   out_.min_wall_distance = kInf;
 }
@@ -345,15 +348,13 @@ const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w) {
   return judge(w);
 }
 
-const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w,
-                                                const std::vector<core::Perception>& perception,
+const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w, const std::vector<core::Perception>& perception,
                                                 const SensingSummary& summary) {
   last_ = measure(w, perception, summary);
   return judge(w);
 }
 
-const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w,
-                                                const std::vector<core::Perception>& perception,
+const IndoorTickMetrics& IndoorMonitor::observe(const IndoorWorld& w, const std::vector<core::Perception>& perception,
                                                 const SensingSummary& summary, ParallelFor* par) {
   last_ = measure(w, perception, summary, par);
   return judge(w);
@@ -384,8 +385,8 @@ const IndoorTickMetrics& IndoorMonitor::judge(const IndoorWorld& w) {
   if (m.min_pair_distance < p.d_c) {
     ++out_.collision_ticks;
     std::ostringstream os;
-    os << "agents " << m.closest_a << " and " << m.closest_b << " at " << m.min_pair_distance
-       << " m < d_c = " << p.d_c << " m at t = " << m.t << " s";
+    os << "agents " << m.closest_a << " and " << m.closest_b << " at " << m.min_pair_distance << " m < d_c = " << p.d_c
+       << " m at t = " << m.t << " s";
     fail(IndoorFailure::Collision, m.tick, os.str());
   }
   const bool crossed = w.wall_crossing_count() > crossings_seen_;
@@ -394,10 +395,9 @@ const IndoorTickMetrics& IndoorMonitor::judge(const IndoorWorld& w) {
     ++out_.wall_contact_ticks;
     std::ostringstream os;
     if (m.min_wall_distance < p.d_o)
-      os << "agent " << m.closest_to_wall << " at " << m.min_wall_distance << " m from a wall < d_o = "
-         << p.d_o << " m at t = " << m.t << " s";
-    else
-      os << "an agent crossed a wall at t = " << m.t << " s";
+      os << "agent " << m.closest_to_wall << " at " << m.min_wall_distance << " m from a wall < d_o = " << p.d_o
+         << " m at t = " << m.t << " s";
+    else os << "an agent crossed a wall at t = " << m.t << " s";
     fail(IndoorFailure::WallContact, m.tick, os.str());
   }
   if (!out_.done && m.alive > 0 && out_.passed == m.alive) {
@@ -407,8 +407,8 @@ const IndoorTickMetrics& IndoorMonitor::judge(const IndoorWorld& w) {
   }
   if (!out_.done && m.t >= time_limit_) {
     std::ostringstream os;
-    os << out_.passed << " of " << m.alive << " agents passed the end of the path within the time limit "
-       << time_limit_ << " s";
+    os << out_.passed << " of " << m.alive << " agents passed the end of the path within the time limit " << time_limit_
+       << " s";
     fail(IndoorFailure::TimeLimit, m.tick, os.str());
   }
   return last_;

@@ -29,7 +29,8 @@ nlohmann::json indoor_meta(const IndoorSimConfig& c) {
   meta["waypoints"] = wps;
   meta["walls"] = walls;
   meta["map"] = c.map.name();
-  if (c.map.goal()) meta["goal"] = {c.map.goal()->min.x(), c.map.goal()->min.y(), c.map.goal()->max.x(), c.map.goal()->max.y()};
+  if (c.map.goal())
+    meta["goal"] = {c.map.goal()->min.x(), c.map.goal()->min.y(), c.map.goal()->max.x(), c.map.goal()->max.y()};
   if (c.map.start_area())
     meta["start_area"] = {c.map.start_area()->min.x(), c.map.start_area()->min.y(), c.map.start_area()->max.x(),
                           c.map.start_area()->max.y()};
@@ -157,10 +158,8 @@ IndoorResult IndoorRecord::finish(const IndoorMonitor& monitor, const IndoorWorl
   }
   res_.wall_seconds = wall_seconds;
   if (writer_) {
-    if (res_.success)
-      event(res_.time, 0, "success", "every agent passed the end of the path");
-    else
-      event(world.time(), 0, "failure", res_.failure_cause + ": " + res_.failure_detail);
+    if (res_.success) event(res_.time, 0, "success", "every agent passed the end of the path");
+    else event(world.time(), 0, "failure", res_.failure_cause + ": " + res_.failure_detail);
     writer_->write_text("summary.json", indoor_summary_json(res_) + "\n");
     writer_.reset();
   }

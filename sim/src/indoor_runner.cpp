@@ -2,9 +2,9 @@
 
 #include "swarmnav/agent/indoor_agent.hpp"
 #include "swarmnav/sim/indoor_metrics.hpp"
+#include "swarmnav/sim/indoor_record.hpp"
 #include "swarmnav/sim/indoor_world.hpp"
 #include "swarmnav/sim/map.hpp"
-#include "swarmnav/sim/indoor_record.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -82,10 +82,8 @@ class WorkerPool final : public ParallelFor {
     work(gen);
     // Wait for the chunks other threads took (usually the last one or two).
     for (unsigned spins = 0; done_.load(std::memory_order_acquire) < chunks_; ++spins) {
-      if (spins < 4096)
-        pause();
-      else
-        std::this_thread::yield();
+      if (spins < 4096) pause();
+      else std::this_thread::yield();
     }
     job_ = nullptr;
   }
@@ -93,7 +91,7 @@ class WorkerPool final : public ParallelFor {
  private:
   static constexpr int kChunksPerThread = 8;
   static constexpr std::size_t kSmallJob = 512;  // items; below this each thread takes its share at once
-  static constexpr int kChunkBits = 16;  // ticket = generation << kChunkBits | next chunk
+  static constexpr int kChunkBits = 16;          // ticket = generation << kChunkBits | next chunk
   static constexpr std::uint64_t kGenerationOne = std::uint64_t{1} << kChunkBits;
   static constexpr std::uint64_t kChunkMask = kGenerationOne - 1;
   static constexpr auto kSpin = std::chrono::microseconds(300);
@@ -181,8 +179,10 @@ constexpr std::size_t kMinParallelAgents = 64;  // below this the fork-join cost
 void perceive_all_parallel(const Sensor& sensor, const std::vector<core::AgentId>& ids,
                            const std::vector<Eigen::Vector2d>& positions, const std::vector<char>* alive,
                            std::uint64_t tick, int threads, std::vector<core::Perception>& out) {
-  if (threads < 1) throw std::invalid_argument("perceive_all_parallel: threads = " + std::to_string(threads) + " must be >= 1");
-  if (ids.size() != positions.size()) throw std::invalid_argument("perceive_all_parallel: ids and positions differ in size");
+  if (threads < 1)
+    throw std::invalid_argument("perceive_all_parallel: threads = " + std::to_string(threads) + " must be >= 1");
+  if (ids.size() != positions.size())
+    throw std::invalid_argument("perceive_all_parallel: ids and positions differ in size");
   WorkerPool pool(threads);
   sensor.perceive_all(ids, positions, alive, tick, out, nullptr, &pool);
 }
@@ -288,7 +288,7 @@ struct IndoorRunner::Impl {
   WorkerPool::Chunk step_agents;
   WorkerPool::Chunk check_sigma;
   Sensor::RowDone perceive_and_step;  // the pass's row_done: steps agent i from its fresh row
-  bool stepped = false;  // the agents already stepped from perc (in the pass that made it)
+  bool stepped = false;               // the agents already stepped from perc (in the pass that made it)
   std::vector<std::uint32_t> asym;
   // Each agent's G_sigma neighbours (ids, ascending) copied right after its step, so the symmetry
   // check reads one line per neighbour instead of the agent objects.
@@ -299,8 +299,8 @@ struct IndoorRunner::Impl {
     std::size_t sigma_deg = 0, alive = 0, asym = 0;
   };
   std::vector<ChunkStats> chunk_stats;
-  SensingSummary summary;  // of the last perception pass, for the monitor
-  bool perc_valid = false;      // perc and summary are those of the world's current state
+  SensingSummary summary;   // of the last perception pass, for the monitor
+  bool perc_valid = false;  // perc and summary are those of the world's current state
 
   const std::vector<AgentId>& sigma_of(std::size_t i) const {
     return i == leader ? lead->sigma_neighbours() : followers[i].sigma_neighbours();
@@ -314,7 +314,8 @@ struct IndoorRunner::Impl {
 
   Impl(const IndoorSimConfig& config, const IndoorRunOptions& o)
       : c(checked(config)), opts(o), P(c.params), ids(c.ids), path(c.path_o), faults(c.faults) {
-    if (opts.threads < 1) throw std::invalid_argument("IndoorRunner: threads = " + std::to_string(opts.threads) + " must be >= 1");
+    if (opts.threads < 1)
+      throw std::invalid_argument("IndoorRunner: threads = " + std::to_string(opts.threads) + " must be >= 1");
     wall_start = std::chrono::steady_clock::now();
     N = ids.size();
     world = std::make_unique<IndoorWorld>(c.map, P, ids, c.r0);
@@ -330,7 +331,7 @@ struct IndoorRunner::Impl {
     lead = std::make_unique<agent::IndoorLeader>(P, N, path);
     followers.reserve(N);
     for (std::size_t i = 0; i < N; ++i) followers.emplace_back(P, N);  // slot `leader` unused
-    rank_now.assign(N, static_cast<std::int32_t>(N) - 1);  // (5.26) followers start at N - 1
+    rank_now.assign(N, static_cast<std::int32_t>(N) - 1);              // (5.26) followers start at N - 1
     rank_next.assign(N, 0);
     rank_now[leader] = 0;  // (5.23) the leader's rank
     out.resize(N);

@@ -9,7 +9,8 @@
 
 namespace swarmnav::sim {
 IndoorSimConfig checked(IndoorSimConfig c) {
-  if (c.ids.size() < 2) throw std::invalid_argument("IndoorSimConfig.ids: at least 2 agents (got " + std::to_string(c.ids.size()) + ")");
+  if (c.ids.size() < 2)
+    throw std::invalid_argument("IndoorSimConfig.ids: at least 2 agents (got " + std::to_string(c.ids.size()) + ")");
   if (c.ids.size() != c.r0.size()) throw std::invalid_argument("IndoorSimConfig.r0: size differs from ids");
   if (std::find(c.ids.begin(), c.ids.end(), c.leader) == c.ids.end())
     throw std::invalid_argument("IndoorSimConfig.leader = " + std::to_string(c.leader) + ": not among the agents");
@@ -17,7 +18,8 @@ IndoorSimConfig checked(IndoorSimConfig c) {
     throw std::invalid_argument("IndoorSimConfig.duration = " + std::to_string(c.duration) + ": must be > 0 s");
   if (c.path_o.empty()) throw std::invalid_argument("IndoorSimConfig.path_o: empty");
   agent::validate_indoor_params(c.params);
-  std::stable_sort(c.faults.begin(), c.faults.end(), [](const FaultConfig& a, const FaultConfig& b) { return a.t < b.t; });
+  std::stable_sort(c.faults.begin(), c.faults.end(),
+                   [](const FaultConfig& a, const FaultConfig& b) { return a.t < b.t; });
   return c;
 }
 
@@ -29,9 +31,10 @@ IndoorSimNode::IndoorSimNode(const IndoorSimConfig& c, transport::Bus& bus, cons
   for (std::size_t i = 0; i < N_; ++i) index_[c_.ids[i]] = i;
   leader_ = index_.at(c_.leader);
   for (const auto& f : c_.faults)
-    if (!index_.count(f.agent)) throw std::invalid_argument("IndoorSimConfig.faults: unknown agent " + std::to_string(f.agent));
+    if (!index_.count(f.agent))
+      throw std::invalid_argument("IndoorSimConfig.faults: unknown agent " + std::to_string(f.agent));
   rank_now_.assign(N_, static_cast<std::int32_t>(N_) - 1);  // (5.26) followers start at N - 1
-  rank_now_[leader_] = 0;                                    // (5.23)
+  rank_now_[leader_] = 0;                                   // (5.23)
   rank_next_ = rank_now_;
   u_.assign(N_, Vec2::Zero());
   has_target_.assign(N_, 0);

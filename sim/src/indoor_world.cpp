@@ -16,8 +16,8 @@ constexpr std::size_t kMinParallelAgents = 64;  // below this one chunk: the for
 
 void require(bool ok, const char* field, double value, const char* range) {
   if (!ok)
-    throw std::invalid_argument(std::string("indoor world ") + field + ": must be " + range +
-                                " (got " + std::to_string(value) + ")");
+    throw std::invalid_argument(std::string("indoor world ") + field + ": must be " + range + " (got " +
+                                std::to_string(value) + ")");
 }
 
 const agent::IndoorParams& checked(const agent::IndoorParams& p) {
@@ -42,12 +42,12 @@ double checked_report_range(double report_range, const agent::IndoorParams& p) {
 
 }  // namespace
 
-IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
-                         std::vector<core::AgentId> ids, std::vector<Vec2> r0)
+IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<core::AgentId> ids,
+                         std::vector<Vec2> r0)
     : IndoorWorld(std::move(map), params, std::move(ids), std::move(r0), params.d_n) {}
 
-IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
-                         std::vector<core::AgentId> ids, std::vector<Vec2> r0, double report_range)
+IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<core::AgentId> ids,
+                         std::vector<Vec2> r0, double report_range)
     : map_(std::move(map)),
       p_(checked(params)),
       sensor_(map_, SensingParams{params.d_s, params.d_l, checked_report_range(report_range, params)}),
@@ -55,16 +55,14 @@ IndoorWorld::IndoorWorld(Map map, const agent::IndoorParams& params,
       r_(std::move(r0)),
       grid_(params.d_c) {
   if (ids_.size() != r_.size())
-    throw std::invalid_argument("indoor world r0: " + std::to_string(r_.size()) +
-                                " positions for " + std::to_string(ids_.size()) + " ids");
+    throw std::invalid_argument("indoor world r0: " + std::to_string(r_.size()) + " positions for " +
+                                std::to_string(ids_.size()) + " ids");
   std::set<core::AgentId> seen;
   for (auto id : ids_)
-    if (!seen.insert(id).second)
-      throw std::invalid_argument("indoor world ids: duplicate id " + std::to_string(id));
+    if (!seen.insert(id).second) throw std::invalid_argument("indoor world ids: duplicate id " + std::to_string(id));
   for (std::size_t i = 0; i < r_.size(); ++i)
     if (!finite(r_[i]))
-      throw std::invalid_argument("indoor world r0: non-finite position of agent " +
-                                  std::to_string(ids_[i]));
+      throw std::invalid_argument("indoor world r0: non-finite position of agent " + std::to_string(ids_[i]));
   u_.assign(r_.size(), Vec2::Zero());
   alive_.assign(r_.size(), 1);
 }
@@ -83,19 +81,16 @@ void IndoorWorld::perceive_all(std::vector<core::Perception>& out) const {
   sensor_.perceive_all(ids_, r_, &alive_, k_, out);
 }
 
-void IndoorWorld::perceive_all(std::vector<core::Perception>& out, SensingSummary* summary,
-                               ParallelFor* par) const {
+void IndoorWorld::perceive_all(std::vector<core::Perception>& out, SensingSummary* summary, ParallelFor* par) const {
   sensor_.perceive_all(ids_, r_, &alive_, k_, out, summary, par);
 }
 
-void IndoorWorld::perceive_all(std::vector<core::Perception>& out, SensingSummary* summary,
-                               ParallelFor* par, const Sensor::RowDone* row_done) const {
+void IndoorWorld::perceive_all(std::vector<core::Perception>& out, SensingSummary* summary, ParallelFor* par,
+                               const Sensor::RowDone* row_done) const {
   sensor_.perceive_all(ids_, r_, &alive_, k_, out, summary, par, row_done);
 }
 
-core::Perception IndoorWorld::perceive(std::size_t i) const {
-  return sensor_.perceive_one(i, ids_, r_, &alive_, k_);
-}
+core::Perception IndoorWorld::perceive(std::size_t i) const { return sensor_.perceive_one(i, ids_, r_, &alive_, k_); }
 
 StepReport IndoorWorld::step(const std::vector<Vec2>& u) { return step(u, nullptr); }
 
@@ -122,16 +117,12 @@ StepReport IndoorWorld::step(const std::vector<Vec2>& u, ParallelFor* par, const
     wall_chunk(t, b, e);
     if (also) (*also)(t, b, e);
   };
-  if (par)
-    par->run(r_.size(), move, kMinParallelAgents);
-  else
-    move(0, 0, r_.size());
+  if (par) par->run(r_.size(), move, kMinParallelAgents);
+  else move(0, 0, r_.size());
   StepReport rep;
   rep.tick = k_;
-  if (par && T > 1 && r_.size() >= kMinParallelAgents)
-    find_collisions_chunked(rep, par);
-  else
-    find_collisions(rep);
+  if (par && T > 1 && r_.size() >= kMinParallelAgents) find_collisions_chunked(rep, par);
+  else find_collisions(rep);
   for (std::size_t t = 0; t < T; ++t) {
     rep.clamped_inputs += input_counts_[t].first;
     rep.rejected_inputs += input_counts_[t].second;
@@ -179,9 +170,8 @@ void IndoorWorld::wall_chunk(int chunk, std::size_t begin, std::size_t end) cons
     if (!alive_[i]) continue;
     double d = std::numeric_limits<double>::infinity();
     const Box near{r_[i].array() - p_.d_o, r_[i].array() + p_.d_o};
-    sensor_.wall_grid().for_each_candidate(near, [&](std::size_t w) {
-      d = std::min(d, point_segment_distance(r_[i], walls[w]));
-    });
+    sensor_.wall_grid().for_each_candidate(
+        near, [&](std::size_t w) { d = std::min(d, point_segment_distance(r_[i], walls[w])); });
     bool crossed = false;
     if (previous) {
       const Segment motion{(*previous)[i], r_[i]};
@@ -201,12 +191,10 @@ void IndoorWorld::find_collisions(StepReport& rep) const {
   grid_.build(r_, &alive_);
   const double dc2 = p_.d_c * p_.d_c;
   grid_.for_each_pair(p_.d_c, [&](std::size_t i, std::size_t j, double d2) {
-    if (d2 < dc2)
-      rep.collisions.push_back({k_, std::min(ids_[i], ids_[j]), std::max(ids_[i], ids_[j]), std::sqrt(d2)});
+    if (d2 < dc2) rep.collisions.push_back({k_, std::min(ids_[i], ids_[j]), std::max(ids_[i], ids_[j]), std::sqrt(d2)});
   });
-  std::sort(rep.collisions.begin(), rep.collisions.end(), [](const Collision& a, const Collision& b) {
-    return a.a != b.a ? a.a < b.a : a.b < b.b;
-  });
+  std::sort(rep.collisions.begin(), rep.collisions.end(),
+            [](const Collision& a, const Collision& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
 }
 
 // The same collisions, each agent i looking for j > i in the cells around it on par's chunks (the
@@ -231,9 +219,8 @@ void IndoorWorld::find_collisions_chunked(StepReport& rep, ParallelFor* par) con
   };
   par->run(r_.size(), pairs, 0);
   for (const auto& c : collision_chunks_) rep.collisions.insert(rep.collisions.end(), c.begin(), c.end());
-  std::sort(rep.collisions.begin(), rep.collisions.end(), [](const Collision& a, const Collision& b) {
-    return a.a != b.a ? a.a < b.a : a.b < b.b;
-  });
+  std::sort(rep.collisions.begin(), rep.collisions.end(),
+            [](const Collision& a, const Collision& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
 }
 
 // The chunks' wall contacts concatenated in chunk order (= by index), sorted by id.
@@ -253,10 +240,8 @@ StepReport IndoorWorld::check_state(const std::vector<Vec2>* previous, ParallelF
   for (auto& c : contact_chunks_) c.clear();
   check_previous_ = previous;
   const ParallelFor::Chunk walls_chunk = [this](int t, std::size_t b, std::size_t e) { wall_chunk(t, b, e); };
-  if (par)
-    par->run(r_.size(), walls_chunk, kMinParallelAgents);
-  else
-    walls_chunk(0, 0, r_.size());
+  if (par) par->run(r_.size(), walls_chunk, kMinParallelAgents);
+  else walls_chunk(0, 0, r_.size());
   gather_contacts(rep);
   return rep;
 }

@@ -10,7 +10,8 @@
 
 namespace swarmnav::sim {
 
-RunResult run_inproc(const MissionConfig& m, const std::string& out_dir, const std::function<void(const Progress&)>& progress) {
+RunResult run_inproc(const MissionConfig& m, const std::string& out_dir,
+                     const std::function<void(const Progress&)>& progress) {
   const auto wall0 = std::chrono::steady_clock::now();
   transport::MemoryHub hub;
   transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
@@ -30,7 +31,7 @@ RunResult run_inproc(const MissionConfig& m, const std::string& out_dir, const s
   sim.start();
   while (!sim.done()) {
     for (auto& a : agents) a->poll();  // phase 1: every agent on the states of tick k
-    if (!sim.poll())                    // phase 2: the sim integrates
+    if (!sim.poll())                   // phase 2: the sim integrates
       throw std::logic_error("in-process run stalled at tick " + std::to_string(sim.tick()));
     if (progress && ticks_per_report > 0 && sim.tick() % ticks_per_report == 0)
       progress({sim.t(), sim.metrics().phase(), sim.alive_count(), m.ids.size()});

@@ -19,15 +19,15 @@ std::string str(const Vec2& v) {
 
 void check_box(const Box& b, const char* field) {
   if (!finite(b.min) || !finite(b.max) || !(b.min.x() < b.max.x()) || !(b.min.y() < b.max.y()))
-    throw std::invalid_argument(std::string("map ") + field + ": empty or non-finite box " +
-                                str(b.min) + "-" + str(b.max));
+    throw std::invalid_argument(std::string("map ") + field + ": empty or non-finite box " + str(b.min) + "-" +
+                                str(b.max));
 }
 
 // Negative = the default; otherwise [0, w/2).
 double resolve_path_offset(double offset, double width) {
   if (!std::isfinite(offset) || !(offset < width / 2.0))
-    throw std::invalid_argument("map path_offset: must be below width/2 m (got " + std::to_string(offset) +
-                                ", width " + std::to_string(width) + "); negative = default");
+    throw std::invalid_argument("map path_offset: must be below width/2 m (got " + std::to_string(offset) + ", width " +
+                                std::to_string(width) + "); negative = default");
   return offset < 0.0 ? default_corridor_path_offset(width) : offset;
 }
 
@@ -143,8 +143,7 @@ Map corridor_L(double w, double l, double path_offset) {
   check_width_length(w, l);
   const double o = resolve_path_offset(path_offset, w);
   if (!(l > w + 1.0))
-    throw std::invalid_argument("map length: corridor_L needs length > width + 1 m (got " +
-                                std::to_string(l) + ")");
+    throw std::invalid_argument("map length: corridor_L needs length > width + 1 m (got " + std::to_string(l) + ")");
   Map m("corridor_L");
   const double h = w / 2.0;
   const double leg = l / 2.0;  // centre line (0,0)-(leg,0)-(leg,leg): total length l
@@ -199,21 +198,14 @@ Map building(BuildingLayout layout) {
   m.add_segment({10.0, 10.0}, {16.0, 10.0});
   // Start area in S, 1 m clear of its walls: 64 m^2 for 100 agents.
   m.set_start_area(Box{{1.0, 1.0}, {9.0, 9.0}});
-  m.set_path({{5.0, 5.0},
-              {8.5, 1.25},
-              {11.5, 1.25},
-              {28.75, 1.25},
-              {28.75, 18.75},
-              {11.5, 18.75},
-              {8.5, 18.75},
-              {5.0, 15.0}});
+  m.set_path(
+      {{5.0, 5.0}, {8.5, 1.25}, {11.5, 1.25}, {28.75, 1.25}, {28.75, 18.75}, {11.5, 18.75}, {8.5, 18.75}, {5.0, 15.0}});
   m.set_goal(Box{{0.0, 10.0}, {10.0, 20.0}});
   return m;
 }
 
 Map build_map(const std::string& builtin, double width, double length,
-              const std::vector<std::array<double, 4>>& segments,
-              const std::vector<std::vector<Vec2>>& polygons) {
+              const std::vector<std::array<double, 4>>& segments, const std::vector<std::vector<Vec2>>& polygons) {
   Map m;
   if (builtin.empty()) {
     m = Map("custom");
@@ -228,8 +220,9 @@ Map build_map(const std::string& builtin, double width, double length,
   } else if (builtin == "building_open") {
     m = building(BuildingLayout::Open);
   } else {
-    throw std::invalid_argument("map builtin: unknown map '" + builtin +
-                                "' (expected \"\", corridor_straight, corridor_L, building, building_doors or building_open)");
+    throw std::invalid_argument(
+        "map builtin: unknown map '" + builtin +
+        "' (expected \"\", corridor_straight, corridor_L, building, building_doors or building_open)");
   }
   for (const auto& s : segments) m.add_segment({s[0], s[1]}, {s[2], s[3]});
   for (const auto& p : polygons) m.add_polygon(p);

@@ -8,10 +8,14 @@ namespace swarmnav::sim {
 
 const char* to_string(MissionPhase p) {
   switch (p) {
-    case MissionPhase::Init: return "init";
-    case MissionPhase::Form: return "form";
-    case MissionPhase::Flow: return "flow";
-    case MissionPhase::Stop: return "stop";
+    case MissionPhase::Init:
+      return "init";
+    case MissionPhase::Form:
+      return "form";
+    case MissionPhase::Flow:
+      return "flow";
+    case MissionPhase::Stop:
+      return "stop";
   }
   return "?";
 }
@@ -19,7 +23,8 @@ const char* to_string(MissionPhase p) {
 OutdoorMetrics::OutdoorMetrics(const OutdoorMetricsConfig& c)
     : c_(c), formation_(agent::make_formation(std::max<int>(2, static_cast<int>(c.ids.size())), c.d_r, c.alpha_rad)) {
   auto it = std::find(c_.ids.begin(), c_.ids.end(), c_.leader);
-  if (it == c_.ids.end()) throw std::invalid_argument("OutdoorMetrics: leader " + std::to_string(c_.leader) + " not among the agents");
+  if (it == c_.ids.end())
+    throw std::invalid_argument("OutdoorMetrics: leader " + std::to_string(c_.leader) + " not among the agents");
   leader_index_ = static_cast<std::size_t>(it - c_.ids.begin());
   slot_.assign(c_.ids.size(), std::nullopt);
   min_dist_.fill(std::numeric_limits<double>::infinity());

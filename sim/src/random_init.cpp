@@ -21,8 +21,8 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 // Uniform integer in [0, n) by rejection (no modulo bias), n >= 1.
 std::size_t uniform_index(std::mt19937_64& rng, std::size_t n) {
   const std::uint64_t range = static_cast<std::uint64_t>(n);
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
-                              std::numeric_limits<std::uint64_t>::max() % range;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % range;
   std::uint64_t x;
   do x = rng();
   while (x >= limit);
@@ -56,10 +56,8 @@ std::vector<Vec2> random_initial_positions(const Map& map, const Box& area, std:
     throw std::invalid_argument("random init area: empty or non-finite box " + describe(area));
   if (opts.max_tries_per_agent == 0)
     throw std::invalid_argument("random init max_tries_per_agent: must be >= 1 (got 0)");
-  if (!std::isfinite(opts.wall_margin))
-    throw std::invalid_argument("random init wall_margin: must be finite");
-  if (!std::isfinite(opts.pair_margin))
-    throw std::invalid_argument("random init pair_margin: must be finite");
+  if (!std::isfinite(opts.wall_margin)) throw std::invalid_argument("random init wall_margin: must be finite");
+  if (!std::isfinite(opts.pair_margin)) throw std::invalid_argument("random init pair_margin: must be finite");
   if (!(params.d_c > 0.0) || !(params.d_n > 0.0) || !(params.d_s >= params.d_n) || !(params.d_l >= 0.0))
     throw std::invalid_argument("random init params: need d_c > 0, 0 < d_n <= d_s, d_l >= 0");
   const double margin = margin_of(opts.wall_margin, params);
@@ -87,8 +85,7 @@ std::vector<Vec2> random_initial_positions(const Map& map, const Box& area, std:
     while (r.size() < n) {
       bool placed = false;
       for (std::size_t t = 0; t < opts.max_tries_per_agent && !placed; ++t) {
-        const Vec2 p(area.min.x() + uniform01(rng) * area.size().x(),
-                     area.min.y() + uniform01(rng) * area.size().y());
+        const Vec2 p(area.min.x() + uniform01(rng) * area.size().x(), area.min.y() + uniform01(rng) * area.size().y());
         if (sensor.wall_distance(p) < margin) continue;  // (5.3) with a margin
         long cx, cy;
         cell_of(p, cx, cy);
@@ -121,22 +118,20 @@ std::vector<Vec2> random_initial_positions(const Map& map, const Box& area, std:
   }
   std::ostringstream os;
   os << "random init: no eligible initial state of " << n << " agents in the area " << describe(area)
-     << " (d_c = " << params.d_c << " m, pair distance >= " << d_pair << " m, d_n = " << params.d_n << " m, wall margin = " << margin
-     << " m) after " << opts.max_restarts + 1 << " draws of up to " << opts.max_tries_per_agent
-     << " tries per agent; enlarge the area or reduce the number of agents";
+     << " (d_c = " << params.d_c << " m, pair distance >= " << d_pair << " m, d_n = " << params.d_n
+     << " m, wall margin = " << margin << " m) after " << opts.max_restarts + 1 << " draws of up to "
+     << opts.max_tries_per_agent << " tries per agent; enlarge the area or reduce the number of agents";
   throw std::runtime_error(os.str());
 }
 
-std::vector<Vec2> random_initial_positions(const Map& map, std::size_t n,
-                                           const agent::IndoorParams& params, std::uint64_t seed,
-                                           const RandomInitOptions& opts) {
-  if (!map.start_area())
-    throw std::invalid_argument("random init area: map '" + map.name() + "' has no start area");
+std::vector<Vec2> random_initial_positions(const Map& map, std::size_t n, const agent::IndoorParams& params,
+                                           std::uint64_t seed, const RandomInitOptions& opts) {
+  if (!map.start_area()) throw std::invalid_argument("random init area: map '" + map.name() + "' has no start area");
   return random_initial_positions(map, *map.start_area(), n, params, seed, opts);
 }
 
-bool eligible_initial_state(const Map& map, const std::vector<Vec2>& r,
-                            const agent::IndoorParams& params, double wall_margin, double pair_margin) {
+bool eligible_initial_state(const Map& map, const std::vector<Vec2>& r, const agent::IndoorParams& params,
+                            double wall_margin, double pair_margin) {
   const Sensor sensor(map, SensingParams{params.d_s, params.d_l});
   const double margin = margin_of(wall_margin, params);
   const double d_pair = params.d_c + pair_margin_of(pair_margin, params);

@@ -60,16 +60,14 @@ bool los_clear(const std::vector<Segment>& walls, const Vec2& a, const Vec2& b, 
   return true;
 }
 
-bool agent_sensed(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_j,
-                  const SensingParams& p) {
+bool agent_sensed(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_j, const SensingParams& p) {
   if (!finite(r_i) || !finite(r_j)) return false;
   if ((r_j - r_i).squaredNorm() > p.d_s * p.d_s) return false;  // (5.7)
-  return los_clear(walls, r_i, r_j, p.d_l);                       // (5.8)
+  return los_clear(walls, r_i, r_j, p.d_l);                     // (5.8)
 }
 
-bool obstacle_point_visible(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_o,
-                            double d_s) {
-  const Vec2 dir = r_o - r_i;  // ray (5.5): r_i + lambda*dir, r_o at lambda = 1
+bool obstacle_point_visible(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_o, double d_s) {
+  const Vec2 dir = r_o - r_i;                       // ray (5.5): r_i + lambda*dir, r_o at lambda = 1
   if (dir.squaredNorm() > d_s * d_s) return false;  // (5.9)
   if (dir.squaredNorm() == 0.0) return true;        // the agent is on the wall point itself
   for (const auto& w : walls) {
@@ -94,9 +92,8 @@ std::optional<Vec2> closest_wall_point(const std::vector<Segment>& walls, const 
 }
 
 void perceive_all_brute_force(const std::vector<Segment>& walls, const SensingParams& p,
-                              const std::vector<core::AgentId>& ids,
-                              const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                              std::uint64_t tick, std::vector<core::Perception>& out) {
+                              const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
+                              const std::vector<char>* alive, std::uint64_t tick, std::vector<core::Perception>& out) {
   const std::size_t n = positions.size();
   out.assign(n, core::Perception{});
   for (std::size_t i = 0; i < n; ++i) out[i] = empty_perception(ids[i], tick);
@@ -183,7 +180,7 @@ bool Sensor::los_clear(const Vec2& a, const Vec2& b) const {
 bool Sensor::agent_sensed(const Vec2& r_i, const Vec2& r_j) const {
   if (!finite(r_i) || !finite(r_j)) return false;
   if ((r_j - r_i).squaredNorm() > p_.d_s * p_.d_s) return false;  // (5.7)
-  return los_clear(r_i, r_j);                                       // (5.8)
+  return los_clear(r_i, r_j);                                     // (5.8)
 }
 
 std::optional<Vec2> Sensor::closest_obstacle(const Vec2& p) const {
@@ -207,9 +204,8 @@ double Sensor::wall_distance(const Vec2& p) const {
   // Every wall within r of p is a candidate of the box p +- r, so a best distance <= r is exact.
   for (double r = p_.d_s; r <= 64.0 * p_.d_s; r *= 2.0) {
     double best = std::numeric_limits<double>::infinity();
-    walls_.for_each_candidate(expanded(Box{p, p}, r), [&](std::size_t w) {
-      best = std::min(best, point_segment_distance(p, walls[w]));
-    });
+    walls_.for_each_candidate(expanded(Box{p, p}, r),
+                              [&](std::size_t w) { best = std::min(best, point_segment_distance(p, walls[w])); });
     if (best <= r) return best;
   }
   double best = std::numeric_limits<double>::infinity();
@@ -217,9 +213,9 @@ double Sensor::wall_distance(const Vec2& p) const {
   return best;
 }
 
-void Sensor::perceive_all(const std::vector<core::AgentId>& ids,
-                          const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                          std::uint64_t tick, std::vector<core::Perception>& out) const {
+void Sensor::perceive_all(const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
+                          const std::vector<char>* alive, std::uint64_t tick,
+                          std::vector<core::Perception>& out) const {
   perceive_all(ids, positions, alive, tick, out, nullptr, nullptr);
 }
 
@@ -433,16 +429,14 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
   }
 }
 
-void Sensor::perceive_all(const std::vector<core::AgentId>& ids,
-                          const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                          std::uint64_t tick, std::vector<core::Perception>& out,
+void Sensor::perceive_all(const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
+                          const std::vector<char>* alive, std::uint64_t tick, std::vector<core::Perception>& out,
                           SensingSummary* summary, ParallelFor* par) const {
   perceive_all(ids, positions, alive, tick, out, summary, par, nullptr);
 }
 
-void Sensor::perceive_all(const std::vector<core::AgentId>& ids,
-                          const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                          std::uint64_t tick, std::vector<core::Perception>& out,
+void Sensor::perceive_all(const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
+                          const std::vector<char>* alive, std::uint64_t tick, std::vector<core::Perception>& out,
                           SensingSummary* summary, ParallelFor* par, const RowDone* row_done) const {
   const std::size_t n = positions.size();
   out.resize(n);
@@ -471,10 +465,8 @@ void Sensor::perceive_all(const std::vector<core::AgentId>& ids,
     c.best = ClosestPair{};
   }
   const ParallelFor::Chunk pass = [this](int t, std::size_t b, std::size_t e) { chunk_pass(t, b, e); };
-  if (par)
-    par->run(n, pass, kMinParallelAgents);
-  else
-    pass(0, 0, n);
+  if (par) par->run(n, pass, kMinParallelAgents);
+  else pass(0, 0, n);
   if (summary) {
     // Chunks hold ascending agent ranges: concatenated in chunk order the edges ascend, and the
     // first chunk with the smallest distance holds the smallest (i, j) of the ties.
@@ -511,14 +503,14 @@ ClosestPair Sensor::closest_within_ds(const std::vector<Vec2>& r, const std::vec
 }
 
 core::Perception Sensor::perceive_one(std::size_t i, const std::vector<core::AgentId>& ids,
-                                           const std::vector<Vec2>& positions,
-                                           const std::vector<char>* alive, std::uint64_t tick) const {
+                                      const std::vector<Vec2>& positions, const std::vector<char>* alive,
+                                      std::uint64_t tick) const {
   core::Perception out = empty_perception(ids.at(i), tick);
   if (!is_alive(alive, i) || !finite(positions[i])) return out;
   const double rr = std::min(p_.report_range, p_.d_s);
   for (std::size_t j = 0; j < positions.size(); ++j) {
     if (j == i || !is_alive(alive, j)) continue;
-    const Vec2 r_ji = positions[j] - positions[i];  // (5.6)
+    const Vec2 r_ji = positions[j] - positions[i];   // (5.6)
     if (!(r_ji.squaredNorm() <= rr * rr)) continue;  // reported range (the pass's rows)
     if (agent_sensed(positions[i], positions[j])) out.agents.push_back({ids[j], r_ji});
   }
@@ -530,8 +522,8 @@ core::Perception Sensor::perceive_one(std::size_t i, const std::vector<core::Age
   return out;
 }
 
-void Sensor::sensing_edges(const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                           double radius, std::vector<std::pair<std::size_t, std::size_t>>& out) const {
+void Sensor::sensing_edges(const std::vector<Vec2>& positions, const std::vector<char>* alive, double radius,
+                           std::vector<std::pair<std::size_t, std::size_t>>& out) const {
   out.clear();
   const double r = std::min(radius, p_.d_s);
   if (!(r >= 0.0)) return;

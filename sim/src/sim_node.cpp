@@ -11,14 +11,16 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 const MissionConfig& checked(const MissionConfig& m) {
-  if (m.ids.size() < 2) throw std::invalid_argument("mission: at least 2 agents are needed (got " + std::to_string(m.ids.size()) + ")");
+  if (m.ids.size() < 2)
+    throw std::invalid_argument("mission: at least 2 agents are needed (got " + std::to_string(m.ids.size()) + ")");
   if (m.ids.size() != m.homes_o.size()) throw std::invalid_argument("mission: ids and homes_o differ in size");
   if (std::find(m.ids.begin(), m.ids.end(), m.leader) == m.ids.end())
     throw std::invalid_argument("mission: leader " + std::to_string(m.leader) + " is not among the agents");
   if (!(m.duration > 0.0) || !std::isfinite(m.duration))
     throw std::invalid_argument("mission: duration must be > 0 (got " + std::to_string(m.duration) + ")");
   if (m.waypoints_o.empty()) throw std::invalid_argument("mission: waypoints_o is empty");
-  if (!std::is_sorted(m.ids.begin(), m.ids.end())) throw std::invalid_argument("mission: ids must be in increasing order");
+  if (!std::is_sorted(m.ids.begin(), m.ids.end()))
+    throw std::invalid_argument("mission: ids must be in increasing order");
   return m;
 }
 
@@ -62,7 +64,8 @@ SimNode::SimNode(const MissionConfig& m, transport::Bus& bus, const std::string&
   for (const auto& f : m_.faults)
     if (world_.index_of(f.agent) == world_.size())
       throw std::invalid_argument("mission: fault names unknown agent " + std::to_string(f.agent));
-  std::stable_sort(m_.faults.begin(), m_.faults.end(), [](const FaultConfig& a, const FaultConfig& b) { return a.t < b.t; });
+  std::stable_sort(m_.faults.begin(), m_.faults.end(),
+                   [](const FaultConfig& a, const FaultConfig& b) { return a.t < b.t; });
   for (std::size_t i = 0; i < m_.ids.size(); ++i)
     if (m_.ids[i] == m_.leader) state_[i] = TaskState::Lead;
   if (!out_dir.empty()) {
@@ -83,11 +86,25 @@ SimNode::SimNode(const MissionConfig& m, transport::Bus& bus, const std::string&
     for (const auto& w : m_.waypoints_o) meta["waypoints"].push_back(vec(w));
     meta["walls"] = nlohmann::json::array();
     const auto& p = m_.outdoor;
-    meta["params"] = {{"d_q", p.d_q}, {"d_i", p.d_i}, {"d_c", p.d_c}, {"d_r", p.d_r}, {"alpha_deg", p.alpha_deg},
-                      {"u_sat", p.u_sat}, {"v_sat", p.v_sat}, {"eps_r", p.eps_r}, {"delta_w_th", p.delta_w_th},
-                      {"T_msg", p.T_msg}, {"T_ini", p.T_ini}, {"T_fol", p.T_fol}, {"T_led", p.T_led},
-                      {"T_del", p.T_del}, {"T_for", p.T_for}, {"T_end", p.T_end},
-                      {"tau_com", m_.channel.tau_com}, {"d_com", m_.channel.d_com}, {"loss", m_.channel.loss}};
+    meta["params"] = {{"d_q", p.d_q},
+                      {"d_i", p.d_i},
+                      {"d_c", p.d_c},
+                      {"d_r", p.d_r},
+                      {"alpha_deg", p.alpha_deg},
+                      {"u_sat", p.u_sat},
+                      {"v_sat", p.v_sat},
+                      {"eps_r", p.eps_r},
+                      {"delta_w_th", p.delta_w_th},
+                      {"T_msg", p.T_msg},
+                      {"T_ini", p.T_ini},
+                      {"T_fol", p.T_fol},
+                      {"T_led", p.T_led},
+                      {"T_del", p.T_del},
+                      {"T_for", p.T_for},
+                      {"T_end", p.T_end},
+                      {"tau_com", m_.channel.tau_com},
+                      {"d_com", m_.channel.d_com},
+                      {"loss", m_.channel.loss}};
     meta["duration"] = m_.duration;
     meta["seed"] = m_.seed;
     writer_->write_json("meta.json", meta);
@@ -214,9 +231,9 @@ void SimNode::complete_tick() {
   }
   metrics_.on_tick(k_, t(), samples);
   // Events of this tick in a bus-independent order: by time, then agent id, publication order kept.
-  std::stable_sort(pending_events_.begin(), pending_events_.end(), [](const core::RunEvent& a, const core::RunEvent& b) {
-    return a.t < b.t || (a.t == b.t && a.id < b.id);
-  });
+  std::stable_sort(
+      pending_events_.begin(), pending_events_.end(),
+      [](const core::RunEvent& a, const core::RunEvent& b) { return a.t < b.t || (a.t == b.t && a.id < b.id); });
   for (const auto& e : pending_events_) metrics_.on_event(e);
   if (writer_) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -268,7 +285,8 @@ nlohmann::json SimNode::finish(double wall_time) {
   s["leader"] = m_.leader;
   s["alive_at_end"] = alive_count();
   s["wall_time"] = wall_time;
-  s["real_time_factor"] = wall_time > 0.0 ? nlohmann::json(s["sim_time"].get<double>() / wall_time) : nlohmann::json(nullptr);
+  s["real_time_factor"] =
+      wall_time > 0.0 ? nlohmann::json(s["sim_time"].get<double>() / wall_time) : nlohmann::json(nullptr);
   for (const auto& [key, value] : extra_summary_.items()) s[key] = value;
   if (writer_) {
     writer_->flush();

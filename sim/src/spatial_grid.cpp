@@ -10,8 +10,8 @@ namespace {
 
 void check_cell(double c, const char* who) {
   if (!std::isfinite(c) || !(c > 0.0))
-    throw std::invalid_argument(std::string(who) + " cell_size: must be > 0 and finite (got " +
-                                std::to_string(c) + ")");
+    throw std::invalid_argument(std::string(who) + " cell_size: must be > 0 and finite (got " + std::to_string(c) +
+                                ")");
 }
 
 }  // namespace
@@ -21,10 +21,9 @@ SpatialGrid::SpatialGrid(double cell_size) : base_cell_(cell_size), cell_(cell_s
 }
 
 void SpatialGrid::throw_radius(double radius) {
-  throw std::invalid_argument("SpatialGrid::for_each_pair radius: must be <= cell size (got " +
-                              std::to_string(radius) + ")");
+  throw std::invalid_argument("SpatialGrid::for_each_pair radius: must be <= cell size (got " + std::to_string(radius) +
+                              ")");
 }
-
 
 void SpatialGrid::build(const std::vector<Vec2>& points, const std::vector<char>* active) {
   points_ = &points;
@@ -86,8 +85,7 @@ void SpatialGrid::build(const std::vector<Vec2>& points, const std::vector<char>
 
 std::vector<std::size_t> SpatialGrid::query(const Vec2& p, double radius) const {
   std::vector<std::size_t> out;
-  if (!points_ || nx_ == 0 || !(radius >= 0.0) || !std::isfinite(p.x()) || !std::isfinite(p.y()))
-    return out;
+  if (!points_ || nx_ == 0 || !(radius >= 0.0) || !std::isfinite(p.x()) || !std::isfinite(p.y())) return out;
   const auto& pts = *points_;
   const double r2 = radius * radius;
   const long x0 = cx_of(p.x() - radius), x1 = cx_of(p.x() + radius);
@@ -102,8 +100,7 @@ std::vector<std::size_t> SpatialGrid::query(const Vec2& p, double radius) const 
   return out;
 }
 
-WallGrid::WallGrid(std::vector<Segment> walls, double cell_size)
-    : walls_(std::move(walls)), cell_(cell_size) {
+WallGrid::WallGrid(std::vector<Segment> walls, double cell_size) : walls_(std::move(walls)), cell_(cell_size) {
   check_cell(cell_size, "WallGrid");
   if (walls_.empty()) return;
   Box b = bounding_box(walls_[0]);
@@ -142,7 +139,8 @@ WallGrid::WallGrid(std::vector<Segment> walls, double cell_size)
       }
   }
   start_.assign(cells.size() + 1, 0);
-  for (std::size_t c = 0; c < cells.size(); ++c) start_[c + 1] = start_[c] + static_cast<std::uint32_t>(cells[c].size());
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    start_[c + 1] = start_[c] + static_cast<std::uint32_t>(cells[c].size());
   items_.reserve(start_.back());
   for (const auto& c : cells) items_.insert(items_.end(), c.begin(), c.end());
 }

@@ -14,14 +14,16 @@ World3D::World3D(const std::vector<AgentId>& ids, const std::vector<Vec3>& homes
   if (ids.size() != homes_o.size())
     throw std::invalid_argument("World3D: " + std::to_string(ids.size()) + " ids but " +
                                 std::to_string(homes_o.size()) + " homes");
-  if (!(p.Ts > 0.0) || !std::isfinite(p.Ts)) throw std::invalid_argument("World3D: Ts must be > 0 (got " + std::to_string(p.Ts) + ")");
+  if (!(p.Ts > 0.0) || !std::isfinite(p.Ts))
+    throw std::invalid_argument("World3D: Ts must be > 0 (got " + std::to_string(p.Ts) + ")");
   if (!(p.u_max > 0.0)) throw std::invalid_argument("World3D: u_max must be > 0 (got " + std::to_string(p.u_max) + ")");
   if (!(p.land_speed > 0.0) || !std::isfinite(p.land_speed))
     throw std::invalid_argument("World3D: land_speed must be > 0 (got " + std::to_string(p.land_speed) + ")");
   std::set<AgentId> seen;
   for (std::size_t i = 0; i < ids.size(); ++i) {
     if (!seen.insert(ids[i]).second) throw std::invalid_argument("World3D: duplicate id " + std::to_string(ids[i]));
-    if (!homes_o[i].allFinite()) throw std::invalid_argument("World3D: home of agent " + std::to_string(ids[i]) + " is not finite");
+    if (!homes_o[i].allFinite())
+      throw std::invalid_argument("World3D: home of agent " + std::to_string(ids[i]) + " is not finite");
     Body b;
     b.id = ids[i];
     b.r_o = homes_o[i];
@@ -65,7 +67,7 @@ void World3D::step(const std::vector<Vec3>& u_o) {
     for (int a = 0; a < 3; ++a) u[a] = std::isfinite(u[a]) ? std::clamp(u[a], -p_.u_max, p_.u_max) : 0.0;
     b.u_o = u;
     b.r_o += Ts * b.v_o + 0.5 * Ts * Ts * u;  // (3.21)
-    b.v_o += Ts * u;                           // (3.22)
+    b.v_o += Ts * u;                          // (3.22)
   }
 }
 

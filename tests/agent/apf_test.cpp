@@ -108,9 +108,7 @@ TEST(Saturation, BoundsNormByVsat) {
   }
 }
 
-TEST(Saturation, RejectsNonFinite) {
-  EXPECT_EQ(saturate_reference(Vec2(std::nan(""), 1.0), kVsat), Vec2::Zero());
-}
+TEST(Saturation, RejectsNonFinite) { EXPECT_EQ(saturate_reference(Vec2(std::nan(""), 1.0), kVsat), Vec2::Zero()); }
 
 TEST(ApfStep, ReferenceNeverExceedsVsatWithManyNeighbours) {
   std::mt19937_64 rng(11);

@@ -443,8 +443,7 @@ TEST(SlotAssignment, DeterministicUnderTies) {
   constexpr int kAgents = 9;
   const sa::Formation f = sa::make_formation(kAgents, kSpacing, 0.0);
   const Eigen::Vector2d leader(0.0, 0.0);
-  const std::vector<Eigen::Vector2d> positions = {{2, 2}, {-2, 2}, {2, -2}, {-2, -2},
-                                                  {4, 0}, {-4, 0}, {0, 4}, {0, -4}};
+  const std::vector<Eigen::Vector2d> positions = {{2, 2}, {-2, 2}, {2, -2}, {-2, -2}, {4, 0}, {-4, 0}, {0, 4}, {0, -4}};
   const std::vector<swarmnav::core::AgentId> ids = {1, 2, 3, 4, 5, 6, 7, 8};
   const std::vector<int> reference = sa::assign_slots(ids, positions, leader, f);
   std::vector<swarmnav::core::AgentId> ids_r(ids.rbegin(), ids.rend());
@@ -529,8 +528,8 @@ TEST(SlotAssignment, OptimalPathsToSlotsNeverCross) {
       for (int q = p + 1; q < kAgents - 1; ++q) {
         const Eigen::Vector2d tp = leader + f.offsets[r.col_of_row[p]].r_o;
         const Eigen::Vector2d tq = leader + f.offsets[r.col_of_row[q]].r_o;
-        ASSERT_FALSE(segments_cross(followers[p], tp, followers[q], tq)) << "trial " << trial << " rows " << p
-                                                                         << ", " << q;
+        ASSERT_FALSE(segments_cross(followers[p], tp, followers[q], tq))
+            << "trial " << trial << " rows " << p << ", " << q;
       }
     }
   }

@@ -123,8 +123,8 @@ Eigen::Matrix3d probed_position_loop(const PositionGains& g) {
 Eigen::Matrix3d thesis_position_loop(double K_P, double K_I, double K_D) {
   const double h = 0.5 * kTs * kTs;
   Eigen::Matrix3d A;
-  A << 1.0, 1.0, 0.0,                                    //
-      -h * K_I, 1.0 - h * K_P, kTs - h * K_D,            //
+  A << 1.0, 1.0, 0.0,                          //
+      -h * K_I, 1.0 - h * K_P, kTs - h * K_D,  //
       -kTs * K_I, -kTs * K_P, 1.0 - kTs * K_D;
   return A;
 }
@@ -148,17 +148,15 @@ template <class M>
 std::vector<std::complex<double>> sorted_eigenvalues(const M& A) {
   const auto ev = Eigen::EigenSolver<M>(A).eigenvalues();
   std::vector<std::complex<double>> out(ev.data(), ev.data() + ev.size());
-  std::sort(out.begin(), out.end(), [](auto a, auto b) {
-    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
-  });
+  std::sort(out.begin(), out.end(),
+            [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
   return out;
 }
 
 void expect_same_poles(std::vector<std::complex<double>> expected, const std::vector<std::complex<double>>& actual,
                        double tolerance) {
-  std::sort(expected.begin(), expected.end(), [](auto a, auto b) {
-    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
-  });
+  std::sort(expected.begin(), expected.end(),
+            [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
   ASSERT_EQ(expected.size(), actual.size());
   // Match greedily: sorting can order a near-real conjugate pair differently.
   std::vector<bool> used(actual.size(), false);
@@ -478,8 +476,8 @@ TEST(ControlLaw, TrackerStepImplements341) {
   TrackerController c(kTrackerGains, LimiterParams{});
   c.reset(kXI);
   const double u = c.step(kR, kV, kRRef, kVRef, kURef, kUnbounded, kUnbounded);
-  EXPECT_DOUBLE_EQ(u, -kTrackerGains.K_I * kXI - kTrackerGains.K_P * (kR - kRRef) -
-                          kTrackerGains.K_D * (kV - kVRef) + kURef);
+  EXPECT_DOUBLE_EQ(
+      u, -kTrackerGains.K_I * kXI - kTrackerGains.K_P * (kR - kRRef) - kTrackerGains.K_D * (kV - kVRef) + kURef);
   EXPECT_DOUBLE_EQ(c.integrator(), kXI + (kR - kRRef));
 }
 

@@ -45,10 +45,10 @@ ControlTuning without_anti_windup() {
   return t;
 }
 
-constexpr double kTimeEps = 1e-9;              // s, sample-time comparisons
-constexpr double kNoOvershoot = 0.001;         // "no overshoot": below 0.1 % of the step
+constexpr double kTimeEps = 1e-9;                 // s, sample-time comparisons
+constexpr double kNoOvershoot = 0.001;            // "no overshoot": below 0.1 % of the step
 constexpr double kNoSignificantOvershoot = 0.01;  // "no significant overshoot": below 1 %
-constexpr double kWindupOvershoot = 0.10;      // without anti-windup the excessive steps overshoot > 10 %
+constexpr double kWindupOvershoot = 0.10;         // without anti-windup the excessive steps overshoot > 10 %
 
 // ---- measurements -----------------------------------------------------------------------------
 
@@ -77,8 +77,8 @@ TEST(ControlResponses, EverySeriesHasOneEntryPerSample) {
     const std::size_t n = s.t.size();
     ASSERT_GT(n, 10u) << s.figure;
     for (const auto* x : {&s.r, &s.v, &s.u, &s.u_inf, &s.u_lim}) EXPECT_EQ(x->size(), n) << s.figure;
-    for (const auto* x : {&s.r_ref, &s.v_ref, &s.u_ref, &s.r_target, &s.v_target, &s.v_lim, &s.r_measured,
-                          &s.v_measured})
+    for (const auto* x :
+         {&s.r_ref, &s.v_ref, &s.u_ref, &s.r_target, &s.v_target, &s.v_lim, &s.r_measured, &s.v_measured})
       EXPECT_TRUE(x->empty() || x->size() == n) << s.figure;
     EXPECT_TRUE(s.limiter_term.empty() || s.limiter_term.size() == n) << s.figure;
     EXPECT_NEAR(s.t[1] - s.t[0], fs::Ts, kTimeEps) << s.figure;
@@ -208,8 +208,7 @@ TEST(ControlResponses, Fig3_15VelocityRespectsEachLimitAfterItsTransient) {
   const ResponseSeries s = fig_3_15_velocity_limit_steps();
   // From rest the limiter approaches v_lim from below: never above it.
   EXPECT_LE(max_abs(s, s.v, 0.0, fs::limit_second_time), fs::limit_first + 1e-9);
-  EXPECT_LE(max_abs(s, s.v, fs::limit_second_time + kTransient, fs::limit_release_time),
-            fs::limit_second + kTolerance);
+  EXPECT_LE(max_abs(s, s.v, fs::limit_second_time + kTransient, fs::limit_release_time), fs::limit_second + kTolerance);
 }
 
 TEST(ControlResponses, Fig3_15LimitStepPeakStaysBelowSaturation) {
@@ -254,7 +253,7 @@ TEST(ControlResponses, Fig3_17HeldCommandIsOnlyAmplifiedNoise) {
 }
 
 TEST(ControlResponses, Fig3_17LimitZeroStopsTheAgent) {
-  constexpr double kHeldFrom = 5.0;             // s
+  constexpr double kHeldFrom = 5.0;                // s
   constexpr double kStillSpeed = fs::noise_sigma;  // m/s, true speed while held
   const ResponseSeries s = fig_3_17_limiter_no_chattering();
   EXPECT_LT(max_abs(s, s.v, kHeldFrom, fs::stop_release_time), kStillSpeed);

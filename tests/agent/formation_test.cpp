@@ -19,8 +19,8 @@ namespace sa = swarmnav::agent;
 namespace {
 
 const double kPi = std::acos(-1.0);
-constexpr double kSpacing = 5.0;   // m, Table 4.3
-constexpr double kTol = 1e-9;      // m, geometric tolerance
+constexpr double kSpacing = 5.0;  // m, Table 4.3
+constexpr double kTol = 1e-9;     // m, geometric tolerance
 constexpr int kAxialNeighbours[6][2] = {{1, 0}, {0, 1}, {-1, 1}, {-1, 0}, {0, -1}, {1, -1}};
 
 double deg(double d) { return d * kPi / 180.0; }

@@ -82,9 +82,7 @@ TEST(IndoorPsi, CompactnessIsZeroAtItsSetPoint) {
   const double z0 = kP.d_c + kP.alpha_com * (kP.d_n - kP.d_c);
   EXPECT_NEAR(sa::psi_com(z0, kP), 0.0, kTol);
 }
-TEST(IndoorPsi, CompactnessAtDn) {
-  EXPECT_NEAR(sa::psi_com(kP.d_n, kP), kP.K_com * (1.0 / kP.alpha_com - 1.0), kTol);
-}
+TEST(IndoorPsi, CompactnessAtDn) { EXPECT_NEAR(sa::psi_com(kP.d_n, kP), kP.K_com * (1.0 / kP.alpha_com - 1.0), kTol); }
 TEST(IndoorPsi, CompactnessIsZeroOutsideDcDn) {
   EXPECT_EQ(sa::psi_com(kP.d_c - 1e-9, kP), 0.0);
   EXPECT_EQ(sa::psi_com(kP.d_n + 1e-9, kP), 0.0);

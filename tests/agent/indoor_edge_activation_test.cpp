@@ -40,7 +40,7 @@ std::vector<std::uint8_t> by_definition(const std::vector<Vec2>& r, double phi_d
     bool rule2 = false;
     for (std::size_t m : c)
       for (std::size_t q : d) rule2 = rule2 || (r[q] - r[m]).squaredNorm() < d_ji2;  // (5.21)
-    sigma[j] = (rule1 || rule2) ? 0 : 1;  // (5.22)
+    sigma[j] = (rule1 || rule2) ? 0 : 1;                                             // (5.22)
   }
   return sigma;
 }

@@ -100,9 +100,15 @@ TEST(IndoorEdgeActivationEdgeCases, EqualsTheDefinitionWithCoincidentAndCollinea
       }
       const Vec2 q = r[std::uniform_int_distribution<std::size_t>(0, r.size() - 1)(rng)];
       switch (pick(rng)) {
-        case 0: r.push_back(q); break;                // coincident
-        case 1: r.push_back(t(rng) * q); break;       // on the segment i-q (phi = 0 or nearly)
-        default: r.push_back(-q); break;              // mirrored
+        case 0:
+          r.push_back(q);
+          break;  // coincident
+        case 1:
+          r.push_back(t(rng) * q);
+          break;  // on the segment i-q (phi = 0 or nearly)
+        default:
+          r.push_back(-q);
+          break;  // mirrored
       }
     }
     ASSERT_EQ(implementation(r, kP.phi_d), oracle(r, kP.phi_d)) << "case " << c;

@@ -3,9 +3,9 @@
 // follows j closer; every other follower, and a leaf beyond the compactness set point, is unchanged.
 // Also the scenario key and the L-corridor run where the thesis' law loses its tail agent.
 #include "swarmnav/agent/indoor_agent.hpp"
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/indoor_runner.hpp"
-#include "swarmnav/scenario/configs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -91,8 +91,8 @@ double rest_from_psi(sa::LeafCompactness l) {
 // below the printed one.
 TEST(LeafCompactness, LeafRestsCloserButClearOfTheCollisionDistance) {
   const sa::IndoorParams p;
-  constexpr double kTol = 0.002;             // m, the scan's step is 0.001 m
-  constexpr double kCollisionMargin = 0.1;   // m beyond d_c
+  constexpr double kTol = 0.002;            // m, the scan's step is 0.001 m
+  constexpr double kCollisionMargin = 0.1;  // m beyond d_c
   const double thesis = leaf_equilibrium(sa::LeafCompactness::Thesis);
   const double attract = leaf_equilibrium(sa::LeafCompactness::Attract);
   EXPECT_NEAR(thesis, rest_from_psi(sa::LeafCompactness::Thesis), kTol);
@@ -141,7 +141,7 @@ TEST(LeafCompactnessScenario, UnknownValueNamesTheKey) {
 // alone behind the inner corner, loses line of sight to its one neighbour round the corner
 // (docs/FIDELITY.md "Leaf compactness"); following it closer, the whole swarm arrives.
 TEST(LeafCompactnessRun, LCorridorTailAgentStaysConnected) {
-  constexpr double kWidth = 0.8;   // m
+  constexpr double kWidth = 0.8;  // m
   constexpr std::uint64_t kSeed = 11;
   auto run = [](sa::LeafCompactness l) {
     auto s = sc::default_indoor_corridor("L", kWidth, 30, kSeed);

@@ -3,9 +3,9 @@
 // broadcast of the previous tick says its own rules kept it; with Own each agent uses only its own
 // rules. Also the scenario key and the runner's asymmetry count.
 #include "swarmnav/agent/indoor_agent.hpp"
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/indoor_runner.hpp"
-#include "swarmnav/scenario/configs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -91,7 +91,7 @@ TEST(SigmaAgreement, BroadcastListsTheOwnDecisionNotTheAgreedOne) {
   const sa::PeerKeptFlags peer(j_kept_me);
   sa::IndoorLocalGraph g;
   g.build(flat_triple(), kRanks, with(sa::SigmaAgreement::Either), &peer);
-  ASSERT_TRUE(has(g.sigma_ids(), kJ));            // agreed: kept
+  ASSERT_TRUE(has(g.sigma_ids(), kJ));                    // agreed: kept
   EXPECT_EQ(g.own_kept_ids(), std::vector<AgentId>{kM});  // own rules: only m
 }
 

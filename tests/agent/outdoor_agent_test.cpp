@@ -174,7 +174,8 @@ TEST(OutdoorAgent, FollowerInFlowFeedsForwardTheLeaderInput) {
 TEST(OutdoorAgent, FollowerStopsOnNoLeadAndOneStop) {
   OutdoorAgent a(follower_config());
   std::uint64_t k = 0;
-  for (; k < 10; ++k) a.step(own(kSelf, kSelfHome, k), {entry(kLeader, TaskState::Lead, kLeaderHome, k)}, double(k) * kTs);
+  for (; k < 10; ++k)
+    a.step(own(kSelf, kSelfHome, k), {entry(kLeader, TaskState::Lead, kLeaderHome, k)}, double(k) * kTs);
   const auto o = a.step(own(kSelf, kSelfHome, k), {entry(kLeader, TaskState::Stop, kLeaderHome, k)}, double(k) * kTs);
   EXPECT_EQ(o.state, TaskState::Stop);
   EXPECT_TRUE(has_event(o, "state"));
@@ -213,7 +214,8 @@ TEST(OutdoorAgent, LeaderStandsStillUntilFollowersFlowThenMoves) {
   std::uint64_t k = 0;
   AgentOutput o;
   for (; k < 50; ++k) {
-    o = a.step(own(kLeader, kLeaderHome, k, moving), {entry(kSelf, TaskState::Form, Vec3(0, 5, -4), k)}, double(k) * kTs);
+    o = a.step(own(kLeader, kLeaderHome, k, moving), {entry(kSelf, TaskState::Form, Vec3(0, 5, -4), k)},
+               double(k) * kTs);
     // Velocity limiter at zero (3.45): u opposes the velocity, u = -K_lim v.
     ASSERT_NEAR(o.u_o.x(), -a.config().params.control.K_lim * moving.x(), 1e-12) << k;
   }
@@ -251,8 +253,9 @@ TEST(OutdoorAgent, LeaderIgnoresFollowerStuckInFormAfterTfor) {
   double t_ignored = -1.0;
   for (std::uint64_t k = 0; k < 600 && t_ignored < 0; ++k) {
     const double t = double(k) * kTs;
-    const auto o = a.step(own(kLeader, kLeaderHome, k),
-                          {entry(kSelf, TaskState::Form, Vec3(0, 5, -4), k), entry(3, TaskState::Flow, Vec3(5, 0, -4), k)}, t);
+    const auto o =
+        a.step(own(kLeader, kLeaderHome, k),
+               {entry(kSelf, TaskState::Form, Vec3(0, 5, -4), k), entry(3, TaskState::Flow, Vec3(5, 0, -4), k)}, t);
     if (has_event(o, "ignored")) t_ignored = t;
   }
   EXPECT_GT(t_ignored, T_for);
@@ -280,7 +283,8 @@ TEST(OutdoorAgent, SameInputsGiveSameOutputs) {
   OutdoorAgent a(follower_config()), b(follower_config());
   for (std::uint64_t k = 0; k < 200; ++k) {
     const Vec3 r = kSelfHome + Vec3(0.01 * double(k), 0.0, 0.0);
-    std::vector<SwarmEntry> in{entry(kLeader, TaskState::Lead, kLeaderHome, k), entry(3, TaskState::Form, Vec3(0, 3, -4), k)};
+    std::vector<SwarmEntry> in{entry(kLeader, TaskState::Lead, kLeaderHome, k),
+                               entry(3, TaskState::Form, Vec3(0, 3, -4), k)};
     const auto oa = a.step(own(kSelf, r, k), in, double(k) * kTs);
     const auto ob = b.step(own(kSelf, r, k), in, double(k) * kTs);
     ASSERT_EQ(oa.u_o, ob.u_o) << k;

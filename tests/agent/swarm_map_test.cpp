@@ -46,8 +46,8 @@ TEST(SwarmMap, ExpiresEntriesOlderThanTmsg) {
   SwarmMap m(kTmsg);
   m.update(entry(1, 0, 0.0));
   m.update(entry(2, 10, 1.0));
-  EXPECT_EQ(m.expire(kTmsg), 0u);          // exactly T_msg old: kept
-  EXPECT_EQ(m.expire(kTmsg + 0.01), 1u);   // agent 1 is gone
+  EXPECT_EQ(m.expire(kTmsg), 0u);         // exactly T_msg old: kept
+  EXPECT_EQ(m.expire(kTmsg + 0.01), 1u);  // agent 1 is gone
   EXPECT_EQ(m.find(1), nullptr);
   EXPECT_NE(m.find(2), nullptr);
 }

@@ -7,13 +7,13 @@
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
 
+#include <gtest/gtest.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <gtest/gtest.h>
 
 #include <unistd.h>
 
@@ -120,7 +120,12 @@ TEST_F(DdsBusTest, EntryReachesOtherAgentFieldForField) {
   const core::SwarmEntry sent = entry(1, 5);
   a.publish_entry(sent);
   std::vector<core::SwarmEntry> got_b, got_a;
-  ASSERT_TRUE(eventually([&] { b.take_entries(got_b); return !got_b.empty(); }, kDataTimeout));
+  ASSERT_TRUE(eventually(
+      [&] {
+        b.take_entries(got_b);
+        return !got_b.empty();
+      },
+      kDataTimeout));
   ASSERT_EQ(got_b.size(), 1u);
   const core::SwarmEntry& r = got_b[0];
   EXPECT_EQ(r.agent_id, sent.agent_id);
@@ -150,7 +155,12 @@ TEST_F(DdsBusTest, StateReachesOnlyItsAgent) {
   s.v_o = core::Vec3(4, 5, 6);
   sim.publish_state(s);
   std::vector<core::AgentState> got_a, got_b;
-  ASSERT_TRUE(eventually([&] { b.take_states(got_b); return !got_b.empty(); }, kDataTimeout));
+  ASSERT_TRUE(eventually(
+      [&] {
+        b.take_states(got_b);
+        return !got_b.empty();
+      },
+      kDataTimeout));
   EXPECT_EQ(got_b[0].tick, 3u);
   EXPECT_EQ(got_b[0].r_o, s.r_o);
   EXPECT_EQ(got_b[0].v_o, s.v_o);
@@ -171,7 +181,12 @@ TEST_F(DdsBusTest, PerceptionRoundTrips) {
   p.obstacle_rel = core::Vec2(-0.3, 0.1);
   sim.publish_perception(p);
   std::vector<core::Perception> got;
-  ASSERT_TRUE(eventually([&] { a.take_perceptions(got); return !got.empty(); }, kDataTimeout));
+  ASSERT_TRUE(eventually(
+      [&] {
+        a.take_perceptions(got);
+        return !got.empty();
+      },
+      kDataTimeout));
   ASSERT_EQ(got[0].agents.size(), 2u);
   EXPECT_EQ(got[0].agents[1].id, 7u);
   EXPECT_EQ(got[0].agents[1].r_rel, p.agents[1].r_rel);
@@ -193,13 +208,23 @@ TEST_F(DdsBusTest, CommandsAndEventsReachTheSim) {
   a.publish_event({1.5, 3, "state", "FORM -> FLOW"});
   std::vector<core::Command> cmds;
   std::vector<core::RunEvent> events;
-  ASSERT_TRUE(eventually([&] { sim.take_commands(cmds); return !cmds.empty(); }, kDataTimeout));
+  ASSERT_TRUE(eventually(
+      [&] {
+        sim.take_commands(cmds);
+        return !cmds.empty();
+      },
+      kDataTimeout));
   EXPECT_EQ(cmds[0].id, 3u);
   EXPECT_EQ(cmds[0].tick, 11u);
   EXPECT_EQ(cmds[0].u_o, c.u_o);
   EXPECT_EQ(cmds[0].state, core::TaskState::Lead);
   EXPECT_TRUE(cmds[0].finished);
-  ASSERT_TRUE(eventually([&] { sim.take_events(events); return !events.empty(); }, kDataTimeout));
+  ASSERT_TRUE(eventually(
+      [&] {
+        sim.take_events(events);
+        return !events.empty();
+      },
+      kDataTimeout));
   EXPECT_EQ(events[0].kind, "state");
   EXPECT_EQ(events[0].detail, "FORM -> FLOW");
   EXPECT_EQ(events[0].t, 1.5);
@@ -215,7 +240,12 @@ TEST_F(DdsBusTest, ReadyEventAcknowledgedByTheSim) {
   a.publish_event({0.0, 6, "ready", "test"});
   EXPECT_TRUE(a.events_acknowledged(kAckTimeout));
   std::vector<core::RunEvent> events;
-  ASSERT_TRUE(eventually([&] { sim.take_events(events); return !events.empty(); }, kDataTimeout));
+  ASSERT_TRUE(eventually(
+      [&] {
+        sim.take_events(events);
+        return !events.empty();
+      },
+      kDataTimeout));
   EXPECT_EQ(events[0].kind, "ready");
 }
 
@@ -229,12 +259,14 @@ TEST_F(DdsBusTest, TwelveAgentsAllSeeEveryPeer) {
   for (auto& b : buses_) {
     std::set<core::AgentId> seen;
     std::vector<core::SwarmEntry> got;
-    eventually([&] {
-      b->take_entries(got);
-      for (auto& e : got) seen.insert(e.agent_id);
-      got.clear();
-      return static_cast<int>(seen.size()) == kAgents - 1;
-    }, kDataTimeout);
+    eventually(
+        [&] {
+          b->take_entries(got);
+          for (auto& e : got) seen.insert(e.agent_id);
+          got.clear();
+          return static_cast<int>(seen.size()) == kAgents - 1;
+        },
+        kDataTimeout);
     EXPECT_EQ(static_cast<int>(seen.size()), kAgents - 1) << "agent " << b->role().id;
     EXPECT_EQ(seen.count(b->role().id), 0u);
   }
@@ -270,13 +302,15 @@ TEST_F(DdsBusTest, RelayLosesNothingInABurst) {
     std::map<core::AgentId, std::set<std::uint64_t>> seqs;
     std::size_t total = 0;
     std::vector<core::SwarmEntry> got;
-    eventually([&] {
-      b->take_entries(got);
-      for (auto& e : got) seqs[e.agent_id].insert(e.seq);
-      total += got.size();
-      got.clear();
-      return total >= static_cast<std::size_t>((kAgents - 1) * kBurst);
-    }, kDataTimeout);
+    eventually(
+        [&] {
+          b->take_entries(got);
+          for (auto& e : got) seqs[e.agent_id].insert(e.seq);
+          total += got.size();
+          got.clear();
+          return total >= static_cast<std::size_t>((kAgents - 1) * kBurst);
+        },
+        kDataTimeout);
     EXPECT_EQ(total, static_cast<std::size_t>((kAgents - 1) * kBurst)) << "agent " << b->role().id;  // no duplicate
     EXPECT_EQ(seqs.size(), static_cast<std::size_t>(kAgents - 1)) << "agent " << b->role().id;
     for (const auto& [id, got_seqs] : seqs) EXPECT_EQ(got_seqs.size(), static_cast<std::size_t>(kBurst)) << id;
@@ -322,7 +356,12 @@ TEST_F(DdsBusTest, BatchOfMoreThanAHundredEntriesArrives) {
   }
   EXPECT_TRUE(w->write(&batch));
   std::vector<core::SwarmEntry> got;
-  eventually([&] { a.take_entries(got); return got.size() >= static_cast<std::size_t>(kEntries); }, kDataTimeout);
+  eventually(
+      [&] {
+        a.take_entries(got);
+        return got.size() >= static_cast<std::size_t>(kEntries);
+      },
+      kDataTimeout);
   ASSERT_EQ(got.size(), static_cast<std::size_t>(kEntries));
   EXPECT_EQ(got.back().agent_id, static_cast<core::AgentId>(1 + kEntries));
   EXPECT_EQ(got.back().r_o, entry(static_cast<core::AgentId>(1 + kEntries), 4).r_o);
@@ -370,7 +409,12 @@ TEST_F(DdsBusTest, LockstepHoldsTickUntilItsInputsArrived) {
   a.take_ticks(ticks);
   EXPECT_TRUE(ticks.empty());  // still missing agent 2's entry of tick 0
   b.publish_entry(entry(2, 0));
-  ASSERT_TRUE(eventually([&] { a.take_ticks(ticks); return !ticks.empty(); }, kDataTimeout));
+  ASSERT_TRUE(eventually(
+      [&] {
+        a.take_ticks(ticks);
+        return !ticks.empty();
+      },
+      kDataTimeout));
   EXPECT_EQ(ticks[0].k, 1u);
   EXPECT_EQ(a.hold_timeouts(), 0u);
   std::vector<core::SwarmEntry> entries;
@@ -393,7 +437,12 @@ TEST_F(DdsBusTest, LockstepHoldGivesUpAfterTimeout) {
   sim.publish_tick(t0);  // no state of tick 0 ever comes
   std::vector<core::Tick> ticks;
   const auto start = Clock::now();
-  ASSERT_TRUE(eventually([&] { a.take_ticks(ticks); return !ticks.empty(); }, kDataTimeout));
+  ASSERT_TRUE(eventually(
+      [&] {
+        a.take_ticks(ticks);
+        return !ticks.empty();
+      },
+      kDataTimeout));
   EXPECT_GE(std::chrono::duration<double>(Clock::now() - start).count(), kHold * 0.9);
   EXPECT_EQ(a.hold_timeouts(), 1u);
 }
@@ -421,7 +470,12 @@ TEST_F(DdsBusTest, IndoorHoldWaitsForThePerception) {
   p.id = 1;
   p.tick = 0;
   sim.publish_perception(p);
-  ASSERT_TRUE(eventually([&] { a.take_ticks(ticks); return !ticks.empty(); }, kDataTimeout));
+  ASSERT_TRUE(eventually(
+      [&] {
+        a.take_ticks(ticks);
+        return !ticks.empty();
+      },
+      kDataTimeout));
   EXPECT_EQ(a.hold_timeouts(), 0u);
 }
 

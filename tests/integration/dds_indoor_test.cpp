@@ -3,27 +3,27 @@
 // sensed agents' entries to each perception) gives the same run folder as the in-process
 // IndoorRunner (bit for bit) and completes; 40 agent processes with the all-to-all relay each hear
 // all 39 peers (the 10-instance trap); the two relay modes deliver what they promise.
-#include "swarmnav/scenario/scenario.hpp"
-#include "swarmnav/process/indoor_dds.hpp"
-#include "swarmnav/sim/indoor_runner.hpp"
-#include "swarmnav/scenario/configs.hpp"
-#include "swarmnav/process/launcher.hpp"
 #include "swarmnav/process/discovery_server.hpp"
-#include "swarmnav/transport/dds_bus.hpp"
+#include "swarmnav/process/indoor_dds.hpp"
+#include "swarmnav/process/launcher.hpp"
 #include "swarmnav/process/spawn.hpp"
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
+#include "swarmnav/transport/dds_bus.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <set>
-#include <chrono>
-#include <filesystem>
-#include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -31,15 +31,15 @@
 namespace {
 
 namespace fs = std::filesystem;
-using swarmnav::scenario::Scenario;
 using swarmnav::core::AgentId;
+using swarmnav::scenario::Scenario;
 using Vec2 = Eigen::Vector2d;
 
-constexpr double kCorridorWidth = 0.9;   // m, Fig. 5.13
-constexpr int kCorridorAgents = 30;      // N of Fig. 5.13
-constexpr std::uint64_t kSeed = 1;       // random initial state of trial 1
-constexpr int kManyAgents = 40;          // > 10 instances and > 4 initial peers
-constexpr double kShortDuration = 0.3;   // s sim time: 30 ticks are enough to see every peer
+constexpr double kCorridorWidth = 0.9;  // m, Fig. 5.13
+constexpr int kCorridorAgents = 30;     // N of Fig. 5.13
+constexpr std::uint64_t kSeed = 1;      // random initial state of trial 1
+constexpr int kManyAgents = 40;         // > 10 instances and > 4 initial peers
+constexpr double kShortDuration = 0.3;  // s sim time: 30 ticks are enough to see every peer
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -55,7 +55,9 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-Scenario corridor() { return swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kCorridorAgents, kSeed); }
+Scenario corridor() {
+  return swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kCorridorAgents, kSeed);
+}
 
 swarmnav::process::LaunchOptions launch_options() {
   swarmnav::process::LaunchOptions o;
@@ -72,7 +74,8 @@ std::string first_difference(const std::string& a, const std::string& b) {
     const bool ha = static_cast<bool>(std::getline(ia, la)), hb = static_cast<bool>(std::getline(ib, lb));
     if (!ha && !hb) return "";
     if (ha != hb || la != lb)
-      return "line " + std::to_string(line) + ":\n  in-process: " + (ha ? la : "<end>") + "\n  over DDS:   " + (hb ? lb : "<end>");
+      return "line " + std::to_string(line) + ":\n  in-process: " + (ha ? la : "<end>") +
+             "\n  over DDS:   " + (hb ? lb : "<end>");
   }
 }
 
@@ -179,8 +182,8 @@ TEST_F(DdsIndoorCorridor, LockstepDdsRunEqualsInprocessBitForBitAndCompletes) {
 // nobody senses 3. With the relay mode Sensed each agent hears exactly the agents its perception
 // lists (their entries ride on it); with the mode All everyone hears everyone (EntryBatch).
 std::map<AgentId, std::set<AgentId>> heard_through_relay(swarmnav::transport::DdsConfig::Relay mode) {
-  constexpr double kWaitSeconds = 4.0;   // discovery on a loaded machine, then a few ticks
-  constexpr double kHoldTimeout = 0.2;   // s, how long a perception waits for a due entry
+  constexpr double kWaitSeconds = 4.0;  // discovery on a loaded machine, then a few ticks
+  constexpr double kHoldTimeout = 0.2;  // s, how long a perception waits for a due entry
   const bool sensed = mode == swarmnav::transport::DdsConfig::Relay::Sensed;
   const fs::path dir = temp_dir(sensed ? "relay_sensed" : "relay_all");
   swarmnav::process::DiscoveryServer server(dir.string());
@@ -193,10 +196,12 @@ std::map<AgentId, std::set<AgentId>> heard_through_relay(swarmnav::transport::Dd
   cfg.agents = {1, 2, 3};
   swarmnav::transport::DdsBus sim(swarmnav::transport::BusRole::sim(), cfg);
   std::map<AgentId, std::unique_ptr<swarmnav::transport::DdsBus>> agents;
-  for (const auto& [id, s] : senses) agents[id] = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
+  for (const auto& [id, s] : senses)
+    agents[id] = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
   std::map<AgentId, std::set<AgentId>> heard;
   const auto t0 = std::chrono::steady_clock::now();
-  for (std::uint64_t k = 0; std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < kWaitSeconds; ++k) {
+  for (std::uint64_t k = 0; std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < kWaitSeconds;
+       ++k) {
     for (auto& [id, bus] : agents) {
       swarmnav::core::SwarmEntry e;
       e.agent_id = id;
@@ -251,7 +256,8 @@ TEST(DdsIndoorMany, FortyAgentProcessesEachHearAllPeers) {
     std::smatch m;
     ASSERT_TRUE(std::regex_search(log, m, stats)) << name << " wrote no stats line\n" << log_tail(dir, name);
     EXPECT_GT(std::stoi(m[1].str()), 0) << name;
-    EXPECT_EQ(std::stoi(m[2].str()), kManyAgents - 1) << name << " heard " << m[2].str() << " peers\n" << log_tail(dir, name);
+    EXPECT_EQ(std::stoi(m[2].str()), kManyAgents - 1) << name << " heard " << m[2].str() << " peers\n"
+                                                      << log_tail(dir, name);
   }
   if (!HasFailure()) fs::remove_all(dir);
 }

@@ -5,8 +5,8 @@
 // The wall clock runs kSpeed times faster than real time (SWARMNAV_REALTIME_SPEED, inherited by
 // the children) so that the ~130 s mission fits in the test budget; the protocol is the same.
 // Every wait is bounded by the launcher's timeouts; run_dds reaps every child.
-#include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/process/launcher.hpp"
+#include "swarmnav/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
 

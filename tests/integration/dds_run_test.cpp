@@ -2,12 +2,12 @@
 // default outdoor mission must equal the in-process run bit for bit, complete, survive a kill -9,
 // and leave no process behind when it fails. Needs swarmnav-sim and swarmnav-agent in
 // SWARMNAV_BIN_DIR (build them first). Every wait is bounded by the launcher's timeouts.
+#include "swarmnav/process/discovery_server.hpp"
+#include "swarmnav/process/launcher.hpp"
+#include "swarmnav/process/spawn.hpp"
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/inproc_runner.hpp"
-#include "swarmnav/process/launcher.hpp"
-#include "swarmnav/scenario/configs.hpp"
-#include "swarmnav/process/discovery_server.hpp"
-#include "swarmnav/process/spawn.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,18 +15,18 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
-#include <thread>
 #include <ctime>
-#include <cerrno>
 #include <filesystem>
-#include <map>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 namespace swarmnav::process {
@@ -34,8 +34,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kAgents = 8;              // the thesis outdoor test (4.5.2)
-constexpr double kFaultTime = 30.0;     // s, during the mission
+constexpr int kAgents = 8;           // the thesis outdoor test (4.5.2)
+constexpr double kFaultTime = 30.0;  // s, during the mission
 constexpr core::AgentId kVictim = 5;
 constexpr double kLoss = 0.05;          // lossy channel: 5 % of the entries lost,
 constexpr double kBurst = 3.0;          // in bursts of 3 on average,
@@ -90,7 +90,8 @@ void expect_same_ticks(const fs::path& inproc, const fs::path& dds) {
       return;
     }
   }
-  EXPECT_EQ(a.size(), b.size()) << "--- sim log tail ---\n" << swarmnav::process::tail_file((dds / "logs" / "sim.log").string(), 15);
+  EXPECT_EQ(a.size(), b.size()) << "--- sim log tail ---\n"
+                                << swarmnav::process::tail_file((dds / "logs" / "sim.log").string(), 15);
 }
 
 bool no_children_left() {
@@ -108,8 +109,9 @@ struct RunOutcome {
 
 class DdsRun : public ::testing::Test {
  protected:
-  // "lossy": default mission over a channel with loss, bursts and jitter; "base": default mission; "kill": + scheduled kill -9 of kVictim at kFaultTime (the sim applies
-  // it, then the launcher kills the process); "crash": kill -9 at kFaultTime the sim is not told.
+  // "lossy": default mission over a channel with loss, bursts and jitter; "base": default mission; "kill": + scheduled
+  // kill -9 of kVictim at kFaultTime (the sim applies it, then the launcher kills the process); "crash": kill -9 at
+  // kFaultTime the sim is not told.
   static const RunOutcome& run(const std::string& which) {
     static std::map<std::string, RunOutcome> cache;
     auto it = cache.find(which);
@@ -177,8 +179,9 @@ TEST_F(DdsRun, KilledAgentProcessIsGoneAndRecorded) {
   EXPECT_TRUE(recorded);
   // A SIGKILLed agent never writes its "stopping" line; the others do (SIGTERM at the end).
   const auto victim_log = lines(run("kill").dir / "dds" / "logs" / ("agent-" + std::to_string(kVictim) + ".log"));
-  const bool stopped_cleanly = std::any_of(victim_log.begin(), victim_log.end(),
-                                           [](const std::string& l) { return l.find("stopping after") != std::string::npos; });
+  const bool stopped_cleanly = std::any_of(victim_log.begin(), victim_log.end(), [](const std::string& l) {
+    return l.find("stopping after") != std::string::npos;
+  });
   EXPECT_FALSE(stopped_cleanly);
 }
 
@@ -190,7 +193,8 @@ TEST_F(DdsRun, UnannouncedCrashDetectedByLiveliness) {
   for (const auto& l : lines(run("crash").dir / "dds" / "events.csv"))
     if (l.find("," + std::to_string(kVictim) + ",failed,") != std::string::npos) failed = l;
   ASSERT_FALSE(failed.empty()) << "no failed event for agent " << kVictim << "\n--- sim log tail ---\n"
-                               << swarmnav::process::tail_file((run("crash").dir / "dds" / "logs" / "sim.log").string(), 15);
+                               << swarmnav::process::tail_file((run("crash").dir / "dds" / "logs" / "sim.log").string(),
+                                                               15);
   EXPECT_NE(failed.find("liveliness"), std::string::npos) << failed;
   // Detection latency (wall clock), reported, never asserted: kill line of launcher.log to the
   // sim's "liveliness lost" line.
@@ -254,10 +258,10 @@ TEST(DdsRunMany, FortyAgentProcessesEachReceiveAllPeers) {
 // new participant joins the run normally: here the sim (and the second agent) start only after
 // agent 1's first rejoin.
 TEST(DdsRunRejoin, AgentRejoinsAndTheRunCompletes) {
-  constexpr double kReadyTimeout = 20.0;     // s: the agent rejoins after max(5, 20 / 3) = 6.7 s
-  constexpr double kSimStartsAfter = 8.0;    // s: after the first rejoin, before the second
-  constexpr double kSimTime = 1.0;           // s of sim time
-  constexpr double kRunLimit = 60.0;         // s of wall time for the sim to finish
+  constexpr double kReadyTimeout = 20.0;   // s: the agent rejoins after max(5, 20 / 3) = 6.7 s
+  constexpr double kSimStartsAfter = 8.0;  // s: after the first rejoin, before the second
+  constexpr double kSimTime = 1.0;         // s of sim time
+  constexpr double kRunLimit = 60.0;       // s of wall time for the sim to finish
   const fs::path dir = temp_root() / "rejoin";
   fs::remove_all(dir);
   fs::create_directories(dir / "logs");
@@ -299,7 +303,8 @@ TEST(DdsRunRejoin, AgentRejoinsAndTheRunCompletes) {
   bool rejoined = false, acknowledged = false;
   for (const auto& l : lines(agent_log)) {
     if (l.find("re-creating the participant (rejoin 1)") != std::string::npos) rejoined = true;
-    if (l.find("ready acknowledged") != std::string::npos && l.find("1 rejoins") != std::string::npos) acknowledged = true;
+    if (l.find("ready acknowledged") != std::string::npos && l.find("1 rejoins") != std::string::npos)
+      acknowledged = true;
   }
   EXPECT_TRUE(rejoined) << swarmnav::process::tail_file(agent_log, 10);
   EXPECT_TRUE(acknowledged) << swarmnav::process::tail_file(agent_log, 10);
@@ -402,9 +407,9 @@ TEST(DdsRunTeardown, SimStuckAfterDoneIsStoppedAndTheRunCounts) {
   }
   EXPECT_EQ(code, 0);
   const auto log = lines(out / "logs" / "launcher.log");
-  EXPECT_TRUE(std::any_of(log.begin(), log.end(),
-                          [](const std::string& l) { return l.find("wrote done but had not exited") != std::string::npos; }))
-      << swarmnav::process::tail_file((out / "logs" / "launcher.log").string(), 10);
+  EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) {
+    return l.find("wrote done but had not exited") != std::string::npos;
+  })) << swarmnav::process::tail_file((out / "logs" / "launcher.log").string(), 10);
   EXPECT_TRUE(no_children_left());
 }
 

@@ -47,7 +47,8 @@ int run(const std::vector<std::string>& argv, const fs::path& out, const fs::pat
   if (pid < 0) return -1;
   if (pid == 0) {
     setpgid(0, 0);
-    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+              e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (o >= 0) dup2(o, 1);
     if (e >= 0) dup2(e, 2);
     std::vector<char*> args;
@@ -85,15 +86,25 @@ std::string slurp(const fs::path& f) {
 }
 
 std::vector<std::string> chromium_args(const fs::path& profile) {
-  return {kChromium.string(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-          "--disable-background-networking", "--disable-component-update", "--disable-sync",
-          "--user-data-dir=" + profile.string(), "--window-size=1400,1000"};
+  return {kChromium.string(),
+          "--headless",
+          "--no-sandbox",
+          "--disable-gpu",
+          "--disable-quic",
+          "--no-first-run",
+          "--disable-background-networking",
+          "--disable-component-update",
+          "--disable-sync",
+          "--user-data-dir=" + profile.string(),
+          "--window-size=1400,1000"};
 }
 
 std::string unescape_html(std::string s) {
-  const std::pair<const char*, const char*> ents[] = {{"&quot;", "\""}, {"&lt;", "<"}, {"&gt;", ">"}, {"&#39;", "'"}, {"&amp;", "&"}};
+  const std::pair<const char*, const char*> ents[] = {
+      {"&quot;", "\""}, {"&lt;", "<"}, {"&gt;", ">"}, {"&#39;", "'"}, {"&amp;", "&"}};
   for (const auto& [from, to] : ents)
-    for (std::size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += std::string(to).size()) s.replace(p, std::string(from).size(), to);
+    for (std::size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += std::string(to).size())
+      s.replace(p, std::string(from).size(), to);
   return s;
 }
 
@@ -127,7 +138,8 @@ nlohmann::json browser_verdict(const fs::path& html, const std::string& name) {
   shot.push_back("--screenshot=" + (dir / (name + ".png")).string());
   shot.push_back("file://" + fs::absolute(html).string());
   EXPECT_EQ(run(shot, dir / (name + ".shot.out"), dir / (name + ".shot.log")), 0);
-  EXPECT_TRUE(fs::exists(dir / (name + ".png")) && fs::file_size(dir / (name + ".png")) > 10000) << "screenshot " << name;
+  EXPECT_TRUE(fs::exists(dir / (name + ".png")) && fs::file_size(dir / (name + ".png")) > 10000)
+      << "screenshot " << name;
   fs::remove_all(profile);
   return verdict;
 }
@@ -151,13 +163,15 @@ void expect_run_verdict(const nlohmann::json& v, const std::string& what) {
 class ReportBrowser : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is absent: install the Debian package chromium to run the browser tests";
+    if (!fs::exists(kChromium))
+      GTEST_SKIP() << kChromium << " is absent: install the Debian package chromium to run the browser tests";
   }
   // swarmnav <args>; fails the test on a non-zero exit.
   void swarmnav(std::vector<std::string> args, const std::string& name) {
     args.insert(args.begin(), kSwarmnav.string());
     const fs::path log = out_dir() / (name + ".log");
-    ASSERT_EQ(run(args, log, out_dir() / (name + ".err")), 0) << "swarmnav failed: " << slurp(out_dir() / (name + ".err"));
+    ASSERT_EQ(run(args, log, out_dir() / (name + ".err")), 0)
+        << "swarmnav failed: " << slurp(out_dir() / (name + ".err"));
   }
 };
 

@@ -11,19 +11,19 @@
 
 namespace {
 
+using swarmnav::agent::Vec2;
 using swarmnav::node::IndoorNode;
 using swarmnav::node::IndoorNodeConfig;
 using swarmnav::node::IndoorReport;
-using swarmnav::agent::Vec2;
 using namespace swarmnav::transport;
 namespace core = swarmnav::core;
 
 constexpr int kRoundTrips = 2000;
-constexpr std::size_t kSwarm = 5;     // N
+constexpr std::size_t kSwarm = 5;  // N
 constexpr core::AgentId kSelf = 2;
 constexpr core::AgentId kLeader = 5;
-constexpr core::AgentId kNeighbour = 3;     // sensed, within d_n
-constexpr double kTs = 0.01;          // s, Table 5.1
+constexpr core::AgentId kNeighbour = 3;  // sensed, within d_n
+constexpr double kTs = 0.01;             // s, Table 5.1
 
 TEST(IndoorReport, TextRoundTripIsBitExact) {
   std::mt19937_64 rng(7);
@@ -91,7 +91,8 @@ struct NodeBench {
     sim.take_events(ev);
     IndoorReport r;
     for (const auto& e : ev)
-      if (e.kind == swarmnav::node::kIndoorReportKind && swarmnav::node::decode_indoor_report(e.detail, r) && r.tick == k)
+      if (e.kind == swarmnav::node::kIndoorReportKind && swarmnav::node::decode_indoor_report(e.detail, r) &&
+          r.tick == k)
         return r.rank;
     return -100;  // no report
   }

@@ -6,11 +6,11 @@
 namespace sc = swarmnav::scenario;
 
 namespace {
-constexpr int kDefaultAgents = 8;       // 4.5.2 text: N = 8
-constexpr int kTable43Agents = 7;       // Table 4.3: N = 7
-constexpr double kSpacing = 1.5;        // d_i, Table 4.3
-constexpr double kAltitude = 4.0;       // Table 4.2, local altitude of every waypoint
-constexpr double kTauCom = 0.2;         // s, 4.5.3
+constexpr int kDefaultAgents = 8;  // 4.5.2 text: N = 8
+constexpr int kTable43Agents = 7;  // Table 4.3: N = 7
+constexpr double kSpacing = 1.5;   // d_i, Table 4.3
+constexpr double kAltitude = 4.0;  // Table 4.2, local altitude of every waypoint
+constexpr double kTauCom = 0.2;    // s, 4.5.3
 }  // namespace
 
 TEST(DefaultOutdoor, HasEightAgentsWithIdsOneToN) {
@@ -88,9 +88,7 @@ TEST(DefaultOutdoor, CommunicationRangeMakesTheSwarmOneHop) {
     for (const auto& b : s.agents) EXPECT_LT((a.home_o - b.home_o).norm(), s.channel.d_com);
 }
 
-TEST(DefaultOutdoor, RejectsZeroAgents) {
-  EXPECT_THROW(sc::default_outdoor_scenario(0), sc::ScenarioError);
-}
+TEST(DefaultOutdoor, RejectsZeroAgents) { EXPECT_THROW(sc::default_outdoor_scenario(0), sc::ScenarioError); }
 
 TEST(DefaultIndoorCorridor, StraightCorridorFollowsSection54) {
   constexpr double kWidth = 0.9;

@@ -189,8 +189,8 @@ TEST(ScenarioErrors, PhiDAboveInverseSqrt2IsOutOfRange) {
 }
 
 TEST(ScenarioErrors, DuplicateAgentIdNamesTheSecondEntry) {
-  const auto e = load_error(
-      "mode: outdoor\nagents:\n  list:\n    - {id: 1, home: [0, 0, -4]}\n    - {id: 1, home: [0, 3, -4]}\n");
+  const auto e =
+      load_error("mode: outdoor\nagents:\n  list:\n    - {id: 1, home: [0, 0, -4]}\n    - {id: 1, home: [0, 3, -4]}\n");
   EXPECT_EQ(e.key(), "agents.list[1].id");
   EXPECT_EQ(e.line(), 5);
   EXPECT_EQ(e.value(), "1");
@@ -272,8 +272,8 @@ TEST(ScenarioErrors, CrossFieldErrorOnDefaultKeyFallsBackToSectionLine) {
 }
 
 TEST(ScenarioErrors, ExplicitHomesConflictWithRandomInit) {
-  const auto e = load_error(
-      "mode: indoor\nrandom_init:\n  enabled: true\nagents:\n  list:\n    - {id: 1, home: [0, 0]}\n");
+  const auto e =
+      load_error("mode: indoor\nrandom_init:\n  enabled: true\nagents:\n  list:\n    - {id: 1, home: [0, 0]}\n");
   EXPECT_EQ(e.key(), "agents.list");
 }
 
@@ -304,7 +304,8 @@ TEST(ScenarioErrors, IndoorWithoutMapOrPathIsRejected) {
 }
 
 TEST(ScenarioErrors, IndoorHomeWithAltitudeIsRejected) {
-  const auto e = load_error("mode: indoor\nagents:\n  list:\n    - {id: 1, home: [0, 0]}\n    - {id: 2, home: [0, 1, -1]}\n");
+  const auto e =
+      load_error("mode: indoor\nagents:\n  list:\n    - {id: 1, home: [0, 0]}\n    - {id: 2, home: [0, 1, -1]}\n");
   EXPECT_EQ(e.key(), "agents.list[1].home");
 }
 

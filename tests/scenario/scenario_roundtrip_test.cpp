@@ -13,7 +13,9 @@ constexpr int kRandomCases = 200;
 
 sc::Scenario reload(const sc::Scenario& s) { return sc::load_scenario_text(sc::to_yaml(s), "roundtrip.yaml"); }
 
-double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
 
 // A valid outdoor scenario with every number drawn at random inside its range (arbitrary bits,
 // not round decimals, so that the text form must be exact).
@@ -46,9 +48,11 @@ sc::Scenario random_outdoor(std::mt19937_64& rng) {
   s.leader = s.agents[rng() % s.agents.size()].id;
   s.waypoints.clear();
   const int n_wp = 1 + static_cast<int>(rng() % 6);
-  for (int k = 0; k < n_wp; ++k) s.waypoints.emplace_back(uniform(rng, -50, 50), uniform(rng, -50, 50), uniform(rng, -20, 0));
+  for (int k = 0; k < n_wp; ++k)
+    s.waypoints.emplace_back(uniform(rng, -50, 50), uniform(rng, -50, 50), uniform(rng, -20, 0));
   const int n_faults = static_cast<int>(rng() % 4);
-  for (int k = 0; k < n_faults; ++k) s.faults.push_back({uniform(rng, 0.0, s.duration), s.agents[rng() % s.agents.size()].id, "kill"});
+  for (int k = 0; k < n_faults; ++k)
+    s.faults.push_back({uniform(rng, 0.0, s.duration), s.agents[rng() % s.agents.size()].id, "kill"});
   std::sort(s.faults.begin(), s.faults.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
   return s;
 }
@@ -138,8 +142,12 @@ TEST(ScenarioEquality, SeesEveryParameter) {
       [](sc::Scenario& s) { s.map.width += 1; },
       [](sc::Scenario& s) { s.map.builtin = "building"; },
       [](sc::Scenario& s) { s.random_init.trials += 1; },
-      [](sc::Scenario& s) { s.random_init.area = std::array<double, 4>{0, 0, 1, 1}; },
-      [](sc::Scenario& s) { s.faults.push_back({1.0, 2, "kill"}); },
+      [](sc::Scenario& s) {
+        s.random_init.area = std::array<double, 4>{0, 0, 1, 1};
+      },
+      [](sc::Scenario& s) {
+        s.faults.push_back({1.0, 2, "kill"});
+      },
       [](sc::Scenario& s) { s.on_failure = sc::FailurePolicy::Land; },
       [](sc::Scenario& s) { s.lockstep_timeout += 1; },
   };
@@ -158,8 +166,8 @@ TEST(ScenarioEquality, IgnoresSource) {
 }
 
 TEST(ScenarioLoad, FaultsAreSortedByTime) {
-  const auto s = sc::load_scenario_text(
-      "mode: outdoor\nfaults:\n  - {t: 50, agent: 3}\n  - {t: 20, agent: 1}\n", "f.yaml");
+  const auto s =
+      sc::load_scenario_text("mode: outdoor\nfaults:\n  - {t: 50, agent: 3}\n  - {t: 20, agent: 1}\n", "f.yaml");
   ASSERT_EQ(s.faults.size(), 2u);
   EXPECT_DOUBLE_EQ(s.faults[0].t, 20.0);
   EXPECT_EQ(s.faults[1].agent, 3u);
@@ -213,9 +221,15 @@ TEST(ScenarioLoad, RandomlyCorruptedFilesGiveScenarioErrorOrValidScenario) {
     for (int e = 0; e < n_edits; ++e) {
       const std::size_t pos = rng() % text.size();
       switch (rng() % 3) {
-        case 0: text[pos] = alphabet[rng() % alphabet.size()]; break;
-        case 1: text.erase(pos, 1 + rng() % 8); break;
-        default: text.insert(pos, 1, alphabet[rng() % alphabet.size()]); break;
+        case 0:
+          text[pos] = alphabet[rng() % alphabet.size()];
+          break;
+        case 1:
+          text.erase(pos, 1 + rng() % 8);
+          break;
+        default:
+          text.insert(pos, 1, alphabet[rng() % alphabet.size()]);
+          break;
       }
     }
     try {

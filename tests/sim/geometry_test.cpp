@@ -29,9 +29,7 @@ TEST(PointSegment, DegenerateSegmentIsAPoint) {
   EXPECT_NEAR(point_segment_distance({4.0, 5.0}, s), 5.0, kTol);
 }
 
-TEST(SegmentsIntersect, ProperCrossing) {
-  EXPECT_TRUE(segments_intersect({{0, 0}, {2, 2}}, {{0, 2}, {2, 0}}));
-}
+TEST(SegmentsIntersect, ProperCrossing) { EXPECT_TRUE(segments_intersect({{0, 0}, {2, 2}}, {{0, 2}, {2, 0}})); }
 
 TEST(SegmentsIntersect, TouchingAtAnEndpoint) {
   EXPECT_TRUE(segments_intersect({{0, 0}, {2, 0}}, {{1, 0}, {1, 3}}));  // T junction
@@ -43,9 +41,7 @@ TEST(SegmentsIntersect, CollinearOverlapAndCollinearGap) {
   EXPECT_FALSE(segments_intersect({{0, 0}, {1, 0}}, {{2, 0}, {3, 0}}));
 }
 
-TEST(SegmentsIntersect, ParallelDisjoint) {
-  EXPECT_FALSE(segments_intersect({{0, 0}, {2, 0}}, {{0, 1}, {2, 1}}));
-}
+TEST(SegmentsIntersect, ParallelDisjoint) { EXPECT_FALSE(segments_intersect({{0, 0}, {2, 0}}, {{0, 1}, {2, 1}})); }
 
 TEST(SegmentsIntersect, LinesCrossOutsideTheSegments) {
   EXPECT_FALSE(segments_intersect({{0, 0}, {1, 0}}, {{2, -1}, {2, 1}}));
@@ -56,18 +52,14 @@ TEST(SegmentDistance, ParallelIsTheOffset) {
   EXPECT_NEAR(segment_segment_distance({{0, 0}, {2, 0}}, {{0.5, kOffset}, {3, kOffset}}), kOffset, kTol);
 }
 
-TEST(SegmentDistance, TouchingIsZero) {
-  EXPECT_EQ(segment_segment_distance({{0, 0}, {2, 0}}, {{1, 0}, {1, 3}}), 0.0);
-}
+TEST(SegmentDistance, TouchingIsZero) { EXPECT_EQ(segment_segment_distance({{0, 0}, {2, 0}}, {{1, 0}, {1, 3}}), 0.0); }
 
 TEST(SegmentDistance, CollinearWithGapIsTheGap) {
   constexpr double kGap = 0.7;
   EXPECT_NEAR(segment_segment_distance({{0, 0}, {1, 0}}, {{1.0 + kGap, 0}, {3, 0}}), kGap, kTol);
 }
 
-TEST(SegmentDistance, CrossingIsZero) {
-  EXPECT_EQ(segment_segment_distance({{0, 0}, {2, 2}}, {{0, 2}, {2, 0}}), 0.0);
-}
+TEST(SegmentDistance, CrossingIsZero) { EXPECT_EQ(segment_segment_distance({{0, 0}, {2, 2}}, {{0, 2}, {2, 0}}), 0.0); }
 
 TEST(SegmentDistance, PointSegmentAgainstSegment) {
   EXPECT_NEAR(segment_segment_distance({{1, 2}, {1, 2}}, {{0, 0}, {2, 0}}), 2.0, kTol);
@@ -104,9 +96,7 @@ TEST(RayHit, InFrontReturnsTheParameter) {
   EXPECT_NEAR(*l, 3.0, kTol);
 }
 
-TEST(RayHit, BehindTheOriginMisses) {
-  EXPECT_FALSE(ray_segment_hit({0, 0}, {1, 0}, {{-3, -1}, {-3, 1}}));
-}
+TEST(RayHit, BehindTheOriginMisses) { EXPECT_FALSE(ray_segment_hit({0, 0}, {1, 0}, {{-3, -1}, {-3, 1}})); }
 
 TEST(RayHit, CollinearReturnsTheEntryOfTheOverlap) {
   const auto l = ray_segment_hit({0, 0}, {2, 0}, {{5, 0}, {3, 0}});
@@ -114,9 +104,7 @@ TEST(RayHit, CollinearReturnsTheEntryOfTheOverlap) {
   EXPECT_NEAR(*l, 1.5, kTol);  // x = 3 at lambda = 1.5 with dir (2, 0)
 }
 
-TEST(RayHit, ParallelMisses) {
-  EXPECT_FALSE(ray_segment_hit({0, 0}, {1, 0}, {{1, 1}, {3, 1}}));
-}
+TEST(RayHit, ParallelMisses) { EXPECT_FALSE(ray_segment_hit({0, 0}, {1, 0}, {{1, 1}, {3, 1}})); }
 
 TEST(SegmentBox, InsideCrossingAndOutside) {
   const Box b{{0, 0}, {1, 1}};

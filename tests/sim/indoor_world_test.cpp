@@ -1,7 +1,7 @@
 // Indoor world (5.1-5.3): single-integrator dynamics with the input bound, collision and wall
 // contact detection (never resolved), perception, and the success monitor of docs/DESIGN.md.
-#include "swarmnav/sim/indoor_metrics.hpp"
 #include "swarmnav/sim/indoor_world.hpp"
+#include "swarmnav/sim/indoor_metrics.hpp"
 
 #include <gtest/gtest.h>
 
@@ -393,7 +393,8 @@ TEST(Metrics, ChunkedComponentCountEqualsTheSerialOne) {
     const std::size_t expected = count_components(kNodes, edges, &alive);
     for (int chunks : {2, 3, 16}) {
       ReverseChunks par(chunks);
-      EXPECT_EQ(count_components(kNodes, edges, &alive, &par), expected) << "graph " << g << ", " << chunks << " chunks";
+      EXPECT_EQ(count_components(kNodes, edges, &alive, &par), expected)
+          << "graph " << g << ", " << chunks << " chunks";
     }
   }
 }

@@ -53,15 +53,14 @@ TEST(CorridorStraight, CentreLinePathClearsWallsByHalfTheWidth) {
   const Map m = corridor_straight(kWidth, kThesisLength, 0.0);
   const auto& p = m.path();
   ASSERT_GE(p.size(), 2u);
-  for (std::size_t k = 1; k < p.size(); ++k)
-    EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kWidth / 2 - kTol);
+  for (std::size_t k = 1; k < p.size(); ++k) EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kWidth / 2 - kTol);
 }
 
 TEST(CorridorStraight, StartAreaAndGoalAreOnOppositeEnds) {
   const Map m = corridor_straight(0.9);
   ASSERT_TRUE(m.start_area() && m.goal());
-  EXPECT_LT(m.start_area()->max.x(), 0.0);       // before the corridor entry
-  EXPECT_GE(m.goal()->min.x(), kThesisLength);   // past the corridor exit
+  EXPECT_LT(m.start_area()->max.x(), 0.0);      // before the corridor entry
+  EXPECT_GE(m.goal()->min.x(), kThesisLength);  // past the corridor exit
   EXPECT_TRUE(m.passed_end(m.path().back()));
   EXPECT_FALSE(m.passed_end(m.path().front()));
 }
@@ -79,8 +78,7 @@ TEST(CorridorL, CentreLinePathClearsWallsByHalfTheWidth) {
   constexpr double kWidth = 0.5;
   const Map m = corridor_L(kWidth, kThesisLength, 0.0);
   const auto& p = m.path();
-  for (std::size_t k = 1; k < p.size(); ++k)
-    EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kWidth / 2 - kTol);
+  for (std::size_t k = 1; k < p.size(); ++k) EXPECT_GE(min_wall_distance(m, {p[k - 1], p[k]}), kWidth / 2 - kTol);
   EXPECT_TRUE(m.passed_end(p.back()));
   EXPECT_FALSE(m.passed_end(p.front()));
 }
@@ -142,7 +140,7 @@ TEST(CorridorL, PathOffsetIsTowardsTheInnerWallOnBothLegs) {
   const Map m = corridor_L(kWidth, kThesisLength, kOffset);
   const auto& p = m.path();
   ASSERT_EQ(p.size(), 5u);
-  EXPECT_NEAR(p[1].y(), kOffset, kTol);        // first leg, heading +x: right = +y
+  EXPECT_NEAR(p[1].y(), kOffset, kTol);  // first leg, heading +x: right = +y
   EXPECT_NEAR(p[2].y(), kOffset, kTol);
   EXPECT_NEAR(p[2].x(), leg - kOffset, kTol);  // second leg, heading +y: right = -x
   EXPECT_NEAR(p[3].x(), leg - kOffset, kTol);
@@ -241,8 +239,8 @@ TEST(BuildMap, BuildingLayoutsByName) {
 
 TEST(BuildMap, BuiltinPlusExtraWalls) {
   const Map base = corridor_straight(0.9, kThesisLength);
-  const Map m = build_map("corridor_straight", 0.9, kThesisLength, {{1.0, 2.0, 3.0, 4.0}},
-                          {{{-5, -1}, {-5, 1}, {-4, 0}}});
+  const Map m =
+      build_map("corridor_straight", 0.9, kThesisLength, {{1.0, 2.0, 3.0, 4.0}}, {{{-5, -1}, {-5, 1}, {-4, 0}}});
   EXPECT_EQ(m.walls().size(), base.walls().size() + 1 + 3);
   EXPECT_TRUE(has_wall(m, {1.0, 2.0}, {3.0, 4.0}));
 }

@@ -51,7 +51,8 @@ TEST(OutdoorMetrics, PhasesFollowReportedStates) {
 
 TEST(OutdoorMetrics, PerfectFormationHasSpacingNeighbourDistanceAndNoTrackingError) {
   OutdoorMetrics m(config());
-  for (std::uint64_t k = 0; k < 10; ++k) m.on_tick(k, 0.1 * double(k), formation(Vec3(0.5 * double(k), 0, -4), TaskState::Flow));
+  for (std::uint64_t k = 0; k < 10; ++k)
+    m.on_tick(k, 0.1 * double(k), formation(Vec3(0.5 * double(k), 0, -4), TaskState::Flow));
   EXPECT_NEAR(m.neighbour_distance().mean(), kDr, 1e-9);
   EXPECT_NEAR(m.neighbour_distance().min, kDr, 1e-9);
   EXPECT_NEAR(m.neighbour_distance().max, kDr, 1e-9);
@@ -62,7 +63,7 @@ TEST(OutdoorMetrics, TrackingErrorIsDistanceToSlot) {
   OutdoorMetrics m(config());
   const Vec3 L(0, 0, -4);
   m.on_tick(0, 0.0, formation(L, TaskState::Flow));  // slots recorded on entering FLOW
-  const Vec3 err(0.3, -0.4, 0.0);                     // 0.5 m off for follower 2
+  const Vec3 err(0.3, -0.4, 0.0);                    // 0.5 m off for follower 2
   m.on_tick(1, 0.1, formation(L, TaskState::Flow, err));
   EXPECT_NEAR(m.tracking_error().max, 0.5, 1e-12);
 }

@@ -14,7 +14,7 @@
 namespace swarmnav::sim {
 namespace {
 
-const agent::IndoorParams kThesis{};  // Table 5.1
+const agent::IndoorParams kThesis{};          // Table 5.1
 constexpr std::size_t kCorridorAgents = 30;   // Fig. 5.13
 constexpr std::size_t kBuildingAgents = 100;  // 5.4, third test
 

@@ -124,8 +124,10 @@ RandomScene random_scene(std::uint64_t seed, int n_walls, int n_agents, double s
     const Vec2 a(u(rng), u(rng));
     // Mostly axis-aligned walls (as in buildings), some diagonal, some degenerate.
     const int kind = k % 5;
-    const Vec2 b = kind == 0 ? a : kind < 3 ? Vec2(a.x() + len(rng), a.y()) : kind == 3 ? Vec2(a.x(), a.y() + len(rng))
-                                                                                       : Vec2(a.x() + len(rng), a.y() + len(rng));
+    const Vec2 b = kind == 0   ? a
+                   : kind < 3  ? Vec2(a.x() + len(rng), a.y())
+                   : kind == 3 ? Vec2(a.x(), a.y() + len(rng))
+                               : Vec2(a.x() + len(rng), a.y() + len(rng));
     s.walls.push_back({a, b});
   }
   for (int k = 0; k < n_agents; ++k) {
@@ -472,7 +474,8 @@ TEST(ReportRange, RowsAreTheBruteForceRowsWithinTheRangeForAnyChunking) {
     for (std::size_t i = 0; i < expected.size(); ++i) {
       cut += brute[i].agents.size() - expected[i].agents.size();
       ASSERT_EQ(one[i].agents.size(), expected[i].agents.size()) << "scene " << sc << " agent " << i;
-      for (std::size_t k = 0; k < expected[i].agents.size(); ++k) EXPECT_EQ(one[i].agents[k].id, expected[i].agents[k].id);
+      for (std::size_t k = 0; k < expected[i].agents.size(); ++k)
+        EXPECT_EQ(one[i].agents[k].id, expected[i].agents[k].id);
       EXPECT_EQ(one[i].has_obstacle, brute[i].has_obstacle);  // (5.32) still within d_s
       const auto single = sensor.perceive_one(i, s.ids, s.agents, &alive, 5);
       ASSERT_EQ(single.agents.size(), one[i].agents.size());

@@ -1,6 +1,6 @@
 // SimNode lockstep protocol and the in-process runner's determinism.
-#include "swarmnav/sim/inproc_runner.hpp"
 #include "swarmnav/sim/sim_node.hpp"
+#include "swarmnav/sim/inproc_runner.hpp"
 #include "swarmnav/transport/memory_bus.hpp"
 
 #include <gtest/gtest.h>
@@ -66,7 +66,8 @@ TEST(SimNode, KillFaultRemovesAgentFromAliveList) {
   sim::SimNode node(m, sim_bus);
   node.start();
   for (std::uint64_t k = 0; k < 2; ++k) {
-    for (core::AgentId id : {1u, 2u, 3u}) sim_bus.publish_command({id, k, sim::Vec3::Zero(), core::TaskState::Init, false});
+    for (core::AgentId id : {1u, 2u, 3u})
+      sim_bus.publish_command({id, k, sim::Vec3::Zero(), core::TaskState::Init, false});
     ASSERT_TRUE(node.poll());
   }
   std::vector<core::Tick> ticks;

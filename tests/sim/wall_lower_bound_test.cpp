@@ -24,12 +24,14 @@ Map pillar_hall() {
   const std::vector<std::array<double, 4>> walls = {{0, 0, 40, 0}, {40, 0, 40, 25}, {40, 25, 0, 25}, {0, 25, 0, 0}};
   std::vector<std::vector<Vec2>> polys;
   for (double x = 8; x < 40; x += 8)
-    for (double y = 6; y < 25; y += 6) polys.push_back({{x - 0.5, y - 0.5}, {x + 0.5, y - 0.5}, {x + 0.5, y + 0.5}, {x - 0.5, y + 0.5}});
+    for (double y = 6; y < 25; y += 6)
+      polys.push_back({{x - 0.5, y - 0.5}, {x + 0.5, y - 0.5}, {x + 0.5, y + 0.5}, {x - 0.5, y + 0.5}});
   return build_map("", 0.0, 0.0, walls, polys);
 }
 
 TEST(WallLowerBound, NeverAboveTheExactDistance) {
-  for (const Map& map : {pillar_hall(), build_map("corridor_L", 0.8, 10.0, {}, {}), build_map("building", 0.0, 0.0, {}, {})}) {
+  for (const Map& map :
+       {pillar_hall(), build_map("corridor_L", 0.8, 10.0, {}, {}), build_map("building", 0.0, 0.0, {}, {})}) {
     const Sensor sensor(map, SensingParams{});
     const Box b = map.bounds();
     std::mt19937_64 rng(7);

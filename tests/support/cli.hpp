@@ -10,8 +10,8 @@
 namespace swarmnav::testing {
 
 struct CliResult {
-  int exit_code = -1;   ///< the command's exit status; -1 if it did not exit normally or did not start
-  std::string output;   ///< stdout and stderr, interleaved as written
+  int exit_code = -1;  ///< the command's exit status; -1 if it did not exit normally or did not start
+  std::string output;  ///< stdout and stderr, interleaved as written
 };
 
 inline CliResult run_swarmnav(const std::string& args) {

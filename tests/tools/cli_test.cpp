@@ -19,7 +19,8 @@ constexpr int kUsage = 64;
 TEST(Cli, VersionPrintsTheVersionAndTheCommit) {
   const auto r = run_swarmnav("--version");
   EXPECT_EQ(r.exit_code, kSuccess) << r.output;
-  EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(^swarmnav [0-9]+\.[0-9]+\.[0-9]+ \([0-9a-f]+(-dirty)?|unknown\))")))
+  EXPECT_TRUE(
+      std::regex_search(r.output, std::regex(R"(^swarmnav [0-9]+\.[0-9]+\.[0-9]+ \([0-9a-f]+(-dirty)?|unknown\))")))
       << r.output;
 }
 
@@ -52,8 +53,8 @@ TEST(Cli, MissingScenarioFileIsAnErrorNamingIt) {
 TEST(Cli, MissionThatRunsAndFailsExitsWithTwo) {
   // scenarios/outdoor_faults.yaml kills the leader at 90 s: the mission runs to its end and waypoint
   // 5 is never visited (the thesis aborts without its leader, 6.2).
-  const auto r = run_swarmnav(std::string("run --inproc ") + SWARMNAV_SOURCE_DIR + "/scenarios/outdoor_faults.yaml --out " +
-                              ::testing::TempDir() + "/cli_faults");
+  const auto r = run_swarmnav(std::string("run --inproc ") + SWARMNAV_SOURCE_DIR +
+                              "/scenarios/outdoor_faults.yaml --out " + ::testing::TempDir() + "/cli_faults");
   EXPECT_EQ(r.exit_code, kMissionFailed) << r.output;
 }
 

@@ -34,9 +34,8 @@ class FormationAssignCommands : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(kBinary)) GTEST_FAIL() << kBinary << " missing: build the swarmnav target";
-    dir_ = fs::temp_directory_path() /
-           ("swarmnav_cmd_assign_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("swarmnav_cmd_assign_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -136,11 +135,11 @@ TEST_F(FormationAssignCommands, AssignPositionsPutsFollowersOnTheirSlots) {
   const std::string file = write("p.csv",
                                  "id,north,east\n"
                                  "7,100,200\n"
-                                 "30,105,200\n"       // slot 0 (1, 0)
-                                 "4,102.5,195.66987298107781\n"  // slot 5 (1, -1)
-                                 "12,97.5,204.33012701892219\n"  // slot 2 (-1, 1)
-                                 "9,95,200\n"         // slot 3 (-1, 0)
-                                 "21,102.5,204.33012701892219\n"  // slot 1 (0, 1)
+                                 "30,105,200\n"                    // slot 0 (1, 0)
+                                 "4,102.5,195.66987298107781\n"    // slot 5 (1, -1)
+                                 "12,97.5,204.33012701892219\n"    // slot 2 (-1, 1)
+                                 "9,95,200\n"                      // slot 3 (-1, 0)
+                                 "21,102.5,204.33012701892219\n"   // slot 1 (0, 1)
                                  "15,97.5,195.66987298107781\n");  // slot 4 (0, -1)
   const nlohmann::json j = run_json("assign --positions " + file + " --spacing 5");
   EXPECT_EQ(j.at("ids"), nlohmann::json({4, 9, 12, 15, 21, 30}));

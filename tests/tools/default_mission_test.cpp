@@ -6,23 +6,23 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 #include "../support/cli.hpp"
 
 namespace {
 using namespace swarmnav;
 
-constexpr double kDr = 5.0;                 // m, formation spacing d_r (Table 4.3)
-constexpr double kMeanNeighbourTol = 0.3;   // m, mean neighbour distance within d_r +- 0.3 (Fig 4.21: "5 m")
-constexpr double kNeighbourMin = 4.2;       // m, Fig 4.21: "always greater than 4.2 m"
-constexpr double kNeighbourMax = 5.8;       // m, Fig 4.21: "never exceeds 5.8 m"
-constexpr double kMaxMeanTracking = 0.8;    // m, Fig 4.24: average tracking error below 0.8 m
-constexpr double kDq = 0.55;                // m, quadrotor diameter (Table 4.3)
+constexpr double kDr = 5.0;                // m, formation spacing d_r (Table 4.3)
+constexpr double kMeanNeighbourTol = 0.3;  // m, mean neighbour distance within d_r +- 0.3 (Fig 4.21: "5 m")
+constexpr double kNeighbourMin = 4.2;      // m, Fig 4.21: "always greater than 4.2 m"
+constexpr double kNeighbourMax = 5.8;      // m, Fig 4.21: "never exceeds 5.8 m"
+constexpr double kMaxMeanTracking = 0.8;   // m, Fig 4.24: average tracking error below 0.8 m
+constexpr double kDq = 0.55;               // m, quadrotor diameter (Table 4.3)
 
 const nlohmann::json& default_summary() {
   static const nlohmann::json s = tools::run_outdoor_inproc(scenario::default_outdoor_scenario(8), {}).summary;

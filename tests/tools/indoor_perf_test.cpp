@@ -2,9 +2,9 @@
 // each step feeds both the monitor and the next step, it is redone when an agent is killed, and
 // every tick's work is split over the threads; ticks.csv, edges.csv and the summary stay equal for
 // 1 and 2 threads.
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/indoor_runner.hpp"
-#include "swarmnav/scenario/configs.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,15 +16,15 @@
 
 namespace fs = std::filesystem;
 using swarmnav::scenario::Scenario;
-using swarmnav::sim::IndoorRunOptions;
 using swarmnav::sim::IndoorResult;
+using swarmnav::sim::IndoorRunOptions;
 using swarmnav::sim::run_indoor;
 
 namespace {
 
-constexpr int kAgents = 90;          // above the pool's serial cut-off (64): both threads work
-constexpr double kDuration = 0.6;    // s, 60 ticks at Ts = 10 ms
-constexpr double kKillTime = 0.25;   // s, mid-run
+constexpr int kAgents = 90;         // above the pool's serial cut-off (64): both threads work
+constexpr double kDuration = 0.6;   // s, 60 ticks at Ts = 10 ms
+constexpr double kKillTime = 0.25;  // s, mid-run
 constexpr int kSeed = 4;
 
 fs::path temp_dir(const std::string& name) {

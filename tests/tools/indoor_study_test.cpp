@@ -3,21 +3,21 @@
 // progress bar helpers.
 #include "../support/cli.hpp"
 #include "swarmnav/agent/indoor_path.hpp"
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/sim/sensing.hpp"
-#include "swarmnav/sim/indoor_runner.hpp"
-#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/tools/progress.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <random>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -72,10 +72,10 @@ TEST(IndoorStudy, RunAtWidestCorridorMeetsEverySuccessCriterion) {
   const Scenario s = swarmnav::scenario::default_indoor_corridor("straight", kWideCorridor, kAgents, 1);
   const auto r = run_indoor(swarmnav::scenario::indoor_sim_config(s), kNoRecord);
   ASSERT_TRUE(r.success) << r.failure_detail;
-  EXPECT_EQ(r.passed, static_cast<std::size_t>(kAgents));      // every agent passed the end
-  EXPECT_GE(r.min_pair_distance, s.indoor.d_c);                 // (5.2) at every tick
-  EXPECT_GE(r.min_wall_distance, s.indoor.d_o);                 // (5.3) at every tick
-  EXPECT_LT(r.max_rank, kAgents);                               // ranks stayed below N (connected)
+  EXPECT_EQ(r.passed, static_cast<std::size_t>(kAgents));  // every agent passed the end
+  EXPECT_GE(r.min_pair_distance, s.indoor.d_c);            // (5.2) at every tick
+  EXPECT_GE(r.min_wall_distance, s.indoor.d_o);            // (5.3) at every tick
+  EXPECT_LT(r.max_rank, kAgents);                          // ranks stayed below N (connected)
   EXPECT_GE(r.rank_converged_tick, 1);
   EXPECT_LE(r.time, s.duration);
 }
@@ -158,7 +158,8 @@ TEST(IndoorRun, BuildingStartStatesSurviveTheFirstTicks) {
 }
 
 TEST(IndoorRun, RejectsOutdoorScenario) {
-  EXPECT_THROW(run_indoor(swarmnav::scenario::indoor_sim_config(swarmnav::scenario::default_outdoor_scenario()), {}), std::invalid_argument);
+  EXPECT_THROW(run_indoor(swarmnav::scenario::indoor_sim_config(swarmnav::scenario::default_outdoor_scenario()), {}),
+               std::invalid_argument);
 }
 
 // ---- parallel perception == the world's perception ----
@@ -297,7 +298,9 @@ TEST(StudyCli, UnknownBuildingLayoutIsRejected) {
 TEST(StudyCli, ShapeBothRunsStraightAndL) {
   const fs::path d = temp_dir("shape_both");
   ASSERT_EQ(swarmnav::testing::run_swarmnav("study corridor --shape both --widths 0.8 --runs 1 --quiet --threads 1 "
-                                            "--out " + d.string()).exit_code,
+                                            "--out " +
+                                            d.string())
+                .exit_code,
             0);
   const std::string csv = slurp(d / "runs.csv");
   EXPECT_NE(csv.find("\nstraight,"), std::string::npos) << csv;
@@ -307,13 +310,16 @@ TEST(StudyCli, ShapeBothRunsStraightAndL) {
 TEST(StudyCli, LeafCompactnessIsWrittenToTheStudyJson) {
   const fs::path d = temp_dir("leaf_thesis");
   ASSERT_EQ(swarmnav::testing::run_swarmnav("study corridor --shape L --widths 0.9 --runs 1 --quiet --threads 1 "
-                                            "--leaf-compactness thesis --out " + d.string()).exit_code,
+                                            "--leaf-compactness thesis --out " +
+                                            d.string())
+                .exit_code,
             0);
   EXPECT_NE(slurp(d / "study.json").find("\"leaf_compactness\": \"thesis\""), std::string::npos);
 }
 
 TEST(StudyCli, UnknownLeafCompactnessIsRejected) {
-  const auto r = swarmnav::testing::run_swarmnav("study corridor --widths 0.8 --runs 1 --quiet --leaf-compactness repel");
+  const auto r =
+      swarmnav::testing::run_swarmnav("study corridor --widths 0.8 --runs 1 --quiet --leaf-compactness repel");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--leaf-compactness 'repel'"), std::string::npos) << r.output;
 }

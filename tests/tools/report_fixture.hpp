@@ -24,8 +24,8 @@ struct SyntheticRun {
   double spacing = 5.0;          ///< m, east spacing of the line of agents (outdoor) / 0.5 m indoor
   int fail_id = -1;              ///< agent that stops writing rows at fail_tick (-1: none)
   int fail_tick = 0;
-  bool edges = true;             ///< indoor: write edges.csv (consecutive agents)
-  bool targets = true;           ///< write the followers' targets tn,te,td (else empty)
+  bool edges = true;    ///< indoor: write edges.csv (consecutive agents)
+  bool targets = true;  ///< write the followers' targets tn,te,td (else empty)
 };
 
 inline std::string num(double x) {
@@ -55,7 +55,8 @@ inline void write_synthetic_run(const std::filesystem::path& dir, const Syntheti
   meta["waypoints"] = nlohmann::json::array({{0.0, 0.0, alt}, {length, 0.0, alt}});
   if (indoor) {
     const double half = 0.5 * s.spacing * (s.agents - 1) + 1.0, mid = 0.5 * s.spacing * (s.agents - 1);
-    meta["walls"] = nlohmann::json::array({{-1.0, mid - half, length + 1.0, mid - half}, {-1.0, mid + half, length + 1.0, mid + half}});
+    meta["walls"] = nlohmann::json::array(
+        {{-1.0, mid - half, length + 1.0, mid - half}, {-1.0, mid + half, length + 1.0, mid + half}});
     meta["d_c"] = 0.3, meta["d_o"] = 0.1, meta["d_n"] = 1.0;
   } else {
     meta["d_c"] = 1.65, meta["d_r"] = 5.0, meta["d_q"] = 0.55;
@@ -78,8 +79,8 @@ inline void write_synthetic_run(const std::filesystem::path& dir, const Syntheti
       std::string state = i == 0 ? "LEAD" : indoor ? "FOLLOW" : (k < s.ticks / 3 ? "FORM" : "FLOW");
       double north = n, east = i * s.spacing;
       if (state == "FLOW") north += formation.offsets[i - 1].r_o.x(), east = formation.offsets[i - 1].r_o.y();
-      t << k << ',' << num(time) << ',' << id << ',' << state << ",1," << num(north) << ',' << num(east) << ',' << num(alt) << ','
-        << num(speed) << ",0,0,0,0,0,";
+      t << k << ',' << num(time) << ',' << id << ',' << state << ",1," << num(north) << ',' << num(east) << ','
+        << num(alt) << ',' << num(speed) << ",0,0,0,0,0,";
       if (i == 0 || !s.targets) t << ",,,";
       else t << num(north + 0.3) << ',' << num(east) << ',' << num(alt) << ',';
       t << (indoor ? i : -1) << '\n';
@@ -94,7 +95,8 @@ inline void write_synthetic_run(const std::filesystem::path& dir, const Syntheti
 // runs.csv of a corridor study (Fig 5.13): for each shape and width, `per` runs of which
 // `successes(shape, width)` succeed.
 template <class F>
-inline void write_synthetic_study(const std::filesystem::path& dir, const std::vector<double>& widths, int per, F successes) {
+inline void write_synthetic_study(const std::filesystem::path& dir, const std::vector<double>& widths, int per,
+                                  F successes) {
   std::filesystem::create_directories(dir);
   std::ofstream r(dir / "runs.csv");
   r << "shape,seed,width,success,failure cause,time,min pair distance,min wall distance,max rank\n";
@@ -102,8 +104,8 @@ inline void write_synthetic_study(const std::filesystem::path& dir, const std::v
     for (double w : widths)
       for (int seed = 0; seed < per; ++seed) {
         const bool ok = seed < successes(std::string(shape), w);
-        r << shape << ',' << seed << ',' << num(w) << ',' << (ok ? 1 : 0) << ',' << (ok ? "" : "disconnected") << ",42.5,0.31,0.12,"
-          << (ok ? 20 : 30) << '\n';
+        r << shape << ',' << seed << ',' << num(w) << ',' << (ok ? 1 : 0) << ',' << (ok ? "" : "disconnected")
+          << ",42.5,0.31,0.12," << (ok ? 20 : 30) << '\n';
       }
   std::ofstream(dir / "study.json") << nlohmann::json{{"N", 30}, {"length", 10.0}}.dump(2);
 }

@@ -37,8 +37,8 @@ nlohmann::json embedded_data(const std::string& html) {
   return nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
 }
 
-constexpr double kSpacing = 5.0;       // m, east spacing of the synthetic outdoor line
-constexpr double kTrackOffset = 0.3;   // m, synthetic target offset (tracking error)
+constexpr double kSpacing = 5.0;      // m, east spacing of the synthetic outdoor line
+constexpr double kTrackOffset = 0.3;  // m, synthetic target offset (tracking error)
 constexpr int kAgents = 5;
 constexpr int kTicks = 90;
 
@@ -245,8 +245,8 @@ TEST(ReportGeometry, PointSegmentDistanceProperties) {
   for (int i = 0; i < 2000; ++i) {
     const double n = u(rng), e = u(rng), n1 = u(rng), e1 = u(rng), n2 = u(rng), e2 = u(rng);
     const double d = rp::point_segment_distance(n, e, n1, e1, n2, e2);
-    EXPECT_NEAR(d, rp::point_segment_distance(n, e, n2, e2, n1, e1), 1e-12);          // symmetric
-    EXPECT_LE(d, std::hypot(n - n1, e - e1) + 1e-12);                                 // <= endpoint distances
+    EXPECT_NEAR(d, rp::point_segment_distance(n, e, n2, e2, n1, e1), 1e-12);  // symmetric
+    EXPECT_LE(d, std::hypot(n - n1, e - e1) + 1e-12);                         // <= endpoint distances
     EXPECT_LE(d, std::hypot(n - n2, e - e2) + 1e-12);
     const double len = std::hypot(n2 - n1, e2 - e1);
     const double line = std::abs((n2 - n1) * (e - e1) - (e2 - e1) * (n - n1)) / len;  // distance to the line
@@ -290,7 +290,9 @@ TEST(ReportStudy, SuccessRateAgainstWidthPerShape) {
   const auto dir = scratch("study");
   const std::vector<double> widths = {0.5, 0.6, 0.7, 0.8, 0.9};
   constexpr int kPer = 30;
-  write_synthetic_study(dir, widths, kPer, [](const std::string& shape, double w) { return w > 0.65 ? kPer : shape == "L" ? 3 : 6; });
+  write_synthetic_study(dir, widths, kPer, [](const std::string& shape, double w) {
+    return w > 0.65 ? kPer : shape == "L" ? 3 : 6;
+  });
   const auto html = rp::report_html(dir);
   const auto data = embedded_data(html);
   EXPECT_EQ(data["kind"], "study");
@@ -383,9 +385,10 @@ TEST(ReportControllers, EveryThesisFigureHasPlotsWithData) {
 
 TEST(ReportStudy, RunsWithoutWidthArePlottedRunByRun) {
   const auto dir = scratch("building");
-  std::ofstream(dir / "runs.csv") << "shape,seed,width,agents,success,failure_cause,min_pair_distance,min_wall_distance,max_rank\n"
-                                     "building,1,0,100,1,,0.31,0.15,40\n"
-                                     "building,2,0,100,0,disconnected,0.33,0.12,100\n";
+  std::ofstream(dir / "runs.csv")
+      << "shape,seed,width,agents,success,failure_cause,min_pair_distance,min_wall_distance,max_rank\n"
+         "building,1,0,100,1,,0.31,0.15,40\n"
+         "building,2,0,100,0,disconnected,0.33,0.12,100\n";
   const auto data = rp::study_report_data(dir);
   ASSERT_EQ(data["figures"].size(), 2u);  // no Fig 5.13 (no width); distances and rank per run
   EXPECT_EQ(data["figures"][0]["lines"][0]["y"][1].get<double>(), 0.33);
@@ -409,8 +412,10 @@ TEST(ReportDelay, CommandLagOfAShiftedFollowerIsFound) {
   for (int k = 0; k < 400; ++k) {
     const auto& ul = u_lead[k];
     const auto uf = k >= kLagTicks ? u_lead[k - kLagTicks] : std::array<double, 2>{0.0, 0.0};
-    t << k << ',' << swarmnav::testing::num(k * kTs) << ",1,LEAD,1,0,0,-4,0,0,0," << ul[0] << ',' << ul[1] << ",0,,,,-1\n";
-    t << k << ',' << swarmnav::testing::num(k * kTs) << ",2,FLOW,1,0,5,-4,0,0,0," << uf[0] << ',' << uf[1] << ",0,,,,-1\n";
+    t << k << ',' << swarmnav::testing::num(k * kTs) << ",1,LEAD,1,0,0,-4,0,0,0," << ul[0] << ',' << ul[1]
+      << ",0,,,,-1\n";
+    t << k << ',' << swarmnav::testing::num(k * kTs) << ",2,FLOW,1,0,5,-4,0,0,0," << uf[0] << ',' << uf[1]
+      << ",0,,,,-1\n";
   }
   t.close();
   const auto delays = rp::following_delays(rp::load_run(dir));

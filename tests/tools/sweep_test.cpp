@@ -2,9 +2,9 @@
 // sweep.csv the report reads, results do not depend on the thread count, the ideal cell succeeds,
 // a pathological loss is recorded as whatever it gives, the seed only changes the channel draws,
 // and bad option lists fail naming the option and value.
+#include "swarmnav/tools/sweep.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/tools/report.hpp"
-#include "swarmnav/tools/sweep.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -24,14 +24,13 @@ using swarmnav::tools::SweepRow;
 
 namespace {
 
-constexpr int kAgents = 8;                 // the default mission (4.5.2)
-constexpr double kTauLow = 0.0;            // s
-constexpr double kTauThesis = 0.2;         // s, measured in 4.5.3
+constexpr int kAgents = 8;          // the default mission (4.5.2)
+constexpr double kTauLow = 0.0;     // s
+constexpr double kTauThesis = 0.2;  // s, measured in 4.5.3
 constexpr double kLossNone = 0.0;
 constexpr double kLossSome = 0.2;
 constexpr double kLossPathological = 0.95;  // 19 of 20 messages lost
 constexpr int kOneRun = 1;
-
 
 fs::path temp_dir(const std::string& name) {
   fs::path p = fs::temp_directory_path() / ("swarmnav_sweep_test_" + name);

@@ -14,10 +14,10 @@
 namespace swarmnav::transport {
 namespace {
 
-constexpr double kTs = 0.1;          // s, outdoor sampling period (Table 4.3)
-constexpr double kTauCom = 0.2;      // s, one-hop delay (4.5.3) = 2 ticks
-constexpr double kRange = 10.0;      // m, d_com of the hand-built graphs
-constexpr double kSpacing = 8.0;     // m, < kRange: neighbours on a chain are one hop apart
+constexpr double kTs = 0.1;       // s, outdoor sampling period (Table 4.3)
+constexpr double kTauCom = 0.2;   // s, one-hop delay (4.5.3) = 2 ticks
+constexpr double kRange = 10.0;   // m, d_com of the hand-built graphs
+constexpr double kSpacing = 8.0;  // m, < kRange: neighbours on a chain are one hop apart
 constexpr std::uint64_t kSeed = 42;
 constexpr core::AgentId kSelf = 1;
 
@@ -374,8 +374,8 @@ TEST(Channel, JitterNeverDeliversBeforeOneTick) {
 
 TEST(Channel, JitterSpreadsTheDelay) {
   constexpr std::uint64_t kTicks = 20000;
-  constexpr double kJitter = 0.1;  // s
-  core::ChannelParams p = params(1.0);   // 10 ticks mean: clamping at 0 is negligible
+  constexpr double kJitter = 0.1;       // s
+  core::ChannelParams p = params(1.0);  // 10 ticks mean: clamping at 0 is negligible
   p.jitter = kJitter;
   ReceiverChannel ch(kSelf, p, kTs, kSeed);
   double sum = 0.0, sum2 = 0.0;

@@ -62,8 +62,8 @@ std::vector<CsvLine> read_csv(const std::string& path) {
     int column = 1;
     for (;;) {
       const std::size_t comma = line.find(',', start);
-      parsed.fields.push_back({trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)),
-                               column});
+      parsed.fields.push_back(
+          {trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)), column});
       if (comma == std::string::npos) break;
       start = comma + 1;
       ++column;
@@ -107,12 +107,14 @@ sa::CostMatrix read_costs(const std::string& path) {
               fmt::format("{} values, expected {} as on line {}", l.fields.size(), cols, lines.front().number));
     }
     for (std::size_t j = 0; j < cols; ++j)
-      c(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = parse_number(path, l.number, l.fields[j], "a cost");
+      c(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          parse_number(path, l.number, l.fields[j], "a cost");
   }
   if (c.rows() > c.cols()) {
-    throw std::runtime_error(fmt::format("{}: {} rows (agents) but only {} columns (tasks); every row needs its own "
-                                         "column",
-                                         path, c.rows(), c.cols()));
+    throw std::runtime_error(
+        fmt::format("{}: {} rows (agents) but only {} columns (tasks); every row needs its own "
+                    "column",
+                    path, c.rows(), c.cols()));
   }
   return c;
 }
@@ -150,7 +152,8 @@ std::vector<AgentRow> read_positions(const std::string& path) {
     const unsigned long long id = std::strtoull(id_field.text.c_str(), &end, 10);
     if (id_field.text.empty() || !std::isdigit(static_cast<unsigned char>(id_field.text[0])) ||
         end != id_field.text.c_str() + id_field.text.size() || errno == ERANGE || id > 0xFFFFFFFFULL) {
-      fail_at(path, l.number, id_field.column, fmt::format("'{}' is not an agent id (integer 0..4294967295)", id_field.text));
+      fail_at(path, l.number, id_field.column,
+              fmt::format("'{}' is not an agent id (integer 0..4294967295)", id_field.text));
     }
     AgentRow a;
     a.id = static_cast<swarmnav::core::AgentId>(id);
@@ -177,9 +180,9 @@ void run_costs(const AssignOptions& o) {
   const sa::CostMatrix c = read_costs(o.costs);
   const sa::AssignmentResult r = sa::solve_assignment(c);
   if (o.json) {
-    std::cout << nlohmann::json{{"rows", c.rows()}, {"cols", c.cols()}, {"assignment", r.col_of_row}, {"cost", r.cost}}
-                     .dump()
-              << "\n";
+    std::cout
+        << nlohmann::json{{"rows", c.rows()}, {"cols", c.cols()}, {"assignment", r.col_of_row}, {"cost", r.cost}}.dump()
+        << "\n";
     return;
   }
   std::cout << fmt::format("{} rows x {} columns, optimal cost {}\n", c.rows(), c.cols(), r.cost);
@@ -210,22 +213,35 @@ void run_positions(const AssignOptions& o) {
     for (std::size_t i = 0; i < followers.size(); ++i) {
       const auto& h = f.offsets[static_cast<std::size_t>(slot[i])];
       const Eigen::Vector2d target = leader.r_o + h.r_o;
-      rows.push_back({{"id", followers[i].id}, {"north", followers[i].r_o.x()}, {"east", followers[i].r_o.y()},
-                      {"slot", slot[i]}, {"a", h.a}, {"b", h.b}, {"rho", h.rho}, {"target_north", target.x()},
-                      {"target_east", target.y()}, {"cost", c_dm(static_cast<Eigen::Index>(i), slot[i]) / 10.0}});
+      rows.push_back({{"id", followers[i].id},
+                      {"north", followers[i].r_o.x()},
+                      {"east", followers[i].r_o.y()},
+                      {"slot", slot[i]},
+                      {"a", h.a},
+                      {"b", h.b},
+                      {"rho", h.rho},
+                      {"target_north", target.x()},
+                      {"target_east", target.y()},
+                      {"cost", c_dm(static_cast<Eigen::Index>(i), slot[i]) / 10.0}});
       ids.push_back(followers[i].id);
     }
     const nlohmann::json out{{"leader", {{"id", leader.id}, {"north", leader.r_o.x()}, {"east", leader.r_o.y()}}},
-                             {"rho_max", f.rho_max}, {"m_max", f.m_max}, {"m", f.m}, {"ids", ids},
-                             {"assignment", slot}, {"cost", total_dm / 10.0}, {"followers", rows}};
+                             {"rho_max", f.rho_max},
+                             {"m_max", f.m_max},
+                             {"m", f.m},
+                             {"ids", ids},
+                             {"assignment", slot},
+                             {"cost", total_dm / 10.0},
+                             {"followers", rows}};
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::cout << fmt::format("leader {} at ({}, {}) m; N = {}, rho_max = {}, M = {} slots; total cost {:.1f} m "
-                           "(4.12, rounded up to the decimetre)\n",
-                           leader.id, leader.r_o.x(), leader.r_o.y(), agents.size(), f.rho_max, f.m, total_dm / 10.0);
-  std::cout << fmt::format("{:>10} {:>5} {:>4} {:>4} {:>10} {:>10} {:>8}\n", "follower", "slot", "a", "b",
-                           "north", "east", "cost");
+  std::cout << fmt::format(
+      "leader {} at ({}, {}) m; N = {}, rho_max = {}, M = {} slots; total cost {:.1f} m "
+      "(4.12, rounded up to the decimetre)\n",
+      leader.id, leader.r_o.x(), leader.r_o.y(), agents.size(), f.rho_max, f.m, total_dm / 10.0);
+  std::cout << fmt::format("{:>10} {:>5} {:>4} {:>4} {:>10} {:>10} {:>8}\n", "follower", "slot", "a", "b", "north",
+                           "east", "cost");
   for (std::size_t i = 0; i < followers.size(); ++i) {
     const auto& h = f.offsets[static_cast<std::size_t>(slot[i])];
     const Eigen::Vector2d target = leader.r_o + h.r_o;
@@ -239,38 +255,38 @@ void run_positions(const AssignOptions& o) {
 namespace swarmnav::tools {
 
 void setup_assign(CLI::App& app, int& code) {
-      auto opts = std::make_shared<AssignOptions>();
-      auto* costs = app.add_option("--costs", opts->costs,
-                                   "CSV cost matrix: one row per agent, one column per task, rows <= columns; "
-                                   "'#' lines and blank lines ignored");
-      auto* positions = app.add_option("--positions", opts->positions,
-                                       "CSV of agents 'id,north,east' (m, NED; optional header line id,north,east; "
-                                       "'#' lines ignored); the FIRST agent is the leader, the others are followers");
-      costs->excludes(positions);
-      auto* spacing = app.add_option("--spacing", opts->spacing, "formation spacing d_r in m (with --positions)");
-      spacing->needs(positions);
-      app.add_option("--yaw", opts->yaw_deg, "formation yaw alpha in degrees (with --positions)")
-          ->capture_default_str()
-          ->needs(positions);
-      app.add_flag("--json", opts->json,
-                   "print JSON: assignment (0-based column of each row; with --positions the slot of each follower "
-                   "in id order, see ids) and cost (with --positions in m after rounding each cost up to the dm)");
-      app.footer(
-          "--positions: the formation is built for N = number of agents in the file (4.8-4.11); followers are "
-          "ordered by id and each gets a slot (index into `swarmnav formation` offsets) minimising the sum of "
-          "(4.12) costs: distance from the follower to leader position + slot offset, plus rho_max * d_r for "
-          "a slot on the outer ring, rounded up to the decimetre.");
-      app.callback([opts] {
-        if (opts->costs.empty() == opts->positions.empty())
-          throw std::invalid_argument("give exactly one of --costs FILE or --positions FILE");
-        if (!opts->positions.empty()) {
-          if (!(opts->spacing > 0.0) || !std::isfinite(opts->spacing))
-            throw std::invalid_argument("--positions needs --spacing D with D > 0 m");
-          run_positions(*opts);
-        } else {
-          run_costs(*opts);
-        }
-      });
+  auto opts = std::make_shared<AssignOptions>();
+  auto* costs = app.add_option("--costs", opts->costs,
+                               "CSV cost matrix: one row per agent, one column per task, rows <= columns; "
+                               "'#' lines and blank lines ignored");
+  auto* positions = app.add_option("--positions", opts->positions,
+                                   "CSV of agents 'id,north,east' (m, NED; optional header line id,north,east; "
+                                   "'#' lines ignored); the FIRST agent is the leader, the others are followers");
+  costs->excludes(positions);
+  auto* spacing = app.add_option("--spacing", opts->spacing, "formation spacing d_r in m (with --positions)");
+  spacing->needs(positions);
+  app.add_option("--yaw", opts->yaw_deg, "formation yaw alpha in degrees (with --positions)")
+      ->capture_default_str()
+      ->needs(positions);
+  app.add_flag("--json", opts->json,
+               "print JSON: assignment (0-based column of each row; with --positions the slot of each follower "
+               "in id order, see ids) and cost (with --positions in m after rounding each cost up to the dm)");
+  app.footer(
+      "--positions: the formation is built for N = number of agents in the file (4.8-4.11); followers are "
+      "ordered by id and each gets a slot (index into `swarmnav formation` offsets) minimising the sum of "
+      "(4.12) costs: distance from the follower to leader position + slot offset, plus rho_max * d_r for "
+      "a slot on the outer ring, rounded up to the decimetre.");
+  app.callback([opts] {
+    if (opts->costs.empty() == opts->positions.empty())
+      throw std::invalid_argument("give exactly one of --costs FILE or --positions FILE");
+    if (!opts->positions.empty()) {
+      if (!(opts->spacing > 0.0) || !std::isfinite(opts->spacing))
+        throw std::invalid_argument("--positions needs --spacing D with D > 0 m");
+      run_positions(*opts);
+    } else {
+      run_costs(*opts);
     }
+  });
+}
 
 }  // namespace swarmnav::tools

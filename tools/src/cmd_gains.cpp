@@ -64,8 +64,8 @@ void validate(const Options& o) {
     for (const double p : o.poles)
       if (!(p > 0.0 && p < 1.0)) bad("--poles", "pole " + num(p) + " is outside (0, 1)");
     if (!(o.poles[0] <= o.poles[1]))
-      bad("--poles", fmt::format("P1 = {:g} must be <= P2 = {:g} (the zero compensates the slow pole P2)",
-                                 o.poles[0], o.poles[1]));
+      bad("--poles", fmt::format("P1 = {:g} must be <= P2 = {:g} (the zero compensates the slow pole P2)", o.poles[0],
+                                 o.poles[1]));
   } else {
     if (o.poles_opt->count() > 0) bad("--poles", "does not apply to --law " + o.law + " (use --omega and --xi)");
     if (o.omega_opt->count() == 0) bad("--omega", "--law " + o.law + " needs --omega");
@@ -126,10 +126,8 @@ void run(const Options& o) {
   for (const Gain& g : gains) std::cout << fmt::format("  {:<5}{:>14.6g}  {}\n", g.name, g.value, g.unit);
   std::cout << "  closed-loop poles:";
   for (const auto& p : poles) {
-    if (p.imag() == 0.0)
-      std::cout << fmt::format(" {:.6g}", p.real());
-    else
-      std::cout << fmt::format(" {:.6g}{:+.6g}j", p.real(), p.imag());
+    if (p.imag() == 0.0) std::cout << fmt::format(" {:.6g}", p.real());
+    else std::cout << fmt::format(" {:.6g}{:+.6g}j", p.real(), p.imag());
   }
   std::cout << "\n";
 }
@@ -139,18 +137,19 @@ void run(const Options& o) {
 namespace swarmnav::tools {
 
 void setup_gains(CLI::App& app, int& code) {
-      auto opts = std::make_shared<Options>();
-      app.add_option("--law", opts->law, "control law: velocity (3.28), position or tracker (3.36-3.40)")
-          ->required()
-          ->check(CLI::IsMember({"velocity", "position", "tracker"}));
-      app.add_option("--ts", opts->Ts, "sampling period Ts in s")->capture_default_str();
-      opts->poles_opt = app.add_option("--poles", opts->poles, "velocity law: two real poles P1,P2 in (0,1), P1 <= P2")
-                            ->delimiter(',');
-      opts->omega_opt = app.add_option("--omega", opts->omega, "position/tracker: natural pulsation in rad/s, (0, 2*pi/Ts)");
-      opts->xi_opt = app.add_option("--xi", opts->xi, "position/tracker: damping in (0, 1)");
-      opts->kw_opt = app.add_option("--kw", opts->K_W, "anti-windup gain K_W to include (s for velocity, s^2 otherwise)");
-      app.add_flag("--json", opts->json, "print the gains as one JSON object");
-      app.callback([opts] { run(*opts); });
-    }
+  auto opts = std::make_shared<Options>();
+  app.add_option("--law", opts->law, "control law: velocity (3.28), position or tracker (3.36-3.40)")
+      ->required()
+      ->check(CLI::IsMember({"velocity", "position", "tracker"}));
+  app.add_option("--ts", opts->Ts, "sampling period Ts in s")->capture_default_str();
+  opts->poles_opt =
+      app.add_option("--poles", opts->poles, "velocity law: two real poles P1,P2 in (0,1), P1 <= P2")->delimiter(',');
+  opts->omega_opt =
+      app.add_option("--omega", opts->omega, "position/tracker: natural pulsation in rad/s, (0, 2*pi/Ts)");
+  opts->xi_opt = app.add_option("--xi", opts->xi, "position/tracker: damping in (0, 1)");
+  opts->kw_opt = app.add_option("--kw", opts->K_W, "anti-windup gain K_W to include (s for velocity, s^2 otherwise)");
+  app.add_flag("--json", opts->json, "print the gains as one JSON object");
+  app.callback([opts] { run(*opts); });
+}
 
 }  // namespace swarmnav::tools

@@ -1,12 +1,12 @@
 // `swarmnav run [SCENARIO] --inproc [--out DIR] [--json]`: runs a mission and writes its run folder
 // (docs/RUN-FOLDER.md).
-#include "swarmnav/tools/command.hpp"
-#include "swarmnav/tools/run_options.hpp"
-#include "swarmnav/tools/progress.hpp"
 #include "swarmnav/process/launcher.hpp"
 #include "swarmnav/process/run_text.hpp"
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/sim/indoor_runner.hpp"
+#include "swarmnav/tools/command.hpp"
+#include "swarmnav/tools/progress.hpp"
+#include "swarmnav/tools/run_options.hpp"
 
 #include <unistd.h>
 
@@ -52,14 +52,14 @@ int run_indoor_inproc(const scenario::Scenario& s, const std::string& out_dir, b
   } else {
     std::printf("indoor run %s: %s\n", s.name.c_str(), r.success ? "SUCCESS" : "FAILURE");
     if (!r.success)
-      std::printf("  cause: %s at tick %lld (%s)\n", r.failure_cause.c_str(),
-                  static_cast<long long>(r.failure_tick), r.failure_detail.c_str());
+      std::printf("  cause: %s at tick %lld (%s)\n", r.failure_cause.c_str(), static_cast<long long>(r.failure_tick),
+                  r.failure_detail.c_str());
     std::printf("  agents %zu, passed the end %zu, sim time %.2f s, %llu ticks, wall %.2f s\n", r.agents, r.passed,
                 r.time, static_cast<unsigned long long>(r.ticks), r.wall_seconds);
     std::printf("  min pair distance %.4f m (d_c %.2f), min wall distance %.4f m (d_o %.2f)\n", r.min_pair_distance,
                 s.indoor.d_c, r.min_wall_distance, s.indoor.d_o);
-    std::printf("  max rank %d (N = %zu), mean neighbours %.2f, mean neighbour distance %.3f m\n", r.max_rank,
-                r.agents, r.mean_neighbours, r.mean_neighbour_distance);
+    std::printf("  max rank %d (N = %zu), mean neighbours %.2f, mean neighbour distance %.3f m\n", r.max_rank, r.agents,
+                r.mean_neighbours, r.mean_neighbour_distance);
     if (!out_dir.empty()) std::printf("  run folder: %s\n", out_dir.c_str());
   }
   return r.success ? kExitSuccess : kExitMissionFailed;
@@ -98,13 +98,15 @@ int run_command(const RunOptions& o_in) {
 }  // namespace
 
 void setup_run(CLI::App& app, int& code) {
-                       auto o = std::make_shared<RunOptions>();
-                       app.add_option("scenario", o->scenario_path, "Scenario file (YAML); none: the built-in default "
-                                                                    "outdoor mission (8 agents)");
-                       app.add_flag("--inproc", o->inproc, "Run every agent and the sim in this process (MemoryBus) instead of one process per agent over DDS");
-                       app.add_option("--out", o->out_dir, "Run folder (default runs/<name>-<UTC time>)");
-                       app.add_flag("--json", o->json, "Print summary.json instead of the timeline");
-                       app.callback([o, &code] { code = run_command(*o); });
-                     }
+  auto o = std::make_shared<RunOptions>();
+  app.add_option("scenario", o->scenario_path,
+                 "Scenario file (YAML); none: the built-in default "
+                 "outdoor mission (8 agents)");
+  app.add_flag("--inproc", o->inproc,
+               "Run every agent and the sim in this process (MemoryBus) instead of one process per agent over DDS");
+  app.add_option("--out", o->out_dir, "Run folder (default runs/<name>-<UTC time>)");
+  app.add_flag("--json", o->json, "Print summary.json instead of the timeline");
+  app.callback([o, &code] { code = run_command(*o); });
+}
 
 }  // namespace swarmnav::tools

@@ -33,8 +33,8 @@ namespace swarmnav::tools {
 namespace {
 
 struct StudyJob {
-  std::string shape;  ///< "straight", "L" or "building"
-  double width = 0.0; ///< m (0 for the building)
+  std::string shape;   ///< "straight", "L" or "building"
+  double width = 0.0;  ///< m (0 for the building)
   std::uint64_t seed = 1;
   scenario::Scenario scenario;
 };
@@ -234,8 +234,7 @@ void finish_study(const std::string& kind, const std::vector<StudyRow>& rows, co
   j["table"] = table;
   if (kind == "corridor")
     j["thesis"] = "Fig. 5.13: success for widths above 0.7 m, failures below (30 runs per width, N = 30)";
-  else
-    j["thesis"] = "5.4: 100 agents, 10 random initial states, all succeed";
+  else j["thesis"] = "5.4: 100 agents, 10 random initial states, all succeed";
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     write_runs_csv(std::filesystem::path(o.out) / "runs.csv", rows);
@@ -286,8 +285,7 @@ void study_corridor(const StudyOptions& o) {
                                   std::to_string(w));
   }
   if (!std::isfinite(o.path_offset)) throw std::invalid_argument("--path-offset must be finite");
-  if (o.keep_right && o.path_offset >= 0.0)
-    throw std::invalid_argument("--keep-right and --path-offset are exclusive");
+  if (o.keep_right && o.path_offset >= 0.0) throw std::invalid_argument("--keep-right and --path-offset are exclusive");
   std::sort(widths.begin(), widths.end());
   widths.erase(std::unique(widths.begin(), widths.end()), widths.end());
   std::vector<StudyJob> jobs;
@@ -339,51 +337,51 @@ void study_building(const StudyOptions& o) {
 }  // namespace
 
 void setup_study(CLI::App& app, int& code) {
-      app.require_subcommand(1);
-      {
-        auto o = std::make_shared<StudyOptions>();
-        auto* c = app.add_subcommand("corridor", "Fig. 5.13: success rate against corridor width, straight and L");
-        c->add_option("--shape", o->shapes, "straight, L or both (repeat or comma-separate)")->delimiter(',');
-        c->add_option("--widths", o->widths, "corridor widths in m, comma-separated")->delimiter(',');
-        c->add_option("--runs", o->runs, "random initial states per width and shape (thesis: 30)");
-        c->add_option("--agents", o->agents, "agents per run (thesis: 30)");
-        c->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
-        c->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
-        c->add_option("--threads", o->threads, "runs in parallel");
-        c->add_option("--path-offset", o->path_offset,
-                      "leader path this many m right of the corridor centre line (default: the map's)");
-        c->add_flag("--keep-right", o->keep_right, "leader path max(0, w/2 - d_c) right of the centre line");
-        c->add_option("--sigma-agreement", o->sigma,
-                      "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
-        c->add_option("--leaf-compactness", o->leaf,
-                      "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
-                      "attractive part of 5.40) or thesis (5.40 as printed)");
-        c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
-        c->add_flag("--json", o->json, "print study.json instead of the table");
-        c->add_flag("--quiet", o->quiet, "no progress bar");
-        c->callback([o] { study_corridor(*o); });
-      }
-      {
-        auto o = std::make_shared<StudyOptions>();
-        o->agents = 100;
-        o->runs = 10;
-        auto* b = app.add_subcommand("building", "5.4: N agents around the building, several random initial states");
-        b->add_option("--runs", o->runs, "random initial states (thesis: 10)");
-        b->add_option("--agents", o->agents, "agents per run (thesis: 100)");
-        b->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
-        b->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
-        b->add_option("--threads", o->threads, "runs in parallel");
-        b->add_option("--layout", o->layout, "building door layout: doors or open (default: the map's)");
-        b->add_option("--sigma-agreement", o->sigma,
-                      "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
-        b->add_option("--leaf-compactness", o->leaf,
-                      "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
-                      "attractive part of 5.40) or thesis (5.40 as printed)");
-        b->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
-        b->add_flag("--json", o->json, "print study.json instead of the table");
-        b->add_flag("--quiet", o->quiet, "no progress bar");
-        b->callback([o] { study_building(*o); });
-      }
-    }
+  app.require_subcommand(1);
+  {
+    auto o = std::make_shared<StudyOptions>();
+    auto* c = app.add_subcommand("corridor", "Fig. 5.13: success rate against corridor width, straight and L");
+    c->add_option("--shape", o->shapes, "straight, L or both (repeat or comma-separate)")->delimiter(',');
+    c->add_option("--widths", o->widths, "corridor widths in m, comma-separated")->delimiter(',');
+    c->add_option("--runs", o->runs, "random initial states per width and shape (thesis: 30)");
+    c->add_option("--agents", o->agents, "agents per run (thesis: 30)");
+    c->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
+    c->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
+    c->add_option("--threads", o->threads, "runs in parallel");
+    c->add_option("--path-offset", o->path_offset,
+                  "leader path this many m right of the corridor centre line (default: the map's)");
+    c->add_flag("--keep-right", o->keep_right, "leader path max(0, w/2 - d_c) right of the centre line");
+    c->add_option("--sigma-agreement", o->sigma,
+                  "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
+    c->add_option("--leaf-compactness", o->leaf,
+                  "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
+                  "attractive part of 5.40) or thesis (5.40 as printed)");
+    c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
+    c->add_flag("--json", o->json, "print study.json instead of the table");
+    c->add_flag("--quiet", o->quiet, "no progress bar");
+    c->callback([o] { study_corridor(*o); });
+  }
+  {
+    auto o = std::make_shared<StudyOptions>();
+    o->agents = 100;
+    o->runs = 10;
+    auto* b = app.add_subcommand("building", "5.4: N agents around the building, several random initial states");
+    b->add_option("--runs", o->runs, "random initial states (thesis: 10)");
+    b->add_option("--agents", o->agents, "agents per run (thesis: 100)");
+    b->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
+    b->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
+    b->add_option("--threads", o->threads, "runs in parallel");
+    b->add_option("--layout", o->layout, "building door layout: doors or open (default: the map's)");
+    b->add_option("--sigma-agreement", o->sigma,
+                  "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
+    b->add_option("--leaf-compactness", o->leaf,
+                  "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
+                  "attractive part of 5.40) or thesis (5.40 as printed)");
+    b->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
+    b->add_flag("--json", o->json, "print study.json instead of the table");
+    b->add_flag("--quiet", o->quiet, "no progress bar");
+    b->callback([o] { study_building(*o); });
+  }
+}
 
 }  // namespace swarmnav::tools

@@ -30,8 +30,8 @@ struct CmdOptions {
 };
 
 void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given) {
-  const scenario::Scenario base = c.scenario_path.empty() ? scenario::default_outdoor_scenario(8)
-                                                          : scenario::load_scenario_file(c.scenario_path);
+  const scenario::Scenario base =
+      c.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(c.scenario_path);
   SweepOptions o;
   o.tau = parse_number_list(c.tau, "--tau");
   o.loss = parse_number_list(c.loss, "--loss");
@@ -65,21 +65,21 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given) {
 }  // namespace
 
 void setup_sweep(CLI::App& app, int& code) {
-      auto c = std::make_shared<CmdOptions>();
-      app.add_option("scenario", c->scenario_path, "outdoor scenario file (default: the built-in default mission)");
-      app.add_option("--tau", c->tau, "one-hop delays tau_com in s, comma-separated, each >= 0")->capture_default_str();
-      app.add_option("--loss", c->loss, "loss probabilities, comma-separated, each in [0, 1)")->capture_default_str();
-      app.add_option("--runs", c->runs, "channel seeds per (tau, loss) cell")->capture_default_str();
-      app.add_option("--seed", c->seed, "seed of run 0; run r uses seed + r (changes the loss/jitter draws only)")
-          ->capture_default_str();
-      auto* burst = app.add_option("--burst", c->burst,
-                                   "mean loss burst length in messages, >= 1 (default: the scenario's; 1 = independent)");
-      auto* jitter = app.add_option("--jitter", c->jitter, "delay jitter std-dev in s, >= 0 (default: the scenario's)");
-      app.add_option("--threads", c->threads, "runs in parallel")->capture_default_str();
-      app.add_option("--out", c->out, "sweep folder: sweep.csv, sweep.json (none: print only)");
-      app.add_flag("--json", c->json, "print sweep.json instead of the tables");
-      app.add_flag("--quiet", c->quiet, "no progress bar");
-      app.callback([c, burst, jitter] { sweep_command(*c, burst->count() > 0, jitter->count() > 0); });
-    }
+  auto c = std::make_shared<CmdOptions>();
+  app.add_option("scenario", c->scenario_path, "outdoor scenario file (default: the built-in default mission)");
+  app.add_option("--tau", c->tau, "one-hop delays tau_com in s, comma-separated, each >= 0")->capture_default_str();
+  app.add_option("--loss", c->loss, "loss probabilities, comma-separated, each in [0, 1)")->capture_default_str();
+  app.add_option("--runs", c->runs, "channel seeds per (tau, loss) cell")->capture_default_str();
+  app.add_option("--seed", c->seed, "seed of run 0; run r uses seed + r (changes the loss/jitter draws only)")
+      ->capture_default_str();
+  auto* burst = app.add_option("--burst", c->burst,
+                               "mean loss burst length in messages, >= 1 (default: the scenario's; 1 = independent)");
+  auto* jitter = app.add_option("--jitter", c->jitter, "delay jitter std-dev in s, >= 0 (default: the scenario's)");
+  app.add_option("--threads", c->threads, "runs in parallel")->capture_default_str();
+  app.add_option("--out", c->out, "sweep folder: sweep.csv, sweep.json (none: print only)");
+  app.add_flag("--json", c->json, "print sweep.json instead of the tables");
+  app.add_flag("--quiet", c->quiet, "no progress bar");
+  app.callback([c, burst, jitter] { sweep_command(*c, burst->count() > 0, jitter->count() > 0); });
+}
 
 }  // namespace swarmnav::tools

@@ -14,7 +14,8 @@ const std::vector<Command>& commands() {
       {"formation", "Print the hexagonal formation offsets for a swarm size (thesis 4.3.2)", setup_formation},
       {"gains", "Synthesize controller gains by pole placement (thesis 3.2)", setup_gains},
       {"report", "Write a self-contained HTML replay and plots of a run or study folder", setup_report},
-      {"run", "Run a mission (agent processes over Fast DDS, or in one process with --inproc) and write its run folder", setup_run},
+      {"run", "Run a mission (agent processes over Fast DDS, or in one process with --inproc) and write its run folder",
+       setup_run},
       {"study", "Monte-Carlo indoor studies of thesis 5.4 (corridor: Fig. 5.13; building: 100 agents)", setup_study},
       {"sweep", "Sweep communication delay (tau_com) and packet loss on the outdoor mission", setup_sweep},
   };
@@ -41,7 +42,8 @@ int run_cli(int argc, char** argv) {
       names += (names.empty() ? "" : ", ") + std::string(c.name);
     }
     if (!known) {
-      std::cerr << "swarmnav: unknown subcommand '" << first << "' (subcommands: " << names << "; see swarmnav --help)\n";
+      std::cerr << "swarmnav: unknown subcommand '" << first << "' (subcommands: " << names
+                << "; see swarmnav --help)\n";
       return kExitUsage;
     }
   }
@@ -53,8 +55,7 @@ int run_cli(int argc, char** argv) {
     return cli_code == 0 ? kExitSuccess : kExitUsage;
   } catch (const std::exception& e) {
     const auto subs = app.get_subcommands();
-    std::cerr << "swarmnav" << (subs.empty() ? "" : " " + subs.front()->get_name()) << ": error: " << e.what()
-              << "\n";
+    std::cerr << "swarmnav" << (subs.empty() ? "" : " " + subs.front()->get_name()) << ": error: " << e.what() << "\n";
     return kExitError;
   }
   return code;

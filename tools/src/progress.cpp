@@ -8,8 +8,12 @@
 namespace swarmnav::tools {
 
 Progress::Progress(std::string label, std::size_t total, bool enabled, std::FILE* out)
-    : label_(std::move(label)), total_(total), enabled_(enabled && total > 0 && out != nullptr), out_(out),
-      tty_(out != nullptr && ::isatty(::fileno(out)) != 0), start_(std::chrono::steady_clock::now()),
+    : label_(std::move(label)),
+      total_(total),
+      enabled_(enabled && total > 0 && out != nullptr),
+      out_(out),
+      tty_(out != nullptr && ::isatty(::fileno(out)) != 0),
+      start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
 Progress::~Progress() { finish(); }
@@ -85,8 +89,7 @@ void Progress::draw_locked(bool final_line) {
       std::fprintf(out_, "%s: %zu/%zu done in %s\n", label_.c_str(), done_, total_, format_duration(elapsed).c_str());
     } else {
       std::fprintf(out_, "%s: %zu/%zu (%.0f%%), elapsed %s, ETA %s\n", label_.c_str(), done_, total_, 100.0 * frac,
-                   format_duration(elapsed).c_str(),
-                   format_duration(eta_seconds(elapsed, done_, total_)).c_str());
+                   format_duration(elapsed).c_str(), format_duration(eta_seconds(elapsed, done_, total_)).c_str());
     }
   }
   std::fflush(out_);

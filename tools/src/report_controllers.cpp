@@ -11,11 +11,13 @@ namespace {
 
 nlohmann::json arr(const std::vector<double>& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(std::round(x * 1e6) / 1e6) : nlohmann::json(nullptr));
+  for (double x : v)
+    a.push_back(std::isfinite(x) ? nlohmann::json(std::round(x * 1e6) / 1e6) : nlohmann::json(nullptr));
   return a;
 }
 
-nlohmann::json ln(const std::string& label, const std::vector<double>& t, const std::vector<double>& y, bool dash = false) {
+nlohmann::json ln(const std::string& label, const std::vector<double>& t, const std::vector<double>& y,
+                  bool dash = false) {
   nlohmann::json l = {{"label", label}, {"x", arr(t)}, {"y", arr(y)}};
   if (dash) l["dash"] = true;
   return l;
@@ -38,9 +40,14 @@ nlohmann::json controllers_report_data(std::uint64_t seed) {
     const std::string id = "fig" + s.figure;
     std::string caption;
     auto add = [&](const std::string& suffix, const std::string& what, const char* unit, nlohmann::json lines) {
-      data["figures"].push_back({{"id", id + "_" + suffix}, {"group", "Fig " + s.figure + " " + s.title},
-                                 {"title", "Fig " + s.figure + " — " + what}, {"type", "xy"}, {"x_label", "t (s)"},
-                                 {"unit", unit}, {"lines", std::move(lines)}, {"caption", caption}});
+      data["figures"].push_back({{"id", id + "_" + suffix},
+                                 {"group", "Fig " + s.figure + " " + s.title},
+                                 {"title", "Fig " + s.figure + " — " + what},
+                                 {"type", "xy"},
+                                 {"x_label", "t (s)"},
+                                 {"unit", unit},
+                                 {"lines", std::move(lines)},
+                                 {"caption", caption}});
     };
     if (s.law == ControlLaw::Velocity) {
       const double ref = s.v_ref.empty() ? 0.0 : s.v_ref.back();
@@ -53,7 +60,8 @@ nlohmann::json controllers_report_data(std::uint64_t seed) {
                 fmt(100.0 * agent::overshoot(s.r, ref), " %");
       if (!s.limiter_term.empty()) {
         const auto last = s.t.empty() ? 0.0 : s.t.back();
-        caption += ", limiter switches (whole run) " + std::to_string(agent::count_limiter_switches(s, 0.0, last + s.Ts));
+        caption +=
+            ", limiter switches (whole run) " + std::to_string(agent::count_limiter_switches(s, 0.0, last + s.Ts));
       }
       add("r", "position", "m", {ln("r", s.t, s.r), ln("r_ref", s.t, s.r_ref, true)});
       nlohmann::json vl = {ln("v", s.t, s.v)};

@@ -79,7 +79,8 @@ nlohmann::json read_json(const fs::path& file) {
 
 double meta_param(const nlohmann::json& meta, const char* key, double fallback) {
   if (meta.contains(key) && meta[key].is_number()) return meta[key].get<double>();
-  if (meta.contains("params") && meta["params"].is_object() && meta["params"].contains(key) && meta["params"][key].is_number())
+  if (meta.contains("params") && meta["params"].is_object() && meta["params"].contains(key) &&
+      meta["params"][key].is_number())
     return meta["params"][key].get<double>();
   return fallback;
 }
@@ -169,8 +170,9 @@ CsvTable read_csv(const fs::path& file) {
           table.truncated = true;
           break;
         }
-        throw file_error(file, start, "expected " + std::to_string(table.header.size()) + " fields, got " +
-                                          std::to_string(fields.size()));
+        throw file_error(
+            file, start,
+            "expected " + std::to_string(table.header.size()) + " fields, got " + std::to_string(fields.size()));
       }
       table.rows.push_back(std::move(fields));
       table.lines.push_back(start);
@@ -209,8 +211,10 @@ WallIndex::WallIndex(std::vector<std::array<double, 4>> walls) : walls_(std::mov
   cells_.assign(static_cast<std::size_t>(rows_ * cols_), {});
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const auto& w = walls_[k];
-    const long r1 = static_cast<long>((std::min(w[0], w[2]) - n0_) / cell_), r2 = static_cast<long>((std::max(w[0], w[2]) - n0_) / cell_);
-    const long c1 = static_cast<long>((std::min(w[1], w[3]) - e0_) / cell_), c2 = static_cast<long>((std::max(w[1], w[3]) - e0_) / cell_);
+    const long r1 = static_cast<long>((std::min(w[0], w[2]) - n0_) / cell_),
+               r2 = static_cast<long>((std::max(w[0], w[2]) - n0_) / cell_);
+    const long c1 = static_cast<long>((std::min(w[1], w[3]) - e0_) / cell_),
+               c2 = static_cast<long>((std::max(w[1], w[3]) - e0_) / cell_);
     for (long r = r1; r <= std::min(r2, rows_ - 1); ++r)
       for (long c = c1; c <= std::min(c2, cols_ - 1); ++c) cells_[static_cast<std::size_t>(r * cols_ + c)].push_back(k);
   }
@@ -223,7 +227,8 @@ double WallIndex::distance(double n, double e) const {
     const auto& w = walls_[k];
     best = std::min(best, point_segment_distance(n, e, w[0], w[1], w[2], w[3]));
   };
-  const long r0 = static_cast<long>(std::floor((n - n0_) / cell_)), c0 = static_cast<long>(std::floor((e - e0_) / cell_));
+  const long r0 = static_cast<long>(std::floor((n - n0_) / cell_)),
+             c0 = static_cast<long>(std::floor((e - e0_) / cell_));
   if (r0 < 0 || c0 < 0 || r0 >= rows_ || c0 >= cols_) {  // outside the walls' box: compare all
     for (std::size_t k = 0; k < walls_.size(); ++k) test(k);
     return best;
@@ -251,8 +256,8 @@ RunData load_run(const fs::path& run_dir) {
   if (fs::exists(run_dir / "summary.json")) run.summary = read_json(run_dir / "summary.json");
 
   const CsvTable ticks = read_csv(run_dir / "ticks.csv");
-  const char* names[] = {"tick", "t", "id", "state", "alive", "rn", "re", "rd", "vn", "ve", "vd",
-                         "un", "ue", "ud", "tn", "te", "td", "rank"};
+  const char* names[] = {"tick", "t",  "id", "state", "alive", "rn", "re", "rd", "vn",
+                         "ve",   "vd", "un", "ue",    "ud",    "tn", "te", "td", "rank"};
   int col[18];
   for (int c = 0; c < 18; ++c) {
     col[c] = ticks.column(names[c]);
@@ -283,8 +288,9 @@ RunData load_run(const fs::path& run_dir) {
     row.rank = col[17] >= 0 && !f[col[17]].empty() ? parse_int(f[col[17]], ticks.file, ln, "rank") : -1;
     if (run.tick_numbers.empty() || run.tick_numbers.back() != row.tick) {
       if (!run.tick_numbers.empty() && row.tick < run.tick_numbers.back())
-        throw file_error(ticks.file, ln, "tick " + std::to_string(row.tick) + " after tick " +
-                                             std::to_string(run.tick_numbers.back()) + " (rows must be in tick order)");
+        throw file_error(ticks.file, ln,
+                         "tick " + std::to_string(row.tick) + " after tick " + std::to_string(run.tick_numbers.back()) +
+                             " (rows must be in tick order)");
       run.tick_numbers.push_back(row.tick);
       run.tick_times.push_back(row.t);
       run.ticks.emplace_back();
@@ -302,8 +308,8 @@ RunData load_run(const fs::path& run_dir) {
     if (ct < 0 || ck < 0) throw file_error(ev.file, 1, "expected columns t,id,kind,detail");
     for (std::size_t r = 0; r < ev.rows.size(); ++r) {
       const auto& f = ev.rows[r];
-      run.events.push_back({parse_double(f[ct], ev.file, ev.lines[r], "t"), ci >= 0 ? f[ci] : "", f[ck],
-                            cd >= 0 ? f[cd] : ""});
+      run.events.push_back(
+          {parse_double(f[ct], ev.file, ev.lines[r], "t"), ci >= 0 ? f[ci] : "", f[ck], cd >= 0 ? f[cd] : ""});
     }
   }
 
@@ -351,7 +357,10 @@ std::vector<Series> run_metrics(const RunData& run) {
     Series pair_min = make("min_pair_distance", "minimum inter-agent distance", "m", Series::Agg::Min);
     Series trk_mean = make("tracking_error_mean", "mean over following agents", "m", Series::Agg::Mean);
     Series trk_max = make("tracking_error_max", "worst following agent", "m", Series::Agg::Max);
-    struct Node { const TickRow* row; int a, b; };
+    struct Node {
+      const TickRow* row;
+      int a, b;
+    };
     std::vector<Node> nodes;
     for (std::size_t k = 0; k < T; ++k) {
       live.clear();
@@ -387,8 +396,9 @@ std::vector<Series> run_metrics(const RunData& run) {
         // Tracking error (Fig 4.24): distance to the position in formation, r_N + h_i (at the
         // leader's altitude); the agent's own target (tn,te,td) when the run wrote one.
         const std::array<double, 3> in_formation =
-            finite3(row->tgt_o) ? row->tgt_o
-                                : std::array<double, 3>{lead->r_o[0] + h.r_o.x(), lead->r_o[1] + h.r_o.y(), lead->r_o[2]};
+            finite3(row->tgt_o)
+                ? row->tgt_o
+                : std::array<double, 3>{lead->r_o[0] + h.r_o.x(), lead->r_o[1] + h.r_o.y(), lead->r_o[2]};
         const double e = dist3(row->r_o, in_formation);
         te_sum += e, ++te_n;
         te_max = std::isnan(te_max) ? e : std::max(te_max, e);
@@ -399,7 +409,9 @@ std::vector<Series> run_metrics(const RunData& run) {
       // The six axial steps (da, db) with hex_distance(da, db) = 1, looked up in a slot index so a
       // tick costs O(nodes).
       static constexpr int kSteps[6][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, -1}, {-1, 1}};
-      auto slot_key = [](int a, int b) { return (static_cast<std::int64_t>(a) << 32) ^ (static_cast<std::int64_t>(b) & 0xffffffffLL); };
+      auto slot_key = [](int a, int b) {
+        return (static_cast<std::int64_t>(a) << 32) ^ (static_cast<std::int64_t>(b) & 0xffffffffLL);
+      };
       std::unordered_map<std::int64_t, std::vector<std::size_t>> at_slot;
       for (std::size_t n = 0; n < nodes.size(); ++n) at_slot[slot_key(nodes[n].a, nodes[n].b)].push_back(n);
       double acc = 0.0, lo = kNaN, hi = kNaN;
@@ -426,7 +438,8 @@ std::vector<Series> run_metrics(const RunData& run) {
     std::vector<std::array<double, 4>> walls;
     if (run.meta.contains("walls") && run.meta["walls"].is_array())
       for (const auto& w : run.meta["walls"])
-        if (w.is_array() && w.size() >= 4) walls.push_back({w[0].get<double>(), w[1].get<double>(), w[2].get<double>(), w[3].get<double>()});
+        if (w.is_array() && w.size() >= 4)
+          walls.push_back({w[0].get<double>(), w[1].get<double>(), w[2].get<double>(), w[3].get<double>()});
     const WallIndex wall_index(walls);
     Series e_mean = make("edge_len_mean", "mean over edges of G_sigma", "m", Series::Agg::Mean);
     Series e_min = make("edge_len_min", "shortest edge", "m", Series::Agg::Min);
@@ -460,7 +473,8 @@ std::vector<Series> run_metrics(const RunData& run) {
           if (a != by_id.end() && b != by_id.end()) add_edge(i, j, dist3(a->second->r_o, b->second->r_o));
         }
       } else {
-        for_each_close_pair(live, d_n, [&](std::size_t i, std::size_t j, double d) { add_edge(live[i]->id, live[j]->id, d); });
+        for_each_close_pair(live, d_n,
+                            [&](std::size_t i, std::size_t j, double d) { add_edge(live[i]->id, live[j]->id, d); });
       }
       if (ecount) e_mean.values[k] = esum / ecount, e_min.values[k] = elo, e_max.values[k] = ehi;
       deg_mean.values[k] = 2.0 * static_cast<double>(ecount) / static_cast<double>(live.size());
@@ -536,8 +550,8 @@ std::vector<DelayEstimate> following_delays(const RunData& run, double max_lag, 
 }
 
 std::pair<std::vector<double>, std::vector<double>> downsample(const std::vector<double>& t,
-                                                               const std::vector<double>& values,
-                                                               Series::Agg agg, std::size_t max_points) {
+                                                               const std::vector<double>& values, Series::Agg agg,
+                                                               std::size_t max_points) {
   if (t.size() != values.size()) throw std::invalid_argument("downsample: t and values differ in length");
   if (max_points < 1) throw std::invalid_argument("downsample: max_points = 0");
   const std::size_t n = values.size();

@@ -55,7 +55,8 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
   data["mode"] = indoor ? "indoor" : "outdoor";
   data["meta"] = run.meta;
   // Parameters the viewer uses (agent size), wherever meta.json keeps them.
-  data["params"] = {{"d_q", meta_param(run.meta, "d_q", indoor ? 0.0 : 0.55)}, {"d_c", meta_param(run.meta, "d_c", indoor ? 0.3 : 1.65)}};
+  data["params"] = {{"d_q", meta_param(run.meta, "d_q", indoor ? 0.0 : 0.55)},
+                    {"d_c", meta_param(run.meta, "d_c", indoor ? 0.3 : 1.65)}};
   data["summary"] = run.summary;
   data["ids"] = run.ids;
   data["ticks_total"] = T;
@@ -73,8 +74,8 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
   data["states"] = states;
 
   // Animation frames: every `stride`-th tick (and always the last one).
-  const std::size_t stride = std::max<std::size_t>(
-      {1, ceil_div(T, limits.max_frames), ceil_div(T * N, limits.max_agent_frames)});
+  const std::size_t stride =
+      std::max<std::size_t>({1, ceil_div(T, limits.max_frames), ceil_div(T * N, limits.max_agent_frames)});
   std::vector<std::size_t> frames;
   for (std::size_t k = 0; k < T; k += stride) frames.push_back(k);
   if (T && frames.back() != T - 1) frames.push_back(T - 1);
@@ -118,8 +119,8 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
   }
   nlohmann::json agents = nlohmann::json::array();
   for (std::size_t i = 0; i < N && i < run.ids.size(); ++i) {
-    nlohmann::json a = {{"id", run.ids[i]}, {"n", std::move(fn[i])}, {"e", std::move(fe[i])},
-                        {"st", fst[i]}, {"alive", fal[i]}};
+    nlohmann::json a = {
+        {"id", run.ids[i]}, {"n", std::move(fn[i])}, {"e", std::move(fe[i])}, {"st", fst[i]}, {"alive", fal[i]}};
     if (with_targets) a["tn"] = std::move(ftn[i]), a["te"] = std::move(fte[i]);
     if (indoor) a["rank"] = std::move(frk[i]);
     agents.push_back(std::move(a));
@@ -179,50 +180,100 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
   auto meta_num = [&](const char* key, double fallback) { return meta_param(run.meta, key, fallback); };
   nlohmann::json figs = nlohmann::json::array();
   const std::string u_unit = indoor ? "m/step" : "m/s²";
-  figs.push_back({{"id", "position"}, {"title", indoor ? "Position of the leader and a follower" : "Fig 4.17 Position of the leader and a follower"},
-                  {"type", "agent"}, {"quantity", "r"}, {"unit", "m"}});
-  figs.push_back({{"id", "velocity"}, {"title", indoor ? "Velocity of the leader and a follower" : "Fig 4.18 Velocity of the leader and a follower"},
-                  {"type", "agent"}, {"quantity", "v"}, {"unit", "m/s"}});
-  figs.push_back({{"id", "command"}, {"title", indoor ? "Input of the leader and a follower" : "Fig 4.19 Command input of the leader and a follower"},
-                  {"type", "agent"}, {"quantity", "u"}, {"unit", u_unit}});
+  figs.push_back(
+      {{"id", "position"},
+       {"title", indoor ? "Position of the leader and a follower" : "Fig 4.17 Position of the leader and a follower"},
+       {"type", "agent"},
+       {"quantity", "r"},
+       {"unit", "m"}});
+  figs.push_back(
+      {{"id", "velocity"},
+       {"title", indoor ? "Velocity of the leader and a follower" : "Fig 4.18 Velocity of the leader and a follower"},
+       {"type", "agent"},
+       {"quantity", "v"},
+       {"unit", "m/s"}});
+  figs.push_back(
+      {{"id", "command"},
+       {"title", indoor ? "Input of the leader and a follower" : "Fig 4.19 Command input of the leader and a follower"},
+       {"type", "agent"},
+       {"quantity", "u"},
+       {"unit", u_unit}});
   if (!indoor) {
     const double d_r = meta_num("d_r", 5.0), d_c = meta_num("d_c", 1.65);
-    figs.push_back({{"id", "nbr_mean"}, {"title", "Fig 4.21 Average neighbours distance"}, {"type", "metric"}, {"unit", "m"},
-                    {"lines", {line("mean over agents", {"nbr_dist_mean"}), line("lowest agent", {"nbr_dist_min"}, "thin"),
-                               line("highest agent", {"nbr_dist_max"}, "thin")}},
-                    {"refs", {{{"label", "d_r"}, {"y", d_r}}, {{"label", "4.2 m"}, {"y", 4.2}}, {{"label", "5.8 m"}, {"y", 5.8}}}}});
-    figs.push_back({{"id", "nbr_min"}, {"title", "Fig 4.22 Minimal neighbours distance"}, {"type", "metric"}, {"unit", "m"},
+    figs.push_back(
+        {{"id", "nbr_mean"},
+         {"title", "Fig 4.21 Average neighbours distance"},
+         {"type", "metric"},
+         {"unit", "m"},
+         {"lines",
+          {line("mean over agents", {"nbr_dist_mean"}), line("lowest agent", {"nbr_dist_min"}, "thin"),
+           line("highest agent", {"nbr_dist_max"}, "thin")}},
+         {"refs",
+          {{{"label", "d_r"}, {"y", d_r}}, {{"label", "4.2 m"}, {"y", 4.2}}, {{"label", "5.8 m"}, {"y", 5.8}}}}});
+    figs.push_back({{"id", "nbr_min"},
+                    {"title", "Fig 4.22 Minimal neighbours distance"},
+                    {"type", "metric"},
+                    {"unit", "m"},
                     {"lines", {line("minimum inter-agent distance", {"min_pair_distance"})}},
                     {"refs", {{{"label", "d_c"}, {"y", d_c}}}}});
-    figs.push_back({{"id", "delay"}, {"title", "Fig 4.23 Following delay: north command of the leader and the follower (drag to zoom)"},
-                    {"type", "agent_pair"}, {"quantity", "u"}, {"component", 0}, {"unit", u_unit}});
-    figs.push_back({{"id", "tracking"}, {"title", "Fig 4.24 Average tracking error"}, {"type", "metric"}, {"unit", "m"},
-                    {"lines", {line("mean over following agents", {"tracking_error_mean"}), line("worst following agent", {"tracking_error_max"}, "thin")}},
+    figs.push_back({{"id", "delay"},
+                    {"title", "Fig 4.23 Following delay: north command of the leader and the follower (drag to zoom)"},
+                    {"type", "agent_pair"},
+                    {"quantity", "u"},
+                    {"component", 0},
+                    {"unit", u_unit}});
+    figs.push_back({{"id", "tracking"},
+                    {"title", "Fig 4.24 Average tracking error"},
+                    {"type", "metric"},
+                    {"unit", "m"},
+                    {"lines",
+                     {line("mean over following agents", {"tracking_error_mean"}),
+                      line("worst following agent", {"tracking_error_max"}, "thin")}},
                     {"refs", {{{"label", "0.8 m"}, {"y", 0.8}}}}});
   } else {
     const double d_c = meta_num("d_c", 0.3), d_o = meta_num("d_o", 0.1), d_n = meta_num("d_n", 1.0);
-    figs.push_back({{"id", "nbr_dist"}, {"title", "Fig 5.14 Average neighbours distance"}, {"type", "metric"}, {"unit", "m"},
-                    {"lines", {line("mean edge length of G_sigma", {"edge_len_mean"}), line("shortest edge", {"edge_len_min"}, "thin"),
-                               line("longest edge", {"edge_len_max"}, "thin"), line("minimum inter-agent distance", {"min_pair_distance"}, "dash")}},
+    figs.push_back({{"id", "nbr_dist"},
+                    {"title", "Fig 5.14 Average neighbours distance"},
+                    {"type", "metric"},
+                    {"unit", "m"},
+                    {"lines",
+                     {line("mean edge length of G_sigma", {"edge_len_mean"}),
+                      line("shortest edge", {"edge_len_min"}, "thin"), line("longest edge", {"edge_len_max"}, "thin"),
+                      line("minimum inter-agent distance", {"min_pair_distance"}, "dash")}},
                     {"refs", {{{"label", "d_c"}, {"y", d_c}}, {{"label", "d_n"}, {"y", d_n}}}}});
-    figs.push_back({{"id", "wall_dist"}, {"title", "Fig 5.15 Distance from closest obstacle"}, {"type", "metric"}, {"unit", "m"},
-                    {"lines", {line("closest agent", {"wall_dist_min"}), line("mean over agents", {"wall_dist_mean"}, "thin")}},
-                    {"refs", {{{"label", "d_o"}, {"y", d_o}}}}});
-    figs.push_back({{"id", "rank"}, {"title", "Fig 5.16 Maximum rank"}, {"type", "metric"}, {"unit", ""},
+    figs.push_back(
+        {{"id", "wall_dist"},
+         {"title", "Fig 5.15 Distance from closest obstacle"},
+         {"type", "metric"},
+         {"unit", "m"},
+         {"lines", {line("closest agent", {"wall_dist_min"}), line("mean over agents", {"wall_dist_mean"}, "thin")}},
+         {"refs", {{{"label", "d_o"}, {"y", d_o}}}}});
+    figs.push_back({{"id", "rank"},
+                    {"title", "Fig 5.16 Maximum rank"},
+                    {"type", "metric"},
+                    {"unit", ""},
                     {"lines", {line("max rank", {"rank_max"})}},
                     {"refs", {{{"label", "N"}, {"y", static_cast<double>(run.ids.size())}}}}});
-    figs.push_back({{"id", "nbr_count"}, {"title", "Fig 5.17 Average number of neighbours"}, {"type", "metric"}, {"unit", ""},
+    figs.push_back({{"id", "nbr_count"},
+                    {"title", "Fig 5.17 Average number of neighbours"},
+                    {"type", "metric"},
+                    {"unit", ""},
                     {"lines", {line("mean", {"nbr_count_mean"}), line("fewest", {"nbr_count_min"}, "thin")}},
                     {"refs", {{{"label", "6"}, {"y", 6.0}}}}});
   }
-  figs.push_back({{"id", "live"}, {"title", "Live agents"}, {"type", "metric"}, {"unit", ""},
-                  {"lines", {line("live agents", {"live_agents"})}}, {"refs", nlohmann::json::array()}});
+  figs.push_back({{"id", "live"},
+                  {"title", "Live agents"},
+                  {"type", "metric"},
+                  {"unit", ""},
+                  {"lines", {line("live agents", {"live_agents"})}},
+                  {"refs", nlohmann::json::array()}});
   data["figures"] = std::move(figs);
 
   // Fig 4.23: the command lag of every follower behind the leader (cross-correlation).
   nlohmann::json delays = nlohmann::json::array();
   for (const auto& d : following_delays(run))
-    delays.push_back({{"id", d.id}, {"lag", q(d.lag, 1e-6)}, {"correlation", q(d.correlation, 1e-4)}, {"samples", d.samples}});
+    delays.push_back(
+        {{"id", d.id}, {"lag", q(d.lag, 1e-6)}, {"correlation", q(d.correlation, 1e-4)}, {"samples", d.samples}});
   data["delays"] = std::move(delays);
 
   nlohmann::json ev = nlohmann::json::array();

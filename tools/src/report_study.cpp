@@ -19,7 +19,8 @@ namespace {
 std::string norm(const std::string& s) {
   std::string out;
   for (char c : s)
-    if (std::isalnum(static_cast<unsigned char>(c))) out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return out;
 }
 
@@ -60,17 +61,28 @@ void add_runs(const CsvTable& t, nlohmann::json& data) {
   const int c_shape = find_column(t, {"shape"}), c_width = find_column(t, {"width", "w"}),
             c_success = find_column(t, {"success"}), c_cause = find_column(t, {"failure cause", "cause", "failure"});
   if (c_width < 0 || c_success < 0)
-    throw std::runtime_error(t.file.string() + ": expected columns 'width' and 'success' (have: " +
-                             [&] { std::string s; for (auto& h : t.header) s += (s.empty() ? "" : ",") + h; return s; }() + ")");
+    throw std::runtime_error(t.file.string() + ": expected columns 'width' and 'success' (have: " + [&] {
+      std::string s;
+      for (auto& h : t.header) s += (s.empty() ? "" : ",") + h;
+      return s;
+    }() + ")");
   const int c_pair = find_column(t, {"min pair distance", "min_pair", "min_pair_distance"}),
             c_wall = find_column(t, {"min wall distance", "min_wall", "min_wall_distance"}),
             c_rank = find_column(t, {"max rank", "max_rank"}), c_time = find_column(t, {"time", "t"});
-  struct Cell { int n = 0; double ok = 0; std::map<std::string, int> causes; double pair = INFINITY, wall = INFINITY, rank = -INFINITY, time = 0; int n_time = 0; };
+  struct Cell {
+    int n = 0;
+    double ok = 0;
+    std::map<std::string, int> causes;
+    double pair = INFINITY, wall = INFINITY, rank = -INFINITY, time = 0;
+    int n_time = 0;
+  };
   std::map<std::string, std::map<double, Cell>> cells;
   // Runs without a corridor width (width <= 0 or not a number, e.g. the building of 5.4) are not
   // part of Fig 5.13; they are plotted run by run.
   const int c_seed = find_column(t, {"seed"}), c_agents = find_column(t, {"agents", "N"});
-  struct Single { double seed, pair, wall, rank, agents; };
+  struct Single {
+    double seed, pair, wall, rank, agents;
+  };
   std::map<std::string, std::vector<Single>> singles;
   auto num_or_nan = [&](std::size_t r, int col) {
     double x;
@@ -100,9 +112,14 @@ void add_runs(const CsvTable& t, nlohmann::json& data) {
       if (w > 0.0) xs.push_back(w), ys.push_back(100.0 * c.ok / c.n);
       nlohmann::json causes = nlohmann::json::object();
       for (const auto& [k, v] : c.causes) causes[k] = v;
-      table.push_back({{"shape", shape}, {"width", w > 0.0 ? nlohmann::json(w) : nlohmann::json(nullptr)}, {"runs", c.n}, {"success_rate", 100.0 * c.ok / c.n},
-                       {"failure_causes", causes}, {"min_pair_distance", nan_null(c.pair)},
-                       {"min_wall_distance", nan_null(c.wall)}, {"max_rank", nan_null(c.rank)},
+      table.push_back({{"shape", shape},
+                       {"width", w > 0.0 ? nlohmann::json(w) : nlohmann::json(nullptr)},
+                       {"runs", c.n},
+                       {"success_rate", 100.0 * c.ok / c.n},
+                       {"failure_causes", causes},
+                       {"min_pair_distance", nan_null(c.pair)},
+                       {"min_wall_distance", nan_null(c.wall)},
+                       {"max_rank", nan_null(c.rank)},
                        {"mean_time", c.n_time ? nlohmann::json(c.time / c.n_time) : nlohmann::json(nullptr)}});
     }
     if (!xs.empty()) lines.push_back({{"label", shape}, {"x", xs}, {"y", ys}});
@@ -110,9 +127,15 @@ void add_runs(const CsvTable& t, nlohmann::json& data) {
   data["runs_table"] = table;
   data["runs_count"] = t.rows.size();
   if (!lines.empty())
-    data["figures"].push_back({{"id", "success_width"}, {"title", "Fig 5.13 Rate of mission success for different corridor widths"},
-                               {"type", "xy"}, {"x_label", "corridor width (m)"}, {"unit", "%"}, {"y_min", 0}, {"y_max", 100},
-                               {"markers", true}, {"lines", lines}});
+    data["figures"].push_back({{"id", "success_width"},
+                               {"title", "Fig 5.13 Rate of mission success for different corridor widths"},
+                               {"type", "xy"},
+                               {"x_label", "corridor width (m)"},
+                               {"unit", "%"},
+                               {"y_min", 0},
+                               {"y_max", 100},
+                               {"markers", true},
+                               {"lines", lines}});
   for (auto& [shape, runs] : singles) {
     std::sort(runs.begin(), runs.end(), [](auto& a, auto& b) { return a.seed < b.seed; });
     nlohmann::json seeds = nlohmann::json::array(), pair = nlohmann::json::array(), wall = nlohmann::json::array(),
@@ -120,14 +143,24 @@ void add_runs(const CsvTable& t, nlohmann::json& data) {
     for (const auto& x : runs)
       seeds.push_back(x.seed), pair.push_back(nan_null(x.pair)), wall.push_back(nan_null(x.wall)),
           rank.push_back(nan_null(x.rank)), agents.push_back(nan_null(x.agents));
-    data["figures"].push_back({{"id", "runs_" + norm(shape) + "_distances"}, {"title", shape + ": closest pair and closest wall, per run (Figs 5.14-5.15)"},
-                               {"type", "xy"}, {"x_label", "seed"}, {"unit", "m"}, {"markers", true},
-                               {"lines", {{{"label", "min pair distance"}, {"x", seeds}, {"y", pair}},
-                                          {{"label", "min wall distance"}, {"x", seeds}, {"y", wall}}}}});
-    data["figures"].push_back({{"id", "runs_" + norm(shape) + "_rank"}, {"title", shape + ": maximum rank per run, and N (Fig 5.16)"},
-                               {"type", "xy"}, {"x_label", "seed"}, {"unit", ""}, {"markers", true},
-                               {"lines", {{{"label", "max rank"}, {"x", seeds}, {"y", rank}},
-                                          {{"label", "N"}, {"x", seeds}, {"y", agents}, {"dash", true}}}}});
+    data["figures"].push_back({{"id", "runs_" + norm(shape) + "_distances"},
+                               {"title", shape + ": closest pair and closest wall, per run (Figs 5.14-5.15)"},
+                               {"type", "xy"},
+                               {"x_label", "seed"},
+                               {"unit", "m"},
+                               {"markers", true},
+                               {"lines",
+                                {{{"label", "min pair distance"}, {"x", seeds}, {"y", pair}},
+                                 {{"label", "min wall distance"}, {"x", seeds}, {"y", wall}}}}});
+    data["figures"].push_back({{"id", "runs_" + norm(shape) + "_rank"},
+                               {"title", shape + ": maximum rank per run, and N (Fig 5.16)"},
+                               {"type", "xy"},
+                               {"x_label", "seed"},
+                               {"unit", ""},
+                               {"markers", true},
+                               {"lines",
+                                {{{"label", "max rank"}, {"x", seeds}, {"y", rank}},
+                                 {{"label", "N"}, {"x", seeds}, {"y", agents}, {"dash", true}}}}});
   }
 }
 
@@ -151,7 +184,10 @@ void add_sweep(const CsvTable& t, nlohmann::json& data) {
     if (numeric) metric_cols.push_back(c);
   }
   std::set<double> taus, losses;
-  struct Acc { double sum = 0; int n = 0; };
+  struct Acc {
+    double sum = 0;
+    int n = 0;
+  };
   std::map<std::pair<double, double>, std::vector<Acc>> cells;  // [0] success, then metric_cols
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const double tau = number_at(t, r, c_tau), loss = number_at(t, r, c_loss);
@@ -171,20 +207,35 @@ void add_sweep(const CsvTable& t, nlohmann::json& data) {
       nlohmann::json row = nlohmann::json::array();
       for (double tau : xs) {
         auto it = cells.find({tau, loss});
-        row.push_back(it == cells.end() || !it->second[m].n ? nlohmann::json(nullptr)
-                                                            : nlohmann::json(scale * it->second[m].sum / it->second[m].n));
+        row.push_back(it == cells.end() || !it->second[m].n
+                          ? nlohmann::json(nullptr)
+                          : nlohmann::json(scale * it->second[m].sum / it->second[m].n));
       }
       z.push_back(std::move(row));
     }
     return z;
   };
-  data["figures"].push_back({{"id", "sweep_success"}, {"title", "Success rate against delay and loss"}, {"type", "heatmap"},
-                             {"x", xs}, {"y", ys}, {"z", grid(0, 100.0)}, {"x_label", "tau_com (s)"}, {"y_label", "loss"},
-                             {"z_label", "success (%)"}, {"z_min", 0}, {"z_max", 100}});
+  data["figures"].push_back({{"id", "sweep_success"},
+                             {"title", "Success rate against delay and loss"},
+                             {"type", "heatmap"},
+                             {"x", xs},
+                             {"y", ys},
+                             {"z", grid(0, 100.0)},
+                             {"x_label", "tau_com (s)"},
+                             {"y_label", "loss"},
+                             {"z_label", "success (%)"},
+                             {"z_min", 0},
+                             {"z_max", 100}});
   for (std::size_t m = 0; m < metric_cols.size(); ++m)
-    data["figures"].push_back({{"id", "sweep_" + norm(t.header[metric_cols[m]])}, {"title", "Mean " + t.header[metric_cols[m]] + " against delay and loss"},
-                               {"type", "heatmap"}, {"x", xs}, {"y", ys}, {"z", grid(1 + m, 1.0)}, {"x_label", "tau_com (s)"},
-                               {"y_label", "loss"}, {"z_label", t.header[metric_cols[m]]}});
+    data["figures"].push_back({{"id", "sweep_" + norm(t.header[metric_cols[m]])},
+                               {"title", "Mean " + t.header[metric_cols[m]] + " against delay and loss"},
+                               {"type", "heatmap"},
+                               {"x", xs},
+                               {"y", ys},
+                               {"z", grid(1 + m, 1.0)},
+                               {"x_label", "tau_com (s)"},
+                               {"y_label", "loss"},
+                               {"z_label", t.header[metric_cols[m]]}});
   data["sweep_count"] = t.rows.size();
 }
 
@@ -211,7 +262,8 @@ FolderKind detect_folder(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": not a directory");
   if (fs::exists(dir / "ticks.csv") && fs::exists(dir / "meta.json")) return FolderKind::Run;
   if (fs::exists(dir / "runs.csv") || fs::exists(dir / "sweep.csv")) return FolderKind::Study;
-  throw std::runtime_error(dir.string() + ": neither a run folder (ticks.csv + meta.json) nor a study folder "
+  throw std::runtime_error(dir.string() +
+                           ": neither a run folder (ticks.csv + meta.json) nor a study folder "
                            "(runs.csv or sweep.csv)");
 }
 

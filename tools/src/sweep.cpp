@@ -67,31 +67,50 @@ struct Metric {
 const std::vector<Metric>& metrics() {
   static const std::vector<Metric> m{
       {"mission_time", "s, all agents home (times.all_home); empty if never",
-       [](const nlohmann::json& s) { return jnum(s, {"times", "all_home"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"times", "all_home"});
+       }},
       {"formation_time", "s, every follower in FLOW (times.formation_reached); empty if never",
-       [](const nlohmann::json& s) { return jnum(s, {"times", "formation_reached"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"times", "formation_reached"});
+       }},
       {"end_time", "s, sim time at the end of the run (time limit when timed out)",
        [](const nlohmann::json& s) { return jnum(s, {"sim_time"}); }},
       {"waypoints_visited", "leader waypoints reached (Table 4.2: 5)",
        [](const nlohmann::json& s) { return jnum(s, {"waypoints_visited"}); }},
       {"min_distance", "m, closest pair over the whole run (Fig 4.22, > d_q)",
-       [](const nlohmann::json& s) { return jnum(s, {"min_distance", "overall"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"min_distance", "overall"});
+       }},
       {"min_distance_form", "m, closest pair in FORM",
-       [](const nlohmann::json& s) { return jnum(s, {"min_distance", "form"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"min_distance", "form"});
+       }},
       {"min_distance_flow", "m, closest pair in FLOW",
-       [](const nlohmann::json& s) { return jnum(s, {"min_distance", "flow"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"min_distance", "flow"});
+       }},
       {"nbr_mean", "m, FLOW neighbour distance, mean (Fig 4.21: 5 m)",
-       [](const nlohmann::json& s) { return jnum(s, {"flow", "neighbour_distance", "mean"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"flow", "neighbour_distance", "mean"});
+       }},
       {"nbr_min", "m, FLOW neighbour distance, min (Fig 4.21: > 4.2 m)",
-       [](const nlohmann::json& s) { return jnum(s, {"flow", "neighbour_distance", "min"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"flow", "neighbour_distance", "min"});
+       }},
       {"nbr_max", "m, FLOW neighbour distance, max (Fig 4.21: < 5.8 m)",
-       [](const nlohmann::json& s) { return jnum(s, {"flow", "neighbour_distance", "max"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"flow", "neighbour_distance", "max"});
+       }},
       {"track_mean", "m, FLOW tracking error, mean (Fig 4.24: < 0.8 m)",
-       [](const nlohmann::json& s) { return jnum(s, {"flow", "tracking_error", "mean"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"flow", "tracking_error", "mean"});
+       }},
       {"track_max", "m, FLOW tracking error, max",
-       [](const nlohmann::json& s) { return jnum(s, {"flow", "tracking_error", "max"}); }},
-      {"alive_at_end", "agents alive at the end",
-       [](const nlohmann::json& s) { return jnum(s, {"alive_at_end"}); }},
+       [](const nlohmann::json& s) {
+         return jnum(s, {"flow", "tracking_error", "max"});
+       }},
+      {"alive_at_end", "agents alive at the end", [](const nlohmann::json& s) { return jnum(s, {"alive_at_end"}); }},
       {"ticks", "sim ticks run", [](const nlohmann::json& s) { return jnum(s, {"ticks"}); }},
   };
   return m;
@@ -135,7 +154,8 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base) {
   SweepOptions o = o_in;
   if (base.mode != scenario::Mode::Outdoor)
-    throw std::invalid_argument("sweep: scenario '" + base.name + "' is not outdoor (the sweep runs the outdoor mission)");
+    throw std::invalid_argument("sweep: scenario '" + base.name +
+                                "' is not outdoor (the sweep runs the outdoor mission)");
   if (o.tau.empty()) bad("--tau", "''", "empty list");
   if (o.loss.empty()) bad("--loss", "''", "empty list");
   for (double t : o.tau)
@@ -304,7 +324,8 @@ nlohmann::json sweep_json(const scenario::Scenario& base, const SweepOptions& o_
   nlohmann::json table = nlohmann::json::array();
   for (const auto& [key, c] : cells) {
     nlohmann::json mean = nlohmann::json::object();
-    for (std::size_t m = 0; m < M.size(); ++m) mean[M[m].column] = c.n[m] ? num(c.sum[m] / c.n[m]) : nlohmann::json(nullptr);
+    for (std::size_t m = 0; m < M.size(); ++m)
+      mean[M[m].column] = c.n[m] ? num(c.sum[m] / c.n[m]) : nlohmann::json(nullptr);
     std::size_t md = 0;
     while (std::string(M[md].column) != "min_distance") ++md;
     table.push_back({{"tau_com", key.first},
@@ -357,7 +378,10 @@ std::string format_sweep_tables(const nlohmann::json& j) {
     }
     os << "\n";
   }
-  struct Shown { const char* key; const char* title; };
+  struct Shown {
+    const char* key;
+    const char* title;
+  };
   const Shown shown[] = {{"mission_time", "mean mission time (s, all home)"},
                          {"formation_time", "mean formation time (s)"},
                          {"min_distance", "mean min distance overall (m, d_q = 0.55)"},

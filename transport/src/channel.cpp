@@ -34,7 +34,8 @@ bool by_tick_then_sender(const core::SwarmEntry& a, const core::SwarmEntry& b) {
   return a.seq != b.seq ? a.seq < b.seq : a.agent_id < b.agent_id;
 }
 
-std::vector<core::SwarmEntry> take_due(std::map<std::uint64_t, std::vector<core::SwarmEntry>>& pending, std::uint64_t k) {
+std::vector<core::SwarmEntry> take_due(std::map<std::uint64_t, std::vector<core::SwarmEntry>>& pending,
+                                       std::uint64_t k) {
   std::vector<core::SwarmEntry> out;
   auto end = pending.upper_bound(k);
   for (auto it = pending.begin(); it != end; ++it) {
@@ -56,8 +57,7 @@ std::uint64_t channel_hash(std::uint64_t seed, std::uint64_t a, std::uint64_t b,
   return splitmix64(h ^ stream);
 }
 
-double channel_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c,
-                       std::uint64_t stream) {
+double channel_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t stream) {
   return static_cast<double>(channel_hash(seed, a, b, c, stream) >> 11) * 0x1.0p-53;
 }
 
@@ -175,7 +175,8 @@ void validate(const core::ChannelParams& p, double Ts) {
   if (!(std::isfinite(p.jitter) && p.jitter >= 0.0)) bad("jitter", p.jitter, "must be finite and >= 0 s");
   if (!(std::isfinite(p.d_com) && p.d_com > 0.0)) bad("d_com", p.d_com, "must be finite and > 0 m");
   if (!(p.loss >= 0.0 && p.loss <= 1.0)) bad("loss", p.loss, "must be in [0, 1]");
-  if (!(std::isfinite(p.burst_length) && p.burst_length >= 1.0)) bad("burst_length", p.burst_length, "must be finite and >= 1");
+  if (!(std::isfinite(p.burst_length) && p.burst_length >= 1.0))
+    bad("burst_length", p.burst_length, "must be finite and >= 1");
   if (p.burst_length > 1.0 && p.loss > 0.0 && p.loss < 1.0 && p.burst_length < p.loss / (1.0 - p.loss)) {
     bad("burst_length", p.burst_length,
         "must be >= loss / (1 - loss) = " + std::to_string(p.loss / (1.0 - p.loss)) + " (Gilbert chain)");
@@ -184,8 +185,8 @@ void validate(const core::ChannelParams& p, double Ts) {
 
 // The loss chain of the link sender -> self, created on first use (seeded by the link, so that it
 // does not depend on when the first message arrived). Shared by both channels.
-static LinkLoss& link_state(std::map<core::AgentId, LinkLoss>& links, const core::ChannelParams& p, std::uint64_t seed, core::AgentId self,
-                     core::AgentId sender) {
+static LinkLoss& link_state(std::map<core::AgentId, LinkLoss>& links, const core::ChannelParams& p, std::uint64_t seed,
+                            core::AgentId self, core::AgentId sender) {
   auto it = links.find(sender);
   if (it == links.end()) it = links.emplace(sender, LinkLoss(p.loss, p.burst_length, seed, self, sender)).first;
   return it->second;
@@ -197,9 +198,7 @@ ReceiverChannel::ReceiverChannel(core::AgentId self, const core::ChannelParams& 
   validate(p, Ts);
 }
 
-LinkLoss& ReceiverChannel::link(core::AgentId sender) {
-  return link_state(links_, p_, seed_, self_, sender);
-}
+LinkLoss& ReceiverChannel::link(core::AgentId sender) { return link_state(links_, p_, seed_, self_, sender); }
 
 void ReceiverChannel::push(const core::SwarmEntry& raw) {
   if (raw.agent_id == self_) return;
@@ -308,9 +307,7 @@ SensedChannel::SensedChannel(core::AgentId self, const core::ChannelParams& p, d
   validate(p, Ts);
 }
 
-LinkLoss& SensedChannel::link(core::AgentId sender) {
-  return link_state(links_, p_, seed_, self_, sender);
-}
+LinkLoss& SensedChannel::link(core::AgentId sender) { return link_state(links_, p_, seed_, self_, sender); }
 
 void SensedChannel::push(const core::SwarmEntry& raw) {
   if (raw.agent_id == self_) return;

@@ -1,10 +1,12 @@
 // DdsBus over Fast DDS 2.9 (see dds_bus.hpp and docs/TRANSPORT.md).
 #include "swarmnav/transport/dds_bus.hpp"
 
+#include "idl_convert.hpp"
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
-#include "idl_convert.hpp"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -18,14 +20,12 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/rtps/attributes/ServerAttributes.h>
-#include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cmath>
+#include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -182,9 +182,7 @@ class Relay : public dds::DataReaderListener {
   Relay(const Relay&) = delete;
   Relay& operator=(const Relay&) = delete;
 
-  DdsBus::RelayStats stats() const {
-    return {entries_.load(), batches_.load(), max_batch_.load(), failed_.load()};
-  }
+  DdsBus::RelayStats stats() const { return {entries_.load(), batches_.load(), max_batch_.load(), failed_.load()}; }
 
   void on_data_available(dds::DataReader*) override {
     const std::int64_t now = now_ns();
@@ -248,7 +246,7 @@ class Relay : public dds::DataReaderListener {
   dds::GuardCondition work_;
   dds::GuardCondition stop_;
   std::thread thread_;
-  idl::EntryBatch listener_batch_;      // used by the receive thread only (under on_receive_)
+  idl::EntryBatch listener_batch_;       // used by the receive thread only (under on_receive_)
   std::atomic<bool> on_receive_{false};  // a receive thread is forwarding
   std::atomic<std::int64_t> last_forward_ns_{0};
   std::atomic<std::uint64_t> entries_{0}, batches_{0}, max_batch_{0}, failed_{0};
@@ -332,9 +330,8 @@ struct DdsBus::Impl {
   // Wake-up sets a reader joins: Tick = `waitset` and `clock_waitset` (the clock topics), All =
   // `waitset` only (the entry batches), None = neither (the relay's input: its thread waits on it).
   enum class Wake { Tick, All, None };
-  dds::DataReader* reader(const std::string& topic_name, dds::TypeSupport type, const std::string& profile,
-                          Wake wake, dds::DataReaderListener* listener = nullptr,
-                          dds::StatusMask mask = dds::StatusMask::none()) {
+  dds::DataReader* reader(const std::string& topic_name, dds::TypeSupport type, const std::string& profile, Wake wake,
+                          dds::DataReaderListener* listener = nullptr, dds::StatusMask mask = dds::StatusMask::none()) {
     dds::Topic* t = topic(topic_name, type);
     dds::DataReader* r = subscriber->create_datareader_with_profile(t, profile + suffix(), listener, mask);
     if (!r) fail("reader " + profile + suffix() + " on " + topic_name);
@@ -418,15 +415,18 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
   if (!(cfg.hold_timeout > 0.0) || !std::isfinite(cfg.hold_timeout)) {
     throw std::invalid_argument("DdsConfig.hold_timeout = " + std::to_string(cfg.hold_timeout) + ": must be > 0 s");
   }
-  if (cfg.domain_id > 232) throw std::invalid_argument("DdsConfig.domain_id = " + std::to_string(cfg.domain_id) + ": must be <= 232");
+  if (cfg.domain_id > 232)
+    throw std::invalid_argument("DdsConfig.domain_id = " + std::to_string(cfg.domain_id) + ": must be <= 232");
   if (cfg.participant_id < -1 || cfg.participant_id > max_participant_id(cfg.domain_id)) {
-    throw std::invalid_argument("DdsConfig.participant_id = " + std::to_string(cfg.participant_id) + ": must be -1 or in [0, " +
-                                std::to_string(max_participant_id(cfg.domain_id)) + "]");
+    throw std::invalid_argument("DdsConfig.participant_id = " + std::to_string(cfg.participant_id) +
+                                ": must be -1 or in [0, " + std::to_string(max_participant_id(cfg.domain_id)) + "]");
   }
   if (cfg.relay == DdsConfig::Relay::Sensed && cfg.lockstep && !cfg.expect_perception) {
-    throw std::invalid_argument("DdsConfig.relay = Sensed in lockstep needs expect_perception = true (the entries ride on the perception)");
+    throw std::invalid_argument(
+        "DdsConfig.relay = Sensed in lockstep needs expect_perception = true (the entries ride on the perception)");
   }
-  if (cfg.name.empty()) cfg.name = role.kind == BusRole::Kind::Sim ? "swarmnav-sim" : "swarmnav-agent-" + std::to_string(role.id);
+  if (cfg.name.empty())
+    cfg.name = role.kind == BusRole::Kind::Sim ? "swarmnav-sim" : "swarmnav-agent-" + std::to_string(role.id);
   m.cfg = cfg;
 
   auto* factory = dds::DomainParticipantFactory::get_instance();
@@ -527,14 +527,14 @@ void DdsBus::publish_perception(const core::Perception& p) {
     // (5.26) take the previous tick's broadcast of the sensed agents only).
     if (p.tick != m.heard_tick) {
       m.heard_tick = p.tick;
-      m.heard_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                            std::chrono::duration<double>(m.cfg.hold_timeout));
+      m.heard_deadline =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(m.cfg.hold_timeout));
     }
     idl::SwarmEntry e;
     for (const core::SensedAgent& a : p.agents) {
       bool timed_out = false;
-      const bool got = m.cfg.lockstep ? m.store.get(a.id, p.tick - 1, m.heard_deadline, e, timed_out)
-                                      : m.store.newest(a.id, e);
+      const bool got =
+          m.cfg.lockstep ? m.store.get(a.id, p.tick - 1, m.heard_deadline, e, timed_out) : m.store.newest(a.id, e);
       if (got) d.heard().push_back(e);
       if (timed_out) ++m.hold_timeouts;
     }
@@ -574,9 +574,8 @@ void DdsBus::take_commands(std::vector<core::Command>& out) {
 }
 
 void DdsBus::take_events(std::vector<core::RunEvent>& out) {
-  Impl::drain<idl::RunEvent>(impl_->r_event, [&](const idl::RunEvent& d, const dds::SampleInfo&) {
-    out.push_back(from_idl(d));
-  });
+  Impl::drain<idl::RunEvent>(impl_->r_event,
+                             [&](const idl::RunEvent& d, const dds::SampleInfo&) { out.push_back(from_idl(d)); });
 }
 
 void DdsBus::take_ticks(std::vector<core::Tick>& out) {

@@ -1,8 +1,8 @@
 #pragma once
 // Conversions between the plain messages (messages.hpp) and the fastddsgen types (idl/swarmnav.idl),
 // field for field (Perception.heard is filled and read by DdsBus itself). Internal to transport/dds/.
-#include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/core/messages.hpp"
+#include "swarmnav/idl/swarmnav.h"
 
 #include <array>
 #include <cstdint>

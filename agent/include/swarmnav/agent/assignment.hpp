@@ -64,19 +64,19 @@ double ceil_decimetres(double cost_m);
 /// r_N the leader's position, gamma_j = 1 on the rho_max ring and 0 inside (periphery penalty).
 /// A non-finite entry (e.g. a follower with a non-finite position) becomes a finite cost larger
 /// than any other, so the solver never throws in the control loop.
-CostMatrix slot_cost_matrix(const std::vector<Eigen::Vector2d>& followers_r_o,
-                            const Eigen::Vector2d& leader_r_o, const Formation& f, double d_r);
+CostMatrix slot_cost_matrix(const std::vector<Eigen::Vector2d>& followers_r_o, const Eigen::Vector2d& leader_r_o,
+                            const Formation& f, double d_r);
 
 /// Slot of each follower (index into f.offsets), followers given ordered by agent id (4.3.2).
 /// The target of follower i is leader_r_o + f.offsets[slot].r_o. d_r (m) is the spacing used in
 /// the periphery penalty of (4.12), normally f.d_r. If there are more followers than slots, the
 /// slots go to the followers of an optimal choice and the others get -1. Never throws.
-std::vector<int> assign_slots(const std::vector<Eigen::Vector2d>& followers_r_o,
-                              const Eigen::Vector2d& leader_r_o, const Formation& f, double d_r);
+std::vector<int> assign_slots(const std::vector<Eigen::Vector2d>& followers_r_o, const Eigen::Vector2d& leader_r_o,
+                              const Formation& f, double d_r);
 
 /// Same with d_r = f.d_r.
-std::vector<int> assign_slots(const std::vector<Eigen::Vector2d>& followers_r_o,
-                              const Eigen::Vector2d& leader_r_o, const Formation& f);
+std::vector<int> assign_slots(const std::vector<Eigen::Vector2d>& followers_r_o, const Eigen::Vector2d& leader_r_o,
+                              const Formation& f);
 
 /// Same for followers given in any order with their ids: sorts them by id (ascending) before
 /// building (4.12), so every agent gets the same answer whatever the order of its map; returns the
@@ -84,8 +84,8 @@ std::vector<int> assign_slots(const std::vector<Eigen::Vector2d>& followers_r_o,
 /// which they are given). Throws std::invalid_argument only when the two vectors differ in size
 /// (a programming error, not a run-time condition).
 std::vector<int> assign_slots(const std::vector<core::AgentId>& follower_ids,
-                              const std::vector<Eigen::Vector2d>& followers_r_o,
-                              const Eigen::Vector2d& leader_r_o, const Formation& f);
+                              const std::vector<Eigen::Vector2d>& followers_r_o, const Eigen::Vector2d& leader_r_o,
+                              const Formation& f);
 
 /// A memo of assign_slots(followers, leader, f, d_r) for whoever runs many agents in one process
 /// (sim::run_inproc owns one and hands it to every agent it runs): in a lockstep run every follower

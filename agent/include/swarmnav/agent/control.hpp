@@ -196,8 +196,7 @@ class TrackerController {
   /// x_I <- x_I + e_r + K_W (u_inf - u) (3.42). Returns u (m/s²).
   /// r_ref, v_ref, u_ref: the target's offset position, velocity and control input.
   /// Non-finite inputs, NaN or non-positive u_sat: returns 0, integrator held.
-  double step(double r, double v, double r_ref, double v_ref, double u_ref, double u_sat,
-              double v_lim) noexcept;
+  double step(double r, double v, double r_ref, double v_ref, double u_ref, double u_sat, double v_lim) noexcept;
 
   void reset(double x_I = 0.0) noexcept;  ///< sets the error integral (m, sum of errors)
   double integrator() const noexcept { return x_I_; }
@@ -228,8 +227,8 @@ class VelocityController3d {
 class PositionController3d {
  public:
   PositionController3d(const PositionGains& gains, const LimiterParams& limiter);
-  Eigen::Vector3d step(const Eigen::Vector3d& r, const Eigen::Vector3d& v, const Eigen::Vector3d& r_ref,
-                       double u_sat, double v_lim) noexcept;
+  Eigen::Vector3d step(const Eigen::Vector3d& r, const Eigen::Vector3d& v, const Eigen::Vector3d& r_ref, double u_sat,
+                       double v_lim) noexcept;
   void reset() noexcept;
   const PositionController& axis(int i) const { return axes_.at(static_cast<std::size_t>(i)); }
 
@@ -242,8 +241,7 @@ class TrackerController3d {
  public:
   TrackerController3d(const TrackerGains& gains, const LimiterParams& limiter);
   Eigen::Vector3d step(const Eigen::Vector3d& r, const Eigen::Vector3d& v, const Eigen::Vector3d& r_ref,
-                       const Eigen::Vector3d& v_ref, const Eigen::Vector3d& u_ref, double u_sat,
-                       double v_lim) noexcept;
+                       const Eigen::Vector3d& v_ref, const Eigen::Vector3d& u_ref, double u_sat, double v_lim) noexcept;
   void reset() noexcept;
   const TrackerController& axis(int i) const { return axes_.at(static_cast<std::size_t>(i)); }
 

@@ -22,24 +22,24 @@ namespace swarmnav::agent {
 
 /// Settings of the thesis figures (3.2.3-3.2.6). All at Ts = 0.1 s.
 namespace figure_settings {
-inline constexpr double Ts = 0.1;                  ///< s, sampling period of every figure
-inline constexpr double velocity_u_sat = 3.4;      ///< m/s², u_sat of Figs 3.5-3.6
-inline constexpr double velocity_step = 0.5;       ///< m/s, v_max, Fig 3.5
-inline constexpr double excessive_factor = 10.0;   ///< "ten times bigger" steps, Figs 3.6, 3.9, 3.12
-inline constexpr double position_u_sat = 2.6;      ///< m/s², u_sat of Figs 3.8-3.9 and 3.15-3.17
-inline constexpr double position_step = 50.0;      ///< m, r_max, Figs 3.8 and 3.14
-inline constexpr double tracker_u_sat = 3.4;       ///< m/s², u_sat of Figs 3.12-3.14
-inline constexpr double tracker_error = 2.5;       ///< m, e_r,max, Figs 3.11 and 3.13
-inline constexpr int delay_samples = 3;            ///< tau_max = 0.3 s = 3 Ts, Fig 3.14
-inline constexpr double limiter_step = 100.0;      ///< m, position step of Figs 3.15-3.17
-inline constexpr double limit_first = 3.0;         ///< m/s, v_lim from t = 0, Fig 3.15
-inline constexpr double limit_second = 2.0;        ///< m/s, v_lim from t = 10 s, Fig 3.15
-inline constexpr double limit_second_time = 10.0;  ///< s, Fig 3.15
-inline constexpr double limit_release_time = 30.0; ///< s, limit released (kUnbounded), Fig 3.15
-inline constexpr double noise_sigma = 0.1;         ///< m/s and m, sigma_n of Figs 3.16-3.17
-inline constexpr double stop_time = 1.0;           ///< s, v_lim set to 0, Figs 3.16-3.17
-inline constexpr double stop_release_time = 13.0;  ///< s, "released a dozen of seconds later"
-inline constexpr std::uint64_t noise_seed = 1;     ///< default seed of Figs 3.16-3.17
+inline constexpr double Ts = 0.1;                   ///< s, sampling period of every figure
+inline constexpr double velocity_u_sat = 3.4;       ///< m/s², u_sat of Figs 3.5-3.6
+inline constexpr double velocity_step = 0.5;        ///< m/s, v_max, Fig 3.5
+inline constexpr double excessive_factor = 10.0;    ///< "ten times bigger" steps, Figs 3.6, 3.9, 3.12
+inline constexpr double position_u_sat = 2.6;       ///< m/s², u_sat of Figs 3.8-3.9 and 3.15-3.17
+inline constexpr double position_step = 50.0;       ///< m, r_max, Figs 3.8 and 3.14
+inline constexpr double tracker_u_sat = 3.4;        ///< m/s², u_sat of Figs 3.12-3.14
+inline constexpr double tracker_error = 2.5;        ///< m, e_r,max, Figs 3.11 and 3.13
+inline constexpr int delay_samples = 3;             ///< tau_max = 0.3 s = 3 Ts, Fig 3.14
+inline constexpr double limiter_step = 100.0;       ///< m, position step of Figs 3.15-3.17
+inline constexpr double limit_first = 3.0;          ///< m/s, v_lim from t = 0, Fig 3.15
+inline constexpr double limit_second = 2.0;         ///< m/s, v_lim from t = 10 s, Fig 3.15
+inline constexpr double limit_second_time = 10.0;   ///< s, Fig 3.15
+inline constexpr double limit_release_time = 30.0;  ///< s, limit released (kUnbounded), Fig 3.15
+inline constexpr double noise_sigma = 0.1;          ///< m/s and m, sigma_n of Figs 3.16-3.17
+inline constexpr double stop_time = 1.0;            ///< s, v_lim set to 0, Figs 3.16-3.17
+inline constexpr double stop_release_time = 13.0;   ///< s, "released a dozen of seconds later"
+inline constexpr std::uint64_t noise_seed = 1;      ///< default seed of Figs 3.16-3.17
 }  // namespace figure_settings
 
 enum class ControlLaw { Velocity, Position, Tracker };

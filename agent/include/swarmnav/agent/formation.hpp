@@ -82,21 +82,21 @@ int formation_chi(int m_max, int n_agents);
 
 /// One formation offset h_j (j >= 1; the leader's node h_0 = (0, 0) is not listed).
 struct HexOffset {
-  int a = 0;                             ///< axial coordinate along x_h
-  int b = 0;                             ///< axial coordinate along y_h
+  int a = 0;                                      ///< axial coordinate along x_h
+  int b = 0;                                      ///< axial coordinate along y_h
   Eigen::Vector2d r_o = Eigen::Vector2d::Zero();  ///< m, world NED (north, east) relative to the leader
-  int rho = 0;                           ///< hexagonal distance to the leader (4.6), 1..rho_max
+  int rho = 0;                                    ///< hexagonal distance to the leader (4.6), 1..rho_max
 };
 
 /// The formation pattern for a swarm of n_agents (leader included).
 struct Formation {
-  int n_agents = 0;        ///< N, leader included
-  double d_r = 0.0;        ///< m, spacing
-  double alpha_rad = 0.0;  ///< rad, yaw
-  int rho_max = 0;         ///< (4.8)
-  int m_max = 0;           ///< (4.9), nodes with 1 <= rho <= rho_max
-  int chi = 0;             ///< (4.11), pruning threshold on the rho_max ring
-  int m = 0;               ///< M = offsets.size() >= N - 1
+  int n_agents = 0;                ///< N, leader included
+  double d_r = 0.0;                ///< m, spacing
+  double alpha_rad = 0.0;          ///< rad, yaw
+  int rho_max = 0;                 ///< (4.8)
+  int m_max = 0;                   ///< (4.9), nodes with 1 <= rho <= rho_max
+  int chi = 0;                     ///< (4.11), pruning threshold on the rho_max ring
+  int m = 0;                       ///< M = offsets.size() >= N - 1
   std::vector<HexOffset> offsets;  ///< h_1..h_M in the documented order
 };
 

@@ -68,17 +68,17 @@ std::int32_t rank_update(const std::int32_t* sigma_ranks, std::size_t n, std::in
 /// Algorithm 1 with 0-based way-point index m. Returns the unit direction to the target way-point
 /// (zero when the leader sits on it) and the new target index.
 struct LeaderDirection {
-  Vec2 w = Vec2::Zero();     ///< unit direction to path[m], world frame
-  std::size_t m = 0;         ///< index of the target way-point after the update
-  double distance = 0.0;     ///< m, |path[m] - r_o|
+  Vec2 w = Vec2::Zero();  ///< unit direction to path[m], world frame
+  std::size_t m = 0;      ///< index of the target way-point after the update
+  double distance = 0.0;  ///< m, |path[m] - r_o|
 };
 LeaderDirection leader_direction(const std::vector<Vec2>& path_o, const Vec2& r_o, std::size_t m);
 
 /// What one step returns.
 struct IndoorStep {
-  Vec2 u = Vec2::Zero();       ///< m per step, world frame, input of (5.1)
-  std::int32_t rank = 0;       ///< new rank estimate (5.26), 0 for the leader
-  bool has_target = false;     ///< a virtual leader (follower) or a way-point (leader) exists
+  Vec2 u = Vec2::Zero();           ///< m per step, world frame, input of (5.1)
+  std::int32_t rank = 0;           ///< new rank estimate (5.26), 0 for the leader
+  bool has_target = false;         ///< a virtual leader (follower) or a way-point (leader) exists
   Vec2 target_rel = Vec2::Zero();  ///< m, virtual leader l_i - r_i (5.24) or way-point - r_N
 };
 
@@ -111,11 +111,11 @@ class IndoorLocalGraph {
   /// count as kRankUnknown). With SigmaAgreement::Either an edge that i's own rules drop stays in
   /// G_sigma when `peer` says the other end's rules kept it (null: nothing heard); with Own `peer` is
   /// not read.
-  void build(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
-             const IndoorParams& p, const PeerKept* peer = nullptr);
+  void build(const core::Perception& perception, const std::vector<std::int32_t>& ranks, const IndoorParams& p,
+             const PeerKept* peer = nullptr);
 
-  std::size_t n_size() const { return n_; }         ///< |N_i(G_n)|
-  std::size_t sigma_size() const { return ns_; }    ///< |N_i(G_sigma)|
+  std::size_t n_size() const { return n_; }       ///< |N_i(G_n)|
+  std::size_t sigma_size() const { return ns_; }  ///< |N_i(G_sigma)|
   const Vec2& sigma_rel(std::size_t k) const { return n_rel_[s_idx_[k]]; }
   double sigma_dist(std::size_t k) const { return n_dist_[s_idx_[k]]; }
   std::int32_t sigma_rank(std::size_t k) const { return n_rank_[s_idx_[k]]; }
@@ -177,8 +177,8 @@ class IndoorLeader {
   IndoorLeader(const IndoorParams& params, std::size_t swarm_size, std::vector<Vec2> path_o);
 
   /// One tick from the leader's perception, its neighbours' previous ranks and its own position.
-  IndoorStep step(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
-                  const Vec2& r_o, const PeerKept* peer = nullptr);
+  IndoorStep step(const core::Perception& perception, const std::vector<std::int32_t>& ranks, const Vec2& r_o,
+                  const PeerKept* peer = nullptr);
 
   std::int32_t rank() const { return 0; }
   std::size_t waypoint_index() const { return m_; }

@@ -15,9 +15,9 @@
 //         FLOW and the catch-up condition ||Delta_W|| < Delta_W,th (4.1-4.2) holds. A follower seen
 //         out of FLOW (in FORM, or in STOP) for more than T_for is ignored (T_for bounds the time a
 //         follower takes to "switch to state FLOW", counted from the first time the leader sees it
-//         in FORM, not from the leader's own start: INIT lasts T_ini and is bounded by T_fol); followers of W still moving with respect to the leader
-//         (their own Delta_i >= Delta_W,th, see below) after T_del are ignored. No follower at all
-//         in the map for T_led -> aborts.
+//         in FORM, not from the leader's own start: INIT lasts T_ini and is bounded by T_fol); followers of W still
+//         moving with respect to the leader (their own Delta_i >= Delta_W,th, see below) after T_del are ignored. No
+//         follower at all in the map for T_led -> aborts.
 //   move  position law towards the current waypoint, limiter released; a waypoint is visited when
 //         (4.28) holds; back to `wait` as soon as the condition above fails.
 //   stop  after the last waypoint: state STOP, holds the last waypoint, finished after T_end.
@@ -60,11 +60,11 @@ using core::TaskState;
 
 /// Who the agent is and what its mission is.
 struct OutdoorAgentConfig {
-  AgentId id = 0;                ///< own id (swarm-map key)
-  std::uint32_t swarm_id = 1;    ///< only entries of this swarm are used (4.3.1)
-  bool is_leader = false;        ///< the user-selected leader (4.3.1)
-  std::vector<Vec3> waypoints_o; ///< m, world NED, leader path (Table 4.2); leader only, non-empty
-  OutdoorParams params{};        ///< Table 4.3 + chapter 3 tuning
+  AgentId id = 0;                 ///< own id (swarm-map key)
+  std::uint32_t swarm_id = 1;     ///< only entries of this swarm are used (4.3.1)
+  bool is_leader = false;         ///< the user-selected leader (4.3.1)
+  std::vector<Vec3> waypoints_o;  ///< m, world NED, leader path (Table 4.2); leader only, non-empty
+  OutdoorParams params{};         ///< Table 4.3 + chapter 3 tuning
   /// Shared memo of the slot assignment, owned by whoever runs many agents in one process (the
   /// in-process runner); null: every agent solves (4.12) itself. Same slots either way.
   SlotCache* slot_cache = nullptr;
@@ -79,7 +79,7 @@ struct AgentEvent {
 
 /// Output of one step.
 struct AgentOutput {
-  Vec3 u_o = Vec3::Zero();       ///< m/s², world NED control input to apply (3.18), |u_axis| <= u_sat
+  Vec3 u_o = Vec3::Zero();  ///< m/s², world NED control input to apply (3.18), |u_axis| <= u_sat
   core::SwarmEntry entry;   ///< swarm-map entry to broadcast this period (4.3.1)
   TaskState state = TaskState::Init;
   bool finished = false;         ///< task over: home reached (follower) / T_end elapsed (leader)
@@ -154,11 +154,11 @@ class OutdoorAgent {
   std::deque<std::pair<std::uint64_t, Eigen::Vector2d>> own_history_;
   int formation_n_ = 0;
   Formation formation_{};
-  std::optional<HexFrame> hex_frame_;            ///< {h} of the formation (4.3-4.5)
+  std::optional<HexFrame> hex_frame_;                ///< {h} of the formation (4.3-4.5)
   std::map<std::pair<int, int>, int> slot_of_node_;  ///< formation_ slot index of each axial node (a, b)
-  Formation free_formation_{};         ///< formation_ without the slots of followers already FLOW
-  std::vector<int> free_slot_index_;   ///< index in formation_ of each slot of free_formation_
-  std::vector<int> slots_;             ///< the last solve of (4.12) when there is no slot cache
+  Formation free_formation_{};                       ///< formation_ without the slots of followers already FLOW
+  std::vector<int> free_slot_index_;                 ///< index in formation_ of each slot of free_formation_
+  std::vector<int> slots_;                           ///< the last solve of (4.12) when there is no slot cache
 
   // Leader.
   std::size_t waypoint_ = 0;
@@ -166,7 +166,7 @@ class OutdoorAgent {
   bool formation_reached_ = false;
   double t_followers_seen_ = 0.0;
   std::map<AgentId, double> not_flow_since_;  ///< T_for timers: since when each follower is out of FLOW
-  double t_in_place_ = 0.0;   ///< last time ||Delta_W|| < Delta_W,th
+  double t_in_place_ = 0.0;                   ///< last time ||Delta_W|| < Delta_W,th
   bool have_eps_ = false;
   Vec3 eps_w_ = Vec3::Zero();    ///< (4.2) at the previous period
   Vec3 delta_w_ = Vec3::Zero();  ///< (4.1)

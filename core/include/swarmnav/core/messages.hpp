@@ -25,10 +25,10 @@ struct SwarmEntry {
   double stamp = 0.0;          ///< s, sender's clock (sim time in lockstep) when the entry was made
   std::uint64_t seq = 0;       ///< sender's counter, +1 per entry (the tick number in lockstep)
   TaskState state = TaskState::Init;
-  Vec3 r_o = Vec3::Zero();     ///< m, world NED position
-  Vec3 v_o = Vec3::Zero();     ///< m/s, world NED velocity
-  Vec3 u_o = Vec3::Zero();     ///< m/s², world NED control input (outdoor); m per step (indoor, 5.1)
-  std::int32_t rank = -1;      ///< indoor rank estimate (5.26); -1 outdoors
+  Vec3 r_o = Vec3::Zero();  ///< m, world NED position
+  Vec3 v_o = Vec3::Zero();  ///< m/s, world NED velocity
+  Vec3 u_o = Vec3::Zero();  ///< m/s², world NED control input (outdoor); m per step (indoor, 5.1)
+  std::int32_t rank = -1;   ///< indoor rank estimate (5.26); -1 outdoors
   /// Indoor: ids of the G_n neighbours whose edge the sender's own rules (5.18, 5.21, 5.22) kept at
   /// this tick, ascending (the sigma agreement, agent::IndoorParams::sigma_agreement); empty outdoors.
   std::vector<AgentId> sigma_kept;
@@ -37,10 +37,10 @@ struct SwarmEntry {
 /// An agent's own state as its estimator gives it (the sim publishes it each tick).
 struct AgentState {
   AgentId id = 0;
-  std::uint64_t tick = 0;  ///< sim tick k
-  double t = 0.0;          ///< s, sim time k*Ts
-  Vec3 r_o = Vec3::Zero(); ///< m, world NED position
-  Vec3 v_o = Vec3::Zero(); ///< m/s, world NED velocity
+  std::uint64_t tick = 0;   ///< sim tick k
+  double t = 0.0;           ///< s, sim time k*Ts
+  Vec3 r_o = Vec3::Zero();  ///< m, world NED position
+  Vec3 v_o = Vec3::Zero();  ///< m/s, world NED velocity
 };
 
 /// Another agent sensed in line of sight (5.6-5.8).
@@ -53,9 +53,9 @@ struct SensedAgent {
 struct Perception {
   AgentId id = 0;
   std::uint64_t tick = 0;
-  std::vector<SensedAgent> agents;  ///< agents sensed (5.7-5.8) within the report range (d_n by default), sorted by id
-  bool has_obstacle = false;        ///< a wall point is visible within d_s
-  Vec2 obstacle_rel = Vec2::Zero(); ///< m, closest visible wall point minus own position (5.32)
+  std::vector<SensedAgent> agents;   ///< agents sensed (5.7-5.8) within the report range (d_n by default), sorted by id
+  bool has_obstacle = false;         ///< a wall point is visible within d_s
+  Vec2 obstacle_rel = Vec2::Zero();  ///< m, closest visible wall point minus own position (5.32)
 };
 
 /// Control input an agent sends to the sim for tick `tick`.
@@ -64,22 +64,22 @@ struct Command {
   std::uint64_t tick = 0;
   Vec3 u_o = Vec3::Zero();  ///< outdoor: m/s² NED acceleration (3.18); indoor: m displacement (5.1)
   TaskState state = TaskState::Init;
-  bool finished = false;    ///< the agent's task is over (home reached / mission done / aborted)
+  bool finished = false;  ///< the agent's task is over (home reached / mission done / aborted)
 };
 
 /// Lockstep clock published by the sim: agents step once per tick.
 struct Tick {
   std::uint64_t k = 0;
-  double t = 0.0;                 ///< s, sim time k*Ts
-  std::vector<AgentId> alive;     ///< agents the sim still integrates (sorted)
+  double t = 0.0;              ///< s, sim time k*Ts
+  std::vector<AgentId> alive;  ///< agents the sim still integrates (sorted)
 };
 
 /// Something worth recording in the run's events (state change, fault, failure).
 struct RunEvent {
-  double t = 0.0;     ///< s, sim time
-  AgentId id = 0;     ///< agent concerned (or 0 for the sim)
-  std::string kind;   ///< short machine-readable kind, e.g. "state", "killed", "failed"
-  std::string detail; ///< human-readable detail
+  double t = 0.0;      ///< s, sim time
+  AgentId id = 0;      ///< agent concerned (or 0 for the sim)
+  std::string kind;    ///< short machine-readable kind, e.g. "state", "killed", "failed"
+  std::string detail;  ///< human-readable detail
 };
 
 }  // namespace swarmnav::core

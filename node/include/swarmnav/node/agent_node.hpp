@@ -34,9 +34,9 @@
 namespace swarmnav::node {
 
 struct AgentNodeConfig {
-  agent::OutdoorAgentConfig agent{};           ///< the algorithm's configuration
-  core::ChannelParams channel{};   ///< injected channel model at this receiver
-  std::uint64_t seed = 1;               ///< run seed (channel randomness)
+  agent::OutdoorAgentConfig agent{};  ///< the algorithm's configuration
+  core::ChannelParams channel{};      ///< injected channel model at this receiver
+  std::uint64_t seed = 1;             ///< run seed (channel randomness)
 };
 
 class AgentNode {
@@ -79,7 +79,7 @@ class AgentNode {
   std::vector<core::AgentState> states_buf_;
   std::vector<core::SwarmEntry> entries_buf_;
   agent::AgentOutput last_;
-  bool have_own_ = false;                // real time: newest own state received
+  bool have_own_ = false;  // real time: newest own state received
   core::AgentState own_newest_{};
   void take_realtime_inputs();
 };

@@ -37,12 +37,12 @@ namespace swarmnav::node {
 struct IndoorNodeConfig {
   core::AgentId id = 0;            ///< this agent
   core::AgentId leader = 0;        ///< the leader's id (its initial rank is 0, 5.23)
-  std::uint32_t swarm_id = 1;           ///< carried in every entry (4.3.1)
-  std::size_t swarm_size = 2;           ///< N, >= 2 (initial rank N - 1 and the rank cap, 5.26)
-  agent::IndoorParams params{};                ///< Table 5.1
-  std::vector<core::Vec2> path_o;             ///< leader only: the path P in the world frame (Algorithm 1)
+  std::uint32_t swarm_id = 1;      ///< carried in every entry (4.3.1)
+  std::size_t swarm_size = 2;      ///< N, >= 2 (initial rank N - 1 and the rank cap, 5.26)
+  agent::IndoorParams params{};    ///< Table 5.1
+  std::vector<core::Vec2> path_o;  ///< leader only: the path P in the world frame (Algorithm 1)
   core::ChannelParams channel{};   ///< loss model of the SensedChannel (tau_com, d_com unused)
-  std::uint64_t seed = 1;               ///< run seed (channel randomness)
+  std::uint64_t seed = 1;          ///< run seed (channel randomness)
 };
 
 /// What an agent tells the recorder each tick besides its command (the columns of ticks.csv and
@@ -50,11 +50,11 @@ struct IndoorNodeConfig {
 struct IndoorReport {
   core::AgentId id = 0;
   std::uint64_t tick = 0;
-  std::int32_t rank = 0;                ///< new estimate of step k (5.26), what it broadcasts
-  bool has_target = false;              ///< virtual leader (5.24) or way-point exists
-  core::Vec2 target_rel = core::Vec2::Zero();       ///< m, world frame, relative to the agent
-  std::uint64_t waypoint = 0;           ///< leader: target way-point index after Algorithm 1
-  std::vector<core::AgentId> sigma;  ///< G_sigma neighbours of step k, ascending
+  std::int32_t rank = 0;                       ///< new estimate of step k (5.26), what it broadcasts
+  bool has_target = false;                     ///< virtual leader (5.24) or way-point exists
+  core::Vec2 target_rel = core::Vec2::Zero();  ///< m, world frame, relative to the agent
+  std::uint64_t waypoint = 0;                  ///< leader: target way-point index after Algorithm 1
+  std::vector<core::AgentId> sigma;            ///< G_sigma neighbours of step k, ascending
 };
 inline constexpr const char* kIndoorReportKind = "indoor_step";
 /// Text form of a report (doubles as C99 hex floats, so decoding gives the same bits).
@@ -95,7 +95,7 @@ class IndoorNode {
   std::uint64_t entries_received_ = 0;
   std::map<core::AgentId, bool> senders_;
   std::deque<core::Tick> pending_ticks_;
-  std::map<std::uint64_t, core::AgentState> states_;     // by tick
+  std::map<std::uint64_t, core::AgentState> states_;       // by tick
   std::map<std::uint64_t, core::Perception> perceptions_;  // by tick
   std::vector<core::Tick> ticks_buf_;
   std::vector<core::AgentState> states_buf_;

@@ -32,13 +32,13 @@ enum class IndoorFanout { Sensed, All };
 IndoorFanout indoor_fanout_from_env();
 
 struct IndoorProcessOptions {
-  core::AgentId id = 0;   ///< agent process only
-  std::string discovery;       ///< ipv4:port of the discovery server ("" = $SWARMNAV_DISCOVERY / profile)
-  std::string profiles;        ///< XML profiles ("" = default)
-  double ready_timeout = 60.0; ///< s to wait for discovery / every agent's ready
-  std::string out_dir;         ///< sim only: run folder
-  std::string status_file;     ///< sim only: status file for the launcher
-  int participant_id = -1;     ///< RTPS participant id (transport::DdsConfig::participant_id); -1: Fast DDS picks
+  core::AgentId id = 0;         ///< agent process only
+  std::string discovery;        ///< ipv4:port of the discovery server ("" = $SWARMNAV_DISCOVERY / profile)
+  std::string profiles;         ///< XML profiles ("" = default)
+  double ready_timeout = 60.0;  ///< s to wait for discovery / every agent's ready
+  std::string out_dir;          ///< sim only: run folder
+  std::string status_file;      ///< sim only: status file for the launcher
+  int participant_id = -1;      ///< RTPS participant id (transport::DdsConfig::participant_id); -1: Fast DDS picks
 };
 
 /// Body of `swarmnav-agent` for an indoor scenario; returns the exit code. stop is set by signals.

@@ -20,11 +20,12 @@
 namespace swarmnav::process {
 
 struct LaunchOptions {
-  std::string bin_dir;        ///< swarmnav-sim/-agent location; empty: $SWARMNAV_BIN_DIR, else next to this executable, else ../bin
-  std::string profiles_file;  ///< Fast DDS XML profiles; empty: transport/profiles/loopback.xml
+  std::string
+      bin_dir;  ///< swarmnav-sim/-agent location; empty: $SWARMNAV_BIN_DIR, else next to this executable, else ../bin
+  std::string profiles_file;       ///< Fast DDS XML profiles; empty: transport/profiles/loopback.xml
   std::string log_level = "info";  ///< of the children: trace, debug, info, warn, error
-  bool progress = true;       ///< live progress line on stderr
-  double ready_timeout = 0.0; ///< s for discovery and the ready handshake; 0: 30 + 0.5 s per agent
+  bool progress = true;            ///< live progress line on stderr
+  double ready_timeout = 0.0;      ///< s for discovery and the ready handshake; 0: 30 + 0.5 s per agent
   double hang_timeout = 0.0;  ///< s without a new tick before the run is declared hung; 0: max(10, 5 lockstep_timeout)
   /// Crashes the sim is NOT told about: kill -9 of the agent's process when the sim reaches t; the
   /// sim must notice by itself (liveliness lost, or lockstep_timeout) and declare it failed.

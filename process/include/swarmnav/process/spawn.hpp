@@ -12,11 +12,11 @@
 namespace swarmnav::process {
 
 struct SpawnOptions {
-  std::vector<std::string> argv;  ///< argv[0] is looked up in PATH when it has no '/'
-  std::string log_file;           ///< stdout and stderr go here (appended); empty: inherit
-  pid_t pgid = 0;                 ///< process group to join; 0: a new group led by the child
+  std::vector<std::string> argv;                         ///< argv[0] is looked up in PATH when it has no '/'
+  std::string log_file;                                  ///< stdout and stderr go here (appended); empty: inherit
+  pid_t pgid = 0;                                        ///< process group to join; 0: a new group led by the child
   std::vector<std::pair<std::string, std::string>> env;  ///< added to the environment
-  bool die_with_parent = true;    ///< SIGKILL the child if the parent dies
+  bool die_with_parent = true;                           ///< SIGKILL the child if the parent dies
 };
 
 /// Starts the child; throws std::runtime_error if fork fails. An exec failure shows as the

@@ -41,9 +41,9 @@ struct AgentSpec {
 };
 
 struct FaultSpec {
-  double t = 0.0;              ///< s, sim time at which the fault is applied, >= 0
-  core::AgentId agent = 0;  ///< the agent hit, must be one of `agents`
-  std::string kind = "kill";   ///< "kill" = kill -9 of the agent's process (in-process: agent removed)
+  double t = 0.0;             ///< s, sim time at which the fault is applied, >= 0
+  core::AgentId agent = 0;    ///< the agent hit, must be one of `agents`
+  std::string kind = "kill";  ///< "kill" = kill -9 of the agent's process (in-process: agent removed)
 };
 
 struct MapSpec {
@@ -74,9 +74,9 @@ struct Scenario {
   std::string source;  ///< file it came from, or "<built-in default>" / the name given to load_scenario_text
   Mode mode = Mode::Outdoor;
   ClockMode clock = ClockMode::Lockstep;
-  std::uint64_t seed = 1;   ///< master seed of the run (channel model, noise)
-  double duration = 600.0;  ///< s sim time, time limit: a swarm still flying then is a failure, > 0
-  std::uint32_t swarm_id = 1;  ///< swarm id carried in every swarm-map entry (4.3.1)
+  std::uint64_t seed = 1;         ///< master seed of the run (channel model, noise)
+  double duration = 600.0;        ///< s sim time, time limit: a swarm still flying then is a failure, > 0
+  std::uint32_t swarm_id = 1;     ///< swarm id carried in every swarm-map entry (4.3.1)
   std::vector<AgentSpec> agents;  ///< in id order
   core::AgentId leader = 1;
   /// Leader path, m, world NED frame of the run. Table 4.2 gives them in the leader's initial local
@@ -84,9 +84,9 @@ struct Scenario {
   /// the ground below it, homes at the 4 m mission altitude). Outdoors: the waypoints to visit.
   /// Indoors: the leader path P (5.3.4, Algorithm 1), d = 0; empty = the built-in map's path.
   std::vector<Eigen::Vector3d> waypoints;
-  agent::OutdoorParams outdoor;     ///< Table 4.3 + chapter 3 tuning
-  agent::IndoorParams indoor;       ///< Table 5.1
-  core::ChannelParams channel;  ///< injected channel model
+  agent::OutdoorParams outdoor;  ///< Table 4.3 + chapter 3 tuning
+  agent::IndoorParams indoor;    ///< Table 5.1
+  core::ChannelParams channel;   ///< injected channel model
   MapSpec map;
   RandomInit random_init;
   std::vector<FaultSpec> faults;  ///< sorted by t
@@ -130,8 +130,7 @@ Scenario load_scenario_text(const std::string& yaml, const std::string& name);
 Scenario default_outdoor_scenario(int n_agents = 8);
 /// Thesis 5.4, Fig. 5.13: built-in corridor `shape` ("straight" | "L"), length 10 m, the given
 /// width, n_agents random initial states drawn with `seed`, Table 5.1, leader id N.
-Scenario default_indoor_corridor(const std::string& shape, double width, int n_agents,
-                                 std::uint64_t seed);
+Scenario default_indoor_corridor(const std::string& shape, double width, int n_agents, std::uint64_t seed);
 /// Thesis 5.4: built-in "building" map, n_agents random initial states, 10 trials, leader id N.
 Scenario default_indoor_building(int n_agents = 100, std::uint64_t seed = 1);
 

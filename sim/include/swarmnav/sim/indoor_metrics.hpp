@@ -17,23 +17,22 @@ namespace swarmnav::sim {
 /// One tick of metrics over the live agents.
 struct IndoorTickMetrics {
   std::uint64_t tick = 0;
-  double t = 0.0;                        ///< s
-  std::size_t alive = 0;                 ///< live agents
-  bool gn_connected = true;              ///< G_n over live agents connected (true for <= 1 agent)
-  std::size_t gn_components = 0;         ///< connected components of G_n
-  std::size_t gn_edges = 0;              ///< edges of G_n
-  double min_pair_distance = 0.0;        ///< m, min |r_i - r_j| over live pairs (+inf if < 2 agents)
+  double t = 0.0;                              ///< s
+  std::size_t alive = 0;                       ///< live agents
+  bool gn_connected = true;                    ///< G_n over live agents connected (true for <= 1 agent)
+  std::size_t gn_components = 0;               ///< connected components of G_n
+  std::size_t gn_edges = 0;                    ///< edges of G_n
+  double min_pair_distance = 0.0;              ///< m, min |r_i - r_j| over live pairs (+inf if < 2 agents)
   core::AgentId closest_a = 0, closest_b = 0;  ///< ids of that pair (a < b)
-  double min_wall_distance = 0.0;        ///< m, min distance of a live agent to a wall (+inf: no wall)
-  core::AgentId closest_to_wall = 0;  ///< id of that agent
-  double mean_neighbour_distance = 0.0;  ///< m, mean length of G_n edges (0 if none), Fig. 5.14
-  double mean_neighbours = 0.0;          ///< mean degree in G_n, Fig. 5.17
-  std::size_t in_goal = 0;               ///< live agents in the goal region now
+  double min_wall_distance = 0.0;              ///< m, min distance of a live agent to a wall (+inf: no wall)
+  core::AgentId closest_to_wall = 0;           ///< id of that agent
+  double mean_neighbour_distance = 0.0;        ///< m, mean length of G_n edges (0 if none), Fig. 5.14
+  double mean_neighbours = 0.0;                ///< mean degree in G_n, Fig. 5.17
+  std::size_t in_goal = 0;                     ///< live agents in the goal region now
 };
 
 /// Metrics of the world's current state. G_n edges are written to `edges` if given (i < j, by index).
-IndoorTickMetrics measure(const IndoorWorld& world,
-                          std::vector<std::pair<std::size_t, std::size_t>>* edges = nullptr);
+IndoorTickMetrics measure(const IndoorWorld& world, std::vector<std::pair<std::size_t, std::size_t>>* edges = nullptr);
 /// The same metrics (equal, tested) from the perception pass the world just made of its current
 /// state, `world.perceive_all(perception, &summary, ...)` with summary.edge_radius = d_n: G_n, the
 /// closest pair and the wall distances come from the pass instead of new pair searches and LOS
@@ -58,13 +57,13 @@ enum class IndoorFailure { None, Disconnected, Collision, WallContact, TimeLimit
 const char* to_string(IndoorFailure f);  ///< "none", "disconnected", "collision", "wall_contact", "time_limit"
 
 struct IndoorOutcome {
-  bool done = false;        ///< success or failure decided
+  bool done = false;  ///< success or failure decided
   bool success = false;
   IndoorFailure cause = IndoorFailure::None;  ///< first failure seen
   std::uint64_t failure_tick = 0;
-  std::string detail;        ///< human-readable cause (agents, distances)
+  std::string detail;              ///< human-readable cause (agents, distances)
   std::uint64_t success_tick = 0;  ///< tick at which the last agent passed the end
-  std::size_t passed = 0;    ///< live agents that have passed the end of the path so far
+  std::size_t passed = 0;          ///< live agents that have passed the end of the path so far
   std::uint64_t ticks_observed = 0;
   double min_pair_distance = 0.0;  ///< m, over every observed tick
   double min_wall_distance = 0.0;  ///< m, over every observed tick

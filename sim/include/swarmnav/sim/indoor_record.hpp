@@ -31,22 +31,22 @@ struct IndoorSimConfig;
 /// The result of an indoor run (summary.json, docs/RUN-FOLDER.md).
 struct IndoorResult {
   bool success = false;
-  std::string failure_cause;      ///< "" on success, else to_string(IndoorFailure) (or "not_checked")
-  std::int64_t failure_tick = -1; ///< tick of the first failure, -1 if none
+  std::string failure_cause;       ///< "" on success, else to_string(IndoorFailure) (or "not_checked")
+  std::int64_t failure_tick = -1;  ///< tick of the first failure, -1 if none
   std::string failure_detail;
-  std::uint64_t ticks = 0;        ///< ticks simulated
-  double time = 0.0;              ///< s sim time at the end (success: when the last agent passed the end)
+  std::uint64_t ticks = 0;  ///< ticks simulated
+  double time = 0.0;        ///< s sim time at the end (success: when the last agent passed the end)
   std::size_t agents = 0;
-  double min_pair_distance = 0.0;       ///< m, over the run
-  double min_wall_distance = 0.0;       ///< m, over the run
-  std::int32_t max_rank = 0;            ///< max rank estimate once every estimate had converged (< N) first
+  double min_pair_distance = 0.0;         ///< m, over the run
+  double min_wall_distance = 0.0;         ///< m, over the run
+  std::int32_t max_rank = 0;              ///< max rank estimate once every estimate had converged (< N) first
   std::int64_t rank_converged_tick = -1;  ///< first tick k >= 1 where every estimate was < N (-1: never)
-  double mean_neighbour_distance = 0.0; ///< m, mean G_n edge length over the run (Fig. 5.14)
-  double mean_neighbours = 0.0;         ///< mean G_n degree over the run (Fig. 5.17)
-  double mean_sigma_neighbours = 0.0;   ///< mean G_sigma degree over the run
-  std::size_t sigma_asymmetric = 0;     ///< agent-ticks where i kept (i,j) and j dropped it (walls only)
-  std::size_t passed = 0;               ///< agents that passed the end of the path
-  double wall_seconds = 0.0;            ///< s of wall clock for the whole run
+  double mean_neighbour_distance = 0.0;   ///< m, mean G_n edge length over the run (Fig. 5.14)
+  double mean_neighbours = 0.0;           ///< mean G_n degree over the run (Fig. 5.17)
+  double mean_sigma_neighbours = 0.0;     ///< mean G_sigma degree over the run
+  std::size_t sigma_asymmetric = 0;       ///< agent-ticks where i kept (i,j) and j dropped it (walls only)
+  std::size_t passed = 0;                 ///< agents that passed the end of the path
+  double wall_seconds = 0.0;              ///< s of wall clock for the whole run
 };
 
 /// summary.json contents of a result.

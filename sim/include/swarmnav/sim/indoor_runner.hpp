@@ -31,9 +31,9 @@
 namespace swarmnav::sim {
 
 struct IndoorRunOptions {
-  std::string out_dir;       ///< run folder (docs/RUN-FOLDER.md); empty = write nothing
-  int record_every = 1;      ///< write ticks.csv / edges.csv rows every this many ticks; 0 = none
-  int threads = 1;           ///< threads stepping the agents, >= 1
+  std::string out_dir;             ///< run folder (docs/RUN-FOLDER.md); empty = write nothing
+  int record_every = 1;            ///< write ticks.csv / edges.csv rows every this many ticks; 0 = none
+  int threads = 1;                 ///< threads stepping the agents, >= 1
   bool metrics_every_tick = true;  ///< success criterion checked at every tick (false: benchmarks only)
   /// Called after every tick with (ticks done, the time limit in ticks); empty: nothing.
   std::function<void(std::uint64_t, std::uint64_t)> progress;

@@ -40,17 +40,17 @@ namespace swarmnav::sim {
 /// scenario::indoor_sim_config()).
 struct IndoorSimConfig {
   std::string name = "indoor";
-  std::string scenario_yaml;           ///< written as scenario.yaml (the scenario as run)
-  std::string clock = "lockstep";      ///< for meta.json
-  Map map;                             ///< walls, goal region, start area
-  agent::IndoorParams params{};        ///< Table 5.1
-  std::vector<AgentId> ids;            ///< by agent index, unique
-  std::vector<Vec2> r0;                ///< m, world frame (north, east), initial positions by index
-  AgentId leader = 0;                  ///< must be one of ids
-  std::vector<Vec2> path_o;            ///< m, the leader's path (meta.json way-points, way-point events)
-  double duration = 120.0;             ///< s, time limit, > 0
-  std::vector<FaultConfig> faults;     ///< kill at t (sorted here)
-  bool stop_on_failure = true;         ///< stop at the first failure (else run to success or the time limit)
+  std::string scenario_yaml;        ///< written as scenario.yaml (the scenario as run)
+  std::string clock = "lockstep";   ///< for meta.json
+  Map map;                          ///< walls, goal region, start area
+  agent::IndoorParams params{};     ///< Table 5.1
+  std::vector<AgentId> ids;         ///< by agent index, unique
+  std::vector<Vec2> r0;             ///< m, world frame (north, east), initial positions by index
+  AgentId leader = 0;               ///< must be one of ids
+  std::vector<Vec2> path_o;         ///< m, the leader's path (meta.json way-points, way-point events)
+  double duration = 120.0;          ///< s, time limit, > 0
+  std::vector<FaultConfig> faults;  ///< kill at t (sorted here)
+  bool stop_on_failure = true;      ///< stop at the first failure (else run to success or the time limit)
 };
 
 /// c checked (throws std::invalid_argument naming the field and its value), its faults sorted by
@@ -66,8 +66,8 @@ class IndoorSimNode {
   IndoorSimNode(const IndoorSimNode&) = delete;
   IndoorSimNode& operator=(const IndoorSimNode&) = delete;
 
-  void start();   ///< publishes tick 0 (call once)
-  bool poll();    ///< true when a tick was completed by this call
+  void start();  ///< publishes tick 0 (call once)
+  bool poll();   ///< true when a tick was completed by this call
   bool done() const { return over_; }
   void fail_agent(AgentId id, const std::string& reason);
   std::vector<AgentId> waiting_for() const;
@@ -104,8 +104,8 @@ class IndoorSimNode {
   bool finished_ = false;
   std::size_t next_fault_ = 0;
   // Per agent index.
-  std::vector<std::int32_t> rank_now_;       // broadcast at k-1 (row k)
-  std::vector<std::int32_t> rank_next_;      // from the reports of tick k
+  std::vector<std::int32_t> rank_now_;   // broadcast at k-1 (row k)
+  std::vector<std::int32_t> rank_next_;  // from the reports of tick k
   std::vector<Vec2> u_;
   std::vector<char> has_target_;
   std::vector<Vec2> target_rel_;

@@ -12,9 +12,9 @@
 // walls are not solid. Dead agents (set_alive(i, false), e.g. a killed process) neither move, nor
 // sense, nor are sensed, nor count in any check.
 #include "swarmnav/agent/indoor_params.hpp"
+#include "swarmnav/core/messages.hpp"
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/sim/sensing.hpp"
-#include "swarmnav/core/messages.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -42,11 +42,11 @@ struct WallContact {
 
 /// What one step (or the initial check) found.
 struct StepReport {
-  std::uint64_t tick = 0;                 ///< tick of the state checked (after the step)
-  std::vector<Collision> collisions;      ///< sorted by (a, b)
-  std::vector<WallContact> wall_contacts; ///< sorted by id
-  std::size_t clamped_inputs = 0;         ///< inputs scaled back to u_max
-  std::size_t rejected_inputs = 0;        ///< non-finite inputs replaced by zero
+  std::uint64_t tick = 0;                  ///< tick of the state checked (after the step)
+  std::vector<Collision> collisions;       ///< sorted by (a, b)
+  std::vector<WallContact> wall_contacts;  ///< sorted by id
+  std::size_t clamped_inputs = 0;          ///< inputs scaled back to u_max
+  std::size_t rejected_inputs = 0;         ///< non-finite inputs replaced by zero
 };
 
 class IndoorWorld {
@@ -55,15 +55,14 @@ class IndoorWorld {
   /// Throws std::invalid_argument naming the field on: sizes that differ, duplicate ids,
   /// non-finite positions, or parameters out of range (u_max > 0, d_c > 0, d_o >= 0, d_s > 0,
   /// d_l >= 0, d_n in (0, d_s]).
-  IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<core::AgentId> ids,
-              std::vector<Vec2> r0);
+  IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<core::AgentId> ids, std::vector<Vec2> r0);
   /// The same with the perceptions' report range (SensingParams::report_range): m, in [d_n, d_s]
   /// (throws std::invalid_argument otherwise); the constructor above uses d_n, because the agents'
   /// algorithm consumes only the sensed agents within d_n, N_i(G_n) (5.11-5.12: every term of
   /// (5.15)-(5.44) runs over N_i(G_n) or its subgraph G_sigma), so a row beyond d_n changes no
   /// step. d_s gives every sensed agent (5.7-5.8).
-  IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<core::AgentId> ids,
-              std::vector<Vec2> r0, double report_range);
+  IndoorWorld(Map map, const agent::IndoorParams& params, std::vector<core::AgentId> ids, std::vector<Vec2> r0,
+              double report_range);
 
   const Map& map() const { return map_; }
   const agent::IndoorParams& params() const { return p_; }
@@ -93,8 +92,7 @@ class IndoorWorld {
   /// The same perception (bit for bit) and the pass's summary for the metrics (summary may be
   /// null; summary->edge_radius is read), on par's threads if par is not null
   /// (Sensor::perceive_all).
-  void perceive_all(std::vector<core::Perception>& out, SensingSummary* summary,
-                    ParallelFor* par) const;
+  void perceive_all(std::vector<core::Perception>& out, SensingSummary* summary, ParallelFor* par) const;
   /// The same, calling row_done for each agent as its row is complete (Sensor::perceive_all).
   void perceive_all(std::vector<core::Perception>& out, SensingSummary* summary, ParallelFor* par,
                     const Sensor::RowDone* row_done) const;
@@ -145,11 +143,11 @@ class IndoorWorld {
   std::optional<WallContact> first_contact_;
   mutable SpatialGrid grid_;
   std::vector<Vec2> previous_;
-  mutable std::vector<std::vector<WallContact>> contact_chunks_;  // per-chunk scratch of check_state
-  mutable std::vector<std::vector<Collision>> collision_chunks_;  // per-chunk scratch of the pair check
-  mutable const std::vector<Vec2>* check_previous_ = nullptr;     // check_state's input for its chunks
-  const std::vector<Vec2>* step_inputs_ = nullptr;                // step's input for its chunks
-  std::vector<std::pair<std::size_t, std::size_t>> input_counts_; // per chunk: clamped, rejected
+  mutable std::vector<std::vector<WallContact>> contact_chunks_;   // per-chunk scratch of check_state
+  mutable std::vector<std::vector<Collision>> collision_chunks_;   // per-chunk scratch of the pair check
+  mutable const std::vector<Vec2>* check_previous_ = nullptr;      // check_state's input for its chunks
+  const std::vector<Vec2>* step_inputs_ = nullptr;                 // step's input for its chunks
+  std::vector<std::pair<std::size_t, std::size_t>> input_counts_;  // per chunk: clamped, rejected
 };
 
 }  // namespace swarmnav::sim

@@ -14,7 +14,7 @@
 namespace swarmnav::sim {
 
 struct Progress {
-  double t = 0.0;                 ///< s, sim time
+  double t = 0.0;  ///< s, sim time
   MissionPhase phase = MissionPhase::Init;
   std::size_t alive = 0;
   std::size_t agents = 0;

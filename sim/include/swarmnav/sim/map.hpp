@@ -116,7 +116,6 @@ Map building(BuildingLayout layout = default_building_layout());
 /// {x1, y1, x2, y2} and `polygons` are added on top. Throws std::invalid_argument on an unknown
 /// builtin name or bad geometry, naming the field.
 Map build_map(const std::string& builtin, double width, double length,
-              const std::vector<std::array<double, 4>>& segments,
-              const std::vector<std::vector<Vec2>>& polygons);
+              const std::vector<std::array<double, 4>>& segments, const std::vector<std::vector<Vec2>>& polygons);
 
 }  // namespace swarmnav::sim

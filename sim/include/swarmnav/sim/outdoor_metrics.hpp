@@ -38,11 +38,11 @@ using core::Vec3;
 struct OutdoorMetricsConfig {
   std::vector<AgentId> ids;  ///< every agent of the mission, in id order
   AgentId leader = 0;
-  std::size_t waypoints = 0; ///< number of waypoints of the leader's path
-  double d_r = 5.0;          ///< m, formation spacing
-  double alpha_rad = 0.0;    ///< rad, formation yaw
-  double d_q = 0.55;         ///< m, quadrotor diameter: collision when two agents are closer
-  double Ts = 0.1;           ///< s
+  std::size_t waypoints = 0;  ///< number of waypoints of the leader's path
+  double d_r = 5.0;           ///< m, formation spacing
+  double alpha_rad = 0.0;     ///< rad, formation yaw
+  double d_q = 0.55;          ///< m, quadrotor diameter: collision when two agents are closer
+  double Ts = 0.1;            ///< s
 };
 
 /// What the sim knows about one agent at one tick.

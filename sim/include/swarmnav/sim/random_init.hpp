@@ -41,15 +41,13 @@ std::vector<Vec2> random_initial_positions(const Map& map, const Box& area, std:
                                            const RandomInitOptions& opts = {});
 
 /// Same in the map's own start area (throws std::invalid_argument if the map has none).
-std::vector<Vec2> random_initial_positions(const Map& map, std::size_t n,
-                                           const agent::IndoorParams& params, std::uint64_t seed,
-                                           const RandomInitOptions& opts = {});
+std::vector<Vec2> random_initial_positions(const Map& map, std::size_t n, const agent::IndoorParams& params,
+                                           std::uint64_t seed, const RandomInitOptions& opts = {});
 
 /// True when positions form an eligible initial state: G_n (radius d_n, LOS d_l) connected, no
 /// pair closer than d_c + pair_margin (< 0 = 2*u_sat), every agent >= wall_margin (< 0 = 2*d_o)
 /// from every wall.
-bool eligible_initial_state(const Map& map, const std::vector<Vec2>& positions,
-                            const agent::IndoorParams& params, double wall_margin = -1.0,
-                            double pair_margin = -1.0);
+bool eligible_initial_state(const Map& map, const std::vector<Vec2>& positions, const agent::IndoorParams& params,
+                            double wall_margin = -1.0, double pair_margin = -1.0);
 
 }  // namespace swarmnav::sim

@@ -1,9 +1,9 @@
 #pragma once
 // Writes the run folder of docs/RUN-FOLDER.md: scenario.yaml, meta.json, ticks.csv, events.csv
 // (and edges.csv indoors), summary.json. The one writer of run folders: every runner and sim node,
-// outdoor and indoor, writes through it, so there is one CSV rule (RFC 4180 quoting, csv_field). Rows are written as they come and flushed at every flush() (the sim flushes once
-// per simulated second and at the end), so a run that fails still leaves what it had written.
-// Numbers use %.17g so that two runs can be compared bit for bit.
+// outdoor and indoor, writes through it, so there is one CSV rule (RFC 4180 quoting, csv_field). Rows are written as
+// they come and flushed at every flush() (the sim flushes once per simulated second and at the end), so a run that
+// fails still leaves what it had written. Numbers use %.17g so that two runs can be compared bit for bit.
 #include "swarmnav/core/messages.hpp"
 
 #include <nlohmann/json.hpp>

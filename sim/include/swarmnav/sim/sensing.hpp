@@ -10,11 +10,11 @@
 //   within d_s, and there is none otherwise (proof in sensing.cpp, checked against brute force
 //   in tests/sim/sensing_test.cpp).
 // Sensing is symmetric (5.7 and 5.8 do not depend on the order of i and j), so G_s is undirected.
+#include "swarmnav/core/messages.hpp"
 #include "swarmnav/sim/geometry.hpp"
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/sim/parallel_for.hpp"
 #include "swarmnav/sim/spatial_grid.hpp"
-#include "swarmnav/core/messages.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -42,12 +42,10 @@ struct SensingParams {
 /// (5.8): the segment a-b keeps distance >= d_l from every wall.
 bool los_clear(const std::vector<Segment>& walls, const Vec2& a, const Vec2& b, double d_l);
 /// (5.7) and (5.8): j at r_j is sensed by i at r_i.
-bool agent_sensed(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_j,
-                  const SensingParams& p);
+bool agent_sensed(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_j, const SensingParams& p);
 /// (5.9) and (5.10): the wall point r_o is sensed from r_i. A hit of the ray closer than r_o by
 /// less than 1e-9 m (relative) counts as r_o itself (r_o lies on its own wall).
-bool obstacle_point_visible(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_o,
-                            double d_s);
+bool obstacle_point_visible(const std::vector<Segment>& walls, const Vec2& r_i, const Vec2& r_o, double d_s);
 /// Closest point of all walls to p (nullopt if there are no walls).
 std::optional<Vec2> closest_wall_point(const std::vector<Segment>& walls, const Vec2& p);
 
@@ -107,17 +105,15 @@ class Sensor {
   /// is sensed by nobody. Sensed agents (those within report_range) are sorted by id. Cost ~O(N)
   /// at bounded density.
   void perceive_all(const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
-                    const std::vector<char>* alive, std::uint64_t tick,
-                    std::vector<core::Perception>& out) const;
+                    const std::vector<char>* alive, std::uint64_t tick, std::vector<core::Perception>& out) const;
   /// The same perception (bit for bit, for any executor), plus, if summary is not null, the
   /// summary of the pass (summary->edge_radius is read, the rest written). With par, the agents
   /// are split into par->chunks() chunks run on its threads; each agent's row is made whole by the
   /// chunk that owns the agent (a pair is found from both of its agents).
   /// No allocation once the buffers have grown.
   void perceive_all(const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
-                    const std::vector<char>* alive, std::uint64_t tick,
-                    std::vector<core::Perception>& out, SensingSummary* summary,
-                    ParallelFor* par) const;
+                    const std::vector<char>* alive, std::uint64_t tick, std::vector<core::Perception>& out,
+                    SensingSummary* summary, ParallelFor* par) const;
   /// The same pass, calling row_done(chunk, i, sensed) for every agent i (dead ones too) as soon as
   /// out[i] is complete, on the thread that computed it; sensed[k] is the index of
   /// out[i].agents[k] (nothing for an agent that senses nobody). A runner can step agent i right
@@ -125,17 +121,16 @@ class Sensor {
   /// read out[i] and write only what belongs to agent i; it must not throw. row_done may be null.
   using RowDone = std::function<void(int chunk, std::size_t i, const std::uint32_t* sensed)>;
   void perceive_all(const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
-                    const std::vector<char>* alive, std::uint64_t tick,
-                    std::vector<core::Perception>& out, SensingSummary* summary,
-                    ParallelFor* par, const RowDone* row_done) const;
+                    const std::vector<char>* alive, std::uint64_t tick, std::vector<core::Perception>& out,
+                    SensingSummary* summary, ParallelFor* par, const RowDone* row_done) const;
   /// Perception of agent i alone (O(N) over agents), the same row as perceive_all's.
   core::Perception perceive_one(std::size_t i, const std::vector<core::AgentId>& ids,
-                                     const std::vector<Vec2>& positions,
-                                     const std::vector<char>* alive, std::uint64_t tick) const;
+                                const std::vector<Vec2>& positions, const std::vector<char>* alive,
+                                std::uint64_t tick) const;
   /// Edges (i < j, by index, ascending) of the sensing graph G_s restricted to |r_j - r_i| <= radius
   /// (radius <= d_s): radius = d_n gives G_n (5.11-5.12), radius = d_s gives G_s.
-  void sensing_edges(const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                     double radius, std::vector<std::pair<std::size_t, std::size_t>>& out) const;
+  void sensing_edges(const std::vector<Vec2>& positions, const std::vector<char>* alive, double radius,
+                     std::vector<std::pair<std::size_t, std::size_t>>& out) const;
 
  private:
   // Per-chunk scratch of a perception pass. Its own cache lines: the pass writes the vectors' ends
@@ -146,15 +141,15 @@ class Sensor {
     // read back as one stalls the store-to-load forwarding.
     std::vector<std::uint32_t> near_j;
     std::vector<double> near_d2;
-    std::vector<std::uint32_t> sensed;   // their indices after the LOS test, aligned with the row
+    std::vector<std::uint32_t> sensed;  // their indices after the LOS test, aligned with the row
     // LOS results of the chunk's agents already done: agent i's pairs (i, j > i) found blocked are
     // blocked[blocked_at[i - begin] .. blocked_at[i - begin + 1]), so the pair is not tested again
     // from j when j is in the same chunk.
     std::vector<std::uint32_t> blocked;
     std::vector<std::uint32_t> blocked_at;
-    std::vector<std::uint32_t> cand;     // candidate walls near one agent
-    std::vector<std::uint32_t> stamp;    // by wall: the mark of the last gather that listed it
-    std::uint32_t mark = 0;              // one new mark per gather (0 = never listed)
+    std::vector<std::uint32_t> cand;                         // candidate walls near one agent
+    std::vector<std::uint32_t> stamp;                        // by wall: the mark of the last gather that listed it
+    std::uint32_t mark = 0;                                  // one new mark per gather (0 = never listed)
     std::vector<std::pair<std::size_t, std::size_t>> edges;  // the chunk's pairs within the edge radius
     ClosestPair best;
   };
@@ -195,8 +190,7 @@ class Sensor {
 /// Brute-force perception of every agent (all pairs, all walls): the reference for tests and
 /// benchmarks. Same output contract as Sensor::perceive_all.
 void perceive_all_brute_force(const std::vector<Segment>& walls, const SensingParams& p,
-                              const std::vector<core::AgentId>& ids,
-                              const std::vector<Vec2>& positions, const std::vector<char>* alive,
-                              std::uint64_t tick, std::vector<core::Perception>& out);
+                              const std::vector<core::AgentId>& ids, const std::vector<Vec2>& positions,
+                              const std::vector<char>* alive, std::uint64_t tick, std::vector<core::Perception>& out);
 
 }  // namespace swarmnav::sim

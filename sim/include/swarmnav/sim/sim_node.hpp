@@ -20,13 +20,13 @@
 // (zero-order hold; an agent that has sent nothing yet gets u = 0, hover), writes the rows of tick
 // k exactly as complete_tick() does, then publishes the states and Tick of k+1. Agents report each
 // period they missed as an event "missed_period" (kept in events.csv); they are counted per agent.
-#include "swarmnav/node/agent_node.hpp"
 #include "swarmnav/agent/params.hpp"
+#include "swarmnav/core/channel_params.hpp"
+#include "swarmnav/node/agent_node.hpp"
 #include "swarmnav/sim/outdoor_metrics.hpp"
 #include "swarmnav/sim/run_writer.hpp"
 #include "swarmnav/sim/world3d.hpp"
 #include "swarmnav/transport/bus.hpp"
-#include "swarmnav/core/channel_params.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -38,7 +38,7 @@
 namespace swarmnav::sim {
 
 struct FaultConfig {
-  double t = 0.0;     ///< s, sim time
+  double t = 0.0;  ///< s, sim time
   AgentId agent = 0;
   std::string kind = "kill";
 };
@@ -47,18 +47,18 @@ struct FaultConfig {
 /// a scenario::Scenario: swarmnav::tools::mission_config()).
 struct MissionConfig {
   std::string name = "outdoor";
-  std::string scenario_yaml;          ///< written as scenario.yaml (the scenario as run)
-  std::string clock = "lockstep";     ///< for meta.json
-  std::uint64_t seed = 1;             ///< run seed (channel model)
-  double duration = 600.0;            ///< s, time limit, > 0
+  std::string scenario_yaml;       ///< written as scenario.yaml (the scenario as run)
+  std::string clock = "lockstep";  ///< for meta.json
+  std::uint64_t seed = 1;          ///< run seed (channel model)
+  double duration = 600.0;         ///< s, time limit, > 0
   std::uint32_t swarm_id = 1;
-  std::vector<AgentId> ids;           ///< in id order
-  std::vector<Vec3> homes_o;          ///< m, world NED, same order as ids
+  std::vector<AgentId> ids;   ///< in id order
+  std::vector<Vec3> homes_o;  ///< m, world NED, same order as ids
   AgentId leader = 1;
-  std::vector<Vec3> waypoints_o;      ///< m, world NED
+  std::vector<Vec3> waypoints_o;  ///< m, world NED
   agent::OutdoorParams outdoor{};
   core::ChannelParams channel{};
-  std::vector<FaultConfig> faults;    ///< sorted by t
+  std::vector<FaultConfig> faults;  ///< sorted by t
   DeadBehaviour on_failure = DeadBehaviour::Hover;
 };
 
@@ -71,8 +71,8 @@ class SimNode {
   /// if the run folder cannot be written.
   SimNode(const MissionConfig& m, transport::Bus& bus, const std::string& out_dir = "");
 
-  void start();   ///< publishes tick 0 (call once)
-  bool poll();    ///< true when a tick was completed by this call
+  void start();  ///< publishes tick 0 (call once)
+  bool poll();   ///< true when a tick was completed by this call
   /// Real time: completes the current tick with the newest command of every agent (see above).
   void step_realtime();
   /// Extra key written into summary.json by finish() (e.g. real-time missed periods).
@@ -113,14 +113,14 @@ class SimNode {
   bool done_ = false;
   bool timed_out_ = false;
   std::size_t next_fault_ = 0;
-  std::map<AgentId, core::Command> answers_;     // commands of tick k_
-  std::vector<TaskState> state_;                      // last reported, per body
-  std::vector<bool> finished_;                        // last reported, per body
-  std::vector<core::RunEvent> pending_events_;   // of the current tick, written sorted
+  std::map<AgentId, core::Command> answers_;    // commands of tick k_
+  std::vector<TaskState> state_;                // last reported, per body
+  std::vector<bool> finished_;                  // last reported, per body
+  std::vector<core::RunEvent> pending_events_;  // of the current tick, written sorted
   std::vector<core::Command> cmd_buf_;
   std::vector<core::RunEvent> ev_buf_;
   std::map<AgentId, std::uint64_t> agent_missed_;  // real time: "missed_period" events per agent
-  std::map<AgentId, core::Command> latest_;      // real time: newest command per agent
+  std::map<AgentId, core::Command> latest_;        // real time: newest command per agent
   nlohmann::json extra_summary_ = nlohmann::json::object();
 };
 

@@ -47,7 +47,9 @@ class SpatialGrid {
   /// Calls f(j) for every bucketed point j in the 3 x 3 block of cells around the cell of p (p
   /// finite): a superset of the points within cell_size() of p, each once, in no useful order.
   template <class F>
-  void for_each_near(const Vec2& p, F&& f) const { for_each_block(p, 1, f); }
+  void for_each_near(const Vec2& p, F&& f) const {
+    for_each_block(p, 1, f);
+  }
   /// Calls f(j) for every bucketed point j in the (2 reach + 1)^2 block of cells around the cell of
   /// p (p finite, reach >= 0): with reach >= radius / cell_size() (and a little margin for
   /// rounding), a superset of the points within radius of p, each once, in no useful order.
@@ -82,7 +84,7 @@ class SpatialGrid {
   const std::vector<Vec2>* points_ = nullptr;
   std::vector<std::uint32_t> start_;  // CSR: cell c holds items_[start_[c] .. start_[c+1])
   std::vector<std::uint32_t> items_;
-  std::vector<double> xs_, ys_;                 // coordinates of items_[u], same order
+  std::vector<double> xs_, ys_;                // coordinates of items_[u], same order
   std::vector<std::uint32_t> cell_of_, fill_;  // build() scratch, kept so a rebuild allocates nothing
 };
 
@@ -188,8 +190,8 @@ template <class F>
 void WallGrid::for_each_candidate(const Box& q, F&& f) const {
   if (nx_ == 0) return;
   const double inv = 1.0 / cell_;
-  if (q.max.x() < origin_.x() || q.max.y() < origin_.y() ||
-      q.min.x() > origin_.x() + nx_ * cell_ || q.min.y() > origin_.y() + ny_ * cell_)
+  if (q.max.x() < origin_.x() || q.max.y() < origin_.y() || q.min.x() > origin_.x() + nx_ * cell_ ||
+      q.min.y() > origin_.y() + ny_ * cell_)
     return;  // the query is off the grid: no wall there
   const long x0 = detail::clamped_floor((q.min.x() - origin_.x()) * inv, nx_ - 1);
   const long x1 = detail::clamped_floor((q.max.x() - origin_.x()) * inv, nx_ - 1);

@@ -28,7 +28,7 @@ struct Body {
   Vec3 v_o = Vec3::Zero();  ///< m/s
   Vec3 u_o = Vec3::Zero();  ///< m/s², command applied during the last step
   bool alive = true;
-  bool landed = false;      ///< dead, policy land, on the ground
+  bool landed = false;  ///< dead, policy land, on the ground
 };
 
 class World3D {

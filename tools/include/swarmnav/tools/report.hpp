@@ -23,11 +23,11 @@ namespace swarmnav::tools::report {
 /// Size limits of the embedded data, so that the report of a large run (200 agents x 2000 ticks
 /// and beyond) stays a file a browser opens in about a second.
 struct ReportLimits {
-  std::size_t max_frames = 2000;                ///< animation frames kept (every k-th tick), >= 2
-  std::size_t max_agent_frames = 300000;        ///< agents x frames of the animation, >= 2
-  std::size_t max_target_agent_frames = 100000; ///< agents x frames up to which targets are embedded, >= 0
-  std::size_t max_series_points = 2000;         ///< points per swarm metric series (bucketed), >= 2
-  std::size_t max_agent_series_points = 150000; ///< agents x points of the per-agent r, v, u plots, >= 2
+  std::size_t max_frames = 2000;                 ///< animation frames kept (every k-th tick), >= 2
+  std::size_t max_agent_frames = 300000;         ///< agents x frames of the animation, >= 2
+  std::size_t max_target_agent_frames = 100000;  ///< agents x frames up to which targets are embedded, >= 0
+  std::size_t max_series_points = 2000;          ///< points per swarm metric series (bucketed), >= 2
+  std::size_t max_agent_series_points = 150000;  ///< agents x points of the per-agent r, v, u plots, >= 2
   /// Throws std::invalid_argument naming the field and value when a limit is out of range.
   void validate() const;
 };
@@ -50,28 +50,31 @@ CsvTable read_csv(const std::filesystem::path& file);
 /// One row of ticks.csv (docs/RUN-FOLDER.md). Missing numbers (empty target) are NaN.
 struct TickRow {
   std::int64_t tick = 0;
-  double t = 0.0;                ///< s, sim clock
+  double t = 0.0;  ///< s, sim clock
   std::int64_t id = 0;
-  std::string state;             ///< INIT, FORM, FLOW, LEAD, STOP, FOLLOW
+  std::string state;  ///< INIT, FORM, FLOW, LEAD, STOP, FOLLOW
   bool alive = true;
-  std::array<double, 3> r_o{};   ///< m, world NED position
-  std::array<double, 3> v_o{};   ///< m/s, world NED velocity
-  std::array<double, 3> u_o{};   ///< m/s^2 outdoor, m per step indoor
-  std::array<double, 3> tgt_o{}; ///< m, current target in the world frame, NaN when none
-  std::int64_t rank = -1;        ///< indoor rank estimate (5.26), -1 outdoors
+  std::array<double, 3> r_o{};    ///< m, world NED position
+  std::array<double, 3> v_o{};    ///< m/s, world NED velocity
+  std::array<double, 3> u_o{};    ///< m/s^2 outdoor, m per step indoor
+  std::array<double, 3> tgt_o{};  ///< m, current target in the world frame, NaN when none
+  std::int64_t rank = -1;         ///< indoor rank estimate (5.26), -1 outdoors
 };
 
 /// A run folder in memory. Rows are grouped per tick, ticks in increasing order.
 struct RunData {
-  nlohmann::json meta;                         ///< meta.json
-  nlohmann::json summary;                      ///< summary.json, null when absent
-  std::vector<std::int64_t> ids;               ///< agent ids (meta "agents", else in order of appearance)
-  std::vector<std::int64_t> tick_numbers;      ///< k of each tick
-  std::vector<double> tick_times;              ///< s, t of each tick
-  std::vector<std::vector<TickRow>> ticks;     ///< rows of each tick
-  struct Event { double t; std::string id, kind, detail; };
-  std::vector<Event> events;                   ///< events.csv
-  bool has_edges = false;                      ///< edges.csv present
+  nlohmann::json meta;                      ///< meta.json
+  nlohmann::json summary;                   ///< summary.json, null when absent
+  std::vector<std::int64_t> ids;            ///< agent ids (meta "agents", else in order of appearance)
+  std::vector<std::int64_t> tick_numbers;   ///< k of each tick
+  std::vector<double> tick_times;           ///< s, t of each tick
+  std::vector<std::vector<TickRow>> ticks;  ///< rows of each tick
+  struct Event {
+    double t;
+    std::string id, kind, detail;
+  };
+  std::vector<Event> events;                                              ///< events.csv
+  bool has_edges = false;                                                 ///< edges.csv present
   std::vector<std::vector<std::pair<std::int64_t, std::int64_t>>> edges;  ///< per tick (index as ticks), ids i<j
 };
 
@@ -83,11 +86,11 @@ double meta_param(const nlohmann::json& meta, const char* key, double fallback);
 
 /// One swarm metric over time, full resolution: value NaN where undefined at a tick.
 struct Series {
-  std::string key;           ///< stable identifier, e.g. "min_pair_distance"
-  std::string label;         ///< legend text
-  std::string unit;          ///< axis unit
+  std::string key;                                    ///< stable identifier, e.g. "min_pair_distance"
+  std::string label;                                  ///< legend text
+  std::string unit;                                   ///< axis unit
   enum class Agg { Min, Mean, Max } agg = Agg::Mean;  ///< how buckets are reduced when downsampling
-  std::vector<double> values;  ///< one per tick of RunData
+  std::vector<double> values;                         ///< one per tick of RunData
 };
 
 /// Swarm metrics of the thesis figures, per tick (see docs/REPORT.md for the definitions):
@@ -111,8 +114,8 @@ std::vector<DelayEstimate> following_delays(const RunData& run, double max_lag =
 /// Bucket reduction of `values` (at times `t`) to at most `max_points` points; NaN are ignored
 /// inside a bucket and a bucket of only NaN stays NaN. Returns {t of bucket start, value}.
 std::pair<std::vector<double>, std::vector<double>> downsample(const std::vector<double>& t,
-                                                               const std::vector<double>& values,
-                                                               Series::Agg agg, std::size_t max_points);
+                                                               const std::vector<double>& values, Series::Agg agg,
+                                                               std::size_t max_points);
 
 /// m, Euclidean distance from point (n, e) to the segment (n1, e1)-(n2, e2).
 double point_segment_distance(double n, double e, double n1, double e1, double n2, double e2);
@@ -157,8 +160,7 @@ std::string report_html(const std::filesystem::path& dir, const ReportLimits& li
 void write_file(const std::filesystem::path& file, const std::string& html);
 
 /// Writes the report of `dir` to `out` (default dir/report.html); returns the path written.
-std::filesystem::path write_report(const std::filesystem::path& dir,
-                                   const std::optional<std::filesystem::path>& out,
+std::filesystem::path write_report(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& out,
                                    const ReportLimits& limits = {});
 
 }  // namespace swarmnav::tools::report

@@ -25,9 +25,9 @@ namespace swarmnav::tools {
 struct SweepOptions {
   std::vector<double> tau{0.0, 0.1, 0.2, 0.3, 0.5};  ///< s, one-hop delays tau_com (4.2), each finite >= 0
   std::vector<double> loss{0.0, 0.1, 0.2, 0.4};      ///< message loss probabilities, each in [0, 1)
-  int runs = 3;                  ///< channel seeds per cell, >= 1
-  std::uint64_t seed = 1;        ///< seed of run 0; run r uses seed + r
-  std::optional<double> burst;   ///< mean loss burst length (messages), >= 1; unset: the scenario's channel.burst_length
+  int runs = 3;                                      ///< channel seeds per cell, >= 1
+  std::uint64_t seed = 1;                            ///< seed of run 0; run r uses seed + r
+  std::optional<double> burst;  ///< mean loss burst length (messages), >= 1; unset: the scenario's channel.burst_length
   std::optional<double> jitter;  ///< s, delay jitter std-dev, >= 0; unset: the scenario's channel.jitter
   int threads = 2;               ///< runs in parallel, >= 1
   bool progress = false;         ///< progress bar with ETA on stderr
@@ -44,8 +44,8 @@ struct SweepRow {
   /// "" on success; else the failed criteria joined by '+', in this order: error, collision,
   /// no_formation, waypoints_missed, not_home, timeout (time limit reached).
   std::string failure_cause;
-  std::string error;          ///< what() if the run threw
-  nlohmann::json summary;     ///< the run's summary.json (null if it threw)
+  std::string error;       ///< what() if the run threw
+  nlohmann::json summary;  ///< the run's summary.json (null if it threw)
 };
 
 /// Parses a comma-separated list of numbers for option `option` ("--tau"): throws

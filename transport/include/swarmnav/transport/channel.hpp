@@ -59,11 +59,9 @@ struct ChannelStats {
 };
 
 /// Counter-based hash of (seed, a, b, c, stream) -> 64 uniform bits (splitmix64 finalizer chained).
-std::uint64_t channel_hash(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c,
-                           std::uint64_t stream);
+std::uint64_t channel_hash(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t stream);
 /// The hash mapped to a uniform double in [0, 1) (53 bits).
-double channel_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c,
-                       std::uint64_t stream);
+double channel_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t stream);
 
 /// Hop counts from `source` in the graph whose edges join points closer than d_com (strictly).
 /// Result[i] = number of hops, or -1 if unreachable (non-finite points are never reachable,

@@ -38,9 +38,9 @@
 namespace swarmnav::transport {
 
 struct DdsConfig {
-  std::string profiles_file;       ///< XML profiles; empty: $SWARMNAV_DDS_PROFILES, else default_profiles_file()
-  std::string discovery_server;    ///< "ipv4:port" of the discovery server; empty: $SWARMNAV_DISCOVERY, else the XML's
-  std::uint32_t domain_id = 0;     ///< DDS domain, [0, 232]
+  std::string profiles_file;     ///< XML profiles; empty: $SWARMNAV_DDS_PROFILES, else default_profiles_file()
+  std::string discovery_server;  ///< "ipv4:port" of the discovery server; empty: $SWARMNAV_DISCOVERY, else the XML's
+  std::uint32_t domain_id = 0;   ///< DDS domain, [0, 232]
   /// RTPS participant id: it fixes the participant's UDP/SHM ports (7410 + 250 domain + 2 id and
   /// +1), so the launcher gives every process its own (sim 0, agent i-th 1 + i) instead of 150
   /// processes probing for free ports from id 0. -1: Fast DDS picks (probing). A taken port is
@@ -56,8 +56,8 @@ struct DdsConfig {
   /// agent takes them through take_entries(). The fan-out follows the neighbourhood exactly: N
   /// perception samples per tick whatever N. Requires expect_perception in lockstep.
   enum class Relay { All, Sensed } relay = Relay::All;
-  double hold_timeout = 1.0;       ///< s, lockstep: longest wait for the messages a tick needs, > 0
-  std::string name;                ///< participant name (shows in logs and tools); empty: "swarmnav-<role>"
+  double hold_timeout = 1.0;  ///< s, lockstep: longest wait for the messages a tick needs, > 0
+  std::string name;           ///< participant name (shows in logs and tools); empty: "swarmnav-<role>"
   /// Sim role: the agents it publishes states/perceptions to. Each agent has its own state and
   /// perception topic ("swarmnav/state/<id>"), so an agent receives only its own samples (N, not
   /// N^2, per tick); the sim creates their writers up front (a writer created at the first publish
