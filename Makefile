@@ -21,7 +21,7 @@ test-unit: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L unit
 
 demo: build
-	$(BUILD)/bin/swarmnav run --inproc --out runs/demo
+	$(BUILD)/bin/swarmnav run --inproc --force --out runs/demo
 
 bench: build
 	@for b in $(BUILD)/bin/*_bench; do echo "== $$b"; $$b --benchmark_min_time=0.2 || exit 1; done

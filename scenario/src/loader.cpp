@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <set>
 
@@ -308,7 +309,11 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     if (agents_node) {
       if (agents_node["count"]) {
         count = p.integer<int>(agents_node["count"], "agents.count");
-        if (count < 1) p.fail(agents_node["count"], "agents.count", "must be >= 1", std::to_string(count));
+        if (count < static_cast<int>(kMinAgents) || count > static_cast<int>(kMaxAgents))
+          p.fail(agents_node["count"], "agents.count",
+                 "must be in [" + std::to_string(kMinAgents) + ", " + std::to_string(kMaxAgents) +
+                     "] (a leader and at least one follower; docs/SCENARIO.md \"Limits\")",
+                 std::to_string(count));
         if (s.random_init.enabled && ri_count_given && count != s.random_init.count)
           p.fail(agents_node["count"], "agents.count",
                  "differs from random_init.count = " + std::to_string(s.random_init.count), std::to_string(count));
@@ -324,8 +329,10 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
       }
       if (agents_node["origin"]) origin_o = point(p, agents_node["origin"], "agents.origin", !outdoor);
     }
-    if (count < 1)
-      throw ScenarioError(origin.file, origin.line_of("random_init.count"), "random_init.count", "must be >= 1",
+    if (count < static_cast<int>(kMinAgents) || count > static_cast<int>(kMaxAgents))
+      throw ScenarioError(origin.file, origin.line_of("random_init.count"), "random_init.count",
+                          "must be in [" + std::to_string(kMinAgents) + ", " + std::to_string(kMaxAgents) +
+                              "] (a leader and at least one follower; docs/SCENARIO.md \"Limits\")",
                           std::to_string(count));
     if (static_cast<std::uint64_t>(first_id) + static_cast<std::uint64_t>(count) - 1 > 0xFFFFFFFFull)
       throw ScenarioError(origin.file, origin.line_of("agents.first_id"), "agents.first_id",
@@ -402,12 +409,31 @@ Scenario load(const std::string& file, const std::string& default_name, const st
 }  // namespace
 }  // namespace detail
 
+namespace detail {
+namespace {
+
+// One file describes one run: a second YAML document ("---") is an error, not silently ignored.
+YAML::Node single_document(const std::vector<YAML::Node>& docs, const std::string& file) {
+  if (docs.size() > 1)
+    throw ScenarioError(file, docs[1].Mark().line >= 0 ? docs[1].Mark().line + 1 : 0, "",
+                        "a second YAML document: one scenario file describes one run", "---");
+  return docs.empty() ? YAML::Node() : docs.front();
+}
+
+}  // namespace
+}  // namespace detail
+
 Scenario load_scenario_file(const std::string& path) {
-  return detail::load(path, detail::stem_of(path), [&] { return YAML::LoadFile(path); });
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ScenarioError(path, 0, "", "is a directory; give a scenario file (YAML), e.g. scenarios/default_outdoor.yaml",
+                        "");
+  return detail::load(path, detail::stem_of(path),
+                      [&] { return detail::single_document(YAML::LoadAllFromFile(path), path); });
 }
 
 Scenario load_scenario_text(const std::string& yaml, const std::string& name) {
-  return detail::load(name, detail::stem_of(name), [&] { return YAML::Load(yaml); });
+  return detail::load(name, detail::stem_of(name), [&] { return detail::single_document(YAML::LoadAll(yaml), name); });
 }
 
 }  // namespace swarmnav::scenario

@@ -91,13 +91,14 @@ void validate_impl(const Scenario& s, const Origin& origin) {
     c.fail("random_init.enabled", "random initial states are indoor only (outdoor homes lie along East, 4.5.2)",
            "true");
 
-  // Agents.
-  if (s.agents.empty())
-    c.fail(origin.agents_generated ? "agents.count" : "agents", "at least one agent is needed", "0");
-  // Indoors the swarm is a leader (agent N) and followers (5.2): N >= 2.
-  if (!outdoor && s.agents.size() < 2)
-    c.fail(origin.agents_generated ? "agents.count" : "agents.list",
-           "an indoor swarm needs a leader and at least one follower", std::to_string(s.agents.size()));
+  // Ticks of one run (docs/SCENARIO.md "Limits").
+  const double Ts = outdoor ? o.Ts : s.indoor.Ts;
+  const double ticks = std::ceil(s.duration / Ts);
+  if (ticks > kMaxTicks)
+    c.fail("duration",
+           "duration / " + std::string(outdoor ? "outdoor.Ts" : "indoor.Ts") + " = " + format_double(ticks) +
+               " ticks; at most " + format_double(kMaxTicks) + " ticks per run (docs/SCENARIO.md \"Limits\")",
+           format_double(s.duration));
   std::set<core::AgentId> ids;
   for (std::size_t k = 0; k < s.agents.size(); ++k) {
     const auto& a = s.agents[k];
@@ -110,6 +111,14 @@ void validate_impl(const Scenario& s, const Origin& origin) {
     if (!outdoor && a.home_o.z() != 0.0)
       c.fail(base + ".home", "indoor homes are 2D: the down component must be 0 (5.2)", vec_text(a.home_o));
   }
+  // Agents: a leader and followers (4.3.1, 5.2), at most kMaxAgents.
+  const std::string count_key = origin.agents_generated ? "agents.count" : "agents.list";
+  if (s.agents.size() < kMinAgents)
+    c.fail(count_key, "a swarm needs a leader and at least one follower (>= 2 agents)",
+           std::to_string(s.agents.size()));
+  if (s.agents.size() > kMaxAgents)
+    c.fail(count_key, "at most " + std::to_string(kMaxAgents) + " agents (docs/SCENARIO.md \"Limits\")",
+           std::to_string(s.agents.size()));
   // Homes closer than a quadrotor diameter are physically impossible (the thesis' start at
   // d_i = 1.5 m < d_c is allowed on purpose, 4.5.2).
   if (outdoor) {

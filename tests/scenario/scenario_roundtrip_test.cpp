@@ -20,7 +20,7 @@ double uniform(std::mt19937_64& rng, double lo, double hi) {
 // A valid outdoor scenario with every number drawn at random inside its range (arbitrary bits,
 // not round decimals, so that the text form must be exact).
 sc::Scenario random_outdoor(std::mt19937_64& rng) {
-  auto s = sc::default_outdoor_scenario(1 + static_cast<int>(rng() % 12));
+  auto s = sc::default_outdoor_scenario(2 + static_cast<int>(rng() % 11));  // 2..12 agents (>= kMinAgents)
   s.name = "case \"" + std::to_string(rng() % 1000) + "\"\tquoted";
   s.clock = rng() % 2 ? sc::ClockMode::Lockstep : sc::ClockMode::Realtime;
   s.on_failure = rng() % 2 ? sc::FailurePolicy::Hover : sc::FailurePolicy::Land;

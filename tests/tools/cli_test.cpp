@@ -1,9 +1,16 @@
 // The `swarmnav` command line as a user meets it: --version, --help, and the documented exit codes
 // (0 success, 1 error, 2 mission failed, 64 usage error).
 #include "../support/cli.hpp"
+#include "swarmnav/tools/out_dir.hpp"
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <regex>
 #include <string>
 
@@ -15,6 +22,12 @@ constexpr int kSuccess = 0;
 constexpr int kError = 1;
 constexpr int kMissionFailed = 2;
 constexpr int kUsage = 64;
+
+std::string fresh_dir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "/" + name;
+  std::filesystem::remove_all(d);
+  return d;
+}
 
 TEST(Cli, VersionPrintsTheVersionAndTheCommit) {
   const auto r = run_swarmnav("--version");
@@ -54,13 +67,54 @@ TEST(Cli, MissionThatRunsAndFailsExitsWithTwo) {
   // scenarios/outdoor_faults.yaml kills the leader at 90 s: the mission runs to its end and waypoint
   // 5 is never visited (the thesis aborts without its leader, 6.2).
   const auto r = run_swarmnav(std::string("run --inproc ") + SWARMNAV_SOURCE_DIR +
-                              "/scenarios/outdoor_faults.yaml --out " + ::testing::TempDir() + "/cli_faults");
+                              "/scenarios/outdoor_faults.yaml --out " + fresh_dir("cli_faults"));
   EXPECT_EQ(r.exit_code, kMissionFailed) << r.output;
 }
 
 TEST(Cli, MissionThatSucceedsExitsWithZero) {
-  const auto r = run_swarmnav(std::string("run --inproc --out ") + ::testing::TempDir() + "/cli_demo");
+  const auto r = run_swarmnav("run --inproc --out " + fresh_dir("cli_demo"));
   EXPECT_EQ(r.exit_code, kSuccess) << r.output;
+}
+
+TEST(CliOutDir, ANonEmptyRunFolderIsRefused) {
+  const std::string d = fresh_dir("cli_reused");
+  ASSERT_EQ(run_swarmnav("run --inproc --out " + d).exit_code, kSuccess);
+  const auto r = run_swarmnav("run --inproc --out " + d);
+  EXPECT_EQ(r.exit_code, kError) << r.output;
+  EXPECT_NE(r.output.find(d), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--force"), std::string::npos) << r.output;
+}
+
+TEST(CliOutDir, ForceEmptiesTheFolderFirst) {
+  const std::string d = fresh_dir("cli_forced");
+  std::filesystem::create_directories(d);
+  std::ofstream(d + "/edges.csv") << "stale file of an indoor run\n";
+  const auto r = run_swarmnav("run --inproc --force --out " + d);
+  EXPECT_EQ(r.exit_code, kSuccess) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(d + "/edges.csv"));
+  EXPECT_TRUE(std::filesystem::exists(d + "/summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(d + "/.swarmnav.lock"));  // removed at the end of the run
+}
+
+TEST(CliOutDir, AFolderInUseByAnotherRunIsRefused) {
+  const std::string d = fresh_dir("cli_in_use");
+  std::filesystem::create_directories(d);
+  const int fd = ::open((d + "/.swarmnav.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // as a running swarmnav holds it
+  const auto r = run_swarmnav("run --inproc --force --out " + d);
+  ::close(fd);
+  EXPECT_EQ(r.exit_code, kError) << r.output;
+  EXPECT_NE(r.output.find("in use"), std::string::npos) << r.output;
+}
+
+TEST(CliOutDir, ScenarioNamesBecomeOneSafeFolderName) {
+  for (const char* name : {"../../x", "a b/c", ".hidden", ""}) {
+    const std::string f = swarmnav::tools::folder_name(name);
+    EXPECT_EQ(f.find('/'), std::string::npos) << name << " -> " << f;
+    EXPECT_NE(f.front(), '.') << name << " -> " << f;
+  }
+  EXPECT_EQ(swarmnav::tools::folder_name("default_outdoor"), "default_outdoor");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/sim/indoor_runner.hpp"
 #include "swarmnav/tools/command.hpp"
+#include "swarmnav/tools/out_dir.hpp"
 #include "swarmnav/tools/progress.hpp"
 #include "swarmnav/tools/run_options.hpp"
 
@@ -69,7 +70,7 @@ std::string default_out_dir(const scenario::Scenario& s) {
   std::time_t now = std::time(nullptr);
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::gmtime(&now));
-  return "runs/" + (s.name.empty() ? std::string("run") : s.name) + "-" + buf;
+  return "runs/" + folder_name(s.name) + "-" + buf;
 }
 
 int run_command(const RunOptions& o_in) {
@@ -77,6 +78,7 @@ int run_command(const RunOptions& o_in) {
   const scenario::Scenario s =
       o.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(o.scenario_path);
   if (o.out_dir.empty()) o.out_dir = default_out_dir(s);
+  const OutDir out(o.out_dir, o.force);  // an empty folder of its own, held for the whole run
   if (!o.inproc) {
     // One process per agent + the sim + a discovery server on 127.0.0.1 (tools/launcher.hpp).
     return process::run_dds(s, o.out_dir, o.json);
@@ -106,6 +108,7 @@ void setup_run(CLI::App& app, int& code) {
                "Run every agent and the sim in this process (MemoryBus) instead of one process per agent over DDS");
   app.add_option("--out", o->out_dir, "Run folder (default runs/<name>-<UTC time>)");
   app.add_flag("--json", o->json, "Print summary.json instead of the timeline");
+  app.add_flag("--force", o->force, "Empty the run folder first if it is not empty (else a non-empty one is refused)");
   app.callback([o, &code] { code = run_command(*o); });
 }
 

@@ -9,6 +9,7 @@
 #include "swarmnav/sim/indoor_runner.hpp"
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/tools/command.hpp"
+#include "swarmnav/tools/out_dir.hpp"
 #include "swarmnav/tools/progress.hpp"
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -51,6 +53,7 @@ struct StudyOptions {
   int runs = 30;
   int agents = 30;
   std::string out;
+  bool force = false;  ///< empty a non-empty --out first
   int threads = 2;
   bool json = false;
   std::uint64_t seed = 1;
@@ -359,7 +362,12 @@ void setup_study(CLI::App& app, int& code) {
     c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
     c->add_flag("--json", o->json, "print study.json instead of the table");
     c->add_flag("--quiet", o->quiet, "no progress bar");
-    c->callback([o] { study_corridor(*o); });
+    c->add_flag("--force", o->force, "empty the study folder first if it is not empty");
+    c->callback([o] {
+      std::optional<OutDir> out;
+      if (!o->out.empty()) out.emplace(o->out, o->force);
+      study_corridor(*o);
+    });
   }
   {
     auto o = std::make_shared<StudyOptions>();
@@ -380,7 +388,12 @@ void setup_study(CLI::App& app, int& code) {
     b->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
     b->add_flag("--json", o->json, "print study.json instead of the table");
     b->add_flag("--quiet", o->quiet, "no progress bar");
-    b->callback([o] { study_building(*o); });
+    b->add_flag("--force", o->force, "empty the study folder first if it is not empty");
+    b->callback([o] {
+      std::optional<OutDir> out;
+      if (!o->out.empty()) out.emplace(o->out, o->force);
+      study_building(*o);
+    });
   }
 }
 

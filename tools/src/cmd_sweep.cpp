@@ -4,6 +4,7 @@
 // Writes DIR/sweep.csv (docs/REPORT.md format; `swarmnav report DIR` draws the heat maps) and
 // DIR/sweep.json, prints the success-rate and mean-metric tables (or sweep.json with --json).
 #include "swarmnav/tools/command.hpp"
+#include "swarmnav/tools/out_dir.hpp"
 #include "swarmnav/tools/sweep.hpp"
 
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace swarmnav::tools {
 namespace {
@@ -25,6 +27,7 @@ struct CmdOptions {
   double jitter = 0.0;
   int threads = 2;
   std::string out;
+  bool force = false;  ///< empty a non-empty --out first
   bool json = false;
   bool quiet = false;
 };
@@ -79,7 +82,12 @@ void setup_sweep(CLI::App& app, int& code) {
   app.add_option("--out", c->out, "sweep folder: sweep.csv, sweep.json (none: print only)");
   app.add_flag("--json", c->json, "print sweep.json instead of the tables");
   app.add_flag("--quiet", c->quiet, "no progress bar");
-  app.callback([c, burst, jitter] { sweep_command(*c, burst->count() > 0, jitter->count() > 0); });
+  app.add_flag("--force", c->force, "empty the sweep folder first if it is not empty");
+  app.callback([c, burst, jitter] {
+    std::optional<OutDir> out;
+    if (!c->out.empty()) out.emplace(c->out, c->force);
+    sweep_command(*c, burst->count() > 0, jitter->count() > 0);
+  });
 }
 
 }  // namespace swarmnav::tools

@@ -103,6 +103,13 @@ struct Scenario {
 
 /// A problem in a scenario. what() = "FILE:LINE: key 'a.b.c': <what> (got <value>)"; LINE is
 /// 1-based and omitted (as "FILE: key ...") when unknown, "(got ...)" omitted when there is no value.
+/// Limits checked at load (docs/SCENARIO.md "Limits"), so that a careless value is an error naming
+/// its key instead of a run that fills the memory or the disk.
+inline constexpr std::size_t kMinAgents = 2;        ///< a leader and at least one follower
+inline constexpr std::size_t kMaxAgents = 10000;    ///< the largest swarm measured in one process (docs/PERFORMANCE.md)
+inline constexpr double kMaxTicks = 1e6;            ///< duration / Ts: ticks of one run
+inline constexpr double kMaxChannelDelay = 3600.0;  ///< s, tau_com and jitter (delays are counted in ticks)
+
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(std::string file, int line, std::string key, std::string what, std::string value);

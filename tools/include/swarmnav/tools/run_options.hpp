@@ -17,6 +17,7 @@ struct RunOptions {
   std::string out_dir;        ///< run folder; empty: runs/<scenario name>-<UTC time>
   bool inproc = false;        ///< in one process (MemoryBus) instead of DDS processes
   bool json = false;          ///< print summary.json instead of the timeline
+  bool force = false;         ///< empty a non-empty out_dir first (else it is refused)
   bool progress = false;      ///< live progress line on stderr (cmd_run sets it when stderr is a TTY)
 };
 

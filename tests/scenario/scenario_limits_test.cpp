@@ -1,0 +1,73 @@
+// Careless input caught at load (docs/SCENARIO.md "Limits"): a swarm of one, too many agents, too
+// many ticks, delays that would overflow the tick count, a directory given as a scenario,
+// a second YAML document. Each error names the key (or the file) and the value.
+#include "swarmnav/scenario/scenario.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace sc = swarmnav::scenario;
+using ::testing::HasSubstr;
+
+namespace {
+
+sc::ScenarioError load_error(const std::string& yaml) {
+  try {
+    sc::load_scenario_text(yaml, "careless.yaml");
+  } catch (const sc::ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << yaml;
+  return sc::ScenarioError("", 0, "", "", "");
+}
+
+TEST(ScenarioLimits, OneAgentIsNotASwarm) {
+  const auto e = load_error("mode: outdoor\nagents:\n  count: 1\n");
+  EXPECT_EQ(e.key(), "agents.count");
+  EXPECT_EQ(e.value(), "1");
+}
+
+TEST(ScenarioLimits, AgentCountAboveTheLimitIsRejectedBeforeAnyAgentIsMade) {
+  const auto e = load_error("mode: outdoor\nagents:\n  count: 1000000000\n");
+  EXPECT_EQ(e.key(), "agents.count");
+  EXPECT_EQ(e.value(), "1000000000");
+  EXPECT_THAT(e.what(), HasSubstr("10000"));
+}
+
+TEST(ScenarioLimits, TheLargestSwarmIsAccepted) {
+  EXPECT_NO_THROW(sc::load_scenario_text("mode: indoor\nrandom_init:\n  count: 10000\n", "big.yaml"));
+}
+
+TEST(ScenarioLimits, TooManyTicksNamesDurationAndTs) {
+  const auto e = load_error("mode: outdoor\noutdoor:\n  Ts: 1.0e-9\n");
+  EXPECT_EQ(e.key(), "duration");
+  EXPECT_THAT(e.what(), HasSubstr("outdoor.Ts"));
+}
+
+TEST(ScenarioLimits, HugeDelayAndJitterAreRejectedNotWrapped) {
+  EXPECT_EQ(load_error("mode: outdoor\nchannel:\n  tau_com: 1.0e300\n").key(), "channel.tau_com");
+  EXPECT_EQ(load_error("mode: outdoor\nchannel:\n  jitter: 1.0e300\n").key(), "channel.jitter");
+}
+
+TEST(ScenarioLimits, ASecondYamlDocumentIsAnError) {
+  const auto e = load_error("mode: outdoor\n---\nmode: indoor\n");
+  EXPECT_EQ(e.line(), 3);  // the second document's first line, after its "---"
+  EXPECT_THAT(e.what(), HasSubstr("second YAML document"));
+}
+
+TEST(ScenarioLimits, ADirectoryIsNamedAsNotAScenarioFile) {
+  const std::string dir = ::testing::TempDir() + "/a_folder_not_a_scenario";
+  std::filesystem::create_directories(dir);
+  try {
+    sc::load_scenario_file(dir);
+    FAIL() << "a directory was loaded";
+  } catch (const sc::ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(dir));
+    EXPECT_THAT(e.what(), HasSubstr("is a directory"));
+  }
+}
+
+}  // namespace
