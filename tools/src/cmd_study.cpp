@@ -339,6 +339,34 @@ void study_building(const StudyOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// The options both studies take, and the callback that runs `study` in its own output folder.
+void add_common_options(CLI::App* c, const std::shared_ptr<StudyOptions>& o, const std::string& runs_help,
+                        const std::string& agents_help, void (*study)(const StudyOptions&)) {
+  c->add_option("--runs", o->runs, runs_help);
+  c->add_option("--agents", o->agents, agents_help);
+  c->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
+  c->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
+  c->add_option("--threads", o->threads, "runs in parallel");
+  c->add_option("--sigma-agreement", o->sigma,
+                "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
+  c->add_option("--leaf-compactness", o->leaf,
+                "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
+                "attractive part of 5.40) or thesis (5.40 as printed)");
+  c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
+  c->add_flag("--json", o->json, "print study.json instead of the table");
+  c->add_flag("--quiet", o->quiet, "no progress bar");
+  c->add_flag("--force", o->force, "empty the study folder first if it is not empty");
+  c->callback([o, study] {
+    std::optional<OutDir> out;
+    if (!o->out.empty()) out.emplace(o->out, o->force);
+    study(*o);
+  });
+}
+
+}  // namespace
+
 void setup_study(CLI::App& app, int& code) {
   app.require_subcommand(1);
   {
@@ -346,54 +374,19 @@ void setup_study(CLI::App& app, int& code) {
     auto* c = app.add_subcommand("corridor", "Fig. 5.13: success rate against corridor width, straight and L");
     c->add_option("--shape", o->shapes, "straight, L or both (repeat or comma-separate)")->delimiter(',');
     c->add_option("--widths", o->widths, "corridor widths in m, comma-separated")->delimiter(',');
-    c->add_option("--runs", o->runs, "random initial states per width and shape (thesis: 30)");
-    c->add_option("--agents", o->agents, "agents per run (thesis: 30)");
-    c->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
-    c->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
-    c->add_option("--threads", o->threads, "runs in parallel");
     c->add_option("--path-offset", o->path_offset,
                   "leader path this many m right of the corridor centre line (default: the map's)");
     c->add_flag("--keep-right", o->keep_right, "leader path max(0, w/2 - d_c) right of the centre line");
-    c->add_option("--sigma-agreement", o->sigma,
-                  "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
-    c->add_option("--leaf-compactness", o->leaf,
-                  "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
-                  "attractive part of 5.40) or thesis (5.40 as printed)");
-    c->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
-    c->add_flag("--json", o->json, "print study.json instead of the table");
-    c->add_flag("--quiet", o->quiet, "no progress bar");
-    c->add_flag("--force", o->force, "empty the study folder first if it is not empty");
-    c->callback([o] {
-      std::optional<OutDir> out;
-      if (!o->out.empty()) out.emplace(o->out, o->force);
-      study_corridor(*o);
-    });
+    add_common_options(c, o, "random initial states per width and shape (thesis: 30)", "agents per run (thesis: 30)",
+                       study_corridor);
   }
   {
     auto o = std::make_shared<StudyOptions>();
     o->agents = 100;
     o->runs = 10;
     auto* b = app.add_subcommand("building", "5.4: N agents around the building, several random initial states");
-    b->add_option("--runs", o->runs, "random initial states (thesis: 10)");
-    b->add_option("--agents", o->agents, "agents per run (thesis: 100)");
-    b->add_option("--seed", o->seed, "seed of the first run; run r uses seed + r");
-    b->add_option("--out", o->out, "study folder: runs.csv, study.json (and runs/ with --record)");
-    b->add_option("--threads", o->threads, "runs in parallel");
     b->add_option("--layout", o->layout, "building door layout: doors or open (default: the map's)");
-    b->add_option("--sigma-agreement", o->sigma,
-                  "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
-    b->add_option("--leaf-compactness", o->leaf,
-                  "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
-                  "attractive part of 5.40) or thesis (5.40 as printed)");
-    b->add_flag("--record", o->record, "also write every run's folder under DIR/runs/");
-    b->add_flag("--json", o->json, "print study.json instead of the table");
-    b->add_flag("--quiet", o->quiet, "no progress bar");
-    b->add_flag("--force", o->force, "empty the study folder first if it is not empty");
-    b->callback([o] {
-      std::optional<OutDir> out;
-      if (!o->out.empty()) out.emplace(o->out, o->force);
-      study_building(*o);
-    });
+    add_common_options(b, o, "random initial states (thesis: 10)", "agents per run (thesis: 100)", study_building);
   }
 }
 
