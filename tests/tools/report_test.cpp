@@ -436,6 +436,27 @@ TEST(ReportFolders, CutLastLineOfARunIsDropped) {
   EXPECT_TRUE(rp::read_csv(dir / "ticks.csv").truncated);
 }
 
+TEST(ReportFolders, CutLastLineIsReportedAsAWarning) {
+  const auto dir = scratch("cut_warned");
+  SyntheticRun s;
+  s.agents = kAgents, s.ticks = 10;
+  write_synthetic_run(dir, s);
+  std::ofstream(dir / "ticks.csv", std::ios::app) << "10,1.0,10,LEAD,1,0.5";  // stopped mid-row, no newline
+  std::vector<std::string> warnings;
+  rp::report_html(dir, {}, &warnings);
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_NE(warnings.front().find("ticks.csv"), std::string::npos) << warnings.front();
+  EXPECT_NE(rp::run_report_data(rp::load_run(dir))["warnings"].dump().find("ticks.csv"), std::string::npos);
+}
+
+TEST(ReportFolders, CompleteRunHasNoCutRowWarning) {
+  const auto dir = scratch("whole");
+  SyntheticRun s;
+  s.agents = kAgents, s.ticks = 10;
+  write_synthetic_run(dir, s);
+  for (const auto& w : rp::load_run(dir).warnings) EXPECT_EQ(w.find("was cut"), std::string::npos) << w;
+}
+
 TEST(ReportGeometry, WallIndexEqualsBruteForce) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-20.0, 20.0), len(-3.0, 3.0);

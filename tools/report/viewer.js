@@ -619,7 +619,12 @@
     slider.addEventListener('input', () => { player.simT = d.frames.t[Number(slider.value)]; show(Number(slider.value)); });
     const seek = t => { player.simT = t; show(frameAt(t)); };
 
-    // Side: summary, parameters, events
+    // Side: what the reader passed over, summary, parameters, events
+    if (d.warnings && d.warnings.length) {
+      const warn = el('div', { class: 'card' }, [el('h2', { text: 'Warnings' })]);
+      for (const w of d.warnings) warn.appendChild(el('div', { class: 'note warning', text: w }));
+      right.appendChild(warn);
+    }
     const sum = el('div', { class: 'card' }, [el('h2', { text: 'Summary' })]);
     sum.appendChild(d.summary ? kvTable(d.summary) : el('div', { class: 'note', text: 'no summary.json in this run folder' }));
     right.appendChild(sum);

@@ -57,13 +57,16 @@ void setup_report(CLI::App& app, int& code) {
     }
     const fs::path dir(opts->dir);
     const auto kind = report::detect_folder(dir);
-    const auto file =
-        report::write_report(dir, opts->out.empty() ? std::nullopt : std::optional<fs::path>(opts->out), opts->limits);
+    std::vector<std::string> warnings;
+    const auto file = report::write_report(dir, opts->out.empty() ? std::nullopt : std::optional<fs::path>(opts->out),
+                                           opts->limits, &warnings);
+    for (const auto& w : warnings) std::cerr << "swarmnav report: warning: " << w << "\n";
     const auto bytes = fs::file_size(file);
     if (opts->json) {
       std::cout << nlohmann::json{{"out", file.string()},
                                   {"bytes", bytes},
-                                  {"kind", kind == report::FolderKind::Run ? "run" : "study"}}
+                                  {"kind", kind == report::FolderKind::Run ? "run" : "study"},
+                                  {"warnings", warnings}}
                        .dump()
                 << "\n";
     } else {

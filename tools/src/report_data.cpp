@@ -256,6 +256,10 @@ RunData load_run(const fs::path& run_dir) {
   if (fs::exists(run_dir / "summary.json")) run.summary = read_json(run_dir / "summary.json");
 
   const CsvTable ticks = read_csv(run_dir / "ticks.csv");
+  if (ticks.truncated)
+    run.warnings.push_back("ticks.csv: the last row was cut (the run stopped while writing it) and is not shown");
+  if (run.summary.is_null())
+    run.warnings.push_back("no summary.json: the run did not finish (a crash, a kill or a stop before its end)");
   const char* names[] = {"tick", "t",  "id", "state", "alive", "rn", "re", "rd", "vn",
                          "ve",   "vd", "un", "ue",    "ud",    "tn", "te", "td", "rank"};
   int col[18];
@@ -304,6 +308,7 @@ RunData load_run(const fs::path& run_dir) {
 
   if (fs::exists(run_dir / "events.csv")) {
     const CsvTable ev = read_csv(run_dir / "events.csv");
+    if (ev.truncated) run.warnings.push_back("events.csv: the last row was cut and is not shown");
     const int ct = ev.column("t"), ci = ev.column("id"), ck = ev.column("kind"), cd = ev.column("detail");
     if (ct < 0 || ck < 0) throw file_error(ev.file, 1, "expected columns t,id,kind,detail");
     for (std::size_t r = 0; r < ev.rows.size(); ++r) {
@@ -315,6 +320,7 @@ RunData load_run(const fs::path& run_dir) {
 
   if (fs::exists(run_dir / "edges.csv")) {
     const CsvTable ed = read_csv(run_dir / "edges.csv");
+    if (ed.truncated) run.warnings.push_back("edges.csv: the last row was cut and is not shown");
     const int ck = ed.column("tick"), ci = ed.column("i"), cj = ed.column("j");
     if (ck < 0 || ci < 0 || cj < 0) throw file_error(ed.file, 1, "expected columns tick,i,j");
     std::unordered_map<std::int64_t, std::size_t> index;

@@ -37,9 +37,11 @@ std::string render_html(const nlohmann::json& data) {
   return page;
 }
 
-std::string report_html(const fs::path& dir, const ReportLimits& limits) {
+std::string report_html(const fs::path& dir, const ReportLimits& limits, std::vector<std::string>* warnings) {
   if (detect_folder(dir) == FolderKind::Run) {
-    nlohmann::json data = run_report_data(load_run(dir), limits);
+    const RunData run = load_run(dir);
+    if (warnings) warnings->insert(warnings->end(), run.warnings.begin(), run.warnings.end());
+    nlohmann::json data = run_report_data(run, limits);
     data["title"] = fs::weakly_canonical(dir).filename().string();
     return render_html(data);
   }
@@ -57,9 +59,10 @@ void write_file(const fs::path& file, const std::string& page) {
   if (!os) throw std::runtime_error(file.string() + ": write failed");
 }
 
-fs::path write_report(const fs::path& dir, const std::optional<fs::path>& out, const ReportLimits& limits) {
+fs::path write_report(const fs::path& dir, const std::optional<fs::path>& out, const ReportLimits& limits,
+                      std::vector<std::string>* warnings) {
   const fs::path file = out ? *out : dir / "report.html";
-  write_file(file, report_html(dir, limits));
+  write_file(file, report_html(dir, limits, warnings));
   return file;
 }
 

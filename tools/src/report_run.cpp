@@ -58,6 +58,7 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
   data["params"] = {{"d_q", meta_param(run.meta, "d_q", indoor ? 0.0 : 0.55)},
                     {"d_c", meta_param(run.meta, "d_c", indoor ? 0.3 : 1.65)}};
   data["summary"] = run.summary;
+  data["warnings"] = run.warnings;
   data["ids"] = run.ids;
   data["ticks_total"] = T;
   data["t_end"] = T ? q(run.tick_times.back(), 1e-6) : nlohmann::json(0.0);

@@ -76,6 +76,9 @@ struct RunData {
   std::vector<Event> events;                                              ///< events.csv
   bool has_edges = false;                                                 ///< edges.csv present
   std::vector<std::vector<std::pair<std::int64_t, std::int64_t>>> edges;  ///< per tick (index as ticks), ids i<j
+  /// What the reader had to pass over (a cut last row of a run that stopped mid-write, no
+  /// summary.json): shown in the report and printed by `swarmnav report`.
+  std::vector<std::string> warnings;
 };
 
 /// Reads a run folder; throws std::runtime_error naming the file and line on malformed input.
@@ -153,14 +156,17 @@ FolderKind detect_folder(const std::filesystem::path& dir);
 /// The HTML page: viewer template with `data` inline (data["kind"] = "run" | "study" | ...).
 std::string render_html(const nlohmann::json& data);
 
-/// Report of a run or study folder as HTML.
-std::string report_html(const std::filesystem::path& dir, const ReportLimits& limits = {});
+/// Report of a run or study folder as HTML; the run's warnings (RunData::warnings) are appended to
+/// `warnings` when given.
+std::string report_html(const std::filesystem::path& dir, const ReportLimits& limits = {},
+                        std::vector<std::string>* warnings = nullptr);
 
 /// Writes `html` to `file` (creating its folder); throws std::runtime_error when it cannot.
 void write_file(const std::filesystem::path& file, const std::string& html);
 
-/// Writes the report of `dir` to `out` (default dir/report.html); returns the path written.
+/// Writes the report of `dir` to `out` (default dir/report.html); returns the path written. The
+/// run's warnings are appended to `warnings` when given.
 std::filesystem::path write_report(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& out,
-                                   const ReportLimits& limits = {});
+                                   const ReportLimits& limits = {}, std::vector<std::string>* warnings = nullptr);
 
 }  // namespace swarmnav::tools::report
