@@ -4,6 +4,7 @@
 #include "swarmnav/transport/memory_bus.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -27,14 +28,13 @@ RunResult run_inproc(const MissionConfig& m, const std::string& out_dir,
     agents.push_back(std::make_unique<node::AgentNode>(c, *buses.back()));
   }
   SimNode sim(m, sim_bus, out_dir);
-  const auto ticks_per_report = static_cast<std::uint64_t>(1.0 / m.outdoor.Ts + 0.5);
+  const auto tick_limit = static_cast<std::uint64_t>(std::ceil(m.duration / m.outdoor.Ts));
   sim.start();
   while (!sim.done()) {
     for (auto& a : agents) a->poll();  // phase 1: every agent on the states of tick k
     if (!sim.poll())                   // phase 2: the sim integrates
       throw std::logic_error("in-process run stalled at tick " + std::to_string(sim.tick()));
-    if (progress && ticks_per_report > 0 && sim.tick() % ticks_per_report == 0)
-      progress({sim.t(), sim.metrics().phase(), sim.alive_count(), m.ids.size()});
+    if (progress) progress({sim.tick(), tick_limit, sim.t(), sim.metrics().phase(), sim.alive_count(), m.ids.size()});
   }
   RunResult r;
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

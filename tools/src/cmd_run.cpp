@@ -9,27 +9,31 @@
 #include "swarmnav/tools/progress.hpp"
 #include "swarmnav/tools/run_options.hpp"
 
-#include <unistd.h>
 
 #include <cmath>
 #include <ctime>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 namespace swarmnav::tools {
 
 sim::RunResult run_outdoor_inproc(const scenario::Scenario& s, const RunOptions& opts) {
+  const sim::MissionConfig m = scenario::mission_config(s);
+  // A bar with ETA over the time limit in ticks (the mission usually ends before it), redrawn on a
+  // terminal, every ~10 % in a log.
+  std::optional<Progress> bar;
   std::function<void(const sim::Progress&)> progress;
   if (opts.progress) {
-    progress = [](const sim::Progress& p) {
-      std::fprintf(stderr, "\r  t = %7.1f s  phase %-4s  agents alive %zu/%zu ", p.t, sim::to_string(p.phase), p.alive,
-                   p.agents);
-      std::fflush(stderr);
+    bar.emplace("outdoor " + s.name, static_cast<std::size_t>(std::ceil(m.duration / m.outdoor.Ts)));
+    progress = [&bar](const sim::Progress& p) {
+      bar->advance(1, std::string("phase ") + sim::to_string(p.phase) + ", " + std::to_string(p.alive) + "/" +
+                          std::to_string(p.agents) + " alive");
     };
   }
-  sim::RunResult r = sim::run_inproc(scenario::mission_config(s), opts.out_dir, progress);
-  if (opts.progress) std::fprintf(stderr, "\n");
+  sim::RunResult r = sim::run_inproc(m, opts.out_dir, progress);
+  if (bar) bar->finish();
   return r;
 }
 
@@ -86,7 +90,7 @@ int run_command(const RunOptions& o_in) {
   if (s.mode == scenario::Mode::Indoor) {
     return run_indoor_inproc(s, o.out_dir, o.json);
   }
-  o.progress = !o.json && ::isatty(STDERR_FILENO);
+  o.progress = !o.json;  // a bar on a terminal, a line every ~10 % in a log
   const sim::RunResult r = run_outdoor_inproc(s, o);
   if (o.json) {
     std::cout << r.summary.dump(2) << "\n";

@@ -8,13 +8,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
 namespace swarmnav::sim {
 
 struct Progress {
-  double t = 0.0;  ///< s, sim time
+  std::uint64_t tick = 0;        ///< ticks done
+  std::uint64_t tick_limit = 0;  ///< ticks of the time limit (duration / Ts)
+  double t = 0.0;                ///< s, sim time
   MissionPhase phase = MissionPhase::Init;
   std::size_t alive = 0;
   std::size_t agents = 0;
@@ -26,7 +29,7 @@ struct RunResult {
 };
 
 /// Runs the mission to its end (every live agent finished, or the time limit). out_dir empty: no
-/// run folder. progress, if set, is called about once per simulated second.
+/// run folder. progress, if set, is called after every tick.
 RunResult run_inproc(const MissionConfig& m, const std::string& out_dir = "",
                      const std::function<void(const Progress&)>& progress = {});
 

@@ -18,7 +18,7 @@ struct RunOptions {
   bool inproc = false;        ///< in one process (MemoryBus) instead of DDS processes
   bool json = false;          ///< print summary.json instead of the timeline
   bool force = false;         ///< empty a non-empty out_dir first (else it is refused)
-  bool progress = false;      ///< live progress line on stderr (cmd_run sets it when stderr is a TTY)
+  bool progress = false;      ///< progress bar on stderr (tools/progress.hpp; cmd_run sets it unless --json)
 };
 
 /// Runs an outdoor scenario in-process into opts.out_dir (empty: no run folder) and returns the
