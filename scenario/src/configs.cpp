@@ -31,6 +31,9 @@ sim::MissionConfig mission_config(const Scenario& s) {
   m.channel = s.channel;
   for (const auto& f : s.faults) m.faults.push_back({f.t, f.agent, f.kind});
   m.on_failure = s.on_failure == FailurePolicy::Land ? sim::DeadBehaviour::Land : sim::DeadBehaviour::Hover;
+  m.vehicle.kind = s.vehicle;
+  m.vehicle.quadrotor = s.quadrotor;
+  m.noise = s.noise;
   return m;
 }
 

@@ -95,6 +95,24 @@ std::string to_yaml(const Scenario& s) {
     << "  # attract | thesis: a G_sigma leaf keeps only the attractive part of (5.40) | (5.40) as printed (swarmnav)\n";
   y << "channel:\n";
   emit_table(y, "  ", s.channel, channel_fields());
+  // The vehicle and the estimate noise are written only when they differ from the defaults, so that
+  // the scenario as run of a default file keeps the bytes it had before these keys existed.
+  if (s.vehicle != sim::Vehicle::Point || !equal_table(s.quadrotor, sim::QuadrotorParams{}, quadrotor_fields())) {
+    y << "vehicle: " << to_string(s.vehicle) << "  # point | quadrotor\n";
+    y << "quadrotor:\n";
+    emit_table(y, "  ", s.quadrotor, quadrotor_fields());
+  }
+  if (s.noise.active()) {
+    y << "noise:  # own-state estimate, per axis [n, e, d]: (1 + scale) x + bias + sigma N(0, 1)\n";
+    const auto axes = [&y](const char* name, const sim::AxisNoise& a, const char* unit) {
+      y << "  " << name << ":\n";
+      y << "    sigma: " << v3(a.sigma) << "  # " << unit << "\n";
+      y << "    bias: " << v3(a.bias) << "  # " << unit << "\n";
+      y << "    scale: " << v3(a.scale) << "  # -\n";
+    };
+    axes("position", s.noise.position, "m");
+    axes("velocity", s.noise.velocity, "m/s");
+  }
   y << "map:\n";
   y << "  builtin: " << quoted(s.map.builtin) << "\n";
   y << "  width: " << format_double(s.map.width) << "  # m\n";
@@ -148,6 +166,11 @@ bool operator==(const Scenario& a, const Scenario& b) {
       !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
       a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()))
     return false;
+  if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields())) return false;
+  const auto same = [](const sim::AxisNoise& x, const sim::AxisNoise& y) {
+    return x.sigma == y.sigma && x.bias == y.bias && x.scale == y.scale;
+  };
+  if (!same(a.noise.position, b.noise.position) || !same(a.noise.velocity, b.noise.velocity)) return false;
   if (a.map.builtin != b.map.builtin || a.map.width != b.map.width || a.map.length != b.map.length ||
       a.map.segments != b.map.segments || a.map.polygons != b.map.polygons)
     return false;
@@ -213,6 +236,15 @@ std::vector<KeyInfo> key_reference() {
   k.push_back({"indoor.leaf_compactness", "string", "-", agent::to_string(d.indoor.leaf_compactness),
                "attract or thesis", "swarmnav, (5.40)"});
   add("channel.", d.channel, channel_fields());
+  k.push_back({"vehicle", "string", "-", "point", "point or quadrotor (outdoor only)", "3.1, 3.2.2"});
+  add("quadrotor.", d.quadrotor, quadrotor_fields());
+  for (const char* q : {"position", "velocity"}) {
+    const std::string unit = std::string(q) == "position" ? "m" : "m/s";
+    const std::string pre = std::string("noise.") + q + ".";
+    k.push_back({pre + "sigma", "number or [n, e, d]", unit, "0", ">= 0 (outdoor only)", "Fig. 3.16, swarmnav"});
+    k.push_back({pre + "bias", "number or [n, e, d]", unit, "0", "finite (outdoor only)", "swarmnav"});
+    k.push_back({pre + "scale", "number or [n, e, d]", "-", "0", "> -1 (outdoor only)", "swarmnav"});
+  }
   return k;
 }
 

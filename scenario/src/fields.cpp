@@ -134,6 +134,37 @@ const std::vector<DoubleField<ChannelParams>>& channel_fields() {
   return f;
 }
 
+const std::vector<DoubleField<sim::QuadrotorParams>>& quadrotor_fields() {
+  using sim::QuadrotorParams;
+  static const std::vector<DoubleField<QuadrotorParams>> f = {
+      {"mass", &QuadrotorParams::mass, positive(), "kg", "3.1.3, docs/FIDELITY.md", "mass m (3.5)"},
+      {"J_xx", &QuadrotorParams::J_xx, positive(), "kg m^2", "3.1.3, docs/FIDELITY.md", "roll inertia (3.7)"},
+      {"J_yy", &QuadrotorParams::J_yy, positive(), "kg m^2", "3.1.3, docs/FIDELITY.md", "pitch inertia (3.7)"},
+      {"J_zz", &QuadrotorParams::J_zz, positive(), "kg m^2", "3.1.3, docs/FIDELITY.md", "yaw inertia (3.7)"},
+      {"d", &QuadrotorParams::d, positive(), "m", "3.1.5, docs/FIDELITY.md", "arm length, centre to rotor axis (3.12)"},
+      {"k_T", &QuadrotorParams::k_T, positive(), "N s^2/rad^2", "3.1.4, docs/FIDELITY.md", "rotor thrust coefficient (3.9)"},
+      {"k_D", &QuadrotorParams::k_D, positive(), "N m s^2/rad^2", "3.1.4, docs/FIDELITY.md",
+       "rotor drag-torque coefficient (3.11)"},
+      {"rotor_min", &QuadrotorParams::rotor_min, non_negative(), "rad/s", "swarmnav", "lowest rotor speed; < rotor_max"},
+      {"rotor_max", &QuadrotorParams::rotor_max, positive(), "rad/s", "swarmnav",
+       "highest rotor speed; above the hover speed"},
+      {"tau_motor", &QuadrotorParams::tau_motor, non_negative(), "s", "3.1.5, swarmnav",
+       "first-order rotor lag; 0 = instant rotors as the thesis assumes"},
+      {"tilt_max_deg", &QuadrotorParams::tilt_max_deg, {0.0, 90.0, false, false}, "deg", "3.2.2, swarmnav",
+       "roll and pitch reference limit"},
+      {"K_att", &QuadrotorParams::K_att, positive(), "1/s", "3.2.1, swarmnav", "attitude P gain, roll and pitch"},
+      {"K_att_yaw", &QuadrotorParams::K_att_yaw, positive(), "1/s", "3.2.1, swarmnav", "attitude P gain, yaw"},
+      {"K_rate_p", &QuadrotorParams::K_rate_p, positive(), "1/s", "3.2.1, swarmnav", "body-rate P gain"},
+      {"K_rate_i", &QuadrotorParams::K_rate_i, non_negative(), "1/s^2", "3.2.1, swarmnav", "body-rate I gain"},
+      {"K_rate_d", &QuadrotorParams::K_rate_d, non_negative(), "-", "3.2.1, swarmnav",
+       "body-rate D gain on the measured rate derivative"},
+      {"rate_int_max", &QuadrotorParams::rate_int_max, non_negative(), "rad", "swarmnav",
+       "clamp of each body-rate error integral (anti-windup)"},
+      {"h", &QuadrotorParams::h, positive(), "s", "swarmnav", "RK4 sub-step; outdoor.Ts / h an integer"},
+  };
+  return f;
+}
+
 int Origin::line_of(const std::string& key) const {
   std::string k = key;
   while (!k.empty()) {

@@ -42,6 +42,7 @@ const std::vector<DoubleField<agent::OutdoorParams>>& outdoor_fields();
 const std::vector<DoubleField<agent::ControlTuning>>& control_fields();
 const std::vector<DoubleField<agent::IndoorParams>>& indoor_fields();
 const std::vector<DoubleField<core::ChannelParams>>& channel_fields();
+const std::vector<DoubleField<sim::QuadrotorParams>>& quadrotor_fields();
 
 /// Key path -> 1-based line of that key in the file it was loaded from.
 using LineMap = std::map<std::string, int>;

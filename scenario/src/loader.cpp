@@ -169,7 +169,8 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
   if (!root || root.IsNull()) throw ScenarioError(origin.file, 1, "mode", "missing required key (empty scenario)", "");
   p.keys(root, "",
          {"name", "mode", "clock", "seed", "duration", "swarm_id", "lockstep_timeout", "on_failure", "agents", "leader",
-          "waypoints", "outdoor", "indoor", "channel", "map", "random_init", "faults"});
+          "waypoints", "outdoor", "indoor", "channel", "map", "random_init", "faults", "vehicle", "quadrotor",
+          "noise"});
   if (!root["mode"])
     throw ScenarioError(origin.file, p.line(root), "mode", "missing required key (outdoor or indoor)", "");
   const bool outdoor = p.choice(root["mode"], "mode", {"outdoor", "indoor"}) == "outdoor";
@@ -207,6 +208,32 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
               : agent::LeafCompactness::Attract;
   }
   if (const auto n = root["channel"]) p.table(n, "channel", s.channel, channel_fields());
+  if (root["vehicle"])
+    s.vehicle = p.choice(root["vehicle"], "vehicle", {"point", "quadrotor"}) == "point" ? sim::Vehicle::Point
+                                                                                        : sim::Vehicle::Quadrotor;
+  if (const auto n = root["quadrotor"]) p.table(n, "quadrotor", s.quadrotor, quadrotor_fields());
+  if (const auto n = root["noise"]) {
+    p.keys(n, "noise", {"position", "velocity"});
+    // Each of sigma, bias, scale: one number (every axis) or [n, e, d].
+    const auto axes = [&p](const YAML::Node& q, const std::string& path, sim::AxisNoise& out) {
+      p.keys(q, path, {"sigma", "bias", "scale"});
+      const auto read = [&](const char* key, Eigen::Vector3d& v) {
+        const YAML::Node x = q[key];
+        if (!x) return;
+        const std::string full = path + "." + key;
+        if (x.IsScalar()) v.setConstant(p.number(x, full));
+        else {
+          const auto a = p.numbers(x, full, 3, 3, "a number or [n, e, d]");
+          v = Eigen::Vector3d(a[0], a[1], a[2]);
+        }
+      };
+      read("sigma", out.sigma);
+      read("bias", out.bias);
+      read("scale", out.scale);
+    };
+    if (n["position"]) axes(n["position"], "noise.position", s.noise.position);
+    if (n["velocity"]) axes(n["velocity"], "noise.velocity", s.noise.velocity);
+  }
   // Indoors communication follows sensing (5.2.1): the range is d_s unless the file sets it.
   if (!outdoor && !(root["channel"] && root["channel"]["d_com"])) s.channel.d_com = s.indoor.d_s;
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <set>
+#include <utility>
 
 namespace swarmnav::scenario {
 namespace detail {
@@ -86,6 +87,39 @@ void validate_impl(const Scenario& s, const Origin& origin) {
   c.greater("indoor.l_o", in.l_o, "indoor.d_o", in.d_o, "5.3.3: d_o < l_o");
   c.greater("indoor.l_c", in.l_c, "indoor.d_c", in.d_c, "5.3.3: d_c < l_c");
   c.less("indoor.l_n", in.l_n, "indoor.d_n", in.d_n, "5.3.3: l_n < d_n");
+
+  // Vehicle (3.1) and estimate noise: outdoor only (the indoor world is (5.1); its perception noise
+  // is not modelled).
+  c.table("quadrotor.", s.quadrotor, quadrotor_fields());
+  const auto& q = s.quadrotor;
+  c.greater("quadrotor.rotor_max", q.rotor_max, "quadrotor.rotor_min", q.rotor_min, "rotor limits");
+  if (!outdoor && s.vehicle != sim::Vehicle::Point)
+    c.fail("vehicle", "the quadrotor vehicle is outdoor only (the indoor world is (5.1))", to_string(s.vehicle));
+  if (s.vehicle == sim::Vehicle::Quadrotor) {
+    const double hover = std::sqrt(q.mass * sim::kGravity / (4.0 * q.k_T));
+    c.greater("quadrotor.rotor_max", q.rotor_max, "the hover speed sqrt(m g / (4 k_T))", hover, "(3.13): it must hover");
+    const double n = std::round(o.Ts / q.h);
+    if (n < 1.0 || std::abs(n * q.h - o.Ts) > 1e-9 * o.Ts)
+      c.fail("quadrotor.h", "must divide outdoor.Ts = " + format_double(o.Ts) + " into an integer number of sub-steps",
+             format_double(q.h));
+    // (3.26): 0 < u_sat < u_max, u_max being what the tilt and thrust limits allow.
+    const double T_max = 4.0 * q.k_T * q.rotor_max * q.rotor_max;
+    const double u_h = T_max / q.mass * std::sin(q.tilt_max_deg * kPi / 180.0);
+    const double u_up = T_max / q.mass - sim::kGravity;
+    c.less("outdoor.u_sat", o.u_sat, "the horizontal u_max of the quadrotor (T_max/m sin(tilt_max))", u_h,
+           "(3.26): u_sat < u_max");
+    c.less("outdoor.u_sat", o.u_sat, "the upward u_max of the quadrotor (T_max/m - g)", u_up, "(3.26): u_sat < u_max");
+  }
+  for (const auto& [name, n] : {std::pair<const char*, const sim::AxisNoise*>{"noise.position", &s.noise.position},
+                                {"noise.velocity", &s.noise.velocity}}) {
+    for (int a = 0; a < 3; ++a) {
+      if (!(n->sigma[a] >= 0.0)) c.fail(std::string(name) + ".sigma", "must be >= 0", vec_text(n->sigma));
+      if (!(n->scale[a] > -1.0)) c.fail(std::string(name) + ".scale", "must be > -1", vec_text(n->scale));
+      if (!std::isfinite(n->bias[a])) c.fail(std::string(name) + ".bias", "must be finite", vec_text(n->bias));
+    }
+    if (!outdoor && n->active())
+      c.fail(name, "estimate noise is outdoor only (indoor perception noise is not modelled)", vec_text(n->sigma));
+  }
 
   if (outdoor && s.random_init.enabled)
     c.fail("random_init.enabled", "random initial states are indoor only (outdoor homes lie along East, 4.5.2)",

@@ -57,7 +57,8 @@ node::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id) {
 SimNode::SimNode(const MissionConfig& m, transport::Bus& bus, const std::string& out_dir)
     : m_(checked(m)),
       bus_(bus),
-      world_(m.ids, m.homes_o, World3DParams{m.outdoor.Ts, m.outdoor.u_sat, 0.5, 0.0}, m.on_failure),
+      world_(m.ids, m.homes_o, World3DParams{m.outdoor.Ts, m.outdoor.u_sat, 0.5, 0.0}, m.on_failure, m.vehicle),
+      noise_(m.noise, m.seed),
       metrics_(metrics_config(m)),
       state_(m.ids.size(), TaskState::Init),
       finished_(m.ids.size(), false) {
@@ -105,6 +106,14 @@ SimNode::SimNode(const MissionConfig& m, transport::Bus& bus, const std::string&
                       {"tau_com", m_.channel.tau_com},
                       {"d_com", m_.channel.d_com},
                       {"loss", m_.channel.loss}};
+    // Only when not the defaults, so that a run with default keys writes the same bytes as before.
+    if (m_.vehicle.kind == Vehicle::Quadrotor) meta["vehicle"] = "quadrotor";
+    if (m_.noise.active()) {
+      const auto axes = [](const AxisNoise& a) {
+        return nlohmann::json{{"sigma", vec(a.sigma)}, {"bias", vec(a.bias)}, {"scale", vec(a.scale)}};
+      };
+      meta["noise"] = {{"position", axes(m_.noise.position)}, {"velocity", axes(m_.noise.velocity)}};
+    }
     meta["duration"] = m_.duration;
     meta["seed"] = m_.seed;
     writer_->write_json("meta.json", meta);
@@ -142,8 +151,13 @@ void SimNode::publish_tick() {
     s.id = b.id;
     s.tick = k_;
     s.t = tick.t;
-    s.r_o = b.r_o;
-    s.v_o = b.v_o;
+    if (m_.noise.active()) {
+      s.r_o = noise_.position(b.id, k_, b.r_o);
+      s.v_o = noise_.velocity(b.id, k_, b.v_o);
+    } else {
+      s.r_o = b.r_o;
+      s.v_o = b.v_o;
+    }
     bus_.publish_state(s);
   }
   std::sort(tick.alive.begin(), tick.alive.end());

@@ -9,8 +9,8 @@
 namespace swarmnav::sim {
 
 World3D::World3D(const std::vector<AgentId>& ids, const std::vector<Vec3>& homes_o, const World3DParams& p,
-                 DeadBehaviour dead)
-    : p_(p), dead_(dead) {
+                 DeadBehaviour dead, const VehicleParams& vehicle)
+    : p_(p), dead_(dead), vehicle_(vehicle.kind) {
   if (ids.size() != homes_o.size())
     throw std::invalid_argument("World3D: " + std::to_string(ids.size()) + " ids but " +
                                 std::to_string(homes_o.size()) + " homes");
@@ -28,6 +28,7 @@ World3D::World3D(const std::vector<AgentId>& ids, const std::vector<Vec3>& homes
     b.id = ids[i];
     b.r_o = homes_o[i];
     bodies_.push_back(b);
+    if (vehicle_ == Vehicle::Quadrotor) quads_.emplace_back(vehicle.quadrotor, p.Ts, b.r_o);
   }
 }
 
@@ -66,6 +67,12 @@ void World3D::step(const std::vector<Vec3>& u_o) {
     Vec3 u = i < u_o.size() ? u_o[i] : Vec3::Zero();
     for (int a = 0; a < 3; ++a) u[a] = std::isfinite(u[a]) ? std::clamp(u[a], -p_.u_max, p_.u_max) : 0.0;
     b.u_o = u;
+    if (vehicle_ == Vehicle::Quadrotor) {
+      quads_[i].step(u);  // rigid body + inner loop over Ts, u held (zero-order hold)
+      b.r_o = quads_[i].state().r_o;
+      b.v_o = quads_[i].state().v_o;
+      continue;
+    }
     b.r_o += Ts * b.v_o + 0.5 * Ts * Ts * u;  // (3.21)
     b.v_o += Ts * u;                          // (3.22)
   }

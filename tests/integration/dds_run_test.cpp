@@ -40,6 +40,7 @@ constexpr core::AgentId kVictim = 5;
 constexpr double kLoss = 0.05;          // lossy channel: 5 % of the entries lost,
 constexpr double kBurst = 3.0;          // in bursts of 3 on average,
 constexpr double kJitter = 0.05;        // s, delay jitter
+constexpr double kNoiseSigma = 0.1;     // m and m/s, own-state noise of Fig. 3.16
 constexpr int kManyAgents = 40;         // > 10 instances (the keyed-reader trap) and far more peers than the 8 above
 constexpr double kShortDuration = 1.0;  // s of sim time: 10 ticks
 
@@ -121,6 +122,12 @@ class DdsRun : public ::testing::Test {
     LaunchOptions o = quiet();
     if (which == "kill") s.faults.push_back({kFaultTime, kVictim, "kill"});
     if (which == "crash") o.crashes.push_back({kFaultTime, kVictim, "kill"});
+    if (which == "quadrotor") {  // the rigid-body vehicle and noisy own-state estimates (sigma of Fig. 3.16)
+      s.vehicle = sim::Vehicle::Quadrotor;
+      s.noise.position.sigma = sim::Vec3::Constant(kNoiseSigma);
+      s.noise.velocity.sigma = sim::Vec3::Constant(kNoiseSigma);
+      s.outdoor.control.eps_lim = 3.0 * kNoiseSigma;  // (3.2.6)
+    }
     if (which == "lossy") {  // the channel model with every random part on
       s.channel.loss = kLoss;
       s.channel.burst_length = kBurst;
@@ -152,6 +159,11 @@ TEST_F(DdsRun, LockstepDdsEqualsInprocessBitForBit) {
 // Loss, bursts and jitter are drawn from (seed, receiver, sender, tick): the same over DDS.
 TEST_F(DdsRun, LossyChannelRunEqualsInprocessBitForBit) {
   expect_same_ticks(run("lossy").dir / "inproc", run("lossy").dir / "dds");
+}
+
+// The vehicle lives in the sim only and the noise is drawn from (seed, agent, tick): the same over DDS.
+TEST_F(DdsRun, QuadrotorNoisyRunEqualsInprocessBitForBit) {
+  expect_same_ticks(run("quadrotor").dir / "inproc", run("quadrotor").dir / "dds");
 }
 
 TEST_F(DdsRun, DefaultMissionCompletesOverDds) {

@@ -12,6 +12,8 @@
 #include "swarmnav/agent/params.hpp"
 #include "swarmnav/core/channel_params.hpp"
 #include "swarmnav/core/messages.hpp"
+#include "swarmnav/sim/estimate_noise.hpp"
+#include "swarmnav/sim/world3d.hpp"
 
 #include <Eigen/Core>
 
@@ -32,6 +34,7 @@ enum class FailurePolicy { Hover, Land };
 const char* to_string(Mode m);           ///< "outdoor" | "indoor"
 const char* to_string(ClockMode c);      ///< "lockstep" | "realtime"
 const char* to_string(FailurePolicy p);  ///< "hover" | "land"
+const char* to_string(sim::Vehicle v);   ///< "point" | "quadrotor"
 
 struct AgentSpec {
   core::AgentId id = 0;
@@ -91,6 +94,11 @@ struct Scenario {
   RandomInit random_init;
   std::vector<FaultSpec> faults;  ///< sorted by t
   FailurePolicy on_failure = FailurePolicy::Hover;
+  /// Outdoor world model: point = the double integrator (3.17-3.22), quadrotor = the rigid body
+  /// (3.4-3.16) with its inner attitude loop (sim/quadrotor.hpp).
+  sim::Vehicle vehicle = sim::Vehicle::Point;
+  sim::QuadrotorParams quadrotor;  ///< used with vehicle = quadrotor
+  sim::NoiseParams noise;          ///< outdoor: what each agent is told of its own state (default: exact)
   double lockstep_timeout = 2.0;  ///< s wall clock an agent has to answer a tick before it is declared failed, > 0
 
   int agents_count() const { return static_cast<int>(agents.size()); }

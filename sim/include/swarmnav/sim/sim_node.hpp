@@ -9,6 +9,8 @@
 //           tick k (state at k, command applied at k, reported task state), updates the metrics,
 //           checks the end (every live agent finished, or t >= duration), else integrates to k+1
 //           (3.21-3.22), applies the faults due at t_{k+1} and publishes tick k+1.
+// Each agent's state is published as the sim's estimate (EstimateNoise: the true state when the
+// noise is off); the run folder and the metrics keep the true state.
 // A fault "kill" removes the agent from the alive list from that tick on (its node stops answering;
 // the DDS launcher also kills its process); the world then lets it hover or land (on_failure).
 // fail_agent() does the same for an agent that stopped answering (DDS lockstep timeout).
@@ -23,6 +25,7 @@
 #include "swarmnav/agent/params.hpp"
 #include "swarmnav/core/channel_params.hpp"
 #include "swarmnav/node/agent_node.hpp"
+#include "swarmnav/sim/estimate_noise.hpp"
 #include "swarmnav/sim/outdoor_metrics.hpp"
 #include "swarmnav/sim/run_writer.hpp"
 #include "swarmnav/sim/world3d.hpp"
@@ -60,6 +63,8 @@ struct MissionConfig {
   core::ChannelParams channel{};
   std::vector<FaultConfig> faults;  ///< sorted by t
   DeadBehaviour on_failure = DeadBehaviour::Hover;
+  VehicleParams vehicle{};  ///< the world's vehicle model (point: the double integrator)
+  NoiseParams noise{};      ///< what each agent is told of its own state (none: the true state)
 };
 
 /// The configuration of the node of agent `id` (throws std::invalid_argument if id is unknown).
@@ -106,6 +111,7 @@ class SimNode {
   MissionConfig m_;
   transport::Bus& bus_;
   World3D world_;
+  EstimateNoise noise_;
   OutdoorMetrics metrics_;
   std::unique_ptr<RunWriter> writer_;
   std::uint64_t k_ = 0;

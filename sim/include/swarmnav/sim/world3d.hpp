@@ -4,7 +4,13 @@
 // (3.26: the attitude controller cannot give more). Agents the sim declared dead no longer take
 // commands: they hover in place (velocity zero) or land (straight down at land_speed until the
 // ground d = ground_d).
+//
+// Vehicle (scenario key `vehicle`): Point is the double integrator above, exactly as the thesis
+// designs on it; Quadrotor integrates each live agent's rigid body with its inner attitude loop
+// (quadrotor.hpp) over the period, with the same clamped command held (zero-order hold), and
+// reports its position and velocity. Dead agents keep the kinematic hover/land behaviour of both.
 #include "swarmnav/core/messages.hpp"
+#include "swarmnav/sim/quadrotor.hpp"
 
 #include <vector>
 
@@ -22,6 +28,13 @@ struct World3DParams {
 
 enum class DeadBehaviour { Hover, Land };
 
+enum class Vehicle { Point, Quadrotor };
+
+struct VehicleParams {
+  Vehicle kind = Vehicle::Point;  ///< point: double integrator (3.17-3.22); quadrotor: rigid body (3.4-3.16)
+  QuadrotorParams quadrotor{};    ///< used when kind = Quadrotor
+};
+
 struct Body {
   AgentId id = 0;
   Vec3 r_o = Vec3::Zero();  ///< m, world NED
@@ -36,7 +49,7 @@ class World3D {
   /// ids and homes in the same order (agents at rest at their homes). Throws std::invalid_argument
   /// on size mismatch, duplicate ids, non-finite homes or bad params.
   World3D(const std::vector<AgentId>& ids, const std::vector<Vec3>& homes_o, const World3DParams& p,
-          DeadBehaviour dead = DeadBehaviour::Hover);
+          DeadBehaviour dead = DeadBehaviour::Hover, const VehicleParams& vehicle = {});
 
   /// Integrates one period. u_o[i] is the command of body i (ignored for dead bodies); non-finite
   /// commands count as zero.
@@ -49,11 +62,16 @@ class World3D {
   /// Index of the body with this id, or size() if none.
   std::size_t index_of(AgentId id) const;
   const World3DParams& params() const { return p_; }
+  Vehicle vehicle() const { return vehicle_; }
+  /// The rigid body of body i (vehicle Quadrotor), else nullptr.
+  const Quadrotor* quadrotor(std::size_t i) const { return i < quads_.size() ? &quads_[i] : nullptr; }
 
  private:
   World3DParams p_;
   DeadBehaviour dead_;
+  Vehicle vehicle_ = Vehicle::Point;
   std::vector<Body> bodies_;
+  std::vector<Quadrotor> quads_;  // one per body with vehicle Quadrotor, else empty
 };
 
 }  // namespace swarmnav::sim
