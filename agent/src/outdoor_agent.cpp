@@ -41,6 +41,11 @@ void validate_params(const OutdoorParams& p) {
   require(pos(p.T_del), "T_del", p.T_del, "must be finite and > 0");
   require(pos(p.T_for), "T_for", p.T_for, "must be finite and > 0");
   require(pos(p.T_end), "T_end", p.T_end, "must be finite and > 0");
+  require(p.failover == Failover::None || p.failover == Failover::Elect, "failover", static_cast<double>(p.failover),
+          "must be None or Elect");
+  if (p.failover == Failover::Elect)
+    require(pos(p.T_elect) && p.T_elect > p.T_msg && p.T_elect < p.T_fol, "T_elect", p.T_elect,
+            "must be in (T_msg, T_fol) with failover elect");
 }
 
 const OutdoorAgentConfig& validated(const OutdoorAgentConfig& c) {
@@ -48,10 +53,10 @@ const OutdoorAgentConfig& validated(const OutdoorAgentConfig& c) {
   if (c.is_leader) {
     if (c.waypoints_o.empty())
       throw std::invalid_argument("OutdoorAgent: waypoints_o must not be empty for the leader");
-    for (std::size_t i = 0; i < c.waypoints_o.size(); ++i)
-      if (!c.waypoints_o[i].allFinite())
-        throw std::invalid_argument("OutdoorAgent: waypoints_o[" + std::to_string(i) + "] is not finite");
   }
+  for (std::size_t i = 0; i < c.waypoints_o.size(); ++i)
+    if (!c.waypoints_o[i].allFinite())
+      throw std::invalid_argument("OutdoorAgent: waypoints_o[" + std::to_string(i) + "] is not finite");
   return c;
 }
 
@@ -69,6 +74,8 @@ ControlGains with_stop_limit(ControlGains g) {
 
 }  // namespace
 
+const char* to_string(Failover f) { return f == Failover::Elect ? "elect" : "none"; }
+
 OutdoorAgent::OutdoorAgent(const OutdoorAgentConfig& config)
     : cfg_(validated(config)),
       apf_{config.params.d_c, config.params.v_sat, config.params.eps_r},
@@ -79,6 +86,7 @@ OutdoorAgent::OutdoorAgent(const OutdoorAgentConfig& config)
       trk_{TrackerController(gains_.tracker, gains_.limiter), TrackerController(gains_.tracker, gains_.limiter),
            TrackerController(gains_.tracker, gains_.limiter)},
       map_(config.params.T_msg) {
+  leading_ = cfg_.is_leader;
   state_ = cfg_.is_leader ? TaskState::Lead : TaskState::Init;
 }
 
@@ -178,6 +186,7 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
     t_followers_seen_ = t;
     home_o_ = own.r_o;  // 4.3.1: records and maintains its initial position
     hold_o_ = own.r_o;
+    wait_o_ = own.r_o;
   }
   // Own positions of the last periods (the own row of the assignment, see formation_target).
   own_history_.emplace_back(own.tick, own.r_o.head<2>());
@@ -189,7 +198,12 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
   if (map_.expire(t) > 0) composition_changed = true;
   if (composition_changed) t_composition_ = t;
 
-  if (cfg_.is_leader) step_leader(own, t, out);
+  // Two leaders (failover): a leader that hears a LEAD entry of a lower id steps back into FORM.
+  if (leading_ && cfg_.params.failover == Failover::Elect) {
+    const core::SwarmEntry* lower = lowest_lead();
+    if (lower && lower->agent_id < cfg_.id) step_back(*lower, t, out);
+  }
+  if (leading_) step_leader(own, t, out);
   else step_follower(own, t, out);
 
   if (!out.u_o.allFinite()) out.u_o = Vec3::Zero();
@@ -205,7 +219,67 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
   e.v_o = own.v_o;
   e.u_o = out.u_o;
   e.rank = -1;
+  e.waypoint = leading_ ? static_cast<std::int32_t>(waypoint_) : -1;
   return out;
+}
+
+const core::SwarmEntry* OutdoorAgent::lowest_lead() const {
+  for (const auto& [id, e] : map_.entries())  // the map is ordered by id
+    if (id != cfg_.id && e.swarm_id == cfg_.swarm_id && e.state == TaskState::Lead) return &e;
+  return nullptr;
+}
+
+void OutdoorAgent::follow(const core::SwarmEntry& leader, double t, AgentOutput& out) {
+  leader_id_ = leader.agent_id;
+  t_leader_seen_ = t;
+  last_leader_entry_ = leader;
+  have_leader_entry_ = true;
+  out.events.push_back({"leader", std::to_string(leader.agent_id)});
+  if (phase_ == Phase::Form || phase_ == Phase::Flow) {
+    // New leader: the slots are assigned again around it (4.12), from FORM.
+    set_state(TaskState::Form, out);
+    phase_ = Phase::Form;
+    t_phase_ = t;
+    flow_offset_.reset();
+    last_target_.reset();
+  }
+}
+
+void OutdoorAgent::step_back(const core::SwarmEntry& leader, double t, AgentOutput& out) {
+  leading_ = false;
+  out.events.push_back({"yield", "LEAD entry of " + std::to_string(leader.agent_id)});
+  phase_ = Phase::Form;  // follow() keeps FORM and records the leader
+  set_state(TaskState::Form, out);
+  t_phase_ = t;
+  follow(leader, t, out);
+}
+
+void OutdoorAgent::take_lead(const core::AgentState& own, double t, AgentOutput& out) {
+  leading_ = true;
+  // Resume the path at the waypoint the lost leader was heading for (its last entry heard).
+  const std::int32_t heard = have_leader_entry_ ? last_leader_entry_.waypoint : 0;
+  const std::size_t n_wp = cfg_.waypoints_o.size();
+  waypoint_ = heard < 0 ? 0 : std::min<std::size_t>(static_cast<std::size_t>(heard), n_wp - 1);
+  out.events.push_back({"lead", "after " + (leader_id_ ? std::to_string(*leader_id_) : std::string("?")) +
+                                    ", waypoint " + std::to_string(waypoint_ + 1) + "/" + std::to_string(n_wp)});
+  set_state(TaskState::Lead, out);
+  // The leader's own rules from its `wait` phase (4.3.1): stand still where it is until every
+  // follower is FLOW and caught up; T_del, T_for and T_led count from now.
+  phase_ = Phase::Wait;
+  t_phase_ = t;
+  t_in_place_ = t;
+  t_followers_seen_ = t;
+  wait_o_ = own.r_o;
+  formation_reached_ = false;
+  ignored_.clear();
+  not_flow_since_.clear();
+  per_follower_.clear();
+  have_eps_ = false;
+  delta_w_ = Vec3::Zero();
+  eps_w_ = Vec3::Zero();
+  flow_offset_.reset();
+  last_target_.reset();
+  leader_id_.reset();
 }
 
 void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutput& out) {
@@ -312,7 +386,7 @@ void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutpu
       break;
     case Phase::Wait: {
       // Stop and wait: velocity limiter set to zero (3.45), reference kept on the current waypoint.
-      const Vec3 ref = formation_reached_ ? cfg_.waypoints_o[waypoint_] : home_o_;
+      const Vec3 ref = formation_reached_ ? cfg_.waypoints_o[waypoint_] : wait_o_;
       out.u_o = law_position(own, ref, 0.0);
       out.has_target = true;
       out.target_o = ref;
@@ -482,6 +556,34 @@ void OutdoorAgent::step_follower(const core::AgentState& own, double t, AgentOut
     phase_ = Phase::Stop;
     t_phase_ = t;
   };
+  if (p.failover == Failover::Elect && leader_id_ &&
+      (phase_ == Phase::Init || phase_ == Phase::Form || phase_ == Phase::Flow)) {
+    // A new leader: the lowest LEAD id of the map, when the recorded leader is not LEAD or is a
+    // higher id (the rule that ends two leaders, docs/FIDELITY.md "Leader failover").
+    const core::SwarmEntry* lowest = first_lead;
+    if (lowest && lowest->agent_id != *leader_id_ && (!leader || leader->state != TaskState::Lead || lowest->agent_id < *leader_id_)) {
+      follow(*lowest, t, out);
+      leader = lowest;
+    } else if ((phase_ == Phase::Form || phase_ == Phase::Flow) && !(leader && leader->state == TaskState::Lead) &&
+               have_leader_entry_ && t - last_leader_entry_.stamp > p.T_elect && !cfg_.waypoints_o.empty()) {
+      // Election: no LEAD entry of the leader made in the last T_elect (its stamp; the entry itself
+      // has expired from the map after T_msg < T_elect). Each agent decides from its own map: the
+      // lowest id among the FLOW followers (itself included when FLOW), the lost leader excluded.
+      // The others keep FLOW (holding the last reference) until they hear the new LEAD entry.
+      std::optional<AgentId> winner;
+      if (state_ == TaskState::Flow) winner = cfg_.id;
+      for (const auto& [id, e] : map_.entries())
+        if (id != *leader_id_ && e.swarm_id == cfg_.swarm_id && e.state == TaskState::Flow) {
+          if (!winner || id < *winner) winner = id;
+          break;  // ordered by id: the first FLOW entry is the lowest
+        }
+      if (winner && *winner == cfg_.id) {
+        take_lead(own, t, out);
+        step_leader(own, t, out);
+        return;
+      }
+    }
+  }
   if (phase_ == Phase::Init || phase_ == Phase::Form || phase_ == Phase::Flow) {
     if (!any_lead && any_stop) start_stop("no LEAD and a STOP in the swarm map");
     else if (!leader_id_ && t - t_start_ > p.T_fol) start_stop("no leader after T_fol");

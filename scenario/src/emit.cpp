@@ -85,6 +85,11 @@ std::string to_yaml(const Scenario& s) {
   }
   y << "outdoor:\n";
   emit_table(y, "  ", s.outdoor, outdoor_fields());
+  // Written only when not the default (elect), so that the files of runs that existed before the key
+  // stay as they were; absent means elect, so the file still gives the same run.
+  if (s.outdoor.failover != agent::Failover::Elect)
+    y << "  failover: " << agent::to_string(s.outdoor.failover)
+      << "  # elect | none: the thesis, followers go home when the leader is lost (6.2) (swarmnav)\n";
   y << "  control:\n";
   emit_table(y, "    ", s.outdoor.control, control_fields());
   y << "indoor:\n";
@@ -144,7 +149,7 @@ bool operator==(const Scenario& a, const Scenario& b) {
     if (a.agents[k].id != b.agents[k].id || a.agents[k].home_o != b.agents[k].home_o) return false;
   if (a.waypoints != b.waypoints) return false;
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
-      !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
+      !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) || a.outdoor.failover != b.outdoor.failover ||
       !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
       a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()))
     return false;
@@ -207,6 +212,8 @@ std::vector<KeyInfo> key_reference() {
   };
   add("outdoor.", d.outdoor, outdoor_fields());
   add("outdoor.control.", d.outdoor.control, control_fields());
+  k.push_back({"outdoor.failover", "string", "-", agent::to_string(d.outdoor.failover), "elect or none",
+               "swarmnav, 6.2"});
   add("indoor.", d.indoor, indoor_fields());
   k.push_back({"indoor.sigma_agreement", "string", "-", agent::to_string(d.indoor.sigma_agreement), "either or own",
                "swarmnav, (5.13)"});

@@ -191,8 +191,12 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
 
   // Parameters.
   if (const auto n = root["outdoor"]) {
-    p.table(n, "outdoor", s.outdoor, outdoor_fields(), {"control"});
+    p.table(n, "outdoor", s.outdoor, outdoor_fields(), {"control", "failover"});
     if (n["control"]) p.table(n["control"], "outdoor.control", s.outdoor.control, control_fields());
+    if (n["failover"])
+      s.outdoor.failover = p.choice(n["failover"], "outdoor.failover", {"elect", "none"}) == "none"
+                               ? agent::Failover::None
+                               : agent::Failover::Elect;
   }
   if (const auto n = root["indoor"]) {
     p.table(n, "indoor", s.indoor, indoor_fields(), {"sigma_agreement", "leaf_compactness"});

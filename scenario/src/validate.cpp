@@ -66,6 +66,13 @@ void validate_impl(const Scenario& s, const Origin& origin) {
   const auto& o = s.outdoor;
   c.greater("outdoor.d_c", o.d_c, "outdoor.d_q", o.d_q, "4.2: d_q < d_c < d_r");
   c.greater("outdoor.d_r", o.d_r, "outdoor.d_c", o.d_c, "4.2: d_q < d_c < d_r");
+  // Leader failover: the election delay T_elect (agent::OutdoorParams, 4 s) lies in (T_msg, T_fol).
+  if (outdoor && o.failover == agent::Failover::Elect) {
+    c.less("outdoor.T_msg", o.T_msg, "the election delay T_elect", o.T_elect,
+           "outdoor.failover elect: the lost leader's entry must expire before the election");
+    c.greater("outdoor.T_fol", o.T_fol, "the election delay T_elect", o.T_elect,
+              "outdoor.failover elect: the election must come before the STOP of T_fol");
+  }
   const auto& t = o.control;
   if (t.p_v2 < t.p_v1)
     c.fail("outdoor.control.p_v2",

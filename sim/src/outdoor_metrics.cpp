@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace swarmnav::sim {
@@ -27,6 +28,8 @@ OutdoorMetrics::OutdoorMetrics(const OutdoorMetricsConfig& c)
     throw std::invalid_argument("OutdoorMetrics: leader " + std::to_string(c_.leader) + " not among the agents");
   leader_index_ = static_cast<std::size_t>(it - c_.ids.begin());
   slot_.assign(c_.ids.size(), std::nullopt);
+  lead_now_.assign(c_.ids.size(), false);
+  lead_prev_.assign(c_.ids.size(), false);
   min_dist_.fill(std::numeric_limits<double>::infinity());
 }
 
@@ -43,6 +46,7 @@ void OutdoorMetrics::on_tick(std::uint64_t k, double t, const std::vector<AgentS
   bool any_left_init = false, all_flow = true, any_follower = false, any_follower_stop = false;
   for (std::size_t i = 0; i < n; ++i) {
     if (i == leader_index_ || !s[i].alive) continue;
+    if (c_.failover && s[i].state == TaskState::Lead) continue;  // a successor leads, it does not follow
     any_follower = true;
     if (s[i].state != TaskState::Init) any_left_init = true;
     if (s[i].state != TaskState::Flow) all_flow = false;
@@ -132,11 +136,67 @@ void OutdoorMetrics::on_tick(std::uint64_t k, double t, const std::vector<AgentS
   if (L.alive && L.finished && !t_leader_finished_) t_leader_finished_ = t;
   if (all_home && !t_all_home_) t_all_home_ = t;
   all_finished_ = all_home;
+  if (c_.failover) failover_tick(t, s);
   (void)k;
 }
 
+void OutdoorMetrics::failover_tick(double t, const std::vector<AgentSample>& s) {
+  const std::size_t n = c_.ids.size();
+  lead_prev_ = lead_now_;
+  int n_lead = 0;
+  std::size_t the_lead = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool lead = s[i].alive && s[i].state == TaskState::Lead;
+    if (lead) {
+      ++n_lead;
+      the_lead = i;
+    }
+    if (lead && !lead_now_[i]) leaders_.push_back({c_.ids[i], t, std::nullopt});
+    if (!lead && lead_now_[i])
+      for (auto it = leaders_.rbegin(); it != leaders_.rend(); ++it)
+        if (it->id == c_.ids[i] && !it->to) {
+          it->to = t;
+          break;
+        }
+    lead_now_[i] = lead;
+  }
+  if (n_lead > 1) ++two_leader_ticks_;
+  // Open failovers close when one leader X is known to every other live agent not in STOP.
+  if (n_lead != 1) return;
+  const AgentId x = c_.ids[the_lead];
+  double t_known = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!s[i].alive || s[i].state == TaskState::Stop) continue;
+    auto it = adopted_.find(c_.ids[i]);
+    if (i == the_lead && it == adopted_.end()) continue;  // the scenario's leader reports none
+    if (it == adopted_.end() || it->second.leader != x) return;
+    t_known = std::max(t_known, it->second.t);
+  }
+  for (std::size_t f = 0; f < failover_s_.size(); ++f)
+    if (!failover_s_[f] && t_known >= failover_kill_t_[f]) failover_s_[f] = t_known - failover_kill_t_[f];
+}
+
 void OutdoorMetrics::on_event(const core::RunEvent& e) {
-  if (e.id == c_.leader && e.kind == "waypoint") t_waypoints_.push_back(e.t);
+  if (c_.failover) {
+    if (e.kind == "waypoint") {
+      // detail "k/n", k 1-based (agent::OutdoorAgent): the first time any leader reached waypoint k.
+      const int k = std::atoi(e.detail.c_str());
+      if (k >= 1 && waypoint_first_t_.emplace(k - 1, e.t).second) t_waypoints_.push_back(e.t);
+    }
+    if (e.kind == "leader") adopted_[e.id] = {static_cast<AgentId>(std::strtoul(e.detail.c_str(), nullptr, 10)), e.t};
+    if (e.kind == "lead") adopted_[e.id] = {e.id, e.t};
+    if (e.kind == "killed" || e.kind == "failed") {
+      const auto it = std::find(c_.ids.begin(), c_.ids.end(), e.id);
+      const std::size_t i = static_cast<std::size_t>(it - c_.ids.begin());
+      // LEAD at the tick before the kill (this tick's samples already show it dead).
+      if (it != c_.ids.end() && lead_prev_[i]) {
+        failover_kill_t_.push_back(e.t);
+        failover_s_.push_back(std::nullopt);
+      }
+    }
+  } else if (e.id == c_.leader && e.kind == "waypoint") {
+    t_waypoints_.push_back(e.t);
+  }
   if (e.kind == "killed" || e.kind == "failed" || e.kind == "aborted" || e.kind == "ignored")
     failures_.push_back(std::to_string(e.id) + " " + e.kind + ": " + e.detail);
 }
@@ -193,6 +253,15 @@ nlohmann::json OutdoorMetrics::summary(bool timed_out) const {
   j["ticks"] = ticks_;
   j["sim_time"] = t_last_;
   j["incidents"] = failures_;
+  if (c_.failover) {
+    nlohmann::json l = nlohmann::json::array();
+    for (const auto& span : leaders_) l.push_back({{"id", span.id}, {"from", span.from}, {"to", opt(span.to)}});
+    j["leaders"] = l;
+    nlohmann::json f = nlohmann::json::array();
+    for (const auto& v : failover_s_) f.push_back(opt(v));
+    j["failover_s"] = f;
+    j["two_leaders_s"] = double(two_leader_ticks_) * c_.Ts;
+  }
   return j;
 }
 

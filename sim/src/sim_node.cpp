@@ -33,6 +33,7 @@ OutdoorMetricsConfig metrics_config(const MissionConfig& m) {
   c.alpha_rad = m.outdoor.alpha_deg * kPi / 180.0;
   c.d_q = m.outdoor.d_q;
   c.Ts = m.outdoor.Ts;
+  c.failover = m.outdoor.failover == agent::Failover::Elect && !m.faults.empty();
   return c;
 }
 
@@ -47,7 +48,8 @@ node::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id) {
   c.agent.id = id;
   c.agent.swarm_id = m.swarm_id;
   c.agent.is_leader = id == m.leader;
-  if (c.agent.is_leader) c.agent.waypoints_o = m.waypoints_o;
+  // Every agent holds the mission path when it may take the lead (failover elect).
+  if (c.agent.is_leader || m.outdoor.failover == agent::Failover::Elect) c.agent.waypoints_o = m.waypoints_o;
   c.agent.params = m.outdoor;
   c.channel = m.channel;
   c.seed = m.seed;

@@ -30,6 +30,7 @@ inline idl::SwarmEntry to_idl(const core::SwarmEntry& e) {
   d.v_o(arr(e.v_o));
   d.u_o(arr(e.u_o));
   d.rank(e.rank);
+  d.waypoint(e.waypoint);
   d.sigma_kept(std::vector<std::uint32_t>(e.sigma_kept.begin(), e.sigma_kept.end()));
   return d;
 }
@@ -44,6 +45,7 @@ inline core::SwarmEntry from_idl(const idl::SwarmEntry& d) {
   e.v_o = vec(d.v_o());
   e.u_o = vec(d.u_o());
   e.rank = d.rank();
+  e.waypoint = d.waypoint();
   e.sigma_kept.assign(d.sigma_kept().begin(), d.sigma_kept().end());
   return e;
 }

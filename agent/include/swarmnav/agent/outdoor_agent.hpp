@@ -34,6 +34,18 @@
 //   From INIT, FORM or FLOW: no LEAD and at least one STOP in the map, or the recorded leader not
 //   seen as LEAD for T_fol -> STOP.
 //
+// Leader failover (OutdoorParams::failover = Elect, swarmnav's extension, docs/FIDELITY.md "Leader
+// failover"; None is the thesis, which stops the mission, 6.2):
+//   election  a follower in FORM or FLOW that has had no LEAD entry of its leader for T_elect takes
+//         the lowest id among the FLOW followers of its own map (itself included when FLOW, the lost
+//         leader excluded); if that is itself it becomes the leader (state LEAD, phase `wait` where it
+//         stands, waypoint index of the lost leader's last entry), otherwise it keeps its state.
+//   new leader  a follower whose recorded leader is not LEAD (or is a higher id than another LEAD of
+//         the map) records the lowest LEAD id of the map and, from FORM or FLOW, goes back to FORM:
+//         the slots are assigned again around the new leader (4.12).
+//   two leaders  a leader that hears a LEAD entry of a lower id steps back into FORM and follows it.
+// Followers need the mission path (waypoints_o) to be elected; without it they only vote.
+//
 // Catch-up per follower (interpretation, docs/FIDELITY.md): (4.1-4.2) define Delta_W for the whole
 // set W; to know WHICH followers to ignore after T_del the leader runs the same filter on each
 // follower alone, Delta_i(k+1) = (Delta_i(k) + eps_i(k+1) - eps_i(k)) / 2 with eps_i = r_i - r_N.
@@ -63,7 +75,9 @@ struct OutdoorAgentConfig {
   AgentId id = 0;                 ///< own id (swarm-map key)
   std::uint32_t swarm_id = 1;     ///< only entries of this swarm are used (4.3.1)
   bool is_leader = false;         ///< the user-selected leader (4.3.1)
-  std::vector<Vec3> waypoints_o;  ///< m, world NED, leader path (Table 4.2); leader only, non-empty
+  /// m, world NED, leader path (Table 4.2); non-empty for the leader; a follower holds it too when it
+  /// may take the lead (failover Elect), else it may be empty.
+  std::vector<Vec3> waypoints_o;
   OutdoorParams params{};         ///< Table 4.3 + chapter 3 tuning
   /// Shared memo of the slot assignment, owned by whoever runs many agents in one process (the
   /// in-process runner); null: every agent solves (4.12) itself. Same slots either way.
@@ -73,7 +87,8 @@ struct OutdoorAgentConfig {
 /// Something worth logging (state change, waypoint, formation reached, ...).
 struct AgentEvent {
   std::string kind;    ///< "state", "leader", "formation_reached", "waypoint", "path_done", "slot",
-                       ///< "ignored", "aborted", "home", "finished"
+                       ///< "ignored", "aborted", "home", "finished"; failover: "lead" (took the
+                       ///< lead), "yield" (stepped back), "leader" (detail: the new leader's id)
   std::string detail;  ///< human-readable
 };
 
@@ -100,6 +115,12 @@ class OutdoorAgent {
   AgentOutput step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received, double t);
 
   TaskState state() const { return state_; }
+  /// Leads now: the user-selected leader, or a follower that took the lead (failover).
+  bool leading() const { return leading_; }
+  /// Follower: the id of the leader it follows, if known.
+  std::optional<AgentId> leader_id() const { return leader_id_; }
+  /// Leader: 0-based index of the waypoint it is heading for.
+  std::size_t waypoint_index() const { return waypoint_; }
   bool finished() const { return finished_; }
   const SwarmMap& map() const { return map_; }
   const OutdoorAgentConfig& config() const { return cfg_; }
@@ -115,6 +136,11 @@ class OutdoorAgent {
   void step_leader(const core::AgentState& own, double t, AgentOutput& out);
   void step_follower(const core::AgentState& own, double t, AgentOutput& out);
   void set_state(TaskState s, AgentOutput& out);
+  // Failover (Elect).
+  const core::SwarmEntry* lowest_lead() const;  ///< the LEAD entry of the map with the lowest id, or null
+  void follow(const core::SwarmEntry& leader, double t, AgentOutput& out);     ///< records a new leader
+  void step_back(const core::SwarmEntry& leader, double t, AgentOutput& out);  ///< leader -> FORM
+  void take_lead(const core::AgentState& own, double t, AgentOutput& out);     ///< follower -> LEAD
 
   Vec3 law_position(const core::AgentState& own, const Vec3& r_ref, double v_lim);
   Vec3 law_apf(const core::AgentState& own, const Vec3& target, AgentOutput& out, bool& arrived);
@@ -134,6 +160,7 @@ class OutdoorAgent {
   Law law_ = Law::None;
 
   SwarmMap map_;
+  bool leading_ = false;  ///< runs the leader's rules (cfg_.is_leader, or took the lead)
   bool started_ = false;
   double t_start_ = 0.0;
   Vec3 home_o_ = Vec3::Zero();
@@ -176,6 +203,7 @@ class OutdoorAgent {
   };
   std::map<AgentId, FollowerFilter> per_follower_;
   Vec3 hold_o_ = Vec3::Zero();  ///< leader: position reference while stopped at the end
+  Vec3 wait_o_ = Vec3::Zero();  ///< leader: reference while waiting before the formation (home, or where it took the lead)
 };
 
 }  // namespace swarmnav::agent

@@ -26,6 +26,15 @@ struct ControlTuning {
   double eps_lim = 0.0;  ///< m/s, limit below which the agent is held still (3*sigma of velocity noise), >= 0, 3.2.6
 };
 
+/// What followers do when the leader is lost (the thesis stops the mission, 6.2).
+/// - None: the thesis: a follower that has not seen its leader as LEAD for T_fol goes home (STOP).
+/// - Elect: swarmnav's extension (docs/FIDELITY.md "Leader failover"): after T_elect without a LEAD
+///   entry of its leader, the lowest id among the FLOW followers of each agent's own swarm map takes
+///   the lead and resumes the path at the lost leader's waypoint; a leader that hears a LEAD entry of
+///   a lower id steps back into FORM.
+enum class Failover { None, Elect };
+const char* to_string(Failover f);  ///< "none" | "elect"
+
 /// Outdoor swarming parameters, Table 4.3 (thesis 4.5.2).
 struct OutdoorParams {
   double Ts = 0.1;          ///< s, sampling period, (0, 1], Table 4.3
@@ -46,6 +55,11 @@ struct OutdoorParams {
   double T_for = 40.0;      ///< s, formation delay, > 0, Table 4.3
   double T_end = 10.0;      ///< s, end delay, > 0, Table 4.3
   ControlTuning control{};  ///< chapter 3 tuning
+  Failover failover = Failover::Elect;  ///< leader-loss behaviour, swarmnav (the thesis: None)
+  /// s, leader-loss delay before an election (Failover::Elect), (T_msg, T_fol): longer than T_msg so
+  /// that the lost leader's last entry has expired from every map, shorter than T_fol so that the
+  /// election comes before the thesis' STOP. swarmnav, docs/FIDELITY.md "Leader failover".
+  double T_elect = 4.0;
 };
 
 }  // namespace swarmnav::agent

@@ -29,6 +29,10 @@ struct SwarmEntry {
   Vec3 v_o = Vec3::Zero();  ///< m/s, world NED velocity
   Vec3 u_o = Vec3::Zero();  ///< m/s², world NED control input (outdoor); m per step (indoor, 5.1)
   std::int32_t rank = -1;   ///< indoor rank estimate (5.26); -1 outdoors
+  /// Outdoor leader (state LEAD): 0-based index of the waypoint it is heading for (the last one once
+  /// its path is done); -1 from followers and indoors. Lets a successor resume the path (swarmnav's
+  /// leader failover, agent::OutdoorParams::failover).
+  std::int32_t waypoint = -1;
   /// Indoor: ids of the G_n neighbours whose edge the sender's own rules (5.18, 5.21, 5.22) kept at
   /// this tick, ascending (the sigma agreement, agent::IndoorParams::sigma_agreement); empty outdoors.
   std::vector<AgentId> sigma_kept;

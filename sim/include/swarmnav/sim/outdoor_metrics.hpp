@@ -4,7 +4,8 @@
 //
 // Phases (from the task states the agents report each tick):
 //   init  until a follower leaves INIT;
-//   form  until every live follower is FLOW ("formation reached");
+//   form  until every live follower is FLOW ("formation reached"; with failover, agents in LEAD are
+//         not counted as followers);
 //   flow  until the leader is STOP (if the leader is dead: until a follower is STOP);
 //   stop  afterwards.
 // Slots: when a follower first reports FLOW, its slot is the formation node (make_formation over all
@@ -15,6 +16,14 @@
 // neighbours, 4.3.2). Reported: mean over nodes and ticks, min and max over nodes and ticks.
 // Tracking error (Fig 4.24): ||r_i - (r_N + h_i)|| for every live FLOW follower at every tick of
 // the flow phase, with h_i its slot offset at the leader's altitude; mean and max.
+// Leader failover (failover = true: outdoor.failover elect and a fault in the scenario): the agents
+// seen in state LEAD tick by tick give `leaders` (one {id, from, to} per LEAD interval, sim time; to
+// null while it lasts) and `two_leaders_s` (ticks with more than one live LEAD agent, times Ts). A
+// LEAD agent killed (or failed) opens a failover; it closes at the first tick with exactly one live
+// LEAD agent X such that every other live agent not in STOP has reported X as its leader (its
+// "leader" event, X's own "lead" event); failover_s = the latest of those reports - the kill time
+// (null if it never closes). waypoints_visited counts the distinct waypoints any agent reported
+// visited, and all_waypoints (in success) means every waypoint of the path.
 // Minimum inter-agent distance (Fig 4.22): 3D, over every pair of agents that are alive or dead but
 // still in the air (landed ones excluded), per phase and overall.
 #include "swarmnav/agent/formation.hpp"
@@ -43,6 +52,7 @@ struct OutdoorMetricsConfig {
   double alpha_rad = 0.0;     ///< rad, formation yaw
   double d_q = 0.55;          ///< m, quadrotor diameter: collision when two agents are closer
   double Ts = 0.1;            ///< s
+  bool failover = false;      ///< leader-failover metrics and waypoints by any leader (see above)
 };
 
 /// What the sim knows about one agent at one tick.
@@ -94,6 +104,8 @@ class OutdoorMetrics {
   nlohmann::json summary(bool timed_out) const;
 
  private:
+  void failover_tick(double t, const std::vector<AgentSample>& s);
+
   OutdoorMetricsConfig c_;
   agent::Formation formation_;
   std::size_t leader_index_ = 0;
@@ -105,6 +117,23 @@ class OutdoorMetrics {
   std::optional<double> t_form_start_, t_formation_, t_flow_end_, t_followers_home_, t_leader_finished_, t_all_home_;
   std::vector<double> t_waypoints_;
   std::vector<std::string> failures_;
+  // Failover.
+  struct LeaderSpan {
+    AgentId id = 0;
+    double from = 0.0;
+    std::optional<double> to;
+  };
+  struct Adopted {
+    AgentId leader = 0;
+    double t = 0.0;
+  };
+  std::vector<bool> lead_now_, lead_prev_;  // per agent: live and LEAD at this tick / the previous one
+  std::vector<LeaderSpan> leaders_;
+  std::uint64_t two_leader_ticks_ = 0;
+  std::map<AgentId, Adopted> adopted_;      // each agent's leader as it reported it
+  std::vector<double> failover_kill_t_;     // kill time of each lost leader
+  std::vector<std::optional<double>> failover_s_;
+  std::map<int, double> waypoint_first_t_;  // 0-based waypoint index -> first time any leader reached it
   bool all_finished_ = false;
   double t_last_ = 0.0;
   std::uint64_t ticks_ = 0;
