@@ -1,0 +1,145 @@
+// Leader failover over DDS (outdoor.failover elect, docs/FIDELITY.md "Leader failover"): real agent
+// processes, the leader's process killed with kill -9 during FLOW (then its successor's), and the
+// lossy two-leader case. Each lockstep DDS run must equal the in-process run bit for bit and give
+// the same failover fields. Needs swarmnav-sim and swarmnav-agent in SWARMNAV_BIN_DIR.
+#include "swarmnav/process/launcher.hpp"
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/inproc_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace swarmnav::process {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kAgents = 8;             // the thesis outdoor test (4.5.2)
+constexpr core::AgentId kLeader = 1;   // default outdoor leader
+constexpr core::AgentId kSuccessor = 2;
+constexpr core::AgentId kThird = 3;
+constexpr double kLeaderKill = 90.0;   // s, during FLOW (outdoor_faults.yaml)
+constexpr double kSecondKill = 140.0;  // s, the successor flying the path
+constexpr double kLossyLoss = 0.3;     // the two-leader case of tests/sim/outdoor_failover_run_test.cpp:
+constexpr double kLossyBurst = 3.0;    // 30 % loss in bursts of 3, tau_com 0.3 s, leader killed at
+constexpr double kLossyTau = 0.3;      // 24 s while the followers form (seed 1: agents 5 and 4 lead)
+constexpr double kLossyKill = 24.0;
+constexpr double kTwoLeadersBound = 2.0;  // s, T_msg (docs/FIDELITY.md "Leader failover")
+
+fs::path temp_root() {
+  static const fs::path root = fs::temp_directory_path() / ("swarmnav-ddsfailover-" + std::to_string(getpid()));
+  return root;
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+nlohmann::json summary_of(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in);
+}
+
+struct Outcome {
+  fs::path dir;  // <dir>/inproc and <dir>/dds
+  int code = -1;
+};
+
+// Runs made on first use and shared by the tests of this process.
+class DdsFailover : public ::testing::Test {
+ protected:
+  static const Outcome& run(const std::string& which) {
+    static std::map<std::string, Outcome> cache;
+    auto it = cache.find(which);
+    if (it != cache.end()) return it->second;
+    scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+    s.name = "failover_" + which;
+    s.on_failure = scenario::FailurePolicy::Land;  // a dead vehicle hovering in the path is an unknown obstacle
+    if (which == "lossy") {
+      s.channel.loss = kLossyLoss;
+      s.channel.burst_length = kLossyBurst;
+      s.channel.tau_com = kLossyTau;
+      s.faults.push_back({kLossyKill, kLeader, "kill"});
+    } else {
+      s.faults.push_back({kLeaderKill, kLeader, "kill"});
+      if (which == "twice") s.faults.push_back({kSecondKill, kSuccessor, "kill"});
+    }
+    Outcome r;
+    r.dir = temp_root() / s.name;
+    fs::remove_all(r.dir);
+    sim::run_inproc(scenario::mission_config(s), (r.dir / "inproc").string());
+    LaunchOptions o;
+    o.bin_dir = SWARMNAV_BIN_DIR;
+    o.progress = false;
+    try {
+      r.code = run_dds(s, (r.dir / "dds").string(), false, o);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "run_dds threw: " << e.what();
+    }
+    return cache.emplace(which, std::move(r)).first->second;
+  }
+  static void TearDownTestSuite() {
+    if (::testing::UnitTest::GetInstance()->failed_test_count() == 0) fs::remove_all(temp_root());
+  }
+  static void expect_same_run(const Outcome& r) {
+    const auto a = lines(r.dir / "inproc" / "ticks.csv");
+    const auto b = lines(r.dir / "dds" / "ticks.csv");
+    ASSERT_GT(a.size(), 1u);
+    EXPECT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+      ASSERT_EQ(a[i], b[i]) << "ticks.csv line " << i + 1;
+    const auto ja = summary_of(r.dir / "inproc");
+    const auto jb = summary_of(r.dir / "dds");
+    for (const char* key : {"leaders", "failover_s", "two_leaders_s", "waypoints_visited", "success"})
+      EXPECT_EQ(ja[key], jb[key]) << key;
+  }
+};
+
+TEST_F(DdsFailover, LeaderKilledDuringFlowRunEqualsInprocessBitForBit) { expect_same_run(run("once")); }
+
+TEST_F(DdsFailover, LeaderKilledDuringFlowSuccessorCompletesTheMission) {
+  EXPECT_EQ(run("once").code, 0);
+  const auto j = summary_of(run("once").dir / "dds");
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(1);
+  ASSERT_EQ(j["leaders"].size(), 2u) << j["leaders"].dump();
+  EXPECT_EQ(j["leaders"][1]["id"], kSuccessor);
+  EXPECT_FALSE(j["failover_s"][0].is_null());
+  // The leader's process is gone: its log ends, the launcher's says kill -9.
+  bool killed = false;
+  for (const auto& l : lines(run("once").dir / "dds" / "logs" / "launcher.log"))
+    if (l.find("kill -9") != std::string::npos) killed = true;
+  EXPECT_TRUE(killed);
+}
+
+TEST_F(DdsFailover, SuccessorKilledTooRunEqualsInprocessBitForBit) { expect_same_run(run("twice")); }
+
+TEST_F(DdsFailover, SuccessorKilledTooAThirdLeaderTakesOver) {
+  const auto j = summary_of(run("twice").dir / "dds");
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(1);
+  ASSERT_EQ(j["leaders"].size(), 3u) << j["leaders"].dump();
+  EXPECT_EQ(j["leaders"][2]["id"], kThird);
+}
+
+TEST_F(DdsFailover, TwoLeadersRunEqualsInprocessBitForBit) { expect_same_run(run("lossy")); }
+
+TEST_F(DdsFailover, TwoLeadersEndWithinTheBoundWithoutCollision) {
+  const auto j = summary_of(run("lossy").dir / "dds");
+  ASSERT_GT(j["two_leaders_s"].get<double>(), 0.0) << j["leaders"].dump();
+  EXPECT_LE(j["two_leaders_s"].get<double>(), kTwoLeadersBound);
+  EXPECT_TRUE(j["no_collision"].get<bool>()) << j["min_distance"].dump();
+}
+
+}  // namespace
+}  // namespace swarmnav::process
