@@ -64,10 +64,13 @@ TEST(Cli, MissingScenarioFileIsAnErrorNamingIt) {
 }
 
 TEST(Cli, MissionThatRunsAndFailsExitsWithTwo) {
-  // scenarios/outdoor_faults.yaml kills the leader at 90 s: the mission runs to its end and waypoint
-  // 5 is never visited (the thesis aborts without its leader, 6.2).
-  const auto r = run_swarmnav(std::string("run --inproc ") + SWARMNAV_SOURCE_DIR +
-                              "/scenarios/outdoor_faults.yaml --out " + fresh_dir("cli_faults"));
+  // The default mission with a 20 s time limit: it runs to the limit, the formation (about 40 s)
+  // is never reached, so the mission fails (timed out).
+  const std::string dir = fresh_dir("cli_short");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/short.yaml";
+  std::ofstream(file) << "mode: outdoor\nduration: 20\n";
+  const auto r = run_swarmnav("run --inproc " + file + " --out " + dir + "/run");
   EXPECT_EQ(r.exit_code, kMissionFailed) << r.output;
 }
 
