@@ -1,10 +1,11 @@
-// Indoor over DDS: all-to-all vs neighbourhood fan-out of the swarm-map entries through the sim's
-// relay (docs/PERFORMANCE.md "Indoor over DDS: neighbourhood fan-out"): "all" = every entry to every
-// agent (EntryBatch), "sensed" = the sensed agents' entries on each perception. One iteration = one
+// Indoor over DDS: all-to-all vs neighbourhood fan-out of the swarm-map entries
+// (docs/PERFORMANCE.md "Indoor over DDS: neighbourhood fan-out"): "all" = topology p2p, every agent
+// reads every peer's entry on swarmnav/entry; "sensed" = topology relay, the sim puts the sensed
+// agents' entries on each perception. One iteration = one
 // lockstep run of the straight corridor (w = 0.9 m, random initial state seed 1) with N agent
 // processes + the sim, through swarmnav::process::run_dds, limited to kDuration of sim time. Counters, parsed from the
 // processes' "indoor stats" log lines: entries received per agent per tick, CPU seconds per agent
-// process and of the sim during the run, wall ms per tick. Arguments: N, fan-out (0 = all, 1 = sensed).
+// process and of the sim during the run, wall ms per tick. Arguments: N, fan-out (0 = all/p2p, 1 = sensed/relay).
 #include "swarmnav/process/launcher.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 
@@ -37,7 +38,7 @@ void BM_IndoorFanout(benchmark::State& state) {
   swarmnav::scenario::Scenario s = swarmnav::scenario::default_indoor_corridor("straight", 0.9, n, 1);
   const char* dur = std::getenv("SWARMNAV_FANOUT_DURATION");
   s.duration = dur && *dur ? std::atof(dur) : kDuration;
-  ::setenv("SWARMNAV_INDOOR_FANOUT", sensed ? "sensed" : "all", 1);
+  s.transport.topology = sensed ? swarmnav::scenario::Topology::Relay : swarmnav::scenario::Topology::P2p;
   swarmnav::process::LaunchOptions o;
   const char* bin = std::getenv("SWARMNAV_BIN_DIR");
   if (bin) o.bin_dir = bin;

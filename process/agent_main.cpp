@@ -3,12 +3,17 @@
 // uses; this file only adds the process around it: options, logs, the discovery handshake, the
 // liveliness keep-alive while idle, and a clean end on SIGTERM/SIGINT.
 //
-// Handshake: once the participant matched the sim's endpoints (the sim relays the swarm map, so an
-// agent talks to nobody else: the sim's entry reader and relay writer, its tick/state writers and
-// its command/event readers), the agent publishes the event "ready" and waits until the sim's
-// event reader acknowledged it (so the sim matched this participant too); a handshake stalled for
+// Handshake: once the participant matched the sim's endpoints (its tick/state writers and its
+// command/event readers; topology relay: also the sim's entry reader and relay writer, the agent
+// talks to nobody else) and, topology p2p, received a hello on swarmnav/entry from every peer (the
+// data-level proof that every peer's entry writer reaches it; it sends its own hellos until the
+// first tick), the agent publishes the event "ready" and waits until the sim's event reader
+// acknowledged it (so the sim matched this participant too); a handshake with the sim stalled for
 // max(5 s, ready timeout / 3) re-creates the participant (see below). The sim starts tick 0 when
 // every agent is ready and it matched every agent from its side too.
+//
+// The world stops (lockstep, the sim killed): see process/world_watch.hpp; the agent logs it,
+// holds (zero command) and exits with kExitWorldStopped.
 //
 // Clock realtime (asynchronous sampling, thesis 2.3.6; *_rt QoS): the agent's timer starts when its
 // first own state (sim tick k0, normally 0) arrives, at T0; period k >= k0 is due at
@@ -19,6 +24,7 @@
 // clock, which the channel's tick mapping needs) and is reported as an event "missed_period".
 #include "swarmnav/node/agent_node.hpp"
 #include "swarmnav/process/indoor_dds.hpp"
+#include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sim_node.hpp"
@@ -103,10 +109,13 @@ int main(int argc, char** argv) {
     cfg.lockstep = !realtime;  // real time: the *_rt profiles, asynchronous timers
     cfg.name = "swarmnav-" + name;
     cfg.participant_id = participant_id;
+    const bool p2p = s.transport.topology == swarmnav::scenario::Topology::P2p;
+    cfg.topology =
+        p2p ? swarmnav::transport::DdsConfig::Topology::P2p : swarmnav::transport::DdsConfig::Topology::Relay;
     // Join (see the header): the bus is re-created if the handshake stalls (rejoin below).
     auto bus_ptr = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
-    log->info("participant up (scenario {}, {} agents, discovery {})", s.name, n,
-              discovery.empty() ? "<profile>" : discovery);
+    log->info("participant up (scenario {}, {} agents, topology {}, discovery {})", s.name, n,
+              swarmnav::scenario::to_string(s.transport.topology), discovery.empty() ? "<profile>" : discovery);
 
     // Handshake: match the sim's endpoints, publish "ready", and wait until the sim acknowledged
     // it (its event reader matched this participant too). Under load with 150 processes starting
@@ -123,20 +132,29 @@ int main(int argc, char** argv) {
     auto t_join = t0, t_ready = t0;
     bool ready_sent = false;
     int rejoins = 0;
+    auto last_hello = t0 - std::chrono::seconds(1);
+    std::size_t peers = 0;  // p2p: peers heard (hello or entry)
     for (;;) {
       if (g_stop) {
         log->info("signal before the run started: exiting");
         return 0;
       }
       const auto m = bus_ptr->matched();
-      const bool matched = m.entry_readers >= 1 && m.relay_writers >= 1 && m.tick_writers >= 1 &&
-                           m.state_writers >= 1 && m.command_readers >= 1 && m.event_readers >= 1;
+      const bool sim_matched = (p2p || (m.entry_readers >= 1 && m.relay_writers >= 1)) && m.tick_writers >= 1 &&
+                               m.state_writers >= 1 && m.command_readers >= 1 && m.event_readers >= 1;
+      if (p2p && since(last_hello) > 0.1) {  // also asserts the entry writer's liveliness
+        bus_ptr->publish_hello();
+        last_hello = Clock::now();
+      }
+      peers = p2p ? bus_ptr->peers_heard().size() : 0;
+      const bool matched = sim_matched && (!p2p || peers + 1 >= mission.ids.size());
       if (since(t0) > ready_timeout) {
         log->error(
-            "discovery of the sim incomplete after {} s ({} rejoins): sim's entry reader {}, relay writer {}, "
-            "tick writer {}, state writer {}, command reader {}, event reader {} (each must be 1)",
+            "discovery incomplete after {} s ({} rejoins): sim's entry reader {}, relay writer {}, "
+            "tick writer {}, state writer {}, command reader {}, event reader {} (each must be 1; p2p: no entry "
+            "reader or relay writer); p2p: peers heard {} of {}",
             ready_timeout, rejoins, m.entry_readers, m.relay_writers, m.tick_writers, m.state_writers,
-            m.command_readers, m.event_readers);
+            m.command_readers, m.event_readers, peers, n - 1);
         return 3;
       }
       if (matched && !ready_sent) {
@@ -147,7 +165,9 @@ int main(int argc, char** argv) {
       if (ready_sent && bus_ptr->events_acknowledged(0.05)) break;  // the sim matched us and has "ready"
       // Stalled: no full match within rejoin_after of joining, or "ready" not acknowledged within
       // rejoin_after of sending it.
-      if (ready_sent ? since(t_ready) > rejoin_after : since(t_join) > rejoin_after) {
+      // In p2p a peer not heard yet is the peer's handshake, not this one's: only the sim's side
+      // counts for a rejoin.
+      if (ready_sent ? since(t_ready) > rejoin_after : (!sim_matched && since(t_join) > rejoin_after)) {
         ++rejoins;
         log->warn(
             "handshake with the sim incomplete after {:.1f} s ({}, {} participants discovered): re-creating the "
@@ -169,7 +189,8 @@ int main(int argc, char** argv) {
     }
     swarmnav::transport::DdsBus& bus = *bus_ptr;
     swarmnav::node::AgentNode node(swarmnav::sim::agent_node_config(mission, id), bus);
-    log->info("sim matched and ready acknowledged in {:.2f} s ({} participants discovered, {} rejoins)", since(t0),
+    log->info("sim matched{} and ready acknowledged in {:.2f} s ({} participants discovered, {} rejoins)",
+              p2p ? ", " + std::to_string(peers) + " peers heard," : std::string(), since(t0),
               bus.discovered_participants(), rejoins);
 
     if (realtime) {
@@ -183,6 +204,7 @@ int main(int argc, char** argv) {
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
         if (since(last_assert) > 0.1) {
           bus.assert_liveliness();
+          if (p2p) bus.publish_hello();  // a peer still in its handshake needs it
           last_assert = Clock::now();
         }
       }
@@ -225,12 +247,29 @@ int main(int argc, char** argv) {
     }
 
     auto last_assert = Clock::now();
-    bool reported_out = false, reported_finished = false;
+    bool reported_out = false, reported_finished = false, world_stopped = false;
     std::uint64_t ticks = 0, holds_reported = 0;
+    swarmnav::process::WorldWatch world(swarmnav::process::world_timeout(s.lockstep_timeout));
     while (!g_stop) {
       bus.wait(0.05);
       const int stepped = node.poll();
       ticks += static_cast<std::uint64_t>(stepped);
+      const auto now = Clock::now();
+      if (stepped > 0) world.alive(now);
+      if (node.alive() && world.quiet(now) && world.stopped(now, bus.matched().state_writers >= 1)) {
+        // The sim is gone (killed, crashed, hung): no tick will come. Hold: zero command (what a
+        // flight controller would get), then end cleanly; the peers still hear this agent (p2p).
+        log->error(
+            "world stopped: no state for {:.1f} s (sim's state writer {}; timeout {} s): holding (zero command) and "
+            "exiting",
+            world.silent_for(now), bus.matched().state_writers >= 1 ? "matched" : "gone", world.timeout());
+        swarmnav::core::Command hold;
+        hold.id = id;
+        hold.tick = ticks;
+        bus.publish_command(hold);
+        world_stopped = true;
+        break;
+      }
       if (bus.hold_timeouts() > holds_reported) {
         // A tick released without all its inputs: this run is no longer equal to the in-process
         // one. Say so in events.csv rather than only here.
@@ -245,6 +284,7 @@ int main(int argc, char** argv) {
         log->debug("tick {} state {}", ticks, swarmnav::core::to_string(node.last_output().state));
       } else if (since(last_assert) > 0.1) {
         bus.assert_liveliness();
+        if (p2p && ticks == 0) bus.publish_hello();  // a peer still in its handshake needs it
         last_assert = Clock::now();
       }
       if (node.finished() && !reported_finished) {
@@ -262,7 +302,7 @@ int main(int argc, char** argv) {
         "timed out {}; participants discovered {}",
         ticks, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, bus.hold_timeouts(),
         bus.discovered_participants());
-    return 0;
+    return world_stopped ? swarmnav::process::kExitWorldStopped : 0;
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return 1;

@@ -17,9 +17,11 @@
 // been without liveliness for 0.5 s (kill -9: ~1 s in all), or that has not answered within
 // lockstep_timeout, is declared failed (SimNode::fail_agent).
 //
-// Readiness (lockstep and real time): every agent sent its "ready" (it matched the sim's endpoints)
-// and the sim matched, from its side, every agent's entry writer, relay (batch) reader, command
-// writer and state and tick readers. The sim's DdsBus relays the swarm map (dds_bus.hpp).
+// Readiness (lockstep and real time): every agent sent its "ready" (it matched the sim's endpoints
+// and, topology p2p, heard a hello from every peer) and the sim matched, from its side, every
+// agent's command writer and state and tick readers, and in topology relay also its entry writer
+// and relay (batch) reader: then the sim's DdsBus relays the swarm map (dds_bus.hpp). In p2p the
+// sim has no entry endpoint. meta.json and summary.json record the topology ("topology").
 //
 // Status file (--status): one line "state=<waiting|running|done|failed> k=.. t=.. alive=..
 // agents=.. ready=.. phase=.. wall=..", while waiting also "not_ready=<ids,...>" (agents without
@@ -43,6 +45,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <set>
@@ -131,11 +134,18 @@ int main(int argc, char** argv) {
     cfg.name = "swarmnav-sim";
     cfg.participant_id = participant_id;
     cfg.agents = mission.ids;
+    const bool p2p = s.transport.topology == swarmnav::scenario::Topology::P2p;
+    cfg.topology =
+        p2p ? swarmnav::transport::DdsConfig::Topology::P2p : swarmnav::transport::DdsConfig::Topology::Relay;
     swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::sim(), cfg);
     swarmnav::sim::SimNode sim(mission, bus, out_dir);
+    const std::string topology = swarmnav::scenario::to_string(s.transport.topology);
+    if (!out_dir.empty())
+      swarmnav::process::add_json_key((std::filesystem::path(out_dir) / "meta.json").string(), "topology", topology);
+    sim.note_summary("topology", topology);
     log->info("profiles {}", bus.profiles_file());
-    log->info("participant up: scenario {} ({} agents, clock {}, lockstep timeout {} s)", s.name, n,
-              swarmnav::scenario::to_string(s.clock), s.lockstep_timeout);
+    log->info("participant up: scenario {} ({} agents, clock {}, topology {}, lockstep timeout {} s)", s.name, n,
+              swarmnav::scenario::to_string(s.clock), topology, s.lockstep_timeout);
 
     // Every agent ready (and matched from this side too) before tick 0.
     const auto t_ready = Clock::now();
@@ -156,8 +166,8 @@ int main(int argc, char** argv) {
         }
       const auto m = bus.matched();
       const int ni = static_cast<int>(n);
-      if (ready.size() == n && m.entry_writers >= ni && m.relay_readers >= ni && m.command_writers >= ni &&
-          m.state_readers >= ni && m.tick_readers >= ni)
+      const bool entries_ok = p2p || (m.entry_writers >= ni && m.relay_readers >= ni);  // p2p: no entry endpoint
+      if (ready.size() == n && entries_ok && m.command_writers >= ni && m.state_readers >= ni && m.tick_readers >= ni)
         break;
       const std::string not_ready = swarmnav::process::missing_ids(mission.ids, ready);  // the first 20
       const std::string matched = std::to_string(m.entry_writers) + "/" + std::to_string(m.relay_readers) + "/" +

@@ -1,6 +1,7 @@
 #include "swarmnav/process/indoor_dds.hpp"
 
 #include "swarmnav/process/run_text.hpp"
+#include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
 #include "swarmnav/transport/memory_bus.hpp"
@@ -70,14 +71,6 @@ sim::IndoorResult run_indoor_nodes_inproc(const scenario::Scenario& s, const std
   return sim.finish(since(t0));
 }
 
-IndoorFanout indoor_fanout_from_env() {
-  const char* v = std::getenv("SWARMNAV_INDOOR_FANOUT");
-  const std::string s = v ? v : "";
-  if (s.empty() || s == "sensed") return IndoorFanout::Sensed;
-  if (s == "all") return IndoorFanout::All;
-  throw std::invalid_argument("SWARMNAV_INDOOR_FANOUT = \"" + s + "\": expected \"sensed\" or \"all\"");
-}
-
 namespace {
 
 constexpr double kHoldTimeout = 5.0;  // s, longest hold of a tick waiting for its messages
@@ -86,7 +79,7 @@ constexpr double kHoldTimeout = 5.0;  // s, longest hold of a tick waiting for i
 // on a loaded 2-core machine (31 processes; a 0.5 s total once declared live agents failed).
 constexpr double kLivelinessGrace = 1.5;
 
-const char* fanout_name(IndoorFanout f) { return f == IndoorFanout::Sensed ? "sensed" : "all"; }
+bool is_p2p(const scenario::Scenario& s) { return s.transport.topology == scenario::Topology::P2p; }
 
 transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcessOptions& o, const std::string& name) {
   transport::DdsConfig c;
@@ -97,8 +90,10 @@ transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcess
   c.expect_perception = true;
   c.hold_timeout = kHoldTimeout;
   c.name = name;
-  c.relay = indoor_fanout_from_env() == IndoorFanout::Sensed ? transport::DdsConfig::Relay::Sensed
-                                                             : transport::DdsConfig::Relay::All;
+  // p2p: every agent reads every peer's entry and its SensedChannel keeps the sensed ones; relay:
+  // the sim attaches the sensed agents' entries to each perception (docs/TRANSPORT.md).
+  c.topology = is_p2p(s) ? transport::DdsConfig::Topology::P2p : transport::DdsConfig::Topology::Relay;
+  c.relay = transport::DdsConfig::Relay::Sensed;
   c.agents = s.ids();  // sim: per-agent state and perception writers
   return c;
 }
@@ -108,49 +103,75 @@ transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcess
 int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
                          volatile std::sig_atomic_t* stop) {
   const int n = static_cast<int>(s.ids().size());
-  const IndoorFanout fanout = indoor_fanout_from_env();
+  const bool p2p = is_p2p(s);
+  const char* topology = scenario::to_string(s.transport.topology);
   transport::DdsBus bus(transport::BusRole::agent(o.id), bus_config(s, o, "swarmnav-agent-" + std::to_string(o.id)));
   node::IndoorNode node(scenario::indoor_node_config(s, o.id), bus);
-  log.info("indoor participant up (scenario {}, {} agents, fan-out {}, discovery {})", s.name, n, fanout_name(fanout),
+  log.info("indoor participant up (scenario {}, {} agents, topology {}, discovery {})", s.name, n, topology,
            o.discovery.empty() ? "<profile>" : o.discovery);
   const auto t0 = Clock::now();
+  auto last_hello = t0 - std::chrono::seconds(1);
+  std::size_t peers = 0;
   for (;;) {
     if (*stop) {
       log.info("signal before the run started: exiting");
       return 0;
     }
-    // The sim relays the entries (dds_bus.hpp): an agent needs the sim's endpoints only, the relay
-    // writer only in fan-out "all" (in "sensed" the entries ride on its perception).
+    // p2p: the sim's clock endpoints, and a hello from every peer (its entry writer reaches this
+    // agent: checked with data); relay: the sim's endpoints only, its entry reader included (the
+    // entries come back on the perceptions).
     const auto m = bus.matched();
-    const bool relay_ok = fanout == IndoorFanout::Sensed || m.relay_writers >= 1;
-    if (m.entry_readers >= 1 && relay_ok && m.tick_writers >= 1 && m.state_writers >= 1 && m.command_readers >= 1 &&
-        m.event_readers >= 1)
+    if (p2p && since(last_hello) > 0.1) {
+      bus.publish_hello();
+      last_hello = Clock::now();
+    }
+    peers = p2p ? bus.peers_heard().size() : 0;
+    const bool entries_ok = p2p ? static_cast<int>(peers) + 1 >= n : m.entry_readers >= 1;
+    if (entries_ok && m.tick_writers >= 1 && m.state_writers >= 1 && m.command_readers >= 1 && m.event_readers >= 1)
       break;
     if (since(t0) > o.ready_timeout) {
       log.error(
-          "discovery of the sim incomplete after {} s: sim's entry reader {}, relay writer {} ({}), tick writer {}, "
-          "state writer {}, command reader {}, event reader {} (each must be 1)",
-          o.ready_timeout, m.entry_readers, m.relay_writers, fanout_name(fanout), m.tick_writers, m.state_writers,
-          m.command_readers, m.event_readers);
+          "discovery incomplete after {} s (topology {}): sim's entry reader {} (relay only), tick writer {}, "
+          "state writer {}, command reader {}, event reader {} (each must be 1); peers heard {} of {} (p2p only)",
+          o.ready_timeout, topology, m.entry_readers, m.tick_writers, m.state_writers, m.command_readers,
+          m.event_readers, peers, n - 1);
       return 3;
     }
     bus.assert_liveliness();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   bus.publish_event({0.0, o.id, "ready", "matched the sim in " + std::to_string(since(t0)) + " s"});
-  log.info("sim matched in {:.2f} s ({} participants discovered): ready", since(t0), bus.discovered_participants());
+  log.info("sim matched in {:.2f} s ({} participants discovered, {} peers heard): ready", since(t0),
+           bus.discovered_participants(), peers);
 
   const double cpu0 = cpu_seconds();
   auto last_assert = Clock::now();
-  bool reported_out = false;
+  bool reported_out = false, world_stopped = false;
+  WorldWatch world(world_timeout(s.lockstep_timeout));
   while (!*stop) {
     bus.wait(0.05);
     const int stepped = node.poll();
+    const auto now = Clock::now();
     if (stepped > 0) {
-      last_assert = Clock::now();
+      last_assert = now;
+      world.alive(now);
     } else if (since(last_assert) > 0.1) {
       bus.assert_liveliness();
+      if (p2p && node.ticks_stepped() == 0) bus.publish_hello();  // a peer still in its handshake needs it
       last_assert = Clock::now();
+    }
+    if (node.alive() && world.quiet(now) && world.stopped(now, bus.matched().state_writers >= 1)) {
+      // The sim is gone: hold (zero displacement, 5.1) and end cleanly (world_watch.hpp).
+      log.error(
+          "world stopped: no state for {:.1f} s (sim's state writer {}; timeout {} s): holding (zero command) "
+          "and exiting",
+          world.silent_for(now), bus.matched().state_writers >= 1 ? "matched" : "gone", world.timeout());
+      core::Command hold;
+      hold.id = o.id;
+      hold.tick = node.ticks_stepped();
+      bus.publish_command(hold);
+      world_stopped = true;
+      break;
     }
     if (!node.alive() && !reported_out) {
       log.warn("removed from the alive list by the sim: no longer answering");
@@ -161,20 +182,23 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
   const double ticks = static_cast<double>(std::max<std::uint64_t>(1, node.ticks_stepped()));
   // One machine-readable line for tests and docs/PERFORMANCE.md.
   log.info(
-      "indoor stats: fanout={} ticks={} entries_taken={} entries_per_tick={:.3f} senders_seen={} peers={} "
+      "indoor stats: topology={} ticks={} entries_taken={} entries_per_tick={:.3f} senders_seen={} peers={} "
       "hold_timeouts={} cpu_run={:.3f} cpu_total={:.3f} delivered={} unreachable={} duplicate={} too_late={}",
-      fanout_name(fanout), node.ticks_stepped(), node.entries_received(),
-      static_cast<double>(node.entries_received()) / ticks, node.senders_seen(), n - 1, bus.hold_timeouts(),
-      cpu_seconds() - cpu0, cpu_seconds(), cs.delivered, cs.unreachable, cs.duplicate, cs.too_late);
-  return 0;
+      topology, node.ticks_stepped(), node.entries_received(), static_cast<double>(node.entries_received()) / ticks,
+      node.senders_seen(), n - 1, bus.hold_timeouts(), cpu_seconds() - cpu0, cpu_seconds(), cs.delivered,
+      cs.unreachable, cs.duplicate, cs.too_late);
+  return world_stopped ? kExitWorldStopped : 0;
 }
 
 int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
                        volatile std::sig_atomic_t* stop) {
   const std::size_t n = s.ids().size();
   transport::DdsBus bus(transport::BusRole::sim(), bus_config(s, o, "swarmnav-sim"));
-  const IndoorFanout fanout = indoor_fanout_from_env();
+  const bool p2p = is_p2p(s);
+  const char* topology = scenario::to_string(s.transport.topology);
   sim::IndoorSimNode sim(scenario::indoor_sim_config(s), bus, o.out_dir);
+  const std::string meta_file = o.out_dir.empty() ? "" : o.out_dir + "/meta.json";
+  if (!meta_file.empty()) add_json_key(meta_file, "topology", topology);  // DDS runs only (docs/RUN-FOLDER.md)
   // An agent may hold a tick up to the bus hold timeout; only then is it late.
   const double answer_timeout = std::max(s.lockstep_timeout, kHoldTimeout + 2.0);
   log.info("indoor participant up: scenario {} ({} agents, answer timeout {} s)", s.name, n, answer_timeout);
@@ -193,25 +217,24 @@ int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& 
       if (e.kind == "ready") ready.insert(e.id);
     const auto m = bus.matched();
     const int ni = static_cast<int>(n);
-    const bool relay_ok = fanout == IndoorFanout::Sensed || m.relay_readers >= ni;
-    if (ready.size() == n && m.entry_writers >= ni && relay_ok && m.command_writers >= ni && m.state_readers >= ni &&
-        m.tick_readers >= ni)
+    const bool entries_ok = p2p || m.entry_writers >= ni;  // p2p: the sim has no entry endpoint
+    if (ready.size() == n && entries_ok && m.command_writers >= ni && m.state_readers >= ni && m.tick_readers >= ni)
       break;
     if (since(t_ready) > o.ready_timeout) {
       write_status(o.status_file, "failed", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
       const std::string not_ready = missing_ids(s.ids(), ready);  // the first 20 ids without "ready"
       log.error(
-          "only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {}, relay readers {} "
-          "({}), command writers {}, state readers {}, tick readers {})",
-          ready.size(), n, o.ready_timeout, not_ready.empty() ? "none" : not_ready, n, m.entry_writers, m.relay_readers,
-          fanout_name(fanout), m.command_writers, m.state_readers, m.tick_readers);
+          "only {}/{} agents ready after {} s (not ready: {}; matched of {}: entry writers {} (relay only), "
+          "command writers {}, state readers {}, tick readers {}; topology {})",
+          ready.size(), n, o.ready_timeout, not_ready.empty() ? "none" : not_ready, n, m.entry_writers,
+          m.command_writers, m.state_readers, m.tick_readers, topology);
       return 3;
     }
     write_status(o.status_file, "waiting", 0, 0.0, 0, n, ready.size(), "INDOOR", since(t_ready));
     bus.wait(0.02);
   }
-  log.info("all {} agents ready in {:.2f} s: starting (fan-out {}, {} participants discovered)", n, since(t_ready),
-           fanout_name(fanout), bus.discovered_participants());
+  log.info("all {} agents ready in {:.2f} s: starting (topology {}, {} participants discovered)", n, since(t_ready),
+           topology, bus.discovered_participants());
   const double cpu0 = cpu_seconds();
   const auto t0 = Clock::now();
   const bool realtime = s.clock == scenario::ClockMode::Realtime;
@@ -259,12 +282,13 @@ int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& 
   }
   const double wall = since(t0);
   const auto r = sim.finish(wall);
+  if (!o.out_dir.empty()) add_json_key(o.out_dir + "/summary.json", "topology", topology);
   write_status(o.status_file, "done", sim.tick(), sim.t(), sim.alive_count(), n, n, "INDOOR", wall);
   const auto rs = bus.relay_stats();
   log.info(
-      "indoor stats: fanout={} ticks={} wall={:.3f} ms_per_tick={:.3f} cpu_run={:.3f} success={} cause={} "
+      "indoor stats: topology={} ticks={} wall={:.3f} ms_per_tick={:.3f} cpu_run={:.3f} success={} cause={} "
       "relay_entries={} relay_batches={} heard_timeouts={}",
-      fanout_name(fanout), r.ticks, wall, 1e3 * wall / static_cast<double>(std::max<std::uint64_t>(1, r.ticks)),
+      topology, r.ticks, wall, 1e3 * wall / static_cast<double>(std::max<std::uint64_t>(1, r.ticks)),
       cpu_seconds() - cpu0, r.success, r.failure_cause, rs.entries, rs.batches, bus.hold_timeouts());
   return 0;
 }

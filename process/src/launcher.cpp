@@ -3,6 +3,7 @@
 #include "swarmnav/process/discovery_server.hpp"
 #include "swarmnav/process/run_text.hpp"
 #include "swarmnav/process/spawn.hpp"
+#include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
 
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -187,6 +189,35 @@ class LaunchLog {
   std::FILE* f_;
 };
 
+// After the sim died: cuts a CSV of the run folder back to its last complete line (stdio may have
+// written part of a buffer), and ticks.csv also to its last complete tick (a tick has as many rows
+// as the one before it), so that the folder reads up to the sim's last flush (once per simulated
+// second outdoors and indoors). Missing files are left alone.
+void trim_partial(const fs::path& file, bool whole_ticks) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return;
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  std::size_t keep = text.rfind('\n');
+  keep = keep == std::string::npos ? 0 : keep + 1;
+  if (whole_ticks && keep > 0 && text.find('\n') + 1 < keep) {
+    // Rows "tick,..." after the header: count the rows of the last two ticks.
+    std::vector<std::pair<std::string, std::size_t>> rows;  // tick, end offset
+    for (std::size_t b = text.find('\n') + 1; b < keep;) {
+      const std::size_t e = text.find('\n', b) + 1;
+      rows.emplace_back(text.substr(b, text.find(',', b) - b), e);
+      b = e;
+    }
+    std::size_t last = rows.size(), prev_count = 0, last_count = 0;
+    while (last > 0 && rows[last - 1].first == rows.back().first) --last, ++last_count;
+    for (std::size_t i = last; i > 0 && rows[i - 1].first == rows[last - 1].first; --i) ++prev_count;
+    if (last > 0 && last_count < prev_count) keep = rows[last - 1].second;
+  }
+  if (keep == text.size()) return;
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(text.data(), static_cast<std::streamsize>(keep));
+}
+
 }  // namespace
 
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json) {
@@ -312,8 +343,46 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     const SimStatus st = read_status(status_file);
     if (!sim.running) {
       if (sim.status == 0 && st.state == "done") break;
-      throw fail("swarmnav-sim exited with status " + std::to_string(sim.status) +
-                     (started ? std::string() : " before the run started (" + readiness(st) + ")"),
+      if (!started)
+        throw fail("swarmnav-sim exited with status " + std::to_string(sim.status) + " before the run started (" +
+                       readiness(st) + ")",
+                   &sim);
+      // The sim died during the run: every agent should notice (no state for world_timeout, or the
+      // sim's writers gone), hold and exit by itself; give them the time, then stop the rest.
+      const std::string how = sim.status > 128 ? "killed by signal " + std::to_string(sim.status - 128)
+                                               : "exit status " + std::to_string(sim.status);
+      const std::string died = "swarmnav-sim (pid " + std::to_string(sim.pid) + ") died (" + how + ") at tick " +
+                               std::to_string(st.k) + ", t = " + std::to_string(st.t) + " s";
+      llog.line(died + ": waiting for the agents to stop by themselves");
+      std::cerr << (tty ? "\n" : "") << "swarmnav run: " << died << "\n";
+      const double grace = world_timeout(s.lockstep_timeout) + 5.0;
+      const auto t_died = Clock::now();
+      auto agents_running = [&] {
+        return std::count_if(children.all().begin(), children.all().end(),
+                             [&](const Child& c) { return &c != &sim && c.running; });
+      };
+      while (agents_running() > 0 && since(t_died) < grace) {
+        children.reap_all();
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      std::size_t by_themselves = 0, stopped = 0;
+      for (const auto& c : children.all()) {
+        if (&c == &sim || c.killed_by_fault) continue;
+        if (!c.running) {
+          ++by_themselves;
+          llog.line(c.name + " exited by itself with status " + std::to_string(c.status));
+        } else {
+          ++stopped;
+        }
+      }
+      children.stop_all();
+      server.stop();
+      shm_clean((logs / "shm_clean.out").string());
+      for (const char* f : {"ticks.csv", "events.csv", "edges.csv"})
+        trim_partial(out / f, f == std::string("ticks.csv"));
+      throw fail(died + "; " + std::to_string(by_themselves) + " agent processes stopped by themselves, " +
+                     std::to_string(stopped) +
+                     " had to be stopped; run folder readable up to that tick: " + out.string(),
                  &sim);
     }
     if (st.state == "done") {
@@ -355,6 +424,12 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
         last_k_change = Clock::now();
       } else if (since(last_k_change) > hang_timeout) {
         throw fail("no progress for " + std::to_string(hang_timeout) + " s at tick " + std::to_string(st.k), &sim);
+      }
+      if (opt.sim_crash_t >= 0.0 && st.t + 1e-9 >= opt.sim_crash_t && sim.running && !sim.killed_by_fault) {
+        ::kill(sim.pid, SIGKILL);
+        sim.killed_by_fault = true;
+        any_kill9 = true;
+        llog.line("kill -9 swarmnav-sim pid " + std::to_string(sim.pid) + " at t = " + std::to_string(st.t) + " s");
       }
       // Faults: the sim removed the agent from the alive list at t >= fault.t; now end its process.
       while (next_fault < faults.size() && st.t + 1e-9 >= faults[next_fault].t) {

@@ -1,6 +1,8 @@
 #include "swarmnav/process/run_text.hpp"
 
+#include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace swarmnav::process {
 
@@ -14,6 +16,19 @@ std::string missing_ids(const std::vector<core::AgentId>& ids, const std::set<co
     out += (out.empty() ? "" : ",") + std::to_string(id);
   }
   return out;
+}
+
+void add_json_key(const std::string& file, const std::string& key, const std::string& value) {
+  nlohmann::json j;
+  {
+    std::ifstream in(file);
+    if (!in) throw std::runtime_error("add_json_key: cannot read " + file);
+    j = nlohmann::json::parse(in);
+  }
+  j[key] = value;
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error("add_json_key: cannot write " + file);
 }
 
 namespace {

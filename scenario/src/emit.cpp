@@ -95,6 +95,12 @@ std::string to_yaml(const Scenario& s) {
     << "  # attract | thesis: a G_sigma leaf keeps only the attractive part of (5.40) | (5.40) as printed (swarmnav)\n";
   y << "channel:\n";
   emit_table(y, "  ", s.channel, channel_fields());
+  // Only when not the default: the scenario.yaml of a run without the key stays as it was.
+  if (s.transport.topology != Topology::P2p) {
+    y << "transport:\n";
+    y << "  topology: " << to_string(s.transport.topology)
+      << "  # p2p | relay: agents exchange entries directly | through the sim (docs/TRANSPORT.md)\n";
+  }
   y << "map:\n";
   y << "  builtin: " << quoted(s.map.builtin) << "\n";
   y << "  width: " << format_double(s.map.width) << "  # m\n";
@@ -146,7 +152,8 @@ bool operator==(const Scenario& a, const Scenario& b) {
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
       !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
       !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
-      a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()))
+      a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()) ||
+      a.transport.topology != b.transport.topology)
     return false;
   if (a.map.builtin != b.map.builtin || a.map.width != b.map.width || a.map.length != b.map.length ||
       a.map.segments != b.map.segments || a.map.polygons != b.map.polygons)
@@ -213,6 +220,8 @@ std::vector<KeyInfo> key_reference() {
   k.push_back({"indoor.leaf_compactness", "string", "-", agent::to_string(d.indoor.leaf_compactness),
                "attract or thesis", "swarmnav, (5.40)"});
   add("channel.", d.channel, channel_fields());
+  k.push_back({"transport.topology", "string", "-", to_string(d.transport.topology), "p2p or relay",
+               "swarmnav, docs/TRANSPORT.md"});
   return k;
 }
 

@@ -169,7 +169,7 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
   if (!root || root.IsNull()) throw ScenarioError(origin.file, 1, "mode", "missing required key (empty scenario)", "");
   p.keys(root, "",
          {"name", "mode", "clock", "seed", "duration", "swarm_id", "lockstep_timeout", "on_failure", "agents", "leader",
-          "waypoints", "outdoor", "indoor", "channel", "map", "random_init", "faults"});
+          "waypoints", "outdoor", "indoor", "channel", "transport", "map", "random_init", "faults"});
   if (!root["mode"])
     throw ScenarioError(origin.file, p.line(root), "mode", "missing required key (outdoor or indoor)", "");
   const bool outdoor = p.choice(root["mode"], "mode", {"outdoor", "indoor"}) == "outdoor";
@@ -207,6 +207,12 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
               : agent::LeafCompactness::Attract;
   }
   if (const auto n = root["channel"]) p.table(n, "channel", s.channel, channel_fields());
+  if (const auto n = root["transport"]) {
+    p.keys(n, "transport", {"topology"});
+    if (n["topology"])
+      s.transport.topology =
+          p.choice(n["topology"], "transport.topology", {"p2p", "relay"}) == "p2p" ? Topology::P2p : Topology::Relay;
+  }
   // Indoors communication follows sensing (5.2.1): the range is d_s unless the file sets it.
   if (!outdoor && !(root["channel"] && root["channel"]["d_com"])) s.channel.d_com = s.indoor.d_s;
 

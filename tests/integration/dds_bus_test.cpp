@@ -63,9 +63,11 @@ class DdsBusTest : public ::testing::Test {
     server_.reset();
     std::filesystem::remove_all(dir_);
   }
-  DdsConfig config() const {
+  // The tests of this fixture are those of the relay topology unless they say p2p.
+  DdsConfig config(DdsConfig::Topology topology = DdsConfig::Topology::Relay) const {
     DdsConfig c;
     c.discovery_server = server_->locator();
+    c.topology = topology;
     return c;
   }
   DdsBus& add_agent(core::AgentId id) {
@@ -285,6 +287,57 @@ TEST_F(DdsBusTest, NoEntryWithoutTheRelay) {
   std::vector<core::SwarmEntry> got;
   b.take_entries(got);
   EXPECT_TRUE(got.empty());
+}
+
+// Topology p2p: two agents hear each other with no sim at all (the sim is no part of the radio);
+// the handshake's hellos show in peers_heard() and never as entries.
+TEST_F(DdsBusTest, P2pAgentsHearEachOtherWithoutASim) {
+  const DdsConfig c = config(DdsConfig::Topology::P2p);
+  buses_.push_back(std::make_unique<DdsBus>(BusRole::agent(1), c));
+  buses_.push_back(std::make_unique<DdsBus>(BusRole::agent(2), c));
+  DdsBus& a = *buses_[0];
+  DdsBus& b = *buses_[1];
+  ASSERT_TRUE(eventually(
+      [&] {
+        a.publish_hello();
+        b.publish_hello();
+        return a.peers_heard() == std::vector<core::AgentId>{2} && b.peers_heard() == std::vector<core::AgentId>{1};
+      },
+      kMatchTimeout));
+  const core::SwarmEntry sent = entry(1, 5);
+  a.publish_entry(sent);
+  std::vector<core::SwarmEntry> got_b, got_a;
+  ASSERT_TRUE(eventually(
+      [&] {
+        b.take_entries(got_b);
+        return !got_b.empty();
+      },
+      kDataTimeout));
+  ASSERT_EQ(got_b.size(), 1u);  // the hellos before it are not entries
+  EXPECT_EQ(got_b[0].agent_id, sent.agent_id);
+  EXPECT_EQ(got_b[0].seq, sent.seq);
+  EXPECT_EQ(got_b[0].r_o, sent.r_o);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  a.take_entries(got_a);
+  EXPECT_TRUE(got_a.empty());  // neither its own entry nor hellos
+}
+
+// Topology p2p: the sim has no entry endpoint (it never reads or writes an entry), relays nothing.
+TEST_F(DdsBusTest, P2pSimHasNoEntryEndpoint) {
+  constexpr double kSettle = 1.0;  // s: long enough for two local participants to match
+  const DdsConfig c = config(DdsConfig::Topology::P2p);
+  buses_.push_back(std::make_unique<DdsBus>(BusRole::agent(1), c));
+  DdsConfig cs = c;
+  cs.agents = {1};
+  sim_ = std::make_unique<DdsBus>(BusRole::sim(), cs);
+  ASSERT_TRUE(eventually([&] { return sim_->matched().command_writers >= 1; }, kMatchTimeout));
+  buses_[0]->publish_entry(entry(1, 0));
+  std::this_thread::sleep_for(std::chrono::duration<double>(kSettle));
+  const auto m = sim_->matched();
+  EXPECT_EQ(m.entry_writers, 0);
+  EXPECT_EQ(m.relay_readers, 0);
+  EXPECT_EQ(sim_->relay_stats().entries, 0u);
+  EXPECT_EQ(buses_[0]->matched().relay_writers, 0);
 }
 
 // A burst far bigger than one tick (every agent writes kBurst entries back to back): the relay

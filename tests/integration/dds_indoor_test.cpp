@@ -1,8 +1,9 @@
-// Indoor swarms over Fast DDS processes (tools/indoor_dds.hpp, transport/dds_bus.hpp): the lockstep
-// DDS run of the w = 0.9 m straight corridor with N = 30 (fan-out "sensed": the sim attaches the
-// sensed agents' entries to each perception) gives the same run folder as the in-process
-// IndoorRunner (bit for bit) and completes; 40 agent processes with the all-to-all relay each hear
-// all 39 peers (the 10-instance trap); the two relay modes deliver what they promise.
+// Indoor swarms over Fast DDS processes (process/indoor_dds.hpp, transport/dds_bus.hpp): the lockstep
+// DDS run of the w = 0.9 m straight corridor with N = 30 gives the same run folder as the in-process
+// IndoorRunner (bit for bit) and completes, in both topologies (p2p: every agent reads its peers'
+// entries; relay: the sim attaches the sensed agents' entries to each perception); 40 agent
+// processes in p2p each hear all 39 peers (the 10-instance trap); the two relay modes deliver what
+// they promise.
 #include "swarmnav/process/discovery_server.hpp"
 #include "swarmnav/process/indoor_dds.hpp"
 #include "swarmnav/process/launcher.hpp"
@@ -55,8 +56,10 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-Scenario corridor() {
-  return swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kCorridorAgents, kSeed);
+Scenario corridor(swarmnav::scenario::Topology topology = swarmnav::scenario::Topology::P2p) {
+  Scenario s = swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kCorridorAgents, kSeed);
+  s.transport.topology = topology;
+  return s;
 }
 
 swarmnav::process::LaunchOptions launch_options() {
@@ -85,13 +88,30 @@ nlohmann::json summary_without_wall(const fs::path& dir) {
   return j;
 }
 
-void expect_same_run_folder(const fs::path& ref, const fs::path& got) {
+// The text of a DDS run's JSON file without its "topology" key (which must be `topology`), in the
+// run folder's format: what the in-process run wrote.
+std::string without_topology(const fs::path& file, const std::string& topology) {
+  nlohmann::json j = nlohmann::json::parse(slurp(file));
+  EXPECT_EQ(j.value("topology", std::string("<none>")), topology) << file;
+  j.erase("topology");
+  return j.dump(2) + "\n";
+}
+
+// topology: "" = both in-process; else `got` is a DDS run of that topology.
+void expect_same_run_folder(const fs::path& ref, const fs::path& got, const std::string& topology = "") {
   for (const char* f : {"ticks.csv", "edges.csv", "events.csv", "meta.json", "scenario.yaml"}) {
-    const std::string a = slurp(ref / f), b = slurp(got / f);
+    const std::string a = slurp(ref / f);
+    const std::string b =
+        topology.empty() || f != std::string("meta.json") ? slurp(got / f) : without_topology(got / f, topology);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_TRUE(a == b) << f << " differs, first at " << first_difference(a, b);
   }
-  EXPECT_EQ(summary_without_wall(ref), summary_without_wall(got));
+  nlohmann::json sg = summary_without_wall(got);
+  if (!topology.empty()) {
+    EXPECT_EQ(sg.value("topology", std::string("<none>")), topology);
+    sg.erase("topology");
+  }
+  EXPECT_EQ(summary_without_wall(ref), sg);
 }
 
 std::string log_tail(const fs::path& dir, const std::string& name) {
@@ -103,11 +123,14 @@ class DdsIndoorCorridor : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ref_ = new fs::path(temp_dir("ref"));
+    run_ref(corridor(), *ref_);
+  }
+  static void run_ref(const Scenario& s, const fs::path& dir) {
     swarmnav::sim::IndoorRunOptions o;
-    o.out_dir = ref_->string();
+    o.out_dir = dir.string();
     o.record_every = 1;
     o.threads = 1;
-    swarmnav::sim::run_indoor(swarmnav::scenario::indoor_sim_config(corridor()), o);
+    swarmnav::sim::run_indoor(swarmnav::scenario::indoor_sim_config(s), o);
   }
   static void TearDownTestSuite() {
     // Folders of a failed suite stay for inspection (their paths are printed).
@@ -120,11 +143,10 @@ class DdsIndoorCorridor : public ::testing::Test {
       delete dds_;
     }
   }
-  // The lockstep DDS run with the default fan-out ("sensed"), run on first use.
+  // The lockstep DDS run with the default topology (p2p), run on first use.
   static const fs::path& dds_run() {
     if (!dds_) {
       dds_ = new fs::path(temp_dir("dds"));
-      ::unsetenv("SWARMNAV_INDOOR_FANOUT");
       dds_code_ = swarmnav::process::run_dds(corridor(), dds_->string(), true, launch_options());
     }
     return *dds_;
@@ -144,30 +166,29 @@ TEST_F(DdsIndoorCorridor, NodesOverMemoryBusEqualIndoorRunner) {
   fs::remove_all(dir);
 }
 
-// One test for the three facts of one DDS run (ctest runs every test in its own process, and a
-// 31-process corridor run costs 1.5-2.5 min here): the run folder equals IndoorRunner's bit for bit,
-// the run completes with success, and no agent released a tick by the hold timeout (an entry the
-// SensedChannel would deliver did not arrive).
-TEST_F(DdsIndoorCorridor, LockstepDdsRunEqualsInprocessBitForBitAndCompletes) {
-  const fs::path& dir = dds_run();
+// The three facts of one DDS run (ctest runs every test in its own process, and a 31-process
+// corridor run costs ~10 s here): the run folder equals IndoorRunner's bit for bit, the run
+// completes with success, and no agent released a tick by the hold timeout (an entry the
+// SensedChannel would deliver did not arrive); relay: no perception went without a due entry.
+void expect_equal_complete_run(const fs::path& ref, const fs::path& dir, int code, const std::string& topology) {
   // (1) bit for bit
-  expect_same_run_folder(*ref_, dir);
+  expect_same_run_folder(ref, dir, topology);
   // (2) completes
   const nlohmann::json s = nlohmann::json::parse(slurp(dir / "summary.json"));
   EXPECT_TRUE(s.at("success").get<bool>()) << s.dump(2);
-  EXPECT_EQ(dds_code_, 0);
+  EXPECT_EQ(code, 0);
   EXPECT_EQ(s.at("passed").get<int>(), kCorridorAgents);
-  if (HasFailure()) std::cerr << "--- sim log tail ---\n" << log_tail(dir, "sim");
-  // (3) every entry a tick needed arrived: no perception went out without a due entry, no agent
-  // released a tick by the hold timeout, and the fan-out was the sensed one
-  const std::regex sim_stats("indoor stats: fanout=sensed .* heard_timeouts=(\\d+)");
+  if (::testing::Test::HasFailure()) std::cerr << "--- sim log tail ---\n" << log_tail(dir, "sim");
+  // (3) every entry a tick needed arrived
+  const std::regex sim_stats("indoor stats: topology=" + topology + " .* heard_timeouts=(\\d+)");
   {
     const std::string log = slurp(dir / "logs" / "sim.log");
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(log, m, sim_stats)) << "sim wrote no sensed stats line\n" << log_tail(dir, "sim");
+    ASSERT_TRUE(std::regex_search(log, m, sim_stats)) << "sim wrote no stats line\n" << log_tail(dir, "sim");
     EXPECT_EQ(m[1].str(), "0") << "perceptions went out without a due entry\n" << log_tail(dir, "sim");
   }
-  const std::regex stats("indoor stats: fanout=sensed ticks=(\\d+) entries_taken=(\\d+) .* hold_timeouts=(\\d+)");
+  const std::regex stats("indoor stats: topology=" + topology +
+                         " ticks=(\\d+) entries_taken=(\\d+) .* hold_timeouts=(\\d+)");
   for (int id = 1; id <= kCorridorAgents; ++id) {
     const std::string name = "agent-" + std::to_string(id);
     const std::string log = slurp(dir / "logs" / (name + ".log"));
@@ -175,6 +196,23 @@ TEST_F(DdsIndoorCorridor, LockstepDdsRunEqualsInprocessBitForBitAndCompletes) {
     ASSERT_TRUE(std::regex_search(log, m, stats)) << name << " wrote no stats line\n" << log_tail(dir, name);
     EXPECT_GT(std::stoi(m[1].str()), 0) << name << " stepped no tick\n" << log_tail(dir, name);
     EXPECT_EQ(m[3].str(), "0") << name << " released a tick by the hold timeout\n" << log_tail(dir, name);
+  }
+}
+
+TEST_F(DdsIndoorCorridor, LockstepDdsRunEqualsInprocessBitForBitAndCompletes) {
+  const fs::path& dir = dds_run();
+  expect_equal_complete_run(*ref_, dir, dds_code_, "p2p");
+}
+
+TEST_F(DdsIndoorCorridor, RelayRunEqualsInprocessBitForBitAndCompletes) {
+  const Scenario s = corridor(swarmnav::scenario::Topology::Relay);
+  const fs::path ref = temp_dir("ref_relay"), dir = temp_dir("dds_relay");
+  run_ref(s, ref);  // its scenario.yaml lists transport.topology: relay
+  const int code = swarmnav::process::run_dds(s, dir.string(), true, launch_options());
+  expect_equal_complete_run(ref, dir, code, "relay");
+  if (!HasFailure()) {
+    fs::remove_all(ref);
+    fs::remove_all(dir);
   }
 }
 
@@ -189,6 +227,7 @@ std::map<AgentId, std::set<AgentId>> heard_through_relay(swarmnav::transport::Dd
   swarmnav::process::DiscoveryServer server(dir.string());
   swarmnav::transport::DdsConfig cfg;
   cfg.discovery_server = server.locator();
+  cfg.topology = swarmnav::transport::DdsConfig::Topology::Relay;
   cfg.relay = mode;
   cfg.expect_perception = true;
   cfg.hold_timeout = kHoldTimeout;
@@ -245,11 +284,9 @@ TEST(DdsIndoorMany, FortyAgentProcessesEachHearAllPeers) {
   Scenario s = swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kManyAgents, kSeed);
   s.duration = kShortDuration;
   const fs::path dir = temp_dir("many");
-  ::setenv("SWARMNAV_INDOOR_FANOUT", "all", 1);
-  const int code = swarmnav::process::run_dds(s, dir.string(), true, launch_options());
-  ::unsetenv("SWARMNAV_INDOOR_FANOUT");
+  const int code = swarmnav::process::run_dds(s, dir.string(), true, launch_options());  // p2p
   EXPECT_EQ(code, 2);  // the time limit ends it: not a success, but a complete run
-  const std::regex stats("indoor stats: fanout=all ticks=(\\d+) .* senders_seen=(\\d+) peers=(\\d+)");
+  const std::regex stats("indoor stats: topology=p2p ticks=(\\d+) .* senders_seen=(\\d+) peers=(\\d+)");
   for (int id = 1; id <= kManyAgents; ++id) {
     const std::string name = "agent-" + std::to_string(id);
     const std::string log = slurp(dir / "logs" / (name + ".log"));

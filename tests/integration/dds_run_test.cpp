@@ -42,6 +42,7 @@ constexpr double kBurst = 3.0;          // in bursts of 3 on average,
 constexpr double kJitter = 0.05;        // s, delay jitter
 constexpr int kManyAgents = 40;         // > 10 instances (the keyed-reader trap) and far more peers than the 8 above
 constexpr double kShortDuration = 1.0;  // s of sim time: 10 ticks
+constexpr double kSimDeathTime = 30.0;  // s: the launcher kill -9s the sim then
 
 fs::path temp_root() {
   static const fs::path root = fs::temp_directory_path() / ("swarmnav-ddsrun-" + std::to_string(getpid()));
@@ -94,6 +95,21 @@ void expect_same_ticks(const fs::path& inproc, const fs::path& dds) {
                                 << swarmnav::process::tail_file((dds / "logs" / "sim.log").string(), 15);
 }
 
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// ticks.csv and events.csv of the DDS run equal the in-process run's, byte for byte.
+void expect_same_run(const fs::path& dir) {
+  expect_same_ticks(dir / "inproc", dir / "dds");
+  const std::string a = slurp(dir / "inproc" / "events.csv"), b = slurp(dir / "dds" / "events.csv");
+  EXPECT_FALSE(a.empty());
+  EXPECT_TRUE(a == b) << "events.csv differs";
+}
+
 bool no_children_left() {
   int st = 0;
   return waitpid(-1, &st, WNOHANG) == -1 && errno == ECHILD;
@@ -110,16 +126,23 @@ struct RunOutcome {
 class DdsRun : public ::testing::Test {
  protected:
   // "lossy": default mission over a channel with loss, bursts and jitter; "base": default mission; "kill": + scheduled
-  // kill -9 of kVictim at kFaultTime (the sim applies it, then the launcher kills the process); "crash": kill -9 at
-  // kFaultTime the sim is not told.
-  static const RunOutcome& run(const std::string& which) {
+  // kill -9 of kVictim at kFaultTime (the sim applies it, then the launcher kills the process); "kill_leader": the
+  // same for the leader; "crash": kill -9 at kFaultTime the sim is not told. Prefix "relay_": topology relay (the
+  // in-process reference runs the same scenario). Default topology p2p.
+  static const RunOutcome& run(const std::string& which_in) {
     static std::map<std::string, RunOutcome> cache;
-    auto it = cache.find(which);
+    auto it = cache.find(which_in);
     if (it != cache.end()) return it->second;
     scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
-    s.name = "default_" + which;
+    s.name = "default_" + which_in;
+    std::string which = which_in;
+    if (which.rfind("relay_", 0) == 0) {
+      s.transport.topology = scenario::Topology::Relay;
+      which = which.substr(6);
+    }
     LaunchOptions o = quiet();
     if (which == "kill") s.faults.push_back({kFaultTime, kVictim, "kill"});
+    if (which == "kill_leader") s.faults.push_back({kFaultTime, s.leader, "kill"});
     if (which == "crash") o.crashes.push_back({kFaultTime, kVictim, "kill"});
     if (which == "lossy") {  // the channel model with every random part on
       s.channel.loss = kLoss;
@@ -136,7 +159,7 @@ class DdsRun : public ::testing::Test {
       r.error = e.what();
     }
     if (!r.error.empty()) ADD_FAILURE() << "run_dds threw: " << r.error;
-    return cache.emplace(which, std::move(r)).first->second;
+    return cache.emplace(which_in, std::move(r)).first->second;
   }
   static void TearDownTestSuite() {
     // Keep the run folders (logs) when a test failed. (Test::HasFailure() here would see only the
@@ -145,13 +168,29 @@ class DdsRun : public ::testing::Test {
   }
 };
 
-TEST_F(DdsRun, LockstepDdsEqualsInprocessBitForBit) {
-  expect_same_ticks(run("base").dir / "inproc", run("base").dir / "dds");
-}
+TEST_F(DdsRun, LockstepDdsEqualsInprocessBitForBit) { expect_same_run(run("base").dir); }
 
 // Loss, bursts and jitter are drawn from (seed, receiver, sender, tick): the same over DDS.
-TEST_F(DdsRun, LossyChannelRunEqualsInprocessBitForBit) {
-  expect_same_ticks(run("lossy").dir / "inproc", run("lossy").dir / "dds");
+TEST_F(DdsRun, LossyChannelRunEqualsInprocessBitForBit) { expect_same_run(run("lossy").dir); }
+
+TEST_F(DdsRun, KilledLeaderRunEqualsInprocessBitForBit) { expect_same_run(run("kill_leader").dir); }
+
+// The same scenarios over the relay topology: the channel model at the receiver gives the same
+// delivery ticks whatever carries the entries.
+TEST_F(DdsRun, RelayLockstepEqualsInprocessBitForBit) { expect_same_run(run("relay_base").dir); }
+TEST_F(DdsRun, RelayLossyChannelRunEqualsInprocessBitForBit) { expect_same_run(run("relay_lossy").dir); }
+TEST_F(DdsRun, RelayKilledAgentRunEqualsInprocessBitForBit) { expect_same_run(run("relay_kill").dir); }
+TEST_F(DdsRun, RelayKilledLeaderRunEqualsInprocessBitForBit) { expect_same_run(run("relay_kill_leader").dir); }
+
+// meta.json and summary.json of a DDS run name its topology; the in-process ones have no transport.
+TEST_F(DdsRun, RunFolderRecordsTheTopology) {
+  for (const auto& [which, topology] : {std::pair<std::string, std::string>{"base", "p2p"}, {"relay_base", "relay"}}) {
+    const fs::path dir = run(which).dir;
+    std::ifstream meta(dir / "dds" / "meta.json");
+    EXPECT_EQ(nlohmann::json::parse(meta).value("topology", ""), topology) << which;
+    EXPECT_EQ(summary_of(dir / "dds").value("topology", ""), topology) << which;
+    EXPECT_FALSE(summary_of(dir / "inproc").contains("topology")) << which;
+  }
 }
 
 TEST_F(DdsRun, DefaultMissionCompletesOverDds) {
@@ -167,9 +206,7 @@ TEST_F(DdsRun, EveryProcessLeftALog) {
   for (int id = 1; id <= kAgents; ++id) EXPECT_TRUE(fs::exists(logs / ("agent-" + std::to_string(id) + ".log"))) << id;
 }
 
-TEST_F(DdsRun, KilledAgentRunEqualsInprocessBitForBit) {
-  expect_same_ticks(run("kill").dir / "inproc", run("kill").dir / "dds");
-}
+TEST_F(DdsRun, KilledAgentRunEqualsInprocessBitForBit) { expect_same_run(run("kill").dir); }
 
 TEST_F(DdsRun, KilledAgentProcessIsGoneAndRecorded) {
   bool recorded = false;
@@ -214,6 +251,44 @@ TEST_F(DdsRun, UnannouncedCrashDetectedByLiveliness) {
   const auto s = summary_of(run("crash").dir / "dds");
   EXPECT_FALSE(s["timed_out"].get<bool>());
   EXPECT_EQ(s["alive_at_end"].get<int>(), kAgents - 1);
+}
+
+// The sim is kill -9ed mid-run (p2p): every agent notices its world stopped, logs it, holds and
+// exits by itself (kExitWorldStopped = 4); the launcher names the sim, leaves ticks.csv readable (whole
+// rows of whole ticks up to the sim's last flush) and no process behind.
+TEST(DdsRunSimDies, AgentsNoticeHoldAndExitAndTheLauncherNamesTheSim) {
+  constexpr int kExitWorldStopped = 4;  // process/world_watch.hpp
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  s.name = "sim_dies";
+  LaunchOptions o = quiet();
+  o.sim_crash_t = kSimDeathTime;
+  const fs::path dir = temp_root() / s.name;
+  fs::remove_all(dir);
+  std::string error;
+  try {
+    run_dds(s, dir.string(), false, o);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("swarmnav-sim (pid"), std::string::npos) << error;
+  EXPECT_NE(error.find("killed by signal 9"), std::string::npos) << error;
+  const std::string launcher = slurp(dir / "logs" / "launcher.log");
+  for (int id = 1; id <= kAgents; ++id) {
+    const std::string name = "agent-" + std::to_string(id);
+    EXPECT_NE(slurp(dir / "logs" / (name + ".log")).find("world stopped"), std::string::npos) << name;
+    EXPECT_NE(launcher.find(name + " exited by itself with status " + std::to_string(kExitWorldStopped)),
+              std::string::npos)
+        << name << "\n"
+        << launcher;
+  }
+  // ticks.csv: every row whole, every tick with all kAgents rows, up to about the time of the kill.
+  const auto rows = lines(dir / "ticks.csv");
+  ASSERT_GT(rows.size(), 1u);
+  const auto columns = std::count(rows[0].begin(), rows[0].end(), ',');
+  for (const auto& r : rows) ASSERT_EQ(std::count(r.begin(), r.end(), ','), columns) << r;
+  EXPECT_EQ((rows.size() - 1) % kAgents, 0u);
+  EXPECT_TRUE(no_children_left());
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 TEST_F(DdsRun, NoChildProcessLeftAfterRuns) {

@@ -32,6 +32,20 @@ TEST(ScenarioErrors, MessageHasFileLineKeyAndValue) {
   EXPECT_STREQ(e.what(), "bad.yaml:3: key 'channel.loss': must be in [0, 1) (got 1.5)");
 }
 
+TEST(ScenarioErrors, BadTopologyNamesFileKeyAndValue) {
+  const auto e = load_error("mode: outdoor\ntransport:\n  topology: mesh\n");
+  EXPECT_EQ(e.key(), "transport.topology");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_THAT(e.what(), HasSubstr("bad.yaml"));
+  EXPECT_THAT(e.what(), HasSubstr("mesh"));
+}
+
+TEST(ScenarioErrors, UnknownTransportKeyIsNamed) {
+  const auto e = load_error("mode: outdoor\ntransport:\n  topologie: p2p\n");
+  EXPECT_EQ(e.key(), "transport.topologie");
+  EXPECT_THAT(e.what(), HasSubstr("did you mean 'topology'?"));
+}
+
 TEST(ScenarioErrors, UnknownKeySuggestsTheClosest) {
   const auto e = load_error("mode: outdoor\nchannel:\n  tau_comm: 0.1\n");
   EXPECT_EQ(e.key(), "channel.tau_comm");

@@ -89,6 +89,27 @@ TEST(ScenarioRoundTrip, DefaultIndoorCorridorAndBuilding) {
   EXPECT_EQ(reload(building), building);
 }
 
+TEST(ScenarioRoundTrip, RelayTopology) {
+  auto s = sc::default_outdoor_scenario();
+  s.transport.topology = sc::Topology::Relay;
+  EXPECT_EQ(reload(s), s);
+}
+
+// The default topology is not written, so the scenario.yaml of a run without the key is unchanged;
+// relay is.
+TEST(ScenarioEmit, TopologyWrittenOnlyWhenNotTheDefault) {
+  auto s = sc::default_outdoor_scenario();
+  EXPECT_EQ(sc::to_yaml(s).find("transport:"), std::string::npos);
+  s.transport.topology = sc::Topology::Relay;
+  EXPECT_NE(sc::to_yaml(s).find("transport:\n  topology: relay"), std::string::npos);
+}
+
+TEST(ScenarioLoad, TopologyDefaultsToP2pAndReadsRelay) {
+  EXPECT_EQ(sc::load_scenario_text("mode: outdoor\n", "t.yaml").transport.topology, sc::Topology::P2p);
+  EXPECT_EQ(sc::load_scenario_text("mode: indoor\ntransport:\n  topology: relay\n", "t.yaml").transport.topology,
+            sc::Topology::Relay);
+}
+
 TEST(ScenarioRoundTrip, RandomOutdoorScenarios) {
   std::mt19937_64 rng(20261212);
   for (int k = 0; k < kRandomCases; ++k) {
@@ -150,6 +171,7 @@ TEST(ScenarioEquality, SeesEveryParameter) {
       },
       [](sc::Scenario& s) { s.on_failure = sc::FailurePolicy::Land; },
       [](sc::Scenario& s) { s.lockstep_timeout += 1; },
+      [](sc::Scenario& s) { s.transport.topology = sc::Topology::Relay; },
   };
   for (std::size_t k = 0; k < edits.size(); ++k) {
     auto s = base;

@@ -74,8 +74,10 @@ std::string default_out_dir(const scenario::Scenario& s) {
 
 int run_command(const RunOptions& o_in) {
   RunOptions o = o_in;
-  const scenario::Scenario s =
+  scenario::Scenario s =
       o.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(o.scenario_path);
+  if (!o.topology.empty())  // CLI checked it is p2p or relay
+    s.transport.topology = o.topology == "p2p" ? scenario::Topology::P2p : scenario::Topology::Relay;
   if (o.out_dir.empty()) o.out_dir = default_out_dir(s);
   if (!o.inproc) {
     // One process per agent + the sim + a discovery server on 127.0.0.1 (tools/launcher.hpp).
@@ -106,6 +108,10 @@ void setup_run(CLI::App& app, int& code) {
                "Run every agent and the sim in this process (MemoryBus) instead of one process per agent over DDS");
   app.add_option("--out", o->out_dir, "Run folder (default runs/<name>-<UTC time>)");
   app.add_flag("--json", o->json, "Print summary.json instead of the timeline");
+  app.add_option("--topology", o->topology,
+                 "DDS topology: p2p (agents exchange entries directly) or relay (through the sim); overrides the "
+                 "scenario's transport.topology")
+      ->check(CLI::IsMember({"p2p", "relay"}));
   app.callback([o, &code] { code = run_command(*o); });
 }
 

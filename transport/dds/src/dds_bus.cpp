@@ -269,7 +269,7 @@ struct DdsBus::Impl {
   std::map<core::AgentId, dds::DataWriter*> w_perceptions;  // sim: one per agent topic
   dds::DataWriter* w_tick = nullptr;
   dds::DataWriter* w_event = nullptr;
-  dds::DataReader* r_entry = nullptr;  // sim: the relay's input
+  dds::DataReader* r_entry = nullptr;  // sim (relay): the relay's input; agent (p2p): the peers' entries
   dds::DataReader* r_relay = nullptr;  // agent: the batches
   dds::DataReader* r_command = nullptr;
   dds::DataReader* r_state = nullptr;
@@ -302,6 +302,9 @@ struct DdsBus::Impl {
   std::map<core::AgentId, std::set<std::uint64_t>> entry_seqs;  // seqs received per sender (recent)
   std::set<std::uint64_t> state_ticks, perception_ticks;
   std::uint64_t hold_timeouts = 0;
+  std::set<core::AgentId> heard;  // agent: peers whose hello or entry arrived
+
+  bool p2p() const { return cfg.topology == DdsConfig::Topology::P2p; }
 
   std::string suffix() const { return cfg.lockstep ? "" : "_rt"; }
 
@@ -361,7 +364,9 @@ struct DdsBus::Impl {
 
   void pull_agent_inputs() {
     auto accept = [&](const idl::SwarmEntry& d) {
-      if (d.agent_id() == role.id) return;  // the relay sends everyone's entries to everyone
+      if (d.agent_id() == role.id) return;  // the relay sends everyone's entries to everyone; p2p: own reader
+      heard.insert(d.agent_id());
+      if (d.seq() == DdsBus::kHelloSeq) return;  // p2p handshake only
       entries.push_back(from_idl(d));
       if (cfg.lockstep) {
         auto& seqs = entry_seqs[d.agent_id()];
@@ -369,6 +374,7 @@ struct DdsBus::Impl {
         while (seqs.size() > 8) seqs.erase(seqs.begin());
       }
     };
+    drain<idl::SwarmEntry>(r_entry, [&](const idl::SwarmEntry& d, const dds::SampleInfo&) { accept(d); });  // p2p
     drain<idl::EntryBatch>(r_relay, [&](const idl::EntryBatch& b, const dds::SampleInfo&) {
       for (const idl::SwarmEntry& d : b.entries()) accept(d);
     });
@@ -395,7 +401,8 @@ struct DdsBus::Impl {
   bool complete(const core::Tick& t) const {
     if (!state_ticks.count(t.k)) return false;
     if (cfg.expect_perception && !perception_ticks.count(t.k)) return false;
-    if (t.k == 0 || cfg.relay == DdsConfig::Relay::Sensed) return true;  // Sensed: the perception carried them
+    if (t.k == 0) return true;
+    if (!p2p() && cfg.relay == DdsConfig::Relay::Sensed) return true;  // Sensed: the perception carried them
     for (core::AgentId j : t.alive) {
       if (j == role.id) continue;
       const bool expected = t.k == 1 || has_entry(j, t.k - 2);
@@ -421,7 +428,8 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     throw std::invalid_argument("DdsConfig.participant_id = " + std::to_string(cfg.participant_id) +
                                 ": must be -1 or in [0, " + std::to_string(max_participant_id(cfg.domain_id)) + "]");
   }
-  if (cfg.relay == DdsConfig::Relay::Sensed && cfg.lockstep && !cfg.expect_perception) {
+  if (cfg.topology == DdsConfig::Topology::Relay && cfg.relay == DdsConfig::Relay::Sensed && cfg.lockstep &&
+      !cfg.expect_perception) {
     throw std::invalid_argument(
         "DdsConfig.relay = Sensed in lockstep needs expect_perception = true (the entries ride on the perception)");
   }
@@ -474,7 +482,12 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     using W = Impl::Wake;
     m.w_entry = m.writer("swarmnav/entry", t_entry, "entry_writer");
     m.w_command = m.writer("swarmnav/command", t_cmd, "command_writer");
-    if (cfg.relay == DdsConfig::Relay::All) m.r_relay = m.reader("swarmnav/relay", t_batch, "relay_reader", W::All);
+    if (m.p2p()) {
+      // The peers' entries pile up between ticks and are taken with the tick (not a clock topic).
+      m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader", W::All);
+    } else if (cfg.relay == DdsConfig::Relay::All) {
+      m.r_relay = m.reader("swarmnav/relay", t_batch, "relay_reader", W::All);
+    }
     m.r_state = m.reader("swarmnav/state/" + own, t_state, "state_reader", W::Tick);
     m.r_perception = m.reader("swarmnav/perception/" + own, t_perc, "perception_reader", W::Tick);
     m.r_tick = m.reader("swarmnav/tick", t_tick, "tick_reader", W::Tick);
@@ -489,9 +502,12 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     m.r_command = m.reader("swarmnav/command", t_cmd, "command_reader", W::Tick, &m.live_listener,
                            dds::StatusMask::liveliness_changed());
     m.r_event = m.reader("swarmnav/event", t_event, "event_reader", W::Tick);
-    if (cfg.relay == DdsConfig::Relay::All) m.w_relay = m.writer("swarmnav/relay", t_batch, "relay_writer");
-    m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader", W::None);  // the relay thread's only
-    m.relay = std::make_unique<Relay>(m.r_entry, m.w_relay, cfg.relay == DdsConfig::Relay::Sensed ? &m.store : nullptr);
+    if (!m.p2p()) {  // p2p: the sim never reads or writes an entry
+      if (cfg.relay == DdsConfig::Relay::All) m.w_relay = m.writer("swarmnav/relay", t_batch, "relay_writer");
+      m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader", W::None);  // the relay thread's only
+      m.relay =
+          std::make_unique<Relay>(m.r_entry, m.w_relay, cfg.relay == DdsConfig::Relay::Sensed ? &m.store : nullptr);
+    }
   }
 }
 
@@ -499,7 +515,8 @@ DdsBus::~DdsBus() {
   Impl& m = *impl_;
   if (!m.participant) return;
   m.relay.reset();  // joins the relay thread before its reader and writer go
-  for (dds::DataReader* r : {m.r_relay, m.r_command, m.r_state, m.r_perception, m.r_tick, m.r_event}) {
+  dds::DataReader* agent_entries = m.role.kind == BusRole::Kind::Agent ? m.r_entry : nullptr;  // p2p
+  for (dds::DataReader* r : {agent_entries, m.r_relay, m.r_command, m.r_state, m.r_perception, m.r_tick, m.r_event}) {
     if (!r) continue;
     m.waitset.detach_condition(r->get_statuscondition());
     m.clock_waitset.detach_condition(r->get_statuscondition());
@@ -521,7 +538,7 @@ void DdsBus::publish_perception(const core::Perception& p) {
   auto it = m.w_perceptions.find(p.id);
   if (it == m.w_perceptions.end()) return;
   idl::Perception d = to_idl(p);
-  if (m.cfg.relay == DdsConfig::Relay::Sensed && p.tick > 0) {
+  if (!m.p2p() && m.cfg.relay == DdsConfig::Relay::Sensed && p.tick > 0) {
     // Communication follows sensing (5.2.1): agent p.id hears, at tick k, the tick-(k-1) entries
     // of the agents it senses at k, which is exactly what its node uses (the SensedChannel and
     // (5.26) take the previous tick's broadcast of the sensed agents only).
@@ -644,6 +661,19 @@ void DdsBus::assert_liveliness() {
   Impl& m = *impl_;
   if (m.w_entry) m.w_entry->assert_liveliness();
   if (m.w_command) m.w_command->assert_liveliness();
+}
+
+void DdsBus::publish_hello() {
+  core::SwarmEntry e;
+  e.agent_id = impl_->role.id;
+  e.seq = kHelloSeq;
+  Impl::write(impl_->w_entry, to_idl(e));
+}
+
+std::vector<core::AgentId> DdsBus::peers_heard() const {
+  Impl& m = *impl_;
+  m.pull_agent_inputs();
+  return {m.heard.begin(), m.heard.end()};
 }
 
 DdsBus::Matched DdsBus::matched() const {

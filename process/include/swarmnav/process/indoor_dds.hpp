@@ -4,11 +4,12 @@
 // swarmnav-agent / swarmnav-sim processes for indoor scenarios (agent_main.cpp and sim_main.cpp
 // dispatch here on scenario.mode == Indoor), and an in-process run of the same nodes over MemoryBus.
 //
-// Fan-out (docs/TRANSPORT.md "Indoor fan-out"), over transport::DdsBus whose sim relays the entries:
-// $SWARMNAV_INDOOR_FANOUT = "sensed" (default) attaches to each agent's perception the previous
+// Fan-out (docs/TRANSPORT.md "Indoor fan-out") follows the scenario's transport.topology: p2p
+// (default), every agent reads every peer's entry on swarmnav/entry and its SensedChannel keeps
+// those of the agents it senses; relay, the sim attaches to each agent's perception the previous
 // tick's entries of the agents it senses (communication follows sensing, 5.2.1: N samples per
-// tick); "all" relays every entry to every agent (EntryBatch, for comparison). Results are the same
-// (the SensedChannel and (5.26) use only the sensed agents' previous-tick entries); traffic differs.
+// tick). Results are the same (the SensedChannel and (5.26) use only the sensed agents'
+// previous-tick entries); traffic differs.
 #include "swarmnav/node/indoor_node.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/indoor_sim_node.hpp"
@@ -25,11 +26,6 @@ namespace swarmnav::process {
 /// Runs the scenario in one process with IndoorSimNode + N IndoorNodes over MemoryBus (two-phase
 /// lockstep); the run folder equals IndoorRunner's. Returns the result.
 sim::IndoorResult run_indoor_nodes_inproc(const scenario::Scenario& s, const std::string& out_dir);
-
-/// How the entry topic is fanned out over DDS.
-enum class IndoorFanout { Sensed, All };
-/// From $SWARMNAV_INDOOR_FANOUT ("sensed" | "all"; unset or empty: Sensed). Throws on other values.
-IndoorFanout indoor_fanout_from_env();
 
 struct IndoorProcessOptions {
   core::AgentId id = 0;         ///< agent process only

@@ -9,8 +9,11 @@
 //  4. runs: a live progress line on stderr, the scenario faults applied as kill -9 of the agent's
 //     process when the sim reaches their time (the sim has already removed the agent from the alive
 //     list at that tick, so the run stays deterministic);
-//  5. at the end (or on Ctrl-C, a crashed sim, a hang, an agent dying before the start): SIGTERM
-//     then SIGKILL to every child it started, all reaped; `fastdds shm clean` after kill -9s.
+//  5. at the end (or on Ctrl-C, a hang, an agent dying before the start): SIGTERM then SIGKILL to
+//     every child it started, all reaped; `fastdds shm clean` after kill -9s. When the sim dies
+//     during the run, the launcher says so (pid, signal or status, last tick), gives the agents
+//     world_timeout + 5 s to notice and exit by themselves (world_watch.hpp), stops the rest and
+//     throws; the run folder stays readable up to the sim's last tick.
 // Logs: <out>/logs/sim.log, agent-<id>.log (spdlog), *.out (stdout/stderr), discovery_server.log.
 #include "swarmnav/scenario/scenario.hpp"
 
@@ -30,6 +33,8 @@ struct LaunchOptions {
   /// Crashes the sim is NOT told about: kill -9 of the agent's process when the sim reaches t; the
   /// sim must notice by itself (liveliness lost, or lockstep_timeout) and declare it failed.
   std::vector<scenario::FaultSpec> crashes;
+  /// s of sim time at which the launcher kill -9s the sim (a test of "the sim dies"); < 0: never.
+  double sim_crash_t = -1.0;
 };
 
 /// Runs an outdoor scenario over DDS processes into out_dir. Prints summary.json (json) or the

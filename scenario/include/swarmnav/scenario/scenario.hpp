@@ -28,10 +28,21 @@ enum class Mode { Outdoor, Indoor };
 enum class ClockMode { Lockstep, Realtime };
 /// What the rest of the swarm does when an agent (or the leader) is declared failed.
 enum class FailurePolicy { Hover, Land };
+/// Who carries the swarm-map entries over DDS (docs/TRANSPORT.md): P2p, every agent writes
+/// swarmnav/entry and reads its peers' (the sim never touches an entry); Relay, the sim forwards
+/// them (outdoors as EntryBatch, indoors attached to the perceptions). In-process runs ignore it.
+enum class Topology { P2p, Relay };
 
 const char* to_string(Mode m);           ///< "outdoor" | "indoor"
 const char* to_string(ClockMode c);      ///< "lockstep" | "realtime"
 const char* to_string(FailurePolicy p);  ///< "hover" | "land"
+const char* to_string(Topology t);       ///< "p2p" | "relay"
+
+/// The scenario's `transport` section: how a DDS run moves the messages (not the channel model,
+/// which is `channel` and the same whatever the transport).
+struct TransportSpec {
+  Topology topology = Topology::P2p;  ///< p2p (default) or relay (swarmnav; docs/TRANSPORT.md)
+};
 
 struct AgentSpec {
   core::AgentId id = 0;
@@ -87,6 +98,7 @@ struct Scenario {
   agent::OutdoorParams outdoor;  ///< Table 4.3 + chapter 3 tuning
   agent::IndoorParams indoor;    ///< Table 5.1
   core::ChannelParams channel;   ///< injected channel model
+  TransportSpec transport;       ///< DDS topology (DDS runs only)
   MapSpec map;
   RandomInit random_init;
   std::vector<FaultSpec> faults;  ///< sorted by t

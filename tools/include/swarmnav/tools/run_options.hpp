@@ -18,6 +18,7 @@ struct RunOptions {
   bool inproc = false;        ///< in one process (MemoryBus) instead of DDS processes
   bool json = false;          ///< print summary.json instead of the timeline
   bool progress = false;      ///< live progress line on stderr (cmd_run sets it when stderr is a TTY)
+  std::string topology;       ///< "p2p" | "relay": overrides the scenario's transport.topology; empty: keep it
 };
 
 /// Runs an outdoor scenario in-process into opts.out_dir (empty: no run folder) and returns the

@@ -4,15 +4,19 @@
 // default, lan.xml for several hosts); docs/TRANSPORT.md justifies every choice.
 //
 // Topics (types in idl/swarmnav.idl): swarmnav/entry, swarmnav/relay, swarmnav/state/<id>,
-// swarmnav/perception/<id>, swarmnav/command, swarmnav/tick, swarmnav/event. An agent writes its
-// entry on swarmnav/entry, which only the sim reads; the sim relays what it received on
-// swarmnav/relay (EntryBatch), which every agent reads, so every participant matches the sim's
-// endpoints only and discovery and fan-out grow with N, not N^2. The relay runs on a thread of its
-// own in the sim's DdsBus: it waits for entries, takes everything available and writes it as ONE
-// batch (adaptive batching: one entry per batch at low load, so the latency is two hops; batches
-// grow by themselves under load). An agent unpacks batches into take_entries() (never its own
-// entry). An agent also reads its own state and perception topics and ticks; the sim reads
-// commands and events. Everyone may publish events.
+// swarmnav/perception/<id>, swarmnav/command, swarmnav/tick, swarmnav/event. Two topologies
+// (DdsConfig::topology, docs/TRANSPORT.md):
+// - P2p: every agent writes its entry on swarmnav/entry and reads its peers' there (never its
+//   own); the sim has no entry endpoint at all, so the agents hear each other without it.
+// - Relay: an agent writes its entry on swarmnav/entry, which only the sim reads; the sim relays
+//   what it received (DdsConfig::relay) on swarmnav/relay (EntryBatch), which every agent reads, or
+//   on the perceptions, so every participant matches the sim's endpoints only and discovery and
+//   fan-out grow with N, not N^2. The relay runs on a thread of its own in the sim's DdsBus: it
+//   waits for entries, takes everything available and writes it as ONE batch (adaptive batching:
+//   one entry per batch at low load, so the latency is two hops; batches grow by themselves under
+//   load). An agent unpacks batches into take_entries() (never its own entry).
+// In both, an agent reads its own state and perception topics and ticks; the sim reads commands
+// and events. Everyone may publish events.
 //
 // Lockstep hold (agent role, DdsConfig::lockstep): Fast DDS gives no ordering across topics, so
 // tick k could overtake the entries of tick k-1 or the state of tick k. take_ticks() releases tick
@@ -48,7 +52,10 @@ struct DdsConfig {
   int participant_id = -1;
   bool lockstep = true;            ///< lockstep QoS (reliable, deep history) and tick hold; false: the *_rt profiles
   bool expect_perception = false;  ///< lockstep indoor: also hold tick k until the perception of tick k arrived
-  /// How the sim relays the swarm-map entries (set the same in every process of a run).
+  /// Who carries the entries (set the same in every process of a run): P2p, agent to agent on
+  /// swarmnav/entry (the sim has no entry endpoint); Relay, through the sim as `relay` says.
+  enum class Topology { P2p, Relay } topology = Topology::P2p;
+  /// Topology Relay: how the sim relays the swarm-map entries (set the same in every process of a run).
   /// All: every entry to every agent as EntryBatch on swarmnav/relay. Sensed (indoor; communication follows
   /// sensing, 5.2.1, docs/DESIGN.md "What the thesis leaves open"): no batches; the sim attaches to the perception of
   /// agent i for tick k the entries of tick k-1 of the agents i senses (idl Perception.heard),
@@ -110,13 +117,21 @@ class DdsBus final : public Bus {
   bool events_acknowledged(double timeout_s);
   /// Agent role: assert the liveliness of the entry and command writers (call when idle).
   void assert_liveliness();
+  /// Agent role, topology P2p, before the run: writes a hello on swarmnav/entry (an entry with
+  /// seq = kHelloSeq, never passed to take_entries()). A peer that received it has a working
+  /// entry path from this agent: the data-level check of the readiness (peers_heard()).
+  void publish_hello();
+  /// Agent role: the peers whose hello (or entry) this agent received, sorted.
+  std::vector<core::AgentId> peers_heard() const;
+  static constexpr std::uint64_t kHelloSeq = ~std::uint64_t{0};
 
   /// Discovery progress (current matches). Agent: entry_readers = readers its entry writer matched
-  /// (the sim's), relay_writers = relay writers its batch reader matched (the sim's), and the sim's
-  /// tick/state writers and command/event readers. Sim: entry_writers = agents' entry writers its
-  /// relay matched, relay_readers = agents' batch readers its relay writer matched, command
-  /// writers, and state/tick readers (states: summed over the per-agent writers). Ready for
-  /// lockstep: agent all >= 1; sim all >= N.
+  /// (relay: the sim's; p2p: the peers', its own reader included if Fast DDS matched it),
+  /// entry_writers (p2p) = entry writers its entry reader matched, relay_writers = relay writers its batch reader
+  /// matched (the sim's), and the sim's tick/state writers and command/event readers. Sim: entry_writers = agents'
+  /// entry writers its relay matched, relay_readers = agents' batch readers its relay writer matched, command writers,
+  /// and state/tick readers (states: summed over the per-agent writers). Ready for lockstep: agent all >= 1; sim all >=
+  /// N.
   struct Matched {
     int entry_writers = 0;
     int entry_readers = 0;
