@@ -1,5 +1,6 @@
 // Lockstep over DDS processes (tools/launcher.hpp): one run of the default outdoor mission with N
-// agent processes, cut at kSimTime of sim time, through the sim's relay (dds_bus.hpp). Reports:
+// agent processes, cut at kSimTime of sim time, in topology relay (p2p:0, the sim's relay) or p2p
+// (p2p:1, agents exchange entries directly; dds_bus.hpp). Reports:
 // - ready_s: the sim's handshake time (its participant up -> every agent ready and matched);
 // - launch_to_ready_s: the launcher's start of the discovery server -> the sim's "ready" line
 //   (process start-up included);
@@ -7,7 +8,8 @@
 // - cpu_ms_per_tick: CPU time (user + sys) of every process of the run (server, sim, agents; the
 //   launcher's own polling loop excluded) over the whole run, per tick: robust to other load;
 // - relay_per_batch / relay_max_batch: entries per batch the relay wrote (adaptive batching);
-// - agent_discovered_max: most participants any agent discovered (O(N) discovery: 1, the sim);
+// - agent_discovered_max: most participants any agent discovered at its stop line (relay: O(N)
+//   discovery, 1 = the server; p2p: the peers too);
 // - rejoins: participants the agents re-created because their handshake stalled (agent_main.cpp);
 // - alive_at_end: agents the sim still integrated at the end (< N: declared failed under load).
 // Needs swarmnav-sim and swarmnav-agent next to this executable (build/bin). Heavy: N + 2
@@ -62,13 +64,15 @@ double cpu_of_children() {
 
 void BM_DdsLockstep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
+  const bool p2p = state.range(1) != 0;
   swarmnav::scenario::Scenario s = swarmnav::scenario::default_outdoor_scenario(n);
+  s.transport.topology = p2p ? swarmnav::scenario::Topology::P2p : swarmnav::scenario::Topology::Relay;
   s.duration = kSimTime;
   swarmnav::process::LaunchOptions o;
   o.progress = false;
   o.log_level = "info";  // the sim logs its ready time and relay statistics at info
-  const fs::path out =
-      fs::temp_directory_path() / ("swarmnav-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(n));
+  const fs::path out = fs::temp_directory_path() / ("swarmnav-bench-dds-" + std::to_string(getpid()) + "-" +
+                                                    std::to_string(n) + (p2p ? "-p2p" : "-relay"));
   double ticks = 0.0, wall = 0.0, ready = -1.0, launch_to_ready = -1.0, cpu = 0.0, per_batch = 0.0, max_batch = 0.0;
   int discovered_max = 0, rejoins = 0, alive_at_end = 0;
   for (auto _ : state) {
@@ -124,12 +128,8 @@ void BM_DdsLockstep(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_DdsLockstep)
-    ->Arg(8)
-    ->Arg(10)
-    ->Arg(30)
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(150)
+    ->ArgsProduct({{8, 10, 30, 50, 100, 150}, {0, 1}})
+    ->ArgNames({"", "p2p"})
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);

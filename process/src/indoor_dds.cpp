@@ -131,7 +131,8 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
       break;
     if (since(t0) > o.ready_timeout) {
       log.error(
-          "discovery incomplete after {} s (topology {}): sim's entry reader {} (relay only), tick writer {}, "
+          "discovery incomplete after {} s (topology {}): entry readers matched {} (relay: the sim's, must be 1), "
+          "tick writer {}, "
           "state writer {}, command reader {}, event reader {} (each must be 1); peers heard {} of {} (p2p only)",
           o.ready_timeout, topology, m.entry_readers, m.tick_writers, m.state_writers, m.command_readers,
           m.event_readers, peers, n - 1);

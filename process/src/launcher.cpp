@@ -382,7 +382,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
         trim_partial(out / f, f == std::string("ticks.csv"));
       throw fail(died + "; " + std::to_string(by_themselves) + " agent processes stopped by themselves, " +
                      std::to_string(stopped) +
-                     " had to be stopped; run folder readable up to that tick: " + out.string(),
+                     " had to be stopped; run folder readable up to the sim's last flush: " + out.string(),
                  &sim);
     }
     if (st.state == "done") {
