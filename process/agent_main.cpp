@@ -213,8 +213,10 @@ int main(int argc, char** argv) {
       // count behind the others, and its entries would look old to every receiver (channel "late").
       const auto T0 = Clock::now();
       const std::uint64_t k0 = node.own_state_tick();
-      std::uint64_t k = k0, stepped = 0, missed = 0;
-      bool reported_finished = false;
+      std::uint64_t k = k0, stepped = 0, missed = 0, newest_state = k0;
+      bool reported_finished = false, world_stopped = false;
+      swarmnav::process::WorldWatch world(swarmnav::process::world_timeout(s.lockstep_timeout));
+      world.alive(T0);
       while (!g_stop && node.alive()) {
         const auto due = T0 + Tw * static_cast<long>(k - k0);
         while (!g_stop && Clock::now() < due)
@@ -222,6 +224,24 @@ int main(int argc, char** argv) {
         if (g_stop) break;
         const auto late = Clock::now() - due;
         if (node.step_realtime(k)) ++stepped;
+        const auto now = Clock::now();
+        if (node.own_state_tick() != newest_state) {  // the world moved on
+          newest_state = node.own_state_tick();
+          world.alive(now);
+        }
+        if (world.quiet(now) && world.stopped(now, bus.matched().state_writers >= 1)) {
+          // As in lockstep (below): the sim is gone, hold and end cleanly.
+          log->error(
+              "world stopped: no state for {:.1f} s (sim's state writer {}; timeout {} s): holding (zero command) "
+              "and exiting",
+              world.silent_for(now), bus.matched().state_writers >= 1 ? "matched" : "gone", world.timeout());
+          swarmnav::core::Command hold;
+          hold.id = id;
+          hold.tick = k;
+          bus.publish_command(hold);
+          world_stopped = true;
+          break;
+        }
         if (late > Tw / 2) {
           ++missed;
           bus.publish_event({static_cast<double>(k) * mission.outdoor.Ts, id, "missed_period",
@@ -243,7 +263,7 @@ int main(int argc, char** argv) {
           "stopping after {} periods from tick {} ({} stepped, {} missed); channel: pushed {} delivered {} lost {} "
           "unreachable {} late {} too late {}",
           k - k0, k0, stepped, missed, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, cs.too_late);
-      return 0;
+      return world_stopped ? swarmnav::process::kExitWorldStopped : 0;
     }
 
     auto last_assert = Clock::now();
