@@ -6,6 +6,8 @@ agents:
   count: 100             # the leader is agent N = 100 (5.2)
 map:
   builtin: building
+transport:
+  topology: relay        # 100 processes: through the sim (p2p discovery of 100 does not finish here, docs/PERFORMANCE.md)
 random_init:
   seed: 1
   trials: 10

@@ -118,6 +118,12 @@ std::string to_yaml(const Scenario& s) {
     axes("position", s.noise.position, "m");
     axes("velocity", s.noise.velocity, "m/s");
   }
+  // Only when not the default: the scenario.yaml of a run without the key stays as it was.
+  if (s.transport.topology != Topology::P2p) {
+    y << "transport:\n";
+    y << "  topology: " << to_string(s.transport.topology)
+      << "  # p2p | relay: agents exchange entries directly | through the sim (docs/TRANSPORT.md)\n";
+  }
   y << "map:\n";
   y << "  builtin: " << quoted(s.map.builtin) << "\n";
   y << "  width: " << format_double(s.map.width) << "  # m\n";
@@ -169,7 +175,8 @@ bool operator==(const Scenario& a, const Scenario& b) {
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
       !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) || a.outdoor.failover != b.outdoor.failover ||
       !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
-      a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()))
+      a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()) ||
+      a.transport.topology != b.transport.topology)
     return false;
   if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields())) return false;
   const auto same = [](const sim::AxisNoise& x, const sim::AxisNoise& y) {
@@ -252,6 +259,8 @@ std::vector<KeyInfo> key_reference() {
     k.push_back({pre + "bias", "number or [n, e, d]", unit, "0", "finite (outdoor only)", "swarmnav"});
     k.push_back({pre + "scale", "number or [n, e, d]", "-", "0", "> -1 (outdoor only)", "swarmnav"});
   }
+  k.push_back({"transport.topology", "string", "-", to_string(d.transport.topology), "p2p or relay",
+               "swarmnav, docs/TRANSPORT.md"});
   return k;
 }
 

@@ -54,6 +54,7 @@ TEST(ScenarioFiles, BuildingIsSection54Case) {
   const auto s = sc::load_scenario_file(path_of("scenarios/building_n100.yaml"));
   auto expected = sc::default_indoor_building(100, 1);
   expected.name = s.name;
+  expected.transport.topology = sc::Topology::Relay;  // 100 processes over DDS: through the sim
   EXPECT_EQ(s, expected);
 }
 

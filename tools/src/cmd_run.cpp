@@ -79,8 +79,10 @@ std::string default_out_dir(const scenario::Scenario& s) {
 
 int run_command(const RunOptions& o_in) {
   RunOptions o = o_in;
-  const scenario::Scenario s =
+  scenario::Scenario s =
       o.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(o.scenario_path);
+  if (!o.topology.empty())  // CLI checked it is p2p or relay
+    s.transport.topology = o.topology == "p2p" ? scenario::Topology::P2p : scenario::Topology::Relay;
   if (o.out_dir.empty()) o.out_dir = default_out_dir(s);
   const OutDir out(o.out_dir, o.force);  // an empty folder of its own, held for the whole run
   if (!o.inproc) {
@@ -113,6 +115,10 @@ void setup_run(CLI::App& app, int& code) {
   app.add_option("--out", o->out_dir, "Run folder (default runs/<name>-<UTC time>)");
   app.add_flag("--json", o->json, "Print summary.json instead of the timeline");
   app.add_flag("--force", o->force, "Empty the run folder first if it is not empty (else a non-empty one is refused)");
+  app.add_option("--topology", o->topology,
+                 "DDS topology: p2p (agents exchange entries directly) or relay (through the sim); overrides the "
+                 "scenario's transport.topology")
+      ->check(CLI::IsMember({"p2p", "relay"}));
   app.callback([o, &code] { code = run_command(*o); });
 }
 

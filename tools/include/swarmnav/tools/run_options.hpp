@@ -19,6 +19,7 @@ struct RunOptions {
   bool json = false;          ///< print summary.json instead of the timeline
   bool force = false;         ///< empty a non-empty out_dir first (else it is refused)
   bool progress = false;      ///< progress bar on stderr (tools/progress.hpp; cmd_run sets it unless --json)
+  std::string topology;       ///< "p2p" | "relay": overrides the scenario's transport.topology; empty: keep it
 };
 
 /// Runs an outdoor scenario in-process into opts.out_dir (empty: no run folder) and returns the
