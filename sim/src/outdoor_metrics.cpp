@@ -224,7 +224,10 @@ nlohmann::json OutdoorMetrics::summary(bool timed_out) const {
   const bool no_collision = !(dmin < c_.d_q);
   nlohmann::json j;
   j["mode"] = "outdoor";
-  j["success"] = formation && waypoints && home && no_collision && !timed_out;
+  // With failover the mission is its path: every waypoint visited (by any leader) and every live
+  // agent home; the formation of the first leader is not required (a follower ignored by a successor
+  // after T_for may never be FLOW again). Without it, the thesis' criterion.
+  j["success"] = (formation || c_.failover) && waypoints && home && no_collision && !timed_out;
   j["formation_reached"] = formation;
   j["all_waypoints"] = waypoints;
   j["all_home"] = home;

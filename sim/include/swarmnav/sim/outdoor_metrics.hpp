@@ -23,7 +23,8 @@
 // LEAD agent X such that every other live agent not in STOP has reported X as its leader (its
 // "leader" event, X's own "lead" event); failover_s = the latest of those reports - the kill time
 // (null if it never closes). waypoints_visited counts the distinct waypoints any agent reported
-// visited, and all_waypoints (in success) means every waypoint of the path.
+// visited, all_waypoints means every waypoint of the path, and success drops formation_reached:
+// every waypoint visited, every live agent home, no collision, no time-out.
 // Minimum inter-agent distance (Fig 4.22): 3D, over every pair of agents that are alive or dead but
 // still in the air (landed ones excluded), per phase and overall.
 #include "swarmnav/agent/formation.hpp"
