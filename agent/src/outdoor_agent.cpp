@@ -199,7 +199,8 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
   if (composition_changed) t_composition_ = t;
 
   // Two leaders (failover): a leader that hears a LEAD entry of a lower id steps back into FORM.
-  if (leading_ && cfg_.params.failover == Failover::Elect) {
+  // Only while it leads (state LEAD): a leader whose path is done (STOP) keeps its stop sequence.
+  if (leading_ && state_ == TaskState::Lead && cfg_.params.failover == Failover::Elect) {
     const core::SwarmEntry* lower = lowest_lead();
     if (lower && lower->agent_id < cfg_.id) step_back(*lower, t, out);
   }
