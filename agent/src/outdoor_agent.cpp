@@ -271,6 +271,8 @@ void OutdoorAgent::take_lead(const core::AgentState& own, double t, AgentOutput&
   t_in_place_ = t;
   t_followers_seen_ = t;
   wait_o_ = own.r_o;
+  reform_until_ = t + cfg_.params.T_msg;
+  reformed_.clear();
   formation_reached_ = false;
   ignored_.clear();
   not_flow_since_.clear();
@@ -318,6 +320,12 @@ void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutpu
     bool all_flow = !followers.empty();
     std::map<AgentId, FollowerFilter> filters;
     for (const auto* e : followers) {
+      // After a takeover, a follower's FLOW may still be around the lost leader: it counts once it has
+      // been seen out of FLOW since (re-forming around this leader), or after T_msg.
+      if (t < reform_until_ && !reformed_.count(e->agent_id)) {
+        if (e->state != TaskState::Flow) reformed_.insert(e->agent_id);
+        else all_flow = false;
+      }
       if (e->state != TaskState::Flow) {
         all_flow = false;
         continue;

@@ -39,7 +39,8 @@
 //   election  a follower in FORM or FLOW that has had no LEAD entry of its leader for T_elect takes
 //         the lowest id among the FLOW followers of its own map (itself included when FLOW, the lost
 //         leader excluded); if that is itself it becomes the leader (state LEAD, phase `wait` where it
-//         stands, waypoint index of the lost leader's last entry), otherwise it keeps its state.
+//         stands, waypoint index of the lost leader's last entry; a follower's FLOW counts once it
+//         has been seen out of FLOW since, or after T_msg), otherwise it keeps its state.
 //   new leader  a follower whose recorded leader is not LEAD (or is a higher id than another LEAD of
 //         the map) records the lowest LEAD id of the map and, from FORM or FLOW, goes back to FORM:
 //         the slots are assigned again around the new leader (4.12).
@@ -60,6 +61,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -203,6 +205,8 @@ class OutdoorAgent {
   };
   std::map<AgentId, FollowerFilter> per_follower_;
   Vec3 hold_o_ = Vec3::Zero();  ///< leader: position reference while stopped at the end
+  double reform_until_ = -std::numeric_limits<double>::infinity();  ///< took the lead: time + T_msg
+  std::set<AgentId> reformed_;  ///< took the lead: followers seen out of FLOW since
   Vec3 wait_o_ = Vec3::Zero();  ///< leader: reference while waiting before the formation (home, or where it took the lead)
 };
 
