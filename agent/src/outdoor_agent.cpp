@@ -570,7 +570,8 @@ void OutdoorAgent::step_follower(const core::AgentState& own, double t, AgentOut
     // A new leader: the lowest LEAD id of the map, when the recorded leader is not LEAD or is a
     // higher id (the rule that ends two leaders, docs/FIDELITY.md "Leader failover").
     const core::SwarmEntry* lowest = first_lead;
-    if (lowest && lowest->agent_id != *leader_id_ && (!leader || leader->state != TaskState::Lead || lowest->agent_id < *leader_id_)) {
+    if (lowest && lowest->agent_id != *leader_id_ &&
+        (!leader || leader->state != TaskState::Lead || lowest->agent_id < *leader_id_)) {
       follow(*lowest, t, out);
       leader = lowest;
     } else if ((phase_ == Phase::Form || phase_ == Phase::Flow) && !(leader && leader->state == TaskState::Lead) &&

@@ -149,9 +149,10 @@ bool operator==(const Scenario& a, const Scenario& b) {
     if (a.agents[k].id != b.agents[k].id || a.agents[k].home_o != b.agents[k].home_o) return false;
   if (a.waypoints != b.waypoints) return false;
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
-      !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) || a.outdoor.failover != b.outdoor.failover ||
-      !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
-      a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()))
+      !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
+      a.outdoor.failover != b.outdoor.failover || !equal_table(a.indoor, b.indoor, indoor_fields()) ||
+      a.indoor.sigma_agreement != b.indoor.sigma_agreement || a.indoor.leaf_compactness != b.indoor.leaf_compactness ||
+      !equal_table(a.channel, b.channel, channel_fields()))
     return false;
   if (a.map.builtin != b.map.builtin || a.map.width != b.map.width || a.map.length != b.map.length ||
       a.map.segments != b.map.segments || a.map.polygons != b.map.polygons)
@@ -212,8 +213,8 @@ std::vector<KeyInfo> key_reference() {
   };
   add("outdoor.", d.outdoor, outdoor_fields());
   add("outdoor.control.", d.outdoor.control, control_fields());
-  k.push_back({"outdoor.failover", "string", "-", agent::to_string(d.outdoor.failover), "elect or none",
-               "swarmnav, 6.2"});
+  k.push_back(
+      {"outdoor.failover", "string", "-", agent::to_string(d.outdoor.failover), "elect or none", "swarmnav, 6.2"});
   add("indoor.", d.indoor, indoor_fields());
   k.push_back({"indoor.sigma_agreement", "string", "-", agent::to_string(d.indoor.sigma_agreement), "either or own",
                "swarmnav, (5.13)"});

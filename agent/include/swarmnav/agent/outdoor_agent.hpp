@@ -74,13 +74,13 @@ using core::TaskState;
 
 /// Who the agent is and what its mission is.
 struct OutdoorAgentConfig {
-  AgentId id = 0;                 ///< own id (swarm-map key)
-  std::uint32_t swarm_id = 1;     ///< only entries of this swarm are used (4.3.1)
-  bool is_leader = false;         ///< the user-selected leader (4.3.1)
+  AgentId id = 0;              ///< own id (swarm-map key)
+  std::uint32_t swarm_id = 1;  ///< only entries of this swarm are used (4.3.1)
+  bool is_leader = false;      ///< the user-selected leader (4.3.1)
   /// m, world NED, leader path (Table 4.2); non-empty for the leader; a follower holds it too when it
   /// may take the lead (failover Elect), else it may be empty.
   std::vector<Vec3> waypoints_o;
-  OutdoorParams params{};         ///< Table 4.3 + chapter 3 tuning
+  OutdoorParams params{};  ///< Table 4.3 + chapter 3 tuning
   /// Shared memo of the slot assignment, owned by whoever runs many agents in one process (the
   /// in-process runner); null: every agent solves (4.12) itself. Same slots either way.
   SlotCache* slot_cache = nullptr;
@@ -206,8 +206,9 @@ class OutdoorAgent {
   std::map<AgentId, FollowerFilter> per_follower_;
   Vec3 hold_o_ = Vec3::Zero();  ///< leader: position reference while stopped at the end
   double reform_until_ = -std::numeric_limits<double>::infinity();  ///< took the lead: time + T_msg
-  std::set<AgentId> reformed_;  ///< took the lead: followers seen out of FLOW since
-  Vec3 wait_o_ = Vec3::Zero();  ///< leader: reference while waiting before the formation (home, or where it took the lead)
+  std::set<AgentId> reformed_;                                      ///< took the lead: followers seen out of FLOW since
+  Vec3 wait_o_ =
+      Vec3::Zero();  ///< leader: reference while waiting before the formation (home, or where it took the lead)
 };
 
 }  // namespace swarmnav::agent

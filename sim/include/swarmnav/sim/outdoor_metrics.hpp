@@ -131,8 +131,8 @@ class OutdoorMetrics {
   std::vector<bool> lead_now_, lead_prev_;  // per agent: live and LEAD at this tick / the previous one
   std::vector<LeaderSpan> leaders_;
   std::uint64_t two_leader_ticks_ = 0;
-  std::map<AgentId, Adopted> adopted_;      // each agent's leader as it reported it
-  std::vector<double> failover_kill_t_;     // kill time of each lost leader
+  std::map<AgentId, Adopted> adopted_;   // each agent's leader as it reported it
+  std::vector<double> failover_kill_t_;  // kill time of each lost leader
   std::vector<std::optional<double>> failover_s_;
   std::map<int, double> waypoint_first_t_;  // 0-based waypoint index -> first time any leader reached it
   bool all_finished_ = false;
