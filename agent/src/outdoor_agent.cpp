@@ -199,7 +199,8 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
   if (composition_changed) t_composition_ = t;
 
   // Two leaders (failover): a leader that hears a LEAD entry of a lower id steps back into FORM.
-  if (leading_ && cfg_.params.failover == Failover::Elect) {
+  // Only while it leads (state LEAD): a leader whose path is done (STOP) keeps its stop sequence.
+  if (leading_ && state_ == TaskState::Lead && cfg_.params.failover == Failover::Elect) {
     const core::SwarmEntry* lower = lowest_lead();
     if (lower && lower->agent_id < cfg_.id) step_back(*lower, t, out);
   }
@@ -270,6 +271,8 @@ void OutdoorAgent::take_lead(const core::AgentState& own, double t, AgentOutput&
   t_in_place_ = t;
   t_followers_seen_ = t;
   wait_o_ = own.r_o;
+  reform_until_ = t + cfg_.params.T_msg;
+  reformed_.clear();
   formation_reached_ = false;
   ignored_.clear();
   not_flow_since_.clear();
@@ -317,6 +320,12 @@ void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutpu
     bool all_flow = !followers.empty();
     std::map<AgentId, FollowerFilter> filters;
     for (const auto* e : followers) {
+      // After a takeover, a follower's FLOW may still be around the lost leader: it counts once it has
+      // been seen out of FLOW since (re-forming around this leader), or after T_msg.
+      if (t < reform_until_ && !reformed_.count(e->agent_id)) {
+        if (e->state != TaskState::Flow) reformed_.insert(e->agent_id);
+        else all_flow = false;
+      }
       if (e->state != TaskState::Flow) {
         all_flow = false;
         continue;
@@ -561,7 +570,8 @@ void OutdoorAgent::step_follower(const core::AgentState& own, double t, AgentOut
     // A new leader: the lowest LEAD id of the map, when the recorded leader is not LEAD or is a
     // higher id (the rule that ends two leaders, docs/FIDELITY.md "Leader failover").
     const core::SwarmEntry* lowest = first_lead;
-    if (lowest && lowest->agent_id != *leader_id_ && (!leader || leader->state != TaskState::Lead || lowest->agent_id < *leader_id_)) {
+    if (lowest && lowest->agent_id != *leader_id_ &&
+        (!leader || leader->state != TaskState::Lead || lowest->agent_id < *leader_id_)) {
       follow(*lowest, t, out);
       leader = lowest;
     } else if ((phase_ == Phase::Form || phase_ == Phase::Flow) && !(leader && leader->state == TaskState::Lead) &&

@@ -242,8 +242,8 @@ std::vector<KeyInfo> key_reference() {
   };
   add("outdoor.", d.outdoor, outdoor_fields());
   add("outdoor.control.", d.outdoor.control, control_fields());
-  k.push_back({"outdoor.failover", "string", "-", agent::to_string(d.outdoor.failover), "elect or none",
-               "swarmnav, 6.2"});
+  k.push_back(
+      {"outdoor.failover", "string", "-", agent::to_string(d.outdoor.failover), "elect or none", "swarmnav, 6.2"});
   add("indoor.", d.indoor, indoor_fields());
   k.push_back({"indoor.sigma_agreement", "string", "-", agent::to_string(d.indoor.sigma_agreement), "either or own",
                "swarmnav, (5.13)"});

@@ -39,7 +39,8 @@
 //   election  a follower in FORM or FLOW that has had no LEAD entry of its leader for T_elect takes
 //         the lowest id among the FLOW followers of its own map (itself included when FLOW, the lost
 //         leader excluded); if that is itself it becomes the leader (state LEAD, phase `wait` where it
-//         stands, waypoint index of the lost leader's last entry), otherwise it keeps its state.
+//         stands, waypoint index of the lost leader's last entry; a follower's FLOW counts once it
+//         has been seen out of FLOW since, or after T_msg), otherwise it keeps its state.
 //   new leader  a follower whose recorded leader is not LEAD (or is a higher id than another LEAD of
 //         the map) records the lowest LEAD id of the map and, from FORM or FLOW, goes back to FORM:
 //         the slots are assigned again around the new leader (4.12).
@@ -60,6 +61,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -72,13 +74,13 @@ using core::TaskState;
 
 /// Who the agent is and what its mission is.
 struct OutdoorAgentConfig {
-  AgentId id = 0;                 ///< own id (swarm-map key)
-  std::uint32_t swarm_id = 1;     ///< only entries of this swarm are used (4.3.1)
-  bool is_leader = false;         ///< the user-selected leader (4.3.1)
+  AgentId id = 0;              ///< own id (swarm-map key)
+  std::uint32_t swarm_id = 1;  ///< only entries of this swarm are used (4.3.1)
+  bool is_leader = false;      ///< the user-selected leader (4.3.1)
   /// m, world NED, leader path (Table 4.2); non-empty for the leader; a follower holds it too when it
   /// may take the lead (failover Elect), else it may be empty.
   std::vector<Vec3> waypoints_o;
-  OutdoorParams params{};         ///< Table 4.3 + chapter 3 tuning
+  OutdoorParams params{};  ///< Table 4.3 + chapter 3 tuning
   /// Shared memo of the slot assignment, owned by whoever runs many agents in one process (the
   /// in-process runner); null: every agent solves (4.12) itself. Same slots either way.
   SlotCache* slot_cache = nullptr;
@@ -203,7 +205,10 @@ class OutdoorAgent {
   };
   std::map<AgentId, FollowerFilter> per_follower_;
   Vec3 hold_o_ = Vec3::Zero();  ///< leader: position reference while stopped at the end
-  Vec3 wait_o_ = Vec3::Zero();  ///< leader: reference while waiting before the formation (home, or where it took the lead)
+  double reform_until_ = -std::numeric_limits<double>::infinity();  ///< took the lead: time + T_msg
+  std::set<AgentId> reformed_;                                      ///< took the lead: followers seen out of FLOW since
+  Vec3 wait_o_ =
+      Vec3::Zero();  ///< leader: reference while waiting before the formation (home, or where it took the lead)
 };
 
 }  // namespace swarmnav::agent
