@@ -97,7 +97,8 @@ void validate_impl(const Scenario& s, const Origin& origin) {
     c.fail("vehicle", "the quadrotor vehicle is outdoor only (the indoor world is (5.1))", to_string(s.vehicle));
   if (s.vehicle == sim::Vehicle::Quadrotor) {
     const double hover = std::sqrt(q.mass * sim::kGravity / (4.0 * q.k_T));
-    c.greater("quadrotor.rotor_max", q.rotor_max, "the hover speed sqrt(m g / (4 k_T))", hover, "(3.13): it must hover");
+    c.greater("quadrotor.rotor_max", q.rotor_max, "the hover speed sqrt(m g / (4 k_T))", hover,
+              "(3.13): it must hover");
     const double n = std::round(o.Ts / q.h);
     if (n < 1.0 || std::abs(n * q.h - o.Ts) > 1e-9 * o.Ts)
       c.fail("quadrotor.h", "must divide outdoor.Ts = " + format_double(o.Ts) + " into an integer number of sub-steps",

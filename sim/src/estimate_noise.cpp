@@ -16,11 +16,14 @@ void check(const AxisNoise& n, const char* name) {
   for (int a = 0; a < 3; ++a) {
     const std::string axis = std::string(name) + "[" + std::to_string(a) + "]";
     if (!(n.sigma[a] >= 0.0) || !std::isfinite(n.sigma[a]))
-      throw std::invalid_argument("NoiseParams: " + axis + ".sigma must be >= 0 (got " + std::to_string(n.sigma[a]) + ")");
+      throw std::invalid_argument("NoiseParams: " + axis + ".sigma must be >= 0 (got " + std::to_string(n.sigma[a]) +
+                                  ")");
     if (!std::isfinite(n.bias[a]))
-      throw std::invalid_argument("NoiseParams: " + axis + ".bias must be finite (got " + std::to_string(n.bias[a]) + ")");
+      throw std::invalid_argument("NoiseParams: " + axis + ".bias must be finite (got " + std::to_string(n.bias[a]) +
+                                  ")");
     if (!(n.scale[a] > -1.0) || !std::isfinite(n.scale[a]))
-      throw std::invalid_argument("NoiseParams: " + axis + ".scale must be > -1 (got " + std::to_string(n.scale[a]) + ")");
+      throw std::invalid_argument("NoiseParams: " + axis + ".scale must be > -1 (got " + std::to_string(n.scale[a]) +
+                                  ")");
   }
 }
 }  // namespace

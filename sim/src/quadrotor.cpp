@@ -30,18 +30,18 @@ Deriv derivative(const QuadrotorParams& p, const QuadrotorState& x, const Eigen:
   const Eigen::Vector4d w_rot = p.tau_motor > 0.0 ? x.rotor : rotor_cmd;
   const Eigen::Vector4d w2 = w_rot.cwiseProduct(w_rot);
   const double a = p.d * p.k_T / std::sqrt(2.0);
-  const double T = p.k_T * w2.sum();                                          // (3.13)
+  const double T = p.k_T * w2.sum();  // (3.13)
   const Vec3 M(a * (-w2[0] + w2[1] + w2[2] - w2[3]), a * (w2[0] + w2[1] - w2[2] - w2[3]),
-               p.k_D * (w2[0] - w2[1] + w2[2] - w2[3]));                      // (3.14)
-  const Eigen::Quaterniond q = x.q_ob;  // not renormalised inside a step: RK4 is linear in q here
+               p.k_D * (w2[0] - w2[1] + w2[2] - w2[3]));  // (3.14)
+  const Eigen::Quaterniond q = x.q_ob;                    // not renormalised inside a step: RK4 is linear in q here
   const Eigen::Matrix3d R = q.toRotationMatrix();
   const Vec3 J(p.J_xx, p.J_yy, p.J_zz);
   Deriv d;
-  d.r = x.v_o;                                                                // (3.4)
-  d.v = Vec3(0.0, 0.0, kGravity) + R * Vec3(0.0, 0.0, -T / p.mass);           // (3.5)
+  d.r = x.v_o;                                                       // (3.4)
+  d.v = Vec3(0.0, 0.0, kGravity) + R * Vec3(0.0, 0.0, -T / p.mass);  // (3.5)
   const Eigen::Quaterniond wq(0.0, x.w_b.x(), x.w_b.y(), x.w_b.z());
-  d.q = 0.5 * (q * wq).coeffs();                                              // (3.6): q' = q (0, w) / 2
-  d.w = (M - x.w_b.cross(J.cwiseProduct(x.w_b))).cwiseQuotient(J);            // (3.7)
+  d.q = 0.5 * (q * wq).coeffs();                                    // (3.6): q' = q (0, w) / 2
+  d.w = (M - x.w_b.cross(J.cwiseProduct(x.w_b))).cwiseQuotient(J);  // (3.7)
   d.rotor = p.tau_motor > 0.0 ? Eigen::Vector4d((rotor_cmd - x.rotor) / p.tau_motor) : Eigen::Vector4d::Zero();
   return d;
 }
@@ -77,7 +77,8 @@ Quadrotor::Quadrotor(const QuadrotorParams& p, double Ts, const Vec3& r0_o) : p_
   require(p.K_rate_d >= 0.0, "K_rate_d", p.K_rate_d, ">= 0");
   require(p.rate_int_max >= 0.0, "rate_int_max", p.rate_int_max, ">= 0");
   require(p.h > 0.0, "h", p.h, "> 0");
-  if (!(Ts > 0.0) || !std::isfinite(Ts)) throw std::invalid_argument("Quadrotor: Ts must be > 0 (got " + std::to_string(Ts) + ")");
+  if (!(Ts > 0.0) || !std::isfinite(Ts))
+    throw std::invalid_argument("Quadrotor: Ts must be > 0 (got " + std::to_string(Ts) + ")");
   const double n = std::round(Ts / p.h);
   if (n < 1.0 || std::abs(n * p.h - Ts) > 1e-9 * Ts)
     throw std::invalid_argument("QuadrotorParams: h must divide Ts = " + std::to_string(Ts) + " (got " +

@@ -12,7 +12,7 @@
 namespace {
 using namespace swarmnav::sim;
 
-constexpr double kTs = 0.1;  // s, Table 4.3
+constexpr double kTs = 0.1;    // s, Table 4.3
 constexpr double kUsat = 2.0;  // m/s², Table 4.3
 
 Eigen::Matrix3d R_of(const QuadrotorState& x) { return x.q_ob.toRotationMatrix(); }
@@ -117,7 +117,9 @@ TEST(Quadrotor, RotorsOffConserveEnergyAndAngularMomentum) {
   x.v_o = Vec3(1.0, 2.0, -3.0);
   x.w_b = Vec3(0.3, 4.0, 0.2);
   const Vec3 Jd(p.J_xx, p.J_yy, p.J_zz);
-  const auto energy = [&](const QuadrotorState& s) { return 0.5 * p.mass * s.v_o.squaredNorm() - p.mass * kGravity * s.r_o.z(); };
+  const auto energy = [&](const QuadrotorState& s) {
+    return 0.5 * p.mass * s.v_o.squaredNorm() - p.mass * kGravity * s.r_o.z();
+  };
   const auto spin = [&](const QuadrotorState& s) { return 0.5 * s.w_b.dot(Jd.cwiseProduct(s.w_b)); };
   const auto momentum = [&](const QuadrotorState& s) -> Vec3 { return R_of(s) * Jd.cwiseProduct(s.w_b); };
   const double E0 = energy(x), K0 = spin(x);

@@ -99,7 +99,7 @@ struct Scenario {
   sim::Vehicle vehicle = sim::Vehicle::Point;
   sim::QuadrotorParams quadrotor;  ///< used with vehicle = quadrotor
   sim::NoiseParams noise;          ///< outdoor: what each agent is told of its own state (default: exact)
-  double lockstep_timeout = 2.0;  ///< s wall clock an agent has to answer a tick before it is declared failed, > 0
+  double lockstep_timeout = 2.0;   ///< s wall clock an agent has to answer a tick before it is declared failed, > 0
 
   int agents_count() const { return static_cast<int>(agents.size()); }
   /// Sampling period of the active mode (outdoor.Ts or indoor.Ts), s.

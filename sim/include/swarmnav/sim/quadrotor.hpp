@@ -42,16 +42,16 @@ constexpr double kGravity = 9.80665;  ///< m/s², standard gravity (the thesis' 
 /// thesis' size (Table 4.3, d_q = 0.55 m: 2 d + one 0.2 m propeller); numbers derived in
 /// docs/FIDELITY.md "Vehicle: rigid-body quadrotor".
 struct QuadrotorParams {
-  double mass = 1.0;         ///< kg, > 0 (choice: a 1 kg class airframe of that size)
-  double J_xx = 0.0071;      ///< kg m², roll inertia, > 0 (estimate: 0.6 kg body cube + 4 x 0.1 kg rotors at d)
-  double J_yy = 0.0071;      ///< kg m², pitch inertia, > 0 (same estimate)
-  double J_zz = 0.0133;      ///< kg m², yaw inertia, > 0 (same estimate)
-  double d = 0.175;          ///< m, arm length, centre to rotor axis, > 0 (3.12; d_q = 2 d + 0.2 m)
-  double k_T = 6.0e-6;       ///< N s²/rad², rotor thrust coefficient, > 0 (3.9; hover near 640 rad/s)
-  double k_D = 1.0e-7;       ///< N m s²/rad², rotor drag-torque coefficient, > 0 (3.11; k_D/k_T = 0.017 m)
-  double rotor_min = 0.0;    ///< rad/s, lowest rotor speed, >= 0, < rotor_max (choice: rotors may stop)
-  double rotor_max = 900.0;  ///< rad/s, highest rotor speed, > 0 (thrust-to-weight 1.98)
-  double tau_motor = 0.02;   ///< s, first-order rotor lag, >= 0; 0 = the thesis' instant rotors (3.1.5)
+  double mass = 1.0;           ///< kg, > 0 (choice: a 1 kg class airframe of that size)
+  double J_xx = 0.0071;        ///< kg m², roll inertia, > 0 (estimate: 0.6 kg body cube + 4 x 0.1 kg rotors at d)
+  double J_yy = 0.0071;        ///< kg m², pitch inertia, > 0 (same estimate)
+  double J_zz = 0.0133;        ///< kg m², yaw inertia, > 0 (same estimate)
+  double d = 0.175;            ///< m, arm length, centre to rotor axis, > 0 (3.12; d_q = 2 d + 0.2 m)
+  double k_T = 6.0e-6;         ///< N s²/rad², rotor thrust coefficient, > 0 (3.9; hover near 640 rad/s)
+  double k_D = 1.0e-7;         ///< N m s²/rad², rotor drag-torque coefficient, > 0 (3.11; k_D/k_T = 0.017 m)
+  double rotor_min = 0.0;      ///< rad/s, lowest rotor speed, >= 0, < rotor_max (choice: rotors may stop)
+  double rotor_max = 900.0;    ///< rad/s, highest rotor speed, > 0 (thrust-to-weight 1.98)
+  double tau_motor = 0.02;     ///< s, first-order rotor lag, >= 0; 0 = the thesis' instant rotors (3.1.5)
   double tilt_max_deg = 25.0;  ///< deg, roll and pitch reference limit, in (0, 90) (choice)
   double K_att = 8.0;          ///< 1/s, attitude P gain, roll and pitch, > 0 (choice, 3.2.1: inner loop fast)
   double K_att_yaw = 2.0;      ///< 1/s, attitude P gain, yaw, > 0 (choice)
@@ -64,11 +64,11 @@ struct QuadrotorParams {
 
 /// The continuous state of one quadrotor.
 struct QuadrotorState {
-  Vec3 r_o = Vec3::Zero();  ///< m, world NED
-  Vec3 v_o = Vec3::Zero();  ///< m/s, world NED
+  Vec3 r_o = Vec3::Zero();                                   ///< m, world NED
+  Vec3 v_o = Vec3::Zero();                                   ///< m/s, world NED
   Eigen::Quaterniond q_ob = Eigen::Quaterniond::Identity();  ///< body -> world
-  Vec3 w_b = Vec3::Zero();  ///< rad/s, body rate w_b/o in {b}
-  Eigen::Vector4d rotor = Eigen::Vector4d::Zero();  ///< rad/s, rotor speeds w_1..w_4 (3.12 numbering)
+  Vec3 w_b = Vec3::Zero();                                   ///< rad/s, body rate w_b/o in {b}
+  Eigen::Vector4d rotor = Eigen::Vector4d::Zero();           ///< rad/s, rotor speeds w_1..w_4 (3.12 numbering)
 };
 
 class Quadrotor {
