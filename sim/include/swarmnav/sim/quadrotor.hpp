@@ -24,7 +24,8 @@
 //     w_ref = -K_att e_R (per axis: roll, pitch K_att, yaw K_att_yaw);
 //   body-rate PID: alpha = K_rate_p e_w + K_rate_i int(e_w) - K_rate_d w', e_w = w_ref - w;
 //     M = J alpha + w x J w;
-//   mixer (3.16): [w_1^2 .. w_4^2] = A^-1 [T_r, M], each clamped to [rotor_min^2, rotor_max^2].
+//   mixer (3.16): [w_1^2 .. w_4^2] = A^-1 [T_r, M]; out of [rotor_min^2, rotor_max^2], the
+//     collective is shifted first (keeps M: attitude before thrust), then each is clamped.
 // Integration: classical RK4 of (r, v, q, w, rotors) over h with the rotor commands held over h; the
 // quaternion is renormalised after each RK4 step. h = Ts / n_sub (n_sub integer).
 #include "swarmnav/core/messages.hpp"
