@@ -173,10 +173,10 @@ bool operator==(const Scenario& a, const Scenario& b) {
     if (a.agents[k].id != b.agents[k].id || a.agents[k].home_o != b.agents[k].home_o) return false;
   if (a.waypoints != b.waypoints) return false;
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
-      !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) || a.outdoor.failover != b.outdoor.failover ||
-      !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
-      a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()) ||
-      a.transport.topology != b.transport.topology)
+      !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
+      a.outdoor.failover != b.outdoor.failover || !equal_table(a.indoor, b.indoor, indoor_fields()) ||
+      a.indoor.sigma_agreement != b.indoor.sigma_agreement || a.indoor.leaf_compactness != b.indoor.leaf_compactness ||
+      !equal_table(a.channel, b.channel, channel_fields()) || a.transport.topology != b.transport.topology)
     return false;
   if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields())) return false;
   const auto same = [](const sim::AxisNoise& x, const sim::AxisNoise& y) {

@@ -118,9 +118,17 @@ const std::vector<DoubleField<IndoorParams>>& indoor_fields() {
 
 const std::vector<DoubleField<ChannelParams>>& channel_fields() {
   static const std::vector<DoubleField<ChannelParams>> f = {
-      {"tau_com", &ChannelParams::tau_com, {0.0, kMaxChannelDelay, true, true}, "s", "4.2, 4.5.3",
+      {"tau_com",
+       &ChannelParams::tau_com,
+       {0.0, kMaxChannelDelay, true, true},
+       "s",
+       "4.2, 4.5.3",
        "one-hop delay; delay to j = hops(i,j) * tau_com"},
-      {"jitter", &ChannelParams::jitter, {0.0, kMaxChannelDelay, true, true}, "s", "swarmnav",
+      {"jitter",
+       &ChannelParams::jitter,
+       {0.0, kMaxChannelDelay, true, true},
+       "s",
+       "swarmnav",
        "std-dev of a Gaussian added to each delivery delay"},
       {"d_com", &ChannelParams::d_com, positive(), "m", "4.2, 4.4.1", "one-hop communication range"},
       {"loss", &ChannelParams::loss, {0.0, 1.0, true, false}, "-", "swarmnav", "probability a message is lost"},

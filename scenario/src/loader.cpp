@@ -168,10 +168,9 @@ Eigen::Vector3d point(const Parser& p, const YAML::Node& n, const std::string& k
 Scenario parse(const YAML::Node& root, Origin& origin, const std::string& default_name) {
   Parser p(origin);
   if (!root || root.IsNull()) throw ScenarioError(origin.file, 1, "mode", "missing required key (empty scenario)", "");
-  p.keys(root, "",
-         {"name", "mode", "clock", "seed", "duration", "swarm_id", "lockstep_timeout", "on_failure", "agents", "leader",
-          "waypoints", "outdoor", "indoor", "channel", "transport", "map", "random_init", "faults", "vehicle",
-          "quadrotor", "noise"});
+  p.keys(root, "", {"name",       "mode",   "clock",       "seed",      "duration", "swarm_id",  "lockstep_timeout",
+                    "on_failure", "agents", "leader",      "waypoints", "outdoor",  "indoor",    "channel",
+                    "transport",  "map",    "random_init", "faults",    "vehicle",  "quadrotor", "noise"});
   if (!root["mode"])
     throw ScenarioError(origin.file, p.line(root), "mode", "missing required key (outdoor or indoor)", "");
   const bool outdoor = p.choice(root["mode"], "mode", {"outdoor", "indoor"}) == "outdoor";

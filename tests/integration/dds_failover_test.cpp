@@ -2,6 +2,7 @@
 // processes, the leader's process killed with kill -9 during FLOW (then its successor's), and the
 // lossy two-leader case. Each lockstep DDS run must equal the in-process run bit for bit and give
 // the same failover fields. Needs swarmnav-sim and swarmnav-agent in SWARMNAV_BIN_DIR.
+#include "../support/run_files.hpp"
 #include "swarmnav/process/launcher.hpp"
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
@@ -23,8 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kAgents = 8;             // the thesis outdoor test (4.5.2)
-constexpr core::AgentId kLeader = 1;   // default outdoor leader
+constexpr int kAgents = 8;            // the thesis outdoor test (4.5.2)
+constexpr core::AgentId kLeader = 1;  // default outdoor leader
 constexpr core::AgentId kSuccessor = 2;
 constexpr core::AgentId kThird = 3;
 constexpr double kLeaderKill = 90.0;   // s, during FLOW (outdoor_faults.yaml)
@@ -40,17 +41,8 @@ fs::path temp_root() {
   return root;
 }
 
-std::vector<std::string> lines(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::string> out;
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
-nlohmann::json summary_of(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  return nlohmann::json::parse(in);
-}
+using swarmnav::testing::lines;
+using swarmnav::testing::summary_of;
 
 struct Outcome {
   fs::path dir;  // <dir>/inproc and <dir>/dds
@@ -98,8 +90,7 @@ class DdsFailover : public ::testing::Test {
     const auto b = lines(r.dir / "dds" / "ticks.csv");
     ASSERT_GT(a.size(), 1u);
     EXPECT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
-      ASSERT_EQ(a[i], b[i]) << "ticks.csv line " << i + 1;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) ASSERT_EQ(a[i], b[i]) << "ticks.csv line " << i + 1;
     const auto ja = summary_of(r.dir / "inproc");
     const auto jb = summary_of(r.dir / "dds");
     for (const char* key : {"leaders", "failover_s", "two_leaders_s", "waypoints_visited", "success"})

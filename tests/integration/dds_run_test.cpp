@@ -2,6 +2,7 @@
 // default outdoor mission must equal the in-process run bit for bit, complete, survive a kill -9,
 // and leave no process behind when it fails. Needs swarmnav-sim and swarmnav-agent in
 // SWARMNAV_BIN_DIR (build them first). Every wait is bounded by the launcher's timeouts.
+#include "../support/run_files.hpp"
 #include "swarmnav/process/discovery_server.hpp"
 #include "swarmnav/process/launcher.hpp"
 #include "swarmnav/process/spawn.hpp"
@@ -57,17 +58,8 @@ LaunchOptions quiet() {
   return o;
 }
 
-std::vector<std::string> lines(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::string> out;
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
-nlohmann::json summary_of(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  return nlohmann::json::parse(in);
-}
+using swarmnav::testing::lines;
+using swarmnav::testing::summary_of;
 
 // The id column (3rd) of a ticks.csv row.
 std::string id_of(const std::string& row) {

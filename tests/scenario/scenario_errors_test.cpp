@@ -1,5 +1,6 @@
 // Every way a scenario file can be wrong gives one clear ScenarioError naming the file, the key
 // path, the 1-based line and the offending value; nothing is returned.
+#include "../support/scenario_error.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 
 #include <gmock/gmock.h>
@@ -15,16 +16,7 @@ using ::testing::Not;
 namespace {
 constexpr const char* kFile = "bad.yaml";
 
-// Loads `yaml`, expecting a ScenarioError; returns it (fails the test if the load succeeds).
-sc::ScenarioError load_error(const std::string& yaml) {
-  try {
-    sc::load_scenario_text(yaml, kFile);
-  } catch (const sc::ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for:\n" << yaml;
-  return sc::ScenarioError("", 0, "", "", "");
-}
+sc::ScenarioError load_error(const std::string& yaml) { return swarmnav::testing::load_error(yaml, kFile); }
 }  // namespace
 
 TEST(ScenarioErrors, MessageHasFileLineKeyAndValue) {

@@ -1,6 +1,7 @@
 // Careless input caught at load (docs/SCENARIO.md "Limits"): a swarm of one, too many agents, too
 // many ticks, delays that would overflow the tick count, a directory given as a scenario,
 // a second YAML document. Each error names the key (or the file) and the value.
+#include "../support/scenario_error.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 
 #include <gmock/gmock.h>
@@ -14,15 +15,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
-sc::ScenarioError load_error(const std::string& yaml) {
-  try {
-    sc::load_scenario_text(yaml, "careless.yaml");
-  } catch (const sc::ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for:\n" << yaml;
-  return sc::ScenarioError("", 0, "", "", "");
-}
+sc::ScenarioError load_error(const std::string& yaml) { return swarmnav::testing::load_error(yaml, "careless.yaml"); }
 
 TEST(ScenarioLimits, OneAgentIsNotASwarm) {
   const auto e = load_error("mode: outdoor\nagents:\n  count: 1\n");

@@ -1,5 +1,6 @@
 // The vehicle (`vehicle`, `quadrotor`) and estimate-noise (`noise`) keys: defaults, parsing,
 // round trip, the mission they give, and the errors they raise.
+#include "../support/scenario_error.hpp"
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 
@@ -14,15 +15,7 @@ using ::testing::Not;
 namespace {
 constexpr const char* kFile = "v.yaml";
 
-sc::ScenarioError load_error(const std::string& yaml) {
-  try {
-    sc::load_scenario_text(yaml, kFile);
-  } catch (const sc::ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for:\n" << yaml;
-  return sc::ScenarioError("", 0, "", "", "");
-}
+sc::ScenarioError load_error(const std::string& yaml) { return swarmnav::testing::load_error(yaml, kFile); }
 
 TEST(ScenarioVehicle, DefaultsAreThePointMassAndTheTrueState) {
   const auto s = sc::load_scenario_text("mode: outdoor\n", kFile);

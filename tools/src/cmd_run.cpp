@@ -9,7 +9,6 @@
 #include "swarmnav/tools/progress.hpp"
 #include "swarmnav/tools/run_options.hpp"
 
-
 #include <cmath>
 #include <ctime>
 #include <iostream>

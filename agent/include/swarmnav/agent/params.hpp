@@ -37,24 +37,24 @@ const char* to_string(Failover f);  ///< "none" | "elect"
 
 /// Outdoor swarming parameters, Table 4.3 (thesis 4.5.2).
 struct OutdoorParams {
-  double Ts = 0.1;          ///< s, sampling period, (0, 1], Table 4.3
-  double d_q = 0.55;        ///< m, quadrotor diameter, > 0, Table 4.3
-  double d_i = 1.5;         ///< m, initial spacing of the homes along East, > 0, Table 4.3
-  double d_c = 1.65;        ///< m, collision-free distance, > d_q, Table 4.3
-  double d_r = 5.0;         ///< m, formation spacing, > d_c, Table 4.3
-  double alpha_deg = 0.0;   ///< deg, formation yaw, [-180, 180], Table 4.3
-  double u_sat = 2.0;       ///< m/s², command saturation, > 0, Table 4.3
-  double v_sat = 0.5;       ///< m/s, APF velocity saturation, > 0, Table 4.3
-  double eps_r = 0.5;       ///< m, control tolerance (arrival, 4.28), > 0, Table 4.3
-  double delta_w_th = 2.0;  ///< m, catch-up threshold Delta_W,th (4.1-4.2), > 0, Table 4.3
-  double T_msg = 2.0;       ///< s, swarm-map entry expiry, > 0, Table 4.3
-  double T_ini = 5.0;       ///< s, initialization delay (swarm stable), > 0, Table 4.3
-  double T_fol = 10.0;      ///< s, follower delay (no leader => stop), > 0, Table 4.3
-  double T_led = 10.0;      ///< s, leader delay (no follower => abort), > 0, Table 4.3
-  double T_del = 5.0;       ///< s, catch-up delay, > 0, Table 4.3
-  double T_for = 40.0;      ///< s, formation delay, > 0, Table 4.3
-  double T_end = 10.0;      ///< s, end delay, > 0, Table 4.3
-  ControlTuning control{};  ///< chapter 3 tuning
+  double Ts = 0.1;                      ///< s, sampling period, (0, 1], Table 4.3
+  double d_q = 0.55;                    ///< m, quadrotor diameter, > 0, Table 4.3
+  double d_i = 1.5;                     ///< m, initial spacing of the homes along East, > 0, Table 4.3
+  double d_c = 1.65;                    ///< m, collision-free distance, > d_q, Table 4.3
+  double d_r = 5.0;                     ///< m, formation spacing, > d_c, Table 4.3
+  double alpha_deg = 0.0;               ///< deg, formation yaw, [-180, 180], Table 4.3
+  double u_sat = 2.0;                   ///< m/s², command saturation, > 0, Table 4.3
+  double v_sat = 0.5;                   ///< m/s, APF velocity saturation, > 0, Table 4.3
+  double eps_r = 0.5;                   ///< m, control tolerance (arrival, 4.28), > 0, Table 4.3
+  double delta_w_th = 2.0;              ///< m, catch-up threshold Delta_W,th (4.1-4.2), > 0, Table 4.3
+  double T_msg = 2.0;                   ///< s, swarm-map entry expiry, > 0, Table 4.3
+  double T_ini = 5.0;                   ///< s, initialization delay (swarm stable), > 0, Table 4.3
+  double T_fol = 10.0;                  ///< s, follower delay (no leader => stop), > 0, Table 4.3
+  double T_led = 10.0;                  ///< s, leader delay (no follower => abort), > 0, Table 4.3
+  double T_del = 5.0;                   ///< s, catch-up delay, > 0, Table 4.3
+  double T_for = 40.0;                  ///< s, formation delay, > 0, Table 4.3
+  double T_end = 10.0;                  ///< s, end delay, > 0, Table 4.3
+  ControlTuning control{};              ///< chapter 3 tuning
   Failover failover = Failover::Elect;  ///< leader-loss behaviour, swarmnav (the thesis: None)
   /// s, leader-loss delay before an election (Failover::Elect), (T_msg, T_fol): longer than T_msg so
   /// that the lost leader's last entry has expired from every map, shorter than T_fol so that the
