@@ -19,6 +19,17 @@ endif()
 
 option(SWARMNAV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SWARMNAV_BUILD_BENCH "Build the Google Benchmark executables" ON)
+option(SWARMNAV_FUZZ "Build the libFuzzer targets <name>_fuzz (clang; every library instrumented with ASan, UBSan \
+and coverage; docs/FUZZING.md)" OFF)
+if(SWARMNAV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SWARMNAV_FUZZ=ON needs clang (libFuzzer), got ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with CXX=clang++ (make fuzz does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -3,14 +3,17 @@
 // scenario to validate_impl for ranges and cross-field conditions.
 #include "fields.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <set>
+#include <sstream>
 
 namespace swarmnav::scenario {
 namespace detail {
@@ -448,12 +451,49 @@ Scenario load(const std::string& file, const std::string& default_name, const st
 namespace detail {
 namespace {
 
+// Records where each document starts; the nodes themselves come from YAML::Load.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 // One file describes one run: a second YAML document ("---") is an error, not silently ignored.
-YAML::Node single_document(const std::vector<YAML::Node>& docs, const std::string& file) {
-  if (docs.size() > 1)
-    throw ScenarioError(file, docs[1].Mark().line >= 0 ? docs[1].Mark().line + 1 : 0, "",
-                        "a second YAML document: one scenario file describes one run", "---");
-  return docs.empty() ? YAML::Node() : docs.front();
+// Not YAML::LoadAll: yaml-cpp 0.7 (Debian 12) loops for ever, allocating, in LoadAll when a
+// document begins with ',' (upstream issue jbeder/yaml-cpp#1040; found by tests/fuzz/scenario_fuzz).
+// The parser is asked for at most two documents; a second one that starts where the first did
+// means the parser is stuck on invalid YAML.
+YAML::Node single_document(const std::string& text, const std::string& file) {
+  YAML::Node node = YAML::Load(text);
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts docs;
+  for (int k = 0; k < 2 && parser.HandleNextDocument(docs); ++k) {
+  }
+  if (docs.starts.size() > 1) {
+    const YAML::Mark& second = docs.starts[1];
+    const int line = second.line >= 0 ? second.line + 1 : 0;
+    if (second.pos == docs.starts[0].pos)
+      throw ScenarioError(file, line, "", "not valid YAML: the parser cannot go on from here", "");
+    throw ScenarioError(file, line, "", "a second YAML document: one scenario file describes one run", "---");
+  }
+  return node;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw YAML::BadFile(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 }  // namespace
@@ -465,11 +505,11 @@ Scenario load_scenario_file(const std::string& path) {
     throw ScenarioError(path, 0, "", "is a directory; give a scenario file (YAML), e.g. scenarios/default_outdoor.yaml",
                         "");
   return detail::load(path, detail::stem_of(path),
-                      [&] { return detail::single_document(YAML::LoadAllFromFile(path), path); });
+                      [&] { return detail::single_document(detail::read_file(path), path); });
 }
 
 Scenario load_scenario_text(const std::string& yaml, const std::string& name) {
-  return detail::load(name, detail::stem_of(name), [&] { return detail::single_document(YAML::LoadAll(yaml), name); });
+  return detail::load(name, detail::stem_of(name), [&] { return detail::single_document(yaml, name); });
 }
 
 }  // namespace swarmnav::scenario

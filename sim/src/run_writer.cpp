@@ -52,6 +52,7 @@ RunWriter::~RunWriter() {
   if (ticks_) std::fclose(ticks_);
   if (events_) std::fclose(events_);
   if (edges_) std::fclose(edges_);
+  if (vehicle_) std::fclose(vehicle_);
 }
 
 void RunWriter::write_text(const std::string& file, const std::string& content) {
@@ -93,10 +94,27 @@ void RunWriter::edge_row(std::uint64_t tick, core::AgentId i, core::AgentId j) {
   if (edges_) std::fprintf(edges_, "%llu,%u,%u\n", static_cast<unsigned long long>(tick), i, j);
 }
 
+void RunWriter::vehicle_row(const VehicleRow& r) {
+  if (!vehicle_) {
+    vehicle_ = open_or_throw(dir_ + "/vehicle.csv");
+    std::fputs("tick,t,id,roll,pitch,yaw,thrust,w1,w2,w3,w4\n", vehicle_);
+  }
+  char buf[512];
+  char* const end = buf + sizeof buf;
+  char* p = buf + std::snprintf(buf, 96, "%llu", static_cast<unsigned long long>(r.tick));
+  p = put_number(p, end, r.t);
+  p += std::snprintf(p, 32, ",%u", r.id);
+  for (double x : {r.roll, r.pitch, r.yaw, r.thrust, r.rotor[0], r.rotor[1], r.rotor[2], r.rotor[3]})
+    p = put_number(p, end, x);
+  *p++ = '\n';
+  std::fwrite(buf, 1, static_cast<std::size_t>(p - buf), vehicle_);
+}
+
 void RunWriter::flush() {
   std::fflush(ticks_);
   std::fflush(events_);
   if (edges_) std::fflush(edges_);
+  if (vehicle_) std::fflush(vehicle_);
 }
 
 }  // namespace swarmnav::sim

@@ -264,6 +264,18 @@ void SimNode::complete_tick() {
       r.v_o = b.v_o;
       r.u_o = b.alive ? u[i] : Vec3::Zero();
       writer_->tick_row(r);
+      if (const Quadrotor* q = world_.quadrotor(i)) {
+        const QuadrotorState& x = q->state();
+        const Vec3 ypr = Quadrotor::euler_zyx(x.q_ob.toRotationMatrix());
+        VehicleRow v;
+        v.tick = k_;
+        v.t = r.t;
+        v.id = b.id;
+        v.yaw = ypr[0], v.pitch = ypr[1], v.roll = ypr[2];
+        v.thrust = q->params().k_T * x.rotor.squaredNorm();
+        for (int m = 0; m < 4; ++m) v.rotor[m] = x.rotor[m];
+        writer_->vehicle_row(v);
+      }
     }
     for (const auto& e : pending_events_) writer_->event(e);
     if (k_ % 10 == 0) writer_->flush();

@@ -194,7 +194,11 @@ TEST_F(DdsRun, RunFolderRecordsTheTopology) {
 
 // The vehicle lives in the sim only and the noise is drawn from (seed, agent, tick): the same over DDS.
 TEST_F(DdsRun, QuadrotorNoisyRunEqualsInprocessBitForBit) {
-  expect_same_ticks(run("quadrotor").dir / "inproc", run("quadrotor").dir / "dds");
+  const fs::path dir = run("quadrotor").dir;
+  expect_same_ticks(dir / "inproc", dir / "dds");
+  const std::string a = slurp(dir / "inproc" / "vehicle.csv"), b = slurp(dir / "dds" / "vehicle.csv");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "vehicle.csv differs (attitude, thrust, rotor speeds)";
 }
 
 TEST_F(DdsRun, DefaultMissionCompletesOverDds) {

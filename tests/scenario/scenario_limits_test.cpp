@@ -47,7 +47,7 @@ TEST(ScenarioLimits, HugeDelayAndJitterAreRejectedNotWrapped) {
 
 TEST(ScenarioLimits, ASecondYamlDocumentIsAnError) {
   const auto e = load_error("mode: outdoor\n---\nmode: indoor\n");
-  EXPECT_EQ(e.line(), 3);  // the second document's first line, after its "---"
+  EXPECT_EQ(e.line(), 2);  // the line of the "---" that starts the second document
   EXPECT_THAT(e.what(), HasSubstr("second YAML document"));
 }
 
@@ -64,3 +64,10 @@ TEST(ScenarioLimits, ADirectoryIsNamedAsNotAScenarioFile) {
 }
 
 }  // namespace
+
+// yaml-cpp 0.7's LoadAll never returns on a document that begins with ',' (found by
+// tests/fuzz/scenario_fuzz): the loader must answer with an error, and soon.
+TEST(ScenarioLimits, ADocumentStartingWithACommaIsAnErrorNotAHang) {
+  const auto e = load_error(", leader path\nname: x\n");
+  EXPECT_THAT(e.what(), HasSubstr("not valid YAML"));
+}

@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace {
 using namespace swarmnav;
@@ -119,3 +122,47 @@ TEST(InprocRunner, StopsAtTheTimeLimit) {
 }
 
 }  // namespace
+
+// vehicle: quadrotor writes vehicle.csv row for row with ticks.csv (same tick, id and order), the
+// rigid body starting level at hover: thrust m g, every rotor at sqrt(m g / (4 k_T)) (3.9, 3.13).
+TEST(InprocRunner, QuadrotorRunWritesVehicleRowsBesideTickRows) {
+  constexpr double kG = 9.80665;  // m/s², as the quadrotor model
+  auto m = small_mission(3);
+  m.duration = 5.0;
+  m.vehicle.kind = sim::Vehicle::Quadrotor;
+  const std::string dir = ::testing::TempDir() + "/swarmnav_vehicle_rows";
+  std::filesystem::remove_all(dir);
+  sim::run_inproc(m, dir);
+  std::istringstream ticks(read(dir + "/ticks.csv")), vehicle(read(dir + "/vehicle.csv"));
+  std::string t, v;
+  std::getline(ticks, t), std::getline(vehicle, v);
+  EXPECT_EQ(v, "tick,t,id,roll,pitch,yaw,thrust,w1,w2,w3,w4");
+  const sim::QuadrotorParams& q = m.vehicle.quadrotor;
+  int rows = 0;
+  while (std::getline(ticks, t)) {
+    ASSERT_TRUE(std::getline(vehicle, v)) << "vehicle.csv ends before ticks.csv, at row " << rows;
+    const auto key = [](const std::string& line) {
+      return line.substr(0, line.find(',', line.find(',', line.find(',') + 1) + 1));
+    };
+    ASSERT_EQ(key(t), key(v)) << "row " << rows;  // tick,t,id
+    if (rows == 0) {
+      std::istringstream f(v);
+      std::vector<double> x;
+      for (std::string c; std::getline(f, c, ',');) x.push_back(std::stod(c));
+      EXPECT_NEAR(x[6], q.mass * kG, 1e-9);                             // thrust
+      EXPECT_NEAR(x[7], std::sqrt(q.mass * kG / (4.0 * q.k_T)), 1e-6);  // w1
+    }
+    ++rows;
+  }
+  EXPECT_GT(rows, 3 * 40);
+  EXPECT_FALSE(std::getline(vehicle, v)) << "vehicle.csv has rows past ticks.csv";
+}
+
+TEST(InprocRunner, PointMassRunWritesNoVehicleCsv) {
+  const std::string dir = ::testing::TempDir() + "/swarmnav_no_vehicle_rows";
+  std::filesystem::remove_all(dir);
+  auto m = small_mission(2);
+  m.duration = 2.0;
+  sim::run_inproc(m, dir);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/vehicle.csv"));
+}

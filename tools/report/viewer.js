@@ -651,19 +651,32 @@
     const timePlots = [], agentPlots = [];
     const comps = d.mode === 'indoor' ? [0, 1] : [0, 1, 2];
     const keys = { r: ['rn', 're', 'rd'], v: ['vn', 've', 'vd'], u: ['un', 'ue', 'ud'] };
+    // A figure names its series either by quantity (r, v, u: one plot per NED component) or by
+    // explicit keys of agent_series (quadrotor attitude, thrust: one plot per key).
+    const seriesKeys = fig => fig.keys || keys[fig.quantity];
     function agentLines(fig, c) {
       const as = d.agent_series, fi = Number(follower.value);
       const out = [];
-      if (leaderIdx >= 0) out.push({ label: 'leader ' + m.leader, x: as.t, y: as.agents[leaderIdx][keys[fig.quantity][c]], color: '#d81b60', width: 1.8 });
-      if (!isNaN(fi) && as.agents[fi]) out.push({ label: 'follower ' + d.ids[fi], x: as.t, y: as.agents[fi][keys[fig.quantity][c]], color: '#1e66d0', width: 1.5, dash: [5, 3] });
+      if (fig.type === 'agent_keys') {  // every key of the selected follower in one plot
+        if (!isNaN(fi) && as.agents[fi]) fig.keys.forEach((k, i) => out.push({ label: k + ' agent ' + d.ids[fi], x: as.t, y: as.agents[fi][k], color: PALETTE[i % PALETTE.length], width: 1.5 }));
+        return out;
+      }
+      const key = seriesKeys(fig)[c];
+      if (leaderIdx >= 0) out.push({ label: 'leader ' + m.leader, x: as.t, y: as.agents[leaderIdx][key], color: '#d81b60', width: 1.8 });
+      if (!isNaN(fi) && as.agents[fi]) out.push({ label: 'follower ' + d.ids[fi], x: as.t, y: as.agents[fi][key], color: '#1e66d0', width: 1.5, dash: [5, 3] });
       return out;
     }
     for (const fig of d.figures) {
       if (fig.type === 'agent') {
-        for (const c of comps) {
-          const pl = new Plot(grid, { title: fig.title + ' — ' + COMP_NAMES[fig.quantity][c], id: fig.id + '_' + COMP_NAMES[fig.quantity][c], yLabel: fig.quantity + '_' + 'ned'[c] + ' (' + fig.unit + ')', onSeek: seek });
+        for (const c of (fig.keys ? fig.keys.map((_, i) => i) : comps)) {
+          const name = fig.keys ? fig.keys[c] : COMP_NAMES[fig.quantity][c];
+          const yLabel = fig.keys ? name + ' (' + fig.unit + ')' : fig.quantity + '_' + 'ned'[c] + ' (' + fig.unit + ')';
+          const pl = new Plot(grid, { title: fig.keys && fig.keys.length === 1 ? fig.title : fig.title + ' — ' + name, id: fig.id + '_' + name, yLabel, onSeek: seek });
           pl.fig = fig; pl.comp = c; agentPlots.push(pl); timePlots.push(pl);
         }
+      } else if (fig.type === 'agent_keys') {
+        const pl = new Plot(grid, { title: fig.title, id: fig.id, yLabel: '(' + fig.unit + ')', onSeek: seek });
+        pl.fig = fig; pl.comp = -1; agentPlots.push(pl); timePlots.push(pl);
       } else if (fig.type === 'agent_pair') {
         const pl = new Plot(grid, { title: fig.title, id: fig.id, yLabel: fig.quantity + '_' + 'ned'[fig.component] + ' (' + fig.unit + ')', onSeek: seek });
         pl.fig = fig; pl.comp = fig.component; agentPlots.push(pl); timePlots.push(pl);

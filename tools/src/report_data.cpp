@@ -60,7 +60,8 @@ double parse_double(const std::string& s, const fs::path& file, std::size_t line
 
 std::int64_t parse_int(const std::string& s, const fs::path& file, std::size_t line, const char* column) {
   const double x = parse_double(s, file, line, column);
-  if (!std::isfinite(x) || x != std::floor(x))
+  // 2^63 bounds the cast to int64 (a larger value is no tick, id or flag of a run).
+  if (!std::isfinite(x) || x != std::floor(x) || std::abs(x) >= 9223372036854775808.0)
     throw file_error(file, line, std::string("column ") + column + ": not an integer: '" + s + "'");
   return static_cast<std::int64_t>(x);
 }
@@ -95,19 +96,31 @@ bool finite3(const std::array<double, 3>& a) {
   return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]);
 }
 
+constexpr double kCellLimit = 1073741824.0;  // 2^30 grid cells each way, see for_each_close_pair
+
+// One hash key for a pair of integer coordinates (grid cells, hexagonal slots): the low 32 bits of
+// each, mixed unsigned (a shift of a negative signed value is undefined).
+std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  return (static_cast<std::uint64_t>(a) << 32) ^ (static_cast<std::uint64_t>(b) & 0xffffffffULL);
+}
+
 // Pairs of live agents closer than `radius` (3-D distance), found through a horizontal grid of cell
 // `radius`: a pair within `radius` in 3-D is within `radius` horizontally, hence in adjacent cells.
 template <class F>
 void for_each_close_pair(const std::vector<const TickRow*>& rows, double radius, F&& f) {
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
-  auto cell = [radius](double x) { return static_cast<std::int64_t>(std::floor(x / radius)); };
-  auto key = [](std::int64_t cx, std::int64_t cy) { return (cx << 32) ^ (cy & 0xffffffffLL); };
-  for (std::size_t i = 0; i < rows.size(); ++i) grid[key(cell(rows[i]->r_o[0]), cell(rows[i]->r_o[1]))].push_back(i);
+  // Cells clamped to +-2^30 so the cast and the key stay defined for any finite position (a far
+  // outlier shares an edge cell; distances are still exact).
+  auto cell = [radius](double x) {
+    return static_cast<std::int64_t>(std::clamp(std::floor(x / radius), -kCellLimit, kCellLimit));
+  };
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    grid[pair_key(cell(rows[i]->r_o[0]), cell(rows[i]->r_o[1]))].push_back(i);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto cx = cell(rows[i]->r_o[0]), cy = cell(rows[i]->r_o[1]);
     for (std::int64_t dx = -1; dx <= 1; ++dx)
       for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        auto it = grid.find(key(cx + dx, cy + dy));
+        auto it = grid.find(pair_key(cx + dx, cy + dy));
         if (it == grid.end()) continue;
         for (std::size_t j : it->second) {
           if (j <= i) continue;
@@ -142,6 +155,10 @@ int CsvTable::column(const std::string& name) const {
 CsvTable read_csv(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw file_error(file, 0, "cannot open");
+  return parse_csv(in, file);
+}
+
+CsvTable parse_csv(std::istream& in, const fs::path& file) {
   CsvTable table;
   table.file = file;
   std::string line, cur;
@@ -318,6 +335,36 @@ RunData load_run(const fs::path& run_dir) {
     }
   }
 
+  // vehicle.csv is written beside ticks.csv, row for row (same tick and id, same order).
+  if (fs::exists(run_dir / "vehicle.csv")) {
+    const CsvTable vt = read_csv(run_dir / "vehicle.csv");
+    if (vt.truncated) run.warnings.push_back("vehicle.csv: the last row was cut and is not shown");
+    const char* vnames[] = {"tick", "id", "roll", "pitch", "yaw", "thrust", "w1", "w2", "w3", "w4"};
+    int vc[10];
+    for (int c = 0; c < 10; ++c) {
+      vc[c] = vt.column(vnames[c]);
+      if (vc[c] < 0) throw file_error(vt.file, 1, std::string("missing column '") + vnames[c] + "'");
+    }
+    run.has_vehicle = true;
+    std::size_t r = 0;
+    for (auto& tick : run.ticks)
+      for (TickRow& row : tick) {
+        if (r >= vt.rows.size()) break;
+        const auto& f = vt.rows[r];
+        const std::size_t ln = vt.lines[r++];
+        if (parse_int(f[vc[0]], vt.file, ln, "tick") != row.tick || parse_int(f[vc[1]], vt.file, ln, "id") != row.id)
+          throw file_error(vt.file, ln,
+                           "tick " + f[vc[0]] + ", id " + f[vc[1]] + " where ticks.csv has tick " +
+                               std::to_string(row.tick) + ", id " + std::to_string(row.id) +
+                               " (vehicle.csv follows ticks.csv row for row)");
+        row.roll = parse_double(f[vc[2]], vt.file, ln, "roll");
+        row.pitch = parse_double(f[vc[3]], vt.file, ln, "pitch");
+        row.yaw = parse_double(f[vc[4]], vt.file, ln, "yaw");
+        row.thrust = parse_double(f[vc[5]], vt.file, ln, "thrust");
+        for (int m = 0; m < 4; ++m) row.rotor[m] = parse_double(f[vc[6 + m]], vt.file, ln, vnames[6 + m]);
+      }
+  }
+
   if (fs::exists(run_dir / "edges.csv")) {
     const CsvTable ed = read_csv(run_dir / "edges.csv");
     if (ed.truncated) run.warnings.push_back("edges.csv: the last row was cut and is not shown");
@@ -415,18 +462,15 @@ std::vector<Series> run_metrics(const RunData& run) {
       // The six axial steps (da, db) with hex_distance(da, db) = 1, looked up in a slot index so a
       // tick costs O(nodes).
       static constexpr int kSteps[6][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, -1}, {-1, 1}};
-      auto slot_key = [](int a, int b) {
-        return (static_cast<std::int64_t>(a) << 32) ^ (static_cast<std::int64_t>(b) & 0xffffffffLL);
-      };
-      std::unordered_map<std::int64_t, std::vector<std::size_t>> at_slot;
-      for (std::size_t n = 0; n < nodes.size(); ++n) at_slot[slot_key(nodes[n].a, nodes[n].b)].push_back(n);
+      std::unordered_map<std::uint64_t, std::vector<std::size_t>> at_slot;
+      for (std::size_t n = 0; n < nodes.size(); ++n) at_slot[pair_key(nodes[n].a, nodes[n].b)].push_back(n);
       double acc = 0.0, lo = kNaN, hi = kNaN;
       int n_with = 0;
       for (const Node& p : nodes) {
         double sum = 0.0;
         int cnt = 0;
         for (const auto& st : kSteps) {
-          auto it = at_slot.find(slot_key(p.a + st[0], p.b + st[1]));
+          auto it = at_slot.find(pair_key(p.a + st[0], p.b + st[1]));
           if (it == at_slot.end()) continue;
           for (std::size_t qi : it->second) sum += dist3(p.row->r_o, nodes[qi].row->r_o), ++cnt;
         }

@@ -161,6 +161,24 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
       for (int x = 0; x < 9; ++x) a[comp[x]] = std::move(c[x]);
       list.push_back(std::move(a));
     }
+    // Quadrotor runs: attitude (deg), thrust (N) and rotor speeds (rad/s) at the same ticks.
+    if (run.has_vehicle) {
+      const char* vkey[8] = {"roll", "pitch", "yaw", "thrust", "w1", "w2", "w3", "w4"};
+      const double vq[8] = {1e-3, 1e-3, 1e-3, 1e-4, 1e-2, 1e-2, 1e-2, 1e-2};
+      constexpr double kDeg = 180.0 / 3.14159265358979323846;
+      for (auto& a : list)
+        for (const char* k : vkey) a[k] = nlohmann::json::array();
+      for (std::size_t s = 0; s < aticks.size(); ++s) {
+        for (auto& a : list)
+          for (const char* k : vkey) a[k].push_back(nullptr);
+        for (const auto& row : run.ticks[aticks[s]]) {
+          auto& a = list[index.at(row.id)];
+          const double v[8] = {row.roll * kDeg, row.pitch * kDeg, row.yaw * kDeg, row.thrust,
+                               row.rotor[0],    row.rotor[1],     row.rotor[2],   row.rotor[3]};
+          for (int x = 0; x < 8; ++x) a[vkey[x]][s] = q(v[x], vq[x]);
+        }
+      }
+    }
     data["agent_series"] = {{"stride", astride}, {"t", std::move(at)}, {"agents", std::move(list)}};
   }
 
@@ -199,6 +217,25 @@ nlohmann::json run_report_data(const RunData& run, const ReportLimits& limits) {
        {"type", "agent"},
        {"quantity", "u"},
        {"unit", u_unit}});
+  if (run.has_vehicle) {
+    figs.push_back({{"id", "attitude"},
+                    {"title", "Attitude of the leader and a follower (rigid-body quadrotor, ZYX angles 3.2)"},
+                    {"type", "agent"},
+                    {"quantity", "attitude"},
+                    {"keys", {"roll", "pitch", "yaw"}},
+                    {"unit", "deg"}});
+    figs.push_back({{"id", "thrust"},
+                    {"title", "Total thrust of the leader and a follower (3.13)"},
+                    {"type", "agent"},
+                    {"quantity", "thrust"},
+                    {"keys", {"thrust"}},
+                    {"unit", "N"}});
+    figs.push_back({{"id", "rotors"},
+                    {"title", "Rotor speeds w1..w4 of the selected follower (3.12 numbering)"},
+                    {"type", "agent_keys"},
+                    {"keys", {"w1", "w2", "w3", "w4"}},
+                    {"unit", "rad/s"}});
+  }
   if (!indoor) {
     const double d_r = meta_num("d_r", 5.0), d_c = meta_num("d_c", 1.65);
     figs.push_back(

@@ -14,6 +14,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <istream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +48,8 @@ struct CsvTable {
 /// has a different number of fields than the header (except a cut, unterminated last line, which
 /// is dropped and flagged: a run that stopped mid-write).
 CsvTable read_csv(const std::filesystem::path& file);
+/// read_csv of a stream; `file` names it in errors.
+CsvTable parse_csv(std::istream& in, const std::filesystem::path& file);
 
 /// One row of ticks.csv (docs/RUN-FOLDER.md). Missing numbers (empty target) are NaN.
 struct TickRow {
@@ -59,6 +63,14 @@ struct TickRow {
   std::array<double, 3> u_o{};    ///< m/s^2 outdoor, m per step indoor
   std::array<double, 3> tgt_o{};  ///< m, current target in the world frame, NaN when none
   std::int64_t rank = -1;         ///< indoor rank estimate (5.26), -1 outdoors
+  /// vehicle.csv of the same tick and id (vehicle: quadrotor), NaN when the run has none.
+  double roll = std::numeric_limits<double>::quiet_NaN();    ///< rad, ZYX Euler angle (3.2)
+  double pitch = std::numeric_limits<double>::quiet_NaN();   ///< rad
+  double yaw = std::numeric_limits<double>::quiet_NaN();     ///< rad
+  double thrust = std::numeric_limits<double>::quiet_NaN();  ///< N, total rotor thrust (3.13)
+  std::array<double, 4> rotor{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+                              std::numeric_limits<double>::quiet_NaN(),
+                              std::numeric_limits<double>::quiet_NaN()};  ///< rad/s, w_1..w_4
 };
 
 /// A run folder in memory. Rows are grouped per tick, ticks in increasing order.
@@ -73,8 +85,9 @@ struct RunData {
     double t;
     std::string id, kind, detail;
   };
-  std::vector<Event> events;                                              ///< events.csv
-  bool has_edges = false;                                                 ///< edges.csv present
+  std::vector<Event> events;  ///< events.csv
+  bool has_edges = false;     ///< edges.csv present
+  bool has_vehicle = false;   ///< vehicle.csv present (quadrotor runs): TickRow roll .. rotor filled
   std::vector<std::vector<std::pair<std::int64_t, std::int64_t>>> edges;  ///< per tick (index as ticks), ids i<j
   /// What the reader had to pass over (a cut last row of a run that stopped mid-write, no
   /// summary.json): shown in the report and printed by `swarmnav report`.

@@ -1,0 +1,2 @@
+, leader path
+name: x
