@@ -118,6 +118,20 @@ std::string to_yaml(const Scenario& s) {
     axes("position", s.noise.position, "m");
     axes("velocity", s.noise.velocity, "m/s");
   }
+  if (s.perception_noise.active()) {
+    const auto& pn = s.perception_noise;
+    y << "noise:  # indoor perception, per axis [n, e]: (1 + scale) x + bias + sigma N(0, 1)\n";
+    const auto axes = [&y](const char* name, const sim::AxisNoise& a) {
+      const auto v2 = [](const Eigen::Vector3d& v) { return format_vec(v.data(), 2); };
+      y << "  " << name << ":\n";
+      y << "    sigma: " << v2(a.sigma) << "  # m\n";
+      y << "    bias: " << v2(a.bias) << "  # m\n";
+      y << "    scale: " << v2(a.scale) << "  # -\n";
+    };
+    axes("relative", pn.relative);
+    axes("obstacle", pn.obstacle);
+    y << "  miss: " << format_double(pn.miss) << "  # probability that a sensed agent is left out of a perception\n";
+  }
   // Only when not the default: the scenario.yaml of a run without the key stays as it was.
   if (s.transport.topology != Topology::P2p) {
     y << "transport:\n";
@@ -183,6 +197,10 @@ bool operator==(const Scenario& a, const Scenario& b) {
     return x.sigma == y.sigma && x.bias == y.bias && x.scale == y.scale;
   };
   if (!same(a.noise.position, b.noise.position) || !same(a.noise.velocity, b.noise.velocity)) return false;
+  if (!same(a.perception_noise.relative, b.perception_noise.relative) ||
+      !same(a.perception_noise.obstacle, b.perception_noise.obstacle) ||
+      a.perception_noise.miss != b.perception_noise.miss)
+    return false;
   if (a.map.builtin != b.map.builtin || a.map.width != b.map.width || a.map.length != b.map.length ||
       a.map.segments != b.map.segments || a.map.polygons != b.map.polygons)
     return false;
@@ -259,6 +277,16 @@ std::vector<KeyInfo> key_reference() {
     k.push_back({pre + "bias", "number or [n, e, d]", unit, "0", "finite (outdoor only)", "swarmnav"});
     k.push_back({pre + "scale", "number or [n, e, d]", "-", "0", "> -1 (outdoor only)", "swarmnav"});
   }
+  for (const char* q : {"relative", "obstacle"}) {
+    const std::string pre = std::string("noise.") + q + ".";
+    const std::string what =
+        std::string(q) == "relative" ? "sensed agents' r_ji (5.6)" : "closest obstacle point (5.32)";
+    k.push_back({pre + "sigma", "number or [n, e]", "m", "0", ">= 0 (indoor only): " + what, "thesis 6.2, swarmnav"});
+    k.push_back({pre + "bias", "number or [n, e]", "m", "0", "finite (indoor only)", "swarmnav"});
+    k.push_back({pre + "scale", "number or [n, e]", "-", "0", "> -1 (indoor only)", "swarmnav"});
+  }
+  k.push_back(
+      {"noise.miss", "number", "-", "0", "[0, 1) (indoor only): probability a sensed agent is left out", "swarmnav"});
   k.push_back({"transport.topology", "string", "-", to_string(d.transport.topology), "p2p or relay",
                "swarmnav, docs/TRANSPORT.md"});
   return k;

@@ -220,16 +220,22 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
                                                                                         : sim::Vehicle::Quadrotor;
   if (const auto n = root["quadrotor"]) p.table(n, "quadrotor", s.quadrotor, quadrotor_fields());
   if (const auto n = root["noise"]) {
-    p.keys(n, "noise", {"position", "velocity"});
-    // Each of sigma, bias, scale: one number (every axis) or [n, e, d].
-    const auto axes = [&p](const YAML::Node& q, const std::string& path, sim::AxisNoise& out) {
+    p.keys(n, "noise", {"position", "velocity", "relative", "obstacle", "miss"});
+    // Each of sigma, bias, scale: one number (every axis) or [n, e, d] (outdoor own state) or
+    // [n, e] (indoor perception, which is 2-D).
+    const auto axes = [&p](const YAML::Node& q, const std::string& path, sim::AxisNoise& out, int dims = 3) {
       p.keys(q, path, {"sigma", "bias", "scale"});
       const auto read = [&](const char* key, Eigen::Vector3d& v) {
         const YAML::Node x = q[key];
         if (!x) return;
         const std::string full = path + "." + key;
-        if (x.IsScalar()) v.setConstant(p.number(x, full));
-        else {
+        if (x.IsScalar()) {
+          v.setConstant(p.number(x, full));
+          if (dims == 2) v[2] = 0.0;
+        } else if (dims == 2) {
+          const auto a = p.numbers(x, full, 2, 2, "a number or [n, e]");
+          v = Eigen::Vector3d(a[0], a[1], 0.0);
+        } else {
           const auto a = p.numbers(x, full, 3, 3, "a number or [n, e, d]");
           v = Eigen::Vector3d(a[0], a[1], a[2]);
         }
@@ -240,6 +246,9 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     };
     if (n["position"]) axes(n["position"], "noise.position", s.noise.position);
     if (n["velocity"]) axes(n["velocity"], "noise.velocity", s.noise.velocity);
+    if (n["relative"]) axes(n["relative"], "noise.relative", s.perception_noise.relative, 2);
+    if (n["obstacle"]) axes(n["obstacle"], "noise.obstacle", s.perception_noise.obstacle, 2);
+    if (n["miss"]) s.perception_noise.miss = p.number(n["miss"], "noise.miss");
   }
   if (const auto n = root["transport"]) {
     p.keys(n, "transport", {"topology"});

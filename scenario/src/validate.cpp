@@ -126,8 +126,26 @@ void validate_impl(const Scenario& s, const Origin& origin) {
       if (!std::isfinite(n->bias[a])) c.fail(std::string(name) + ".bias", "must be finite", vec_text(n->bias));
     }
     if (!outdoor && n->active())
-      c.fail(name, "estimate noise is outdoor only (indoor perception noise is not modelled)", vec_text(n->sigma));
+      c.fail(name, "own-state estimate noise is outdoor only (indoors: noise.relative, noise.obstacle, noise.miss)",
+             vec_text(n->sigma));
   }
+  const auto& pn = s.perception_noise;
+  for (const auto& [name, n] : {std::pair<const char*, const sim::AxisNoise*>{"noise.relative", &pn.relative},
+                                {"noise.obstacle", &pn.obstacle}}) {
+    for (int a = 0; a < 2; ++a) {
+      if (!(n->sigma[a] >= 0.0) || !std::isfinite(n->sigma[a]))
+        c.fail(std::string(name) + ".sigma", "must be >= 0", vec_text(n->sigma));
+      if (!(n->scale[a] > -1.0) || !std::isfinite(n->scale[a]))
+        c.fail(std::string(name) + ".scale", "must be > -1", vec_text(n->scale));
+      if (!std::isfinite(n->bias[a])) c.fail(std::string(name) + ".bias", "must be finite", vec_text(n->bias));
+    }
+    if (outdoor && n->active())
+      c.fail(name, "perception noise is indoor only (outdoors: noise.position, noise.velocity)", vec_text(n->sigma));
+  }
+  if (!(pn.miss >= 0.0 && pn.miss < 1.0)) c.fail("noise.miss", "must be in [0, 1)", format_double(pn.miss));
+  if (outdoor && pn.miss > 0.0)
+    c.fail("noise.miss", "perception noise is indoor only (outdoors: noise.position, noise.velocity)",
+           format_double(pn.miss));
 
   if (outdoor && s.random_init.enabled)
     c.fail("random_init.enabled", "random initial states are indoor only (outdoor homes lie along East, 4.5.2)",

@@ -319,6 +319,7 @@ struct IndoorRunner::Impl {
     wall_start = std::chrono::steady_clock::now();
     N = ids.size();
     world = std::make_unique<IndoorWorld>(c.map, P, ids, c.r0);
+    if (c.noise.active()) world->set_perception_noise(PerceptionNoise(c.noise, c.noise_seed));
     leader = *world->index_of(c.leader);
 
     // id -> index (ids are small positive integers: 1..N by the scenario convention).

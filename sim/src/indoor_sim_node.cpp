@@ -18,6 +18,7 @@ IndoorSimConfig checked(IndoorSimConfig c) {
     throw std::invalid_argument("IndoorSimConfig.duration = " + std::to_string(c.duration) + ": must be > 0 s");
   if (c.path_o.empty()) throw std::invalid_argument("IndoorSimConfig.path_o: empty");
   agent::validate_indoor_params(c.params);
+  PerceptionNoise(c.noise, c.noise_seed);  // throws naming the field of a bad noise parameter
   std::stable_sort(c.faults.begin(), c.faults.end(),
                    [](const FaultConfig& a, const FaultConfig& b) { return a.t < b.t; });
   return c;
@@ -27,6 +28,7 @@ IndoorSimNode::IndoorSimNode(const IndoorSimConfig& c, transport::Bus& bus, cons
     : c_(checked(c)), bus_(bus) {
   const auto& P = c_.params;
   world_ = std::make_unique<IndoorWorld>(c_.map, P, c_.ids, c_.r0);
+  if (c_.noise.active()) world_->set_perception_noise(PerceptionNoise(c_.noise, c_.noise_seed));
   N_ = c_.ids.size();
   for (std::size_t i = 0; i < N_; ++i) index_[c_.ids[i]] = i;
   leader_ = index_.at(c_.leader);

@@ -425,6 +425,7 @@ void Sensor::chunk_pass(int chunk, std::size_t begin, std::size_t end) const {
         pi.obstacle_rel = best - p;
       }
     }
+    if (noise_) noise_->apply(pi, &cs.sensed);
     if (in_.row_done) (*in_.row_done)(chunk, i, cs.sensed.data());
   }
 }
@@ -519,6 +520,7 @@ core::Perception Sensor::perceive_one(std::size_t i, const std::vector<core::Age
     out.has_obstacle = true;
     out.obstacle_rel = *o - positions[i];
   }
+  if (noise_) noise_->apply(out, nullptr);
   return out;
 }
 

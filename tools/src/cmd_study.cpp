@@ -59,11 +59,14 @@ struct StudyOptions {
   std::uint64_t seed = 1;
   bool record = false;
   bool quiet = false;
-  double path_offset = -1.0;  ///< m, corridor leader path right of the centre line; < 0 = the map's default
-  bool keep_right = false;    ///< corridor leader path sim::keep_right_offset(w, d_c) right of the centre line
-  std::string layout;         ///< building: "" (the map's default), "doors" or "open"
-  std::string sigma;          ///< "" (IndoorParams' default), "either" or "own": indoor.sigma_agreement
-  std::string leaf;           ///< "" (IndoorParams' default), "attract" or "thesis": indoor.leaf_compactness
+  double path_offset = -1.0;    ///< m, corridor leader path right of the centre line; < 0 = the map's default
+  bool keep_right = false;      ///< corridor leader path sim::keep_right_offset(w, d_c) right of the centre line
+  std::string layout;           ///< building: "" (the map's default), "doors" or "open"
+  std::string sigma;            ///< "" (IndoorParams' default), "either" or "own": indoor.sigma_agreement
+  std::string leaf;             ///< "" (IndoorParams' default), "attract" or "thesis": indoor.leaf_compactness
+  double noise_relative = 0.0;  ///< m, noise.relative.sigma of every run (both axes), >= 0
+  double noise_obstacle = 0.0;  ///< m, noise.obstacle.sigma of every run (both axes), >= 0
+  double miss = 0.0;            ///< noise.miss of every run, [0, 1)
 };
 
 std::string fmt_width(double w) {
@@ -232,6 +235,8 @@ void finish_study(const std::string& kind, const std::vector<StudyRow>& rows, co
   j["threads"] = o.threads;
   j["sigma_agreement"] = o.sigma.empty() ? agent::to_string(agent::IndoorParams{}.sigma_agreement) : o.sigma;
   j["leaf_compactness"] = o.leaf.empty() ? agent::to_string(agent::IndoorParams{}.leaf_compactness) : o.leaf;
+  if (o.noise_relative > 0.0 || o.noise_obstacle > 0.0 || o.miss > 0.0)
+    j["noise"] = {{"relative_sigma", o.noise_relative}, {"obstacle_sigma", o.noise_obstacle}, {"miss", o.miss}};
   j["wall_seconds"] = wall;
   j["total_runs"] = rows.size();
   j["table"] = table;
@@ -259,6 +264,10 @@ void apply_indoor_options(const StudyOptions& o, scenario::Scenario& s) {
   if (o.sigma == "either") s.indoor.sigma_agreement = agent::SigmaAgreement::Either;
   if (o.leaf == "thesis") s.indoor.leaf_compactness = agent::LeafCompactness::Thesis;
   if (o.leaf == "attract") s.indoor.leaf_compactness = agent::LeafCompactness::Attract;
+  s.perception_noise.relative.sigma = Eigen::Vector3d(o.noise_relative, o.noise_relative, 0.0);
+  s.perception_noise.obstacle.sigma = Eigen::Vector3d(o.noise_obstacle, o.noise_obstacle, 0.0);
+  s.perception_noise.miss = o.miss;
+  scenario::validate(s);  // the noise options, named as their scenario keys
 }
 
 void check_common(const StudyOptions& o) {
@@ -351,6 +360,12 @@ void add_common_options(CLI::App* c, const std::shared_ptr<StudyOptions>& o, con
   c->add_option("--threads", o->threads, "runs in parallel");
   c->add_option("--sigma-agreement", o->sigma,
                 "indoor.sigma_agreement of every run: either (default) or own (each agent's own rules)");
+  c->add_option(
+      "--noise-relative", o->noise_relative,
+      "m, noise.relative.sigma of every run: white noise on each sensed agent's relative position (default 0)");
+  c->add_option("--noise-obstacle", o->noise_obstacle,
+                "m, noise.obstacle.sigma of every run: white noise on the closest obstacle point (default 0)");
+  c->add_option("--miss", o->miss, "noise.miss of every run: probability a sensed agent is left out (default 0)");
   c->add_option("--leaf-compactness", o->leaf,
                 "indoor.leaf_compactness of every run: attract (default; a G_sigma leaf keeps only the "
                 "attractive part of 5.40) or thesis (5.40 as printed)");

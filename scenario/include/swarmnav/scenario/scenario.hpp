@@ -13,6 +13,7 @@
 #include "swarmnav/core/channel_params.hpp"
 #include "swarmnav/core/messages.hpp"
 #include "swarmnav/sim/estimate_noise.hpp"
+#include "swarmnav/sim/perception_noise.hpp"
 #include "swarmnav/sim/world3d.hpp"
 
 #include <Eigen/Core>
@@ -111,7 +112,10 @@ struct Scenario {
   sim::Vehicle vehicle = sim::Vehicle::Point;
   sim::QuadrotorParams quadrotor;  ///< used with vehicle = quadrotor
   sim::NoiseParams noise;          ///< outdoor: what each agent is told of its own state (default: exact)
-  double lockstep_timeout = 2.0;   ///< s wall clock an agent has to answer a tick before it is declared failed, > 0
+  /// Indoor: measurement errors of the perceptions (keys noise.relative, noise.obstacle,
+  /// noise.miss; default: exact, the thesis' sensing).
+  sim::PerceptionNoiseParams perception_noise;
+  double lockstep_timeout = 2.0;  ///< s wall clock an agent has to answer a tick before it is declared failed, > 0
 
   int agents_count() const { return static_cast<int>(agents.size()); }
   /// Sampling period of the active mode (outdoor.Ts or indoor.Ts), s.

@@ -23,6 +23,7 @@
 #include "swarmnav/sim/indoor_record.hpp"
 #include "swarmnav/sim/indoor_world.hpp"
 #include "swarmnav/sim/map.hpp"
+#include "swarmnav/sim/perception_noise.hpp"
 #include "swarmnav/sim/sim_node.hpp"
 #include "swarmnav/transport/bus.hpp"
 
@@ -51,6 +52,8 @@ struct IndoorSimConfig {
   double duration = 120.0;          ///< s, time limit, > 0
   std::vector<FaultConfig> faults;  ///< kill at t (sorted here)
   bool stop_on_failure = true;      ///< stop at the first failure (else run to success or the time limit)
+  PerceptionNoiseParams noise{};    ///< measurement errors of the perceptions (default: exact, the thesis)
+  std::uint64_t noise_seed = 1;     ///< seed of those errors' draws (the scenario's seed)
 };
 
 /// c checked (throws std::invalid_argument naming the field and its value), its faults sorted by

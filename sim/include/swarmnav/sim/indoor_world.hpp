@@ -67,6 +67,8 @@ class IndoorWorld {
   const Map& map() const { return map_; }
   const agent::IndoorParams& params() const { return p_; }
   const Sensor& sensor() const { return sensor_; }
+  /// Measurement errors of the perceptions (Sensor::set_noise); the metrics stay exact.
+  void set_perception_noise(const PerceptionNoise& noise) { sensor_.set_noise(noise); }
   /// m, the perceptions' report range (SensingParams::report_range), in [d_n, d_s].
   double report_range() const { return sensor_.params().report_range; }
 

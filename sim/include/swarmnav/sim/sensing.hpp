@@ -14,6 +14,7 @@
 #include "swarmnav/sim/geometry.hpp"
 #include "swarmnav/sim/map.hpp"
 #include "swarmnav/sim/parallel_for.hpp"
+#include "swarmnav/sim/perception_noise.hpp"
 #include "swarmnav/sim/spatial_grid.hpp"
 
 #include <cstddef>
@@ -78,6 +79,10 @@ class Sensor {
 
   const SensingParams& params() const { return p_; }
   const WallGrid& wall_grid() const { return walls_; }
+  /// Measurement errors of the perceptions this sensor makes (perceive_all, perceive_one): applied
+  /// to each row once it is complete, before row_done; the sensing graph, the summary and every
+  /// other query stay exact. Default: none (the thesis' exact sensing).
+  void set_noise(const PerceptionNoise& noise) { noise_ = noise; }
 
   /// (5.8) through the wall grid.
   bool los_clear(const Vec2& a, const Vec2& b) const;
@@ -173,6 +178,7 @@ class Sensor {
   bool los_clear_candidates(const Vec2& a, const Vec2& b, const std::vector<std::uint32_t>& cand) const;
 
   SensingParams p_;
+  std::optional<PerceptionNoise> noise_;
   WallGrid walls_;
   std::vector<Box> wall_box_;  // bounding box of each wall, by index
   // Coarse field for wall_distance_lower_bound: lower bound of the wall distance over each square
