@@ -24,8 +24,10 @@
 // clock, which the channel's tick mapping needs) and is reported as an event "missed_period".
 #include "swarmnav/node/agent_node.hpp"
 #include "swarmnav/process/indoor_dds.hpp"
+#include "swarmnav/process/rejections.hpp"
 #include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/scenario/sample_limits.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sim_node.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
@@ -99,7 +101,7 @@ int main(int argc, char** argv) {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor agent: tools/indoor_dds.hpp
       return swarmnav::process::indoor_agent_process(
-          s, {id, discovery, profiles, ready_timeout, "", "", participant_id}, *log, &g_stop);
+          s, {id, discovery, profiles, ready_timeout, "", "", participant_id, log_dir}, *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const int n = static_cast<int>(mission.ids.size());
     swarmnav::transport::DdsConfig cfg;
@@ -112,8 +114,22 @@ int main(int argc, char** argv) {
     const bool p2p = s.transport.topology == swarmnav::scenario::Topology::P2p;
     cfg.topology =
         p2p ? swarmnav::transport::DdsConfig::Topology::P2p : swarmnav::transport::DdsConfig::Topology::Relay;
+    // Every sample checked and attributed to its writer's identity (docs/TRANSPORT.md section 10).
+    cfg.validate = true;
+    cfg.bind_identities = true;
+    cfg.limits = swarmnav::scenario::sample_limits(s);
+    cfg.log = log;
     // Join (see the header): the bus is re-created if the handshake stalls (rejoin below).
     auto bus_ptr = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
+    // Rejected samples for the run folder (process/rejections.hpp), also on every return below.
+    swarmnav::process::RejectionsFile rejections(log_dir.empty() ? "" : log_dir + "/" + name + ".rejected.json");
+    struct WriteRejections {
+      swarmnav::process::RejectionsFile& file;
+      std::unique_ptr<swarmnav::transport::DdsBus>& bus;
+      ~WriteRejections() {
+        if (bus) file.update(bus->rejections(), true);
+      }
+    } write_rejections{rejections, bus_ptr};
     log->info("participant up (scenario {}, {} agents, topology {}, discovery {})", s.name, n,
               swarmnav::scenario::to_string(s.transport.topology), discovery.empty() ? "<profile>" : discovery);
 
@@ -242,6 +258,7 @@ int main(int argc, char** argv) {
           world_stopped = true;
           break;
         }
+        rejections.update(bus.rejections());
         if (late > Tw / 2) {
           ++missed;
           bus.publish_event({static_cast<double>(k) * mission.outdoor.Ts, id, "missed_period",
@@ -307,6 +324,7 @@ int main(int argc, char** argv) {
         if (p2p && ticks == 0) bus.publish_hello();  // a peer still in its handshake needs it
         last_assert = Clock::now();
       }
+      rejections.update(bus.rejections());
       if (node.finished() && !reported_finished) {
         log->info("task finished after {} ticks", ticks);
         reported_finished = true;

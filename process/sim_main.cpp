@@ -28,8 +28,10 @@
 // "ready", at most 20 listed) and "matched=<entry writers>/<relay readers>/<command writers>/<state
 // readers>/<tick readers>", rewritten atomically about 5 times a second.
 #include "swarmnav/process/indoor_dds.hpp"
+#include "swarmnav/process/rejections.hpp"
 #include "swarmnav/process/run_text.hpp"
 #include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/scenario/sample_limits.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/sim_node.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
@@ -123,7 +125,7 @@ int main(int argc, char** argv) {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor world: tools/indoor_dds.hpp
       return swarmnav::process::indoor_sim_process(
-          s, {0, discovery, profiles, ready_timeout, out_dir, status_file, participant_id}, *log, &g_stop);
+          s, {0, discovery, profiles, ready_timeout, out_dir, status_file, participant_id, log_dir}, *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;
     const std::size_t n = mission.ids.size();
@@ -137,7 +139,19 @@ int main(int argc, char** argv) {
     const bool p2p = s.transport.topology == swarmnav::scenario::Topology::P2p;
     cfg.topology =
         p2p ? swarmnav::transport::DdsConfig::Topology::P2p : swarmnav::transport::DdsConfig::Topology::Relay;
+    // Every sample checked and attributed to its writer's identity (docs/TRANSPORT.md section 10).
+    cfg.validate = true;
+    cfg.bind_identities = true;
+    cfg.limits = swarmnav::scenario::sample_limits(s);
+    cfg.log = log;
     swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::sim(), cfg);
+    // Rejected samples for the run folder (process/rejections.hpp), also on every return below.
+    swarmnav::process::RejectionsFile rejections(log_dir.empty() ? "" : log_dir + "/sim.rejected.json");
+    struct WriteRejections {
+      swarmnav::process::RejectionsFile& file;
+      swarmnav::transport::DdsBus& bus;
+      ~WriteRejections() { file.update(bus.rejections(), true); }
+    } write_rejections{rejections, bus};
     swarmnav::sim::SimNode sim(mission, bus, out_dir);
     const std::string topology = swarmnav::scenario::to_string(s.transport.topology);
     if (!out_dir.empty())
@@ -308,10 +322,12 @@ int main(int argc, char** argv) {
         status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()),
                      since(t0));
         last_status = Clock::now();
+        rejections.update(bus.rejections());
       }
     }
     const double wall = since(t0);
     const auto summary = sim.finish(wall);
+    rejections.update(bus.rejections(), true);
     log_relay();
     status.write("done", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()), wall);
     log->info("done at t = {:.1f} s after {:.2f} s wall ({} ticks): success {}", sim.t(), wall, sim.tick(),

@@ -7,7 +7,7 @@ add_library(swarmnav_dds STATIC ${dds_srcs})
 target_include_directories(swarmnav_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/dds/include>
                            $<INSTALL_INTERFACE:include>)
 target_compile_options(swarmnav_dds PRIVATE ${SWARMNAV_WARNINGS})
-target_link_libraries(swarmnav_dds PUBLIC swarmnav_transport swarmnav_idl fastrtps fastcdr)
+target_link_libraries(swarmnav_dds PUBLIC swarmnav_transport swarmnav_idl fastrtps fastcdr PRIVATE spdlog::spdlog fmt::fmt)
 target_compile_definitions(swarmnav_dds PRIVATE SWARMNAV_PROFILES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
 swarmnav_install(swarmnav_dds)
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/dds/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

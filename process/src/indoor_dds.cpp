@@ -1,8 +1,10 @@
 #include "swarmnav/process/indoor_dds.hpp"
 
+#include "swarmnav/process/rejections.hpp"
 #include "swarmnav/process/run_text.hpp"
 #include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/scenario/sample_limits.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
 #include "swarmnav/transport/memory_bus.hpp"
 
@@ -81,7 +83,8 @@ constexpr double kLivelinessGrace = 1.5;
 
 bool is_p2p(const scenario::Scenario& s) { return s.transport.topology == scenario::Topology::P2p; }
 
-transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcessOptions& o, const std::string& name) {
+transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcessOptions& o, const std::string& name,
+                                spdlog::logger& log) {
   transport::DdsConfig c;
   c.discovery_server = o.discovery;
   c.profiles_file = o.profiles;
@@ -95,6 +98,11 @@ transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcess
   c.topology = is_p2p(s) ? transport::DdsConfig::Topology::P2p : transport::DdsConfig::Topology::Relay;
   c.relay = transport::DdsConfig::Relay::Sensed;
   c.agents = s.ids();  // sim: per-agent state and perception writers
+  // Every sample checked and attributed to its writer's identity (docs/TRANSPORT.md section 10).
+  c.validate = true;
+  c.bind_identities = true;
+  c.limits = scenario::sample_limits(s);
+  c.log = std::shared_ptr<spdlog::logger>(&log, [](spdlog::logger*) {});  // not owned: the process's
   return c;
 }
 
@@ -105,7 +113,14 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
   const int n = static_cast<int>(s.ids().size());
   const bool p2p = is_p2p(s);
   const char* topology = scenario::to_string(s.transport.topology);
-  transport::DdsBus bus(transport::BusRole::agent(o.id), bus_config(s, o, "swarmnav-agent-" + std::to_string(o.id)));
+  transport::DdsBus bus(transport::BusRole::agent(o.id),
+                        bus_config(s, o, "swarmnav-agent-" + std::to_string(o.id), log));
+  RejectionsFile rejections(o.log_dir.empty() ? "" : o.log_dir + "/agent-" + std::to_string(o.id) + ".rejected.json");
+  struct WriteRejections {
+    RejectionsFile& file;
+    transport::DdsBus& bus;
+    ~WriteRejections() { file.update(bus.rejections(), true); }
+  } write_rejections{rejections, bus};
   node::IndoorNode node(scenario::indoor_node_config(s, o.id), bus);
   log.info("indoor participant up (scenario {}, {} agents, topology {}, discovery {})", s.name, n, topology,
            o.discovery.empty() ? "<profile>" : o.discovery);
@@ -178,6 +193,7 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
       log.warn("removed from the alive list by the sim: no longer answering");
       reported_out = true;
     }
+    rejections.update(bus.rejections());
   }
   const auto& cs = node.channel_stats();
   const double ticks = static_cast<double>(std::max<std::uint64_t>(1, node.ticks_stepped()));
@@ -194,7 +210,13 @@ int indoor_agent_process(const scenario::Scenario& s, const IndoorProcessOptions
 int indoor_sim_process(const scenario::Scenario& s, const IndoorProcessOptions& o, spdlog::logger& log,
                        volatile std::sig_atomic_t* stop) {
   const std::size_t n = s.ids().size();
-  transport::DdsBus bus(transport::BusRole::sim(), bus_config(s, o, "swarmnav-sim"));
+  transport::DdsBus bus(transport::BusRole::sim(), bus_config(s, o, "swarmnav-sim", log));
+  RejectionsFile rejections(o.log_dir.empty() ? "" : o.log_dir + "/sim.rejected.json");
+  struct WriteRejections {
+    RejectionsFile& file;
+    transport::DdsBus& bus;
+    ~WriteRejections() { file.update(bus.rejections(), true); }
+  } write_rejections{rejections, bus};
   const bool p2p = is_p2p(s);
   const char* topology = scenario::to_string(s.transport.topology);
   sim::IndoorSimNode sim(scenario::indoor_sim_config(s), bus, o.out_dir);

@@ -1,6 +1,7 @@
 #include "swarmnav/process/launcher.hpp"
 
 #include "swarmnav/process/discovery_server.hpp"
+#include "swarmnav/process/rejections.hpp"
 #include "swarmnav/process/run_text.hpp"
 #include "swarmnav/process/spawn.hpp"
 #include "swarmnav/process/world_watch.hpp"
@@ -468,6 +469,9 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   if (any_kill9) shm_clean((logs / "shm_clean.out").string());
 
   const fs::path summary_file = out / "summary.json";
+  // Every process has stopped: the samples they rejected (process/rejections.hpp).
+  const nlohmann::json rejected = merge_rejections(summary_file.string(), logs.string());
+  if (!rejected.empty()) llog.line("rejected samples: " + rejected.dump());
   std::ifstream in(summary_file);
   if (!in) throw std::runtime_error("run_dds: the sim ended but wrote no " + summary_file.string());
   const nlohmann::json summary = nlohmann::json::parse(in);

@@ -4,9 +4,13 @@
 #include "idl_convert.hpp"
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
+#include "swarmnav/transport/identity_book.hpp"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -28,9 +32,11 @@
 #include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -57,6 +63,36 @@ std::string default_profiles_file() { return profiles_dir() + "/loopback.xml"; }
 std::string lan_profiles_file() { return profiles_dir() + "/lan.xml"; }
 
 namespace {
+// One line per rejected sample in the log (the fields the checks look at).
+std::string describe(const core::SwarmEntry& e) {
+  return fmt::format("entry agent {} swarm {} seq {} stamp {} r ({}, {}, {}) v ({}, {}, {}) u ({}, {}, {})", e.agent_id,
+                     e.swarm_id, e.seq, e.stamp, e.r_o.x(), e.r_o.y(), e.r_o.z(), e.v_o.x(), e.v_o.y(), e.v_o.z(),
+                     e.u_o.x(), e.u_o.y(), e.u_o.z());
+}
+std::string describe(const core::AgentState& s) {
+  return fmt::format("state agent {} tick {} t {} r ({}, {}, {}) v ({}, {}, {})", s.id, s.tick, s.t, s.r_o.x(),
+                     s.r_o.y(), s.r_o.z(), s.v_o.x(), s.v_o.y(), s.v_o.z());
+}
+std::string describe(const core::Perception& p) {
+  return fmt::format("perception agent {} tick {} ({} agents sensed)", p.id, p.tick, p.agents.size());
+}
+std::string describe(const core::Tick& t) {
+  return fmt::format("tick {} t {} alive [{}]", t.k, t.t, fmt::join(t.alive, ","));
+}
+std::string describe(const core::Command& c) {
+  return fmt::format("command agent {} tick {} u ({}, {}, {}) state {} finished {}", c.id, c.tick, c.u_o.x(), c.u_o.y(),
+                     c.u_o.z(), static_cast<int>(c.state), c.finished);
+}
+std::string describe(const core::RunEvent& e) {
+  return fmt::format("event agent {} t {} kind \"{}\" ({} bytes of detail)", e.id, e.t, e.kind.substr(0, 40),
+                     e.detail.size());
+}
+std::string from_whom(const dds::SampleInfo& info) {
+  std::ostringstream os;
+  os << eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle);
+  return " from writer " + os.str();
+}
+
 // Tracks the liveliness of the agents' command writers (sim side): since when each one has been
 // not alive (lease expired without an assertion). A writer that asserts again is alive again; one
 // that unmatched cleanly is forgotten. Data is polled, never here.
@@ -76,11 +112,24 @@ class LivelinessListener : public dds::DataReaderListener {
 
 // Counts the other participants discovered (and not gone since). Installed with the status mask
 // none: a participant listener with data-available in its mask would steal the readers' samples.
+// Also tells the identity book who was discovered and what it claims (identity_book.hpp): Fast DDS
+// calls this before it matches any endpoint of the new participant (PDPListener, 2.9.1), so no
+// sample of it can arrive before its claim is in the book.
 class ParticipantCounter : public dds::DomainParticipantListener {
  public:
   void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
     using S = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     const std::string name = info.info.m_participantName.to_string();
+    IdentityBook::Key key{};
+    std::copy(std::begin(info.info.m_guid.guidPrefix.value), std::end(info.info.m_guid.guidPrefix.value), key.begin());
+    if (info.status == S::DISCOVERED_PARTICIPANT) {
+      std::string claim;
+      for (auto it = info.info.m_properties.begin(); it != info.info.m_properties.end(); ++it)
+        if (it->first() == kIdentityProperty) claim = it->second();
+      book.discovered(key, claim);
+    } else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
+      book.removed(key);
+    }
     std::lock_guard<std::mutex> lock(mu);
     if (info.status == S::DISCOVERED_PARTICIPANT) {
       ++count;
@@ -90,9 +139,11 @@ class ParticipantCounter : public dds::DomainParticipantListener {
       if (--names[name] <= 0) names.erase(name);
     }
   }
+  static constexpr const char* kIdentityProperty = "swarmnav.identity";
   std::mutex mu;
   std::atomic<int> count{0};
   std::map<std::string, int> names;  // participant name -> how many of that name are known
+  IdentityBook book;
 };
 
 // The sim's entries in relay mode Sensed: the last kKeep entries of every sender, which
@@ -164,9 +215,13 @@ class Relay : public dds::DataReaderListener {
   // Below this gap since the last forward an arrival counts as part of a burst.
   static constexpr std::int64_t kIdleNs = 2'000'000;
 
+  // Whether to forward a received entry (identity and content checks, DdsConfig::validate); may be
+  // called on Fast DDS's receive thread and the relay thread at once.
+  using Admit = std::function<bool(const idl::SwarmEntry&, const dds::SampleInfo&)>;
+
   // batches == nullptr: relay mode Sensed, entries go to `store`.
-  Relay(dds::DataReader* entries, dds::DataWriter* batches, EntryStore* store)
-      : r_(entries), w_(batches), store_(store) {
+  Relay(dds::DataReader* entries, dds::DataWriter* batches, EntryStore* store, Admit admit)
+      : r_(entries), w_(batches), store_(store), admit_(std::move(admit)) {
     ws_.attach_condition(work_);
     ws_.attach_condition(stop_);
     thread_ = std::thread([this] { loop(); });
@@ -209,6 +264,7 @@ class Relay : public dds::DataReaderListener {
     batch.entries().clear();
     while (r_->take_next_sample(&d, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (admit_ && !admit_(d, info)) continue;
       if (store_) {
         store_->add(d);
         ++entries_;
@@ -242,6 +298,7 @@ class Relay : public dds::DataReaderListener {
   dds::DataReader* r_;
   dds::DataWriter* w_;
   EntryStore* store_;
+  Admit admit_;
   dds::WaitSet ws_;
   dds::GuardCondition work_;
   dds::GuardCondition stop_;
@@ -304,6 +361,56 @@ struct DdsBus::Impl {
   std::uint64_t hold_timeouts = 0;
   std::set<core::AgentId> heard;  // agent: peers whose hello or entry arrived
 
+  // What is accepted (DdsConfig::validate, bind_identities; docs/TRANSPORT.md section 10).
+  SampleValidator validator;    // the main thread's (agents: every input; sim: commands and events)
+  RejectCounter rejected;       // every rejection, the relay's included
+  IdentityBook::Key own_key{};  // this participant
+  std::shared_ptr<spdlog::logger> log;
+  bool sealed = false;  // the identity book was sealed (the run started)
+
+  bool guarded() const { return cfg.validate || cfg.bind_identities; }
+
+  static IdentityBook::Key key_of(const dds::SampleInfo& info) {
+    const rtps::GUID_t g = rtps::iHandle2GUID(info.publication_handle);
+    IdentityBook::Key k{};
+    std::copy(std::begin(g.guidPrefix.value), std::end(g.guidPrefix.value), k.begin());
+    return k;
+  }
+  bool own(const dds::SampleInfo& info) const { return key_of(info) == own_key; }
+  // Who wrote the sample (Sender::any() when identities are not bound).
+  Sender sender(const dds::SampleInfo& info) const {
+    return cfg.bind_identities ? participant_counter.book.who(key_of(info)) : Sender::any();
+  }
+
+  // Counts a rejection and logs it at a bounded rate. what(): the sample, for the log line only.
+  template <class What>
+  void reject(RejectCause c, const char* topic, What&& what) {
+    const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+    std::uint64_t unlogged = 0;
+    if (!rejected.add(c, now, &unlogged)) return;
+    spdlog::logger& l = log ? *log : *spdlog::default_logger();
+    l.warn("rejected a sample on {} ({}): {}{}", topic, to_string(c), what(),
+           unlogged ? " (" + std::to_string(unlogged) + " more of this cause not logged)" : std::string());
+  }
+  // Runs a check when guarded: true = accepted.
+  template <class What>
+  bool admit(std::optional<RejectCause> r, const char* topic, What&& what) {
+    if (!r) return true;
+    reject(*r, topic, what);
+    return false;
+  }
+  // The check of a guarded bus: the full validator, or the identity rule alone.
+  template <class Sample, class Full>
+  std::optional<RejectCause> verdict(const Sample&, Sender from, Sender as, Full&& full) {
+    if (cfg.validate) return full();
+    return identity_check(from, as);
+  }
+  void seal() {
+    if (sealed || !cfg.bind_identities) return;
+    sealed = true;
+    participant_counter.book.seal();
+  }
+
   bool p2p() const { return cfg.topology == DdsConfig::Topology::P2p; }
 
   std::string suffix() const { return cfg.lockstep ? "" : "_rt"; }
@@ -362,30 +469,78 @@ struct DdsBus::Impl {
     }
   }
 
+  // Takes what arrived for this agent. Guarded (DdsConfig::validate / bind_identities): every
+  // sample is checked first and a rejected one is dropped and counted; unguarded, as it arrives.
   void pull_agent_inputs() {
-    auto accept = [&](const idl::SwarmEntry& d) {
-      if (d.agent_id() == role.id) return;  // the relay sends everyone's entries to everyone; p2p: own reader
+    // from: who wrote the entry; relayed: it came inside a batch or perception of the sim, which
+    // vouches for its sender (the relay checked the writer); own_writer: this participant wrote it.
+    auto accept = [&](const idl::SwarmEntry& d, Sender from, bool own_writer, bool relayed, const char* topic,
+                      const dds::SampleInfo& info) {
+      if (d.agent_id() == role.id) {  // the relay sends everyone's entries to everyone; p2p: own reader
+        if (cfg.bind_identities && !own_writer && !relayed)  // someone else speaking as this agent
+          reject(identity_check(from, Sender::agent(role.id)).value_or(RejectCause::UnboundWriter), topic,
+                 [&] { return describe(from_idl(d)) + from_whom(info); });
+        return;
+      }
+      if (d.seq() == DdsBus::kHelloSeq) {  // p2p handshake only
+        if (guarded() && !admit(identity_check(from, Sender::agent(d.agent_id())), topic,
+                                [&] { return "hello of agent " + std::to_string(d.agent_id()) + from_whom(info); }))
+          return;
+        heard.insert(d.agent_id());
+        return;
+      }
+      core::SwarmEntry e = from_idl(d);
+      if (guarded()) {
+        const auto r = cfg.validate && d.state() > static_cast<std::uint8_t>(core::TaskState::Stop)
+                           ? std::optional<RejectCause>(RejectCause::Malformed)
+                           : verdict(e, from, Sender::agent(e.agent_id), [&] { return validator.entry(e, from); });
+        if (!admit(r, topic, [&] { return describe(e) + from_whom(info); })) return;
+      }
       heard.insert(d.agent_id());
-      if (d.seq() == DdsBus::kHelloSeq) return;  // p2p handshake only
-      entries.push_back(from_idl(d));
+      entries.push_back(std::move(e));
       if (cfg.lockstep) {
         auto& seqs = entry_seqs[d.agent_id()];
         seqs.insert(d.seq());
         while (seqs.size() > 8) seqs.erase(seqs.begin());
       }
     };
-    drain<idl::SwarmEntry>(r_entry, [&](const idl::SwarmEntry& d, const dds::SampleInfo&) { accept(d); });  // p2p
-    drain<idl::EntryBatch>(r_relay, [&](const idl::EntryBatch& b, const dds::SampleInfo&) {
-      for (const idl::SwarmEntry& d : b.entries()) accept(d);
+    // Relayed entries are vouched for by the sim: attributed to the agent they name.
+    auto vouched = [&](const idl::SwarmEntry& d) {
+      return cfg.bind_identities ? Sender::agent(d.agent_id()) : Sender::any();
+    };
+    drain<idl::SwarmEntry>(r_entry, [&](const idl::SwarmEntry& d, const dds::SampleInfo& info) {  // p2p
+      accept(d, sender(info), guarded() && own(info), false, "swarmnav/entry", info);
     });
-    drain<idl::AgentState>(r_state, [&](const idl::AgentState& d, const dds::SampleInfo&) {
+    drain<idl::EntryBatch>(r_relay, [&](const idl::EntryBatch& b, const dds::SampleInfo& info) {
+      if (cfg.bind_identities && !admit(identity_check(sender(info), Sender::sim()), "swarmnav/relay", [&] {
+            return "batch of " + std::to_string(b.entries().size()) + " entries" + from_whom(info);
+          }))
+        return;
+      for (const idl::SwarmEntry& d : b.entries()) accept(d, vouched(d), false, true, "swarmnav/relay", info);
+    });
+    drain<idl::AgentState>(r_state, [&](const idl::AgentState& d, const dds::SampleInfo& info) {
+      if (guarded()) {
+        const core::AgentState st = from_idl(d);
+        const Sender from = sender(info);
+        if (!admit(verdict(st, from, Sender::sim(), [&] { return validator.state(st, from); }), "swarmnav/state",
+                   [&] { return describe(st) + from_whom(info); }))
+          return;
+      }
       if (d.id() != role.id) return;
       states.push_back(from_idl(d));
       if (cfg.lockstep) state_ticks.insert(d.tick());
     });
-    drain<idl::Perception>(r_perception, [&](const idl::Perception& d, const dds::SampleInfo&) {
+    drain<idl::Perception>(r_perception, [&](const idl::Perception& d, const dds::SampleInfo& info) {
+      if (guarded()) {
+        const core::Perception p = from_idl(d);
+        const Sender from = sender(info);
+        if (!admit(verdict(p, from, Sender::sim(), [&] { return validator.perception(p, from); }),
+                   "swarmnav/perception", [&] { return describe(p) + from_whom(info); }))
+          return;
+      }
       if (d.id() != role.id) return;
-      for (const idl::SwarmEntry& e : d.heard()) accept(e);  // relay mode Sensed
+      for (const idl::SwarmEntry& e : d.heard())
+        accept(e, vouched(e), false, true, "swarmnav/perception", info);  // relay mode Sensed
       perceptions.push_back(from_idl(d));
       if (cfg.lockstep) perception_ticks.insert(d.tick());
     });
@@ -447,6 +602,12 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     throw std::runtime_error("DdsBus: no participant profile \"swarmnav_participant\" in " + cfg.profiles_file);
   }
   pqos.name(cfg.name);
+  // The identity this participant speaks for, announced with its participant data (identity_book.hpp).
+  const Sender self = role.kind == BusRole::Kind::Sim ? Sender::sim() : Sender::agent(role.id);
+  pqos.properties().properties().emplace_back(ParticipantCounter::kIdentityProperty, identity_claim(self), true);
+  m.participant_counter.book.reserve(self);
+  m.validator = SampleValidator(cfg.limits, role.kind == BusRole::Kind::Agent ? role.id : 0);
+  m.log = cfg.log;
   if (cfg.participant_id >= 0) pqos.wire_protocol().participant_id = cfg.participant_id;
   if (!cfg.discovery_server.empty()) {
     std::string ip;
@@ -464,6 +625,10 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
   }
   m.participant = factory->create_participant(cfg.domain_id, pqos, &m.participant_counter, dds::StatusMask::none());
   if (!m.participant) m.fail("participant " + cfg.name + " (see the Fast DDS log above)");
+  {
+    const auto& prefix = m.participant->guid().guidPrefix.value;
+    std::copy(std::begin(prefix), std::end(prefix), m.own_key.begin());
+  }
   m.publisher = m.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   m.subscriber = m.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!m.publisher || !m.subscriber) m.fail("publisher/subscriber");
@@ -505,8 +670,23 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
     if (!m.p2p()) {  // p2p: the sim never reads or writes an entry
       if (cfg.relay == DdsConfig::Relay::All) m.w_relay = m.writer("swarmnav/relay", t_batch, "relay_writer");
       m.r_entry = m.reader("swarmnav/entry", t_entry, "entry_reader", W::None);  // the relay thread's only
-      m.relay =
-          std::make_unique<Relay>(m.r_entry, m.w_relay, cfg.relay == DdsConfig::Relay::Sensed ? &m.store : nullptr);
+      Relay::Admit admit;
+      if (m.guarded()) {
+        // The relay forwards an entry only from the participant bound to its agent, and (validate)
+        // only if its content is sound; windows and history are the receiving agents' (they check again).
+        admit = [&m](const idl::SwarmEntry& d, const dds::SampleInfo& info) {
+          const Sender from = m.sender(info);
+          std::optional<RejectCause> r;
+          if (m.cfg.validate && d.seq() != kHelloSeq)
+            r = d.state() > static_cast<std::uint8_t>(core::TaskState::Stop)
+                    ? std::optional<RejectCause>(RejectCause::Malformed)
+                    : m.validator.entry_content(from_idl(d));
+          if (!r) r = identity_check(from, Sender::agent(d.agent_id()));
+          return m.admit(r, "swarmnav/entry (relay)", [&] { return describe(from_idl(d)) + from_whom(info); });
+        };
+      }
+      m.relay = std::make_unique<Relay>(m.r_entry, m.w_relay,
+                                        cfg.relay == DdsConfig::Relay::Sensed ? &m.store : nullptr, std::move(admit));
     }
   }
 }
@@ -527,7 +707,10 @@ DdsBus::~DdsBus() {
 
 const BusRole& DdsBus::role() const { return impl_->role; }
 
-void DdsBus::publish_entry(const core::SwarmEntry& e) { Impl::write(impl_->w_entry, to_idl(e)); }
+void DdsBus::publish_entry(const core::SwarmEntry& e) {
+  if (impl_->cfg.validate) impl_->validator.own_tick(e.seq);  // the agent's own clock (its seq)
+  Impl::write(impl_->w_entry, to_idl(e));
+}
 void DdsBus::publish_command(const core::Command& c) { Impl::write(impl_->w_command, to_idl(c)); }
 void DdsBus::publish_state(const core::AgentState& s) {
   auto it = impl_->w_states.find(s.id);
@@ -558,7 +741,12 @@ void DdsBus::publish_perception(const core::Perception& p) {
   }
   Impl::write(it->second, d);
 }
-void DdsBus::publish_tick(const core::Tick& t) { Impl::write(impl_->w_tick, to_idl(t)); }
+void DdsBus::publish_tick(const core::Tick& t) {
+  Impl& m = *impl_;
+  if (m.cfg.validate) m.validator.own_tick(t.k);  // the sim's clock
+  m.seal();                                       // the run has started: no identity is bound anew
+  Impl::write(m.w_tick, to_idl(t));
+}
 void DdsBus::publish_event(const core::RunEvent& e) { Impl::write(impl_->w_event, to_idl(e)); }
 
 void DdsBus::take_entries(std::vector<core::SwarmEntry>& out) {
@@ -585,20 +773,47 @@ void DdsBus::take_perceptions(std::vector<core::Perception>& out) {
 void DdsBus::take_commands(std::vector<core::Command>& out) {
   Impl& m = *impl_;
   Impl::drain<idl::Command>(m.r_command, [&](const idl::Command& d, const dds::SampleInfo& info) {
+    core::Command c = from_idl(d);
+    if (m.guarded()) {
+      const Sender from = m.sender(info);
+      const auto r = m.cfg.validate && d.state() > static_cast<std::uint8_t>(core::TaskState::Stop)
+                         ? std::optional<RejectCause>(RejectCause::Malformed)
+                         : m.verdict(c, from, Sender::agent(c.id), [&] { return m.validator.command(c, from); });
+      if (!m.admit(r, "swarmnav/command", [&] { return describe(c) + from_whom(info); })) return;
+    }
     m.writer_ids[info.publication_handle] = d.id();
-    out.push_back(from_idl(d));
+    out.push_back(std::move(c));
   });
 }
 
 void DdsBus::take_events(std::vector<core::RunEvent>& out) {
-  Impl::drain<idl::RunEvent>(impl_->r_event,
-                             [&](const idl::RunEvent& d, const dds::SampleInfo&) { out.push_back(from_idl(d)); });
+  Impl& m = *impl_;
+  Impl::drain<idl::RunEvent>(m.r_event, [&](const idl::RunEvent& d, const dds::SampleInfo& info) {
+    core::RunEvent e = from_idl(d);
+    if (m.guarded()) {
+      const Sender from = m.sender(info);
+      if (!m.admit(m.verdict(e, from, Sender::agent(e.id), [&] { return m.validator.event(e, from); }),
+                   "swarmnav/event", [&] { return describe(e) + from_whom(info); }))
+        return;
+    }
+    out.push_back(std::move(e));
+  });
 }
 
 void DdsBus::take_ticks(std::vector<core::Tick>& out) {
   Impl& m = *impl_;
   std::vector<core::Tick> fresh;
-  Impl::drain<idl::Tick>(m.r_tick, [&](const idl::Tick& d, const dds::SampleInfo&) { fresh.push_back(from_idl(d)); });
+  Impl::drain<idl::Tick>(m.r_tick, [&](const idl::Tick& d, const dds::SampleInfo& info) {
+    core::Tick t = from_idl(d);
+    if (m.guarded()) {
+      const Sender from = m.sender(info);
+      if (!m.admit(m.verdict(t, from, Sender::sim(), [&] { return m.validator.tick(t, from); }), "swarmnav/tick",
+                   [&] { return describe(t) + from_whom(info); }))
+        return;
+      m.seal();  // the run has started: no identity is bound anew
+    }
+    fresh.push_back(std::move(t));
+  });
   if (!m.cfg.lockstep) {
     out.insert(out.end(), fresh.begin(), fresh.end());
     return;
@@ -721,6 +936,8 @@ std::vector<core::AgentId> DdsBus::not_alive_agents(double for_s) {
 }
 
 std::uint64_t DdsBus::hold_timeouts() const { return impl_->hold_timeouts; }
+
+RejectCounter::Counts DdsBus::rejections() const { return impl_->rejected.counts(); }
 
 int DdsBus::discovered_participants() const { return impl_->participant_counter.count.load(); }
 

@@ -35,6 +35,7 @@ struct IndoorProcessOptions {
   std::string out_dir;          ///< sim only: run folder
   std::string status_file;      ///< sim only: status file for the launcher
   int participant_id = -1;      ///< RTPS participant id (transport::DdsConfig::participant_id); -1: Fast DDS picks
+  std::string log_dir;          ///< where <process>.rejected.json goes (process/rejections.hpp); "": nowhere
 };
 
 /// Body of `swarmnav-agent` for an indoor scenario; returns the exit code. stop is set by signals.

@@ -33,11 +33,16 @@
 // Not thread-safe: one thread calls everything (Fast DDS's own threads and the sim's relay thread
 // touch only internal queues and the relay's own entry reader and batch writer).
 #include "swarmnav/transport/bus.hpp"
+#include "swarmnav/transport/sample_check.hpp"
 
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace spdlog {
+class logger;
+}
 
 namespace swarmnav::transport {
 
@@ -70,6 +75,17 @@ struct DdsConfig {
   /// N^2, per tick); the sim creates their writers up front (a writer created at the first publish
   /// would not be matched yet). A state for an id not listed here is dropped.
   std::vector<core::AgentId> agents;
+  /// Check every received sample against `limits` before take_*() hands it out (sample_check.hpp,
+  /// docs/TRANSPORT.md section 10); a rejected one is dropped and counted (rejections()). false:
+  /// every sample passes as it arrives (the buses of the unit and DDS tests).
+  bool validate = false;
+  SampleLimits limits;  ///< what `validate` accepts (scenario::sample_limits() for a run)
+  /// Attribute each sample to the identity its writer's participant is bound to (identity_book.hpp)
+  /// and accept a command, event or entry of agent i only from agent i's participant, a tick, state,
+  /// perception or entry batch only from the sim's. false: samples are not attributed.
+  bool bind_identities = false;
+  /// Where rejections are logged (at a bounded rate, RejectCounter); null: spdlog's default logger.
+  std::shared_ptr<spdlog::logger> log;
 };
 
 /// Largest DdsConfig::participant_id in `domain`: its user unicast port 7411 + 250 domain + 2 id
@@ -172,6 +188,9 @@ class DdsBus final : public Bus {
   /// Agent role, lockstep: how many ticks were released by hold_timeout rather than complete. Sim
   /// role, relay mode Sensed: how many due entries a perception went out without (hold_timeout).
   std::uint64_t hold_timeouts() const;
+
+  /// Samples rejected so far, per cause (DdsConfig::validate, bind_identities); the sim's relay's too.
+  RejectCounter::Counts rejections() const;
 
   const BusRole& role() const;
 

@@ -1,0 +1,169 @@
+// A rogue participant (tests/integration/rogue/swarmnav_rogue.cpp: the IDL types, no DdsBus, no
+// security) joins a running lockstep mission through its discovery server, claims the leader's
+// identity and publishes every forgery of issue 14 (docs/TRANSPORT.md section 10). The mission
+// completes, ticks.csv and events.csv equal the in-process run's byte for byte (nothing forged was
+// taken), and summary.json "rejected" names every cause the forgeries provoke.
+#include "../support/run_files.hpp"
+#include "swarmnav/process/launcher.hpp"
+#include "swarmnav/process/spawn.hpp"
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/inproc_runner.hpp"
+#include "swarmnav/transport/dds_bus.hpp"
+#include "swarmnav/transport/sample_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace swarmnav::process {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kAgents = 8;              // the thesis outdoor test (4.5.2)
+constexpr core::AgentId kVictim = 5;    // a live follower whose id the rogue forges
+constexpr double kStartTimeout = 90.0;  // s for the mission to start (discovery of 9 processes)
+constexpr double kRogueSeconds = 3.0;   // s of wall time the rogue publishes
+constexpr double kRogueTimeout = 60.0;  // s for the rogue to finish
+constexpr int kMinTicksAhead = 1;       // the mission has started when the rogue joins
+constexpr int kLaps = 3;                // the leader flies its path this many times: a mission long enough to attack
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// The sim's status line (process/sim_main.cpp): state and tick.
+bool running_past(const fs::path& status, int k) {
+  const std::string s = slurp(status);
+  std::smatch m;
+  static const std::regex re("state=running k=([0-9]+)");
+  return std::regex_search(s, m, re) && std::stoi(m[1]) >= k;
+}
+
+// The discovery server's ip:port from logs/launcher.log ("discovery server pid P on IP:PORT").
+std::string locator(const fs::path& launcher_log) {
+  const std::string s = slurp(launcher_log);
+  std::smatch m;
+  static const std::regex re("discovery server pid [0-9]+ on ([0-9.]+:[0-9]+)");
+  return std::regex_search(s, m, re) ? std::string(m[1]) : std::string();
+}
+
+struct RogueRun {
+  std::string error;  // what went wrong starting the rogue, "" if it ran
+  int status = -1;    // its exit status
+};
+
+// Waits for the mission to run, then runs the rogue once against it.
+RogueRun run_rogue(const fs::path& out) {
+  RogueRun r;
+  const auto t0 = Clock::now();
+  auto since = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  while (!running_past(out / "logs" / "sim.status", kMinTicksAhead)) {
+    if (since() > kStartTimeout) {
+      r.error = "the mission did not start within " + std::to_string(kStartTimeout) + " s";
+      return r;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const std::string loc = locator(out / "logs" / "launcher.log");
+  if (loc.empty()) {
+    r.error = "no discovery server in launcher.log";
+    return r;
+  }
+  SpawnOptions o;
+  o.argv = {SWARMNAV_ROGUE,
+            "--discovery",
+            loc,
+            "--profiles",
+            transport::default_profiles_file(),
+            "--leader",
+            "1",
+            "--victim",
+            std::to_string(kVictim),
+            "--agents",
+            std::to_string(kAgents),
+            "--duration",
+            std::to_string(kRogueSeconds)};
+  o.log_file = (out.parent_path() / "rogue.out").string();
+  const pid_t pid = spawn(o);
+  const auto t1 = Clock::now();
+  while (!reap(pid, r.status)) {
+    if (std::chrono::duration<double>(Clock::now() - t1).count() > kRogueTimeout) {
+      r.status = terminate(pid, 1.0);
+      r.error = "the rogue did not finish within " + std::to_string(kRogueTimeout) + " s";
+      return r;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return r;
+}
+
+TEST(DdsRogue, MissionCompletesUnchangedAndEveryCauseIsCounted) {
+  const fs::path dir = fs::temp_directory_path() / ("swarmnav-rogue-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  s.name = "default_rogue";
+  const auto path = s.waypoints;
+  for (int lap = 1; lap < kLaps; ++lap) s.waypoints.insert(s.waypoints.end(), path.begin(), path.end());
+  sim::run_inproc(scenario::mission_config(s), (dir / "inproc").string());
+
+  LaunchOptions opt;
+  opt.bin_dir = SWARMNAV_BIN_DIR;
+  opt.progress = false;
+  RogueRun rogue;
+  std::thread attacker([&] { rogue = run_rogue(dir / "dds"); });
+  int code = -1;
+  std::string error;
+  try {
+    code = run_dds(s, (dir / "dds").string(), false, opt);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  attacker.join();
+  const std::string rogue_out = slurp(dir / "rogue.out");
+  ASSERT_TRUE(rogue.error.empty()) << rogue.error << "\n" << rogue_out;
+  EXPECT_EQ(rogue.status, 0) << rogue_out;
+  ASSERT_TRUE(error.empty()) << error;
+  EXPECT_EQ(code, 0) << "the mission did not succeed";
+
+  // Nothing forged was taken: the same run as without the rogue (= the in-process run).
+  EXPECT_TRUE(slurp(dir / "inproc" / "ticks.csv") == slurp(dir / "dds" / "ticks.csv")) << "ticks.csv differs";
+  EXPECT_TRUE(slurp(dir / "inproc" / "events.csv") == slurp(dir / "dds" / "events.csv")) << "events.csv differs";
+
+  // Every cause the forgeries provoke is named by some process.
+  const nlohmann::json summary = swarmnav::testing::summary_of(dir / "dds");
+  ASSERT_TRUE(summary.contains("rejected")) << summary.dump(2);
+  const nlohmann::json& rejected = summary["rejected"];
+  EXPECT_TRUE(rejected.contains("sim")) << rejected.dump(2);
+  EXPECT_TRUE(rejected.contains("agent-" + std::to_string(kVictim))) << rejected.dump(2);
+  using transport::RejectCause;
+  for (RejectCause c :
+       {RejectCause::NonFinite, RejectCause::Position, RejectCause::Velocity, RejectCause::Input,
+        RejectCause::UnknownAgent, RejectCause::UnknownSwarm, RejectCause::Malformed, RejectCause::TickWindow,
+        RejectCause::Backwards, RejectCause::FutureStamp, RejectCause::StaleStamp, RejectCause::UnboundWriter}) {
+    bool named = false;
+    for (const auto& [process, counts] : rejected.items())
+      if (counts.contains(transport::to_string(c)) && counts[transport::to_string(c)].get<int>() > 0) named = true;
+    EXPECT_TRUE(named) << "no process counted " << transport::to_string(c) << ":\n" << rejected.dump(2);
+  }
+  std::cout << "rejected: " << rejected.dump() << "\n";  // the numbers of docs/TRANSPORT.md section 10
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace swarmnav::process
