@@ -206,8 +206,17 @@ TEST(SampleCheck, TickNeverBackwards) {
   SampleValidator v = agent_validator();
   ASSERT_EQ(v.tick(tick(kNow), kFromSim), std::nullopt);
   EXPECT_EQ(v.tick(tick(kNow), kFromSim), RejectCause::Backwards);
-  EXPECT_EQ(v.tick(tick(kNow + kWindow + 1), kFromSim), RejectCause::TickWindow);
+  EXPECT_EQ(v.tick(tick(kNow - 1), kFromSim), RejectCause::Backwards);
   EXPECT_EQ(v.tick(tick(kNow + 1), kFromSim), std::nullopt);
+}
+
+TEST(SampleCheck, TickMayJumpAheadWithinTheRun) {
+  constexpr std::uint64_t kJump = 3 * kWindow;  // ticks a real-time agent starved of CPU missed
+  SampleValidator v = agent_validator();
+  ASSERT_EQ(v.tick(tick(kNow), kFromSim), std::nullopt);
+  EXPECT_EQ(v.tick(tick(kNow + kJump), kFromSim), std::nullopt);
+  EXPECT_EQ(v.reference(), kNow + kJump);  // the other samples' windows follow
+  EXPECT_EQ(v.tick(tick(kLastTick + 1), kFromSim), RejectCause::TickWindow);
 }
 
 TEST(SampleCheck, FirstTickMayComeLate) {

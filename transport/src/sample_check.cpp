@@ -188,11 +188,10 @@ R SampleValidator::tick(const core::Tick& t, Sender from) {
     if (!known(id)) return RejectCause::UnknownAgent;
   if (!increasing(t.alive.begin(), t.alive.end(), [](core::AgentId i) { return i; })) return RejectCause::Malformed;
   if (t.k > limits_.last_tick) return RejectCause::TickWindow;
-  // The first tick may be any (an agent that joined late); later ones follow the last accepted.
-  if (last_tick_) {
-    if (t.k <= *last_tick_) return RejectCause::Backwards;
-    if (t.k - *last_tick_ > limits_.window) return RejectCause::TickWindow;
-  }
+  // The sim's clock itself: never backwards, but it may jump ahead (an agent that joined late; real
+  // time, where KEEP_LAST drops the ticks an agent starved of CPU did not take). A window here would
+  // lock such an agent out for good; the other samples' windows follow the ticks accepted.
+  if (last_tick_ && t.k <= *last_tick_) return RejectCause::Backwards;
   const double tk = static_cast<double>(t.k) * limits_.Ts;
   if (t.t > tk + 0.5 * limits_.Ts) return RejectCause::FutureStamp;
   if (t.t < tk - 0.5 * limits_.Ts) return RejectCause::StaleStamp;
