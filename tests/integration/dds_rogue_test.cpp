@@ -24,6 +24,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace swarmnav::process {
 namespace {
@@ -112,12 +113,15 @@ RogueRun run_rogue(const fs::path& out) {
   return r;
 }
 
-TEST(DdsRogue, MissionCompletesUnchangedAndEveryCauseIsCounted) {
-  const fs::path dir = fs::temp_directory_path() / ("swarmnav-rogue-" + std::to_string(getpid()));
+// Runs the attack on the default mission in `topology`; `causes` must each be counted by some process.
+void attack(scenario::Topology topology, const std::vector<transport::RejectCause>& causes) {
+  const fs::path dir = fs::temp_directory_path() / ("swarmnav-rogue-" + std::string(scenario::to_string(topology)) +
+                                                    "-" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
   s.name = "default_rogue";
+  s.transport.topology = topology;
   const auto path = s.waypoints;
   for (int lap = 1; lap < kLaps; ++lap) s.waypoints.insert(s.waypoints.end(), path.begin(), path.end());
   sim::run_inproc(scenario::mission_config(s), (dir / "inproc").string());
@@ -151,18 +155,36 @@ TEST(DdsRogue, MissionCompletesUnchangedAndEveryCauseIsCounted) {
   const nlohmann::json& rejected = summary["rejected"];
   EXPECT_TRUE(rejected.contains("sim")) << rejected.dump(2);
   EXPECT_TRUE(rejected.contains("agent-" + std::to_string(kVictim))) << rejected.dump(2);
-  using transport::RejectCause;
-  for (RejectCause c :
-       {RejectCause::NonFinite, RejectCause::Position, RejectCause::Velocity, RejectCause::Input,
-        RejectCause::UnknownAgent, RejectCause::UnknownSwarm, RejectCause::Malformed, RejectCause::TickWindow,
-        RejectCause::Backwards, RejectCause::FutureStamp, RejectCause::StaleStamp, RejectCause::UnboundWriter}) {
+  for (transport::RejectCause c : causes) {
     bool named = false;
     for (const auto& [process, counts] : rejected.items())
       if (counts.contains(transport::to_string(c)) && counts[transport::to_string(c)].get<int>() > 0) named = true;
     EXPECT_TRUE(named) << "no process counted " << transport::to_string(c) << ":\n" << rejected.dump(2);
   }
-  std::cout << "rejected: " << rejected.dump() << "\n";  // the numbers of docs/TRANSPORT.md section 10
-  if (!HasFailure()) fs::remove_all(dir);
+  // The numbers of docs/TRANSPORT.md section 10.
+  std::cout << scenario::to_string(topology) << " rejected: " << rejected.dump() << "\n";
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+using transport::RejectCause;
+
+// p2p (default): the agents receive the forged entries themselves; every cause but wrong_writer
+// (a bound participant speaking for another: unit tests).
+TEST(DdsRogue, MissionCompletesUnchangedAndEveryCauseIsCounted) {
+  attack(scenario::Topology::P2p,
+         {RejectCause::NonFinite, RejectCause::Position, RejectCause::Velocity, RejectCause::Input,
+          RejectCause::UnknownAgent, RejectCause::UnknownSwarm, RejectCause::Malformed, RejectCause::TickWindow,
+          RejectCause::Backwards, RejectCause::FutureStamp, RejectCause::StaleStamp, RejectCause::UnboundWriter});
+}
+
+// relay: the sim's relay takes the forged entries and checks their content and writer only (their
+// windows and stamps are the agents' business, and no forged entry reaches them), so no entry
+// counts as stale; the rest as in p2p.
+TEST(DdsRogue, RelayRunCompletesUnchangedAndCountsEveryCause) {
+  attack(scenario::Topology::Relay,
+         {RejectCause::NonFinite, RejectCause::Position, RejectCause::Velocity, RejectCause::Input,
+          RejectCause::UnknownAgent, RejectCause::UnknownSwarm, RejectCause::Malformed, RejectCause::TickWindow,
+          RejectCause::Backwards, RejectCause::FutureStamp, RejectCause::UnboundWriter});
 }
 
 }  // namespace
