@@ -35,6 +35,8 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -46,7 +48,11 @@
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+constexpr unsigned kStopGrace = 10;  // s after a signal before SIGALRM ends a process stuck in its teardown
+void on_signal(int) {
+  g_stop = 1;
+  alarm(kStopGrace);
+}
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -74,10 +80,17 @@ int main(int argc, char** argv) {
   double ready_timeout = 60.0;
   double speed = 1.0;
   int participant_id = -1;
+  std::string interface_address;
+  bool no_shm = false;
   if (const char* env = std::getenv("SWARMNAV_REALTIME_SPEED")) speed = std::atof(env);
   app.add_option("--id", id, "Agent id (one of the scenario's agents)")->required();
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
-  app.add_option("--discovery", discovery, "Discovery server ipv4:port (default $SWARMNAV_DISCOVERY or the profile's)");
+  app.add_option("--discovery", discovery,
+                 "Discovery servers ipv4:port[,ipv4:port...], the i-th is server id i (default $SWARMNAV_DISCOVERY or "
+                 "the profile's)");
+  app.add_option("--interface", interface_address,
+                 "IPv4 address of this host's interface: UDP allow-list and locators (default: the profile's)");
+  app.add_flag("--no-shm", no_shm, "No shared-memory transport, UDP only (hosts emulated with network namespaces)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles (default transport/profiles/loopback.xml)");
   app.add_option("--log-dir", log_dir, "Write the log to DIR/agent-ID.log (default: stderr only)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error")
@@ -99,7 +112,8 @@ int main(int argc, char** argv) {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor agent: tools/indoor_dds.hpp
       return swarmnav::process::indoor_agent_process(
-          s, {id, discovery, profiles, ready_timeout, "", "", participant_id}, *log, &g_stop);
+          s, {id, discovery, profiles, ready_timeout, "", "", participant_id, interface_address, !no_shm}, *log,
+          &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const int n = static_cast<int>(mission.ids.size());
     swarmnav::transport::DdsConfig cfg;
@@ -109,6 +123,8 @@ int main(int argc, char** argv) {
     cfg.lockstep = !realtime;  // real time: the *_rt profiles, asynchronous timers
     cfg.name = "swarmnav-" + name;
     cfg.participant_id = participant_id;
+    cfg.interface_address = interface_address;
+    cfg.shared_memory = !no_shm;
     const bool p2p = s.transport.topology == swarmnav::scenario::Topology::P2p;
     cfg.topology =
         p2p ? swarmnav::transport::DdsConfig::Topology::P2p : swarmnav::transport::DdsConfig::Topology::Relay;

@@ -39,6 +39,8 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -54,7 +56,13 @@
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+volatile std::sig_atomic_t g_signal = 0;
+constexpr unsigned kStopGrace = 10;  // s after a signal before SIGALRM ends a process stuck in its teardown
+void on_signal(int sig) {
+  g_stop = 1;
+  g_signal = sig;
+  alarm(kStopGrace);
+}
 
 using Clock = std::chrono::steady_clock;
 constexpr double kLivelinessGrace = 0.5;  // s an agent's liveliness must stay lost before it is declared failed
@@ -98,10 +106,17 @@ int main(int argc, char** argv) {
   double ready_timeout = 60.0;
   double speed = 1.0;
   int participant_id = -1;
+  std::string interface_address;
+  bool no_shm = false;
   if (const char* env = std::getenv("SWARMNAV_REALTIME_SPEED")) speed = std::atof(env);
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "Run folder (docs/RUN-FOLDER.md); empty: none");
-  app.add_option("--discovery", discovery, "Discovery server ipv4:port (default $SWARMNAV_DISCOVERY or the profile's)");
+  app.add_option("--discovery", discovery,
+                 "Discovery servers ipv4:port[,ipv4:port...], the i-th is server id i (default $SWARMNAV_DISCOVERY or "
+                 "the profile's)");
+  app.add_option("--interface", interface_address,
+                 "IPv4 address of this host's interface: UDP allow-list and locators (default: the profile's)");
+  app.add_flag("--no-shm", no_shm, "No shared-memory transport, UDP only (hosts emulated with network namespaces)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles (default transport/profiles/loopback.xml)");
   app.add_option("--log-dir", log_dir, "Write the log to DIR/sim.log (default: stderr only)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error")
@@ -115,6 +130,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 100.0));
   CLI11_PARSE(app, argc, argv);
 
+  const pid_t parent = getppid();  // the launcher, when it started the sim
   auto log = make_logger(log_dir.empty() ? "" : log_dir + "/sim.log", level);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
@@ -123,7 +139,8 @@ int main(int argc, char** argv) {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor world: tools/indoor_dds.hpp
       return swarmnav::process::indoor_sim_process(
-          s, {0, discovery, profiles, ready_timeout, out_dir, status_file, participant_id}, *log, &g_stop);
+          s, {0, discovery, profiles, ready_timeout, out_dir, status_file, participant_id, interface_address, !no_shm},
+          *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;
     const std::size_t n = mission.ids.size();
@@ -133,6 +150,8 @@ int main(int argc, char** argv) {
     cfg.lockstep = !realtime;  // real time: the *_rt profiles
     cfg.name = "swarmnav-sim";
     cfg.participant_id = participant_id;
+    cfg.interface_address = interface_address;
+    cfg.shared_memory = !no_shm;
     cfg.agents = mission.ids;
     const bool p2p = s.transport.topology == swarmnav::scenario::Topology::P2p;
     cfg.topology =
@@ -202,6 +221,44 @@ int main(int argc, char** argv) {
                 r.max_batch, r.failed);
     };
 
+    // Why the run ended when a signal stopped it (summary.json "interrupted"): the launcher stops
+    // the sim with SIGTERM, and so does the kernel when the launcher dies (PR_SET_PDEATHSIG): then
+    // the parent is no longer the one that started the sim.
+    auto note_interrupted = [&] {
+      const bool parent_gone = getppid() != parent;
+      const int sig = g_signal;
+      sim.note_summary("interrupted", {{"signal", sig},
+                                       {"tick", sim.tick()},
+                                       {"t", sim.t()},
+                                       {"parent_gone", parent_gone},
+                                       {"detail", std::string(sig == SIGTERM  ? "SIGTERM"
+                                                              : sig == SIGINT ? "SIGINT"
+                                                                              : "signal") +
+                                                      (parent_gone ? ": the process that started the sim (pid " +
+                                                                         std::to_string(parent) + ", the launcher) died"
+                                                                   : ": stopped by the launcher or a user")}});
+    };
+    // Discovery servers (DdsConfig::discovery_server): one the sim knew at the start and no longer
+    // knows (its lease expired) is recorded in summary.json "discovery_lost" ({id, tick, t});
+    // the matched participants go on talking directly (docs/TRANSPORT.md section 10).
+    const std::vector<int> servers_at_start = bus.discovery_servers_known();
+    std::set<int> servers_lost;
+    nlohmann::json discovery_lost = nlohmann::json::array();
+    auto watch_discovery = [&] {
+      const std::vector<int> now = bus.discovery_servers_known();
+      for (int id : servers_at_start) {
+        if (servers_lost.count(id) || std::binary_search(now.begin(), now.end(), id)) continue;
+        servers_lost.insert(id);
+        discovery_lost.push_back({{"id", id}, {"tick", sim.tick()}, {"t", sim.t()}});
+        sim.note_summary("discovery_lost", discovery_lost);
+        log->warn(
+            "discovery server {} lost at tick {}, t = {:.1f} s ({} of {} still known): the matched "
+            "participants go on; none can join through it",
+            id, sim.tick(), sim.t(), now.size(), servers_at_start.size());
+      }
+    };
+    log->info("discovery servers known at the start: {}", servers_at_start.size());
+
     if (realtime) {
       if (!(speed >= 0.01 && speed <= 100.0))
         throw std::invalid_argument("speed = " + std::to_string(speed) + ": must be in [0.01, 100]");
@@ -217,7 +274,9 @@ int main(int argc, char** argv) {
         while (!g_stop && Clock::now() < due)
           std::this_thread::sleep_for(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(20)));
         if (g_stop) {
-          log->warn("signal at t = {:.1f} s: stopping", sim.t());
+          log->warn("signal {} at t = {:.1f} s: stopping{}", static_cast<int>(g_signal), sim.t(),
+                    getppid() != parent ? " (the launcher is gone)" : "");
+          note_interrupted();
           sim.finish(since(t0));
           status.write("failed", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()),
                        since(t0));
@@ -244,6 +303,7 @@ int main(int argc, char** argv) {
           sim.fail_agent(id, "liveliness lost (process gone)");
         }
         if (since(last_status) > 0.2) {
+          watch_discovery();
           status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()),
                        since(t0));
           last_status = Clock::now();
@@ -278,7 +338,9 @@ int main(int argc, char** argv) {
     auto last_status = Clock::now() - std::chrono::seconds(1);
     while (!sim.done()) {
       if (g_stop) {
-        log->warn("signal at t = {:.1f} s: stopping", sim.t());
+        log->warn("signal {} at t = {:.1f} s: stopping{}", static_cast<int>(g_signal), sim.t(),
+                  getppid() != parent ? " (the launcher is gone)" : "");
+        note_interrupted();
         sim.finish(since(t0));
         status.write("failed", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()),
                      since(t0));
@@ -305,6 +367,7 @@ int main(int argc, char** argv) {
         tick_since = Clock::now();
       }
       if (since(last_status) > 0.2) {
+        watch_discovery();
         status.write("running", sim.tick(), sim.t(), sim.alive_count(), n, n, to_string(sim.metrics().phase()),
                      since(t0));
         last_status = Clock::now();

@@ -1,16 +1,23 @@
 #include "swarmnav/process/discovery_server.hpp"
 
 #include "swarmnav/process/spawn.hpp"
+#include "swarmnav/transport/dds_bus.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <thread>
 
 namespace swarmnav::process {
 
-std::string discovery_server_xml(const std::string& address, std::uint16_t port) {
+std::string discovery_server_xml(const std::string& address, std::uint16_t port, int server_id) {
+  if (server_id < 0 || server_id >= transport::kMaxDiscoveryServers)
+    throw std::invalid_argument("discovery server id " + std::to_string(server_id) + ": must be in [0, " +
+                                std::to_string(transport::kMaxDiscoveryServers) + ")");
   const std::string p = std::to_string(port);
+  char prefix[64];  // Fast DDS's default server prefix with the id in the third byte
+  std::snprintf(prefix, sizeof prefix, "44.53.%02x.5f.45.50.52.4f.53.49.4d.41", server_id);
   return R"(<?xml version="1.0" encoding="UTF-8" ?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -24,7 +31,8 @@ std::string discovery_server_xml(const std::string& address, std::uint16_t port)
     </transport_descriptors>
     <participant profile_name="swarmnav_discovery_server" is_default_profile="true">
       <rtps>
-        <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>
+        <prefix>)" +
+         prefix + R"(</prefix>
         <userTransports><transport_id>swarmnav_udp_lo</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <defaultUnicastLocatorList>
@@ -49,14 +57,16 @@ std::string discovery_server_xml(const std::string& address, std::uint16_t port)
 )";
 }
 
-DiscoveryServer::DiscoveryServer(const std::string& dir, std::uint16_t port, pid_t pgid, double timeout_s) {
+DiscoveryServer::DiscoveryServer(const std::string& dir, std::uint16_t port, pid_t pgid, double timeout_s,
+                                 int server_id) {
   port_ = port != 0 ? port : free_udp_port();
-  const std::string xml = dir + "/discovery_server.xml";
-  log_ = dir + "/discovery_server.log";
+  const std::string base = dir + "/discovery_server" + (server_id == 0 ? "" : "_" + std::to_string(server_id));
+  const std::string xml = base + ".xml";
+  log_ = base + ".log";
   {
     std::ofstream out(xml);
     if (!out) throw std::runtime_error("DiscoveryServer: cannot write " + xml);
-    out << discovery_server_xml("127.0.0.1", port_);
+    out << discovery_server_xml("127.0.0.1", port_, server_id);
   }
   SpawnOptions opt;
   opt.argv = {"fast-discovery-server", "-x", xml};

@@ -86,6 +86,8 @@ transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcess
   c.discovery_server = o.discovery;
   c.profiles_file = o.profiles;
   c.participant_id = o.participant_id;
+  c.interface_address = o.interface_address;
+  c.shared_memory = o.shared_memory;
   c.lockstep = true;
   c.expect_perception = true;
   c.hold_timeout = kHoldTimeout;

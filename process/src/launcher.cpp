@@ -258,14 +258,31 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   } restore{old_int, old_term};
 
   LaunchLog llog((logs / "launcher.log").string());
-  DiscoveryServer server(logs.string());  // leads the process group
-  llog.line("discovery server pid " + std::to_string(server.pid()) + " on " + server.locator());
-  const pid_t pgid = server.pid();
+  if (opt.discovery_servers < 1 || opt.discovery_servers > 2)
+    throw std::invalid_argument("LaunchOptions.discovery_servers = " + std::to_string(opt.discovery_servers) +
+                                ": must be 1 or 2");
+  // Server 0 leads the process group; every process lists every server (the i-th is server id i).
+  std::vector<std::unique_ptr<DiscoveryServer>> servers;
+  std::vector<bool> server_up;
+  std::string locators;
+  for (int id = 0; id < opt.discovery_servers; ++id) {
+    const pid_t group = servers.empty() ? 0 : servers.front()->pid();
+    servers.push_back(std::make_unique<DiscoveryServer>(logs.string(), 0, group, 10.0, id));
+    server_up.push_back(true);
+    locators += (locators.empty() ? "" : ",") + servers.back()->locator();
+    llog.line("discovery server " + std::to_string(id) + " pid " + std::to_string(servers.back()->pid()) + " on " +
+              servers.back()->locator());
+  }
+  const pid_t pgid = servers.front()->pid();
+  auto stop_servers = [&] {
+    for (auto& sv : servers) sv->stop();
+  };
   Children children;
   auto common = [&](std::vector<std::string> argv) {
-    argv.insert(argv.end(), {"--scenario", scenario_file, "--discovery", server.locator(), "--log-dir", logs.string(),
+    argv.insert(argv.end(), {"--scenario", scenario_file, "--discovery", locators, "--log-dir", logs.string(),
                              "--log-level", opt.log_level, "--ready-timeout", std::to_string(ready_timeout)});
     if (!opt.profiles_file.empty()) argv.insert(argv.end(), {"--profiles", opt.profiles_file});
+    if (!opt.shared_memory) argv.push_back("--no-shm");
     return argv;
   };
   auto start = [&](const std::string& name, std::vector<std::string> argv) -> Child& {
@@ -277,6 +294,9 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     so.argv = common(std::move(argv));
     so.log_file = c.out_file;
     so.pgid = pgid;
+    // If the launcher dies (kill -9), SIGTERM: the sim closes the run folder, every process
+    // deletes its participant (no shared-memory segment left behind).
+    so.death_signal = SIGTERM;
     c.pid = spawn(so);
     llog.line("started " + name + " pid " + std::to_string(c.pid));
     return children.add(std::move(c));
@@ -323,7 +343,8 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   std::uint64_t last_k = 0;
   auto last_k_change = Clock::now();
   bool started = false;
-  bool done_seen = false;  // the sim wrote "done": its run folder and summary.json are complete
+  bool server_killed = false;  // LaunchOptions::server_crash_t applied
+  bool done_seen = false;      // the sim wrote "done": its run folder and summary.json are complete
   auto t_done = Clock::now();
   Child& sim = children.all()[0];
 
@@ -334,13 +355,23 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
                  nullptr);
     }
     children.reap_all();
-    int server_status = 0;
-    if (reap(server.pid(), server_status)) {
-      throw fail("the discovery server exited (status " + std::to_string(server_status) + "):\n" +
-                     tail_file(server.log_file(), 10),
-                 nullptr);
-    }
     const SimStatus st = read_status(status_file);
+    for (std::size_t id = 0; id < servers.size(); ++id) {
+      int server_status = 0;
+      if (!server_up[id] || servers[id]->pid() <= 0 || !reap(servers[id]->pid(), server_status)) continue;
+      server_up[id] = false;
+      const std::string what = "discovery server " + std::to_string(id) + " (pid " +
+                               std::to_string(servers[id]->pid()) + ") exited (status " +
+                               std::to_string(server_status) + ")";
+      if (std::none_of(server_up.begin(), server_up.end(), [](bool up) { return up; }) && !started)
+        throw fail(what + " before the run started:\n" + tail_file(servers[id]->log_file(), 10), nullptr);
+      // The matched participants keep talking directly; what the swarm does then is the sim's to
+      // record (summary.json "discovery_lost", docs/TRANSPORT.md section 10).
+      const std::string msg = what + " at tick " + std::to_string(st.k) + ", t = " + std::to_string(st.t) +
+                              " s: the run goes on; no participant can join through it";
+      llog.line(msg);
+      std::cerr << (tty ? "\n" : "") << "swarmnav run: " << msg << "\n";
+    }
     if (!sim.running) {
       if (sim.status == 0 && st.state == "done") break;
       if (!started)
@@ -376,7 +407,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
         }
       }
       children.stop_all();
-      server.stop();
+      stop_servers();
       shm_clean((logs / "shm_clean.out").string());
       for (const char* f : {"ticks.csv", "events.csv", "edges.csv"})
         trim_partial(out / f, f == std::string("ticks.csv"));
@@ -425,6 +456,12 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
       } else if (since(last_k_change) > hang_timeout) {
         throw fail("no progress for " + std::to_string(hang_timeout) + " s at tick " + std::to_string(st.k), &sim);
       }
+      if (opt.server_crash_t >= 0.0 && st.t + 1e-9 >= opt.server_crash_t && server_up[0] && !server_killed) {
+        ::kill(servers[0]->pid(), SIGKILL);
+        server_killed = true;
+        llog.line("kill -9 discovery server 0 pid " + std::to_string(servers[0]->pid()) +
+                  " at t = " + std::to_string(st.t) + " s");
+      }
       if (opt.sim_crash_t >= 0.0 && st.t + 1e-9 >= opt.sim_crash_t && sim.running && !sim.killed_by_fault) {
         ::kill(sim.pid, SIGKILL);
         sim.killed_by_fault = true;
@@ -464,7 +501,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
             (done_seen ? " (exited " + std::to_string(since(t_done)) + " s after writing done)" : std::string()) +
             ": stopping the agents");
   children.stop_all();
-  server.stop();
+  stop_servers();
   if (any_kill9) shm_clean((logs / "shm_clean.out").string());
 
   const fs::path summary_file = out / "summary.json";

@@ -47,7 +47,7 @@ pid_t spawn(const SpawnOptions& opt) {
   if (pid == 0) {
     setpgid(0, opt.pgid);
     if (opt.die_with_parent) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      prctl(PR_SET_PDEATHSIG, opt.death_signal);
       if (getppid() != parent) _exit(127);
     }
     if (log_fd >= 0) {

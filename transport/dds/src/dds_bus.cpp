@@ -6,6 +6,8 @@
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
@@ -82,17 +84,30 @@ class ParticipantCounter : public dds::DomainParticipantListener {
     using S = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     const std::string name = info.info.m_participantName.to_string();
     std::lock_guard<std::mutex> lock(mu);
+    const int server = server_id(info.info.m_guid.guidPrefix);
     if (info.status == S::DISCOVERED_PARTICIPANT) {
       ++count;
       ++names[name];
+      if (server >= 0) servers.insert(server);
     } else if (info.status == S::REMOVED_PARTICIPANT || info.status == S::DROPPED_PARTICIPANT) {
       --count;
       if (--names[name] <= 0) names.erase(name);
+      if (server >= 0) servers.erase(server);
     }
+  }
+  // The id of a discovery server's GUID prefix (Fast DDS's default server prefix
+  // 44.53.<id>.5f.45.50.52.4f.53.49.4d.41, the one DdsConfig::discovery_server lists), else -1.
+  static int server_id(const rtps::GuidPrefix_t& p) {
+    rtps::GuidPrefix_t base;
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, base);
+    for (std::size_t i = 0; i < rtps::GuidPrefix_t::size; ++i)
+      if (i != 2 && p.value[i] != base.value[i]) return -1;
+    return p.value[2] < kMaxDiscoveryServers ? p.value[2] : -1;
   }
   std::mutex mu;
   std::atomic<int> count{0};
   std::map<std::string, int> names;  // participant name -> how many of that name are known
+  std::set<int> servers;             // ids of the discovery servers known now
 };
 
 // The sim's entries in relay mode Sensed: the last kKeep entries of every sender, which
@@ -251,6 +266,77 @@ class Relay : public dds::DataReaderListener {
   std::atomic<std::int64_t> last_forward_ns_{0};
   std::atomic<std::uint64_t> entries_{0}, batches_{0}, max_batch_{0}, failed_{0};
 };
+// The deployment settings of DdsConfig applied to the participant QoS loaded from the profile:
+// the discovery servers (the i-th of the list is server id i), the interface allow-list and
+// locators, and shared memory on or off. Throws std::invalid_argument naming the field.
+void configure_network(const DdsConfig& cfg, dds::DomainParticipantQos& pqos) {
+  if (!cfg.discovery_server.empty()) {
+    auto& servers = pqos.wire_protocol().builtin.discovery_config.m_DiscoveryServers;
+    servers.clear();
+    std::size_t b = 0;
+    for (int id = 0;; ++id) {
+      const std::size_t e = std::min(cfg.discovery_server.find(',', b), cfg.discovery_server.size());
+      if (id >= kMaxDiscoveryServers) {
+        throw std::invalid_argument("DdsConfig.discovery_server = \"" + cfg.discovery_server + "\": more than " +
+                                    std::to_string(kMaxDiscoveryServers) + " servers");
+      }
+      std::string ip;
+      std::uint16_t port = 0;
+      parse_locator(cfg.discovery_server.substr(b, e - b), ip, port);
+      if (!rtps::IPLocator::isIPv4(ip)) {
+        throw std::invalid_argument("DdsConfig.discovery_server = \"" + cfg.discovery_server + "\": \"" + ip +
+                                    "\" is not an IPv4 address");
+      }
+      eprosima::fastdds::rtps::RemoteServerAttributes server;
+      eprosima::fastdds::rtps::get_server_client_default_guidPrefix(id, server.guidPrefix);
+      rtps::Locator_t loc;
+      rtps::IPLocator::setIPv4(loc, ip);
+      loc.port = port;
+      server.metatrafficUnicastLocatorList.push_back(loc);
+      servers.push_back(server);
+      if (e == cfg.discovery_server.size()) break;
+      b = e + 1;
+    }
+  }
+  auto& transports = pqos.transport().user_transports;
+  if (!cfg.shared_memory) {
+    transports.erase(
+        std::remove_if(transports.begin(), transports.end(),
+                       [](const auto& t) {
+                         return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) !=
+                                nullptr;
+                       }),
+        transports.end());
+  }
+  if (cfg.interface_address.empty()) return;
+  const std::string& addr = cfg.interface_address;
+  if (!rtps::IPLocator::isIPv4(addr) || addr == "0.0.0.0") {
+    throw std::invalid_argument("DdsConfig.interface_address = \"" + addr + "\": must be this host's IPv4 address");
+  }
+  // The UDP transports of the profile, limited to that interface (a copy: the profile's descriptor
+  // may be shared with other participants of the process).
+  bool udp = false;
+  for (auto& t : transports) {
+    if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      auto limited = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*u);
+      limited->interfaceWhiteList = {addr};
+      t = limited;
+      udp = true;
+    }
+  }
+  if (!udp)
+    throw std::invalid_argument("DdsConfig.interface_address = \"" + addr + "\": the profile has no UDPv4 transport");
+  // Unicast locators on that address (port 0: the well-known port of the participant id). Without
+  // the explicit metatraffic list a discovery client would also open a multicast listener.
+  rtps::Locator_t loc;
+  rtps::IPLocator::setIPv4(loc, addr);
+  loc.port = 0;
+  pqos.wire_protocol().default_unicast_locator_list.clear();
+  pqos.wire_protocol().default_unicast_locator_list.push_back(loc);
+  pqos.wire_protocol().builtin.metatrafficUnicastLocatorList.clear();
+  pqos.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(loc);
+}
+
 }  // namespace
 
 struct DdsBus::Impl {
@@ -448,20 +534,7 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
   }
   pqos.name(cfg.name);
   if (cfg.participant_id >= 0) pqos.wire_protocol().participant_id = cfg.participant_id;
-  if (!cfg.discovery_server.empty()) {
-    std::string ip;
-    std::uint16_t port = 0;
-    parse_locator(cfg.discovery_server, ip, port);
-    auto& servers = pqos.wire_protocol().builtin.discovery_config.m_DiscoveryServers;
-    servers.clear();
-    eprosima::fastdds::rtps::RemoteServerAttributes server;
-    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
-    rtps::Locator_t loc;
-    rtps::IPLocator::setIPv4(loc, ip);
-    loc.port = port;
-    server.metatrafficUnicastLocatorList.push_back(loc);
-    servers.push_back(server);
-  }
+  configure_network(cfg, pqos);
   m.participant = factory->create_participant(cfg.domain_id, pqos, &m.participant_counter, dds::StatusMask::none());
   if (!m.participant) m.fail("participant " + cfg.name + " (see the Fast DDS log above)");
   m.publisher = m.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -730,6 +803,12 @@ std::vector<std::string> DdsBus::discovered_names() const {
   std::vector<std::string> out;
   for (const auto& [name, n] : c.names) out.push_back(name);
   return out;
+}
+
+std::vector<int> DdsBus::discovery_servers_known() const {
+  auto& c = impl_->participant_counter;
+  std::lock_guard<std::mutex> lock(c.mu);
+  return {c.servers.begin(), c.servers.end()};
 }
 
 DdsBus::RelayStats DdsBus::relay_stats() const { return impl_->relay ? impl_->relay->stats() : RelayStats{}; }

@@ -28,13 +28,15 @@ namespace swarmnav::process {
 sim::IndoorResult run_indoor_nodes_inproc(const scenario::Scenario& s, const std::string& out_dir);
 
 struct IndoorProcessOptions {
-  core::AgentId id = 0;         ///< agent process only
-  std::string discovery;        ///< ipv4:port of the discovery server ("" = $SWARMNAV_DISCOVERY / profile)
-  std::string profiles;         ///< XML profiles ("" = default)
-  double ready_timeout = 60.0;  ///< s to wait for discovery / every agent's ready
-  std::string out_dir;          ///< sim only: run folder
-  std::string status_file;      ///< sim only: status file for the launcher
-  int participant_id = -1;      ///< RTPS participant id (transport::DdsConfig::participant_id); -1: Fast DDS picks
+  core::AgentId id = 0;           ///< agent process only
+  std::string discovery;          ///< discovery servers, ipv4:port[,ipv4:port...] ("" = $SWARMNAV_DISCOVERY / profile)
+  std::string profiles;           ///< XML profiles ("" = default)
+  double ready_timeout = 60.0;    ///< s to wait for discovery / every agent's ready
+  std::string out_dir;            ///< sim only: run folder
+  std::string status_file;        ///< sim only: status file for the launcher
+  int participant_id = -1;        ///< RTPS participant id (transport::DdsConfig::participant_id); -1: Fast DDS picks
+  std::string interface_address;  ///< transport::DdsConfig::interface_address ("" = the profile's)
+  bool shared_memory = true;      ///< transport::DdsConfig::shared_memory
 };
 
 /// Body of `swarmnav-agent` for an indoor scenario; returns the exit code. stop is set by signals.

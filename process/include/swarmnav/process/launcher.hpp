@@ -10,7 +10,12 @@
 //     process when the sim reaches their time (the sim has already removed the agent from the alive
 //     list at that tick, so the run stays deterministic);
 //  5. at the end (or on Ctrl-C, a hang, an agent dying before the start): SIGTERM then SIGKILL to
-//     every child it started, all reaped; `fastdds shm clean` after kill -9s. When the sim dies
+//     every child it started, all reaped; `fastdds shm clean` after kill -9s. A discovery server
+//     that dies during the run is logged and the run goes on (the matched participants talk
+//     directly; the sim records it in summary.json, docs/TRANSPORT.md section 10); before the start
+//     it is an error unless another server is up. If the launcher itself dies (kill -9), its
+//     children get SIGTERM (PR_SET_PDEATHSIG): the sim closes the run folder (summary.json with
+//     `interrupted`) and every process deletes its participant. When the sim dies
 //     during the run, the launcher says so (pid, signal or status, last tick), gives the agents
 //     world_timeout + 5 s to notice and exit by themselves (world_watch.hpp), stops the rest and
 //     throws; the run folder stays readable up to the sim's last tick.
@@ -35,6 +40,13 @@ struct LaunchOptions {
   std::vector<scenario::FaultSpec> crashes;
   /// s of sim time at which the launcher kill -9s the sim (a test of "the sim dies"); < 0: never.
   double sim_crash_t = -1.0;
+  /// Discovery servers on 127.0.0.1, 1 or 2 (server ids 0 and 1, each on a free port); every
+  /// process lists all of them (DdsConfig::discovery_server), so one server can die.
+  int discovery_servers = 1;
+  /// s of sim time at which the launcher kill -9s discovery server 0 (a test of "the discovery
+  /// server dies"); < 0: never.
+  double server_crash_t = -1.0;
+  bool shared_memory = true;  ///< false: every DDS process with --no-shm (UDP only)
 };
 
 /// Runs an outdoor scenario over DDS processes into out_dir. Prints summary.json (json) or the

@@ -1,6 +1,6 @@
 #pragma once
 // Child processes for the DDS runs (discovery server, sim, agents): started in a given process
-// group, output to a log file, killed if the parent dies (PR_SET_PDEATHSIG), always reaped.
+// group, output to a log file, signalled if the parent dies (PR_SET_PDEATHSIG), always reaped.
 // Linux only. Only PIDs started here are ever signalled.
 #include <sys/types.h>
 
@@ -16,7 +16,11 @@ struct SpawnOptions {
   std::string log_file;                                  ///< stdout and stderr go here (appended); empty: inherit
   pid_t pgid = 0;                                        ///< process group to join; 0: a new group led by the child
   std::vector<std::pair<std::string, std::string>> env;  ///< added to the environment
-  bool die_with_parent = true;                           ///< SIGKILL the child if the parent dies
+  bool die_with_parent = true;                           ///< signal the child (death_signal) if the parent dies
+  /// The signal a child with die_with_parent gets when its parent dies (PR_SET_PDEATHSIG): 9
+  /// (SIGKILL) by default; 15 (SIGTERM) lets the sim close its run folder and every DDS process
+  /// delete its participant (and its shared-memory segments) when the launcher is kill -9ed.
+  int death_signal = 9;
 };
 
 /// Starts the child; throws std::runtime_error if fork fails. An exec failure shows as the

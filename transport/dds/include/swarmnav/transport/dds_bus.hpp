@@ -42,9 +42,22 @@
 namespace swarmnav::transport {
 
 struct DdsConfig {
-  std::string profiles_file;     ///< XML profiles; empty: $SWARMNAV_DDS_PROFILES, else default_profiles_file()
-  std::string discovery_server;  ///< "ipv4:port" of the discovery server; empty: $SWARMNAV_DISCOVERY, else the XML's
-  std::uint32_t domain_id = 0;   ///< DDS domain, [0, 232]
+  std::string profiles_file;  ///< XML profiles; empty: $SWARMNAV_DDS_PROFILES, else default_profiles_file()
+  /// Discovery servers, "ipv4:port" or several comma-separated ("10.0.0.1:11811,10.0.0.2:11811"):
+  /// the i-th (from 0) is the server of id i (GUID prefix 44.53.<i>.5f.45.50.52.4f.53.49.4d.41, the
+  /// prefix `swarmnav-discovery --id i` gives its server). A client registers with every listed
+  /// server and discovers through whichever answers (redundancy: docs/DEPLOY.md). Empty:
+  /// $SWARMNAV_DISCOVERY, else the XML's list. At most kMaxDiscoveryServers entries.
+  std::string discovery_server;
+  /// IPv4 address of this host's interface that carries the traffic: the UDP transport's
+  /// interface allow-list and the participant's unicast locators (metatraffic and user data) are
+  /// set to it, so no socket binds elsewhere. Empty: the profile's (loopback.xml: 127.0.0.1;
+  /// lan.xml: every interface). docs/DEPLOY.md.
+  std::string interface_address;
+  /// false: the profile's shared-memory transport is removed, everything goes over UDP (hosts
+  /// emulated with network namespaces share /dev/shm, where SHM would bypass the emulated network).
+  bool shared_memory = true;
+  std::uint32_t domain_id = 0;  ///< DDS domain, [0, 232]
   /// RTPS participant id: it fixes the participant's UDP/SHM ports (7410 + 250 domain + 2 id and
   /// +1), so the launcher gives every process its own (sim 0, agent i-th 1 + i) instead of 150
   /// processes probing for free ports from id 0. -1: Fast DDS picks (probing). A taken port is
@@ -71,6 +84,9 @@ struct DdsConfig {
   /// would not be matched yet). A state for an id not listed here is dropped.
   std::vector<core::AgentId> agents;
 };
+
+/// Most discovery servers DdsConfig::discovery_server may list (server ids 0..9).
+constexpr int kMaxDiscoveryServers = 10;
 
 /// Largest DdsConfig::participant_id in `domain`: its user unicast port 7411 + 250 domain + 2 id
 /// stays <= 65535 (RTPS port mapping, Fast DDS defaults PB 7400, DG 250, PG 2, d3 11).
@@ -159,6 +175,10 @@ class DdsBus final : public Bus {
   /// Names (DdsConfig::name) of the participants discovered and not gone, sorted: the sim names
   /// with it the agents it has not discovered when the handshake times out.
   std::vector<std::string> discovered_names() const;
+  /// Ids of the discovery servers this participant knows now (discovered and its lease not
+  /// expired), sorted: a server that dies leaves the list ~2 s later (the participant lease of
+  /// the server's profile). docs/TRANSPORT.md section 10.
+  std::vector<int> discovery_servers_known() const;
 
   /// Sim role: what the relay forwarded so far (all zero for an agent).
   struct RelayStats {
