@@ -277,8 +277,9 @@ int main(int argc, char** argv) {
       const auto& cs = node.channel_stats();
       log->info(
           "stopping after {} periods from tick {} ({} stepped, {} missed); channel: pushed {} delivered {} lost {} "
-          "unreachable {} late {} too late {}",
-          k - k0, k0, stepped, missed, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, cs.too_late);
+          "unreachable {} late {} too late {}; participants discovered {}",
+          k - k0, k0, stepped, missed, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, cs.too_late,
+          bus.discovered_participants());
       return world_stopped ? swarmnav::process::kExitWorldStopped : 0;
     }
 

@@ -1,0 +1,241 @@
+// The launcher or the discovery server dies during a DDS run (docs/TRANSPORT.md section 10):
+// - the launcher (`swarmnav run`) is kill -9ed: its children get SIGTERM (PR_SET_PDEATHSIG), the
+//   sim closes the run folder (summary.json says why it ended, ticks.csv has whole ticks) and no
+//   process leaves a shared-memory segment behind;
+// - the discovery server is kill -9ed mid-run: the run goes on, the sim records the loss in
+//   summary.json, and what the already matched swarm does is checked here.
+// Every wait has a timeout; this test process is the subreaper of the launcher's children, so
+// that it reaps them too once the launcher is gone.
+#include "../support/run_files.hpp"
+#include "swarmnav/process/launcher.hpp"
+#include "swarmnav/process/spawn.hpp"
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/inproc_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace swarmnav::process {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using swarmnav::testing::lines;
+using swarmnav::testing::summary_of;
+
+constexpr int kAgents = 8;                 // the thesis outdoor test (4.5.2)
+constexpr std::uint64_t kKillTick = 300;   // the launcher is killed once the sim passed this tick (t = 30 s)
+constexpr double kStartTimeout = 120.0;    // s for the launcher to reach kKillTick
+constexpr double kOrphanTimeout = 20.0;    // s for the orphaned children to end (sim: finish + teardown)
+constexpr double kServerDeathTime = 30.0;  // s of sim time: the launcher kill -9s discovery server 0
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+fs::path temp_root() {
+  static const fs::path root = fs::temp_directory_path() / ("swarmnav-lifecycle-" + std::to_string(getpid()));
+  return root;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::uint64_t status_tick(const fs::path& status) {
+  std::istringstream in(slurp(status));
+  for (std::string tok; in >> tok;)
+    if (tok.rfind("k=", 0) == 0) return std::stoull(tok.substr(2));
+  return 0;
+}
+
+// Pids whose parent is `parent` (from /proc/<pid>/stat).
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = slurp(e.path() / "stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream f(stat.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    f >> state >> ppid;
+    if (ppid == parent) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+// The /dev/shm files a process has mapped.
+std::set<std::string> shm_files(pid_t pid) {
+  std::set<std::string> out;
+  std::istringstream in(slurp("/proc/" + std::to_string(pid) + "/maps"));
+  for (std::string line; std::getline(in, line);) {
+    const auto at = line.find("/dev/shm/");
+    if (at != std::string::npos) out.insert(line.substr(at, line.find(' ', at) - at));
+  }
+  return out;
+}
+
+LaunchOptions quiet() {
+  LaunchOptions o;
+  o.bin_dir = SWARMNAV_BIN_DIR;
+  o.progress = false;
+  return o;
+}
+
+// `swarmnav run` (p2p, default mission) is kill -9ed at tick ~300: every process it started ends
+// by itself within kOrphanTimeout, the sim's summary.json says why the run ended, ticks.csv has
+// whole rows and whole ticks, and none of the shared-memory files the processes had mapped is
+// left in /dev/shm.
+TEST(DdsLauncherDies, SimClosesTheRunFolderAndNothingStaysInDevShm) {
+  ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 1), 0);  // the launcher's orphans become ours to reap
+  const fs::path dir = temp_root() / "launcher_dies";
+  fs::remove_all(dir);
+  SpawnOptions o;
+  o.argv = {std::string(SWARMNAV_BIN_DIR) + "/swarmnav", "run", "--out", dir.string()};
+  o.log_file = (temp_root() / "launcher_dies.out").string();
+  fs::create_directories(temp_root());
+  const pid_t launcher = spawn(o);
+  const fs::path status = dir / "logs" / "sim.status";
+  const auto t0 = Clock::now();
+  int st = 0;
+  bool launcher_exited = false;
+  while (status_tick(status) < kKillTick && since(t0) < kStartTimeout) {
+    if (reap(launcher, st)) {
+      launcher_exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_FALSE(launcher_exited) << "swarmnav run exited (" << st << ") before tick " << kKillTick << "\n"
+                                << tail_file(o.log_file, 20);
+  const std::vector<pid_t> orphans = children_of(launcher);  // sim, agents, discovery server
+  std::set<std::string> shm;
+  for (pid_t p : orphans) shm.merge(shm_files(p));
+  ::kill(launcher, SIGKILL);
+  terminate(launcher, 0.0);  // reaps it
+  ASSERT_GE(orphans.size(), static_cast<std::size_t>(kAgents + 2)) << "sim, agents, server";
+  EXPECT_FALSE(shm.empty()) << "the processes use shared memory on one host";
+
+  // Every orphan ends by itself and is reaped here.
+  std::set<pid_t> left(orphans.begin(), orphans.end());
+  const auto t1 = Clock::now();
+  while (!left.empty() && since(t1) < kOrphanTimeout) {
+    for (auto it = left.begin(); it != left.end();) it = reap(*it, st) ? left.erase(it) : std::next(it);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (pid_t p : left) {
+    ADD_FAILURE() << "pid " << p << " still running " << kOrphanTimeout << " s after the launcher died";
+    ::kill(p, SIGKILL);
+    terminate(p, 0.0);
+  }
+
+  ASSERT_TRUE(fs::exists(dir / "summary.json")) << tail_file((dir / "logs" / "sim.log").string(), 15);
+  const auto summary = summary_of(dir);
+  ASSERT_TRUE(summary.contains("interrupted")) << summary.dump(2);
+  EXPECT_TRUE(summary["interrupted"]["parent_gone"].get<bool>()) << summary.dump(2);
+  EXPECT_EQ(summary["interrupted"]["signal"].get<int>(), SIGTERM);
+  EXPECT_GE(summary["interrupted"]["tick"].get<std::uint64_t>(), kKillTick);
+  EXPECT_FALSE(summary["success"].get<bool>());
+  const auto rows = lines(dir / "ticks.csv");
+  ASSERT_GT(rows.size(), 1u);
+  const auto columns = std::count(rows[0].begin(), rows[0].end(), ',');
+  for (const auto& r : rows) ASSERT_EQ(std::count(r.begin(), r.end(), ','), columns) << r;
+  EXPECT_EQ((rows.size() - 1) % kAgents, 0u) << "a tick with fewer than " << kAgents << " rows";
+  for (const auto& f : shm) EXPECT_FALSE(fs::exists(f)) << f << " left in /dev/shm";
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+// Discovery server 0 (the only one) is kill -9ed at t = 30 s in p2p: the launcher goes on, the
+// sim records the loss (summary.json "discovery_lost": server 0 about 2 s later, its lease), and
+// the already matched swarm keeps flying: the mission completes and equals the in-process run,
+// since every writer-reader pair was matched before tick 0 and talks directly.
+TEST(DdsDiscoveryServerDies, MatchedP2pSwarmKeepsFlyingAndTheLossIsRecorded) {
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  s.name = "server_dies";
+  const fs::path dir = temp_root() / s.name;
+  fs::remove_all(dir);
+  sim::run_inproc(scenario::mission_config(s), (dir / "inproc").string());
+  LaunchOptions o = quiet();
+  o.server_crash_t = kServerDeathTime;
+  int code = -1;
+  std::string error;
+  try {
+    code = run_dds(s, (dir / "dds").string(), false, o);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ASSERT_TRUE(error.empty()) << error;
+  const std::string launcher = slurp(dir / "dds" / "logs" / "launcher.log");
+  EXPECT_NE(launcher.find("kill -9 discovery server 0"), std::string::npos) << launcher;
+  EXPECT_NE(launcher.find("the run goes on"), std::string::npos) << launcher;
+  const auto summary = summary_of(dir / "dds");
+  ASSERT_TRUE(summary.contains("discovery_lost")) << summary.dump(2);
+  ASSERT_EQ(summary["discovery_lost"].size(), 1u);
+  EXPECT_EQ(summary["discovery_lost"][0]["id"].get<int>(), 0);
+  EXPECT_GE(summary["discovery_lost"][0]["t"].get<double>(), kServerDeathTime);
+  EXPECT_EQ(code, 0) << summary.dump(2);
+  EXPECT_EQ(slurp(dir / "inproc" / "ticks.csv"), slurp(dir / "dds" / "ticks.csv")) << "ticks.csv differs";
+  EXPECT_EQ(slurp(dir / "inproc" / "events.csv"), slurp(dir / "dds" / "events.csv")) << "events.csv differs";
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+// The same in real time (wall clock 4x): the swarm flies on for ~25 s of wall time after the loss,
+// far longer than the participants' 2 s lease, so a swarm that needed the server to keep its
+// peers would have lost them: the mission succeeds with every agent alive, and every agent still
+// knows all 9 other participants when it stops (the sim and its 7 peers, plus server 0 never again).
+TEST(DdsDiscoveryServerDies, RealtimeP2pSwarmKeepsItsPeersLongAfterTheLease) {
+  constexpr const char* kSpeed = "4";
+  constexpr int kKnownAfter = kAgents;  // the sim + 7 peers; the dead server is gone
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  s.name = "server_dies_rt";
+  s.clock = scenario::ClockMode::Realtime;
+  const fs::path dir = temp_root() / s.name;
+  fs::remove_all(dir);
+  ASSERT_EQ(setenv("SWARMNAV_REALTIME_SPEED", kSpeed, 1), 0);
+  LaunchOptions o = quiet();
+  o.server_crash_t = kServerDeathTime;
+  int code = -1;
+  std::string error;
+  try {
+    code = run_dds(s, dir.string(), false, o);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  unsetenv("SWARMNAV_REALTIME_SPEED");
+  ASSERT_TRUE(error.empty()) << error;
+  const auto summary = summary_of(dir);
+  ASSERT_TRUE(summary.contains("discovery_lost")) << summary.dump(2);
+  EXPECT_EQ(code, 0) << summary.dump(2);
+  EXPECT_EQ(summary["alive_at_end"].get<int>(), kAgents) << summary.dump(2);
+  for (int id = 1; id <= kAgents; ++id) {
+    const fs::path log = dir / "logs" / ("agent-" + std::to_string(id) + ".log");
+    const std::string text = slurp(log);
+    const auto at = text.rfind("participants discovered ");
+    ASSERT_NE(at, std::string::npos) << tail_file(log.string(), 10);
+    EXPECT_EQ(std::stoi(text.substr(at + 24)), kKnownAfter) << "agent " << id << "\n" << tail_file(log.string(), 5);
+  }
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace swarmnav::process
