@@ -43,6 +43,7 @@
 #include <cstdlib>
 #include <exception>
 #include <memory>
+#include <set>
 #include <thread>
 
 namespace {
@@ -283,6 +284,21 @@ int main(int argc, char** argv) {
       return world_stopped ? swarmnav::process::kExitWorldStopped : 0;
     }
 
+    // A peer leaving the swarm map (no entry for more than T_msg, 4.3.1: it died, or its link did)
+    // or entering it is logged with the sim time: the swarm's own failure detection.
+    std::set<swarmnav::core::AgentId> in_map;
+    auto log_map_changes = [&](const swarmnav::agent::SwarmMap& map, double t) {
+      std::set<swarmnav::core::AgentId> now;
+      for (const auto& [j, e] : map.entries())
+        if (j != id) now.insert(j);
+      for (auto j : in_map)
+        if (!now.count(j))
+          log->info("peer {} left the swarm map at t = {:.2f} s (no entry for more than T_msg = {} s)", j, t,
+                    map.T_msg());
+      for (auto j : now)
+        if (!in_map.count(j)) log->info("peer {} in the swarm map at t = {:.2f} s", j, t);
+      in_map = std::move(now);
+    };
     auto last_assert = Clock::now();
     bool reported_out = false, reported_finished = false, world_stopped = false;
     std::uint64_t ticks = 0, holds_reported = 0;
@@ -316,6 +332,7 @@ int main(int argc, char** argv) {
             {node.last_output().entry.stamp, id, "hold_timeout",
              "a lockstep tick was released without all its inputs (" + std::to_string(holds_reported) + " so far)"});
       }
+      if (stepped > 0) log_map_changes(node.agent().map(), node.last_output().entry.stamp);
       if (stepped > 0) {
         last_assert = Clock::now();  // every write asserted liveliness
         log->debug("tick {} state {}", ticks, swarmnav::core::to_string(node.last_output().state));

@@ -231,11 +231,13 @@ class Deployment {
 
   std::string status_file() const { return (dir_ / "logs" / "sim.status").string(); }
   fs::path run_dir() const { return dir_ / "run"; }
-  const std::string& state() {
+  const std::string& state() { return field("state"); }
+  /// A key of the sim's status line (state, k, t, phase, ...), "" if absent.
+  const std::string& field(const std::string& key) {
     state_.clear();
     std::istringstream in(slurp(status_file()));
     for (std::string tok; in >> tok;)
-      if (tok.rfind("state=", 0) == 0) state_ = tok.substr(6);
+      if (tok.rfind(key + "=", 0) == 0) state_ = tok.substr(key.size() + 1);
     return state_;
   }
 
@@ -396,6 +398,7 @@ TEST_F(Netns, LockstepP2pMissionEqualsInprocessBitForBit) {
   const auto d = run(s, default_layout(), "lockstep");
   ASSERT_FALSE(HasFailure());
   EXPECT_TRUE(summary_of(d->run_dir()).value("success", false));
+  std::cout << "lockstep: mission wall time " << summary_of(d->run_dir()).value("wall_time", 0.0) << " s\n";
   expect_same_file(dir_ / "inproc" / "ticks.csv", d->run_dir() / "ticks.csv");
   EXPECT_EQ(slurp(dir_ / "inproc" / "events.csv"), slurp(d->run_dir() / "events.csv")) << "events.csv differs";
 }
@@ -410,6 +413,80 @@ TEST_F(Netns, RealtimeP2pMissionCompletes) {
   EXPECT_TRUE(summary.value("success", false)) << summary.dump(2) << "\n" << d->tails();
   std::cout << "realtime: missed periods " << summary["missed_periods"].dump() << ", wall "
             << summary.value("wall_time", 0.0) << " s\n";
+}
+
+// (b) Host 2's link goes down during FLOW (agents 7 and 8 there): the sim declares them failed
+// (liveliness lost), every other agent drops them from its swarm map T_msg after their last entry,
+// the two cut off from the world log it, hold (zero command) and exit by themselves, and the six
+// others finish the mission (on_failure: land, so that the failed vehicles are no obstacle).
+TEST_F(Netns, LinkDownDuringFlowCutAgentsFailHoldAndTheRestFinish) {
+  constexpr int kCutHost = 2;
+  const std::vector<core::AgentId> cut = {7, 8};  // default_layout(): host 2
+  constexpr int kExitWorldStopped = 4;            // process/world_watch.hpp
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  // The failed bodies land in the sim's world: a hovering one is an obstacle nobody keeps once its
+  // entry expired (docs/RELIABILITY.md), which here gave a collision in 2 of 3 runs.
+  s.on_failure = scenario::FailurePolicy::Land;
+  const double T_msg = s.outdoor.T_msg;
+  Deployment d(*lan_, default_layout(), dir_ / "link_down", s, 1.0);
+  ASSERT_TRUE(d.wait_for([&] { return d.field("phase") == "flow"; }, kReadyTimeout + kRunTimeout)) << d.tails();
+  lan_->set_link(kCutHost, false);
+  const double t_down = std::stod(d.field("t"));
+  ASSERT_TRUE(d.wait_sim(kRunTimeout));
+  // The cut-off agents noticed by themselves (world stopped) and exited with kExitWorldStopped.
+  const auto t0 = Clock::now();
+  for (core::AgentId id : cut) {
+    Proc& p = d.proc("agent-" + std::to_string(id));
+    while (p.running && since(t0) < kRunTimeout) {
+      d.reap_all();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_FALSE(p.running) << p.name << " still running\n" << d.tail(p);
+    EXPECT_EQ(p.status, kExitWorldStopped) << d.tail(p);
+    const std::string log = slurp(p.log);
+    const auto at = log.find("world stopped");
+    ASSERT_NE(at, std::string::npos) << d.tail(p);
+    std::cout << p.name << ": " << log.substr(at, log.find('\n', at) - at) << "\n";
+  }
+  d.stop_all();
+  const auto summary = summary_of(d.run_dir());
+  EXPECT_TRUE(summary.value("success", false)) << summary.dump(2);
+  EXPECT_EQ(summary.value("alive_at_end", -1), kAgents - static_cast<int>(cut.size())) << summary.dump(2);
+  // The sim's failure events, after the link went down.
+  std::map<core::AgentId, double> failed_at;
+  for (const auto& row : lines(d.run_dir() / "events.csv")) {
+    std::istringstream f(row);
+    std::string t, id, kind;
+    std::getline(f, t, ',');
+    std::getline(f, id, ',');
+    std::getline(f, kind, ',');
+    if (kind == "failed") failed_at[static_cast<core::AgentId>(std::stoul(id))] = std::stod(t);
+  }
+  for (core::AgentId id : cut) {
+    ASSERT_TRUE(failed_at.count(id)) << "agent " << id << " not declared failed\n" << d.tails();
+    EXPECT_GE(failed_at[id], t_down - 1.0) << id;
+  }
+  EXPECT_EQ(failed_at.size(), cut.size());
+  // Every other agent dropped each cut agent from its swarm map T_msg after it failed (no entry of
+  // it since the link went down: the sim holds the tick until it declares the failure).
+  const std::regex left("peer (\\d+) left the swarm map at t = ([0-9.]+) s");
+  for (core::AgentId id = 1; id <= kAgents; ++id) {
+    if (std::find(cut.begin(), cut.end(), id) != cut.end()) continue;
+    const Proc& p = d.proc("agent-" + std::to_string(id));
+    const std::string log = slurp(p.log);
+    std::map<core::AgentId, double> dropped;
+    for (std::sregex_iterator it(log.begin(), log.end(), left), end; it != end; ++it)
+      dropped[static_cast<core::AgentId>(std::stoul((*it)[1].str()))] = std::stod((*it)[2].str());
+    for (core::AgentId c : cut) {
+      ASSERT_TRUE(dropped.count(c)) << "agent " << id << " never dropped " << c << "\n" << d.tail(p);
+      EXPECT_GE(dropped[c], failed_at[c] + T_msg - 2 * s.outdoor.Ts) << "agent " << id << " peer " << c;
+      EXPECT_LE(dropped[c], failed_at[c] + T_msg + 1.0) << "agent " << id << " peer " << c;
+      std::cout << "agent " << id << " dropped " << c << " at t = " << dropped[c] << " s\n";
+    }
+  }
+  std::cout << "link down at t = " << t_down << " s; failed at";
+  for (const auto& [id, t] : failed_at) std::cout << " " << id << ": " << t << " s";
+  std::cout << "\n";
 }
 
 // (c) The first discovery server's host is down (link cut) before anything starts, its server
