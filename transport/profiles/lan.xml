@@ -1,11 +1,13 @@
 <?xml version="1.0" encoding="UTF-8" ?>
-<!-- swarmnav LAN profile: agents on several hosts, discovery server on another host. Set the server with SWARMNAV_DISCOVERY=host:port (or DdsConfig::discovery_server); 192.168.1.10 is a placeholder.
+<!-- swarmnav LAN profile: agents on several hosts, discovery servers on others (docs/DEPLOY.md). Give the servers with
+     -discovery A:P,B:P (DdsConfig::discovery_server, or SWARMNAV_DISCOVERY) and this host's address with -interface ADDR
+     (DdsConfig::interface_address: allow-list and locators, so nothing binds elsewhere); 192.168.1.10 is a placeholder.
      QoS choices are justified in docs/TRANSPORT.md. Resource limits: max_instances = 0 (unlimited)
      on every endpoint, so Fast DDS's default of 10 instances never hides the 11th agent. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <!-- UDP on every interface (a LAN); restrict with an interfaceWhiteList holding this host's LAN address. -->
+      <!-- UDP on every interface (a LAN); -interface ADDR restricts it to ADDR (interfaceWhiteList, set in code). -->
       <transport_descriptor>
         <transport_id>swarmnav_udp_lan</transport_id>
         <type>UDPv4</type>
