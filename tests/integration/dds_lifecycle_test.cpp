@@ -199,6 +199,37 @@ TEST(DdsDiscoveryServerDies, MatchedP2pSwarmKeepsFlyingAndTheLossIsRecorded) {
   if (!HasFailure()) fs::remove_all(dir);
 }
 
+// The launcher with two discovery servers (every process lists both): the sim knows both at the
+// start, server 0 is kill -9ed at t = 30 s, only it is recorded lost, and the run equals the
+// in-process one.
+TEST(DdsDiscoveryServerDies, WithTwoServersOnlyTheKilledOneIsRecordedLost) {
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  s.name = "two_servers";
+  const fs::path dir = temp_root() / s.name;
+  fs::remove_all(dir);
+  sim::run_inproc(scenario::mission_config(s), (dir / "inproc").string());
+  LaunchOptions o = quiet();
+  o.discovery_servers = 2;
+  o.server_crash_t = kServerDeathTime;
+  int code = -1;
+  std::string error;
+  try {
+    code = run_dds(s, (dir / "dds").string(), false, o);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  ASSERT_TRUE(error.empty()) << error;
+  EXPECT_NE(slurp(dir / "dds" / "logs" / "sim.log").find("discovery servers known at the start: 2"), std::string::npos)
+      << tail_file((dir / "dds" / "logs" / "sim.log").string(), 10);
+  const auto summary = summary_of(dir / "dds");
+  ASSERT_TRUE(summary.contains("discovery_lost")) << summary.dump(2);
+  ASSERT_EQ(summary["discovery_lost"].size(), 1u) << summary.dump(2);
+  EXPECT_EQ(summary["discovery_lost"][0]["id"].get<int>(), 0);
+  EXPECT_EQ(code, 0) << summary.dump(2);
+  EXPECT_EQ(slurp(dir / "inproc" / "ticks.csv"), slurp(dir / "dds" / "ticks.csv")) << "ticks.csv differs";
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
 // The same in real time (wall clock 4x): the swarm flies on for ~25 s of wall time after the loss,
 // far longer than the participants' 2 s lease, so a swarm that needed the server to keep its
 // peers would have lost them: the mission succeeds with every agent alive, and every agent still
