@@ -37,18 +37,25 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <memory>
+#include <set>
 #include <thread>
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+constexpr unsigned kStopGrace = 10;  // s after a signal before SIGALRM ends a process stuck in its teardown
+void on_signal(int) {
+  g_stop = 1;
+  alarm(kStopGrace);
+}
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -76,10 +83,17 @@ int main(int argc, char** argv) {
   double ready_timeout = 60.0;
   double speed = 1.0;
   int participant_id = -1;
+  std::string interface_address;
+  bool no_shm = false;
   if (const char* env = std::getenv("SWARMNAV_REALTIME_SPEED")) speed = std::atof(env);
   app.add_option("--id", id, "Agent id (one of the scenario's agents)")->required();
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
-  app.add_option("--discovery", discovery, "Discovery server ipv4:port (default $SWARMNAV_DISCOVERY or the profile's)");
+  app.add_option("--discovery", discovery,
+                 "Discovery servers ipv4:port[,ipv4:port...], the i-th is server id i (default $SWARMNAV_DISCOVERY or "
+                 "the profile's)");
+  app.add_option("--interface", interface_address,
+                 "IPv4 address of this host's interface: UDP allow-list and locators (default: the profile's)");
+  app.add_flag("--no-shm", no_shm, "No shared-memory transport, UDP only (hosts emulated with network namespaces)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles (default transport/profiles/loopback.xml)");
   app.add_option("--log-dir", log_dir, "Write the log to DIR/agent-ID.log (default: stderr only)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error")
@@ -101,7 +115,8 @@ int main(int argc, char** argv) {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor agent: tools/indoor_dds.hpp
       return swarmnav::process::indoor_agent_process(
-          s, {id, discovery, profiles, ready_timeout, "", "", participant_id, log_dir}, *log, &g_stop);
+          s, {id, discovery, profiles, ready_timeout, "", "", participant_id, interface_address, !no_shm, log_dir},
+          *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const int n = static_cast<int>(mission.ids.size());
     swarmnav::transport::DdsConfig cfg;
@@ -111,6 +126,8 @@ int main(int argc, char** argv) {
     cfg.lockstep = !realtime;  // real time: the *_rt profiles, asynchronous timers
     cfg.name = "swarmnav-" + name;
     cfg.participant_id = participant_id;
+    cfg.interface_address = interface_address;
+    cfg.shared_memory = !no_shm;
     const bool p2p = s.transport.topology == swarmnav::scenario::Topology::P2p;
     cfg.topology =
         p2p ? swarmnav::transport::DdsConfig::Topology::P2p : swarmnav::transport::DdsConfig::Topology::Relay;
@@ -278,11 +295,27 @@ int main(int argc, char** argv) {
       const auto& cs = node.channel_stats();
       log->info(
           "stopping after {} periods from tick {} ({} stepped, {} missed); channel: pushed {} delivered {} lost {} "
-          "unreachable {} late {} too late {}",
-          k - k0, k0, stepped, missed, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, cs.too_late);
+          "unreachable {} late {} too late {}; participants discovered {}",
+          k - k0, k0, stepped, missed, cs.pushed, cs.delivered, cs.lost, cs.unreachable, cs.late, cs.too_late,
+          bus.discovered_participants());
       return world_stopped ? swarmnav::process::kExitWorldStopped : 0;
     }
 
+    // A peer leaving the swarm map (no entry for more than T_msg, 4.3.1: it died, or its link did)
+    // or entering it is logged with the sim time: the swarm's own failure detection.
+    std::set<swarmnav::core::AgentId> in_map;
+    auto log_map_changes = [&](const swarmnav::agent::SwarmMap& map, double t) {
+      std::set<swarmnav::core::AgentId> now;
+      for (const auto& [j, e] : map.entries())
+        if (j != id) now.insert(j);
+      for (auto j : in_map)
+        if (!now.count(j))
+          log->info("peer {} left the swarm map at t = {:.2f} s (no entry for more than T_msg = {} s)", j, t,
+                    map.T_msg());
+      for (auto j : now)
+        if (!in_map.count(j)) log->info("peer {} in the swarm map at t = {:.2f} s", j, t);
+      in_map = std::move(now);
+    };
     auto last_assert = Clock::now();
     bool reported_out = false, reported_finished = false, world_stopped = false;
     std::uint64_t ticks = 0, holds_reported = 0;
@@ -316,6 +349,7 @@ int main(int argc, char** argv) {
             {node.last_output().entry.stamp, id, "hold_timeout",
              "a lockstep tick was released without all its inputs (" + std::to_string(holds_reported) + " so far)"});
       }
+      if (stepped > 0) log_map_changes(node.agent().map(), node.last_output().entry.stamp);
       if (stepped > 0) {
         last_assert = Clock::now();  // every write asserted liveliness
         log->debug("tick {} state {}", ticks, swarmnav::core::to_string(node.last_output().state));
