@@ -55,11 +55,11 @@ bool running_past(const fs::path& status, int k) {
   return std::regex_search(s, m, re) && std::stoi(m[1]) >= k;
 }
 
-// The discovery server's ip:port from logs/launcher.log ("discovery server pid P on IP:PORT").
+// The discovery server's ip:port from logs/launcher.log ("discovery server I pid P on IP:PORT", the first one).
 std::string locator(const fs::path& launcher_log) {
   const std::string s = slurp(launcher_log);
   std::smatch m;
-  static const std::regex re("discovery server pid [0-9]+ on ([0-9.]+:[0-9]+)");
+  static const std::regex re("discovery server [0-9]+ pid [0-9]+ on ([0-9.]+:[0-9]+)");
   return std::regex_search(s, m, re) ? std::string(m[1]) : std::string();
 }
 
