@@ -48,6 +48,23 @@ Vec2 v_col(AgentId self, const Vec3& r_i_o, const std::vector<Neighbour>& others
   return sum;
 }
 
+Vec2 v_obs(const Vec3& r_i_o, const std::vector<Vec3>& obstacles, const ApfParams& p) {
+  Vec2 sum = Vec2::Zero();
+  for (const auto& o : obstacles) {
+    if (!same_flight_level(r_i_o, o, p.d_c)) continue;
+    const Vec3 d = o - r_i_o;
+    const double dist = d.norm();
+    if (!std::isfinite(dist)) continue;
+    const double psi = psi_col(dist, p.d_c / 2.0, p.v_sat);  // zero from d_c on
+    if (psi == 0.0) continue;
+    const Vec2 d_h = d.head<2>();
+    const double dist_h = d_h.norm();
+    // Stacked vertically on it: no horizontal direction; goes south (as the lower id of v_col).
+    sum += psi * (dist_h > 1e-9 ? Vec2(d_h / dist) : Vec2(1.0, 0.0));
+  }
+  return sum;
+}
+
 Vec2 v_tar(const Vec3& t_i_o, const Vec3& r_i_o, const ApfParams& p) {
   const Vec2 d = (t_i_o - r_i_o).head<2>();  // H t - H r
   const double z = d.norm();
@@ -71,7 +88,7 @@ bool arrived(const Vec3& t_i_o, const Vec3& r_i_o, double eps_r) {
 }
 
 ApfReference apf_step(AgentId self, const Vec3& r_i_o, const Vec3& t_i_o, const std::vector<Neighbour>& others,
-                      const ApfParams& p) {
+                      const ApfParams& p, const std::vector<Vec3>& obstacles) {
   ApfReference ref;
   ref.arrived = arrived(t_i_o, r_i_o, p.eps_r);
   if (close_enough(t_i_o, r_i_o, p.d_c)) {
@@ -81,7 +98,9 @@ ApfReference apf_step(AgentId self, const Vec3& r_i_o, const Vec3& t_i_o, const 
   }
   ref.mode = ApfReference::Mode::Velocity;
   // (4.22) then (4.21)
-  ref.v_bar_o = saturate_reference(v_col(self, r_i_o, others, p) + v_tar(t_i_o, r_i_o, p), p.v_sat);
+  Vec2 v = v_col(self, r_i_o, others, p) + v_tar(t_i_o, r_i_o, p);
+  if (!obstacles.empty()) v += v_obs(r_i_o, obstacles, p);
+  ref.v_bar_o = saturate_reference(v, p.v_sat);
   ref.r_bar_o = Vec3(r_i_o.x(), r_i_o.y(), flight_level(t_i_o.z(), p.d_c));
   return ref;
 }

@@ -43,6 +43,8 @@ void validate_params(const OutdoorParams& p) {
   require(pos(p.T_end), "T_end", p.T_end, "must be finite and > 0");
   require(p.failover == Failover::None || p.failover == Failover::Elect, "failover", static_cast<double>(p.failover),
           "must be None or Elect");
+  require(p.lost_vehicles == LostVehicles::Forget || p.lost_vehicles == LostVehicles::Obstacle, "lost_vehicles",
+          static_cast<double>(p.lost_vehicles), "must be Forget or Obstacle");
   if (p.failover == Failover::Elect)
     require(pos(p.T_elect) && p.T_elect > p.T_msg && p.T_elect < p.T_fol, "T_elect", p.T_elect,
             "must be in (T_msg, T_fol) with failover elect");
@@ -75,6 +77,7 @@ ControlGains with_stop_limit(ControlGains g) {
 }  // namespace
 
 const char* to_string(Failover f) { return f == Failover::Elect ? "elect" : "none"; }
+const char* to_string(LostVehicles l) { return l == LostVehicles::Obstacle ? "obstacle" : "forget"; }
 
 OutdoorAgent::OutdoorAgent(const OutdoorAgentConfig& config)
     : cfg_(validated(config)),
@@ -139,14 +142,21 @@ void OutdoorAgent::switch_law(Law law, const core::AgentState& own) {
 }
 
 Vec3 OutdoorAgent::law_position(const core::AgentState& own, const Vec3& r_ref, double v_lim) {
+  return law_position(own, r_ref, v_lim, v_lim);
+}
+
+Vec3 OutdoorAgent::law_position(const core::AgentState& own, const Vec3& r_ref, double v_lim_h, double v_lim_z) {
   switch_law(Law::Position, own);
   Vec3 u;
-  for (int a = 0; a < 3; ++a) u[a] = pos_[a].step(own.r_o[a], own.v_o[a], r_ref[a], cfg_.params.u_sat, v_lim);
+  for (int a = 0; a < 3; ++a)
+    u[a] = pos_[a].step(own.r_o[a], own.v_o[a], r_ref[a], cfg_.params.u_sat, a < 2 ? v_lim_h : v_lim_z);
   return u;
 }
 
 Vec3 OutdoorAgent::law_apf(const core::AgentState& own, const Vec3& target, AgentOutput& out, bool& arrived) {
-  const ApfReference ref = apf_step(cfg_.id, own.r_o, target, neighbours(), apf_);
+  obstacles_buf_.clear();
+  for (const auto& [id, e] : lost_) obstacles_buf_.push_back(e.r_o);  // lost vehicles (v_obs)
+  const ApfReference ref = apf_step(cfg_.id, own.r_o, target, neighbours(), apf_, obstacles_buf_);
   arrived = ref.arrived;
   out.has_target = true;
   out.target_o = target;
@@ -176,6 +186,51 @@ std::vector<Neighbour> OutdoorAgent::neighbours() const {
   return n;
 }
 
+void OutdoorAgent::update_lost(const std::vector<core::SwarmEntry>& expired) {
+  if (cfg_.params.lost_vehicles != LostVehicles::Obstacle) return;
+  for (const auto& e : expired) {
+    auto it = lost_.find(e.agent_id);
+    if (it == lost_.end() || e.seq >= it->second.seq) lost_[e.agent_id] = e;  // the newest known position
+  }
+  // Heard again (an entry of it in the map): not lost.
+  for (auto it = lost_.begin(); it != lost_.end();) it = map_.find(it->first) ? lost_.erase(it) : std::next(it);
+}
+
+namespace {
+// Pass-over look-ahead: an agent starts to climb over a lost vehicle in its way when it is within
+// 2 d_c + its speed times this time (s): at the 1.65 m/s the default mission flies at, 6.6 m, about
+// the 2 s the tracker (3.41, omega_t = 1.5 rad/s) takes to climb most of d_c. swarmnav.
+constexpr double kPassLook = 2.0;  // s
+}  // namespace
+
+std::optional<double> OutdoorAgent::pass_over(const Vec3& r, const Vec2& dir, double speed, double level_z) {
+  const double d_c = cfg_.params.d_c;
+  std::optional<double> z;
+  std::set<AgentId> now;
+  for (const auto& [id, g] : lost_) {
+    if (!(std::abs(g.r_o.z() - level_z) < 2.0 / 3.0 * d_c)) continue;  // not on the agent's level (F_i, 4.3.3)
+    const Vec2 d = g.r_o.head<2>() - r.head<2>();
+    const double dh = d.norm();
+    const double lateral = std::abs(dir.x() * d.y() - dir.y() * d.x());
+    const bool ahead = dir.dot(d) > 0.0 && lateral < d_c;  // its way passes within d_c of the vehicle
+    const bool enter = dh < d_c || (ahead && dh < 2.0 * d_c + speed * kPassLook);
+    // Once passing, until the vehicle is behind or off the way (within 4 d_r: the path ahead).
+    const bool keep = passing_.count(id) && ahead && dh < 4.0 * cfg_.params.d_r;
+    if (!(enter || keep)) continue;
+    now.insert(id);
+    const double zi = g.r_o.z() - d_c;  // NED: d_c above it
+    z = z ? std::min(*z, zi) : zi;
+  }
+  passing_.swap(now);
+  return z;
+}
+
+bool OutdoorAgent::in_formation_column(const Vec3& g, double level_z) const {
+  const double d_c = cfg_.params.d_c;
+  const double band = 2.0 / 3.0 * d_c;                            // F_i of 4.3.3
+  return g.z() < level_z + band && g.z() > level_z - d_c - band;  // NED: from the level up to the flight level
+}
+
 AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received, double t) {
   AgentOutput out;
   if (!started_) {
@@ -187,7 +242,15 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
     home_o_ = own.r_o;  // 4.3.1: records and maintains its initial position
     hold_o_ = own.r_o;
     wait_o_ = own.r_o;
+  } else if (t - t_last_step_ > cfg_.params.T_msg) {
+    // Back after a freeze longer than T_msg (a paused computer): its map is stale and it has heard
+    // nothing meanwhile, so the loss timers restart now: the agent listens again before it elects,
+    // stops for a lost leader (T_fol) or aborts for lost followers (T_led).
+    t_resumed_ = t;
+    t_leader_seen_ = t;
+    t_followers_seen_ = t;
   }
+  t_last_step_ = t;
   // Own positions of the last periods (the own row of the assignment, see formation_target).
   own_history_.emplace_back(own.tick, own.r_o.head<2>());
   while (own_history_.size() > kOwnHistory) own_history_.pop_front();
@@ -195,8 +258,10 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
   bool composition_changed = false;
   for (const auto& e : received)
     if (e.agent_id != cfg_.id && map_.update(e)) composition_changed = true;
-  if (map_.expire(t) > 0) composition_changed = true;
+  expired_buf_.clear();
+  if (map_.expire(t, &expired_buf_) > 0) composition_changed = true;
   if (composition_changed) t_composition_ = t;
+  if (!expired_buf_.empty() || !lost_.empty()) update_lost(expired_buf_);
 
   // Two leaders (failover): a leader that hears a LEAD entry of a lower id steps back into FORM.
   // Only while it leads (state LEAD): a leader whose path is done (STOP) keeps its stop sequence.
@@ -402,7 +467,18 @@ void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutpu
       break;
     }
     case Phase::Move: {
-      const Vec3& wp = cfg_.waypoints_o[waypoint_];
+      // A lost vehicle in the way: the waypoint is passed d_c above it (see pass_over()).
+      std::optional<double> over;
+      auto way = [&](std::size_t w) {
+        Vec3 ref = cfg_.waypoints_o[w];
+        if (lost_.empty()) return ref;
+        Vec2 dir = (ref - own.r_o).head<2>();
+        dir = dir.norm() > 1e-9 ? Vec2(dir / dir.norm()) : Vec2::Zero();
+        over = pass_over(own.r_o, dir, own.v_o.head<2>().norm(), ref.z());
+        if (over) ref.z() = std::min(ref.z(), *over);
+        return ref;
+      };
+      const Vec3 wp = way(waypoint_);
       if (arrived(wp, own.r_o, p.eps_r)) {  // (4.28) for the leader's waypoints
         out.events.push_back(
             {"waypoint", std::to_string(waypoint_ + 1) + "/" + std::to_string(cfg_.waypoints_o.size())});
@@ -414,14 +490,18 @@ void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutpu
           phase_ = Phase::Stop;
           t_phase_ = t;
           hold_o_ = wp;
+          // Over a lost vehicle: holds 2 d_c above it, off the followers' flight level home (4.3.3).
+          if (over) hold_o_.z() = std::min(hold_o_.z(), *over - p.d_c);
           out.u_o = law_position(own, hold_o_, kUnbounded);
           out.has_target = true;
           out.target_o = hold_o_;
           break;
         }
       }
-      const Vec3& ref = cfg_.waypoints_o[waypoint_];
-      out.u_o = law_position(own, ref, kUnbounded);
+      const Vec3 ref = way(waypoint_);
+      // Passing over: stops (limiter at 0 on north and east, 3.45) until within d_c/3 of the altitude.
+      const bool climb = over && own.r_o.z() > *over + p.d_c / 3.0;
+      out.u_o = law_position(own, ref, climb ? 0.0 : kUnbounded, kUnbounded);
       out.has_target = true;
       out.target_o = ref;
       break;
@@ -465,11 +545,35 @@ std::optional<Vec3> OutdoorAgent::formation_target(const core::AgentState& own) 
         e.state != TaskState::Lead)
       ++n_followers;
   const int n = n_followers + 1;
-  if (n != formation_n_) {
+  if (!hex_frame_) hex_frame_.emplace(cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
+  const Eigen::Vector2d r_leader = leader->r_o.head<2>();
+  // Nearest lattice node of an offset from the leader: the hexagonal cell (Voronoi cell, apothem
+  // d_r/2) containing it, by rounding its axial coordinates (4.4) in cube coordinates (a, -a-b, b).
+  auto node_of = [&](const Eigen::Vector2d& offset) {
+    const Eigen::Vector2d h = hex_frame_->to_hex(offset);
+    double ra = std::round(h.x()), rb = std::round(h.y()), rc = std::round(-h.x() - h.y());
+    const double da = std::abs(ra - h.x()), db = std::abs(rb - h.y()), dc = std::abs(rc + h.x() + h.y());
+    if (da > db && da > dc) ra = -rb - rc;
+    else if (db > dc) rb = -ra - rc;
+    return std::pair<int, int>(static_cast<int>(ra), static_cast<int>(rb));
+  };
+  // Lost vehicles standing in the formation's column block the node of their cell: the formation
+  // grows (4.8-4.11 for more agents) until it has n - 1 nodes besides the blocked ones.
+  std::set<std::pair<int, int>> blocked;
+  for (const auto& [id, g] : lost_)
+    if (in_formation_column(g.r_o, leader->r_o.z())) blocked.insert(node_of(g.r_o.head<2>() - r_leader));
+  blocked.erase({0, 0});  // the leader's own node is not a slot
+  int n_pattern = n;
+  for (; !blocked.empty(); ++n_pattern) {
+    const Formation f = make_formation(n_pattern, cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
+    int free_nodes = 0;
+    for (const auto& o : f.offsets) free_nodes += blocked.count({o.a, o.b}) ? 0 : 1;
+    if (free_nodes >= n - 1) break;
+  }
+  if (n_pattern != formation_n_) {
     try {
-      formation_ = make_formation(n, cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
-      formation_n_ = n;
-      if (!hex_frame_) hex_frame_.emplace(cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
+      formation_ = make_formation(n_pattern, cfg_.params.d_r, cfg_.params.alpha_deg * kPi / 180.0);
+      formation_n_ = n_pattern;
       slot_of_node_.clear();
       for (std::size_t j = 0; j < formation_.offsets.size(); ++j)
         slot_of_node_[{formation_.offsets[j].a, formation_.offsets[j].b}] = static_cast<int>(j);
@@ -481,22 +585,18 @@ std::optional<Vec3> OutdoorAgent::formation_target(const core::AgentState& own) 
   // nearest to their offset from the leader) is taken out, the others are assigned the free slots.
   // Without this, collinear ties of (4.12) (a follower behind an arrived one on the same line) could
   // "move" an arrived follower in the solution and send the next one onto it.
-  const Eigen::Vector2d r_leader = leader->r_o.head<2>();
   std::vector<bool> taken(formation_.offsets.size(), false);
   for (const auto& [id, e] : map_.entries()) {
     if (id == *leader_id_ || id == cfg_.id || e.swarm_id != cfg_.swarm_id || e.state != TaskState::Flow) continue;
-    // Nearest lattice node: the hexagonal cell (Voronoi cell, apothem d_r/2) containing the offset,
-    // by rounding its axial coordinates (4.4) in cube coordinates (a, -a-b, b).
-    const Eigen::Vector2d h = hex_frame_->to_hex(e.r_o.head<2>() - r_leader);
-    double ra = std::round(h.x()), rb = std::round(h.y()), rc = std::round(-h.x() - h.y());
-    const double da = std::abs(ra - h.x()), db = std::abs(rb - h.y()), dc = std::abs(rc + h.x() + h.y());
-    if (da > db && da > dc) ra = -rb - rc;
-    else if (db > dc) rb = -ra - rc;
-    const auto it = slot_of_node_.find({static_cast<int>(ra), static_cast<int>(rb)});
+    const auto it = slot_of_node_.find(node_of(e.r_o.head<2>() - r_leader));
     if (it == slot_of_node_.end()) continue;
     const double dist =
         (formation_.offsets[static_cast<std::size_t>(it->second)].r_o - (e.r_o.head<2>() - r_leader)).norm();
     if (dist < cfg_.params.d_r / 2.0) taken[static_cast<std::size_t>(it->second)] = true;
+  }
+  for (const auto& b : blocked) {
+    const auto it = slot_of_node_.find(b);
+    if (it != slot_of_node_.end()) taken[static_cast<std::size_t>(it->second)] = true;
   }
   free_formation_ = formation_;
   free_formation_.offsets.clear();
@@ -575,7 +675,8 @@ void OutdoorAgent::step_follower(const core::AgentState& own, double t, AgentOut
       follow(*lowest, t, out);
       leader = lowest;
     } else if ((phase_ == Phase::Form || phase_ == Phase::Flow) && !(leader && leader->state == TaskState::Lead) &&
-               have_leader_entry_ && t - last_leader_entry_.stamp > p.T_elect && !cfg_.waypoints_o.empty()) {
+               have_leader_entry_ && t - last_leader_entry_.stamp > p.T_elect && t - t_resumed_ > p.T_elect &&
+               !cfg_.waypoints_o.empty()) {
       // Election: no LEAD entry of the leader made in the last T_elect (its stamp; the entry itself
       // has expired from the map after T_msg < T_elect). Each agent decides from its own map: the
       // lowest id among the FLOW followers (itself included when FLOW), the lost leader excluded.
@@ -638,14 +739,26 @@ void OutdoorAgent::step_follower(const core::AgentState& own, double t, AgentOut
       const core::SwarmEntry& L = last_leader_entry_;
       const Vec3 r_ref(L.r_o.x() + flow_offset_->x(), L.r_o.y() + flow_offset_->y(), L.r_o.z());
       const bool fresh = leader && leader->state == TaskState::Lead;
-      out.u_o = fresh ? law_tracker(own, r_ref, L.v_o, L.u_o) : law_tracker(own, r_ref, Vec3::Zero(), Vec3::Zero());
+      Vec3 r_bar = r_ref, v_bar = fresh ? L.v_o : Vec3::Zero(), u_bar = fresh ? L.u_o : Vec3::Zero();
+      if (!lost_.empty()) {  // a lost vehicle in the way: d_c above it until it is behind (pass_over())
+        const Vec2 v_h = v_bar.head<2>();
+        const double speed = v_h.norm();
+        const std::optional<double> over =
+            pass_over(own.r_o, speed > 1e-9 ? Vec2(v_h / speed) : Vec2::Zero(), speed, r_ref.z());
+        if (over && *over < r_bar.z()) {
+          r_bar.z() = *over;
+          v_bar.z() = 0.0;
+          u_bar.z() = 0.0;
+        }
+      }
+      out.u_o = law_tracker(own, r_bar, v_bar, u_bar);
       out.has_target = true;
-      out.target_o = r_ref;
+      out.target_o = r_bar;
       break;
     }
     case Phase::Stop: {
       bool home = false;
-      out.u_o = law_apf(own, home_o_, out, home);  // APF navigation back home (Fig 4.1)
+      out.u_o = law_apf(own, home_target(), out, home);  // APF navigation back home (Fig 4.1)
       if (home) {
         phase_ = Phase::Done;
         finished_ = true;
@@ -653,14 +766,31 @@ void OutdoorAgent::step_follower(const core::AgentState& own, double t, AgentOut
       }
       break;
     }
-    case Phase::Done:
-      out.u_o = law_position(own, home_o_, kUnbounded);
+    case Phase::Done: {
+      const Vec3 home = home_target();
+      out.u_o = law_position(own, home, kUnbounded);
       out.has_target = true;
-      out.target_o = home_o_;
+      out.target_o = home;
       break;
+    }
     default:
       break;
   }
+}
+
+Vec3 OutdoorAgent::home_target() const {
+  Vec3 home = home_o_;
+  const double d_c = cfg_.params.d_c;
+  for (const auto& [id, g] : lost_) {  // in id order: the same target every period
+    if (!in_formation_column(g.r_o, home_o_.z())) continue;
+    const Vec2 d = home.head<2>() - g.r_o.head<2>();
+    const double dh = d.norm();
+    if (dh >= d_c) continue;
+    // A lost vehicle within d_c of the home: the agent holds 2 d_c above it, off the flight level
+    // on which the others fly home (4.3.3), as the leader holds over one at its last waypoint.
+    home.z() = std::min(home.z(), g.r_o.z() - 2.0 * d_c);
+  }
+  return home;
 }
 
 }  // namespace swarmnav::agent

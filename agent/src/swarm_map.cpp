@@ -32,8 +32,11 @@ bool SwarmMap::update(const core::SwarmEntry& e) {
   return false;
 }
 
-std::size_t SwarmMap::expire(double t) {
+std::size_t SwarmMap::expire(double t, std::vector<core::SwarmEntry>* expired) {
   const std::size_t before = entries_.size();
+  if (expired)
+    for (const auto& p : entries_)
+      if (t - p.second.stamp > T_msg_) expired->push_back(p.second);
   // Not updated for more than T_msg (4.3.1).
   entries_.erase(
       std::remove_if(entries_.begin(), entries_.end(), [&](const auto& p) { return t - p.second.stamp > T_msg_; }),

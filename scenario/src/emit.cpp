@@ -90,6 +90,10 @@ std::string to_yaml(const Scenario& s) {
   if (s.outdoor.failover != agent::Failover::Elect)
     y << "  failover: " << agent::to_string(s.outdoor.failover)
       << "  # elect | none: the thesis, followers go home when the leader is lost (6.2) (swarmnav)\n";
+  // Likewise only when not the default (obstacle).
+  if (s.outdoor.lost_vehicles != agent::LostVehicles::Obstacle)
+    y << "  lost_vehicles: " << agent::to_string(s.outdoor.lost_vehicles)
+      << "  # obstacle | forget: the thesis, an expired entry leaves nothing of the vehicle (4.3.1) (swarmnav)\n";
   y << "  control:\n";
   emit_table(y, "    ", s.outdoor.control, control_fields());
   y << "indoor:\n";
@@ -157,7 +161,8 @@ std::string to_yaml(const Scenario& s) {
   } else {
     y << "faults:\n";
     for (const auto& f : s.faults)
-      y << "  - {t: " << format_double(f.t) << ", agent: " << f.agent << ", kind: " << quoted(f.kind) << "}\n";
+      y << "  - {t: " << format_double(f.t) << ", agent: " << f.agent << ", kind: " << quoted(f.kind)
+        << (f.kind == "pause" ? ", duration: " + format_double(f.duration) : std::string()) << "}\n";
   }
   return y.str();
 }
@@ -174,9 +179,10 @@ bool operator==(const Scenario& a, const Scenario& b) {
   if (a.waypoints != b.waypoints) return false;
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
       !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
-      a.outdoor.failover != b.outdoor.failover || !equal_table(a.indoor, b.indoor, indoor_fields()) ||
-      a.indoor.sigma_agreement != b.indoor.sigma_agreement || a.indoor.leaf_compactness != b.indoor.leaf_compactness ||
-      !equal_table(a.channel, b.channel, channel_fields()) || a.transport.topology != b.transport.topology)
+      a.outdoor.failover != b.outdoor.failover || a.outdoor.lost_vehicles != b.outdoor.lost_vehicles ||
+      !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
+      a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()) ||
+      a.transport.topology != b.transport.topology)
     return false;
   if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields())) return false;
   const auto same = [](const sim::AxisNoise& x, const sim::AxisNoise& y) {
@@ -194,7 +200,7 @@ bool operator==(const Scenario& a, const Scenario& b) {
   if (a.faults.size() != b.faults.size()) return false;
   for (std::size_t k = 0; k < a.faults.size(); ++k)
     if (a.faults[k].t != b.faults[k].t || a.faults[k].agent != b.faults[k].agent ||
-        a.faults[k].kind != b.faults[k].kind)
+        a.faults[k].kind != b.faults[k].kind || a.faults[k].duration != b.faults[k].duration)
       return false;
   return true;
 }
@@ -234,7 +240,8 @@ std::vector<KeyInfo> key_reference() {
       {"faults", "list", "-", "[]", "", "swarmnav"},
       {"faults[].t", "number", "s", "required", "[0, duration]", "swarmnav"},
       {"faults[].agent", "integer", "-", "required", "one of the agents", "swarmnav"},
-      {"faults[].kind", "string", "-", "kill", "kill", "swarmnav"},
+      {"faults[].kind", "string", "-", "kill", "kill or pause (outdoor)", "swarmnav"},
+      {"faults[].duration", "number", "s", "required for a pause", "> 0, pause only", "swarmnav"},
   };
   auto add = [&k](const std::string& prefix, const auto& obj, const auto& fields) {
     for (const auto& f : fields)
@@ -244,6 +251,8 @@ std::vector<KeyInfo> key_reference() {
   add("outdoor.control.", d.outdoor.control, control_fields());
   k.push_back(
       {"outdoor.failover", "string", "-", agent::to_string(d.outdoor.failover), "elect or none", "swarmnav, 6.2"});
+  k.push_back({"outdoor.lost_vehicles", "string", "-", agent::to_string(d.outdoor.lost_vehicles), "obstacle or forget",
+               "swarmnav, 4.3.1"});
   add("indoor.", d.indoor, indoor_fields());
   k.push_back({"indoor.sigma_agreement", "string", "-", agent::to_string(d.indoor.sigma_agreement), "either or own",
                "swarmnav, (5.13)"});

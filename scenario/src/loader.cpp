@@ -192,12 +192,17 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
 
   // Parameters.
   if (const auto n = root["outdoor"]) {
-    p.table(n, "outdoor", s.outdoor, outdoor_fields(), {"control", "failover"});
+    p.table(n, "outdoor", s.outdoor, outdoor_fields(), {"control", "failover", "lost_vehicles"});
     if (n["control"]) p.table(n["control"], "outdoor.control", s.outdoor.control, control_fields());
     if (n["failover"])
       s.outdoor.failover = p.choice(n["failover"], "outdoor.failover", {"elect", "none"}) == "none"
                                ? agent::Failover::None
                                : agent::Failover::Elect;
+    if (n["lost_vehicles"])
+      s.outdoor.lost_vehicles =
+          p.choice(n["lost_vehicles"], "outdoor.lost_vehicles", {"obstacle", "forget"}) == "forget"
+              ? agent::LostVehicles::Forget
+              : agent::LostVehicles::Obstacle;
   }
   if (const auto n = root["indoor"]) {
     p.table(n, "indoor", s.indoor, indoor_fields(), {"sigma_agreement", "leaf_compactness"});
@@ -404,13 +409,16 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     for (std::size_t k = 0; k < seq.size(); ++k) {
       const std::string base = "faults[" + std::to_string(k) + "]";
       p.record(base, seq[k]);
-      p.keys(seq[k], base, {"t", "agent", "kind"});
+      p.keys(seq[k], base, {"t", "agent", "kind", "duration"});
       if (!seq[k]["t"]) p.fail(seq[k], base + ".t", "missing required key", "");
       if (!seq[k]["agent"]) p.fail(seq[k], base + ".agent", "missing required key", "");
       FaultSpec f;
       f.t = p.number(seq[k]["t"], base + ".t");
       f.agent = p.unsigned32(seq[k]["agent"], base + ".agent");
-      if (seq[k]["kind"]) f.kind = p.choice(seq[k]["kind"], base + ".kind", {"kill"});
+      if (seq[k]["kind"]) f.kind = p.choice(seq[k]["kind"], base + ".kind", {"kill", "pause"});
+      if (f.kind == "pause" && !seq[k]["duration"])
+        p.fail(seq[k], base + ".duration", "missing required key for a pause", "");
+      if (seq[k]["duration"]) f.duration = p.number(seq[k]["duration"], base + ".duration");
       s.faults.push_back(f);
     }
   }

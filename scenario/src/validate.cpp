@@ -269,7 +269,15 @@ void validate_impl(const Scenario& s, const Origin& origin) {
     if (f.t < 0.0 || f.t > s.duration)
       c.fail(base + ".t", "must be in [0, duration = " + format_double(s.duration) + "]", format_double(f.t));
     if (ids.count(f.agent) == 0) c.fail(base + ".agent", "no agent has this id", std::to_string(f.agent));
-    if (f.kind != "kill") c.fail(base + ".kind", "unknown fault kind; expected kill", f.kind);
+    if (f.kind != "kill" && f.kind != "pause")
+      c.fail(base + ".kind", "unknown fault kind; expected kill or pause", f.kind);
+    if (f.kind == "pause") {
+      if (!outdoor) c.fail(base + ".kind", "pause faults are outdoor only", f.kind);
+      if (!(std::isfinite(f.duration) && f.duration > 0.0))
+        c.fail(base + ".duration", "must be finite and > 0 s", format_double(f.duration));
+    } else if (f.duration != 0.0) {
+      c.fail(base + ".duration", "only a pause has a duration", format_double(f.duration));
+    }
   }
 }
 

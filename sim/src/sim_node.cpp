@@ -63,10 +63,18 @@ SimNode::SimNode(const MissionConfig& m, transport::Bus& bus, const std::string&
       noise_(m.noise, m.seed),
       metrics_(metrics_config(m)),
       state_(m.ids.size(), TaskState::Init),
-      finished_(m.ids.size(), false) {
-  for (const auto& f : m_.faults)
+      finished_(m.ids.size(), false),
+      held_u_(m.ids.size(), Vec3::Zero()),
+      paused_until_(m.ids.size(), -1.0) {
+  for (const auto& f : m_.faults) {
     if (world_.index_of(f.agent) == world_.size())
       throw std::invalid_argument("mission: fault names unknown agent " + std::to_string(f.agent));
+    if (f.kind != "kill" && f.kind != "pause")
+      throw std::invalid_argument("mission: unknown fault kind '" + f.kind + "'");
+    if (f.kind == "pause" && !(std::isfinite(f.duration) && f.duration > 0.0))
+      throw std::invalid_argument("mission: pause of agent " + std::to_string(f.agent) + " needs a duration > 0 (got " +
+                                  std::to_string(f.duration) + ")");
+  }
   std::stable_sort(m_.faults.begin(), m_.faults.end(),
                    [](const FaultConfig& a, const FaultConfig& b) { return a.t < b.t; });
   for (std::size_t i = 0; i < m_.ids.size(); ++i)
@@ -132,9 +140,23 @@ void SimNode::record_event(const core::RunEvent& e) { pending_events_.push_back(
 
 void SimNode::apply_faults() {
   const double tk = t();
+  for (std::size_t i = 0; i < paused_until_.size(); ++i)  // pauses that end now: answers again from this tick
+    if (paused_until_[i] >= 0.0 && tk + 1e-9 >= paused_until_[i]) {
+      paused_until_[i] = -1.0;
+      if (world_.bodies()[i].alive) record_event({tk, world_.bodies()[i].id, "resumed", "end of pause"});
+    }
   while (next_fault_ < m_.faults.size() && m_.faults[next_fault_].t <= tk + 1e-9) {
     const FaultConfig& f = m_.faults[next_fault_++];
     const std::size_t i = world_.index_of(f.agent);
+    if (f.kind == "pause") {
+      if (i < world_.size() && world_.bodies()[i].alive) {
+        paused_until_[i] = std::max(paused_until_[i], f.t + f.duration);
+        answers_.erase(f.agent);
+        record_event(
+            {tk, f.agent, "paused", "fault pause of " + std::to_string(f.duration) + " s at t=" + std::to_string(f.t)});
+      }
+      continue;
+    }
     if (i < world_.size() && world_.bodies()[i].alive) {
       world_.kill(i);
       record_event({tk, f.agent, "killed", "fault " + f.kind + " at t=" + std::to_string(f.t)});
@@ -181,10 +203,15 @@ void SimNode::fail_agent(AgentId id, const std::string& reason) {
   record_event({t(), id, "failed", reason});
 }
 
+bool SimNode::paused(AgentId id) const {
+  const std::size_t i = world_.index_of(id);
+  return i < world_.size() && t() + 1e-9 < paused_until_[i];
+}
+
 std::vector<AgentId> SimNode::waiting_for() const {
   std::vector<AgentId> w;
   for (const auto& b : world_.bodies())
-    if (b.alive && !answers_.count(b.id)) w.push_back(b.id);
+    if (b.alive && !answers_.count(b.id) && !paused(b.id)) w.push_back(b.id);
   return w;
 }
 
@@ -198,7 +225,7 @@ bool SimNode::poll() {
   for (const auto& c : cmd_buf_) {
     if (c.tick != k_) continue;  // stale (or from a future tick: impossible in lockstep)
     const std::size_t i = world_.index_of(c.id);
-    if (i == world_.size() || !world_.bodies()[i].alive) continue;
+    if (i == world_.size() || !world_.bodies()[i].alive || paused(c.id)) continue;
     answers_[c.id] = c;
   }
   if (!waiting_for().empty()) return false;
@@ -242,6 +269,9 @@ void SimNode::complete_tick() {
         u[i][a] = std::isfinite(u[i][a]) ? std::clamp(u[i][a], -world_.params().u_max, world_.params().u_max) : 0.0;
       state_[i] = it->second.state;
       finished_[i] = it->second.finished;
+      held_u_[i] = u[i];
+    } else if (b.alive && paused(b.id)) {
+      u[i] = held_u_[i];  // frozen: the vehicle keeps the last command (zero-order hold)
     }
     samples[i] = {b.r_o, state_[i], b.alive, b.alive || !b.landed, finished_[i]};
   }

@@ -1,6 +1,7 @@
 // Leader failover of the outdoor agent (swarmnav's extension, docs/FIDELITY.md "Leader failover"):
 // election after T_elect, resume at the lost leader's waypoint, a new leader adopted from FORM, a
 // leader that hears a lower LEAD id steps back. Synthetic swarm-map entries: no bus, no channel.
+#include "../support/outdoor_inputs.hpp"
 #include "swarmnav/agent/outdoor_agent.hpp"
 
 #include <gtest/gtest.h>
@@ -12,9 +13,9 @@ using namespace swarmnav::agent;
 using swarmnav::core::AgentState;
 using swarmnav::core::SwarmEntry;
 
-constexpr double kTs = 0.1;
+constexpr double kTs = swarmnav::testing::kInputTs;
 constexpr AgentId kLeader = 1;
-constexpr std::uint32_t kSwarm = 1;
+constexpr std::uint32_t kSwarm = swarmnav::testing::kInputSwarm;
 constexpr std::int32_t kHeadingFor = 1;  // waypoint index the lost leader's entries carry
 const Vec3 kLeaderAt(0.0, 0.0, -4.0);
 const std::vector<Vec3> kPath = {Vec3(0.0, 0.0, -4.0), Vec3(11.0, 0.0, -4.0), Vec3(11.0, 11.0, -4.0)};
@@ -28,26 +29,8 @@ OutdoorAgentConfig config(AgentId id, Failover f = Failover::Elect) {
   return c;
 }
 
-SwarmEntry entry(AgentId id, TaskState s, const Vec3& r, std::uint64_t k, std::int32_t wp = -1) {
-  SwarmEntry e;
-  e.agent_id = id;
-  e.swarm_id = kSwarm;
-  e.seq = k;
-  e.stamp = double(k) * kTs;
-  e.state = s;
-  e.r_o = r;
-  e.waypoint = wp;
-  return e;
-}
-
-AgentState own(AgentId id, const Vec3& r, std::uint64_t k) {
-  AgentState s;
-  s.id = id;
-  s.tick = k;
-  s.t = double(k) * kTs;
-  s.r_o = r;
-  return s;
-}
+using swarmnav::testing::entry;
+using swarmnav::testing::own;
 
 bool has_event(const AgentOutput& o, const std::string& kind) {
   for (const auto& e : o.events)

@@ -49,6 +49,13 @@ struct Neighbour {
 /// v_col stays antisymmetric (i from j = - j from i) even then.
 Vec2 v_col(AgentId self, const Vec3& r_i_o, const std::vector<Neighbour>& others, const ApfParams& p);
 
+/// Repulsion from static obstacles (swarmnav: the lost vehicles of OutdoorParams::lost_vehicles,
+/// docs/FIDELITY.md "Failed vehicles as obstacles"): (4.23) with psi_col(z, d_c/2, v_sat), i.e. half
+/// the range (from d_c, not 2 d_c) and the same -2 v_sat at contact, for the obstacles on the flight
+/// level (F_i). An obstacle does not move towards the agent, so the margin 2 d_c keeps against a
+/// moving agent is not needed, and a target 1-2 d_c from an obstacle stays reachable.
+Vec2 v_obs(const Vec3& r_i_o, const std::vector<Vec3>& obstacles, const ApfParams& p);
+
 /// (4.25) v_tar = psi_tar(||H t - H r||) (H t - H r)/||H t - H r|| (zero at the target).
 Vec2 v_tar(const Vec3& t_i_o, const Vec3& r_i_o, const ApfParams& p);
 
@@ -72,8 +79,9 @@ struct ApfReference {
   bool arrived = false;         ///< (4.28)
 };
 
-/// One APF navigation step for agent `self` at r_i towards t_i, avoiding `others` (4.21-4.28).
+/// One APF navigation step for agent `self` at r_i towards t_i, avoiding `others` (4.21-4.28) and the
+/// static `obstacles` (v_obs, added to (4.22)).
 ApfReference apf_step(AgentId self, const Vec3& r_i_o, const Vec3& t_i_o, const std::vector<Neighbour>& others,
-                      const ApfParams& p);
+                      const ApfParams& p, const std::vector<Vec3>& obstacles = {});
 
 }  // namespace swarmnav::agent

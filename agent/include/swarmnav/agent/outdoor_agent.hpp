@@ -46,6 +46,21 @@
 //         the slots are assigned again around the new leader (4.12).
 //   two leaders  a leader that hears a LEAD entry of a lower id steps back into FORM and follows it.
 // Followers need the mission path (waypoints_o) to be elected; without it they only vote.
+// Back after a freeze (more than T_msg since its previous step: a paused computer), an agent
+// restarts its loss timers: no election before T_elect, no STOP before T_fol, no abort before T_led
+// counted from then, as it has heard nothing meanwhile.
+//
+// Lost vehicles (OutdoorParams::lost_vehicles = Obstacle, swarmnav's extension, docs/FIDELITY.md
+// "Failed vehicles as obstacles"; Forget is the thesis): the last entry of an agent that expires
+// from the map (T_msg) is kept as an obstacle at its position until an entry of that agent is heard
+// again. The APF avoids obstacles as it does agents, with half the range (v_obs, apf.hpp); a FORM
+// follower does not take a formation node whose hexagonal cell holds one at the formation's level
+// or flight level (the formation grows by as many nodes, 4.8-4.11); a FLOW follower, and a moving
+// leader, whose way passes within d_c of one on its level (ahead within 2 d_c + 2 s of its speed,
+// or closer than d_c) flies at d_c above it until it is behind (4.3.3's flight level); the leader
+// first stops (velocity limiter at 0 on north and east) until it is d_c/3 from that altitude, so
+// that its followers, which track its altitude, climb with it. A leader whose last waypoint, and a
+// follower whose home, is within d_c of one holds 2 d_c above it, off the followers' flight level.
 //
 // Catch-up per follower (interpretation, docs/FIDELITY.md): (4.1-4.2) define Delta_W for the whole
 // set W; to know WHICH followers to ignore after T_del the leader runs the same filter on each
@@ -130,6 +145,10 @@ class OutdoorAgent {
   std::optional<Vec2> flow_offset() const { return flow_offset_; }
   /// Leader: followers ignored so far (4.3.1, T_del / T_for).
   const std::set<AgentId>& ignored() const { return ignored_; }
+  /// Lost vehicles kept as obstacles (LostVehicles::Obstacle): the last entry of each, by id.
+  const std::map<AgentId, core::SwarmEntry>& lost() const { return lost_; }
+  /// The lost vehicles the agent is passing over now (ids).
+  const std::set<AgentId>& passing() const { return passing_; }
 
  private:
   enum class Phase { Init, Wait, Move, Form, Flow, Stop, Done };
@@ -145,6 +164,8 @@ class OutdoorAgent {
   void take_lead(const core::AgentState& own, double t, AgentOutput& out);     ///< follower -> LEAD
 
   Vec3 law_position(const core::AgentState& own, const Vec3& r_ref, double v_lim);
+  /// Position law with the limiter v_lim_h on north and east and v_lim_z on down (3.45).
+  Vec3 law_position(const core::AgentState& own, const Vec3& r_ref, double v_lim_h, double v_lim_z);
   Vec3 law_apf(const core::AgentState& own, const Vec3& target, AgentOutput& out, bool& arrived);
   Vec3 law_tracker(const core::AgentState& own, const Vec3& r_ref, const Vec3& v_ref, const Vec3& u_ref);
   void switch_law(Law law, const core::AgentState& own);
@@ -152,6 +173,17 @@ class OutdoorAgent {
   /// Follower FORM: target from the formation and the assignment of the current map.
   std::optional<Vec3> formation_target(const core::AgentState& own);
   std::vector<Neighbour> neighbours() const;
+  // Lost vehicles (LostVehicles::Obstacle).
+  void update_lost(const std::vector<core::SwarmEntry>& expired);
+  /// The down coordinate to fly at to pass over the lost vehicles in the way of an agent at r
+  /// moving along the unit (or zero) horizontal direction dir at speed (m/s), flying at level_z, or
+  /// none; updates passing_.
+  std::optional<double> pass_over(const Vec3& r, const Vec2& dir, double speed, double level_z);
+  /// True when the lost vehicle at g stands in the column of a formation at down coordinate level_z:
+  /// on its level or on the FORM flight level d_c above (within 2/3 d_c, 4.3.3).
+  bool in_formation_column(const Vec3& g, double level_z) const;
+  /// Home, or, with a lost vehicle within d_c of it (in its column), 2 d_c above that vehicle.
+  Vec3 home_target() const;
 
   OutdoorAgentConfig cfg_;
   ApfParams apf_;
@@ -162,9 +194,15 @@ class OutdoorAgent {
   Law law_ = Law::None;
 
   SwarmMap map_;
+  std::map<AgentId, core::SwarmEntry> lost_;  ///< lost vehicles kept as obstacles, last entry of each
+  std::set<AgentId> passing_;                 ///< lost vehicles being passed over
+  std::vector<core::SwarmEntry> expired_buf_;
+  std::vector<Vec3> obstacles_buf_;
   bool leading_ = false;  ///< runs the leader's rules (cfg_.is_leader, or took the lead)
   bool started_ = false;
   double t_start_ = 0.0;
+  double t_last_step_ = 0.0;                                     ///< time of the previous step
+  double t_resumed_ = -std::numeric_limits<double>::infinity();  ///< back from a freeze (> T_msg without a step)
   Vec3 home_o_ = Vec3::Zero();
   TaskState state_ = TaskState::Init;
   Phase phase_ = Phase::Init;

@@ -35,6 +35,16 @@ struct ControlTuning {
 enum class Failover { None, Elect };
 const char* to_string(Failover f);  ///< "none" | "elect"
 
+/// What an agent does with a vehicle whose swarm-map entry has expired (no entry for T_msg).
+/// - Forget: the thesis (4.3.1): the entry is removed and nothing is left of the vehicle.
+/// - Obstacle: swarmnav's extension (docs/FIDELITY.md "Failed vehicles as obstacles"): its last
+///   known position is kept as an obstacle until an entry of it is heard again. A failed vehicle
+///   hovers there or lands below it, so the position bounds where it can be. The obstacle repels
+///   the APF (4.23), blocks the formation node it stands on (4.12), and an agent that would fly
+///   within d_c of it passes over it at d_c above (the flight-level rule of 4.3.3).
+enum class LostVehicles { Forget, Obstacle };
+const char* to_string(LostVehicles l);  ///< "forget" | "obstacle"
+
 /// Outdoor swarming parameters, Table 4.3 (thesis 4.5.2).
 struct OutdoorParams {
   double Ts = 0.1;                      ///< s, sampling period, (0, 1], Table 4.3
@@ -60,6 +70,9 @@ struct OutdoorParams {
   /// that the lost leader's last entry has expired from every map, shorter than T_fol so that the
   /// election comes before the thesis' STOP. swarmnav, docs/FIDELITY.md "Leader failover".
   double T_elect = 4.0;
+  /// Vehicles whose entry expired: kept as obstacles at their last known position (swarmnav), or
+  /// forgotten (the thesis). docs/FIDELITY.md "Failed vehicles as obstacles".
+  LostVehicles lost_vehicles = LostVehicles::Obstacle;
 };
 
 }  // namespace swarmnav::agent

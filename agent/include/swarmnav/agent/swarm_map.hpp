@@ -24,8 +24,9 @@ class SwarmMap {
   bool update(const core::SwarmEntry& e);
 
   /// Removes the entries whose timeStamp is more than T_msg before t (t - stamp > T_msg).
-  /// Returns how many were removed (the composition changed when > 0).
-  std::size_t expire(double t);
+  /// Returns how many were removed (the composition changed when > 0). expired, if not null,
+  /// receives the removed entries (appended, in id order).
+  std::size_t expire(double t, std::vector<core::SwarmEntry>* expired = nullptr);
 
   const core::SwarmEntry* find(core::AgentId id) const;
   using Entries = std::vector<std::pair<core::AgentId, core::SwarmEntry>>;

@@ -55,9 +55,12 @@ struct AgentSpec {
 };
 
 struct FaultSpec {
-  double t = 0.0;             ///< s, sim time at which the fault is applied, >= 0
-  core::AgentId agent = 0;    ///< the agent hit, must be one of `agents`
-  std::string kind = "kill";  ///< "kill" = kill -9 of the agent's process (in-process: agent removed)
+  double t = 0.0;           ///< s, sim time at which the fault is applied, >= 0
+  core::AgentId agent = 0;  ///< the agent hit, must be one of `agents`
+  /// "kill" = kill -9 of the agent's process (in-process: agent removed); "pause" = the agent stops
+  /// computing and sending for `duration` (a frozen companion computer; outdoor, in-process runs only)
+  std::string kind = "kill";
+  double duration = 0.0;  ///< s, pause only: how long the agent is frozen, > 0
 };
 
 struct MapSpec {

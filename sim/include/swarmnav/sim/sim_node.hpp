@@ -14,6 +14,11 @@
 // A fault "kill" removes the agent from the alive list from that tick on (its node stops answering;
 // the DDS launcher also kills its process); the world then lets it hover or land (on_failure).
 // fail_agent() does the same for an agent that stopped answering (DDS lockstep timeout).
+// A fault "pause" (a frozen companion computer, issue 13) keeps the agent alive in the world but
+// frozen from t to t + duration: the sim does not wait for its answers and its vehicle keeps the
+// last command it sent (zero-order hold), its reported state stays the last one; the in-process
+// runner does not step its node meanwhile (paused()) and drops what it was sent (a frozen process
+// reads nothing). From t + duration on it answers again.
 //
 // Real time (asynchronous sampling, thesis 2.3.6; only the swarmnav-sim process, the in-process
 // runner stays lockstep): the process calls step_realtime() every Ts of wall time instead of
@@ -43,7 +48,8 @@ namespace swarmnav::sim {
 struct FaultConfig {
   double t = 0.0;  ///< s, sim time
   AgentId agent = 0;
-  std::string kind = "kill";
+  std::string kind = "kill";  ///< "kill", or "pause" (outdoor lockstep in one process, see SimNode)
+  double duration = 0.0;      ///< s, pause only: how long the agent is frozen, > 0
 };
 
 /// Everything an outdoor run needs, independent of the scenario file format (tools/ builds it from
@@ -89,6 +95,8 @@ class SimNode {
   bool done() const { return done_; }
   /// Declares a live agent failed (stopped answering): removed from the alive list at once.
   void fail_agent(AgentId id, const std::string& reason);
+  /// True while agent id is frozen by a pause fault (it neither steps nor answers).
+  bool paused(AgentId id) const;
   /// Agents that have not answered the current tick yet.
   std::vector<AgentId> waiting_for() const;
   /// Writes summary.json (if a run folder) and returns it; wall_time in s (0 if unknown).
@@ -122,6 +130,8 @@ class SimNode {
   std::map<AgentId, core::Command> answers_;    // commands of tick k_
   std::vector<TaskState> state_;                // last reported, per body
   std::vector<bool> finished_;                  // last reported, per body
+  std::vector<Vec3> held_u_;                    // last command applied, per body (held while paused)
+  std::vector<double> paused_until_;            // s, per body: frozen while t < this (pause faults)
   std::vector<core::RunEvent> pending_events_;  // of the current tick, written sorted
   std::vector<core::Command> cmd_buf_;
   std::vector<core::RunEvent> ev_buf_;

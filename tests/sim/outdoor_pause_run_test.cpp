@@ -1,0 +1,70 @@
+// Pause faults (a frozen companion computer) in whole in-process missions of the default outdoor
+// scenario: the agent stops stepping and sending for the pause, its vehicle keeps its last command
+// (sim_node.hpp), and it comes back into the swarm (docs/RELIABILITY.md "Pauses").
+#include "../support/run_files.hpp"
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/sim/inproc_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace {
+namespace sc = swarmnav::scenario;
+using swarmnav::core::AgentId;
+
+constexpr int kAgents = 8;        // the thesis outdoor test (4.5.2)
+constexpr AgentId kFollower = 4;  // a follower of the first ring
+constexpr AgentId kLeader = 1;    // default outdoor leader
+constexpr double kAt = 60.0;      // s, during FLOW (formation reached at 40.2 s)
+constexpr double kShort = 5.0;    // s, longer than T_msg: its entry expires from every map
+constexpr double kLong = 20.0;    // s, longer than T_elect and T_fol
+constexpr double kSettle = 5.0;   // s after the pause at which the follower is checked
+
+sc::Scenario pausing(AgentId id, double duration) {
+  sc::Scenario s = sc::default_outdoor_scenario(kAgents);
+  s.faults.push_back({kAt, id, "pause", duration});
+  return s;
+}
+
+// The task state agent `id` reported at time t (ticks.csv).
+std::string state_at(const std::filesystem::path& dir, AgentId id, double t) {
+  const long tick = static_cast<long>(t / 0.1 + 0.5);
+  for (const auto& l : swarmnav::testing::lines(dir / "ticks.csv")) {
+    std::stringstream ss(l);
+    std::string k, tt, a, st;
+    std::getline(ss, k, ',');
+    std::getline(ss, tt, ',');
+    std::getline(ss, a, ',');
+    std::getline(ss, st, ',');
+    if (k == std::to_string(tick) && a == std::to_string(id)) return st;
+  }
+  return "";
+}
+
+TEST(OutdoorPauseRun, FollowerPausedFiveSecondsRejoinsInFlowWithoutCollision) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "outdoor_pause_follower";
+  std::filesystem::remove_all(dir);
+  const auto j = swarmnav::sim::run_inproc(sc::mission_config(pausing(kFollower, kShort)), dir.string()).summary;
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(1);
+  EXPECT_GT(j["min_distance"]["overall"].get<double>(), j["d_q"].get<double>());
+  EXPECT_EQ(state_at(dir, kFollower, kAt + kShort + kSettle), "FLOW");
+  ASSERT_EQ(j["leaders"].size(), 1u) << j["leaders"].dump();  // nobody took the lead
+}
+
+TEST(OutdoorPauseRun, LeaderPausedTwentySecondsIsReplacedThenLeadsAgain) {
+  const auto j = swarmnav::sim::run_inproc(sc::mission_config(pausing(kLeader, kLong))).summary;
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(1);
+  EXPECT_GT(j["min_distance"]["overall"].get<double>(), j["d_q"].get<double>());
+  ASSERT_EQ(j["leaders"].size(), 2u) << j["leaders"].dump();
+  // The successor leads from T_elect after the pause until the resumed leader's first entry
+  // reaches it (it yields to the lower id); the leader keeps leading to the end of the path.
+  EXPECT_NE(j["leaders"][1]["id"].get<AgentId>(), kLeader);
+  EXPECT_LT(j["leaders"][1]["to"].get<double>(), kAt + kLong + 1.0);
+  EXPECT_GT(j["leaders"][0]["to"].get<double>(), kAt + kLong);
+}
+
+}  // namespace
