@@ -249,6 +249,15 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
     t_resumed_ = t;
     t_leader_seen_ = t;
     t_followers_seen_ = t;
+    // Its slot has moved on with the formation: a FLOW follower rejoins through FORM (APF on the
+    // flight level, slots assigned again, 4.3.2-4.3.3), not with the tracker straight to the slot.
+    if (!leading_ && phase_ == Phase::Flow) {
+      set_state(TaskState::Form, out);
+      phase_ = Phase::Form;
+      t_phase_ = t;
+      flow_offset_.reset();
+      last_target_.reset();
+    }
   }
   t_last_step_ = t;
   // Own positions of the last periods (the own row of the assignment, see formation_target).

@@ -64,7 +64,6 @@ SimNode::SimNode(const MissionConfig& m, transport::Bus& bus, const std::string&
       metrics_(metrics_config(m)),
       state_(m.ids.size(), TaskState::Init),
       finished_(m.ids.size(), false),
-      held_u_(m.ids.size(), Vec3::Zero()),
       paused_until_(m.ids.size(), -1.0) {
   for (const auto& f : m_.faults) {
     if (world_.index_of(f.agent) == world_.size())
@@ -269,9 +268,11 @@ void SimNode::complete_tick() {
         u[i][a] = std::isfinite(u[i][a]) ? std::clamp(u[i][a], -world_.params().u_max, world_.params().u_max) : 0.0;
       state_[i] = it->second.state;
       finished_[i] = it->second.finished;
-      held_u_[i] = u[i];
     } else if (b.alive && paused(b.id)) {
-      u[i] = held_u_[i];  // frozen: the vehicle keeps the last command (zero-order hold)
+      // Frozen: without commands the vehicle brakes to a hover and holds there (u = -v/Ts within
+      // u_max: stopped after v/u_max, at most v^2/(2 u_max) further on).
+      for (int a = 0; a < 3; ++a)
+        u[i][a] = std::clamp(-b.v_o[a] / m_.outdoor.Ts, -world_.params().u_max, world_.params().u_max);
     }
     samples[i] = {b.r_o, state_[i], b.alive, b.alive || !b.landed, finished_[i]};
   }

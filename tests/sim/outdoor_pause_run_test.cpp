@@ -16,13 +16,14 @@ namespace {
 namespace sc = swarmnav::scenario;
 using swarmnav::core::AgentId;
 
-constexpr int kAgents = 8;        // the thesis outdoor test (4.5.2)
-constexpr AgentId kFollower = 4;  // a follower of the first ring
-constexpr AgentId kLeader = 1;    // default outdoor leader
-constexpr double kAt = 60.0;      // s, during FLOW (formation reached at 40.2 s)
-constexpr double kShort = 5.0;    // s, longer than T_msg: its entry expires from every map
-constexpr double kLong = 20.0;    // s, longer than T_elect and T_fol
-constexpr double kSettle = 5.0;   // s after the pause at which the follower is checked
+constexpr int kAgents = 8;          // the thesis outdoor test (4.5.2)
+constexpr AgentId kFollower = 4;    // a follower of the first ring
+constexpr AgentId kLeader = 1;      // default outdoor leader
+constexpr double kAt = 60.0;        // s, during FLOW (formation reached at 40.2 s)
+constexpr double kShort = 5.0;      // s, longer than T_msg: its entry expires from every map
+constexpr double kLong = 20.0;      // s, longer than T_elect and T_fol
+constexpr double kJustAfter = 0.5;  // s after the pause: back in FORM to rejoin
+constexpr double kRejoined = 30.0;  // s after the pause: FLOW again (measured 20.5 s, APF at v_sat)
 
 sc::Scenario pausing(AgentId id, double duration) {
   sc::Scenario s = sc::default_outdoor_scenario(kAgents);
@@ -45,13 +46,15 @@ std::string state_at(const std::filesystem::path& dir, AgentId id, double t) {
   return "";
 }
 
-TEST(OutdoorPauseRun, FollowerPausedFiveSecondsRejoinsInFlowWithoutCollision) {
+TEST(OutdoorPauseRun, FollowerPausedFiveSecondsRejoinsThroughFormWithoutCollision) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / "outdoor_pause_follower";
   std::filesystem::remove_all(dir);
   const auto j = swarmnav::sim::run_inproc(sc::mission_config(pausing(kFollower, kShort)), dir.string()).summary;
   EXPECT_TRUE(j["success"].get<bool>()) << j.dump(1);
   EXPECT_GT(j["min_distance"]["overall"].get<double>(), j["d_q"].get<double>());
-  EXPECT_EQ(state_at(dir, kFollower, kAt + kShort + kSettle), "FLOW");
+  EXPECT_EQ(state_at(dir, kFollower, kAt - 1.0), "FLOW");
+  EXPECT_EQ(state_at(dir, kFollower, kAt + kShort + kJustAfter), "FORM");
+  EXPECT_EQ(state_at(dir, kFollower, kAt + kShort + kRejoined), "FLOW");
   ASSERT_EQ(j["leaders"].size(), 1u) << j["leaders"].dump();  // nobody took the lead
 }
 

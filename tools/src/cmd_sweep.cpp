@@ -3,6 +3,9 @@
 // mission) run in process for every (tau_com, loss) pair and R channel seeds (tools/sweep.hpp).
 // Writes DIR/sweep.csv (docs/REPORT.md format; `swarmnav report DIR` draws the heat maps) and
 // DIR/sweep.json, prints the success-rate and mean-metric tables (or sweep.json with --json).
+// With `--fault leader|follower|pause --trials N --at T0,T1 [--duration D]`: a fault campaign, N
+// trials per cell with one fault each (tools/sweep.hpp), the channel the scenario's unless --tau /
+// --loss are given; writes DIR/faults.csv and DIR/faults.json, prints the campaign table.
 #include "swarmnav/tools/command.hpp"
 #include "swarmnav/tools/out_dir.hpp"
 #include "swarmnav/tools/sweep.hpp"
@@ -30,14 +33,31 @@ struct CmdOptions {
   bool force = false;  ///< empty a non-empty --out first
   bool json = false;
   bool quiet = false;
+  std::string fault;  ///< "" or leader | follower | pause
+  int trials = 100;
+  std::string at = "40,90";
+  double duration = 5.0;
 };
 
-void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given) {
+void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, bool tau_given, bool loss_given) {
   const scenario::Scenario base =
       c.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(c.scenario_path);
   SweepOptions o;
   o.tau = parse_number_list(c.tau, "--tau");
   o.loss = parse_number_list(c.loss, "--loss");
+  if (!c.fault.empty()) {
+    FaultCampaign f;
+    f.kind = parse_fault_kind(c.fault);
+    f.trials = c.trials;
+    const auto at = parse_number_list(c.at, "--at");
+    if (at.size() != 2) throw std::invalid_argument("--at = " + c.at + ": expected T0,T1 (two times in s)");
+    f.t0 = at[0];
+    f.t1 = at[1];
+    f.duration = c.duration;
+    o.fault = f;
+    if (!tau_given) o.tau = {base.channel.tau_com};  // a campaign runs on the scenario's channel
+    if (!loss_given) o.loss = {base.channel.loss};
+  }
   o.runs = c.runs;
   o.seed = c.seed;
   if (burst_given) o.burst = c.burst;
@@ -48,6 +68,24 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto rows = run_sweep(base, o);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (o.fault) {
+    const nlohmann::json j = fault_json(base, o, rows, wall);
+    if (!c.out.empty()) {
+      std::filesystem::create_directories(c.out);
+      write_fault_csv(std::filesystem::path(c.out) / "faults.csv", rows);
+      std::ofstream f(std::filesystem::path(c.out) / "faults.json");
+      f << j.dump(2) << "\n";
+      if (!f) throw std::runtime_error("cannot write " + (std::filesystem::path(c.out) / "faults.json").string());
+    }
+    if (c.json) {
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << format_fault_table(j);
+      std::printf("%zu runs in %.1f s wall on %d thread(s)%s\n", rows.size(), wall, o.threads,
+                  c.out.empty() ? "" : (", written to " + c.out).c_str());
+    }
+    return;
+  }
   const nlohmann::json j = sweep_json(base, o, rows, wall);
   if (!c.out.empty()) {
     std::filesystem::create_directories(c.out);
@@ -70,8 +108,23 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given) {
 void setup_sweep(CLI::App& app, int& code) {
   auto c = std::make_shared<CmdOptions>();
   app.add_option("scenario", c->scenario_path, "outdoor scenario file (default: the built-in default mission)");
-  app.add_option("--tau", c->tau, "one-hop delays tau_com in s, comma-separated, each >= 0")->capture_default_str();
-  app.add_option("--loss", c->loss, "loss probabilities, comma-separated, each in [0, 1)")->capture_default_str();
+  auto* tau = app.add_option("--tau", c->tau,
+                             "one-hop delays tau_com in s, comma-separated, each >= 0 (a fault "
+                             "campaign: default the scenario's)")
+                  ->capture_default_str();
+  auto* loss = app.add_option("--loss", c->loss,
+                              "loss probabilities, comma-separated, each in [0, 1) (a fault "
+                              "campaign: default the scenario's)")
+                   ->capture_default_str();
+  app.add_option("--fault", c->fault,
+                 "fault campaign: leader (kill of the leader), follower (kill of a follower drawn per trial) or "
+                 "pause (of any agent drawn per trial); writes faults.csv and faults.json")
+      ->check(CLI::IsMember({"leader", "follower", "pause"}));
+  app.add_option("--trials", c->trials, "fault campaign: trials per (tau, loss) cell, trial r uses seed + r")
+      ->capture_default_str();
+  app.add_option("--at", c->at, "fault campaign: T0,T1 in s, fault time drawn uniformly in [T0, T1] per trial")
+      ->capture_default_str();
+  app.add_option("--duration", c->duration, "fault campaign: pause duration in s")->capture_default_str();
   app.add_option("--runs", c->runs, "channel seeds per (tau, loss) cell")->capture_default_str();
   app.add_option("--seed", c->seed, "seed of run 0; run r uses seed + r (changes the loss/jitter draws only)")
       ->capture_default_str();
@@ -83,10 +136,10 @@ void setup_sweep(CLI::App& app, int& code) {
   app.add_flag("--json", c->json, "print sweep.json instead of the tables");
   app.add_flag("--quiet", c->quiet, "no progress bar");
   app.add_flag("--force", c->force, "empty the sweep folder first if it is not empty");
-  app.callback([c, burst, jitter] {
+  app.callback([c, burst, jitter, tau, loss] {
     std::optional<OutDir> out;
     if (!c->out.empty()) out.emplace(c->out, c->force);
-    sweep_command(*c, burst->count() > 0, jitter->count() > 0);
+    sweep_command(*c, burst->count() > 0, jitter->count() > 0, tau->count() > 0, loss->count() > 0);
   });
 }
 

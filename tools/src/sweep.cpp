@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -128,7 +129,44 @@ std::string failure_cause(const nlohmann::json& s) {
   return c;
 }
 
+/// A uniform draw in [0, 1) from the 53 high bits (std::mt19937_64 is the same on every platform,
+/// std::uniform_real_distribution is not).
+double unit_draw(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+
+/// The fault of trial `r` of a campaign (seeded with the trial's scenario seed).
+scenario::FaultSpec draw_fault(const FaultCampaign& f, const scenario::Scenario& s, std::uint64_t seed) {
+  std::mt19937_64 g(seed);
+  scenario::FaultSpec spec;
+  spec.t = f.t0 + (f.t1 - f.t0) * unit_draw(g);
+  std::vector<core::AgentId> pool;
+  for (const auto& a : s.agents)
+    if (f.kind == FaultKind::Pause || (f.kind == FaultKind::Leader) == (a.id == s.leader)) pool.push_back(a.id);
+  spec.agent = pool[static_cast<std::size_t>(g() % pool.size())];
+  spec.kind = f.kind == FaultKind::Pause ? "pause" : "kill";
+  spec.duration = f.kind == FaultKind::Pause ? f.duration : 0.0;
+  return spec;
+}
+
 }  // namespace
+
+const char* to_string(FaultKind k) {
+  switch (k) {
+    case FaultKind::Leader:
+      return "leader";
+    case FaultKind::Follower:
+      return "follower";
+    case FaultKind::Pause:
+      return "pause";
+  }
+  return "?";
+}
+
+FaultKind parse_fault_kind(const std::string& text) {
+  if (text == "leader") return FaultKind::Leader;
+  if (text == "follower") return FaultKind::Follower;
+  if (text == "pause") return FaultKind::Pause;
+  bad("--fault", "'" + text + "'", "expected leader, follower or pause");
+}
 
 std::vector<double> parse_number_list(const std::string& text, const std::string& option) {
   std::vector<double> out;
@@ -168,6 +206,17 @@ SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base)
     bad("--burst", fmt_opt_value(*o.burst), "mean loss burst length must be finite and >= 1 (1 = independent losses)");
   if (o.jitter && !(std::isfinite(*o.jitter) && *o.jitter >= 0.0))
     bad("--jitter", fmt_opt_value(*o.jitter), "jitter must be finite and >= 0 s");
+  if (o.fault) {
+    const FaultCampaign& f = *o.fault;
+    const std::string window = num_text(f.t0) + "," + num_text(f.t1);
+    if (f.trials < 1) bad("--trials", std::to_string(f.trials), "must be >= 1");
+    if (!(std::isfinite(f.t0) && std::isfinite(f.t1) && 0.0 <= f.t0 && f.t0 <= f.t1 && f.t1 <= base.duration))
+      bad("--at", window, "must be T0,T1 with 0 <= T0 <= T1 <= duration = " + num_text(base.duration) + " s");
+    if (f.kind == FaultKind::Pause && !(std::isfinite(f.duration) && f.duration > 0.0))
+      bad("--duration", fmt_opt_value(f.duration), "a pause lasts a finite time > 0 s");
+    if (f.kind == FaultKind::Follower && base.agents_count() < 2)
+      bad("--fault", "follower", "the scenario has no follower");
+  }
   const double burst = o.burst.value_or(base.channel.burst_length);
   std::sort(o.tau.begin(), o.tau.end());
   o.tau.erase(std::unique(o.tau.begin(), o.tau.end()), o.tau.end());
@@ -189,7 +238,7 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
   std::vector<scenario::Scenario> jobs;
   for (double tau : o.tau)
     for (double loss : o.loss)
-      for (int r = 0; r < o.runs; ++r) {
+      for (int r = 0; r < (o.fault ? o.fault->trials : o.runs); ++r) {
         scenario::Scenario s = base;
         s.channel.tau_com = tau;
         s.channel.loss = loss;
@@ -197,6 +246,16 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
         if (o.jitter) s.channel.jitter = *o.jitter;
         s.seed = o.seed + static_cast<std::uint64_t>(r);
         SweepRow row;
+        if (o.fault) {
+          const scenario::FaultSpec f = draw_fault(*o.fault, s, s.seed);
+          s.faults.push_back(f);
+          std::stable_sort(s.faults.begin(), s.faults.end(),
+                           [](const scenario::FaultSpec& a, const scenario::FaultSpec& b) { return a.t < b.t; });
+          row.fault = to_string(o.fault->kind);
+          row.fault_agent = f.agent;
+          row.fault_t = f.t;
+          row.fault_duration = f.duration;
+        }
         row.tau_com = tau;
         row.loss = loss;
         row.seed = s.seed;
@@ -404,6 +463,157 @@ std::string format_sweep_tables(const nlohmann::json& j) {
       }
       os << "\n";
     }
+  }
+  bool any = false;
+  for (const auto& c : j["table"]) any = any || !c["failure_causes"].empty();
+  os << "failure causes:" << (any ? "" : " none") << "\n";
+  for (const auto& c : j["table"]) {
+    if (c["failure_causes"].empty()) continue;
+    os << "  tau " << num_text(c["tau_com"].get<double>()) << " s, loss " << num_text(c["loss"].get<double>()) << ":";
+    for (const auto& [cause, n] : c["failure_causes"].items()) os << " " << cause << " x" << n.get<int>();
+    os << "\n";
+  }
+  return os.str();
+}
+
+namespace {
+/// failover_s of the first leader change in the run (null, or not closed: NaN).
+double first_failover(const nlohmann::json& s) {
+  if (!s.is_object() || !s.contains("failover_s") || s["failover_s"].empty()) return NAN;
+  const auto& v = s["failover_s"][0];
+  return v.is_number() ? v.get<double>() : NAN;
+}
+double leaders_count(const nlohmann::json& s) {
+  return s.is_object() && s.contains("leaders") ? static_cast<double>(s["leaders"].size()) : NAN;
+}
+std::string cell(double v) { return std::isfinite(v) ? num_text(v) : std::string(); }
+}  // namespace
+
+std::vector<std::string> fault_csv_header() {
+  return {"tau_com",       "loss",
+          "seed",          "fault",
+          "agent",         "t",
+          "duration",      "success",
+          "failure_cause", "failover_s",
+          "leaders",       "two_leaders_s",
+          "min_distance",  "waypoints_visited",
+          "mission_time"};
+}
+
+std::string fault_csv_line(const SweepRow& r) {
+  const nlohmann::json& s = r.summary;
+  const bool has = s.is_object();
+  std::string line = num_text(r.tau_com) + "," + num_text(r.loss) + "," + std::to_string(r.seed) + "," + r.fault + "," +
+                     std::to_string(r.fault_agent) + "," + num_text(r.fault_t) + "," + num_text(r.fault_duration) +
+                     "," + (r.success ? "1" : "0") + "," + (r.success ? "none" : r.failure_cause);
+  line += "," + cell(has ? first_failover(s) : NAN);
+  line += "," + cell(has ? leaders_count(s) : NAN);
+  line += "," + cell(has ? jnum(s, {"two_leaders_s"}) : NAN);
+  line += "," + cell(has ? jnum(s, {"min_distance", "overall"}) : NAN);
+  line += "," + cell(has ? jnum(s, {"waypoints_visited"}) : NAN);
+  line += "," + cell(has ? jnum(s, {"times", "all_home"}) : NAN);
+  return line;
+}
+
+void write_fault_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows) {
+  std::ofstream f(file);
+  if (!f) throw std::runtime_error("cannot write " + file.string());
+  const auto h = fault_csv_header();
+  for (std::size_t i = 0; i < h.size(); ++i) f << (i ? "," : "") << h[i];
+  f << "\n";
+  for (const auto& r : rows) f << fault_csv_line(r) << "\n";
+  if (!f) throw std::runtime_error("cannot write " + file.string());
+}
+
+nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_in, const std::vector<SweepRow>& rows,
+                          double wall_seconds) {
+  const SweepOptions o = validated(o_in, base);
+  if (!o.fault) throw std::invalid_argument("fault_json: not a fault campaign");
+  const FaultCampaign& fc = *o.fault;
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["scenario"] = base.name;
+  j["source"] = base.source;
+  j["agents"] = base.agents_count();
+  j["fault"] = to_string(fc.kind);
+  j["window"] = {fc.t0, fc.t1};
+  if (fc.kind == FaultKind::Pause) j["pause_duration"] = fc.duration;
+  j["on_failure"] = base.on_failure == scenario::FailurePolicy::Land ? "land" : "hover";
+  j["trials_per_cell"] = fc.trials;
+  j["seeds"] = {o.seed, o.seed + static_cast<std::uint64_t>(fc.trials) - 1};
+  j["seed_changes"] = "the channel's loss and jitter draws and the fault's time and agent (trial r: seed + r)";
+  j["tau"] = o.tau;
+  j["loss"] = o.loss;
+  j["burst_length"] = o.burst.value_or(base.channel.burst_length);
+  j["threads"] = o.threads;
+  j["wall_seconds"] = wall_seconds;
+  j["total_runs"] = rows.size();
+  struct Cell {
+    int trials = 0, ok = 0;
+    std::map<std::string, int> causes;
+    std::vector<double> failover;
+    double two_max = NAN, dmin = NAN;
+    nlohmann::json failed = nlohmann::json::array();
+  };
+  std::map<std::pair<double, double>, Cell> cells;
+  for (const auto& r : rows) {
+    Cell& c = cells[{r.tau_com, r.loss}];
+    ++c.trials;
+    if (r.success) ++c.ok;
+    else {
+      ++c.causes[r.failure_cause];
+      c.failed.push_back({{"seed", r.seed}, {"agent", r.fault_agent}, {"t", r.fault_t}, {"cause", r.failure_cause}});
+    }
+    if (!r.summary.is_object()) continue;
+    const double fo = first_failover(r.summary);
+    if (std::isfinite(fo)) c.failover.push_back(fo);
+    const double two = jnum(r.summary, {"two_leaders_s"}), d = jnum(r.summary, {"min_distance", "overall"});
+    if (std::isfinite(two)) c.two_max = std::isfinite(c.two_max) ? std::max(c.two_max, two) : two;
+    if (std::isfinite(d)) c.dmin = std::isfinite(c.dmin) ? std::min(c.dmin, d) : d;
+  }
+  nlohmann::json table = nlohmann::json::array();
+  for (auto& [key, c] : cells) {
+    std::sort(c.failover.begin(), c.failover.end());
+    const std::size_t n = c.failover.size();
+    const double median =
+        n == 0 ? NAN : (n % 2 ? c.failover[n / 2] : 0.5 * (c.failover[n / 2 - 1] + c.failover[n / 2]));
+    table.push_back({{"tau_com", key.first},
+                     {"loss", key.second},
+                     {"trials", c.trials},
+                     {"successes", c.ok},
+                     {"success_rate", static_cast<double>(c.ok) / c.trials},
+                     {"failure_causes", c.causes},
+                     {"failovers", n},
+                     {"failover_s_median", num(median)},
+                     {"failover_s_max", num(n ? c.failover.back() : NAN)},
+                     {"two_leaders_s_max", num(c.two_max)},
+                     {"min_distance_min", num(c.dmin)},
+                     {"failed", c.failed}});
+  }
+  j["table"] = table;
+  return j;
+}
+
+std::string format_fault_table(const nlohmann::json& j) {
+  std::ostringstream os;
+  char b[160];
+  os << j["fault"].get<std::string>() << " faults at t uniform in [" << num_text(j["window"][0].get<double>()) << ", "
+     << num_text(j["window"][1].get<double>()) << "] s";
+  if (j.contains("pause_duration")) os << ", pauses of " << num_text(j["pause_duration"].get<double>()) << " s";
+  os << ", " << j["agents"].get<int>() << " agents, failed vehicles " << j["on_failure"].get<std::string>() << "\n";
+  std::snprintf(b, sizeof b, "%-8s %-6s %-20s %13s %13s %14s %12s\n", "tau_com", "loss", "success", "failover med",
+                "failover max", "two-leader max", "closest pair");
+  os << b;
+  auto f = [](const nlohmann::json& v, const char* unit) {
+    return v.is_null() ? std::string("-") : (fmt_g(std::round(v.get<double>() * 100.0) / 100.0) + unit);
+  };
+  for (const auto& c : j["table"]) {
+    std::snprintf(b, sizeof b, "%-8s %-6s %6d/%-4d %7.1f%%  %13s %13s %14s %12s\n",
+                  (num_text(c["tau_com"].get<double>()) + " s").c_str(), num_text(c["loss"].get<double>()).c_str(),
+                  c["successes"].get<int>(), c["trials"].get<int>(), 100.0 * c["success_rate"].get<double>(),
+                  f(c["failover_s_median"], " s").c_str(), f(c["failover_s_max"], " s").c_str(),
+                  f(c["two_leaders_s_max"], " s").c_str(), f(c["min_distance_min"], " m").c_str());
+    os << b;
   }
   bool any = false;
   for (const auto& c : j["table"]) any = any || !c["failure_causes"].empty();

@@ -48,7 +48,7 @@
 // Followers need the mission path (waypoints_o) to be elected; without it they only vote.
 // Back after a freeze (more than T_msg since its previous step: a paused computer), an agent
 // restarts its loss timers: no election before T_elect, no STOP before T_fol, no abort before T_led
-// counted from then, as it has heard nothing meanwhile.
+// counted from then, as it has heard nothing meanwhile; a FLOW follower goes back to FORM to rejoin.
 //
 // Lost vehicles (OutdoorParams::lost_vehicles = Obstacle, swarmnav's extension, docs/FIDELITY.md
 // "Failed vehicles as obstacles"; Forget is the thesis): the last entry of an agent that expires

@@ -15,10 +15,12 @@
 // the DDS launcher also kills its process); the world then lets it hover or land (on_failure).
 // fail_agent() does the same for an agent that stopped answering (DDS lockstep timeout).
 // A fault "pause" (a frozen companion computer, issue 13) keeps the agent alive in the world but
-// frozen from t to t + duration: the sim does not wait for its answers and its vehicle keeps the
-// last command it sent (zero-order hold), its reported state stays the last one; the in-process
-// runner does not step its node meanwhile (paused()) and drops what it was sent (a frozen process
-// reads nothing). From t + duration on it answers again.
+// frozen from t to t + duration: the sim does not wait for its answers and its vehicle, without
+// commands, brakes to a hover where it is (u = -v/Ts within u_max) and holds there, its reported
+// state stays the last one; the in-process runner does not step its node meanwhile (paused()) and
+// drops what it was sent (a frozen process reads nothing). From t + duration on it answers again.
+// (Holding the last command instead let a frozen leader cruise on into its stopped followers:
+// docs/RELIABILITY.md "Pauses".)
 //
 // Real time (asynchronous sampling, thesis 2.3.6; only the swarmnav-sim process, the in-process
 // runner stays lockstep): the process calls step_realtime() every Ts of wall time instead of
@@ -130,7 +132,6 @@ class SimNode {
   std::map<AgentId, core::Command> answers_;    // commands of tick k_
   std::vector<TaskState> state_;                // last reported, per body
   std::vector<bool> finished_;                  // last reported, per body
-  std::vector<Vec3> held_u_;                    // last command applied, per body (held while paused)
   std::vector<double> paused_until_;            // s, per body: frozen while t < this (pause faults)
   std::vector<core::RunEvent> pending_events_;  // of the current tick, written sorted
   std::vector<core::Command> cmd_buf_;

@@ -8,6 +8,12 @@
 // and the controllers are the scenario's and do not depend on it: with loss = 0 and jitter = 0 every
 // seed of a cell gives the same run.
 //
+// Fault campaigns (SweepOptions::fault, `swarmnav sweep --fault leader|follower|pause`): every
+// (tau_com, loss) cell runs `trials` trials instead of `runs` seeds; trial r uses scenario seed S + r
+// and, drawn from a generator seeded with S + r, one fault at a time uniform in [t0, t1] of the
+// scenario's leader (kill), of a follower drawn uniformly (kill), or of any agent drawn uniformly
+// (pause of `duration`), added to the scenario's faults. One faults.csv row per trial.
+//
 // Runs are spread over worker threads, one run per thread at a time; every run depends only on its
 // scenario, so results (rows, in grid order) do not depend on the thread count.
 #include "swarmnav/scenario/scenario.hpp"
@@ -22,15 +28,30 @@
 
 namespace swarmnav::tools {
 
+/// What a fault campaign injects in each trial.
+enum class FaultKind { Leader, Follower, Pause };
+const char* to_string(FaultKind k);  ///< "leader" | "follower" | "pause"
+/// Parses "leader" | "follower" | "pause"; throws std::invalid_argument naming --fault otherwise.
+FaultKind parse_fault_kind(const std::string& text);
+
+struct FaultCampaign {
+  FaultKind kind = FaultKind::Leader;
+  int trials = 100;       ///< trials per (tau, loss) cell, >= 1
+  double t0 = 40.0;       ///< s, window of the fault time, 0 <= t0 <= t1 <= duration (default: FLOW
+  double t1 = 90.0;       ///< s  of the default mission, formation 40.2 s, path done 93.4 s)
+  double duration = 5.0;  ///< s, pause only, > 0
+};
+
 struct SweepOptions {
   std::vector<double> tau{0.0, 0.1, 0.2, 0.3, 0.5};  ///< s, one-hop delays tau_com (4.2), each finite >= 0
   std::vector<double> loss{0.0, 0.1, 0.2, 0.4};      ///< message loss probabilities, each in [0, 1)
   int runs = 3;                                      ///< channel seeds per cell, >= 1
   std::uint64_t seed = 1;                            ///< seed of run 0; run r uses seed + r
   std::optional<double> burst;  ///< mean loss burst length (messages), >= 1; unset: the scenario's channel.burst_length
-  std::optional<double> jitter;  ///< s, delay jitter std-dev, >= 0; unset: the scenario's channel.jitter
-  int threads = 2;               ///< runs in parallel, >= 1
-  bool progress = false;         ///< progress bar with ETA on stderr
+  std::optional<double> jitter;        ///< s, delay jitter std-dev, >= 0; unset: the scenario's channel.jitter
+  int threads = 2;                     ///< runs in parallel, >= 1
+  bool progress = false;               ///< progress bar with ETA on stderr
+  std::optional<FaultCampaign> fault;  ///< set: a fault campaign (trials replace runs)
 };
 
 /// One run of the grid.
@@ -46,6 +67,11 @@ struct SweepRow {
   std::string failure_cause;
   std::string error;       ///< what() if the run threw
   nlohmann::json summary;  ///< the run's summary.json (null if it threw)
+  // Fault campaigns only.
+  std::string fault;  ///< "" or the FaultKind of the campaign
+  core::AgentId fault_agent = 0;
+  double fault_t = 0.0;         ///< s, drawn in [t0, t1]
+  double fault_duration = 0.0;  ///< s, pause only
 };
 
 /// Parses a comma-separated list of numbers for option `option` ("--tau"): throws
@@ -71,6 +97,19 @@ std::vector<std::string> sweep_csv_header();
 /// the metric does not exist (e.g. formation never reached).
 std::string sweep_csv_line(const SweepRow& r);
 void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows);
+
+/// faults.csv (docs/RELIABILITY.md): tau_com, loss, seed, fault, agent, t, duration, success,
+/// failure_cause, failover_s (the first leader change after the fault; empty if none), leaders (how
+/// many agents led), two_leaders_s, min_distance, waypoints_visited, mission_time.
+std::vector<std::string> fault_csv_header();
+std::string fault_csv_line(const SweepRow& r);
+void write_fault_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows);
+/// faults.json: the campaign's inputs and, per (tau, loss) cell, trials, successes, failure causes,
+/// failover_s median and max, two_leaders_s max, min_distance min, and the failed trials.
+nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o, const std::vector<SweepRow>& rows,
+                          double wall_seconds);
+/// The fault campaign's table (one line per cell), as printed.
+std::string format_fault_table(const nlohmann::json& faults);
 
 /// sweep.json: inputs, per-cell aggregate table (runs, successes, success_rate, failure causes,
 /// mean of every metric over the runs where it exists, min of min_distance) and per-run causes.

@@ -1,0 +1,125 @@
+// `swarmnav sweep --fault` campaigns (tools/sweep.hpp): each trial draws its fault's time in the
+// window and its agent from the trial's seed (the same rows every time), a leader campaign kills
+// the leader and a follower campaign never does, a pause campaign pauses for the duration, the
+// command writes faults.csv with one row per trial, and bad campaign options name the option.
+#include "swarmnav/scenario/scenario.hpp"
+#include "swarmnav/tools/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+#include "../support/cli.hpp"
+
+namespace fs = std::filesystem;
+namespace tl = swarmnav::tools;
+
+namespace {
+
+constexpr int kAgents = 8;  // the default mission (4.5.2)
+constexpr swarmnav::core::AgentId kLeader = 1;
+constexpr double kT0 = 40.0;  // s, FLOW of the default mission
+constexpr double kT1 = 90.0;  // s
+constexpr int kTrials = 3;
+constexpr double kPause = 5.0;  // s
+
+const swarmnav::scenario::Scenario& base() {
+  static const auto s = swarmnav::scenario::default_outdoor_scenario(kAgents);
+  return s;
+}
+
+tl::SweepOptions campaign(tl::FaultKind kind) {
+  tl::SweepOptions o;
+  o.tau = {base().channel.tau_com};
+  o.loss = {0.0};
+  o.threads = 2;
+  tl::FaultCampaign f;
+  f.kind = kind;
+  f.trials = kTrials;
+  f.t0 = kT0;
+  f.t1 = kT1;
+  f.duration = kPause;
+  o.fault = f;
+  return o;
+}
+
+std::string message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SweepFault, LeaderCampaignKillsTheLeaderInTheWindowOncePerTrial) {
+  const auto rows = tl::run_sweep(base(), campaign(tl::FaultKind::Leader));
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kTrials));
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.fault, "leader");
+    EXPECT_EQ(r.fault_agent, kLeader);
+    EXPECT_GE(r.fault_t, kT0);
+    EXPECT_LE(r.fault_t, kT1);
+    ASSERT_TRUE(r.summary.is_object());
+    EXPECT_EQ(r.summary["leaders"].size(), 2u) << r.summary["leaders"].dump();  // a successor took over
+  }
+}
+
+TEST(SweepFault, DrawsDependOnlyOnTheSeed) {
+  const auto a = tl::run_sweep(base(), campaign(tl::FaultKind::Follower));
+  auto o = campaign(tl::FaultKind::Follower);
+  o.threads = 1;
+  const auto b = tl::run_sweep(base(), o);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(tl::fault_csv_line(a[i]), tl::fault_csv_line(b[i]));
+  EXPECT_NE(a[0].fault_t, a[1].fault_t);  // trial r has its own draw
+}
+
+TEST(SweepFault, FollowerCampaignNeverHitsTheLeader) {
+  auto o = campaign(tl::FaultKind::Follower);
+  o.fault->trials = 12;
+  o.fault->t0 = o.fault->t1 = 200.0;  // after the mission's end: the draws only
+  for (const auto& r : tl::run_sweep(base(), o)) EXPECT_NE(r.fault_agent, kLeader);
+}
+
+TEST(SweepFault, PauseCampaignPausesForTheDuration) {
+  const auto rows = tl::run_sweep(base(), campaign(tl::FaultKind::Pause));
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.fault, "pause");
+    EXPECT_DOUBLE_EQ(r.fault_duration, kPause);
+    EXPECT_TRUE(r.success) << r.summary.dump(1);
+  }
+}
+
+TEST(SweepFault, BadCampaignOptionsNameTheOption) {
+  auto o = campaign(tl::FaultKind::Leader);
+  o.fault->t1 = base().duration + 1.0;
+  EXPECT_NE(message([&] { tl::validated(o, base()); }).find("--at"), std::string::npos);
+  o = campaign(tl::FaultKind::Leader);
+  o.fault->trials = 0;
+  EXPECT_NE(message([&] { tl::validated(o, base()); }).find("--trials"), std::string::npos);
+  o = campaign(tl::FaultKind::Pause);
+  o.fault->duration = 0.0;
+  EXPECT_NE(message([&] { tl::validated(o, base()); }).find("--duration"), std::string::npos);
+  EXPECT_NE(message([&] { tl::parse_fault_kind("partition"); }).find("--fault"), std::string::npos);
+}
+
+TEST(SweepFault, CommandWritesOneFaultsCsvRowPerTrial) {
+  const fs::path dir = fs::temp_directory_path() / "swarmnav_sweep_fault_test";
+  fs::remove_all(dir);
+  const auto r =
+      swarmnav::testing::run_swarmnav("sweep --fault follower --trials 2 --at 50,60 --quiet --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream f(dir / "faults.csv");
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(f, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0].rfind("tau_com,loss,seed,fault,agent,t,", 0), 0u) << lines[0];
+  EXPECT_TRUE(fs::exists(dir / "faults.json"));
+  EXPECT_NE(r.output.find("follower faults"), std::string::npos) << r.output;
+}
+
+}  // namespace
