@@ -316,14 +316,22 @@ std::string sweep_csv_line(const SweepRow& r) {
   return line;
 }
 
-void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows) {
+namespace {
+// One CSV file of a sweep: the header, then one line per row (sweep.csv and faults.csv alike).
+template <class Line>
+void write_rows_csv(const std::filesystem::path& file, const std::vector<std::string>& header,
+                    const std::vector<SweepRow>& rows, Line line) {
   std::ofstream f(file);
   if (!f) throw std::runtime_error("cannot write " + file.string());
-  const auto h = sweep_csv_header();
-  for (std::size_t i = 0; i < h.size(); ++i) f << (i ? "," : "") << h[i];
+  for (std::size_t i = 0; i < header.size(); ++i) f << (i ? "," : "") << header[i];
   f << "\n";
-  for (const auto& r : rows) f << sweep_csv_line(r) << "\n";
+  for (const auto& r : rows) f << line(r) << "\n";
   if (!f) throw std::runtime_error("cannot write " + file.string());
+}
+}  // namespace
+
+void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows) {
+  write_rows_csv(file, sweep_csv_header(), rows, sweep_csv_line);
 }
 
 nlohmann::json sweep_json(const scenario::Scenario& base, const SweepOptions& o_in, const std::vector<SweepRow>& rows,
@@ -516,13 +524,7 @@ std::string fault_csv_line(const SweepRow& r) {
 }
 
 void write_fault_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows) {
-  std::ofstream f(file);
-  if (!f) throw std::runtime_error("cannot write " + file.string());
-  const auto h = fault_csv_header();
-  for (std::size_t i = 0; i < h.size(); ++i) f << (i ? "," : "") << h[i];
-  f << "\n";
-  for (const auto& r : rows) f << fault_csv_line(r) << "\n";
-  if (!f) throw std::runtime_error("cannot write " + file.string());
+  write_rows_csv(file, fault_csv_header(), rows, fault_csv_line);
 }
 
 nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_in, const std::vector<SweepRow>& rows,
