@@ -744,7 +744,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dds_latency_bench: --samples >= 10, --period-ms >= 1, --rounds >= 1\n");
     return 1;
   }
-  setenv("SWARMNAV_REALTIME_SPEED", "1", 1);
   int n = static_cast<int>(rest.size());
   benchmark::Initialize(&n, rest.data());
   if (benchmark::ReportUnrecognizedArguments(n, rest.data())) return 1;

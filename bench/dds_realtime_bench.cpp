@@ -371,7 +371,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dds_realtime_bench: --sim-time and --ready-timeout must be > 0 s\n");
     return 1;
   }
-  setenv("SWARMNAV_REALTIME_SPEED", "1", 1);  // true real time in every child
   int n = static_cast<int>(rest.size());
   benchmark::Initialize(&n, rest.data());
   if (benchmark::ReportUnrecognizedArguments(n, rest.data())) return 1;

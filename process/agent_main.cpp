@@ -85,7 +85,6 @@ int main(int argc, char** argv) {
   int participant_id = -1;
   std::string interface_address;
   bool no_shm = false;
-  if (const char* env = std::getenv("SWARMNAV_REALTIME_SPEED")) speed = std::atof(env);
   app.add_option("--id", id, "Agent id (one of the scenario's agents)")->required();
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--discovery", discovery,
@@ -103,7 +102,9 @@ int main(int argc, char** argv) {
   app.add_option("--participant-id", participant_id,
                  "RTPS participant id (fixes the ports; the launcher gives each process its own); -1: Fast DDS picks")
       ->check(CLI::Range(-1, swarmnav::transport::max_participant_id(0)));
-  app.add_option("--speed", speed, "clock realtime: wall-clock period Ts/speed (default $SWARMNAV_REALTIME_SPEED or 1)")
+  app.add_option(
+         "--speed", speed,
+         "clock realtime: wall-clock period Ts/speed (default 1: true real time; swarmnav run --speed passes it)")
       ->check(CLI::Range(0.01, 100.0));
   CLI11_PARSE(app, argc, argv);
 

@@ -8,7 +8,7 @@
 // - realtime: asynchronous sampling (thesis 2.3.6), the *_rt QoS (DdsConfig::lockstep = false):
 //   tick k+1 is integrated at t0 + (k+1) Ts_wall with the newest command of every agent (zero-order
 //   hold, SimNode::step_realtime), nobody is waited for; the agents step on their own timers.
-//   Ts_wall = Ts / speed (--speed, default $SWARMNAV_REALTIME_SPEED or 1: a faster-than-real-time
+//   Ts_wall = Ts / speed (--speed, default 1: a faster-than-real-time
 //   wall clock for tests, same protocol). A tick that starts more than Ts_wall/2 after its due time
 //   is a missed period; the due times stay on the grid t0 + k Ts_wall, so a late sim catches up and
 //   sim time keeps following the wall clock. summary.json gets "missed_periods" {sim, agents,
@@ -110,7 +110,6 @@ int main(int argc, char** argv) {
   int participant_id = -1;
   std::string interface_address;
   bool no_shm = false;
-  if (const char* env = std::getenv("SWARMNAV_REALTIME_SPEED")) speed = std::atof(env);
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "Run folder (docs/RUN-FOLDER.md); empty: none");
   app.add_option("--discovery", discovery,
@@ -128,7 +127,9 @@ int main(int argc, char** argv) {
   app.add_option("--participant-id", participant_id,
                  "RTPS participant id (fixes the ports; the launcher gives each process its own); -1: Fast DDS picks")
       ->check(CLI::Range(-1, swarmnav::transport::max_participant_id(0)));
-  app.add_option("--speed", speed, "clock realtime: wall-clock period Ts/speed (default $SWARMNAV_REALTIME_SPEED or 1)")
+  app.add_option(
+         "--speed", speed,
+         "clock realtime: wall-clock period Ts/speed (default 1: true real time; swarmnav run --speed passes it)")
       ->check(CLI::Range(0.01, 100.0));
   CLI11_PARSE(app, argc, argv);
 
@@ -140,10 +141,10 @@ int main(int argc, char** argv) {
   try {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor world: tools/indoor_dds.hpp
-      return swarmnav::process::indoor_sim_process(
-          s,
-          {0, discovery, profiles, ready_timeout, out_dir, status_file, participant_id, interface_address, !no_shm, log_dir},
-          *log, &g_stop);
+      return swarmnav::process::indoor_sim_process(s,
+                                                   {0, discovery, profiles, ready_timeout, out_dir, status_file,
+                                                    participant_id, interface_address, !no_shm, log_dir},
+                                                   *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;
     const std::size_t n = mission.ids.size();

@@ -7,6 +7,7 @@
 #include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
@@ -284,6 +285,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
                              "--log-level", opt.log_level, "--ready-timeout", std::to_string(ready_timeout)});
     if (!opt.profiles_file.empty()) argv.insert(argv.end(), {"--profiles", opt.profiles_file});
     if (!opt.shared_memory) argv.push_back("--no-shm");
+    if (opt.speed != 1.0) argv.insert(argv.end(), {"--speed", fmt::format("{}", opt.speed)});
     return argv;
   };
   auto start = [&](const std::string& name, std::vector<std::string> argv) -> Child& {

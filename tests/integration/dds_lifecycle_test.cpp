@@ -235,16 +235,16 @@ TEST(DdsDiscoveryServerDies, WithTwoServersOnlyTheKilledOneIsRecordedLost) {
 // peers would have lost them: the mission succeeds with every agent alive, and every agent still
 // knows all 9 other participants when it stops (the sim and its 7 peers, plus server 0 never again).
 TEST(DdsDiscoveryServerDies, RealtimeP2pSwarmKeepsItsPeersLongAfterTheLease) {
-  constexpr const char* kSpeed = "4";
+  constexpr double kSpeed = 4.0;
   constexpr int kKnownAfter = kAgents;  // the sim + 7 peers; the dead server is gone
   scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
   s.name = "server_dies_rt";
   s.clock = scenario::ClockMode::Realtime;
   const fs::path dir = temp_root() / s.name;
   fs::remove_all(dir);
-  ASSERT_EQ(setenv("SWARMNAV_REALTIME_SPEED", kSpeed, 1), 0);
   LaunchOptions o = quiet();
   o.server_crash_t = kServerDeathTime;
+  o.speed = kSpeed;
   int code = -1;
   std::string error;
   try {
@@ -252,7 +252,6 @@ TEST(DdsDiscoveryServerDies, RealtimeP2pSwarmKeepsItsPeersLongAfterTheLease) {
   } catch (const std::exception& e) {
     error = e.what();
   }
-  unsetenv("SWARMNAV_REALTIME_SPEED");
   ASSERT_TRUE(error.empty()) << error;
   const auto summary = summary_of(dir);
   ASSERT_TRUE(summary.contains("discovery_lost")) << summary.dump(2);

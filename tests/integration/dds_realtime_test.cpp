@@ -2,8 +2,8 @@
 // integrates on the wall clock with the newest command of each agent, each agent steps on its own
 // timer. Not deterministic, so nothing is compared bit for bit: the default outdoor mission
 // (8 agents, tau_com = 0.2 s, 4.5.3) must complete, and the missed periods must be reported.
-// The wall clock runs kSpeed times faster than real time (SWARMNAV_REALTIME_SPEED, inherited by
-// the children) so that the ~130 s mission fits in the test budget; the protocol is the same.
+// The wall clock runs kSpeed times faster than real time (LaunchOptions::speed, each child's
+// --speed) so that the ~130 s mission fits in the test budget; the protocol is the same.
 // Every wait is bounded by the launcher's timeouts; run_dds reaps every child.
 #include "swarmnav/process/launcher.hpp"
 #include "swarmnav/scenario/scenario.hpp"
@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 
 constexpr int kAgents = 8;            // the thesis outdoor test (4.5.2)
 constexpr double kTauCom = 0.2;       // s, hop delay of the thesis run (4.5.3)
-constexpr const char* kSpeed = "4";   // wall clock 4x real time: ~33 s for the mission
+constexpr double kSpeed = 4.0;        // wall clock 4x real time: ~33 s for the mission
 constexpr double kMinSimTime = 60.0;  // s: the mission (5 waypoints, formation, return) takes far longer
 
 fs::path temp_root() {
@@ -47,13 +47,12 @@ TEST(DdsRealtime, DefaultMissionCompletesAndReportsMissedPeriods) {
   s.name = "realtime_async";
   s.clock = scenario::ClockMode::Realtime;
   s.channel.tau_com = kTauCom;
-  ASSERT_EQ(setenv("SWARMNAV_REALTIME_SPEED", kSpeed, 1), 0);
   LaunchOptions o;
   o.bin_dir = SWARMNAV_BIN_DIR;
   o.progress = false;
+  o.speed = kSpeed;
   const fs::path out = temp_root() / "rt";
   const int code = run_dds(s, out.string(), true, o);
-  unsetenv("SWARMNAV_REALTIME_SPEED");
   EXPECT_TRUE(no_children_left());
 
   std::ifstream in(out / "summary.json");
@@ -64,7 +63,7 @@ TEST(DdsRealtime, DefaultMissionCompletesAndReportsMissedPeriods) {
   EXPECT_FALSE(summary["timed_out"].get<bool>());
   EXPECT_GT(summary["sim_time"].get<double>(), kMinSimTime);
   // Real time really paced the run: the wall time covers the sim time at the chosen speed.
-  EXPECT_GE(summary["wall_time"].get<double>(), summary["sim_time"].get<double>() / std::atof(kSpeed));
+  EXPECT_GE(summary["wall_time"].get<double>(), summary["sim_time"].get<double>() / kSpeed);
 
   ASSERT_TRUE(summary.contains("missed_periods")) << summary.dump(2);
   const auto& mp = summary["missed_periods"];

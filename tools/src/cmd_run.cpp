@@ -93,7 +93,9 @@ int run_command(const RunOptions& o_in) {
   const OutDir out(o.out_dir, o.force);  // an empty folder of its own, held for the whole run
   if (!o.inproc) {
     // One process per agent + the sim + a discovery server on 127.0.0.1 (tools/launcher.hpp).
-    return process::run_dds(s, o.out_dir, o.json);
+    process::LaunchOptions lo;
+    lo.speed = o.speed;
+    return process::run_dds(s, o.out_dir, o.json, lo);
   }
   if (s.mode == scenario::Mode::Indoor) {
     return run_indoor_inproc(s, o.out_dir, o.json);
@@ -121,6 +123,10 @@ void setup_run(CLI::App& app, int& code) {
   app.add_option("--out", o->out_dir, "Run folder (default runs/<name>-<UTC time>)");
   app.add_flag("--json", o->json, "Print summary.json instead of the timeline");
   app.add_flag("--force", o->force, "Empty the run folder first if it is not empty (else a non-empty one is refused)");
+  app.add_option("--speed", o->speed,
+                 "DDS runs with clock: realtime: every process's wall-clock period is Ts/speed (default 1, true real "
+                 "time; 4 runs four times faster)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--topology", o->topology,
                  "DDS topology: p2p (agents exchange entries directly) or relay (through the sim); overrides the "
                  "scenario's transport.topology")

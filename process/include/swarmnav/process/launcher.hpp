@@ -47,6 +47,9 @@ struct LaunchOptions {
   /// server dies"); < 0: never.
   double server_crash_t = -1.0;
   bool shared_memory = true;  ///< false: every DDS process with --no-shm (UDP only)
+  /// clock realtime: every process's wall-clock period is Ts / speed (their --speed), > 0; 1 is
+  /// true real time. No effect in lockstep.
+  double speed = 1.0;
 };
 
 /// Runs an outdoor scenario over DDS processes into out_dir. Prints summary.json (json) or the

@@ -20,6 +20,7 @@ struct RunOptions {
   bool force = false;         ///< empty a non-empty out_dir first (else it is refused)
   bool progress = false;      ///< progress bar on stderr (tools/progress.hpp; cmd_run sets it unless --json)
   std::string topology;       ///< "p2p" | "relay": overrides the scenario's transport.topology; empty: keep it
+  double speed = 1.0;         ///< DDS runs with clock realtime: wall-clock period Ts / speed, > 0
 };
 
 /// Runs an outdoor scenario in-process into opts.out_dir (empty: no run folder) and returns the
