@@ -409,6 +409,21 @@ nlohmann::json sweep_json(const scenario::Scenario& base, const SweepOptions& o_
   return j;
 }
 
+namespace {
+// The "failure causes:" lines of a sweep's table (sweep and fault campaigns alike), per cell.
+void print_failure_causes(std::ostream& os, const nlohmann::json& table) {
+  bool any = false;
+  for (const auto& c : table) any = any || !c["failure_causes"].empty();
+  os << "failure causes:" << (any ? "" : " none") << "\n";
+  for (const auto& c : table) {
+    if (c["failure_causes"].empty()) continue;
+    os << "  tau " << num_text(c["tau_com"].get<double>()) << " s, loss " << num_text(c["loss"].get<double>()) << ":";
+    for (const auto& [cause, n] : c["failure_causes"].items()) os << " " << cause << " x" << n.get<int>();
+    os << "\n";
+  }
+}
+}  // namespace
+
 std::string format_sweep_tables(const nlohmann::json& j) {
   const auto taus = j["tau"].get<std::vector<double>>();
   const auto losses = j["loss"].get<std::vector<double>>();
@@ -472,15 +487,7 @@ std::string format_sweep_tables(const nlohmann::json& j) {
       os << "\n";
     }
   }
-  bool any = false;
-  for (const auto& c : j["table"]) any = any || !c["failure_causes"].empty();
-  os << "failure causes:" << (any ? "" : " none") << "\n";
-  for (const auto& c : j["table"]) {
-    if (c["failure_causes"].empty()) continue;
-    os << "  tau " << num_text(c["tau_com"].get<double>()) << " s, loss " << num_text(c["loss"].get<double>()) << ":";
-    for (const auto& [cause, n] : c["failure_causes"].items()) os << " " << cause << " x" << n.get<int>();
-    os << "\n";
-  }
+  print_failure_causes(os, j["table"]);
   return os.str();
 }
 
@@ -617,15 +624,7 @@ std::string format_fault_table(const nlohmann::json& j) {
                   f(c["two_leaders_s_max"], " s").c_str(), f(c["min_distance_min"], " m").c_str());
     os << b;
   }
-  bool any = false;
-  for (const auto& c : j["table"]) any = any || !c["failure_causes"].empty();
-  os << "failure causes:" << (any ? "" : " none") << "\n";
-  for (const auto& c : j["table"]) {
-    if (c["failure_causes"].empty()) continue;
-    os << "  tau " << num_text(c["tau_com"].get<double>()) << " s, loss " << num_text(c["loss"].get<double>()) << ":";
-    for (const auto& [cause, n] : c["failure_causes"].items()) os << " " << cause << " x" << n.get<int>();
-    os << "\n";
-  }
+  print_failure_causes(os, j["table"]);
   return os.str();
 }
 
