@@ -307,7 +307,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   // RTPS participant ids (ports) chosen here: sim 0, the i-th agent 1 + i. Each process then binds
   // its own ports at the first try instead of 150 processes probing from id 0 (a port taken by
   // another run is still probed onwards, mutation_tries in the XML). docs/TRANSPORT.md "Relay".
-  // The indoor processes (tools/indoor_dds.hpp) accept the option and keep Fast DDS's own ids.
+  // The indoor processes (process/sim_process.hpp) accept the option and keep Fast DDS's own ids.
   start("sim", {bin + "/swarmnav-sim", "--out", out.string(), "--status", status_file, "--participant-id", "0"});
   std::map<AgentId, std::size_t> agent_index;  // id -> index in children
   for (const auto& a : s.agents) {
@@ -516,7 +516,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   const nlohmann::json summary = nlohmann::json::parse(in);
   if (json) {
     std::cout << summary.dump(2) << "\n";
-  } else if (s.mode == scenario::Mode::Indoor) {  // indoor summary (tools/indoor_dds.hpp)
+  } else if (s.mode == scenario::Mode::Indoor) {  // indoor summary (process/sim_process.hpp)
     std::cout << "scenario " << s.name << " over DDS (" << n << " indoor agent processes, leader " << s.leader << "): "
               << (summary.value("success", false) ? "SUCCESS"
                                                   : "FAILURE " + summary.value("failure_cause", std::string()))

@@ -18,7 +18,7 @@ std::string missing_ids(const std::vector<core::AgentId>& ids, const std::set<co
   return out;
 }
 
-void add_json_key(const std::string& file, const std::string& key, const std::string& value) {
+void add_json_key(const std::string& file, const std::string& key, const nlohmann::json& value) {
   nlohmann::json j;
   {
     std::ifstream in(file);

@@ -1,11 +1,11 @@
-// Indoor swarms over Fast DDS processes (process/indoor_dds.hpp, transport/dds_bus.hpp): the lockstep
+// Indoor swarms over Fast DDS processes (process/indoor_inproc.hpp, process/sim_process.hpp, transport/dds_bus.hpp): the lockstep
 // DDS run of the w = 0.9 m straight corridor with N = 30 gives the same run folder as the in-process
 // IndoorRunner (bit for bit) and completes, in both topologies (p2p: every agent reads its peers'
 // entries; relay: the sim attaches the sensed agents' entries to each perception); 40 agent
 // processes in p2p each hear all 39 peers (the 10-instance trap); the two relay modes deliver what
 // they promise.
 #include "swarmnav/process/discovery_server.hpp"
-#include "swarmnav/process/indoor_dds.hpp"
+#include "swarmnav/process/indoor_inproc.hpp"
 #include "swarmnav/process/launcher.hpp"
 #include "swarmnav/process/spawn.hpp"
 #include "swarmnav/scenario/configs.hpp"

@@ -102,38 +102,41 @@ LaunchOptions quiet() {
   return o;
 }
 
-// `swarmnav run` (p2p, default mission) is kill -9ed at tick ~300: every process it started ends
-// by itself within kOrphanTimeout, the sim's summary.json says why the run ended, ticks.csv has
-// whole rows and whole ticks, and none of the shared-memory files the processes had mapped is
-// left in /dev/shm.
-TEST(DdsLauncherDies, SimClosesTheRunFolderAndNothingStaysInDevShm) {
+// `swarmnav run ARGS` (p2p) is kill -9ed once the sim passed tick kill_tick: every process it
+// started ends by itself within kOrphanTimeout, the sim's summary.json says why the run ended,
+// ticks.csv has whole rows and whole ticks of `agents` rows, and none of the shared-memory files
+// the processes had mapped is left in /dev/shm. Outdoors and indoors: one sim process body.
+void expect_launcher_death_closes_the_run(const std::string& name, const std::vector<std::string>& args, int agents,
+                                          std::uint64_t kill_tick) {
   ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 1), 0);  // the launcher's orphans become ours to reap
-  const fs::path dir = temp_root() / "launcher_dies";
+  const fs::path dir = temp_root() / name;
   fs::remove_all(dir);
   SpawnOptions o;
-  o.argv = {std::string(SWARMNAV_BIN_DIR) + "/swarmnav", "run", "--out", dir.string()};
-  o.log_file = (temp_root() / "launcher_dies.out").string();
+  o.argv = {std::string(SWARMNAV_BIN_DIR) + "/swarmnav", "run"};
+  o.argv.insert(o.argv.end(), args.begin(), args.end());
+  o.argv.insert(o.argv.end(), {"--out", dir.string()});
+  o.log_file = (temp_root() / (name + ".out")).string();
   fs::create_directories(temp_root());
   const pid_t launcher = spawn(o);
   const fs::path status = dir / "logs" / "sim.status";
   const auto t0 = Clock::now();
   int st = 0;
   bool launcher_exited = false;
-  while (status_tick(status) < kKillTick && since(t0) < kStartTimeout) {
+  while (status_tick(status) < kill_tick && since(t0) < kStartTimeout) {
     if (reap(launcher, st)) {
       launcher_exited = true;
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ASSERT_FALSE(launcher_exited) << "swarmnav run exited (" << st << ") before tick " << kKillTick << "\n"
+  ASSERT_FALSE(launcher_exited) << "swarmnav run exited (" << st << ") before tick " << kill_tick << "\n"
                                 << tail_file(o.log_file, 20);
   const std::vector<pid_t> orphans = children_of(launcher);  // sim, agents, discovery server
   std::set<std::string> shm;
   for (pid_t p : orphans) shm.merge(shm_files(p));
   ::kill(launcher, SIGKILL);
   terminate(launcher, 0.0);  // reaps it
-  ASSERT_GE(orphans.size(), static_cast<std::size_t>(kAgents + 2)) << "sim, agents, server";
+  ASSERT_GE(orphans.size(), static_cast<std::size_t>(agents + 2)) << "sim, agents, server";
   EXPECT_FALSE(shm.empty()) << "the processes use shared memory on one host";
 
   // Every orphan ends by itself and is reaped here.
@@ -154,22 +157,40 @@ TEST(DdsLauncherDies, SimClosesTheRunFolderAndNothingStaysInDevShm) {
   ASSERT_TRUE(summary.contains("interrupted")) << summary.dump(2);
   EXPECT_TRUE(summary["interrupted"]["parent_gone"].get<bool>()) << summary.dump(2);
   EXPECT_EQ(summary["interrupted"]["signal"].get<int>(), SIGTERM);
-  EXPECT_GE(summary["interrupted"]["tick"].get<std::uint64_t>(), kKillTick);
+  EXPECT_GE(summary["interrupted"]["tick"].get<std::uint64_t>(), kill_tick);
   EXPECT_FALSE(summary["success"].get<bool>());
   const auto rows = lines(dir / "ticks.csv");
   ASSERT_GT(rows.size(), 1u);
   const auto columns = std::count(rows[0].begin(), rows[0].end(), ',');
   for (const auto& r : rows) ASSERT_EQ(std::count(r.begin(), r.end(), ','), columns) << r;
-  EXPECT_EQ((rows.size() - 1) % kAgents, 0u) << "a tick with fewer than " << kAgents << " rows";
+  EXPECT_EQ((rows.size() - 1) % static_cast<std::size_t>(agents), 0u) << "a tick with fewer than " << agents << " rows";
   for (const auto& f : shm) EXPECT_FALSE(fs::exists(f)) << f << " left in /dev/shm";
-  if (!HasFailure()) fs::remove_all(dir);
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
-// Discovery server 0 (the only one) is kill -9ed at t = 30 s in p2p: the launcher goes on, the
-// sim records the loss (summary.json "discovery_lost": server 0 about 2 s later, its lease), and
-// the already matched swarm keeps flying: the mission completes and equals the in-process run,
-// since every writer-reader pair was matched before tick 0 and talks directly.
-TEST(DdsDiscoveryServerDies, MatchedP2pSwarmKeepsFlyingAndTheLossIsRecorded) {
+TEST(DdsLauncherDies, SimClosesTheRunFolderAndNothingStaysInDevShm) {
+  expect_launcher_death_closes_the_run("launcher_dies", {}, kAgents, kKillTick);
+}
+
+// The same indoors (a corridor of kIndoorAgents, w = 0.9 m): the indoor sim records the interruption too.
+TEST(DdsLauncherDies, IndoorSimClosesTheRunFolderToo) {
+  constexpr int kIndoorAgents = 6;
+  constexpr std::uint64_t kIndoorKillTick = 40;
+  constexpr double kWidth = 0.9;
+  constexpr std::uint64_t kSeed = 1;
+  const fs::path file = temp_root() / "launcher_dies_indoor.yaml";
+  fs::create_directories(temp_root());
+  std::ofstream(file) << scenario::to_yaml(scenario::default_indoor_corridor("straight", kWidth, kIndoorAgents, kSeed));
+  expect_launcher_death_closes_the_run("launcher_dies_indoor", {file.string()}, kIndoorAgents, kIndoorKillTick);
+}
+
+// Discovery server 0 (the only one) is kill -9ed at t = 30 s in p2p, lockstep: the launcher goes
+// on and the already matched swarm keeps flying: the mission completes and equals the in-process
+// run, since every writer-reader pair was matched before tick 0 and talks directly. Whether the sim
+// records the loss depends on the wall time left after the kill: the server's 2 s lease must expire
+// first, and a lockstep run of the default mission here takes ~2.5 s in all (52x real time), so
+// the recording is checked in real time below, where the run outlasts the lease by far.
+TEST(DdsDiscoveryServerDies, MatchedLockstepP2pSwarmKeepsFlyingAndEqualsInprocess) {
   scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
   s.name = "server_dies";
   const fs::path dir = temp_root() / s.name;
@@ -189,44 +210,47 @@ TEST(DdsDiscoveryServerDies, MatchedP2pSwarmKeepsFlyingAndTheLossIsRecorded) {
   EXPECT_NE(launcher.find("kill -9 discovery server 0"), std::string::npos) << launcher;
   EXPECT_NE(launcher.find("the run goes on"), std::string::npos) << launcher;
   const auto summary = summary_of(dir / "dds");
-  ASSERT_TRUE(summary.contains("discovery_lost")) << summary.dump(2);
-  ASSERT_EQ(summary["discovery_lost"].size(), 1u);
-  EXPECT_EQ(summary["discovery_lost"][0]["id"].get<int>(), 0);
-  EXPECT_GE(summary["discovery_lost"][0]["t"].get<double>(), kServerDeathTime);
+  if (summary.contains("discovery_lost")) {  // the lease expired before the end (a slow machine)
+    EXPECT_GE(summary["discovery_lost"][0]["t"].get<double>(), kServerDeathTime) << summary.dump(2);
+  }
   EXPECT_EQ(code, 0) << summary.dump(2);
   EXPECT_EQ(slurp(dir / "inproc" / "ticks.csv"), slurp(dir / "dds" / "ticks.csv")) << "ticks.csv differs";
   EXPECT_EQ(slurp(dir / "inproc" / "events.csv"), slurp(dir / "dds" / "events.csv")) << "events.csv differs";
   if (!HasFailure()) fs::remove_all(dir);
 }
 
-// The launcher with two discovery servers (every process lists both): the sim knows both at the
-// start, server 0 is kill -9ed at t = 30 s, only it is recorded lost, and the run equals the
-// in-process one.
+// The launcher with two discovery servers (every process lists both), in real time (wall clock
+// 8x, so the run outlasts the 2 s lease of the killed server): the sim knows both at the start,
+// server 0 is kill -9ed at t = 30 s, only it is recorded lost, at or after the kill, and the
+// mission succeeds with every agent alive.
 TEST(DdsDiscoveryServerDies, WithTwoServersOnlyTheKilledOneIsRecordedLost) {
+  constexpr double kSpeed = 8.0;
   scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
   s.name = "two_servers";
+  s.clock = scenario::ClockMode::Realtime;
   const fs::path dir = temp_root() / s.name;
   fs::remove_all(dir);
-  sim::run_inproc(scenario::mission_config(s), (dir / "inproc").string());
   LaunchOptions o = quiet();
   o.discovery_servers = 2;
   o.server_crash_t = kServerDeathTime;
+  o.speed = kSpeed;
   int code = -1;
   std::string error;
   try {
-    code = run_dds(s, (dir / "dds").string(), false, o);
+    code = run_dds(s, dir.string(), false, o);
   } catch (const std::exception& e) {
     error = e.what();
   }
   ASSERT_TRUE(error.empty()) << error;
-  EXPECT_NE(slurp(dir / "dds" / "logs" / "sim.log").find("discovery servers known at the start: 2"), std::string::npos)
-      << tail_file((dir / "dds" / "logs" / "sim.log").string(), 10);
-  const auto summary = summary_of(dir / "dds");
+  EXPECT_NE(slurp(dir / "logs" / "sim.log").find("discovery servers known at the start: 2"), std::string::npos)
+      << tail_file((dir / "logs" / "sim.log").string(), 10);
+  const auto summary = summary_of(dir);
   ASSERT_TRUE(summary.contains("discovery_lost")) << summary.dump(2);
   ASSERT_EQ(summary["discovery_lost"].size(), 1u) << summary.dump(2);
   EXPECT_EQ(summary["discovery_lost"][0]["id"].get<int>(), 0);
+  EXPECT_GE(summary["discovery_lost"][0]["t"].get<double>(), kServerDeathTime);
   EXPECT_EQ(code, 0) << summary.dump(2);
-  EXPECT_EQ(slurp(dir / "inproc" / "ticks.csv"), slurp(dir / "dds" / "ticks.csv")) << "ticks.csv differs";
+  EXPECT_EQ(summary["alive_at_end"].get<int>(), kAgents) << summary.dump(2);
   if (!HasFailure()) fs::remove_all(dir);
 }
 
@@ -255,6 +279,9 @@ TEST(DdsDiscoveryServerDies, RealtimeP2pSwarmKeepsItsPeersLongAfterTheLease) {
   ASSERT_TRUE(error.empty()) << error;
   const auto summary = summary_of(dir);
   ASSERT_TRUE(summary.contains("discovery_lost")) << summary.dump(2);
+  ASSERT_EQ(summary["discovery_lost"].size(), 1u) << summary.dump(2);
+  EXPECT_EQ(summary["discovery_lost"][0]["id"].get<int>(), 0);
+  EXPECT_GE(summary["discovery_lost"][0]["t"].get<double>(), kServerDeathTime);
   EXPECT_EQ(code, 0) << summary.dump(2);
   EXPECT_EQ(summary["alive_at_end"].get<int>(), kAgents) << summary.dump(2);
   for (int id = 1; id <= kAgents; ++id) {

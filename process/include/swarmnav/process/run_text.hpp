@@ -20,9 +20,10 @@ std::string format_timeline(const nlohmann::json& summary);
 std::string missing_ids(const std::vector<core::AgentId>& ids, const std::set<core::AgentId>& ready,
                         std::size_t limit = 20);
 
-/// Adds (or replaces) the string `key` in the JSON object of `file` and writes it back in the run
-/// folder's format (2-space indent, final newline). The sim process records with it the DDS
-/// topology in meta.json and summary.json. Throws std::runtime_error if the file cannot be read.
-void add_json_key(const std::string& file, const std::string& key, const std::string& value);
+/// Adds (or replaces) `key` in the JSON object of `file` and writes it back in the run folder's
+/// format (2-space indent, final newline). The sim process records with it the DDS topology in
+/// meta.json and summary.json, and indoors why a run was interrupted. Throws std::runtime_error if
+/// the file cannot be read.
+void add_json_key(const std::string& file, const std::string& key, const nlohmann::json& value);
 
 }  // namespace swarmnav::process
