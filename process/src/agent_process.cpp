@@ -102,7 +102,6 @@ class AgentProcess {
     auto t_join = t0, t_ready = t0;
     bool ready_sent = false;
     int rejoins = 0;
-    auto last_hello = t0 - std::chrono::seconds(1);
     std::size_t peers = 0;  // p2p: peers heard (hello or entry)
     for (;;) {
       if (stop_.stop) {
@@ -115,10 +114,7 @@ class AgentProcess {
       const bool relay_ok = p2p_ || (m.entry_readers >= 1 && (indoor_ || m.relay_writers >= 1));
       const bool sim_matched =
           relay_ok && m.tick_writers >= 1 && m.state_writers >= 1 && m.command_readers >= 1 && m.event_readers >= 1;
-      if (p2p_ && since(last_hello) > 0.1) {  // also asserts the entry writer's liveliness
-        bus_->publish_hello();
-        last_hello = Clock::now();
-      }
+      keep_alive(true);
       peers = p2p_ ? bus_->peers_heard().size() : 0;
       const bool matched = sim_matched && (!p2p_ || peers + 1 >= n_);
       if (since(t0) > o_.ready_timeout) {
@@ -152,18 +148,55 @@ class AgentProcess {
             o_.participant_id + kRejoinIdStep * rejoins <= transport::max_participant_id(cfg_.domain_id))
           cfg_.participant_id = o_.participant_id + kRejoinIdStep * rejoins;
         bus_ = std::make_unique<transport::DdsBus>(transport::BusRole::agent(o_.id), cfg_);
+        keep_alive_ = KeepAlive{};
         log_.info("new participant, participant id {}", cfg_.participant_id);
         t_join = Clock::now();
         ready_sent = false;
         continue;
       }
-      bus_->assert_liveliness();
-      if (!ready_sent) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      // Polled at 10 Hz: each poll reads the match statuses and takes the hellos, and 100 agents
+      // polling at 50 Hz took most of the 2 cores while discovery needed them.
+      if (!ready_sent) std::this_thread::sleep_for(kJoinPoll);
     }
     log_.info("sim matched{} and ready acknowledged in {:.2f} s ({} participants discovered, {} rejoins)",
               p2p_ ? ", " + std::to_string(peers) + " peers heard," : std::string(), since(t0),
               bus_->discovered_participants(), rejoins);
     return 0;
+  }
+
+  // While idle (no write for a while) the agent keeps its writers alive (MANUAL_BY_TOPIC, 0.5 s
+  // lease, loopback.xml) and, in p2p before tick 0, says hello on swarmnav/entry so that every peer
+  // can check at the data level that this agent's entry writer reaches it. Both cost a message per
+  // matched reader: an assertion of a reliable writer is a liveliness heartbeat to each, a hello a
+  // sample to each, N^2 in all. Asserting every 20 ms and saying hello every 0.1 s was what kept
+  // N = 100 p2p agents from ever finishing discovery (99 readers each: ~0.5 M heartbeats and
+  // 0.1 M samples per second on 2 cores). So: an assertion every kAssertPeriod (2.5 per lease),
+  // and a hello when the entry writer matched new readers (at most every kHelloMin; reliable, so
+  // each matched reader gets it, repaired if its side matched later) or kHelloMax after the last.
+  static constexpr double kAssertPeriod = 0.2;  // s, < the 0.5 s lease
+  static constexpr double kHelloMin = 0.2;      // s between hellos at least
+  static constexpr double kHelloMax = 1.0;      // s between hellos at most
+  static constexpr std::chrono::milliseconds kJoinPoll{100};  // handshake polling period
+  struct KeepAlive {
+    Clock::time_point last_assert = Clock::now() - std::chrono::seconds(1);
+    Clock::time_point last_hello = Clock::now() - std::chrono::seconds(1);
+    int readers_at_hello = -1;  // entry readers matched when the last hello was written
+  };
+  void keep_alive(bool hellos) {
+    const auto now = Clock::now();
+    if (p2p_ && hellos) {
+      const int readers = bus_->matched().entry_readers;
+      const double dt = std::chrono::duration<double>(now - keep_alive_.last_hello).count();
+      if ((readers > keep_alive_.readers_at_hello && dt >= kHelloMin) || dt >= kHelloMax) {
+        bus_->publish_hello();  // a write: asserts the entry writer too
+        keep_alive_.last_hello = now;
+        keep_alive_.readers_at_hello = readers;
+      }
+    }
+    if (std::chrono::duration<double>(now - keep_alive_.last_assert).count() >= kAssertPeriod) {
+      bus_->assert_liveliness();
+      keep_alive_.last_assert = now;
+    }
   }
 
   /// The world stopped: zero command for tick `tick` (what a flight controller would get; indoors
@@ -186,7 +219,6 @@ class AgentProcess {
   int lockstep(Node& node, const std::function<void(int)>& after_poll,
                const std::function<void(std::uint64_t)>& report) {
     transport::DdsBus& bus = *bus_;
-    auto last_assert = Clock::now();
     bool reported_out = false, world_stopped = false;
     std::uint64_t ticks = 0;
     WorldWatch world(world_timeout(s_.lockstep_timeout));
@@ -197,7 +229,7 @@ class AgentProcess {
       const auto now = Clock::now();
       if (stepped > 0) {
         world.alive(now);
-        last_assert = now;  // every write asserted liveliness
+        keep_alive_.last_assert = now;  // every write asserted liveliness
       }
       if (node.alive() && world.quiet(now) && world.stopped(now, bus.matched().state_writers >= 1)) {
         hold(ticks, world, now);
@@ -205,11 +237,7 @@ class AgentProcess {
         break;
       }
       after_poll(stepped);
-      if (stepped == 0 && since(last_assert) > 0.1) {
-        bus.assert_liveliness();
-        if (p2p_ && ticks == 0) bus.publish_hello();  // a peer still in its handshake needs it
-        last_assert = Clock::now();
-      }
+      if (stepped == 0) keep_alive(ticks == 0);  // before tick 0 a peer still in its handshake needs hellos
       rejections_.update(bus.rejections());
       if (!node.alive() && !reported_out) {
         log_.warn("removed from the alive list by the sim: no longer answering");
@@ -274,14 +302,9 @@ class AgentProcess {
     transport::DdsBus& bus = *bus_;
     const auto Tw = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(Ts / o_.speed));
     // Idle until the first own state: the timer's origin (own phase).
-    auto last_assert = Clock::now();
     while (!stop_.stop && !node.has_own_state() && node.alive()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      if (since(last_assert) > 0.1) {
-        bus.assert_liveliness();
-        if (p2p_) bus.publish_hello();  // a peer still in its handshake needs it
-        last_assert = Clock::now();
-      }
+      keep_alive(true);  // a peer still in its handshake needs hellos
     }
     // The counter starts at the tick of that state, not at 0: an agent whose handshake ended after
     // the sim's tick 0 (it waits for the acknowledgement of its "ready") would otherwise count
@@ -357,6 +380,7 @@ class AgentProcess {
   const std::size_t n_;
   RejectionsFile rejections_;
   std::unique_ptr<transport::DdsBus> bus_;  // re-created by join() when the handshake stalls
+  KeepAlive keep_alive_;
 };
 
 }  // namespace

@@ -60,7 +60,9 @@
       </rtps>
     </participant>
 
-    <!-- swarm-map entries (lockstep); every write asserts the agent's liveliness -->
+    <!-- swarm-map entries (lockstep). Liveliness AUTOMATIC with no lease: nobody uses it (the sim's
+         failure detector is the command writer's), and asserting a MANUAL_BY_TOPIC entry writer
+         sends a liveliness heartbeat to each of its N - 1 readers in p2p. -->
     <data_writer profile_name="entry_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
@@ -73,7 +75,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+        <liveliness><kind>AUTOMATIC</kind></liveliness>
       </qos>
       <!-- Lost samples are repaired on the next heartbeat: 0.5 s instead of the 3 s default
            (a lockstep tick waits for them). -->
@@ -92,7 +94,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+        <liveliness><kind>AUTOMATIC</kind></liveliness>
       </qos>
     </data_reader>
     <!-- relayed swarm-map batches, sim -> every agent (lockstep). KEEP_ALL, unlimited: a batch
@@ -301,7 +303,7 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
-    <!-- swarm-map entries (real time); every write asserts the agent's liveliness -->
+    <!-- swarm-map entries (real time); liveliness as in entry_writer -->
     <data_writer profile_name="entry_writer_rt">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -314,7 +316,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+        <liveliness><kind>AUTOMATIC</kind></liveliness>
       </qos>
     </data_writer>
     <!-- swarm-map entries (real time) -->
@@ -330,7 +332,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>0</sec><nanosec>500000000</nanosec></lease_duration></liveliness>
+        <liveliness><kind>AUTOMATIC</kind></liveliness>
       </qos>
     </data_reader>
     <!-- relayed swarm-map batches (real time): best effort like the entries; KEEP_LAST 1024 so

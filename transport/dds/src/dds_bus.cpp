@@ -947,8 +947,7 @@ bool DdsBus::events_acknowledged(double timeout_s) {
 
 void DdsBus::assert_liveliness() {
   Impl& m = *impl_;
-  if (m.w_entry) m.w_entry->assert_liveliness();
-  if (m.w_command) m.w_command->assert_liveliness();
+  if (m.w_command) m.w_command->assert_liveliness();  // entries: AUTOMATIC liveliness (the header)
 }
 
 void DdsBus::publish_hello() {

@@ -26,9 +26,10 @@
 // tick, first calls take_ticks() and then take_states/take_perceptions/take_entries sees the same
 // messages as over MemoryBus, which makes lockstep DDS runs equal to in-process runs.
 //
-// Failure detection (sim role): the agents' entry and command writers use MANUAL_BY_TOPIC
-// liveliness (0.5 s lease): a kill -9 shows up in not_alive_agents(grace) about 0.5 s + grace
-// later. An idle agent must call assert_liveliness() at least every 0.25 s.
+// Failure detection (sim role): the agents' command writers use MANUAL_BY_TOPIC liveliness (0.5 s
+// lease): a kill -9 shows up in not_alive_agents(grace) about 0.5 s + grace later. An idle agent
+// must call assert_liveliness() at least every 0.25 s. (The entry writers' liveliness is AUTOMATIC
+// with no lease: in p2p an assertion would cost a heartbeat to each of N - 1 peers.)
 //
 // Not thread-safe: one thread calls everything (Fast DDS's own threads and the sim's relay thread
 // touch only internal queues and the relay's own entry reader and batch writer).
@@ -147,7 +148,7 @@ class DdsBus final : public Bus {
   /// elapsed; true if acknowledged. An agent checks with it that the sim really got its "ready":
   /// a reader that never matched this writer on its side never acknowledges.
   bool events_acknowledged(double timeout_s);
-  /// Agent role: assert the liveliness of the entry and command writers (call when idle).
+  /// Agent role: assert the liveliness of the command writer (call when idle).
   void assert_liveliness();
   /// Agent role, topology P2p, before the run: writes a hello on swarmnav/entry (an entry with
   /// seq = kHelloSeq, never passed to take_entries()). A peer that received it has a working
