@@ -222,12 +222,25 @@ void trim_partial(const fs::path& file, bool whole_ticks) {
 
 }  // namespace
 
+void check_dds_faults(const scenario::Scenario& s) {
+  // A pause over DDS would be a SIGSTOP and SIGCONT of the agent's process timed in sim time; it is
+  // not implemented, and is refused rather than run as the kill -9 of every other fault.
+  for (std::size_t i = 0; i < s.faults.size(); ++i)
+    if (s.faults[i].kind != "kill")
+      throw std::invalid_argument("scenario '" + s.name + "': faults[" + std::to_string(i) +
+                                  "].kind = " + s.faults[i].kind + " (agent " + std::to_string(s.faults[i].agent) +
+                                  " at t = " + fmt::format("{}", s.faults[i].t) +
+                                  " s): over DDS only kill faults are implemented; run it in one process (swarmnav "
+                                  "run --inproc)");
+}
+
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json) {
   return run_dds(s, out_dir, json, LaunchOptions{});
 }
 
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, const LaunchOptions& opt) {
   if (out_dir.empty()) throw std::invalid_argument("run_dds: out_dir is empty");
+  check_dds_faults(s);
   const std::string bin = find_bin_dir(opt.bin_dir);
   const fs::path out = fs::absolute(out_dir);
   const fs::path logs = out / "logs";

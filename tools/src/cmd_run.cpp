@@ -82,13 +82,7 @@ int run_command(const RunOptions& o_in) {
       o.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(o.scenario_path);
   if (!o.topology.empty())  // CLI checked it is p2p or relay
     s.transport.topology = o.topology == "p2p" ? scenario::Topology::P2p : scenario::Topology::Relay;
-  // A pause freezes an agent's node inside the in-process runner; over DDS it would need SIGSTOP
-  // and SIGCONT of the agent's process, which the launcher does not do (it kills -9 on faults).
-  if (!o.inproc)
-    for (const auto& f : s.faults)
-      if (f.kind == "pause")
-        throw std::invalid_argument("scenario '" + s.name +
-                                    "': pause faults run in one process only (swarmnav run --inproc)");
+  if (!o.inproc) process::check_dds_faults(s);  // before the run folder is made
   if (o.out_dir.empty()) o.out_dir = default_out_dir(s);
   const OutDir out(o.out_dir, o.force);  // an empty folder of its own, held for the whole run
   if (!o.inproc) {
