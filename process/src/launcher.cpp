@@ -104,6 +104,7 @@ struct Child {
   bool running = true;
   bool killed_by_fault = false;
   bool reported = false;  // its unexpected exit was reported
+  bool stopped = false;   // seen stopped by a signal (SIGSTOP: a frozen process, not a gone one)
   int status = 0;
 };
 
@@ -356,6 +357,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   const bool tty = opt.progress && ::isatty(STDERR_FILENO);
   const auto t_launch = Clock::now();
   auto last_progress = Clock::now() - std::chrono::seconds(10);
+  auto last_state_check = Clock::now();
   std::uint64_t last_k = 0;
   auto last_k_change = Clock::now();
   bool started = false;
@@ -499,6 +501,23 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
           std::cerr << (tty ? "\n" : "") << "swarmnav run: fault at t = " << f.t << " s: kill -9 " << c.name << " (pid "
                     << c.pid << ")\n";
         }
+      }
+    }
+    // A process stopped by a signal (SIGSTOP, a debugger) is frozen, not gone: the sim cannot tell
+    // the two apart (its writers fall silent alike), the launcher can, and says so.
+    if (since(last_state_check) > 0.5) {
+      last_state_check = Clock::now();
+      for (auto& c : children.all()) {
+        if (!c.running) continue;
+        const char state = process_state(c.pid);
+        const bool stopped = state == 'T' || state == 't';
+        if (stopped == c.stopped) continue;
+        c.stopped = stopped;
+        const std::string line = c.name + " (pid " + std::to_string(c.pid) + ") " +
+                                 (stopped ? "is stopped by a signal (frozen, not gone)" : "runs again") +
+                                 " at t = " + fmt::format("{:.1f}", st.t) + " s";
+        llog.line(line);
+        std::cerr << (tty ? "\n" : "") << "swarmnav run: " << line << "\n";
       }
     }
     if (opt.progress && since(last_progress) > (tty ? 0.2 : 10.0)) {

@@ -57,6 +57,9 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 // loaded 2-core machine (31 processes; a 0.5 s total once declared live agents failed).
 constexpr double kLivelinessGrace = 0.5;
 constexpr double kIndoorLivelinessGrace = 1.5;
+// The reason recorded for an agent whose command writer lost its liveliness: from here a dead, a
+// frozen (SIGSTOP) and a cut-off process look the same; the launcher tells a stopped one apart.
+constexpr const char* kLivelinessLost = "liveliness lost (the process died, froze or lost its link)";
 constexpr double kRealtimeSilence = 1.0;  // s of wall time without a new command (real time) before liveliness counts
 
 /// The launcher's status file (sim_process.hpp), rewritten atomically.
@@ -249,7 +252,7 @@ class SimProcess {
           if (it != last_cmd.end() && std::chrono::duration<double>(now - it->second.second).count() < kRealtimeSilence)
             continue;
           log_.warn("agent {}: liveliness lost at t = {:.1f} s", id, sim.t());
-          sim.fail_agent(id, "liveliness lost (process gone)");
+          sim.fail_agent(id, kLivelinessLost);
         }
       } else {
         bus_.wait(0.01);
@@ -259,7 +262,7 @@ class SimProcess {
         for (auto id : bus_.not_alive_agents(kLivelinessGrace)) {
           if (!std::binary_search(waiting.begin(), waiting.end(), id)) continue;
           log_.warn("agent {}: liveliness lost at t = {:.1f} s", id, sim.t());
-          sim.fail_agent(id, "liveliness lost (process gone)");
+          sim.fail_agent(id, kLivelinessLost);
         }
         sim.poll();
         if (sim.tick() != tick) {
@@ -351,7 +354,7 @@ class SimProcess {
           if (lost.count(id) || std::find(late.begin(), late.end(), id) == late.end()) continue;
           lost.insert(id);
           log_.warn("agent {}: liveliness lost at t = {:.2f} s", id, sim.t());
-          sim.fail_agent(id, "liveliness lost (process gone)");
+          sim.fail_agent(id, kLivelinessLost);
         }
       }
       const bool paced_out = realtime && since(t0) < static_cast<double>(sim.tick() + 1) * s_.indoor.Ts;

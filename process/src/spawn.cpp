@@ -154,4 +154,12 @@ std::string tail_file(const std::string& path, int lines) {
   return out;
 }
 
+char process_state(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(in, text)) return 0;
+  const auto close = text.rfind(')');  // the command name may hold spaces and parentheses
+  return close != std::string::npos && close + 2 < text.size() ? text[close + 2] : 0;
+}
+
 }  // namespace swarmnav::process

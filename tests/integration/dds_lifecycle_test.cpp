@@ -294,5 +294,63 @@ TEST(DdsDiscoveryServerDies, RealtimeP2pSwarmKeepsItsPeersLongAfterTheLease) {
   if (!HasFailure()) fs::remove_all(dir);
 }
 
+
+
+// A user freezes agent 3 (SIGSTOP) for kFrozen s of wall time in a real-time run, then thaws it
+// (SIGCONT): the launcher reports it stopped (frozen, not gone) and running again, and if the sim
+// declared it failed meanwhile, the recorded reason does not claim the process is gone.
+TEST(DdsFrozenAgent, LauncherReportsItStoppedNotGone) {
+  constexpr const char* kSpeed = "8";
+  constexpr std::uint64_t kFreezeTick = 150;  // t = 15 s (FORM)
+  constexpr double kFrozen = 2.0;             // s of wall time
+  constexpr double kRunTimeout = 120.0;       // s for the whole run
+  ASSERT_EQ(prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
+  fs::create_directories(temp_root());
+  const fs::path dir = temp_root() / "frozen";
+  fs::remove_all(dir);
+  const fs::path file = temp_root() / "frozen.yaml";
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  s.name = "frozen";
+  s.clock = scenario::ClockMode::Realtime;
+  std::ofstream(file) << scenario::to_yaml(s);
+  SpawnOptions o;
+  o.argv = {
+      std::string(SWARMNAV_BIN_DIR) + "/swarmnav", "run", file.string(), "--speed", kSpeed, "--out", dir.string()};
+  o.log_file = (temp_root() / "frozen.out").string();
+  const pid_t launcher = spawn(o);
+  const auto t0 = Clock::now();
+  int st = 0;
+  bool exited = false;
+  while (status_tick(dir / "logs" / "sim.status") < kFreezeTick && since(t0) < kStartTimeout)
+    if ((exited = reap(launcher, st))) break;
+  ASSERT_FALSE(exited) << tail_file(o.log_file, 20);
+  pid_t agent = -1;
+  for (pid_t p : children_of(launcher))
+    if (slurp("/proc/" + std::to_string(p) + "/cmdline").find(std::string("--id") + '\0' + "3" + '\0') !=
+        std::string::npos)
+      agent = p;
+  ASSERT_GT(agent, 0) << "agent 3's process not found";
+  ::kill(agent, SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::duration<double>(kFrozen));
+  ::kill(agent, SIGCONT);
+  while (!exited && since(t0) < kRunTimeout) {
+    exited = reap(launcher, st);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (!exited) {
+    ::kill(launcher, SIGTERM);
+    terminate(launcher, 10.0);
+  }
+  for (pid_t p : children_of(::getpid())) terminate(p, 5.0);  // orphans of a launcher that died (none expected)
+  ASSERT_TRUE(exited) << "the run did not end within " << kRunTimeout << " s";
+  const std::string log = slurp(dir / "logs" / "launcher.log");
+  const std::string pid = std::to_string(agent);
+  EXPECT_NE(log.find("agent-3 (pid " + pid + ") is stopped by a signal (frozen, not gone)"), std::string::npos) << log;
+  EXPECT_NE(log.find("agent-3 (pid " + pid + ") runs again"), std::string::npos) << log;
+  const auto summary = summary_of(dir);
+  EXPECT_EQ(summary.dump().find("gone"), std::string::npos) << summary.dump(2);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace swarmnav::process

@@ -39,5 +39,8 @@ bool udp_port_bound(std::uint16_t port);
 
 /// Last `lines` lines of a text file ("" if it cannot be read): for error messages.
 std::string tail_file(const std::string& path, int lines);
+/// The scheduler state of process `pid` from /proc/<pid>/stat ('R' running, 'S' sleeping, 'T'
+/// stopped by a signal, 't' stopped by a tracer, 'Z' zombie, ...); 0 when it cannot be read.
+char process_state(pid_t pid);
 
 }  // namespace swarmnav::process
