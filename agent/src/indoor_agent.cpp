@@ -57,6 +57,11 @@ void validate_indoor_params(const IndoorParams& p) {
   check(p.K_led >= 0.0, "K_led", p.K_led, ">= 0 m");
   check(p.alpha_lsat > 0.0 && p.alpha_lsat <= 1.0, "alpha_lsat", p.alpha_lsat, "(0, 1]");
   check(p.alpha_lcon > 0.0 && p.alpha_lcon <= 1.0, "alpha_lcon", p.alpha_lcon, "(0, 1]");
+  check(p.failover == Failover::None || p.failover == Failover::Elect, "failover", static_cast<double>(p.failover),
+        "none (0) or elect (1)");
+  check(p.T_lost > 0.0 && p.T_lost <= 60.0, "T_lost", p.T_lost, "(0, 60] s");
+  check(p.T_settle > 0.0 && p.T_settle <= 60.0, "T_settle", p.T_settle, "(0, 60] s");
+  check(p.T_mem > 0.0 && p.T_mem <= 600.0, "T_mem", p.T_mem, "(0, 600] s");
 }
 
 // (5.34) with x = (z - d_o) / (l_o - d_o): psi_obs(d_o) = -K_obs, psi_obs(l_o) = 0.
@@ -475,6 +480,126 @@ IndoorStep IndoorLeader::step(const core::Perception& perception, const std::vec
   out.u = dir.w * mag;  // (5.44)
   if (!out.u.allFinite()) out.u = Vec2::Zero();
   return out;
+}
+
+void IndoorLeader::resume(const Vec2& r_o, std::size_t from) {
+  if (!r_o.allFinite()) return;
+  if (path_.size() < 2) {
+    m_ = 0;
+    return;
+  }
+  from = std::min(from, path_.size() - 2);
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t s_best = from;
+  for (std::size_t s = from; s + 1 < path_.size(); ++s) {
+    const Vec2 d = path_[s + 1] - path_[s];
+    const double dd = d.squaredNorm();
+    const double t = dd > 0.0 ? std::clamp((r_o - path_[s]).dot(d) / dd, 0.0, 1.0) : 0.0;
+    const double dist2 = (path_[s] + t * d - r_o).squaredNorm();
+    if (dist2 < best) {  // ties: the earlier segment
+      best = dist2;
+      s_best = s;
+    }
+  }
+  m_ = s_best + 1;
+}
+
+bool better(const IndoorClaim& a, const IndoorClaim& b) {
+  if (a.none()) return false;
+  if (b.none()) return true;
+  if (a.key != b.key) return a.key < b.key;
+  if (a.id != b.id) return a.id < b.id;
+  return a.hops < b.hops;
+}
+
+namespace {
+std::uint64_t steps_of(double seconds, double Ts) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(seconds / Ts - 1e-9)));
+}
+}  // namespace
+
+IndoorAgent::IndoorAgent(const IndoorParams& params, std::size_t swarm_size, core::AgentId id, bool leader,
+                         std::vector<Vec2> path_o)
+    : p_(params), N_(static_cast<std::int32_t>(swarm_size)), id_(id), follower_(params, swarm_size) {
+  if (leader || p_.failover == Failover::Elect) {
+    if (path_o.empty()) throw std::invalid_argument("indoor agent " + std::to_string(id) + ": no leader path");
+    path_ = std::move(path_o);
+  }
+  if (leader) {
+    leader_ = std::make_unique<IndoorLeader>(p_, swarm_size, path_);
+    leading_ = true;
+  }
+  r_mem_ = N_;
+  lost_steps_ = steps_of(p_.T_lost, p_.Ts);
+  settle_steps_ = steps_of(p_.T_settle, p_.Ts);
+  mem_steps_ = steps_of(p_.T_mem, p_.Ts);
+  if (leading_ && p_.failover == Failover::Elect) claim_ = {0, id_, 0, 0};
+}
+
+IndoorStep IndoorAgent::step(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
+                             const std::vector<IndoorClaim>& claims, const Vec2& r_o, const PeerKept* peer) {
+  took_lead_ = stepped_back_ = false;
+  // The thesis' agent: the leader (Algorithm 1, 5.43-5.44) or a follower (5.30-5.42), (5.26).
+  IndoorStep out = leading_ ? leader_->step(perception, ranks, r_o, peer) : follower_.step(perception, ranks, peer);
+  if (p_.failover == Failover::Elect) elect(out, claims, r_o);
+  ++k_;
+  return out;
+}
+
+void IndoorAgent::elect(const IndoorStep& out, const std::vector<IndoorClaim>& claims, const Vec2& r_o) {
+  // The best claim heard at k - 1, one hop further. Its own claim echoed back is skipped (it is
+  // either still its own best, or it withdrew it and the echo must die out).
+  IndoorClaim heard;
+  for (const IndoorClaim& c : claims) {
+    if (c.none() || c.id == id_ || c.hops + 1 >= N_) continue;
+    IndoorClaim x = c;
+    ++x.hops;
+    if (better(x, heard)) heard = x;
+  }
+  if (!heard.none() && heard.key == 0 && heard.waypoint >= 0) last_waypoint_ = heard.waypoint;
+
+  if (leading_) {
+    if (!heard.none() && heard.key == 0 && heard.id < id_) {
+      // Two leaders: the lower id leads; this one steps back and follows by rank from the next step.
+      leading_ = false;
+      stepped_back_ = true;
+      lost_ = settle_ = 0;
+      r_mem_ = N_;
+      r_mem_k_ = k_;
+      claim_ = heard;
+      return;
+    }
+    claim_ = {0, id_, 0, static_cast<std::int32_t>(leader_->waypoint_index())};
+    return;
+  }
+
+  // Rank memory and leader loss (5.26: rank N = no G_sigma path to a leader).
+  const std::int32_t r = out.rank;
+  if (r < N_) {
+    if (r <= r_mem_ || k_ - r_mem_k_ >= mem_steps_) {
+      r_mem_ = r;
+      r_mem_k_ = k_;
+    }
+    lost_ = 0;
+  } else {
+    ++lost_;
+  }
+  IndoorClaim best = heard;
+  const bool candidate = lost_ >= lost_steps_;
+  if (candidate) {
+    const IndoorClaim own{std::max<std::int32_t>(1, r_mem_), id_, 0, -1};
+    if (better(own, best)) best = own;
+  }
+  settle_ = candidate && best.id == id_ ? settle_ + 1 : 0;
+  claim_ = best;
+  if (settle_ < settle_steps_) return;
+  // Takes the lead: Algorithm 1 from its own position, from the segment its lost leader was on.
+  if (!leader_) leader_ = std::make_unique<IndoorLeader>(p_, static_cast<std::size_t>(N_), path_);
+  leader_->resume(r_o, last_waypoint_ > 0 ? static_cast<std::size_t>(last_waypoint_ - 1) : 0);
+  leading_ = true;
+  took_lead_ = true;
+  lost_ = settle_ = 0;
+  claim_ = {0, id_, 0, static_cast<std::int32_t>(leader_->waypoint_index())};
 }
 
 }  // namespace swarmnav::agent

@@ -78,6 +78,7 @@ sim::IndoorSimConfig indoor_sim_config(const Scenario& s) {
   c.duration = s.duration;
   for (const auto& f : s.faults) c.faults.push_back({f.t, f.agent, f.kind});
   c.stop_on_failure = true;
+  c.failover_metrics = s.indoor.failover == agent::Failover::Elect && !s.faults.empty();
   c.noise = s.perception_noise;
   c.noise_seed = s.seed;
   return c;

@@ -102,6 +102,10 @@ std::string to_yaml(const Scenario& s) {
     << "  # either | own: an edge leaves G_sigma when both ends' rules drop it | each end's own rules (swarmnav)\n";
   y << "  leaf_compactness: " << agent::to_string(s.indoor.leaf_compactness)
     << "  # attract | thesis: a G_sigma leaf keeps only the attractive part of (5.40) | (5.40) as printed (swarmnav)\n";
+  // Only when not the default (elect), as outdoor.failover: the files of earlier runs stay as they were.
+  if (s.indoor.failover != agent::Failover::Elect)
+    y << "  failover: " << agent::to_string(s.indoor.failover)
+      << "  # elect | none: the thesis, a fixed leader N (6.2) (swarmnav)\n";
   y << "channel:\n";
   emit_table(y, "  ", s.channel, channel_fields());
   // The vehicle and the estimate noise are written only when they differ from the defaults, so that
@@ -195,8 +199,8 @@ bool operator==(const Scenario& a, const Scenario& b) {
       !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
       a.outdoor.failover != b.outdoor.failover || a.outdoor.lost_vehicles != b.outdoor.lost_vehicles ||
       !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
-      a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()) ||
-      a.transport.topology != b.transport.topology)
+      a.indoor.leaf_compactness != b.indoor.leaf_compactness || a.indoor.failover != b.indoor.failover ||
+      !equal_table(a.channel, b.channel, channel_fields()) || a.transport.topology != b.transport.topology)
     return false;
   if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields())) return false;
   const auto same = [](const sim::AxisNoise& x, const sim::AxisNoise& y) {
@@ -276,6 +280,8 @@ std::vector<KeyInfo> key_reference() {
                "swarmnav, (5.13)"});
   k.push_back({"indoor.leaf_compactness", "string", "-", agent::to_string(d.indoor.leaf_compactness),
                "attract or thesis", "swarmnav, (5.40)"});
+  k.push_back(
+      {"indoor.failover", "string", "-", agent::to_string(d.indoor.failover), "elect or none", "swarmnav, 6.2"});
   add("channel.", d.channel, channel_fields());
   k.push_back({"vehicle", "string", "-", "point", "point or quadrotor (outdoor only)", "3.1, 3.2.2"});
   add("quadrotor.", d.quadrotor, quadrotor_fields());

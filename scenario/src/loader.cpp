@@ -208,7 +208,11 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
               : agent::LostVehicles::Obstacle;
   }
   if (const auto n = root["indoor"]) {
-    p.table(n, "indoor", s.indoor, indoor_fields(), {"sigma_agreement", "leaf_compactness"});
+    p.table(n, "indoor", s.indoor, indoor_fields(), {"sigma_agreement", "leaf_compactness", "failover"});
+    if (n["failover"])
+      s.indoor.failover = p.choice(n["failover"], "indoor.failover", {"elect", "none"}) == "none"
+                              ? agent::Failover::None
+                              : agent::Failover::Elect;
     if (n["sigma_agreement"])
       s.indoor.sigma_agreement = p.choice(n["sigma_agreement"], "indoor.sigma_agreement", {"either", "own"}) == "own"
                                      ? agent::SigmaAgreement::Own

@@ -72,6 +72,21 @@ std::string indoor_summary_json(const IndoorResult& r, int indent) {
   j["mean_neighbours"] = num(r.mean_neighbours);
   j["mean_sigma_neighbours"] = num(r.mean_sigma_neighbours);
   j["sigma_asymmetric"] = r.sigma_asymmetric;
+  if (r.failover) {
+    auto opt = [](const std::optional<double>& v) -> nlohmann::json {
+      if (v) return *v;
+      return nullptr;
+    };
+    nlohmann::json l = nlohmann::json::array();
+    for (const auto& s : r.leaders) l.push_back({{"id", s.id}, {"from", s.from}, {"to", opt(s.to)}});
+    j["leaders"] = l;
+    nlohmann::json f = nlohmann::json::array();
+    for (const auto& v : r.failover_s) f.push_back(opt(v));
+    j["failover_s"] = f;
+    j["two_leaders_s"] = r.two_leaders_s;
+    j["waypoint_furthest"] = r.waypoint_furthest;
+    j["waypoints_total"] = r.waypoints_total;
+  }
   j["wall_seconds"] = r.wall_seconds;
   return j.dump(indent);
 }
@@ -82,6 +97,16 @@ IndoorRecord::IndoorRecord(const IndoorSimConfig& c, const std::string& out_dir)
   res_.agents = n;
   max_rank_ = static_cast<std::int32_t>(n);
   passed_seen_.assign(n, 0);
+  failover_ = c.failover_metrics;
+  res_.failover = failover_;
+  res_.waypoints_total = c.path_o.size();
+  open_span_.assign(n, -1);
+  if (failover_)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ids_[i] == c.leader) {
+        open_span_[i] = 0;
+        res_.leaders.push_back({c.leader, 0.0, std::nullopt});
+      }
   if (!out_dir.empty()) {
     writer_ = std::make_unique<RunWriter>(out_dir, /*edges=*/true);
     writer_->write_text("scenario.yaml", c.scenario_yaml);
@@ -108,11 +133,39 @@ void IndoorRecord::end_of_step(std::uint64_t k, std::int32_t tick_max, std::size
   if (alive > 0) sum_sn_ += static_cast<double>(sigma_deg) / static_cast<double>(alive);
 }
 
-void IndoorRecord::waypoint(double t, std::size_t m, const Vec2& p) {
+void IndoorRecord::waypoint(double t, AgentId id, std::size_t m, const Vec2& p) {
+  res_.waypoint_furthest = std::max(res_.waypoint_furthest, m);
   if (m == last_m_) return;
   last_m_ = m;
-  event(t, leader_id_, "waypoint",
+  event(t, id, "waypoint",
         "target p" + std::to_string(m + 1) + " (" + std::to_string(p.x()) + " " + std::to_string(p.y()) + ")");
+}
+
+void IndoorRecord::leader_lost(double t) {
+  if (!failover_) return;
+  lost_t_.push_back(t);
+  res_.failover_s.push_back(std::nullopt);
+}
+
+void IndoorRecord::leaders(double t, const std::vector<char>& leading, const IndoorWorld& world, bool all_ranked) {
+  if (!failover_) return;
+  std::size_t n_lead = 0;
+  for (std::size_t i = 0; i < ids_.size(); ++i) {
+    const bool now = leading[i] && world.alive(i);
+    n_lead += now ? 1 : 0;
+    if (now && open_span_[i] < 0) {
+      open_span_[i] = static_cast<std::ptrdiff_t>(res_.leaders.size());
+      res_.leaders.push_back({ids_[i], t, std::nullopt});
+    } else if (!now && open_span_[i] >= 0) {
+      res_.leaders[static_cast<std::size_t>(open_span_[i])].to = t;
+      open_span_[i] = -1;
+    }
+  }
+  if (n_lead > 1) ++two_ticks_;
+  res_.two_leaders_s = static_cast<double>(two_ticks_) * Ts_;
+  if (n_lead == 1 && all_ranked)
+    for (std::size_t f = 0; f < lost_t_.size(); ++f)
+      if (!res_.failover_s[f] && t >= lost_t_[f]) res_.failover_s[f] = t - lost_t_[f];
 }
 
 void IndoorRecord::observed(const IndoorTickMetrics& m, const IndoorMonitor& monitor, const IndoorWorld& world) {

@@ -196,15 +196,18 @@ struct IndoorRunner::Impl {
   std::size_t N = 0;
   const std::vector<Vec2>& path;
   std::unique_ptr<IndoorWorld> world;
-  std::size_t leader = 0;
   std::vector<std::int32_t> index_of_id;
-  std::unique_ptr<agent::IndoorLeader> lead;
-  std::vector<agent::IndoorFollower> followers;
+  std::vector<agent::IndoorAgent> agents;  // the leader (c.leader) and the followers; any may lead (failover)
+  bool elect = false;                      // P.failover == Elect: the claims travel with the ranks
   std::vector<std::int32_t> rank_now, rank_next;
+  std::vector<agent::IndoorClaim> claim_now, claim_next;  // broadcast at k - 1 / made at k (failover)
+  std::vector<char> leading;                              // agent i led in its step of this tick
+  std::size_t wp_agent = 0;                               // the leader whose way-point index is recorded
   // Per chunk: the ranks heard by the agent stepping; one cache line per chunk's vector (its end is
   // written for every sensed agent while another chunk runs on the other core).
   struct alignas(64) RankScratch {
     std::vector<std::int32_t> v;
+    std::vector<agent::IndoorClaim> claims;
   };
   std::vector<RankScratch> chunk_ranks;
   // An ascending list of ids per agent, read by its neighbours during a parallel pass: one 64-byte
@@ -302,13 +305,12 @@ struct IndoorRunner::Impl {
   SensingSummary summary;   // of the last perception pass, for the monitor
   bool perc_valid = false;  // perc and summary are those of the world's current state
 
-  const std::vector<AgentId>& sigma_of(std::size_t i) const {
-    return i == leader ? lead->sigma_neighbours() : followers[i].sigma_neighbours();
-  }
+  const std::vector<AgentId>& sigma_of(std::size_t i) const { return agents[i].sigma_neighbours(); }
 
   void write_ticks(std::uint64_t tick, bool with_input) {
-    record->tick_rows(tick, *world, leader, with_input, [&](std::size_t i) {
-      return IndoorRow{u[i], out[i].has_target, out[i].target_rel, with_input ? out[i].rank : rank_now[i]};
+    record->tick_rows(tick, *world, with_input, [&](std::size_t i) {
+      return IndoorRow{u[i], out[i].has_target, out[i].target_rel, with_input ? out[i].rank : rank_now[i],
+                       with_input ? leading[i] != 0 : agents[i].leading()};
     });
   }
 
@@ -320,7 +322,8 @@ struct IndoorRunner::Impl {
     N = ids.size();
     world = std::make_unique<IndoorWorld>(c.map, P, ids, c.r0);
     if (c.noise.active()) world->set_perception_noise(PerceptionNoise(c.noise, c.noise_seed));
-    leader = *world->index_of(c.leader);
+    const std::size_t leader = *world->index_of(c.leader);
+    wp_agent = leader;
 
     // id -> index (ids are small positive integers: 1..N by the scenario convention).
     const AgentId max_id = *std::max_element(ids.begin(), ids.end());
@@ -329,12 +332,20 @@ struct IndoorRunner::Impl {
     for (std::size_t i = 0; i < N; ++i) index_of_id[ids[i]] = static_cast<std::int32_t>(i);
 
     // ---- agents ----
-    lead = std::make_unique<agent::IndoorLeader>(P, N, path);
-    followers.reserve(N);
-    for (std::size_t i = 0; i < N; ++i) followers.emplace_back(P, N);  // slot `leader` unused
-    rank_now.assign(N, static_cast<std::int32_t>(N) - 1);              // (5.26) followers start at N - 1
+    elect = P.failover == agent::Failover::Elect;
+    agents.reserve(N);
+    for (std::size_t i = 0; i < N; ++i)
+      agents.emplace_back(P, N, ids[i], i == leader,
+                          i == leader || elect ? path : std::vector<Vec2>{});  // every agent holds the path with elect
+    rank_now.assign(N, static_cast<std::int32_t>(N) - 1);                      // (5.26) followers start at N - 1
     rank_next.assign(N, 0);
     rank_now[leader] = 0;  // (5.23) the leader's rank
+    claim_now.assign(N, agent::IndoorClaim{});
+    if (elect) claim_now[leader] = agents[leader].claim();
+    claim_next = claim_now;
+    leading.assign(N, 0);
+    leading[leader] = 1;
+    leading_after.assign(N, 0);
     out.resize(N);
     u.assign(N, Vec2::Zero());
     asym.assign(N, 0);
@@ -414,6 +425,8 @@ struct IndoorRunner::Impl {
     if (!world->alive(i)) {
       u[i] = Vec2::Zero();
       rank_next[i] = rank_now[i];
+      claim_next[i] = agent::IndoorClaim{};      // a dead agent sends nothing
+      leading[i] = agents[i].leading() ? 1 : 0;  // its rows keep the state it died in
       if (P.sigma_agreement == agent::SigmaAgreement::Either) kept_next.copy_from(kept_now, i);
       out[i] = agent::IndoorStep{};
       out[i].rank = rank_now[i];
@@ -422,26 +435,30 @@ struct IndoorRunner::Impl {
     // Ranks heard from the sensed agents (communication follows sensing, one hop, 5.2.1), as
     // broadcast at the previous tick.
     auto& nr = chunk_ranks[static_cast<std::size_t>(chunk)].v;  // the chunk's scratch: used at once
+    auto& nc = chunk_ranks[static_cast<std::size_t>(chunk)].claims;
     nr.clear();
+    nc.clear();
     const auto& sensed_agents = perc[i].agents;
     if (sensed) {
       for (std::size_t q = 0; q < sensed_agents.size(); ++q) nr.push_back(rank_now[sensed[q]]);
+      if (elect)
+        for (std::size_t q = 0; q < sensed_agents.size(); ++q) nc.push_back(claim_now[sensed[q]]);
     } else {
       for (const auto& a : sensed_agents) {
         const std::int32_t j = a.id < index_of_id.size() ? index_of_id[a.id] : -1;
         nr.push_back(j >= 0 ? rank_now[static_cast<std::size_t>(j)] : agent::kRankUnknown);
+        if (elect) nc.push_back(j >= 0 ? claim_now[static_cast<std::size_t>(j)] : agent::IndoorClaim{});
       }
     }
     // Whether a sensed agent's broadcast of k - 1 listed i among the edges its own rules kept, looked
     // up only for the edges i's own rules drop.
     const KeptLookup peer{this, i, sensed};
-    if (i == leader) {
-      out[i] = lead->step(perc[i], nr, world->positions()[i], &peer);  // the leader alone knows its position
-    } else {
-      out[i] = followers[i].step(perc[i], nr, &peer);
-    }
-    if (P.sigma_agreement == agent::SigmaAgreement::Either)
-      kept_next.set(i, i == leader ? lead->own_kept() : followers[i].own_kept());
+    // Its own position is read by a leading agent only (Algorithm 1; a follower does not know it, 5.2.4).
+    agent::IndoorAgent& a = agents[i];
+    leading[i] = a.leading() ? 1 : 0;
+    out[i] = a.step(perc[i], nr, nc, world->positions()[i], &peer);
+    if (P.sigma_agreement == agent::SigmaAgreement::Either) kept_next.set(i, a.own_kept());
+    claim_next[i] = a.claim();
     u[i] = out[i].u;
     rank_next[i] = out[i].rank;
     sigma_rows.set(i, sigma_of(i));
@@ -457,6 +474,7 @@ struct IndoorRunner::Impl {
     while (next_fault < faults.size() && faults[next_fault].t <= t + 1e-12) {
       const auto& fs = faults[next_fault++];
       if (auto idx = world->index_of(fs.agent)) {
+        if (world->alive(*idx) && agents[*idx].leading()) record->leader_lost(t);
         world->set_alive(*idx, false);
         perc_valid = false;  // a dead agent neither senses nor is sensed
         record->event(t, fs.agent, "killed", "fault " + fs.kind);
@@ -498,9 +516,13 @@ struct IndoorRunner::Impl {
       }
     }
     record->end_of_step(k, tick_max, sigma_deg, alive, asymmetric);
-    const std::size_t m = lead->waypoint_index();
-    record->waypoint(t, m, path[m]);
+    if (elect) leader_changes(t);
+    if (world->alive(wp_agent) && agents[wp_agent].leading()) {
+      const std::size_t m = agents[wp_agent].waypoint_index();
+      record->waypoint(t, ids[wp_agent], m, path[m]);
+    }
     std::swap(rank_now, rank_next);
+    std::swap(claim_now, claim_next);
     std::swap(kept_now, kept_next);
     ++k;
     if (opts.progress) opts.progress(k, max_ticks);
@@ -519,6 +541,30 @@ struct IndoorRunner::Impl {
     if (k >= max_ticks) over = true;  // the monitor's time limit decides before this
     return !over;
   }
+
+  // Failover: who took the lead or stepped back in this tick's steps (events), the leader whose
+  // way-point index is recorded (the lowest live leading index), and the recorder's failover
+  // metrics (leaders from the steps of this tick, every live rank below N).
+  void leader_changes(double t) {
+    bool all_ranked = true;
+    std::size_t first = N;
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!world->alive(i)) continue;
+      const agent::IndoorAgent& a = agents[i];
+      if (a.took_lead())
+        record->event(t, ids[i], "lead", "took the lead, target p" + std::to_string(a.waypoint_index() + 1));
+      if (a.stepped_back()) record->event(t, ids[i], "yield", "heard the claim of a leader of lower id");
+      if (a.leading() && first == N) first = i;
+      if (rank_next[i] >= static_cast<std::int32_t>(N)) all_ranked = false;
+    }
+    if (first < N) wp_agent = first;
+    record->leaders(t, agents_leading(), *world, all_ranked);
+  }
+  const std::vector<char>& agents_leading() {
+    for (std::size_t i = 0; i < N; ++i) leading_after[i] = agents[i].leading() ? 1 : 0;
+    return leading_after;
+  }
+  std::vector<char> leading_after;
 
   IndoorResult finish() {
     over = true;

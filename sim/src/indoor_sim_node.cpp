@@ -53,8 +53,9 @@ IndoorSimNode::IndoorSimNode(const IndoorSimConfig& c, transport::Bus& bus, cons
 IndoorSimNode::~IndoorSimNode() = default;
 
 void IndoorSimNode::write_ticks(std::uint64_t tick, bool with_input) {
-  record_->tick_rows(tick, *world_, leader_, with_input, [&](std::size_t i) {
-    return IndoorRow{u_[i], has_target_[i] != 0, target_rel_[i], with_input ? rank_next_[i] : rank_now_[i]};
+  record_->tick_rows(tick, *world_, with_input, [&](std::size_t i) {
+    return IndoorRow{u_[i], has_target_[i] != 0, target_rel_[i], with_input ? rank_next_[i] : rank_now_[i],
+                     i == leader_};
   });
 }
 
@@ -63,6 +64,8 @@ void IndoorSimNode::publish_tick() {
   // Faults due at t: the agent is dead from this tick on (neither senses nor is sensed).
   while (next_fault_ < c_.faults.size() && c_.faults[next_fault_].t <= t + 1e-12) {
     const FaultConfig& f = c_.faults[next_fault_++];
+    // Its agents (node::IndoorNode) do not elect: a lost leader's failover stays open (null).
+    if (index_.at(f.agent) == leader_ && world_->alive(leader_)) record_->leader_lost(t);
     world_->set_alive(index_.at(f.agent), false);
     record_->event(t, f.agent, "killed", "fault " + f.kind);
   }
@@ -181,7 +184,8 @@ void IndoorSimNode::complete_tick() {
     }
   }
   record_->end_of_step(k_, tick_max, sigma_deg, alive, asymmetric);
-  record_->waypoint(t, leader_waypoint_, c_.path_o[std::min<std::size_t>(leader_waypoint_, c_.path_o.size() - 1)]);
+  record_->waypoint(t, c_.leader, leader_waypoint_,
+                    c_.path_o[std::min<std::size_t>(leader_waypoint_, c_.path_o.size() - 1)]);
   write_ticks(k_, true);
 
   // (5.1) integrate, then check the true state.

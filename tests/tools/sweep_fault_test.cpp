@@ -107,6 +107,56 @@ TEST(SweepFault, BadCampaignOptionsNameTheOption) {
   EXPECT_NE(message([&] { tl::parse_fault_kind("partition"); }).find("--fault"), std::string::npos);
 }
 
+// Indoor campaigns: the corridor of Fig. 5.13 (w = 0.9 m, 30 agents), kills mid-corridor.
+constexpr double kCorridorWidth = 0.9;  // m
+constexpr int kCorridorAgents = 30;
+constexpr swarmnav::core::AgentId kCorridorLeader = 30;  // agent N (5.2)
+constexpr double kCorridorT0 = 2.0, kCorridorT1 = 10.0;  // s (the run without faults ends at 14 s)
+
+const swarmnav::scenario::Scenario& corridor() {
+  static const auto s = swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kCorridorAgents, 1);
+  return s;
+}
+
+tl::SweepOptions corridor_campaign(tl::FaultKind kind) {
+  auto o = campaign(kind);
+  o.tau = {corridor().channel.tau_com};
+  o.fault->t0 = kCorridorT0;
+  o.fault->t1 = kCorridorT1;
+  return o;
+}
+
+TEST(SweepFault, CorridorLeaderCampaignElectsASuccessorInEveryTrial) {
+  const auto rows = tl::run_sweep(corridor(), corridor_campaign(tl::FaultKind::Leader));
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kTrials));
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.fault_agent, kCorridorLeader);
+    ASSERT_TRUE(r.summary.is_object()) << r.error;
+    EXPECT_TRUE(r.success) << r.summary.dump(1);
+    EXPECT_EQ(r.summary["leaders"].size(), 2u) << r.summary["leaders"].dump();
+    EXPECT_EQ(r.summary["mode"], "indoor");
+  }
+  // The closest pair column is the indoor summary's min_pair_distance.
+  const std::string line = tl::fault_csv_line(rows[0]);
+  EXPECT_NE(line.find(std::to_string(rows[0].summary["min_pair_distance"].get<double>()).substr(0, 6)),
+            std::string::npos)
+      << line;
+}
+
+TEST(SweepFault, CorridorTrialsDrawTheirOwnInitialState) {
+  const auto rows = tl::run_sweep(corridor(), corridor_campaign(tl::FaultKind::Follower));
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_NE(rows[0].summary["min_pair_distance"], rows[1].summary["min_pair_distance"]);
+}
+
+TEST(SweepFault, IndoorScenariosTakeKillCampaignsOnly) {
+  EXPECT_NE(message([&] { tl::validated(corridor_campaign(tl::FaultKind::Pause), corridor()); }).find("--fault"),
+            std::string::npos);
+  auto o = corridor_campaign(tl::FaultKind::Leader);
+  o.fault.reset();
+  EXPECT_NE(message([&] { tl::validated(o, corridor()); }).find("not outdoor"), std::string::npos);
+}
+
 TEST(SweepFault, CommandWritesOneFaultsCsvRowPerTrial) {
   const fs::path dir = fs::temp_directory_path() / "swarmnav_sweep_fault_test";
   fs::remove_all(dir);

@@ -5,7 +5,9 @@
 // DIR/sweep.json, prints the success-rate and mean-metric tables (or sweep.json with --json).
 // With `--fault leader|follower|pause --trials N --at T0,T1 [--duration D]`: a fault campaign, N
 // trials per cell with one fault each (tools/sweep.hpp), the channel the scenario's unless --tau /
-// --loss are given; writes DIR/faults.csv and DIR/faults.json, prints the campaign table.
+// --loss are given; writes DIR/faults.csv and DIR/faults.json, prints the campaign table. Indoor
+// scenarios (corridor, building) take leader and follower campaigns, trial r drawing its random
+// initial state with seed + r too.
 #include "swarmnav/tools/command.hpp"
 #include "swarmnav/tools/out_dir.hpp"
 #include "swarmnav/tools/sweep.hpp"
@@ -107,7 +109,9 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, boo
 
 void setup_sweep(CLI::App& app, int& code) {
   auto c = std::make_shared<CmdOptions>();
-  app.add_option("scenario", c->scenario_path, "outdoor scenario file (default: the built-in default mission)");
+  app.add_option("scenario", c->scenario_path,
+                 "scenario file (default: the built-in default mission); indoor scenarios (corridor, building) "
+                 "with --fault leader|follower only");
   auto* tau = app.add_option("--tau", c->tau,
                              "one-hop delays tau_com in s, comma-separated, each >= 0 (a fault "
                              "campaign: default the scenario's)")

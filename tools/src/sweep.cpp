@@ -1,6 +1,8 @@
 // `swarmnav sweep` library part: grid validation, parallel runs, sweep.csv / sweep.json, tables.
 #include "swarmnav/tools/sweep.hpp"
 
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
 #include "swarmnav/tools/progress.hpp"
 #include "swarmnav/tools/run_options.hpp"
 
@@ -191,9 +193,12 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 
 SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base) {
   SweepOptions o = o_in;
-  if (base.mode != scenario::Mode::Outdoor)
+  if (base.mode != scenario::Mode::Outdoor && !o.fault)
     throw std::invalid_argument("sweep: scenario '" + base.name +
-                                "' is not outdoor (the sweep runs the outdoor mission)");
+                                "' is not outdoor (the delay and loss sweep runs the outdoor mission; indoor "
+                                "scenarios take a fault campaign, --fault)");
+  if (base.mode == scenario::Mode::Indoor && o.fault && o.fault->kind == FaultKind::Pause)
+    bad("--fault", "pause", "pause faults are outdoor only (scenario '" + base.name + "' is indoor)");
   if (o.tau.empty()) bad("--tau", "''", "empty list");
   if (o.loss.empty()) bad("--loss", "''", "empty list");
   for (double t : o.tau)
@@ -245,6 +250,8 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
         if (o.burst) s.channel.burst_length = *o.burst;
         if (o.jitter) s.channel.jitter = *o.jitter;
         s.seed = o.seed + static_cast<std::uint64_t>(r);
+        // Indoors the trial also draws its random initial state (5.4) with its seed.
+        if (s.mode == scenario::Mode::Indoor && s.random_init.enabled) s.random_init.seed = s.seed;
         SweepRow row;
         if (o.fault) {
           const scenario::FaultSpec f = draw_fault(*o.fault, s, s.seed);
@@ -274,12 +281,21 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
       SweepRow& row = rows[i];
       try {
         scenario::validate(jobs[i]);
-        RunOptions ro;  // no run folder, no progress line
-        row.summary = run_outdoor_inproc(jobs[i], ro).summary;
-        row.summary.erase("wall_time");  // not a result of the run: keeps rows thread-count independent
-        row.summary.erase("real_time_factor");
-        row.success = row.summary.value("success", false);
-        if (!row.success) row.failure_cause = failure_cause(row.summary);
+        if (jobs[i].mode == scenario::Mode::Indoor) {
+          sim::IndoorRunOptions io;  // no run folder, one thread per run
+          const sim::IndoorResult res = sim::run_indoor(scenario::indoor_sim_config(jobs[i]), io);
+          row.summary = nlohmann::json::parse(sim::indoor_summary_json(res));
+          row.summary.erase("wall_seconds");  // not a result of the run
+          row.success = res.success;
+          if (!row.success) row.failure_cause = res.failure_cause;
+        } else {
+          RunOptions ro;  // no run folder, no progress line
+          row.summary = run_outdoor_inproc(jobs[i], ro).summary;
+          row.summary.erase("wall_time");  // not a result of the run: keeps rows thread-count independent
+          row.summary.erase("real_time_factor");
+          row.success = row.summary.value("success", false);
+          if (!row.success) row.failure_cause = failure_cause(row.summary);
+        }
       } catch (const std::exception& e) {
         row.success = false;
         row.failure_cause = "error";
@@ -502,6 +518,21 @@ double leaders_count(const nlohmann::json& s) {
   return s.is_object() && s.contains("leaders") ? static_cast<double>(s["leaders"].size()) : NAN;
 }
 std::string cell(double v) { return std::isfinite(v) ? num_text(v) : std::string(); }
+bool indoor(const nlohmann::json& s) { return s.is_object() && s.value("mode", std::string()) == "indoor"; }
+/// Closest pair of the run: outdoors min_distance.overall (d_q), indoors min_pair_distance (d_c).
+double closest_pair(const nlohmann::json& s) {
+  return indoor(s) ? jnum(s, {"min_pair_distance"}) : jnum(s, {"min_distance", "overall"});
+}
+/// Outdoors the waypoints visited; indoors the 1-based index of the furthest way-point a leader
+/// headed for (waypoint_furthest + 1; the path is done when it equals waypoints_total).
+double waypoints_of(const nlohmann::json& s) {
+  return indoor(s) ? jnum(s, {"waypoint_furthest"}) + 1.0 : jnum(s, {"waypoints_visited"});
+}
+/// Outdoors all agents home; indoors the last live agent through the end of the path (success only).
+double mission_time(const nlohmann::json& s) {
+  if (indoor(s)) return s.value("success", false) ? jnum(s, {"time"}) : NAN;
+  return jnum(s, {"times", "all_home"});
+}
 }  // namespace
 
 std::vector<std::string> fault_csv_header() {
@@ -524,9 +555,9 @@ std::string fault_csv_line(const SweepRow& r) {
   line += "," + cell(has ? first_failover(s) : NAN);
   line += "," + cell(has ? leaders_count(s) : NAN);
   line += "," + cell(has ? jnum(s, {"two_leaders_s"}) : NAN);
-  line += "," + cell(has ? jnum(s, {"min_distance", "overall"}) : NAN);
-  line += "," + cell(has ? jnum(s, {"waypoints_visited"}) : NAN);
-  line += "," + cell(has ? jnum(s, {"times", "all_home"}) : NAN);
+  line += "," + cell(has ? closest_pair(s) : NAN);
+  line += "," + cell(has ? waypoints_of(s) : NAN);
+  line += "," + cell(has ? mission_time(s) : NAN);
   return line;
 }
 
@@ -547,7 +578,12 @@ nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_
   j["fault"] = to_string(fc.kind);
   j["window"] = {fc.t0, fc.t1};
   if (fc.kind == FaultKind::Pause) j["pause_duration"] = fc.duration;
-  j["on_failure"] = base.on_failure == scenario::FailurePolicy::Land ? "land" : "hover";
+  if (base.mode == scenario::Mode::Indoor) {
+    j["mode"] = "indoor";
+    j["on_failure"] = "removed";  // the indoor world (5.1) drops a dead agent: it neither senses nor is sensed
+  } else {
+    j["on_failure"] = base.on_failure == scenario::FailurePolicy::Land ? "land" : "hover";
+  }
   j["trials_per_cell"] = fc.trials;
   j["seeds"] = {o.seed, o.seed + static_cast<std::uint64_t>(fc.trials) - 1};
   j["seed_changes"] = "the channel's loss and jitter draws and the fault's time and agent (trial r: seed + r)";
@@ -576,7 +612,7 @@ nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_
     if (!r.summary.is_object()) continue;
     const double fo = first_failover(r.summary);
     if (std::isfinite(fo)) c.failover.push_back(fo);
-    const double two = jnum(r.summary, {"two_leaders_s"}), d = jnum(r.summary, {"min_distance", "overall"});
+    const double two = jnum(r.summary, {"two_leaders_s"}), d = closest_pair(r.summary);
     if (std::isfinite(two)) c.two_max = std::isfinite(c.two_max) ? std::max(c.two_max, two) : two;
     if (std::isfinite(d)) c.dmin = std::isfinite(c.dmin) ? std::min(c.dmin, d) : d;
   }
@@ -609,7 +645,10 @@ std::string format_fault_table(const nlohmann::json& j) {
   os << j["fault"].get<std::string>() << " faults at t uniform in [" << num_text(j["window"][0].get<double>()) << ", "
      << num_text(j["window"][1].get<double>()) << "] s";
   if (j.contains("pause_duration")) os << ", pauses of " << num_text(j["pause_duration"].get<double>()) << " s";
-  os << ", " << j["agents"].get<int>() << " agents, failed vehicles " << j["on_failure"].get<std::string>() << "\n";
+  os << ", " << j["agents"].get<int>() << " agents, failed vehicles " << j["on_failure"].get<std::string>();
+  if (j.contains("mode"))
+    os << " (" << j["mode"].get<std::string>() << "; closest pair vs d_c, no channel model in process)";
+  os << "\n";
   std::snprintf(b, sizeof b, "%-8s %-6s %-20s %13s %13s %14s %12s\n", "tau_com", "loss", "success", "failover med",
                 "failover max", "two-leader max", "closest pair");
   os << b;

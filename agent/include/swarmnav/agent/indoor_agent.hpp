@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace swarmnav::agent {
@@ -182,6 +183,10 @@ class IndoorLeader {
 
   std::int32_t rank() const { return 0; }
   std::size_t waypoint_index() const { return m_; }
+  /// A successor's start on the path (failover): the target becomes the end of the path segment
+  /// nearest r_o among the segments from `from` on (segment s joins way-points s and s + 1); the
+  /// next step's Algorithm 1 goes on from there. Non-finite r_o leaves the target unchanged.
+  void resume(const Vec2& r_o, std::size_t from);
   const std::vector<Vec2>& path() const { return path_; }
   const std::vector<core::AgentId>& sigma_neighbours() const { return graph_.sigma_ids(); }
   const std::vector<core::AgentId>& own_kept() const { return graph_.own_kept_ids(); }
@@ -191,6 +196,84 @@ class IndoorLeader {
   std::vector<Vec2> path_;
   std::size_t m_ = 0;
   IndoorLocalGraph graph_;
+};
+
+/// A claim to the lead, broadcast to the sensed agents every tick with the rank (failover elect).
+/// Claims are ordered by (key, id, hops); the lower wins. A leader claims key 0, a candidate its
+/// remembered lowest rank (>= 1), so a live leader beats every candidate, and of two leaders the
+/// lower id wins. Every agent relays the best claim it heard with hops + 1.
+struct IndoorClaim {
+  static constexpr std::int32_t kNone = -1;
+  std::int32_t key = kNone;    ///< 0 a leader, >= 1 a candidate's remembered rank, kNone no claim
+  core::AgentId id = 0;        ///< the claimant
+  std::int32_t hops = 0;       ///< hops from the claimant, [0, N)
+  std::int32_t waypoint = -1;  ///< a leader's target way-point index (-1: none known)
+  bool none() const { return key < 0; }
+};
+/// a before b in the order above (a claim before no claim).
+bool better(const IndoorClaim& a, const IndoorClaim& b);
+
+/// One indoor agent with leader failover (IndoorParams::failover, swarmnav's extension; the thesis
+/// has a fixed leader N and aborts without it, 6.2): an IndoorFollower or IndoorLeader stepped as
+/// the thesis does, plus, with Failover::Elect, a local election after each step:
+/// - lost: its rank (5.26) has been at the cap N (no G_sigma path to a leader) for T_lost;
+/// - candidate: a lost agent claims the lead with key (r_mem, id), r_mem the lowest rank it held in
+///   the T_mem before it lost its leader (1 for the former neighbours of the leader, the front);
+/// - flood: every agent relays the best claim heard from its sensed agents at the previous tick
+///   (hops + 1, dropped at hops >= N, so a claim whose source is gone dies out within N ticks);
+/// - takes the lead: a candidate whose own claim was the best it heard for T_settle becomes a leader
+///   and follows Algorithm 1 from its own position, from the path segment of the way-point its lost
+///   leader last claimed (IndoorLeader::resume);
+/// - two leaders: a leader that hears a leader's claim (key 0) of a lower id steps back to follower.
+/// With None, or while its leader is reachable, the agent computes what the thesis' agent computes
+/// (the same IndoorFollower / IndoorLeader calls, bit for bit); the claims only add to the broadcast.
+class IndoorAgent {
+ public:
+  /// path_o: the leader path (held by every agent with Failover::Elect, by the leader otherwise;
+  /// may be empty for a follower with Failover::None). Throws std::invalid_argument (parameters,
+  /// swarm_size < 2, a leader or an Elect agent without a path).
+  IndoorAgent(const IndoorParams& params, std::size_t swarm_size, core::AgentId id, bool leader,
+              std::vector<Vec2> path_o);
+
+  /// One tick: ranks[k] and claims[k] are what perception.agents[k] broadcast at the previous tick
+  /// (missing: kRankUnknown, a none claim); r_o the agent's own position, read only while it leads
+  /// or when it takes the lead.
+  IndoorStep step(const core::Perception& perception, const std::vector<std::int32_t>& ranks,
+                  const std::vector<IndoorClaim>& claims, const Vec2& r_o, const PeerKept* peer = nullptr);
+
+  core::AgentId id() const { return id_; }
+  bool leading() const { return leading_; }
+  std::int32_t rank() const { return leading_ ? 0 : follower_.rank(); }
+  /// What it broadcasts for the next tick (none with Failover::None).
+  const IndoorClaim& claim() const { return claim_; }
+  /// What the last step changed: took the lead (from then on leading()), stepped back.
+  bool took_lead() const { return took_lead_; }
+  bool stepped_back() const { return stepped_back_; }
+  /// The leader's target way-point index (0 while not leading).
+  std::size_t waypoint_index() const { return leader_ ? leader_->waypoint_index() : 0; }
+  const std::vector<core::AgentId>& sigma_neighbours() const {
+    return leading_ ? leader_->sigma_neighbours() : follower_.sigma_neighbours();
+  }
+  const std::vector<core::AgentId>& own_kept() const { return leading_ ? leader_->own_kept() : follower_.own_kept(); }
+
+ private:
+  void elect(const IndoorStep& out, const std::vector<IndoorClaim>& claims, const Vec2& r_o);
+
+  IndoorParams p_;
+  std::int32_t N_;
+  core::AgentId id_;
+  std::vector<Vec2> path_;
+  IndoorFollower follower_;
+  std::unique_ptr<IndoorLeader> leader_;
+  bool leading_ = false;
+  IndoorClaim claim_;
+  bool took_lead_ = false, stepped_back_ = false;
+  std::uint64_t k_ = 0;                  // steps done
+  std::int32_t r_mem_ = 0;               // lowest rank remembered (T_mem)
+  std::uint64_t r_mem_k_ = 0;            // step at which r_mem_ was set
+  std::uint64_t lost_ = 0, settle_ = 0;  // steps at the cap, steps with its own claim the best
+  std::int32_t last_waypoint_ = -1;      // the last leader claim's way-point heard
+  std::uint64_t lost_steps_ = 1, settle_steps_ = 1, mem_steps_ = 1;
 };
 
 }  // namespace swarmnav::agent

@@ -1,6 +1,8 @@
 #pragma once
 // Parameters of the indoor swarming algorithm (thesis chapter 5, Table 5.1). Every default is the
 // thesis value; each field says its unit, valid range and source.
+#include "swarmnav/agent/params.hpp"  // Failover, shared with the outdoor agent
+
 namespace swarmnav::agent {
 
 /// How the two ends of a G_n edge agree on sigma (5.13-5.14 require sigma_ij = sigma_ji).
@@ -60,6 +62,22 @@ struct IndoorParams {
   /// compactness of a G_sigma leaf, thesis | attract; swarmnav (not in the thesis), default attract:
   /// docs/FIDELITY.md "Leaf compactness".
   LeafCompactness leaf_compactness = LeafCompactness::Attract;
+  /// Leader loss, none | elect; swarmnav (the thesis aborts, 6.2), default elect: agent/indoor_agent.hpp
+  /// IndoorAgent and docs/FIDELITY.md "Indoor leader failover". None is the thesis' fixed leader.
+  Failover failover = Failover::Elect;
+  /// s, own rank held at the cap N (no leader reachable in G_sigma, 5.26) this long before the agent
+  /// counts its leader as lost and stands as a candidate, (0, 60]. Longer than the rank transients of
+  /// a run with its leader (the start: the ranks settle within the hop diameter, a few ticks).
+  /// swarmnav, docs/FIDELITY.md "Indoor leader failover".
+  double T_lost = 1.0;
+  /// s, a candidate whose own claim was the best it heard for this long takes the lead, (0, 60]:
+  /// longer than the hop diameter of the swarm in ticks, so that the best claim has reached every
+  /// agent of the group (claims move one hop per tick). swarmnav, same section.
+  double T_settle = 0.5;
+  /// s, age limit of the lowest rank an agent remembers (the first part of its candidate key),
+  /// (0, 600]: longer than the count to the cap after a leader loss (at most N ticks, the lowest rank
+  /// of the group grows by at least one per tick). swarmnav, same section.
+  double T_mem = 2.0;
 };
 
 }  // namespace swarmnav::agent

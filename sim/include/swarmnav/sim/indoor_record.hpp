@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,18 @@ struct IndoorResult {
   std::size_t sigma_asymmetric = 0;       ///< agent-ticks where i kept (i,j) and j dropped it (walls only)
   std::size_t passed = 0;                 ///< agents that passed the end of the path
   double wall_seconds = 0.0;              ///< s of wall clock for the whole run
+  // Leader failover (IndoorSimConfig::failover_metrics; in summary.json only then).
+  bool failover = false;
+  struct LeaderSpan {
+    AgentId id = 0;
+    double from = 0.0;         ///< s, its first step as leader
+    std::optional<double> to;  ///< s, killed or stepped back (none: led to the end)
+  };
+  std::vector<LeaderSpan> leaders;                ///< every agent that led, in order
+  std::vector<std::optional<double>> failover_s;  ///< per leader lost: kill to one leader and every live rank < N
+  double two_leaders_s = 0.0;                     ///< s, time with more than one live leader
+  std::size_t waypoint_furthest = 0;              ///< 0-based index of the furthest way-point any leader headed for
+  std::size_t waypoints_total = 0;                ///< way-points of the path
 };
 
 /// summary.json contents of a result.
@@ -58,6 +71,7 @@ struct IndoorRow {
   bool has_target = false;         ///< the agent steers to a target this tick
   Vec2 target_rel = Vec2::Zero();  ///< m, target minus own position
   std::int32_t rank = 0;           ///< the estimate made by step k (5.26)
+  bool leading = false;            ///< the agent leads (state LEAD)
 };
 
 class IndoorRecord {
@@ -71,7 +85,7 @@ class IndoorRecord {
   /// Rows of tick `tick` for every agent: row(i) gives agent i's IndoorRow (with_input) or only its
   /// rank (the final row: zero input, no target).
   template <class RowOf>
-  void tick_rows(std::uint64_t tick, const IndoorWorld& world, std::size_t leader, bool with_input, RowOf row);
+  void tick_rows(std::uint64_t tick, const IndoorWorld& world, bool with_input, RowOf row);
   void edge(std::uint64_t tick, AgentId a, AgentId b) {
     if (writer_) writer_->edge_row(tick, std::min(a, b), std::max(a, b));
   }
@@ -79,8 +93,14 @@ class IndoorRecord {
   /// 5.26), the G_sigma degree sum, the live count and the asymmetric G_sigma edges of the tick.
   void end_of_step(std::uint64_t k, std::int32_t tick_max, std::size_t sigma_deg, std::size_t alive,
                    std::size_t asymmetric);
-  /// The leader's way-point index m at time t (an event when it changes; p is p_{m+1}).
-  void waypoint(double t, std::size_t m, const Vec2& p);
+  /// Leader `id`'s way-point index m at time t (an event when it changes; p is p_{m+1}).
+  void waypoint(double t, AgentId id, std::size_t m, const Vec2& p);
+  /// Failover metrics (IndoorSimConfig::failover_metrics; otherwise these do nothing): a leading
+  /// agent was killed at t (opens a failover); after the steps of the tick at t, which agents lead
+  /// (the live ones count) and whether every live agent's new rank is below N. A failover closes at
+  /// the first tick with exactly one live leader and every live rank below N.
+  void leader_lost(double t);
+  void leaders(double t, const std::vector<char>& leading, const IndoorWorld& world, bool all_ranked);
   /// After the monitor observed r(k+1): its metrics, and a "passed_end" event per new agent.
   void observed(const IndoorTickMetrics& m, const IndoorMonitor& monitor, const IndoorWorld& world);
   void flush() {
@@ -102,13 +122,16 @@ class IndoorRecord {
   std::int32_t max_rank_ = 0;
   bool converged_ = false;
   std::size_t last_m_ = 0;
+  bool failover_ = false;
+  std::vector<std::ptrdiff_t> open_span_;  // per agent: index in res_.leaders of its open span, -1 none
+  std::vector<double> lost_t_;             // kill time of each failover (res_.failover_s alike)
+  std::uint64_t two_ticks_ = 0;
   std::vector<char> passed_seen_;
   TickRow row_;
 };
 
 template <class RowOf>
-void IndoorRecord::tick_rows(std::uint64_t tick, const IndoorWorld& world, std::size_t leader, bool with_input,
-                             RowOf row) {
+void IndoorRecord::tick_rows(std::uint64_t tick, const IndoorWorld& world, bool with_input, RowOf row) {
   if (!writer_) return;
   const auto& r = world.positions();
   row_.tick = tick;
@@ -117,7 +140,7 @@ void IndoorRecord::tick_rows(std::uint64_t tick, const IndoorWorld& world, std::
     const IndoorRow x = row(i);
     const Vec2 u = with_input ? x.u : Vec2::Zero();
     row_.id = ids_[i];
-    row_.state = i == leader ? "LEAD" : "FOLLOW";
+    row_.state = x.leading ? "LEAD" : "FOLLOW";
     row_.alive = world.alive(i);
     row_.r_o = Vec3(r[i].x(), r[i].y(), 0.0);
     row_.v_o = Vec3(u.x() / Ts_, u.y() / Ts_, 0.0);

@@ -54,6 +54,9 @@ struct IndoorSimConfig {
   bool stop_on_failure = true;      ///< stop at the first failure (else run to success or the time limit)
   PerceptionNoiseParams noise{};    ///< measurement errors of the perceptions (default: exact, the thesis)
   std::uint64_t noise_seed = 1;     ///< seed of those errors' draws (the scenario's seed)
+  /// Record the leader-failover metrics (summary.json leaders, failover_s, two_leaders_s, way-points):
+  /// scenario indoor.failover elect and a fault in the scenario (as outdoors).
+  bool failover_metrics = false;
 };
 
 /// c checked (throws std::invalid_argument naming the field and its value), its faults sorted by
