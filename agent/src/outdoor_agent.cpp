@@ -277,6 +277,11 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
   if (leading_ && state_ == TaskState::Lead && cfg_.params.failover == Failover::Elect) {
     const core::SwarmEntry* lower = lowest_lead();
     if (lower && lower->agent_id < cfg_.id) step_back(*lower, t, out);
+    // Two leaders, one of them done: another leader (its entry carries a waypoint) that has
+    // finished the path holds at its last waypoint; flying on to it would fly into it. This
+    // leader's path is done too: it stops where it is and its followers go home (a partition that
+    // heals after the first leader finished; docs/FIDELITY.md "Leader failover").
+    else if (const core::SwarmEntry* done = path_done_by_other()) end_path(own, *done, t, out);
   }
   if (leading_) step_leader(own, t, out);
   else step_follower(own, t, out);
@@ -327,6 +332,23 @@ void OutdoorAgent::step_back(const core::SwarmEntry& leader, double t, AgentOutp
   set_state(TaskState::Form, out);
   t_phase_ = t;
   follow(leader, t, out);
+}
+
+const core::SwarmEntry* OutdoorAgent::path_done_by_other() const {
+  if (cfg_.waypoints_o.empty()) return nullptr;
+  const auto last = static_cast<std::int32_t>(cfg_.waypoints_o.size() - 1);
+  for (const auto& [id, e] : map_.entries())
+    if (id != cfg_.id && e.swarm_id == cfg_.swarm_id && e.state == TaskState::Stop && e.waypoint == last) return &e;
+  return nullptr;
+}
+
+void OutdoorAgent::end_path(const core::AgentState& own, const core::SwarmEntry& other, double t, AgentOutput& out) {
+  out.events.push_back({"path_done", "path done by leader " + std::to_string(other.agent_id)});
+  waypoint_ = cfg_.waypoints_o.size() - 1;
+  set_state(TaskState::Stop, out);  // stop sequence (Fig 4.3), as at its own last waypoint
+  phase_ = Phase::Stop;
+  t_phase_ = t;
+  hold_o_ = own.r_o;
 }
 
 void OutdoorAgent::take_lead(const core::AgentState& own, double t, AgentOutput& out) {

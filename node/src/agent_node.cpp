@@ -5,7 +5,9 @@
 namespace swarmnav::node {
 
 AgentNode::AgentNode(const AgentNodeConfig& config, transport::Bus& bus)
-    : bus_(bus), agent_(config.agent), channel_(config.agent.id, config.channel, config.agent.params.Ts, config.seed) {}
+    : bus_(bus), agent_(config.agent), channel_(config.agent.id, config.channel, config.agent.params.Ts, config.seed) {
+  for (const auto& p : config.partitions) channel_.add_partition(p);
+}
 
 int AgentNode::poll() {
   ticks_buf_.clear();

@@ -474,6 +474,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
       // Faults: the sim removed the agent from the alive list at t >= fault.t; now end its process.
       while (next_fault < faults.size() && st.t + 1e-9 >= faults[next_fault].t) {
         const auto& f = faults[next_fault++];
+        if (f.kind == "partition") continue;  // the agents' receiver channels apply it (sim::agent_node_config)
         auto it = agent_index.find(f.agent);
         if (it == agent_index.end()) continue;
         Child& c = children.all()[it->second];

@@ -29,7 +29,7 @@ sim::MissionConfig mission_config(const Scenario& s) {
   m.waypoints_o = s.waypoints;
   m.outdoor = s.outdoor;
   m.channel = s.channel;
-  for (const auto& f : s.faults) m.faults.push_back({f.t, f.agent, f.kind, f.duration});
+  for (const auto& f : s.faults) m.faults.push_back({f.t, f.agent, f.kind, f.duration, f.group});
   m.on_failure = s.on_failure == FailurePolicy::Land ? sim::DeadBehaviour::Land : sim::DeadBehaviour::Hover;
   m.vehicle.kind = s.vehicle;
   m.vehicle.quadrotor = s.quadrotor;

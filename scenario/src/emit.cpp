@@ -178,9 +178,17 @@ std::string to_yaml(const Scenario& s) {
     y << "faults: []\n";
   } else {
     y << "faults:\n";
-    for (const auto& f : s.faults)
+    for (const auto& f : s.faults) {
+      if (f.kind == "partition") {
+        y << "  - {t: " << format_double(f.t) << ", kind: " << quoted(f.kind)
+          << ", duration: " << format_double(f.duration) << ", agents: [";
+        for (std::size_t q = 0; q < f.group.size(); ++q) y << (q ? ", " : "") << f.group[q];
+        y << "]}\n";
+        continue;
+      }
       y << "  - {t: " << format_double(f.t) << ", agent: " << f.agent << ", kind: " << quoted(f.kind)
         << (f.kind == "pause" ? ", duration: " + format_double(f.duration) : std::string()) << "}\n";
+    }
   }
   return y.str();
 }
@@ -222,7 +230,8 @@ bool operator==(const Scenario& a, const Scenario& b) {
   if (a.faults.size() != b.faults.size()) return false;
   for (std::size_t k = 0; k < a.faults.size(); ++k)
     if (a.faults[k].t != b.faults[k].t || a.faults[k].agent != b.faults[k].agent ||
-        a.faults[k].kind != b.faults[k].kind || a.faults[k].duration != b.faults[k].duration)
+        a.faults[k].kind != b.faults[k].kind || a.faults[k].duration != b.faults[k].duration ||
+        a.faults[k].group != b.faults[k].group)
       return false;
   return true;
 }
@@ -261,9 +270,12 @@ std::vector<KeyInfo> key_reference() {
       {"random_init.trials", "integer", "-", "1 (30 corridor, 10 building)", ">= 1", "5.4"},
       {"faults", "list", "-", "[]", "", "swarmnav"},
       {"faults[].t", "number", "s", "required", "[0, duration]", "swarmnav"},
-      {"faults[].agent", "integer", "-", "required", "one of the agents", "swarmnav"},
-      {"faults[].kind", "string", "-", "kill", "kill or pause (outdoor)", "swarmnav"},
-      {"faults[].duration", "number", "s", "required for a pause", "> 0, pause only", "swarmnav"},
+      {"faults[].agent", "integer", "-", "required (not for a partition)", "one of the agents", "swarmnav"},
+      {"faults[].kind", "string", "-", "kill", "kill, pause (outdoor) or partition (outdoor)", "swarmnav"},
+      {"faults[].duration", "number", "s", "required for a pause or a partition", "> 0, pause and partition only",
+       "swarmnav"},
+      {"faults[].agents", "list of integers", "-", "required for a partition",
+       "distinct agents, not all of them; partition only", "swarmnav"},
   };
   auto add = [&k](const std::string& prefix, const auto& obj, const auto& fields) {
     for (const auto& f : fields)

@@ -425,15 +425,27 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     for (std::size_t k = 0; k < seq.size(); ++k) {
       const std::string base = "faults[" + std::to_string(k) + "]";
       p.record(base, seq[k]);
-      p.keys(seq[k], base, {"t", "agent", "kind", "duration"});
+      p.keys(seq[k], base, {"t", "agent", "kind", "duration", "agents"});
       if (!seq[k]["t"]) p.fail(seq[k], base + ".t", "missing required key", "");
-      if (!seq[k]["agent"]) p.fail(seq[k], base + ".agent", "missing required key", "");
       FaultSpec f;
       f.t = p.number(seq[k]["t"], base + ".t");
-      f.agent = p.unsigned32(seq[k]["agent"], base + ".agent");
-      if (seq[k]["kind"]) f.kind = p.choice(seq[k]["kind"], base + ".kind", {"kill", "pause"});
-      if (f.kind == "pause" && !seq[k]["duration"])
-        p.fail(seq[k], base + ".duration", "missing required key for a pause", "");
+      if (seq[k]["kind"]) f.kind = p.choice(seq[k]["kind"], base + ".kind", {"kill", "pause", "partition"});
+      if (f.kind == "partition") {
+        // One side of the partition as `agents: [ids]`; `agent` is not used.
+        if (seq[k]["agent"]) p.fail(seq[k], base + ".agent", "a partition names its group with agents: [ids]", "");
+        if (!seq[k]["agents"]) p.fail(seq[k], base + ".agents", "missing required key for a partition", "");
+        const YAML::Node g = p.sequence(seq[k]["agents"], base + ".agents");
+        for (std::size_t q = 0; q < g.size(); ++q)
+          f.group.push_back(p.unsigned32(g[q], base + ".agents[" + std::to_string(q) + "]"));
+        if (f.group.empty()) p.fail(seq[k]["agents"], base + ".agents", "a partition needs at least one agent", "[]");
+        f.agent = f.group.front();
+      } else {
+        if (seq[k]["agents"]) p.fail(seq[k], base + ".agents", "only a partition has a group", "");
+        if (!seq[k]["agent"]) p.fail(seq[k], base + ".agent", "missing required key", "");
+        f.agent = p.unsigned32(seq[k]["agent"], base + ".agent");
+      }
+      if ((f.kind == "pause" || f.kind == "partition") && !seq[k]["duration"])
+        p.fail(seq[k], base + ".duration", "missing required key for a " + f.kind, "");
       if (seq[k]["duration"]) f.duration = p.number(seq[k]["duration"], base + ".duration");
       s.faults.push_back(f);
     }

@@ -287,14 +287,32 @@ void validate_impl(const Scenario& s, const Origin& origin) {
     if (f.t < 0.0 || f.t > s.duration)
       c.fail(base + ".t", "must be in [0, duration = " + format_double(s.duration) + "]", format_double(f.t));
     if (ids.count(f.agent) == 0) c.fail(base + ".agent", "no agent has this id", std::to_string(f.agent));
-    if (f.kind != "kill" && f.kind != "pause")
-      c.fail(base + ".kind", "unknown fault kind; expected kill or pause", f.kind);
+    if (f.kind != "kill" && f.kind != "pause" && f.kind != "partition")
+      c.fail(base + ".kind", "unknown fault kind; expected kill, pause or partition", f.kind);
+    if (f.kind == "partition") {
+      if (!outdoor)
+        c.fail(base + ".kind", "partition faults are outdoor only (the indoor runner has no channel model)", f.kind);
+      std::set<core::AgentId> g;
+      for (std::size_t q = 0; q < f.group.size(); ++q) {
+        const std::string key = base + ".agents[" + std::to_string(q) + "]";
+        if (ids.count(f.group[q]) == 0) c.fail(key, "no agent has this id", std::to_string(f.group[q]));
+        if (!g.insert(f.group[q]).second) c.fail(key, "listed twice", std::to_string(f.group[q]));
+      }
+      if (f.group.empty()) c.fail(base + ".agents", "a partition needs at least one agent", "[]");
+      if (g.size() >= ids.size())
+        c.fail(base + ".agents", "a partition must leave at least one agent on the other side",
+               std::to_string(g.size()) + " of " + std::to_string(ids.size()));
+      if (!(std::isfinite(f.duration) && f.duration > 0.0))
+        c.fail(base + ".duration", "must be finite and > 0 s", format_double(f.duration));
+    } else if (!f.group.empty()) {
+      c.fail(base + ".agents", "only a partition has a group", std::to_string(f.group.size()) + " agents");
+    }
     if (f.kind == "pause") {
       if (!outdoor) c.fail(base + ".kind", "pause faults are outdoor only", f.kind);
       if (!(std::isfinite(f.duration) && f.duration > 0.0))
         c.fail(base + ".duration", "must be finite and > 0 s", format_double(f.duration));
-    } else if (f.duration != 0.0) {
-      c.fail(base + ".duration", "only a pause has a duration", format_double(f.duration));
+    } else if (f.kind != "partition" && f.duration != 0.0) {
+      c.fail(base + ".duration", "only a pause or a partition has a duration", format_double(f.duration));
     }
   }
 }

@@ -53,6 +53,13 @@ node::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id) {
   c.agent.params = m.outdoor;
   c.channel = m.channel;
   c.seed = m.seed;
+  // Partition faults: the receiver drops what crosses them (transport::Partition). The window in
+  // send ticks is that of the sim's fault ticks: from the first tick k with k Ts >= t to the first
+  // with k Ts >= t + duration.
+  const double Ts = m.outdoor.Ts;
+  auto tick_of = [Ts](double t) { return static_cast<std::uint64_t>(std::max(0.0, std::ceil(t / Ts - 1e-9))); };
+  for (const auto& f : m.faults)
+    if (f.kind == "partition") c.partitions.push_back({tick_of(f.t), tick_of(f.t + f.duration), f.group});
   return c;
 }
 
@@ -68,11 +75,14 @@ SimNode::SimNode(const MissionConfig& m, transport::Bus& bus, const std::string&
   for (const auto& f : m_.faults) {
     if (world_.index_of(f.agent) == world_.size())
       throw std::invalid_argument("mission: fault names unknown agent " + std::to_string(f.agent));
-    if (f.kind != "kill" && f.kind != "pause")
+    if (f.kind != "kill" && f.kind != "pause" && f.kind != "partition")
       throw std::invalid_argument("mission: unknown fault kind '" + f.kind + "'");
-    if (f.kind == "pause" && !(std::isfinite(f.duration) && f.duration > 0.0))
-      throw std::invalid_argument("mission: pause of agent " + std::to_string(f.agent) + " needs a duration > 0 (got " +
-                                  std::to_string(f.duration) + ")");
+    if ((f.kind == "pause" || f.kind == "partition") && !(std::isfinite(f.duration) && f.duration > 0.0))
+      throw std::invalid_argument("mission: " + f.kind + " of agent " + std::to_string(f.agent) +
+                                  " needs a duration > 0 (got " + std::to_string(f.duration) + ")");
+    for (AgentId g : f.group)
+      if (world_.index_of(g) == world_.size())
+        throw std::invalid_argument("mission: partition names unknown agent " + std::to_string(g));
   }
   std::stable_sort(m_.faults.begin(), m_.faults.end(),
                    [](const FaultConfig& a, const FaultConfig& b) { return a.t < b.t; });
@@ -147,6 +157,14 @@ void SimNode::apply_faults() {
   while (next_fault_ < m_.faults.size() && m_.faults[next_fault_].t <= tk + 1e-9) {
     const FaultConfig& f = m_.faults[next_fault_++];
     const std::size_t i = world_.index_of(f.agent);
+    if (f.kind == "partition") {  // applied by the agents' receiver channels (agent_node_config)
+      std::string g;
+      for (AgentId a : f.group) g += (g.empty() ? "" : " ") + std::to_string(a);
+      record_event({tk, 0, "partition",
+                    "agents {" + g + "} cut from the others for " + std::to_string(f.duration) +
+                        " s, until t=" + std::to_string(f.t + f.duration)});
+      continue;
+    }
     if (f.kind == "pause") {
       if (i < world_.size() && world_.bodies()[i].alive) {
         paused_until_[i] = std::max(paused_until_[i], f.t + f.duration);

@@ -74,4 +74,37 @@ TEST(ScenarioFailover, IndoorBadValueNamesTheKey) {
   }
 }
 
+// Fault kind partition (outdoor): `agents` names one side, `duration` its length.
+TEST(ScenarioPartition, LoadsAndRoundTrips) {
+  const auto s = sc::load_scenario_text(
+      "mode: outdoor\nfaults:\n  - {t: 60, kind: partition, duration: 20, agents: [5, 6, 7, 8]}\n", kFile);
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_EQ(s.faults[0].kind, "partition");
+  EXPECT_EQ(s.faults[0].group, (std::vector<swarmnav::core::AgentId>{5, 6, 7, 8}));
+  EXPECT_EQ(s.faults[0].agent, 5u);
+  EXPECT_DOUBLE_EQ(s.faults[0].duration, 20.0);
+  EXPECT_EQ(sc::load_scenario_text(sc::to_yaml(s), kFile), s);
+}
+
+std::string partition_error(const std::string& fault, const std::string& mode = "outdoor") {
+  try {
+    sc::load_scenario_text("mode: " + mode + "\nfaults:\n  - " + fault + "\n", kFile);
+  } catch (const sc::ScenarioError& e) {
+    return e.key();
+  }
+  return "";
+}
+
+TEST(ScenarioPartition, BadPartitionsNameTheKey) {
+  EXPECT_EQ(partition_error("{t: 60, kind: partition, duration: 20}"), "faults[0].agents");
+  EXPECT_EQ(partition_error("{t: 60, kind: partition, agents: [2]}"), "faults[0].duration");
+  EXPECT_EQ(partition_error("{t: 60, kind: partition, duration: 5, agents: [2, 99]}"), "faults[0].agents[1]");
+  EXPECT_EQ(partition_error("{t: 60, kind: partition, duration: 5, agents: [2, 2]}"), "faults[0].agents[1]");
+  EXPECT_EQ(partition_error("{t: 60, kind: partition, duration: 5, agents: [1, 2, 3, 4, 5, 6, 7, 8]}"),
+            "faults[0].agents");
+  EXPECT_EQ(partition_error("{t: 60, agent: 2, kind: partition, duration: 5, agents: [2]}"), "faults[0].agent");
+  EXPECT_EQ(partition_error("{t: 60, agent: 2, kind: kill, agents: [2]}"), "faults[0].agents");
+  EXPECT_EQ(partition_error("{t: 6, kind: partition, duration: 5, agents: [2]}", "indoor"), "faults[0].kind");
+}
+
 }  // namespace

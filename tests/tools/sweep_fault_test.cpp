@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -104,7 +105,29 @@ TEST(SweepFault, BadCampaignOptionsNameTheOption) {
   o = campaign(tl::FaultKind::Pause);
   o.fault->duration = 0.0;
   EXPECT_NE(message([&] { tl::validated(o, base()); }).find("--duration"), std::string::npos);
-  EXPECT_NE(message([&] { tl::parse_fault_kind("partition"); }).find("--fault"), std::string::npos);
+  EXPECT_NE(message([&] { tl::parse_fault_kind("split"); }).find("--fault"), std::string::npos);
+}
+
+TEST(SweepFault, PartitionCampaignCutsHalfTheSwarmForTheDuration) {
+  const auto rows = tl::run_sweep(base(), campaign(tl::FaultKind::Partition));
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.fault, "partition");
+    EXPECT_DOUBLE_EQ(r.fault_duration, kPause);
+    ASSERT_EQ(r.fault_group.size(), static_cast<std::size_t>(kAgents / 2));
+    EXPECT_TRUE(std::is_sorted(r.fault_group.begin(), r.fault_group.end()));
+    EXPECT_EQ(std::adjacent_find(r.fault_group.begin(), r.fault_group.end()), r.fault_group.end());
+    ASSERT_TRUE(r.summary.is_object()) << r.error;
+    // faults.csv's agent column lists the group, separated by spaces.
+    std::string ids;
+    for (auto a : r.fault_group) ids += (ids.empty() ? "" : " ") + std::to_string(a);
+    EXPECT_NE(tl::fault_csv_line(r).find("," + ids + ","), std::string::npos) << tl::fault_csv_line(r);
+  }
+}
+
+TEST(SweepFault, PartitionGroupOutOfRangeNamesTheOption) {
+  auto o = campaign(tl::FaultKind::Partition);
+  o.fault->group = kAgents;
+  EXPECT_NE(message([&] { tl::validated(o, base()); }).find("--group"), std::string::npos);
 }
 
 // Indoor campaigns: the corridor of Fig. 5.13 (w = 0.9 m, 30 agents), kills mid-corridor.

@@ -77,6 +77,40 @@ TEST(Channel, TwoHopChainDoublesTheDelay) {
   EXPECT_EQ(d[1].k, kSend + 4);
 }
 
+// Partitions (fault kind partition): messages across the group sent in [from, to) are dropped.
+constexpr std::uint64_t kCutFrom = 5, kCutTo = 10;  // send ticks
+
+TEST(Channel, PartitionDropsMessagesAcrossItsWindowOnly) {
+  ReceiverChannel ch(kSelf, params(), kTs, kSeed);
+  ch.add_partition({kCutFrom, kCutTo, {2}});  // agent 2 cut from the rest, self included
+  std::vector<core::SwarmEntry> raw;
+  for (std::uint64_t s = 0; s < 15; ++s) raw.push_back(entry(2, s, on_chain(1)));
+  const auto d = run(ch, raw, 30);
+  std::vector<std::uint64_t> sent;
+  for (const auto& x : d) sent.push_back(x.s);
+  for (std::uint64_t s = 0; s < 15; ++s)
+    EXPECT_EQ(std::count(sent.begin(), sent.end(), s), (s >= kCutFrom && s < kCutTo) ? 0 : 1) << "send tick " << s;
+  EXPECT_EQ(ch.stats().partitioned, kCutTo - kCutFrom);
+}
+
+TEST(Channel, PartitionKeepsMessagesOnTheSameSide) {
+  ReceiverChannel ch(kSelf, params(), kTs, kSeed);
+  ch.add_partition({kCutFrom, kCutTo, {kSelf, 2}});  // self and 2 on the same side
+  const auto d = run(ch, {entry(2, kCutFrom, on_chain(1)), entry(3, kCutFrom, on_chain(1))}, 20);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].id, 2u);  // 3 is across
+}
+
+TEST(Channel, PartitionCutsBothWays) {
+  const Partition p{kCutFrom, kCutTo, {4, 7}};
+  EXPECT_TRUE(p.cuts(4, 1, kCutFrom));
+  EXPECT_TRUE(p.cuts(1, 4, kCutTo - 1));
+  EXPECT_FALSE(p.cuts(4, 7, kCutFrom));
+  EXPECT_FALSE(p.cuts(1, 2, kCutFrom));
+  EXPECT_FALSE(p.cuts(4, 1, kCutTo));
+  EXPECT_FALSE(p.cuts(4, 1, kCutFrom - 1));
+}
+
 TEST(Channel, UnreachableSenderNeverDelivered) {
   ReceiverChannel ch(kSelf, params(), kTs, kSeed);
   // Agent 3 at 16 m without agent 2 to relay: no path.

@@ -3,7 +3,7 @@
 // mission) run in process for every (tau_com, loss) pair and R channel seeds (tools/sweep.hpp).
 // Writes DIR/sweep.csv (docs/REPORT.md format; `swarmnav report DIR` draws the heat maps) and
 // DIR/sweep.json, prints the success-rate and mean-metric tables (or sweep.json with --json).
-// With `--fault leader|follower|pause --trials N --at T0,T1 [--duration D]`: a fault campaign, N
+// With `--fault leader|follower|pause|partition --trials N --at T0,T1 [--duration D] [--group K]`: a fault campaign, N
 // trials per cell with one fault each (tools/sweep.hpp), the channel the scenario's unless --tau /
 // --loss are given; writes DIR/faults.csv and DIR/faults.json, prints the campaign table. Indoor
 // scenarios (corridor, building) take leader and follower campaigns, trial r drawing its random
@@ -35,10 +35,11 @@ struct CmdOptions {
   bool force = false;  ///< empty a non-empty --out first
   bool json = false;
   bool quiet = false;
-  std::string fault;  ///< "" or leader | follower | pause
+  std::string fault;  ///< "" or leader | follower | pause | partition
   int trials = 100;
   std::string at = "40,90";
   double duration = 5.0;
+  int group = 0;
 };
 
 void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, bool tau_given, bool loss_given) {
@@ -56,6 +57,7 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, boo
     f.t0 = at[0];
     f.t1 = at[1];
     f.duration = c.duration;
+    f.group = c.group;
     o.fault = f;
     if (!tau_given) o.tau = {base.channel.tau_com};  // a campaign runs on the scenario's channel
     if (!loss_given) o.loss = {base.channel.loss};
@@ -121,14 +123,17 @@ void setup_sweep(CLI::App& app, int& code) {
                               "campaign: default the scenario's)")
                    ->capture_default_str();
   app.add_option("--fault", c->fault,
-                 "fault campaign: leader (kill of the leader), follower (kill of a follower drawn per trial) or "
-                 "pause (of any agent drawn per trial); writes faults.csv and faults.json")
-      ->check(CLI::IsMember({"leader", "follower", "pause"}));
+                 "fault campaign: leader (kill of the leader), follower (kill of a follower drawn per trial), "
+                 "pause (of any agent drawn per trial) or partition (of --group agents drawn per trial from the "
+                 "others, for --duration); writes faults.csv and faults.json")
+      ->check(CLI::IsMember({"leader", "follower", "pause", "partition"}));
   app.add_option("--trials", c->trials, "fault campaign: trials per (tau, loss) cell, trial r uses seed + r")
       ->capture_default_str();
   app.add_option("--at", c->at, "fault campaign: T0,T1 in s, fault time drawn uniformly in [T0, T1] per trial")
       ->capture_default_str();
-  app.add_option("--duration", c->duration, "fault campaign: pause duration in s")->capture_default_str();
+  app.add_option("--duration", c->duration, "fault campaign: pause or partition duration in s")->capture_default_str();
+  app.add_option("--group", c->group,
+                 "fault campaign: agents cut off by a partition, drawn per trial (default 0: half the swarm)");
   app.add_option("--runs", c->runs, "channel seeds per (tau, loss) cell")->capture_default_str();
   app.add_option("--seed", c->seed, "seed of run 0; run r uses seed + r (changes the loss/jitter draws only)")
       ->capture_default_str();

@@ -141,6 +141,18 @@ scenario::FaultSpec draw_fault(const FaultCampaign& f, const scenario::Scenario&
   scenario::FaultSpec spec;
   spec.t = f.t0 + (f.t1 - f.t0) * unit_draw(g);
   std::vector<core::AgentId> pool;
+  if (f.kind == FaultKind::Partition) {
+    // group agents without replacement (a partial Fisher-Yates shuffle of the ids), ascending.
+    for (const auto& a : s.agents) pool.push_back(a.id);
+    const std::size_t k = f.group > 0 ? static_cast<std::size_t>(f.group) : pool.size() / 2;
+    for (std::size_t q = 0; q < k; ++q) std::swap(pool[q], pool[q + static_cast<std::size_t>(g() % (pool.size() - q))]);
+    spec.group.assign(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(k));
+    std::sort(spec.group.begin(), spec.group.end());
+    spec.agent = spec.group.front();
+    spec.kind = "partition";
+    spec.duration = f.duration;
+    return spec;
+  }
   for (const auto& a : s.agents)
     if (f.kind == FaultKind::Pause || (f.kind == FaultKind::Leader) == (a.id == s.leader)) pool.push_back(a.id);
   spec.agent = pool[static_cast<std::size_t>(g() % pool.size())];
@@ -159,6 +171,8 @@ const char* to_string(FaultKind k) {
       return "follower";
     case FaultKind::Pause:
       return "pause";
+    case FaultKind::Partition:
+      return "partition";
   }
   return "?";
 }
@@ -167,7 +181,8 @@ FaultKind parse_fault_kind(const std::string& text) {
   if (text == "leader") return FaultKind::Leader;
   if (text == "follower") return FaultKind::Follower;
   if (text == "pause") return FaultKind::Pause;
-  bad("--fault", "'" + text + "'", "expected leader, follower or pause");
+  if (text == "partition") return FaultKind::Partition;
+  bad("--fault", "'" + text + "'", "expected leader, follower, pause or partition");
 }
 
 std::vector<double> parse_number_list(const std::string& text, const std::string& option) {
@@ -217,8 +232,15 @@ SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base)
     if (f.trials < 1) bad("--trials", std::to_string(f.trials), "must be >= 1");
     if (!(std::isfinite(f.t0) && std::isfinite(f.t1) && 0.0 <= f.t0 && f.t0 <= f.t1 && f.t1 <= base.duration))
       bad("--at", window, "must be T0,T1 with 0 <= T0 <= T1 <= duration = " + num_text(base.duration) + " s");
-    if (f.kind == FaultKind::Pause && !(std::isfinite(f.duration) && f.duration > 0.0))
-      bad("--duration", fmt_opt_value(f.duration), "a pause lasts a finite time > 0 s");
+    if ((f.kind == FaultKind::Pause || f.kind == FaultKind::Partition) &&
+        !(std::isfinite(f.duration) && f.duration > 0.0))
+      bad("--duration", fmt_opt_value(f.duration), "a pause or a partition lasts a finite time > 0 s");
+    if (f.kind == FaultKind::Partition && base.mode == scenario::Mode::Indoor)
+      bad("--fault", "partition", "partition faults are outdoor only (scenario '" + base.name + "' is indoor)");
+    if (f.kind == FaultKind::Partition &&
+        (f.group < 0 || f.group >= base.agents_count() || (f.group == 0 && base.agents_count() < 2)))
+      bad("--group", std::to_string(f.group),
+          "must be in [1, N - 1] = [1, " + std::to_string(base.agents_count() - 1) + "] (0: N / 2)");
     if (f.kind == FaultKind::Follower && base.agents_count() < 2)
       bad("--fault", "follower", "the scenario has no follower");
   }
@@ -260,6 +282,7 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
                            [](const scenario::FaultSpec& a, const scenario::FaultSpec& b) { return a.t < b.t; });
           row.fault = to_string(o.fault->kind);
           row.fault_agent = f.agent;
+          row.fault_group = f.group;
           row.fault_t = f.t;
           row.fault_duration = f.duration;
         }
@@ -549,9 +572,15 @@ std::vector<std::string> fault_csv_header() {
 std::string fault_csv_line(const SweepRow& r) {
   const nlohmann::json& s = r.summary;
   const bool has = s.is_object();
+  // agent: the agent hit, or a partition's group as ids separated by spaces.
+  std::string agent = std::to_string(r.fault_agent);
+  if (!r.fault_group.empty()) {
+    agent.clear();
+    for (core::AgentId a : r.fault_group) agent += (agent.empty() ? "" : " ") + std::to_string(a);
+  }
   std::string line = num_text(r.tau_com) + "," + num_text(r.loss) + "," + std::to_string(r.seed) + "," + r.fault + "," +
-                     std::to_string(r.fault_agent) + "," + num_text(r.fault_t) + "," + num_text(r.fault_duration) +
-                     "," + (r.success ? "1" : "0") + "," + (r.success ? "none" : r.failure_cause);
+                     agent + "," + num_text(r.fault_t) + "," + num_text(r.fault_duration) + "," +
+                     (r.success ? "1" : "0") + "," + (r.success ? "none" : r.failure_cause);
   line += "," + cell(has ? first_failover(s) : NAN);
   line += "," + cell(has ? leaders_count(s) : NAN);
   line += "," + cell(has ? jnum(s, {"two_leaders_s"}) : NAN);
@@ -578,6 +607,10 @@ nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_
   j["fault"] = to_string(fc.kind);
   j["window"] = {fc.t0, fc.t1};
   if (fc.kind == FaultKind::Pause) j["pause_duration"] = fc.duration;
+  if (fc.kind == FaultKind::Partition) {
+    j["partition_duration"] = fc.duration;
+    j["partition_group"] = fc.group > 0 ? fc.group : base.agents_count() / 2;
+  }
   if (base.mode == scenario::Mode::Indoor) {
     j["mode"] = "indoor";
     j["on_failure"] = "removed";  // the indoor world (5.1) drops a dead agent: it neither senses nor is sensed
@@ -608,6 +641,7 @@ nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_
     else {
       ++c.causes[r.failure_cause];
       c.failed.push_back({{"seed", r.seed}, {"agent", r.fault_agent}, {"t", r.fault_t}, {"cause", r.failure_cause}});
+      if (!r.fault_group.empty()) c.failed.back()["group"] = r.fault_group;
     }
     if (!r.summary.is_object()) continue;
     const double fo = first_failover(r.summary);
@@ -645,6 +679,9 @@ std::string format_fault_table(const nlohmann::json& j) {
   os << j["fault"].get<std::string>() << " faults at t uniform in [" << num_text(j["window"][0].get<double>()) << ", "
      << num_text(j["window"][1].get<double>()) << "] s";
   if (j.contains("pause_duration")) os << ", pauses of " << num_text(j["pause_duration"].get<double>()) << " s";
+  if (j.contains("partition_duration"))
+    os << ", partitions of " << j["partition_group"].get<int>() << " agents for "
+       << num_text(j["partition_duration"].get<double>()) << " s";
   os << ", " << j["agents"].get<int>() << " agents, failed vehicles " << j["on_failure"].get<std::string>();
   if (j.contains("mode"))
     os << " (" << j["mode"].get<std::string>() << "; closest pair vs d_c, no channel model in process)";

@@ -256,6 +256,13 @@ std::uint64_t ReceiverChannel::delay_ticks(core::AgentId sender, std::uint64_t s
   return ticks < 1.0 ? 1u : static_cast<std::uint64_t>(ticks);
 }
 
+bool Partition::cuts(core::AgentId a, core::AgentId b, std::uint64_t s) const {
+  if (s < from || s >= to) return false;
+  const bool in_a = std::find(group.begin(), group.end(), a) != group.end();
+  const bool in_b = std::find(group.begin(), group.end(), b) != group.end();
+  return in_a != in_b;
+}
+
 void ReceiverChannel::schedule(std::uint64_t s, const core::SwarmEntry& e, int hops) {
   if (hops < 0) {
     ++stats_.unreachable;
@@ -265,6 +272,11 @@ void ReceiverChannel::schedule(std::uint64_t s, const core::SwarmEntry& e, int h
     ++stats_.lost;
     return;
   }
+  for (const Partition& p : partitions_)
+    if (p.cuts(self_, e.agent_id, s)) {
+      ++stats_.partitioned;
+      return;
+    }
   pending_[s + delay_ticks(e.agent_id, s, hops)].push_back(e);
 }
 

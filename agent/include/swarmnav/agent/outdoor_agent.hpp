@@ -161,7 +161,11 @@ class OutdoorAgent {
   const core::SwarmEntry* lowest_lead() const;  ///< the LEAD entry of the map with the lowest id, or null
   void follow(const core::SwarmEntry& leader, double t, AgentOutput& out);     ///< records a new leader
   void step_back(const core::SwarmEntry& leader, double t, AgentOutput& out);  ///< leader -> FORM
-  void take_lead(const core::AgentState& own, double t, AgentOutput& out);     ///< follower -> LEAD
+  /// A leader's entry in STOP at the last waypoint (another leader finished the path), or null.
+  const core::SwarmEntry* path_done_by_other() const;
+  /// Ends this leader's path where it is (stop sequence, Fig 4.3): the path is done by `other`.
+  void end_path(const core::AgentState& own, const core::SwarmEntry& other, double t, AgentOutput& out);
+  void take_lead(const core::AgentState& own, double t, AgentOutput& out);  ///< follower -> LEAD
 
   Vec3 law_position(const core::AgentState& own, const Vec3& r_ref, double v_lim);
   /// Position law with the limiter v_lim_h on north and east and v_lim_z on down (3.45).

@@ -34,9 +34,10 @@
 namespace swarmnav::node {
 
 struct AgentNodeConfig {
-  agent::OutdoorAgentConfig agent{};  ///< the algorithm's configuration
-  core::ChannelParams channel{};      ///< injected channel model at this receiver
-  std::uint64_t seed = 1;             ///< run seed (channel randomness)
+  agent::OutdoorAgentConfig agent{};             ///< the algorithm's configuration
+  core::ChannelParams channel{};                 ///< injected channel model at this receiver
+  std::uint64_t seed = 1;                        ///< run seed (channel randomness)
+  std::vector<transport::Partition> partitions;  ///< messages this receiver's channel cuts (partition faults)
 };
 
 class AgentNode {

@@ -59,9 +59,14 @@ struct FaultSpec {
   double t = 0.0;           ///< s, sim time at which the fault is applied, >= 0
   core::AgentId agent = 0;  ///< the agent hit, must be one of `agents`
   /// "kill" = kill -9 of the agent's process (in-process: agent removed); "pause" = the agent stops
-  /// computing and sending for `duration` (a frozen companion computer; outdoor, in-process runs only)
+  /// computing and sending for `duration` (a frozen companion computer; outdoor, in-process runs
+  /// only); "partition" = for `duration` the channel drops every message between `group` and the
+  /// other agents (outdoor; in one process and over DDS, receiver-side channel model)
   std::string kind = "kill";
-  double duration = 0.0;  ///< s, pause only: how long the agent is frozen, > 0
+  double duration = 0.0;  ///< s, pause and partition: how long it lasts, > 0
+  /// partition only (key `agents`): one side of the partition, distinct ids of `agents`, not all of
+  /// them; `agent` is then its first id
+  std::vector<core::AgentId> group;
 };
 
 struct MapSpec {

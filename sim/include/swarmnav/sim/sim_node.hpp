@@ -50,8 +50,10 @@ namespace swarmnav::sim {
 struct FaultConfig {
   double t = 0.0;  ///< s, sim time
   AgentId agent = 0;
-  std::string kind = "kill";  ///< "kill", or "pause" (outdoor lockstep in one process, see SimNode)
-  double duration = 0.0;      ///< s, pause only: how long the agent is frozen, > 0
+  std::string kind = "kill";  ///< "kill", "pause" (outdoor lockstep in one process, see SimNode) or "partition"
+  double duration = 0.0;      ///< s, pause: how long the agent is frozen; partition: how long it lasts; > 0
+  /// partition: one side (the agents' receiver channels drop the messages across, agent_node_config)
+  std::vector<AgentId> group;
 };
 
 /// Everything an outdoor run needs, independent of the scenario file format (tools/ builds it from

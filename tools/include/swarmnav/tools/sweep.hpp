@@ -12,7 +12,9 @@
 // (tau_com, loss) cell runs `trials` trials instead of `runs` seeds; trial r uses scenario seed S + r
 // and, drawn from a generator seeded with S + r, one fault at a time uniform in [t0, t1] of the
 // scenario's leader (kill), of a follower drawn uniformly (kill), or of any agent drawn uniformly
-// (pause of `duration`), added to the scenario's faults. One faults.csv row per trial.
+// (pause of `duration`), or a partition of `duration` cutting `group` agents drawn uniformly without
+// replacement (default N / 2) from the others, added to the scenario's faults. One faults.csv row
+// per trial.
 //
 // Runs are spread over worker threads, one run per thread at a time; every run depends only on its
 // scenario, so results (rows, in grid order) do not depend on the thread count.
@@ -29,9 +31,9 @@
 namespace swarmnav::tools {
 
 /// What a fault campaign injects in each trial.
-enum class FaultKind { Leader, Follower, Pause };
-const char* to_string(FaultKind k);  ///< "leader" | "follower" | "pause"
-/// Parses "leader" | "follower" | "pause"; throws std::invalid_argument naming --fault otherwise.
+enum class FaultKind { Leader, Follower, Pause, Partition };
+const char* to_string(FaultKind k);  ///< "leader" | "follower" | "pause" | "partition"
+/// Parses "leader" | "follower" | "pause" | "partition"; throws std::invalid_argument naming --fault otherwise.
 FaultKind parse_fault_kind(const std::string& text);
 
 struct FaultCampaign {
@@ -39,7 +41,10 @@ struct FaultCampaign {
   int trials = 100;       ///< trials per (tau, loss) cell, >= 1
   double t0 = 40.0;       ///< s, window of the fault time, 0 <= t0 <= t1 <= duration (default: FLOW
   double t1 = 90.0;       ///< s  of the default mission, formation 40.2 s, path done 93.4 s)
-  double duration = 5.0;  ///< s, pause only, > 0
+  double duration = 5.0;  ///< s, pause and partition, > 0
+  /// partition only: agents on the cut side, drawn uniformly without replacement per trial,
+  /// [1, N - 1]; 0 = N / 2
+  int group = 0;
 };
 
 struct SweepOptions {
@@ -68,10 +73,11 @@ struct SweepRow {
   std::string error;       ///< what() if the run threw
   nlohmann::json summary;  ///< the run's summary.json (null if it threw)
   // Fault campaigns only.
-  std::string fault;  ///< "" or the FaultKind of the campaign
-  core::AgentId fault_agent = 0;
-  double fault_t = 0.0;         ///< s, drawn in [t0, t1]
-  double fault_duration = 0.0;  ///< s, pause only
+  std::string fault;                       ///< "" or the FaultKind of the campaign
+  core::AgentId fault_agent = 0;           ///< the agent hit (a partition: the first of its group)
+  std::vector<core::AgentId> fault_group;  ///< partition: the cut side, ascending
+  double fault_t = 0.0;                    ///< s, drawn in [t0, t1]
+  double fault_duration = 0.0;             ///< s, pause only
 };
 
 /// Parses a comma-separated list of numbers for option `option` ("--tau"): throws

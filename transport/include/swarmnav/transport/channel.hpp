@@ -35,6 +35,12 @@
 // receiver sensed j at tick s (set_sensed(s, ids)); the same loss model applies; tau_com, jitter and
 // d_com are not used.
 //
+// Partitions (fault kind `partition`, ReceiverChannel::add_partition): a message sent at a tick s
+// of a partition's window [from, to) between its group and the rest (exactly one of sender and
+// receiver in the group) is dropped after the loss draw (so the draws of the other messages stay
+// those of the run without it). Hop counts, and so the delays inside a group, are those of the
+// whole communication graph.
+//
 // Neither class throws after construction (control loops never throw): non-finite positions make a
 // node unreachable, stray inputs are counted in stats().
 #include "swarmnav/core/channel_params.hpp"
@@ -56,6 +62,17 @@ struct ChannelStats {
   std::uint64_t late = 0;         ///< pushed after their send tick was evaluated
   std::uint64_t too_late = 0;     ///< dropped: their send tick was already forgotten
   std::uint64_t no_own = 0;       ///< dropped: the receiver had no own position at or before the send tick
+  std::uint64_t partitioned = 0;  ///< dropped: sender and receiver on two sides of a partition
+};
+
+/// A partition of the swarm: messages between `group` and the other agents sent at a tick in
+/// [from, to) are dropped (scenario fault kind partition).
+struct Partition {
+  std::uint64_t from = 0;            ///< first send tick cut
+  std::uint64_t to = 0;              ///< first send tick after the window
+  std::vector<core::AgentId> group;  ///< one side, the other is everyone else
+  /// Whether a message from a to b (or b to a) sent at tick s is cut.
+  bool cuts(core::AgentId a, core::AgentId b, std::uint64_t s) const;
 };
 
 /// Counter-based hash of (seed, a, b, c, stream) -> 64 uniform bits (splitmix64 finalizer chained).
@@ -110,6 +127,8 @@ class ReceiverChannel {
   void set_own(std::uint64_t tick, const core::Vec3& r_o);
   /// Entries due at or before tick k, sorted by (send tick, sender id); each is returned once.
   std::vector<core::SwarmEntry> deliver(std::uint64_t k);
+  /// Cuts the messages across `p` from now on (call before the window's first deliver()).
+  void add_partition(Partition p) { partitions_.push_back(std::move(p)); }
 
   const ChannelStats& stats() const { return stats_; }
   /// Delay in ticks for a message of `hops` hops sent by `sender` at tick s (jitter included),
@@ -135,6 +154,7 @@ class ReceiverChannel {
   std::map<std::uint64_t, core::Vec3> own_;
   std::map<std::uint64_t, std::vector<core::SwarmEntry>> pending_;  // by delivery tick
   std::map<core::AgentId, LinkLoss> links_;
+  std::vector<Partition> partitions_;
   std::uint64_t forgotten_before_ = 0;  // ticks < this were pruned
   std::uint64_t evaluated_before_ = 0;  // ticks < this had their graph evaluated
   ChannelStats stats_;
