@@ -41,6 +41,9 @@ fs::path temp_root() {
   return root;
 }
 
+constexpr double kPartitionAt = 60.0;   // s, during FLOW
+constexpr double kPartitionFor = 20.0;  // s, longer than T_elect (4 s)
+
 using swarmnav::testing::lines;
 using swarmnav::testing::summary_of;
 
@@ -59,7 +62,15 @@ class DdsFailover : public ::testing::Test {
     scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
     s.name = "failover_" + which;
     s.on_failure = scenario::FailurePolicy::Land;  // a dead vehicle hovering in the path is an unknown obstacle
-    if (which == "lossy") {
+    if (which == "partition") {
+      scenario::FaultSpec f;
+      f.t = kPartitionAt;
+      f.kind = "partition";
+      f.duration = kPartitionFor;
+      f.group = {5, 6, 7, 8};  // the rear half: it elects its own leader, 5
+      f.agent = f.group.front();
+      s.faults.push_back(f);
+    } else if (which == "lossy") {
       s.channel.loss = kLossyLoss;
       s.channel.burst_length = kLossyBurst;
       s.channel.tau_com = kLossyTau;
@@ -130,6 +141,21 @@ TEST_F(DdsFailover, TwoLeadersEndWithinTheBoundWithoutCollision) {
   ASSERT_GT(j["two_leaders_s"].get<double>(), 0.0) << j["leaders"].dump();
   EXPECT_LE(j["two_leaders_s"].get<double>(), kTwoLeadersBound);
   EXPECT_TRUE(j["no_collision"].get<bool>()) << j["min_distance"].dump();
+}
+
+// A partition over real processes: each agent's receiver channel drops what crosses it, nobody is
+// killed, and the run is the in-process one bit for bit (two leaders, the second yields at the heal).
+TEST_F(DdsFailover, PartitionRunEqualsInprocessBitForBit) { expect_same_run(run("partition")); }
+
+TEST_F(DdsFailover, PartitionKillsNoProcessAndTheSecondLeaderYieldsAtTheHeal) {
+  EXPECT_EQ(run("partition").code, 0);
+  const auto j = summary_of(run("partition").dir / "dds");
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(1);
+  ASSERT_EQ(j["leaders"].size(), 2u) << j["leaders"].dump();
+  ASSERT_FALSE(j["leaders"][1]["to"].is_null());
+  EXPECT_LE(j["leaders"][1]["to"].get<double>(), kPartitionAt + kPartitionFor + kTwoLeadersBound);
+  for (const auto& l : lines(run("partition").dir / "dds" / "logs" / "launcher.log"))
+    EXPECT_EQ(l.find("kill -9"), std::string::npos) << l;
 }
 
 }  // namespace
