@@ -225,14 +225,15 @@ void trim_partial(const fs::path& file, bool whole_ticks) {
 
 void check_dds_faults(const scenario::Scenario& s) {
   // A pause over DDS would be a SIGSTOP and SIGCONT of the agent's process timed in sim time; it is
-  // not implemented, and is refused rather than run as the kill -9 of every other fault.
+  // not implemented, and is refused rather than run as the kill -9 of a kill fault. (A partition
+  // is the agents' own channel model: it runs over DDS as in one process.)
   for (std::size_t i = 0; i < s.faults.size(); ++i)
-    if (s.faults[i].kind != "kill")
-      throw std::invalid_argument("scenario '" + s.name + "': faults[" + std::to_string(i) +
-                                  "].kind = " + s.faults[i].kind + " (agent " + std::to_string(s.faults[i].agent) +
-                                  " at t = " + fmt::format("{}", s.faults[i].t) +
-                                  " s): over DDS only kill faults are implemented; run it in one process (swarmnav "
-                                  "run --inproc)");
+    if (s.faults[i].kind != "kill" && s.faults[i].kind != "partition")
+      throw std::invalid_argument(
+          "scenario '" + s.name + "': faults[" + std::to_string(i) + "].kind = " + s.faults[i].kind + " (agent " +
+          std::to_string(s.faults[i].agent) + " at t = " + fmt::format("{}", s.faults[i].t) +
+          " s): over DDS only kill and partition faults are implemented; run it in one process (swarmnav "
+          "run --inproc)");
 }
 
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json) {
@@ -489,6 +490,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
       // Faults: the sim removed the agent from the alive list at t >= fault.t; now end its process.
       while (next_fault < faults.size() && st.t + 1e-9 >= faults[next_fault].t) {
         const auto& f = faults[next_fault++];
+        if (f.kind == "partition") continue;  // the agents' receiver channels apply it (sim::agent_node_config)
         auto it = agent_index.find(f.agent);
         if (it == agent_index.end()) continue;
         Child& c = children.all()[it->second];

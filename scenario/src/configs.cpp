@@ -29,7 +29,7 @@ sim::MissionConfig mission_config(const Scenario& s) {
   m.waypoints_o = s.waypoints;
   m.outdoor = s.outdoor;
   m.channel = s.channel;
-  for (const auto& f : s.faults) m.faults.push_back({f.t, f.agent, f.kind, f.duration});
+  for (const auto& f : s.faults) m.faults.push_back({f.t, f.agent, f.kind, f.duration, f.group});
   m.on_failure = s.on_failure == FailurePolicy::Land ? sim::DeadBehaviour::Land : sim::DeadBehaviour::Hover;
   m.vehicle.kind = s.vehicle;
   m.vehicle.quadrotor = s.quadrotor;
@@ -78,6 +78,7 @@ sim::IndoorSimConfig indoor_sim_config(const Scenario& s) {
   c.duration = s.duration;
   for (const auto& f : s.faults) c.faults.push_back({f.t, f.agent, f.kind});
   c.stop_on_failure = true;
+  c.failover_metrics = s.indoor.failover == agent::Failover::Elect && !s.faults.empty();
   c.noise = s.perception_noise;
   c.noise_seed = s.seed;
   return c;

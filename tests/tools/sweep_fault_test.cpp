@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -104,7 +105,79 @@ TEST(SweepFault, BadCampaignOptionsNameTheOption) {
   o = campaign(tl::FaultKind::Pause);
   o.fault->duration = 0.0;
   EXPECT_NE(message([&] { tl::validated(o, base()); }).find("--duration"), std::string::npos);
-  EXPECT_NE(message([&] { tl::parse_fault_kind("partition"); }).find("--fault"), std::string::npos);
+  EXPECT_NE(message([&] { tl::parse_fault_kind("split"); }).find("--fault"), std::string::npos);
+}
+
+TEST(SweepFault, PartitionCampaignCutsHalfTheSwarmForTheDuration) {
+  const auto rows = tl::run_sweep(base(), campaign(tl::FaultKind::Partition));
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.fault, "partition");
+    EXPECT_DOUBLE_EQ(r.fault_duration, kPause);
+    ASSERT_EQ(r.fault_group.size(), static_cast<std::size_t>(kAgents / 2));
+    EXPECT_TRUE(std::is_sorted(r.fault_group.begin(), r.fault_group.end()));
+    EXPECT_EQ(std::adjacent_find(r.fault_group.begin(), r.fault_group.end()), r.fault_group.end());
+    ASSERT_TRUE(r.summary.is_object()) << r.error;
+    // faults.csv's agent column lists the group, separated by spaces.
+    std::string ids;
+    for (auto a : r.fault_group) ids += (ids.empty() ? "" : " ") + std::to_string(a);
+    EXPECT_NE(tl::fault_csv_line(r).find("," + ids + ","), std::string::npos) << tl::fault_csv_line(r);
+  }
+}
+
+TEST(SweepFault, PartitionGroupOutOfRangeNamesTheOption) {
+  auto o = campaign(tl::FaultKind::Partition);
+  o.fault->group = kAgents;
+  EXPECT_NE(message([&] { tl::validated(o, base()); }).find("--group"), std::string::npos);
+}
+
+// Indoor campaigns: the corridor of Fig. 5.13 (w = 0.9 m, 30 agents), kills mid-corridor.
+constexpr double kCorridorWidth = 0.9;  // m
+constexpr int kCorridorAgents = 30;
+constexpr swarmnav::core::AgentId kCorridorLeader = 30;  // agent N (5.2)
+constexpr double kCorridorT0 = 2.0, kCorridorT1 = 10.0;  // s (the run without faults ends at 14 s)
+
+const swarmnav::scenario::Scenario& corridor() {
+  static const auto s = swarmnav::scenario::default_indoor_corridor("straight", kCorridorWidth, kCorridorAgents, 1);
+  return s;
+}
+
+tl::SweepOptions corridor_campaign(tl::FaultKind kind) {
+  auto o = campaign(kind);
+  o.tau = {corridor().channel.tau_com};
+  o.fault->t0 = kCorridorT0;
+  o.fault->t1 = kCorridorT1;
+  return o;
+}
+
+TEST(SweepFault, CorridorLeaderCampaignElectsASuccessorInEveryTrial) {
+  const auto rows = tl::run_sweep(corridor(), corridor_campaign(tl::FaultKind::Leader));
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kTrials));
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.fault_agent, kCorridorLeader);
+    ASSERT_TRUE(r.summary.is_object()) << r.error;
+    EXPECT_TRUE(r.success) << r.summary.dump(1);
+    EXPECT_EQ(r.summary["leaders"].size(), 2u) << r.summary["leaders"].dump();
+    EXPECT_EQ(r.summary["mode"], "indoor");
+  }
+  // The closest pair column is the indoor summary's min_pair_distance.
+  const std::string line = tl::fault_csv_line(rows[0]);
+  EXPECT_NE(line.find(std::to_string(rows[0].summary["min_pair_distance"].get<double>()).substr(0, 6)),
+            std::string::npos)
+      << line;
+}
+
+TEST(SweepFault, CorridorTrialsDrawTheirOwnInitialState) {
+  const auto rows = tl::run_sweep(corridor(), corridor_campaign(tl::FaultKind::Follower));
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_NE(rows[0].summary["min_pair_distance"], rows[1].summary["min_pair_distance"]);
+}
+
+TEST(SweepFault, IndoorScenariosTakeKillCampaignsOnly) {
+  EXPECT_NE(message([&] { tl::validated(corridor_campaign(tl::FaultKind::Pause), corridor()); }).find("--fault"),
+            std::string::npos);
+  auto o = corridor_campaign(tl::FaultKind::Leader);
+  o.fault.reset();
+  EXPECT_NE(message([&] { tl::validated(o, corridor()); }).find("not outdoor"), std::string::npos);
 }
 
 TEST(SweepFault, CommandWritesOneFaultsCsvRowPerTrial) {

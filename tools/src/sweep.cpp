@@ -1,6 +1,8 @@
 // `swarmnav sweep` library part: grid validation, parallel runs, sweep.csv / sweep.json, tables.
 #include "swarmnav/tools/sweep.hpp"
 
+#include "swarmnav/scenario/configs.hpp"
+#include "swarmnav/sim/indoor_runner.hpp"
 #include "swarmnav/tools/progress.hpp"
 #include "swarmnav/tools/run_options.hpp"
 
@@ -139,6 +141,18 @@ scenario::FaultSpec draw_fault(const FaultCampaign& f, const scenario::Scenario&
   scenario::FaultSpec spec;
   spec.t = f.t0 + (f.t1 - f.t0) * unit_draw(g);
   std::vector<core::AgentId> pool;
+  if (f.kind == FaultKind::Partition) {
+    // group agents without replacement (a partial Fisher-Yates shuffle of the ids), ascending.
+    for (const auto& a : s.agents) pool.push_back(a.id);
+    const std::size_t k = f.group > 0 ? static_cast<std::size_t>(f.group) : pool.size() / 2;
+    for (std::size_t q = 0; q < k; ++q) std::swap(pool[q], pool[q + static_cast<std::size_t>(g() % (pool.size() - q))]);
+    spec.group.assign(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(k));
+    std::sort(spec.group.begin(), spec.group.end());
+    spec.agent = spec.group.front();
+    spec.kind = "partition";
+    spec.duration = f.duration;
+    return spec;
+  }
   for (const auto& a : s.agents)
     if (f.kind == FaultKind::Pause || (f.kind == FaultKind::Leader) == (a.id == s.leader)) pool.push_back(a.id);
   spec.agent = pool[static_cast<std::size_t>(g() % pool.size())];
@@ -157,6 +171,8 @@ const char* to_string(FaultKind k) {
       return "follower";
     case FaultKind::Pause:
       return "pause";
+    case FaultKind::Partition:
+      return "partition";
   }
   return "?";
 }
@@ -165,7 +181,8 @@ FaultKind parse_fault_kind(const std::string& text) {
   if (text == "leader") return FaultKind::Leader;
   if (text == "follower") return FaultKind::Follower;
   if (text == "pause") return FaultKind::Pause;
-  bad("--fault", "'" + text + "'", "expected leader, follower or pause");
+  if (text == "partition") return FaultKind::Partition;
+  bad("--fault", "'" + text + "'", "expected leader, follower, pause or partition");
 }
 
 std::vector<double> parse_number_list(const std::string& text, const std::string& option) {
@@ -191,9 +208,12 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 
 SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base) {
   SweepOptions o = o_in;
-  if (base.mode != scenario::Mode::Outdoor)
+  if (base.mode != scenario::Mode::Outdoor && !o.fault)
     throw std::invalid_argument("sweep: scenario '" + base.name +
-                                "' is not outdoor (the sweep runs the outdoor mission)");
+                                "' is not outdoor (the delay and loss sweep runs the outdoor mission; indoor "
+                                "scenarios take a fault campaign, --fault)");
+  if (base.mode == scenario::Mode::Indoor && o.fault && o.fault->kind == FaultKind::Pause)
+    bad("--fault", "pause", "pause faults are outdoor only (scenario '" + base.name + "' is indoor)");
   if (o.tau.empty()) bad("--tau", "''", "empty list");
   if (o.loss.empty()) bad("--loss", "''", "empty list");
   for (double t : o.tau)
@@ -212,8 +232,15 @@ SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base)
     if (f.trials < 1) bad("--trials", std::to_string(f.trials), "must be >= 1");
     if (!(std::isfinite(f.t0) && std::isfinite(f.t1) && 0.0 <= f.t0 && f.t0 <= f.t1 && f.t1 <= base.duration))
       bad("--at", window, "must be T0,T1 with 0 <= T0 <= T1 <= duration = " + num_text(base.duration) + " s");
-    if (f.kind == FaultKind::Pause && !(std::isfinite(f.duration) && f.duration > 0.0))
-      bad("--duration", fmt_opt_value(f.duration), "a pause lasts a finite time > 0 s");
+    if ((f.kind == FaultKind::Pause || f.kind == FaultKind::Partition) &&
+        !(std::isfinite(f.duration) && f.duration > 0.0))
+      bad("--duration", fmt_opt_value(f.duration), "a pause or a partition lasts a finite time > 0 s");
+    if (f.kind == FaultKind::Partition && base.mode == scenario::Mode::Indoor)
+      bad("--fault", "partition", "partition faults are outdoor only (scenario '" + base.name + "' is indoor)");
+    if (f.kind == FaultKind::Partition &&
+        (f.group < 0 || f.group >= base.agents_count() || (f.group == 0 && base.agents_count() < 2)))
+      bad("--group", std::to_string(f.group),
+          "must be in [1, N - 1] = [1, " + std::to_string(base.agents_count() - 1) + "] (0: N / 2)");
     if (f.kind == FaultKind::Follower && base.agents_count() < 2)
       bad("--fault", "follower", "the scenario has no follower");
   }
@@ -245,6 +272,8 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
         if (o.burst) s.channel.burst_length = *o.burst;
         if (o.jitter) s.channel.jitter = *o.jitter;
         s.seed = o.seed + static_cast<std::uint64_t>(r);
+        // Indoors the trial also draws its random initial state (5.4) with its seed.
+        if (s.mode == scenario::Mode::Indoor && s.random_init.enabled) s.random_init.seed = s.seed;
         SweepRow row;
         if (o.fault) {
           const scenario::FaultSpec f = draw_fault(*o.fault, s, s.seed);
@@ -253,6 +282,7 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
                            [](const scenario::FaultSpec& a, const scenario::FaultSpec& b) { return a.t < b.t; });
           row.fault = to_string(o.fault->kind);
           row.fault_agent = f.agent;
+          row.fault_group = f.group;
           row.fault_t = f.t;
           row.fault_duration = f.duration;
         }
@@ -274,12 +304,21 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
       SweepRow& row = rows[i];
       try {
         scenario::validate(jobs[i]);
-        RunOptions ro;  // no run folder, no progress line
-        row.summary = run_outdoor_inproc(jobs[i], ro).summary;
-        row.summary.erase("wall_time");  // not a result of the run: keeps rows thread-count independent
-        row.summary.erase("real_time_factor");
-        row.success = row.summary.value("success", false);
-        if (!row.success) row.failure_cause = failure_cause(row.summary);
+        if (jobs[i].mode == scenario::Mode::Indoor) {
+          sim::IndoorRunOptions io;  // no run folder, one thread per run
+          const sim::IndoorResult res = sim::run_indoor(scenario::indoor_sim_config(jobs[i]), io);
+          row.summary = nlohmann::json::parse(sim::indoor_summary_json(res));
+          row.summary.erase("wall_seconds");  // not a result of the run
+          row.success = res.success;
+          if (!row.success) row.failure_cause = res.failure_cause;
+        } else {
+          RunOptions ro;  // no run folder, no progress line
+          row.summary = run_outdoor_inproc(jobs[i], ro).summary;
+          row.summary.erase("wall_time");  // not a result of the run: keeps rows thread-count independent
+          row.summary.erase("real_time_factor");
+          row.success = row.summary.value("success", false);
+          if (!row.success) row.failure_cause = failure_cause(row.summary);
+        }
       } catch (const std::exception& e) {
         row.success = false;
         row.failure_cause = "error";
@@ -502,6 +541,21 @@ double leaders_count(const nlohmann::json& s) {
   return s.is_object() && s.contains("leaders") ? static_cast<double>(s["leaders"].size()) : NAN;
 }
 std::string cell(double v) { return std::isfinite(v) ? num_text(v) : std::string(); }
+bool indoor(const nlohmann::json& s) { return s.is_object() && s.value("mode", std::string()) == "indoor"; }
+/// Closest pair of the run: outdoors min_distance.overall (d_q), indoors min_pair_distance (d_c).
+double closest_pair(const nlohmann::json& s) {
+  return indoor(s) ? jnum(s, {"min_pair_distance"}) : jnum(s, {"min_distance", "overall"});
+}
+/// Outdoors the waypoints visited; indoors the 1-based index of the furthest way-point a leader
+/// headed for (waypoint_furthest + 1; the path is done when it equals waypoints_total).
+double waypoints_of(const nlohmann::json& s) {
+  return indoor(s) ? jnum(s, {"waypoint_furthest"}) + 1.0 : jnum(s, {"waypoints_visited"});
+}
+/// Outdoors all agents home; indoors the last live agent through the end of the path (success only).
+double mission_time(const nlohmann::json& s) {
+  if (indoor(s)) return s.value("success", false) ? jnum(s, {"time"}) : NAN;
+  return jnum(s, {"times", "all_home"});
+}
 }  // namespace
 
 std::vector<std::string> fault_csv_header() {
@@ -518,15 +572,21 @@ std::vector<std::string> fault_csv_header() {
 std::string fault_csv_line(const SweepRow& r) {
   const nlohmann::json& s = r.summary;
   const bool has = s.is_object();
+  // agent: the agent hit, or a partition's group as ids separated by spaces.
+  std::string agent = std::to_string(r.fault_agent);
+  if (!r.fault_group.empty()) {
+    agent.clear();
+    for (core::AgentId a : r.fault_group) agent += (agent.empty() ? "" : " ") + std::to_string(a);
+  }
   std::string line = num_text(r.tau_com) + "," + num_text(r.loss) + "," + std::to_string(r.seed) + "," + r.fault + "," +
-                     std::to_string(r.fault_agent) + "," + num_text(r.fault_t) + "," + num_text(r.fault_duration) +
-                     "," + (r.success ? "1" : "0") + "," + (r.success ? "none" : r.failure_cause);
+                     agent + "," + num_text(r.fault_t) + "," + num_text(r.fault_duration) + "," +
+                     (r.success ? "1" : "0") + "," + (r.success ? "none" : r.failure_cause);
   line += "," + cell(has ? first_failover(s) : NAN);
   line += "," + cell(has ? leaders_count(s) : NAN);
   line += "," + cell(has ? jnum(s, {"two_leaders_s"}) : NAN);
-  line += "," + cell(has ? jnum(s, {"min_distance", "overall"}) : NAN);
-  line += "," + cell(has ? jnum(s, {"waypoints_visited"}) : NAN);
-  line += "," + cell(has ? jnum(s, {"times", "all_home"}) : NAN);
+  line += "," + cell(has ? closest_pair(s) : NAN);
+  line += "," + cell(has ? waypoints_of(s) : NAN);
+  line += "," + cell(has ? mission_time(s) : NAN);
   return line;
 }
 
@@ -547,7 +607,16 @@ nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_
   j["fault"] = to_string(fc.kind);
   j["window"] = {fc.t0, fc.t1};
   if (fc.kind == FaultKind::Pause) j["pause_duration"] = fc.duration;
-  j["on_failure"] = base.on_failure == scenario::FailurePolicy::Land ? "land" : "hover";
+  if (fc.kind == FaultKind::Partition) {
+    j["partition_duration"] = fc.duration;
+    j["partition_group"] = fc.group > 0 ? fc.group : base.agents_count() / 2;
+  }
+  if (base.mode == scenario::Mode::Indoor) {
+    j["mode"] = "indoor";
+    j["on_failure"] = "removed";  // the indoor world (5.1) drops a dead agent: it neither senses nor is sensed
+  } else {
+    j["on_failure"] = base.on_failure == scenario::FailurePolicy::Land ? "land" : "hover";
+  }
   j["trials_per_cell"] = fc.trials;
   j["seeds"] = {o.seed, o.seed + static_cast<std::uint64_t>(fc.trials) - 1};
   j["seed_changes"] = "the channel's loss and jitter draws and the fault's time and agent (trial r: seed + r)";
@@ -572,11 +641,12 @@ nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_
     else {
       ++c.causes[r.failure_cause];
       c.failed.push_back({{"seed", r.seed}, {"agent", r.fault_agent}, {"t", r.fault_t}, {"cause", r.failure_cause}});
+      if (!r.fault_group.empty()) c.failed.back()["group"] = r.fault_group;
     }
     if (!r.summary.is_object()) continue;
     const double fo = first_failover(r.summary);
     if (std::isfinite(fo)) c.failover.push_back(fo);
-    const double two = jnum(r.summary, {"two_leaders_s"}), d = jnum(r.summary, {"min_distance", "overall"});
+    const double two = jnum(r.summary, {"two_leaders_s"}), d = closest_pair(r.summary);
     if (std::isfinite(two)) c.two_max = std::isfinite(c.two_max) ? std::max(c.two_max, two) : two;
     if (std::isfinite(d)) c.dmin = std::isfinite(c.dmin) ? std::min(c.dmin, d) : d;
   }
@@ -609,7 +679,13 @@ std::string format_fault_table(const nlohmann::json& j) {
   os << j["fault"].get<std::string>() << " faults at t uniform in [" << num_text(j["window"][0].get<double>()) << ", "
      << num_text(j["window"][1].get<double>()) << "] s";
   if (j.contains("pause_duration")) os << ", pauses of " << num_text(j["pause_duration"].get<double>()) << " s";
-  os << ", " << j["agents"].get<int>() << " agents, failed vehicles " << j["on_failure"].get<std::string>() << "\n";
+  if (j.contains("partition_duration"))
+    os << ", partitions of " << j["partition_group"].get<int>() << " agents for "
+       << num_text(j["partition_duration"].get<double>()) << " s";
+  os << ", " << j["agents"].get<int>() << " agents, failed vehicles " << j["on_failure"].get<std::string>();
+  if (j.contains("mode"))
+    os << " (" << j["mode"].get<std::string>() << "; closest pair vs d_c, no channel model in process)";
+  os << "\n";
   std::snprintf(b, sizeof b, "%-8s %-6s %-20s %13s %13s %14s %12s\n", "tau_com", "loss", "success", "failover med",
                 "failover max", "two-leader max", "closest pair");
   os << b;
