@@ -25,6 +25,7 @@
 #include "swarmnav/node/agent_node.hpp"
 #include "swarmnav/process/indoor_dds.hpp"
 #include "swarmnav/process/rejections.hpp"
+#include "swarmnav/process/security.hpp"
 #include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/sample_limits.hpp"
@@ -84,6 +85,7 @@ int main(int argc, char** argv) {
   double speed = 1.0;
   int participant_id = -1;
   std::string interface_address;
+  std::string secure;  // DDS-Security PKI folder (process/security.hpp)
   bool no_shm = false;
   app.add_option("--id", id, "Agent id (one of the scenario's agents)")->required();
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
                  "the profile's)");
   app.add_option("--interface", interface_address,
                  "IPv4 address of this host's interface: UDP allow-list and locators (default: the profile's)");
+  app.add_option("--secure", secure, "DDS-Security PKI folder (swarmnav pki init; overrides security.pki)");
   app.add_flag("--no-shm", no_shm, "No shared-memory transport, UDP only (hosts emulated with network namespaces)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles (default transport/profiles/loopback.xml)");
   app.add_option("--log-dir", log_dir, "Write the log to DIR/agent-ID.log (default: stderr only)");
@@ -116,7 +119,8 @@ int main(int argc, char** argv) {
     const swarmnav::scenario::Scenario s = swarmnav::scenario::load_scenario_file(scenario_file);
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor agent: tools/indoor_dds.hpp
       return swarmnav::process::indoor_agent_process(
-          s, {id, discovery, profiles, ready_timeout, "", "", participant_id, interface_address, !no_shm, log_dir},
+          s,
+          {id, discovery, profiles, ready_timeout, "", "", participant_id, interface_address, !no_shm, log_dir, secure},
           *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const int n = static_cast<int>(mission.ids.size());
@@ -137,6 +141,7 @@ int main(int argc, char** argv) {
     cfg.bind_identities = true;
     cfg.limits = swarmnav::scenario::sample_limits(s);
     cfg.log = log;
+    swarmnav::process::apply_security(cfg, s, secure, swarmnav::transport::Sender::agent(id));
     // Join (see the header): the bus is re-created if the handshake stalls (rejoin below).
     auto bus_ptr = std::make_unique<swarmnav::transport::DdsBus>(swarmnav::transport::BusRole::agent(id), cfg);
     // Rejected samples for the run folder (process/rejections.hpp), also on every return below.

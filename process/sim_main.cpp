@@ -30,6 +30,7 @@
 #include "swarmnav/process/indoor_dds.hpp"
 #include "swarmnav/process/rejections.hpp"
 #include "swarmnav/process/run_text.hpp"
+#include "swarmnav/process/security.hpp"
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/sample_limits.hpp"
 #include "swarmnav/scenario/scenario.hpp"
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
   double speed = 1.0;
   int participant_id = -1;
   std::string interface_address;
+  std::string secure;  // DDS-Security PKI folder (process/security.hpp)
   bool no_shm = false;
   app.add_option("--scenario", scenario_file, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "Run folder (docs/RUN-FOLDER.md); empty: none");
@@ -117,6 +119,7 @@ int main(int argc, char** argv) {
                  "the profile's)");
   app.add_option("--interface", interface_address,
                  "IPv4 address of this host's interface: UDP allow-list and locators (default: the profile's)");
+  app.add_option("--secure", secure, "DDS-Security PKI folder (swarmnav pki init; overrides security.pki)");
   app.add_flag("--no-shm", no_shm, "No shared-memory transport, UDP only (hosts emulated with network namespaces)");
   app.add_option("--profiles", profiles, "Fast DDS XML profiles (default transport/profiles/loopback.xml)");
   app.add_option("--log-dir", log_dir, "Write the log to DIR/sim.log (default: stderr only)");
@@ -143,7 +146,7 @@ int main(int argc, char** argv) {
     if (s.mode == swarmnav::scenario::Mode::Indoor)  // indoor world: tools/indoor_dds.hpp
       return swarmnav::process::indoor_sim_process(s,
                                                    {0, discovery, profiles, ready_timeout, out_dir, status_file,
-                                                    participant_id, interface_address, !no_shm, log_dir},
+                                                    participant_id, interface_address, !no_shm, log_dir, secure},
                                                    *log, &g_stop);
     const swarmnav::sim::MissionConfig mission = swarmnav::scenario::mission_config(s);
     const bool realtime = s.clock == swarmnav::scenario::ClockMode::Realtime;
@@ -165,6 +168,7 @@ int main(int argc, char** argv) {
     cfg.bind_identities = true;
     cfg.limits = swarmnav::scenario::sample_limits(s);
     cfg.log = log;
+    swarmnav::process::apply_security(cfg, s, secure, swarmnav::transport::Sender::sim());
     swarmnav::transport::DdsBus bus(swarmnav::transport::BusRole::sim(), cfg);
     // Rejected samples for the run folder (process/rejections.hpp), also on every return below.
     swarmnav::process::RejectionsFile rejections(log_dir.empty() ? "" : log_dir + "/sim.rejected.json");

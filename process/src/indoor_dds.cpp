@@ -2,6 +2,7 @@
 
 #include "swarmnav/process/rejections.hpp"
 #include "swarmnav/process/run_text.hpp"
+#include "swarmnav/process/security.hpp"
 #include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/sample_limits.hpp"
@@ -105,6 +106,7 @@ transport::DdsConfig bus_config(const scenario::Scenario& s, const IndoorProcess
   c.bind_identities = true;
   c.limits = scenario::sample_limits(s);
   c.log = std::shared_ptr<spdlog::logger>(&log, [](spdlog::logger*) {});  // not owned: the process's
+  apply_security(c, s, o.secure, name == "swarmnav-sim" ? transport::Sender::sim() : transport::Sender::agent(o.id));
   return c;
 }
 

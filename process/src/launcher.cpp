@@ -3,6 +3,7 @@
 #include "swarmnav/process/discovery_server.hpp"
 #include "swarmnav/process/rejections.hpp"
 #include "swarmnav/process/run_text.hpp"
+#include "swarmnav/process/security.hpp"
 #include "swarmnav/process/spawn.hpp"
 #include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
@@ -260,6 +261,13 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   } restore{old_int, old_term};
 
   LaunchLog llog((logs / "launcher.log").string());
+  // DDS-Security (docs/SECURITY.md): every process gets its identity from the PKI folder, checked
+  // here first. No discovery server then: Fast DDS 2.9 cannot authenticate participants it learns
+  // of through one, and the processes discover each other over unicast (process/security.hpp).
+  const std::string pki = s.security.pki;
+  check_pki(s, "");
+  const bool secure = !pki.empty();
+  if (secure) llog.line("secure run: PKI " + pki + ", SIMPLE unicast discovery, no discovery server");
   if (opt.discovery_servers < 1 || opt.discovery_servers > 2)
     throw std::invalid_argument("LaunchOptions.discovery_servers = " + std::to_string(opt.discovery_servers) +
                                 ": must be 1 or 2");
@@ -267,7 +275,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   std::vector<std::unique_ptr<DiscoveryServer>> servers;
   std::vector<bool> server_up;
   std::string locators;
-  for (int id = 0; id < opt.discovery_servers; ++id) {
+  for (int id = 0; id < (secure ? 0 : opt.discovery_servers); ++id) {
     const pid_t group = servers.empty() ? 0 : servers.front()->pid();
     servers.push_back(std::make_unique<DiscoveryServer>(logs.string(), 0, group, 10.0, id));
     server_up.push_back(true);
@@ -275,14 +283,17 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     llog.line("discovery server " + std::to_string(id) + " pid " + std::to_string(servers.back()->pid()) + " on " +
               servers.back()->locator());
   }
-  const pid_t pgid = servers.front()->pid();
+  // The process group's leader: server 0, else (secure) the sim, the first child started.
+  pid_t pgid = servers.empty() ? 0 : servers.front()->pid();
   auto stop_servers = [&] {
     for (auto& sv : servers) sv->stop();
   };
   Children children;
   auto common = [&](std::vector<std::string> argv) {
-    argv.insert(argv.end(), {"--scenario", scenario_file, "--discovery", locators, "--log-dir", logs.string(),
-                             "--log-level", opt.log_level, "--ready-timeout", std::to_string(ready_timeout)});
+    argv.insert(argv.end(), {"--scenario", scenario_file, "--log-dir", logs.string(), "--log-level", opt.log_level,
+                             "--ready-timeout", std::to_string(ready_timeout)});
+    if (!locators.empty()) argv.insert(argv.end(), {"--discovery", locators});
+    if (secure) argv.insert(argv.end(), {"--secure", pki});
     if (!opt.profiles_file.empty()) argv.insert(argv.end(), {"--profiles", opt.profiles_file});
     if (!opt.shared_memory) argv.push_back("--no-shm");
     if (opt.speed != 1.0) argv.insert(argv.end(), {"--speed", fmt::format("{}", opt.speed)});
@@ -301,6 +312,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     // deletes its participant (no shared-memory segment left behind).
     so.death_signal = SIGTERM;
     c.pid = spawn(so);
+    if (pgid == 0) pgid = c.pid;
     llog.line("started " + name + " pid " + std::to_string(c.pid));
     return children.add(std::move(c));
   };
@@ -459,7 +471,8 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
       } else if (since(last_k_change) > hang_timeout) {
         throw fail("no progress for " + std::to_string(hang_timeout) + " s at tick " + std::to_string(st.k), &sim);
       }
-      if (opt.server_crash_t >= 0.0 && st.t + 1e-9 >= opt.server_crash_t && server_up[0] && !server_killed) {
+      if (opt.server_crash_t >= 0.0 && st.t + 1e-9 >= opt.server_crash_t && !server_up.empty() && server_up[0] &&
+          !server_killed) {
         ::kill(servers[0]->pid(), SIGKILL);
         server_killed = true;
         llog.line("kill -9 discovery server 0 pid " + std::to_string(servers[0]->pid()) +

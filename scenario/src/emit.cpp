@@ -142,6 +142,10 @@ std::string to_yaml(const Scenario& s) {
     y << "  topology: " << to_string(s.transport.topology)
       << "  # p2p | relay: agents exchange entries directly | through the sim (docs/TRANSPORT.md)\n";
   }
+  if (!s.security.pki.empty()) {  // only when set: a run without it keeps its scenario.yaml
+    y << "security:\n";
+    y << "  pki: " << quoted(s.security.pki) << "  # DDS-Security key material (docs/SECURITY.md)\n";
+  }
   y << "map:\n";
   y << "  builtin: " << quoted(s.map.builtin) << "\n";
   y << "  width: " << format_double(s.map.width) << "  # m\n";
@@ -196,7 +200,7 @@ bool operator==(const Scenario& a, const Scenario& b) {
       a.outdoor.failover != b.outdoor.failover || a.outdoor.lost_vehicles != b.outdoor.lost_vehicles ||
       !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
       a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()) ||
-      a.transport.topology != b.transport.topology)
+      a.transport.topology != b.transport.topology || a.security.pki != b.security.pki)
     return false;
   if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields())) return false;
   const auto same = [](const sim::AxisNoise& x, const sim::AxisNoise& y) {
@@ -298,6 +302,8 @@ std::vector<KeyInfo> key_reference() {
       {"noise.miss", "number", "-", "0", "[0, 1) (indoor only): probability a sensed agent is left out", "swarmnav"});
   k.push_back({"transport.topology", "string", "-", to_string(d.transport.topology), "p2p or relay",
                "swarmnav, docs/TRANSPORT.md"});
+  k.push_back({"security.pki", "string", "-", "\"\" (none)", "an existing folder (swarmnav pki init)",
+               "swarmnav, docs/SECURITY.md"});
   return k;
 }
 

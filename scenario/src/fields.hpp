@@ -50,6 +50,7 @@ using LineMap = std::map<std::string, int>;
 /// What the loader knows about how keys were written, so that errors name the key the user wrote.
 struct Origin {
   std::string file;
+  std::string base_dir;  ///< folder relative paths in the file are relative to ("" = the working directory)
   LineMap lines;
   bool agents_generated = false;  ///< agents came from agents.count/spacing, not agents.list
   /// Line of `key`, else of its closest parent present in the file; 0 when none.

@@ -171,9 +171,10 @@ Eigen::Vector3d point(const Parser& p, const YAML::Node& n, const std::string& k
 Scenario parse(const YAML::Node& root, Origin& origin, const std::string& default_name) {
   Parser p(origin);
   if (!root || root.IsNull()) throw ScenarioError(origin.file, 1, "mode", "missing required key (empty scenario)", "");
-  p.keys(root, "", {"name",       "mode",   "clock",       "seed",      "duration", "swarm_id",  "lockstep_timeout",
-                    "on_failure", "agents", "leader",      "waypoints", "outdoor",  "indoor",    "channel",
-                    "transport",  "map",    "random_init", "faults",    "vehicle",  "quadrotor", "noise"});
+  p.keys(root, "",
+         {"name",        "mode",   "clock",     "seed",      "duration", "swarm_id", "lockstep_timeout", "on_failure",
+          "agents",      "leader", "waypoints", "outdoor",   "indoor",   "channel",  "transport",        "map",
+          "random_init", "faults", "vehicle",   "quadrotor", "noise",    "security"});
   if (!root["mode"])
     throw ScenarioError(origin.file, p.line(root), "mode", "missing required key (outdoor or indoor)", "");
   const bool outdoor = p.choice(root["mode"], "mode", {"outdoor", "indoor"}) == "outdoor";
@@ -260,6 +261,17 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
     if (n["topology"])
       s.transport.topology =
           p.choice(n["topology"], "transport.topology", {"p2p", "relay"}) == "p2p" ? Topology::P2p : Topology::Relay;
+  }
+  if (const auto n = root["security"]) {
+    p.keys(n, "security", {"pki"});
+    if (n["pki"]) {
+      const std::string dir = p.string(n["pki"], "security.pki");
+      if (dir.empty()) p.fail(n["pki"], "security.pki", "must name a folder (swarmnav pki init)", dir);
+      namespace fs = std::filesystem;
+      const fs::path path(dir);
+      s.security.pki =
+          (path.is_absolute() ? path : fs::absolute(fs::path(origin.base_dir) / path)).lexically_normal().string();
+    }
   }
   // Indoors communication follows sensing (5.2.1): the range is d_s unless the file sets it.
   if (!outdoor && !(root["channel"] && root["channel"]["d_com"])) s.channel.d_com = s.indoor.d_s;
@@ -441,9 +453,11 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
   return s;
 }
 
-Scenario load(const std::string& file, const std::string& default_name, const std::function<YAML::Node()>& read) {
+Scenario load(const std::string& file, const std::string& default_name, const std::function<YAML::Node()>& read,
+              const std::string& base_dir = "") {
   Origin origin;
   origin.file = file;
+  origin.base_dir = base_dir;
   YAML::Node root;
   try {
     root = read();
@@ -521,8 +535,9 @@ Scenario load_scenario_file(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     throw ScenarioError(path, 0, "", "is a directory; give a scenario file (YAML), e.g. scenarios/default_outdoor.yaml",
                         "");
-  return detail::load(path, detail::stem_of(path),
-                      [&] { return detail::single_document(detail::read_file(path), path); });
+  return detail::load(
+      path, detail::stem_of(path), [&] { return detail::single_document(detail::read_file(path), path); },
+      std::filesystem::path(path).parent_path().string());
 }
 
 Scenario load_scenario_text(const std::string& yaml, const std::string& name) {

@@ -5,6 +5,7 @@
 #include "swarmnav/sim/map.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <utility>
 
@@ -55,6 +56,12 @@ void validate_impl(const Scenario& s, const Origin& origin) {
   const bool outdoor = s.mode == Mode::Outdoor;
 
   c.in("duration", s.duration, positive());
+  if (!s.security.pki.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(s.security.pki, ec))
+      c.fail("security.pki", "is not a folder (create it with `swarmnav pki init DIR`, docs/SECURITY.md)",
+             s.security.pki);
+  }
   c.in("lockstep_timeout", s.lockstep_timeout, positive());
 
   // Parameter ranges (Tables 4.3, 5.1; chapter 3), for both modes: the file carries both.

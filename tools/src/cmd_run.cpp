@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -89,6 +90,12 @@ int run_command(const RunOptions& o_in) {
       if (f.kind == "pause")
         throw std::invalid_argument("scenario '" + s.name +
                                     "': pause faults run in one process only (swarmnav run --inproc)");
+  if (!o.secure.empty()) {
+    if (o.inproc)
+      throw std::invalid_argument("--secure " + o.secure + ": DDS-Security applies to DDS runs, not --inproc");
+    s.security.pki = std::filesystem::absolute(o.secure).lexically_normal().string();
+    scenario::validate(s);  // the folder must exist (key security.pki)
+  }
   if (o.out_dir.empty()) o.out_dir = default_out_dir(s);
   const OutDir out(o.out_dir, o.force);  // an empty folder of its own, held for the whole run
   if (!o.inproc) {
@@ -127,6 +134,9 @@ void setup_run(CLI::App& app, int& code) {
                  "DDS runs with clock: realtime: every process's wall-clock period is Ts/speed (default 1, true real "
                  "time; 4 runs four times faster)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--secure", o->secure,
+                 "DDS runs: DDS-Security with the PKI folder DIR (swarmnav pki init); overrides the scenario's "
+                 "security.pki (docs/SECURITY.md)");
   app.add_option("--topology", o->topology,
                  "DDS topology: p2p (agents exchange entries directly) or relay (through the sim); overrides the "
                  "scenario's transport.topology")

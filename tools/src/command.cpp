@@ -13,6 +13,8 @@ const std::vector<Command>& commands() {
       {"assign", "Solve an assignment problem or assign followers to formation slots (thesis 4.3.2)", setup_assign},
       {"formation", "Print the hexagonal formation offsets for a swarm size (thesis 4.3.2)", setup_formation},
       {"gains", "Synthesize controller gains by pole placement (thesis 3.2)", setup_gains},
+      {"pki", "Create the DDS-Security keys, certificates and signed documents of a swarm (docs/SECURITY.md)",
+       setup_pki},
       {"report", "Write a self-contained HTML replay and plots of a run or study folder", setup_report},
       {"run", "Run a mission (agent processes over Fast DDS, or in one process with --inproc) and write its run folder",
        setup_run},

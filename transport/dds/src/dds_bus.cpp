@@ -37,6 +37,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -144,6 +145,28 @@ class ParticipantCounter : public dds::DomainParticipantListener {
       if (server >= 0) servers.erase(server);
     }
   }
+  // With DDS-Security: the identity each remote writer's partition names (dds_security.hpp). Fast
+  // DDS reports a writer here before it matches it, and matches it only if its participant's
+  // signed permissions grant that partition, so a sample never arrives from a writer not listed.
+  void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
+    if (swarm.empty()) return;
+    using S = rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+    std::lock_guard<std::mutex> lock(mu);
+    if (info.status == S::REMOVED_WRITER) {
+      writers.erase(info.info.guid());
+      return;
+    }
+    const auto parts = info.info.m_qos.m_partition.getNames();
+    std::optional<Sender> who;
+    if (parts.size() == 1) who = identity_of_partition(swarm, parts.front());
+    writers[info.info.guid()] = who.value_or(Sender::unbound());
+  }
+  // The identity of a writer by its partition (security on), Sender::unbound() if unknown.
+  Sender writer_identity(const rtps::GUID_t& g) const {
+    std::lock_guard<std::mutex> lock(mu);
+    auto it = writers.find(g);
+    return it == writers.end() ? Sender::unbound() : it->second;
+  }
   static constexpr const char* kIdentityProperty = "swarmnav.identity";
   // The id of a discovery server's GUID prefix (Fast DDS's default server prefix
   // 44.53.<id>.5f.45.50.52.4f.53.49.4d.41, the one DdsConfig::discovery_server lists), else -1.
@@ -154,11 +177,13 @@ class ParticipantCounter : public dds::DomainParticipantListener {
       if (i != 2 && p.value[i] != base.value[i]) return -1;
     return p.value[2] < kMaxDiscoveryServers ? p.value[2] : -1;
   }
-  std::mutex mu;
+  mutable std::mutex mu;
   std::atomic<int> count{0};
   std::map<std::string, int> names;  // participant name -> how many of that name are known
   std::set<int> servers;             // ids of the discovery servers known now
   IdentityBook book;
+  std::string swarm;                       // DdsConfig::security.swarm ("" without security)
+  std::map<rtps::GUID_t, Sender> writers;  // security: remote writer -> identity of its partition
 };
 
 // The sim's entries in relay mode Sensed: the last kKeep entries of every sender, which
@@ -394,6 +419,61 @@ void configure_network(const DdsConfig& cfg, dds::DomainParticipantQos& pqos) {
   pqos.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(loc);
 }
 
+// DdsConfig::security on the participant QoS: the builtin plugins with the identity's files, and
+// SIMPLE discovery over unicast to the initial peers instead of the discovery servers (Fast DDS
+// 2.9.1 does not authenticate participants it learns of through a server: docs/SECURITY.md).
+void configure_security(const DdsConfig& cfg, dds::DomainParticipantQos& pqos) {
+  const DdsSecurity& sec = cfg.security;
+  if (!sec.enabled()) return;
+  check_swarm_name(sec.swarm, "DdsConfig.security.swarm");
+  if (cfg.peer_range < 0)
+    throw std::invalid_argument("DdsConfig.peer_range = " + std::to_string(cfg.peer_range) + ": must be >= 0");
+  auto& props = pqos.properties().properties();
+  auto set = [&](const std::string& name, const std::string& value) { props.emplace_back(name, value); };
+  auto file = [](const std::string& path) { return "file://" + path; };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", file(sec.identity_ca));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(sec.certificate));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", file(sec.private_key));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(sec.permissions_ca));
+  set("dds.sec.access.builtin.Access-Permissions.governance", file(sec.governance));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", file(sec.permissions));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+
+  auto& disc = pqos.wire_protocol().builtin.discovery_config;
+  disc.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
+  disc.m_DiscoveryServers.clear();
+  disc.use_SIMPLE_EndpointDiscoveryProtocol = true;
+  const std::string peers = !cfg.initial_peers.empty()
+                                ? cfg.initial_peers
+                                : (!cfg.interface_address.empty() ? cfg.interface_address : std::string("127.0.0.1"));
+  auto& list = pqos.wire_protocol().builtin.initialPeersList;
+  list.clear();
+  std::size_t b = 0;
+  for (;;) {
+    const std::size_t e = std::min(peers.find(',', b), peers.size());
+    const std::string ip = peers.substr(b, e - b);
+    if (!rtps::IPLocator::isIPv4(ip) || ip == "0.0.0.0")
+      throw std::invalid_argument("DdsConfig.initial_peers = \"" + peers + "\": \"" + ip + "\" is not an IPv4 address");
+    rtps::Locator_t loc;
+    rtps::IPLocator::setIPv4(loc, ip);
+    loc.port = 0;  // every participant id's well-known metatraffic port, up to peer_range
+    list.push_back(loc);
+    if (e == peers.size()) break;
+    b = e + 1;
+  }
+  if (cfg.peer_range == 0) return;
+  // The range is the UDP transport's (a copy: the profile's descriptor may be shared).
+  for (auto& t : pqos.transport().user_transports) {
+    if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      auto ranged = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*u);
+      ranged->maxInitialPeersRange = static_cast<std::uint32_t>(cfg.peer_range);
+      t = ranged;
+    }
+  }
+}
+
 }  // namespace
 
 struct DdsBus::Impl {
@@ -464,8 +544,12 @@ struct DdsBus::Impl {
   }
   bool own(const dds::SampleInfo& info) const { return key_of(info) == own_key; }
   // Who wrote the sample (Sender::any() when identities are not bound).
+  // With security the identity is the one of the writer's partition, which the writer's signed
+  // permissions grant (dds_security.hpp); without, the one its participant claimed (IdentityBook).
   Sender sender(const dds::SampleInfo& info) const {
-    return cfg.bind_identities ? participant_counter.book.who(key_of(info)) : Sender::any();
+    if (!cfg.bind_identities) return Sender::any();
+    if (cfg.security.enabled()) return participant_counter.writer_identity(rtps::iHandle2GUID(info.publication_handle));
+    return participant_counter.book.who(key_of(info));
   }
 
   // Counts a rejection and logs it at a bounded rate. what(): the sample, for the log line only.
@@ -519,6 +603,9 @@ struct DdsBus::Impl {
   dds::DataWriter* writer(const std::string& topic_name, dds::TypeSupport type, const std::string& profile) {
     dds::Topic* t = topic(topic_name, type);
     dds::DataWriter* w = publisher->create_datawriter_with_profile(t, profile + suffix());
+    if (!w && cfg.security.enabled())
+      fail("writer " + profile + suffix() + " on " + topic_name + " (is it granted to this identity in " +
+           cfg.security.permissions + "?)");
     if (!w) fail("writer " + profile + suffix() + " on " + topic_name);
     return w;
   }
@@ -530,6 +617,9 @@ struct DdsBus::Impl {
                           dds::DataReaderListener* listener = nullptr, dds::StatusMask mask = dds::StatusMask::none()) {
     dds::Topic* t = topic(topic_name, type);
     dds::DataReader* r = subscriber->create_datareader_with_profile(t, profile + suffix(), listener, mask);
+    if (!r && cfg.security.enabled())
+      fail("reader " + profile + suffix() + " on " + topic_name + " (is it granted to this identity in " +
+           cfg.security.permissions + "?)");
     if (!r) fail("reader " + profile + suffix() + " on " + topic_name);
     if (wake == Wake::None) return r;
     dds::StatusCondition& cond = r->get_statuscondition();
@@ -696,14 +786,36 @@ DdsBus::DdsBus(BusRole role, DdsConfig cfg) : impl_(std::make_unique<Impl>()) {
   m.log = cfg.log;
   if (cfg.participant_id >= 0) pqos.wire_protocol().participant_id = cfg.participant_id;
   configure_network(cfg, pqos);
+  configure_security(cfg, pqos);
+  m.participant_counter.swarm = cfg.security.enabled() ? cfg.security.swarm : std::string();
   m.participant = factory->create_participant(cfg.domain_id, pqos, &m.participant_counter, dds::StatusMask::none());
+  if (!m.participant && cfg.security.enabled()) {
+    // Fast DDS says only "initialization error": name the files (a subject_name that differs from
+    // the certificate's, a document not signed by permissions_ca, a key that is not the
+    // certificate's all end here).
+    const DdsSecurity& sec = cfg.security;
+    m.fail("secure participant " + cfg.name + " (see the Fast DDS log above; check that certificate " +
+           sec.certificate + " and key " + sec.private_key + " belong together and were signed by " + sec.identity_ca +
+           ", and that governance " + sec.governance + " and permissions " + sec.permissions + " were signed by " +
+           sec.permissions_ca + " and name the certificate's subject)");
+  }
   if (!m.participant) m.fail("participant " + cfg.name + " (see the Fast DDS log above)");
   {
     const auto& prefix = m.participant->guid().guidPrefix.value;
     std::copy(std::begin(prefix), std::end(prefix), m.own_key.begin());
   }
-  m.publisher = m.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  m.subscriber = m.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (cfg.security.enabled()) {
+    // Writers in this identity's partition, readers in the swarm's (dds_security.hpp).
+    dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
+    pub_qos.partition().push_back(writer_partition(cfg.security.swarm, self).c_str());
+    dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+    sub_qos.partition().push_back(reader_partition(cfg.security.swarm).c_str());
+    m.publisher = m.participant->create_publisher(pub_qos);
+    m.subscriber = m.participant->create_subscriber(sub_qos);
+  } else {
+    m.publisher = m.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    m.subscriber = m.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  }
   if (!m.publisher || !m.subscriber) m.fail("publisher/subscriber");
 
   const dds::TypeSupport t_entry(new idl::SwarmEntryPubSubType());

@@ -38,6 +38,7 @@ struct IndoorProcessOptions {
   std::string interface_address;  ///< transport::DdsConfig::interface_address ("" = the profile's)
   bool shared_memory = true;      ///< transport::DdsConfig::shared_memory
   std::string log_dir;            ///< where <process>.rejected.json goes (process/rejections.hpp); "": nowhere
+  std::string secure;             ///< DDS-Security PKI folder (--secure; process/security.hpp); "": the scenario's
 };
 
 /// Body of `swarmnav-agent` for an indoor scenario; returns the exit code. stop is set by signals.

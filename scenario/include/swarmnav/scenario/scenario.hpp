@@ -48,6 +48,13 @@ struct TransportSpec {
   Topology topology = Topology::P2p;  ///< p2p (default) or relay (swarmnav; docs/TRANSPORT.md)
 };
 
+/// The scenario's `security` section: DDS-Security of a DDS run (docs/SECURITY.md).
+struct SecuritySpec {
+  /// The PKI folder (`swarmnav pki init`), absolute once loaded (a relative path in a file is
+  /// relative to the file's folder); "" (default): no security. Must be an existing folder.
+  std::string pki;
+};
+
 struct AgentSpec {
   core::AgentId id = 0;
   /// m, home (initial position), world NED. Indoors d = 0 (2D). With random_init.enabled the
@@ -106,6 +113,7 @@ struct Scenario {
   agent::IndoorParams indoor;    ///< Table 5.1
   core::ChannelParams channel;   ///< injected channel model
   TransportSpec transport;       ///< DDS topology (DDS runs only)
+  SecuritySpec security;         ///< DDS-Security (DDS runs only)
   MapSpec map;
   RandomInit random_init;
   std::vector<FaultSpec> faults;  ///< sorted by t

@@ -27,6 +27,7 @@ struct Command {
 void setup_assign(CLI::App& app, int& code);
 void setup_formation(CLI::App& app, int& code);
 void setup_gains(CLI::App& app, int& code);
+void setup_pki(CLI::App& app, int& code);
 void setup_report(CLI::App& app, int& code);
 void setup_run(CLI::App& app, int& code);
 void setup_study(CLI::App& app, int& code);

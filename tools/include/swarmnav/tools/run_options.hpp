@@ -21,6 +21,7 @@ struct RunOptions {
   bool progress = false;      ///< progress bar on stderr (tools/progress.hpp; cmd_run sets it unless --json)
   std::string topology;       ///< "p2p" | "relay": overrides the scenario's transport.topology; empty: keep it
   double speed = 1.0;         ///< DDS runs with clock realtime: wall-clock period Ts / speed, > 0
+  std::string secure;         ///< DDS runs: PKI folder (docs/SECURITY.md); overrides the scenario's security.pki
 };
 
 /// Runs an outdoor scenario in-process into opts.out_dir (empty: no run folder) and returns the

@@ -33,6 +33,7 @@
 // Not thread-safe: one thread calls everything (Fast DDS's own threads and the sim's relay thread
 // touch only internal queues and the relay's own entry reader and batch writer).
 #include "swarmnav/transport/bus.hpp"
+#include "swarmnav/transport/dds_security.hpp"
 #include "swarmnav/transport/sample_check.hpp"
 
 #include <cstdint>
@@ -99,6 +100,20 @@ struct DdsConfig {
   bool bind_identities = false;
   /// Where rejections are logged (at a bounded rate, RejectCounter); null: spdlog's default logger.
   std::shared_ptr<spdlog::logger> log;
+  /// DDS-Security (dds_security.hpp, docs/SECURITY.md); empty (the default): none. When set, the
+  /// participant authenticates with these files, every writer is in the partition of this
+  /// participant's identity and every reader in the swarm's, samples are attributed to the identity
+  /// of their writer's partition (bind_identities), and discovery is SIMPLE over unicast to
+  /// `initial_peers` (Fast DDS 2.9 cannot authenticate participants through a discovery server:
+  /// docs/SECURITY.md "Discovery"), so discovery_server is not used.
+  DdsSecurity security;
+  /// With `security`: the IPv4 addresses ("127.0.0.1" or "10.0.0.1,10.0.0.2") whose participant ids
+  /// 0 .. peer_range - 1 are sent discovery announcements. Empty: interface_address, else 127.0.0.1.
+  std::string initial_peers;
+  /// With `security`: participant ids announced to on each initial peer (Fast DDS
+  /// maxInitialPeersRange), >= 1; must cover the ids of the run (the launcher: sim 0, agents 1..N). 0:
+  /// Fast DDS's default (4).
+  int peer_range = 0;
 };
 
 /// Most discovery servers DdsConfig::discovery_server may list (server ids 0..9).
