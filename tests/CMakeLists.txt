@@ -47,16 +47,18 @@ add_test(NAME install.PackageBuildsAConsumerAndRunsFromThePrefix
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.PackageBuildsAConsumerAndRunsFromThePrefix PROPERTIES LABELS integration TIMEOUT 600)
 
-# A hostile participant for the rogue test (tests/integration/dds_rogue_test.cpp): the generated IDL
-# types and Fast DDS only, no DdsBus.
+# A hostile participant for the rogue and security tests (tests/integration/dds_rogue_test.cpp,
+# dds_security_test.cpp): the generated IDL types and Fast DDS only, no DdsBus.
 add_executable(swarmnav-rogue integration/rogue/swarmnav_rogue.cpp)
 target_compile_options(swarmnav-rogue PRIVATE ${SWARMNAV_WARNINGS})
 target_link_libraries(swarmnav-rogue PRIVATE swarmnav_idl fastrtps fastcdr)
 set_target_properties(swarmnav-rogue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-if(TARGET dds_rogue_test)
-  add_dependencies(dds_rogue_test swarmnav-rogue)
-  target_compile_definitions(dds_rogue_test PRIVATE SWARMNAV_ROGUE="${CMAKE_BINARY_DIR}/tests/swarmnav-rogue")
-endif()
+foreach(rogue_test dds_rogue_test dds_security_test)
+  if(TARGET ${rogue_test})
+    add_dependencies(${rogue_test} swarmnav-rogue swarmnav-agent swarmnav-sim)
+    target_compile_definitions(${rogue_test} PRIVATE SWARMNAV_ROGUE="${CMAKE_BINARY_DIR}/tests/swarmnav-rogue")
+  endif()
+endforeach()
 
 # Fuzz targets, tests/fuzz/<name>_fuzz.cpp (docs/FUZZING.md). Each is built as <name>_replay, which
 # runs its committed corpus tests/fuzz/corpus/<name>/ (seed inputs and the input of every finding)

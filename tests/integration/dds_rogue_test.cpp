@@ -3,6 +3,7 @@
 // identity and publishes every forgery of issue 14 (docs/TRANSPORT.md section 10). The mission
 // completes, ticks.csv and events.csv equal the in-process run's byte for byte (nothing forged was
 // taken), and summary.json "rejected" names every cause the forgeries provoke.
+#include "../support/rogue_run.hpp"
 #include "../support/run_files.hpp"
 #include "swarmnav/process/launcher.hpp"
 #include "swarmnav/process/spawn.hpp"
@@ -40,20 +41,7 @@ constexpr double kRogueTimeout = 60.0;  // s for the rogue to finish
 constexpr int kMinTicksAhead = 1;       // the mission has started when the rogue joins
 constexpr int kLaps = 3;                // the leader flies its path this many times: a mission long enough to attack
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-// The sim's status line (process/sim_main.cpp): state and tick.
-bool running_past(const fs::path& status, int k) {
-  const std::string s = slurp(status);
-  std::smatch m;
-  static const std::regex re("state=running k=([0-9]+)");
-  return std::regex_search(s, m, re) && std::stoi(m[1]) >= k;
-}
+using swarmnav::testing::slurp;
 
 // The discovery server's ip:port from logs/launcher.log ("discovery server I pid P on IP:PORT", the first one).
 std::string locator(const fs::path& launcher_log) {
@@ -63,54 +51,28 @@ std::string locator(const fs::path& launcher_log) {
   return std::regex_search(s, m, re) ? std::string(m[1]) : std::string();
 }
 
-struct RogueRun {
-  std::string error;  // what went wrong starting the rogue, "" if it ran
-  int status = -1;    // its exit status
-};
-
 // Waits for the mission to run, then runs the rogue once against it.
-RogueRun run_rogue(const fs::path& out) {
-  RogueRun r;
-  const auto t0 = Clock::now();
-  auto since = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  while (!running_past(out / "logs" / "sim.status", kMinTicksAhead)) {
-    if (since() > kStartTimeout) {
-      r.error = "the mission did not start within " + std::to_string(kStartTimeout) + " s";
-      return r;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  const std::string loc = locator(out / "logs" / "launcher.log");
-  if (loc.empty()) {
-    r.error = "no discovery server in launcher.log";
-    return r;
-  }
-  SpawnOptions o;
-  o.argv = {SWARMNAV_ROGUE,
-            "--discovery",
-            loc,
-            "--profiles",
-            transport::default_profiles_file(),
-            "--leader",
-            "1",
-            "--victim",
-            std::to_string(kVictim),
-            "--agents",
-            std::to_string(kAgents),
-            "--duration",
-            std::to_string(kRogueSeconds)};
-  o.log_file = (out.parent_path() / "rogue.out").string();
-  const pid_t pid = spawn(o);
-  const auto t1 = Clock::now();
-  while (!reap(pid, r.status)) {
-    if (std::chrono::duration<double>(Clock::now() - t1).count() > kRogueTimeout) {
-      r.status = terminate(pid, 1.0);
-      r.error = "the rogue did not finish within " + std::to_string(kRogueTimeout) + " s";
-      return r;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return r;
+swarmnav::testing::RogueRun run_rogue(const fs::path& out) {
+  return swarmnav::testing::run_rogue_once(
+      out, kMinTicksAhead, kStartTimeout, kRogueTimeout,
+      [](const fs::path& dir) -> std::vector<std::string> {
+        const std::string loc = locator(dir / "logs" / "launcher.log");
+        if (loc.empty()) return {};
+        return {SWARMNAV_ROGUE,
+                "--discovery",
+                loc,
+                "--profiles",
+                transport::default_profiles_file(),
+                "--leader",
+                "1",
+                "--victim",
+                std::to_string(kVictim),
+                "--agents",
+                std::to_string(kAgents),
+                "--duration",
+                std::to_string(kRogueSeconds)};
+      },
+      out.parent_path() / "rogue.out");
 }
 
 // Runs the attack on the default mission in `topology`; `causes` must each be counted by some process.
@@ -129,7 +91,7 @@ void attack(scenario::Topology topology, const std::vector<transport::RejectCaus
   LaunchOptions opt;
   opt.bin_dir = SWARMNAV_BIN_DIR;
   opt.progress = false;
-  RogueRun rogue;
+  swarmnav::testing::RogueRun rogue;
   std::thread attacker([&] { rogue = run_rogue(dir / "dds"); });
   int code = -1;
   std::string error;

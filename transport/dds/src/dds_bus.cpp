@@ -149,13 +149,12 @@ class ParticipantCounter : public dds::DomainParticipantListener {
   // DDS reports a writer here before it matches it, and matches it only if its participant's
   // signed permissions grant that partition, so a sample never arrives from a writer not listed.
   void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
+    // A writer that left stays listed: its last samples may still wait in a reader (a process
+    // that ends, the sim after the last tick), and they are still its own.
     if (swarm.empty()) return;
     using S = rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
     std::lock_guard<std::mutex> lock(mu);
-    if (info.status == S::REMOVED_WRITER) {
-      writers.erase(info.info.guid());
-      return;
-    }
+    if (info.status == S::REMOVED_WRITER) return;
     const auto parts = info.info.m_qos.m_partition.getNames();
     std::optional<Sender> who;
     if (parts.size() == 1) who = identity_of_partition(swarm, parts.front());
