@@ -23,7 +23,9 @@
 //
 // One command: BUILD/bin/dds_latency_bench   (idle and 50 background agents; a table at the end)
 //   own flags: --samples=K (default 2000), --period-ms=P (default 5: one message every P ms),
-//   --rounds=R (default 4: (a), (c) and (b) alternated R times with K/R samples each, pooled)
+//   --rounds=R (default 4: (a), (c) and (b) alternated R times with K/R samples each, pooled),
+//   --pki=DIR (the DdsBus hop (b) with DDS-Security, PKI folder of `swarmnav pki init DIR --swarm
+//   bench --agents 1-2`; the bare paths and the background mission stay without)
 // Numbers: docs/PERFORMANCE.md "Real-time scale and latency over DDS".
 #include "swarmnav/idl/swarmnav.h"
 #include "swarmnav/idl/swarmnavPubSubTypes.h"
@@ -81,9 +83,11 @@ using Clock = std::chrono::steady_clock;  // CLOCK_MONOTONIC on Linux: one clock
 
 int g_samples = 2000;
 int g_period_ms = 5;
-int g_rounds = 4;                             // parent only: (a), (c), (b) alternated this many times
-constexpr int kWarmup = 100;                  // exchanges discarded after the path is up (caches, first SHM segments)
-constexpr double kSwarmDuration = 300.0;      // s of sim time of the background swarm (stopped after the measurement)
+int g_rounds = 4;                         // parent only: (a), (c), (b) alternated this many times
+std::string g_pki;                        // parent only: --pki, the PKI folder of the secure hop ("" = none)
+constexpr int kSecurePeerRange = 200;     // participant ids a secure role announces to: the background run holds 0..N
+constexpr int kWarmup = 100;              // exchanges discarded after the path is up (caches, first SHM segments)
+constexpr double kSwarmDuration = 300.0;  // s of sim time of the background swarm (stopped after the measurement)
 constexpr std::uint64_t kMeasured = 1000000;  // entry.seq offset of the measured entries (warm-up ones are below)
 
 // s, longest life of a role process (discovery + the samples, thrice their nominal time)
@@ -240,18 +244,25 @@ int role_bare_ping(const std::map<std::string, std::string>& kv) {
   return static_cast<int>(rtt_us.size()) == samples ? 0 : 4;
 }
 
-tr::DdsConfig bus_config(const std::map<std::string, std::string>& kv, const std::string& name) {
+// --pki=DIR (the parent's --pki): the DdsBus roles run with DDS-Security, identity `who` of the
+// PKI folder (swarmnav pki init), discovering each other by SIMPLE unicast on 127.0.0.1 as a secure
+// run does (docs/SECURITY.md); the bare participants stay without security.
+tr::DdsConfig bus_config(const std::map<std::string, std::string>& kv, const std::string& name, const tr::Sender& who) {
   tr::DdsConfig c;
   c.discovery_server = kv.at("discovery");
   c.lockstep = false;  // real time: the *_rt profiles, as the agents of a real-time run
   c.name = name;
+  if (kv.count("pki")) {
+    c.security = tr::resolve_pki(kv.at("pki"), who);
+    c.peer_range = kSecurePeerRange;
+  }
   return c;
 }
 
 // The sim's participant: a sim-role DdsBus for agents 1 and 2 (with the relay it forwards their
 // entries on its own thread); drains its inputs like the sim does.
 int role_bus_sim(const std::map<std::string, std::string>& kv) {
-  tr::DdsConfig c = bus_config(kv, "bench-sim");
+  tr::DdsConfig c = bus_config(kv, "bench-sim", tr::Sender::sim());
   c.agents = {1, 2};
   tr::DdsBus bus(tr::BusRole::sim(), c);
   std::vector<core::Command> cmds;
@@ -274,7 +285,7 @@ int role_bus_send(const std::map<std::string, std::string>& kv) {
   const int samples = std::stoi(kv.at("samples"));
   const auto period = std::chrono::milliseconds(std::stoi(kv.at("period-ms")));
   const fs::path dir = kv.at("dir");
-  tr::DdsBus bus(tr::BusRole::agent(1), bus_config(kv, "bench-agent-1"));
+  tr::DdsBus bus(tr::BusRole::agent(1), bus_config(kv, "bench-agent-1", tr::Sender::agent(1)));
   core::SwarmEntry e;
   e.agent_id = 1;
   e.swarm_id = 1;
@@ -308,7 +319,7 @@ int role_bus_send(const std::map<std::string, std::string>& kv) {
 int role_bus_recv(const std::map<std::string, std::string>& kv) {
   const int samples = std::stoi(kv.at("samples"));
   const fs::path dir = kv.at("dir");
-  tr::DdsBus bus(tr::BusRole::agent(2), bus_config(kv, "bench-agent-2"));
+  tr::DdsBus bus(tr::BusRole::agent(2), bus_config(kv, "bench-agent-2", tr::Sender::agent(2)));
   std::vector<core::SwarmEntry> got;
   std::vector<double> lat_us;
   std::uint64_t last_seq = 0;
@@ -574,10 +585,11 @@ void measure(Row& row, const fs::path& dir) {
       fs::create_directories(rdir);
       hop.push_back(dir / ("hop" + tag + ".txt"));
       Roles roles(dir.string(), server.pid());
-      roles.start("bus-sim", {disc, k, p});
+      const std::string pki = g_pki.empty() ? "--no-pki" : "--pki=" + g_pki;
+      roles.start("bus-sim", {disc, k, p, pki});
       const pid_t recv =
-          roles.start("bus-recv", {disc, k, p, "--dir=" + rdir.string(), "--out=" + hop.back().string()});
-      roles.start("bus-send", {disc, k, p, "--dir=" + rdir.string()});
+          roles.start("bus-recv", {disc, k, p, pki, "--dir=" + rdir.string(), "--out=" + hop.back().string()});
+      roles.start("bus-send", {disc, k, p, pki, "--dir=" + rdir.string()});
       if (!roles.wait_exit(recv, timeout, st)) throw std::runtime_error("bus receiver did not finish in time");
       roles.stop_all();
     }
@@ -698,6 +710,7 @@ void print_table() {
   std::printf(
       "\nLatency over DDS (loopback.xml, *_rt QoS, payload idl::SwarmEntry), %d samples every %d ms in %d rounds, µs\n",
       g_samples, g_period_ms, g_rounds);
+  if (!g_pki.empty()) std::printf("DdsBus hop with DDS-Security (PKI %s, SIMPLE unicast discovery)\n", g_pki.c_str());
   std::printf(
       "| background agents | bare RTT median / p90 / p99 (lost) | bare one way median / p99 | DdsBus one hop median / "
       "p90 / p99 (lost) | "
@@ -738,6 +751,7 @@ int main(int argc, char** argv) {
     if (a.rfind("--samples=", 0) == 0) g_samples = std::atoi(a.c_str() + 10);
     else if (a.rfind("--period-ms=", 0) == 0) g_period_ms = std::atoi(a.c_str() + 12);
     else if (a.rfind("--rounds=", 0) == 0) g_rounds = std::atoi(a.c_str() + 9);
+    else if (a.rfind("--pki=", 0) == 0) g_pki = fs::absolute(a.substr(6)).string();
     else rest.push_back(argv[i]);
   }
   if (g_samples < 10 || g_period_ms < 1 || g_rounds < 1) {

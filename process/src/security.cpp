@@ -20,6 +20,8 @@ void apply_security(transport::DdsConfig& cfg, const scenario::Scenario& s, cons
   // Participant ids of a run: sim 0, agents 1..N (launcher.cpp); two more for a participant that
   // probed past a taken port.
   cfg.peer_range = static_cast<int>(s.agents.size()) + 3;
+  cfg.initial_peers.clear();
+  for (const auto& a : s.security.peers) cfg.initial_peers += (cfg.initial_peers.empty() ? "" : ",") + a;
 }
 
 void check_pki(const scenario::Scenario& s, const std::string& secure_option) {

@@ -145,6 +145,11 @@ std::string to_yaml(const Scenario& s) {
   if (!s.security.pki.empty()) {  // only when set: a run without it keeps its scenario.yaml
     y << "security:\n";
     y << "  pki: " << quoted(s.security.pki) << "  # DDS-Security key material (docs/SECURITY.md)\n";
+    if (!s.security.peers.empty()) {
+      y << "  peers: [";
+      for (std::size_t i = 0; i < s.security.peers.size(); ++i) y << (i ? ", " : "") << quoted(s.security.peers[i]);
+      y << "]  # hosts announced to (SIMPLE unicast discovery)\n";
+    }
   }
   y << "map:\n";
   y << "  builtin: " << quoted(s.map.builtin) << "\n";
@@ -200,7 +205,8 @@ bool operator==(const Scenario& a, const Scenario& b) {
       a.outdoor.failover != b.outdoor.failover || a.outdoor.lost_vehicles != b.outdoor.lost_vehicles ||
       !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
       a.indoor.leaf_compactness != b.indoor.leaf_compactness || !equal_table(a.channel, b.channel, channel_fields()) ||
-      a.transport.topology != b.transport.topology || a.security.pki != b.security.pki)
+      a.transport.topology != b.transport.topology || a.security.pki != b.security.pki ||
+      a.security.peers != b.security.peers)
     return false;
   if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields())) return false;
   const auto same = [](const sim::AxisNoise& x, const sim::AxisNoise& y) {
@@ -304,6 +310,7 @@ std::vector<KeyInfo> key_reference() {
                "swarmnav, docs/TRANSPORT.md"});
   k.push_back({"security.pki", "string", "-", "\"\" (none)", "an existing folder (swarmnav pki init)",
                "swarmnav, docs/SECURITY.md"});
+  k.push_back({"security.peers", "[string]", "-", "[] (this host)", "IPv4 addresses", "swarmnav, docs/DEPLOY.md"});
   return k;
 }
 

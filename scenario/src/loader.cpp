@@ -10,6 +10,8 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+
+#include <arpa/inet.h>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -263,7 +265,17 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
           p.choice(n["topology"], "transport.topology", {"p2p", "relay"}) == "p2p" ? Topology::P2p : Topology::Relay;
   }
   if (const auto n = root["security"]) {
-    p.keys(n, "security", {"pki"});
+    p.keys(n, "security", {"pki", "peers"});
+    if (const auto q = n["peers"]) {
+      if (!q.IsSequence()) p.fail(q, "security.peers", "expected a list of IPv4 addresses", p.text(q));
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        const std::string a = p.string(q[i], "security.peers");
+        in_addr addr{};
+        if (inet_pton(AF_INET, a.c_str(), &addr) != 1 || addr.s_addr == 0)
+          p.fail(q[i], "security.peers", "must be IPv4 addresses of hosts", a);
+        s.security.peers.push_back(a);
+      }
+    }
     if (n["pki"]) {
       const std::string dir = p.string(n["pki"], "security.pki");
       if (dir.empty()) p.fail(n["pki"], "security.pki", "must name a folder (swarmnav pki init)", dir);

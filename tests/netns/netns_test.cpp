@@ -15,6 +15,7 @@
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/sim/inproc_runner.hpp"
+#include "swarmnav/tools/pki.hpp"
 #include "swarmnav/transport/dds_bus.hpp"
 
 #include <gtest/gtest.h>
@@ -399,6 +400,28 @@ TEST_F(Netns, LockstepP2pMissionEqualsInprocessBitForBit) {
   ASSERT_FALSE(HasFailure());
   EXPECT_TRUE(summary_of(d->run_dir()).value("success", false));
   std::cout << "lockstep: mission wall time " << summary_of(d->run_dir()).value("wall_time", 0.0) << " s\n";
+  expect_same_file(dir_ / "inproc" / "ticks.csv", d->run_dir() / "ticks.csv");
+  EXPECT_EQ(slurp(dir_ / "inproc" / "events.csv"), slurp(d->run_dir() / "events.csv")) << "events.csv differs";
+}
+
+// (a) with DDS-Security (docs/SECURITY.md): every process with its own identity, discovering the
+// others by SIMPLE unicast to the three hosts' addresses (security.peers; the discovery servers of
+// the layout run but are not used), equals the in-process run bit for bit.
+TEST_F(Netns, SecureLockstepP2pMissionEqualsInprocessBitForBit) {
+  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
+  sim::run_inproc(scenario::mission_config(s), (dir_ / "inproc").string());
+  tools::PkiOptions pki;
+  pki.dir = (dir_ / "pki").string();
+  pki.swarm = "netns";
+  pki.agents = s.ids();
+  tools::pki_init(pki);
+  s.security.pki = pki.dir;
+  for (int h = 0; h < kHosts; ++h) s.security.peers.push_back(lan_->address(h));
+  const auto d = run(s, default_layout(), "secure");
+  ASSERT_FALSE(HasFailure());
+  EXPECT_TRUE(summary_of(d->run_dir()).value("success", false));
+  EXPECT_FALSE(summary_of(d->run_dir()).contains("rejected")) << summary_of(d->run_dir()).dump(2);
+  std::cout << "secure: mission wall time " << summary_of(d->run_dir()).value("wall_time", 0.0) << " s\n";
   expect_same_file(dir_ / "inproc" / "ticks.csv", d->run_dir() / "ticks.csv");
   EXPECT_EQ(slurp(dir_ / "inproc" / "events.csv"), slurp(d->run_dir() / "events.csv")) << "events.csv differs";
 }

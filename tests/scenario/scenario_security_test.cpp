@@ -1,6 +1,6 @@
 // The scenario key security.pki (docs/SCENARIO.md "Security"): absent by default and then not
 // written, a relative path resolved against the scenario file's folder, a missing folder an error
-// naming the key, and the emitted scenario loads back equal.
+// naming the key, security.peers a list of IPv4 addresses, and the emitted scenario loads back equal.
 #include "swarmnav/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace swarmnav::scenario {
 namespace {
@@ -58,6 +59,24 @@ TEST_F(SecurityKey, EmittedScenarioLoadsBackEqual) {
   const Scenario back = load_scenario_text(to_yaml(s), "back");
   EXPECT_EQ(back.security.pki, s.security.pki);
   EXPECT_TRUE(back == s);
+}
+
+TEST_F(SecurityKey, PeersLoadAndComeBack) {
+  const Scenario s =
+      load_scenario_file(write("mode: outdoor\nsecurity:\n  pki: keys\n  peers: [10.0.0.1, 10.0.0.2]\n").string());
+  const std::vector<std::string> expected{"10.0.0.1", "10.0.0.2"};
+  EXPECT_EQ(s.security.peers, expected);
+  EXPECT_EQ(load_scenario_text(to_yaml(s), "back").security.peers, expected);
+}
+
+TEST_F(SecurityKey, PeerThatIsNotAnAddressNamesTheKey) {
+  try {
+    load_scenario_file(write("mode: outdoor\nsecurity:\n  pki: keys\n  peers: [groundstation]\n").string());
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "security.peers") << e.what();
+    EXPECT_EQ(e.value(), "groundstation") << e.what();
+  }
 }
 
 TEST_F(SecurityKey, UnknownKeyInSectionIsAnError) {

@@ -18,8 +18,9 @@ transport::DdsSecurity security_of(const scenario::Scenario& s, const std::strin
                                    const transport::Sender& who);
 
 /// Sets cfg.security (security_of) and, when secure, the discovery fields it needs: SIMPLE
-/// discovery to cfg.interface_address (else 127.0.0.1) over the participant ids of a run (the
-/// sim, the agents and two more: peer_range = N + 3). No-op without security.
+/// discovery to the scenario's security.peers (empty: cfg.interface_address, else 127.0.0.1) over
+/// the participant ids of a run (the sim, the agents and two more: peer_range = N + 3). No-op
+/// without security.
 void apply_security(transport::DdsConfig& cfg, const scenario::Scenario& s, const std::string& secure_option,
                     const transport::Sender& who);
 

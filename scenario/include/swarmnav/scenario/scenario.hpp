@@ -53,6 +53,10 @@ struct SecuritySpec {
   /// The PKI folder (`swarmnav pki init`), absolute once loaded (a relative path in a file is
   /// relative to the file's folder); "" (default): no security. Must be an existing folder.
   std::string pki;
+  /// IPv4 addresses of the hosts whose participants a secure process announces itself to (SIMPLE
+  /// unicast discovery; docs/SECURITY.md "Discovery", docs/DEPLOY.md); empty (default): this
+  /// process's --interface address, else 127.0.0.1 (one host).
+  std::vector<std::string> peers;
 };
 
 struct AgentSpec {
