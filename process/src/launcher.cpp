@@ -105,6 +105,7 @@ struct Child {
   bool running = true;
   bool killed_by_fault = false;
   bool reported = false;  // its unexpected exit was reported
+  bool stopped = false;   // seen stopped by a signal (SIGSTOP: a frozen process, not a gone one)
   int status = 0;
 };
 
@@ -223,12 +224,25 @@ void trim_partial(const fs::path& file, bool whole_ticks) {
 
 }  // namespace
 
+void check_dds_faults(const scenario::Scenario& s) {
+  // A pause over DDS would be a SIGSTOP and SIGCONT of the agent's process timed in sim time; it is
+  // not implemented, and is refused rather than run as the kill -9 of every other fault.
+  for (std::size_t i = 0; i < s.faults.size(); ++i)
+    if (s.faults[i].kind != "kill")
+      throw std::invalid_argument("scenario '" + s.name + "': faults[" + std::to_string(i) +
+                                  "].kind = " + s.faults[i].kind + " (agent " + std::to_string(s.faults[i].agent) +
+                                  " at t = " + fmt::format("{}", s.faults[i].t) +
+                                  " s): over DDS only kill faults are implemented; run it in one process (swarmnav "
+                                  "run --inproc)");
+}
+
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json) {
   return run_dds(s, out_dir, json, LaunchOptions{});
 }
 
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, const LaunchOptions& opt) {
   if (out_dir.empty()) throw std::invalid_argument("run_dds: out_dir is empty");
+  check_dds_faults(s);
   const std::string bin = find_bin_dir(opt.bin_dir);
   const fs::path out = fs::absolute(out_dir);
   const fs::path logs = out / "logs";
@@ -319,7 +333,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   // RTPS participant ids (ports) chosen here: sim 0, the i-th agent 1 + i. Each process then binds
   // its own ports at the first try instead of 150 processes probing from id 0 (a port taken by
   // another run is still probed onwards, mutation_tries in the XML). docs/TRANSPORT.md "Relay".
-  // The indoor processes (tools/indoor_dds.hpp) accept the option and keep Fast DDS's own ids.
+  // The indoor processes (process/sim_process.hpp) accept the option and keep Fast DDS's own ids.
   start("sim", {bin + "/swarmnav-sim", "--out", out.string(), "--status", status_file, "--participant-id", "0"});
   std::map<AgentId, std::size_t> agent_index;  // id -> index in children
   for (const auto& a : s.agents) {
@@ -355,6 +369,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   const bool tty = opt.progress && ::isatty(STDERR_FILENO);
   const auto t_launch = Clock::now();
   auto last_progress = Clock::now() - std::chrono::seconds(10);
+  auto last_state_check = Clock::now();
   std::uint64_t last_k = 0;
   auto last_k_change = Clock::now();
   bool started = false;
@@ -501,6 +516,23 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
         }
       }
     }
+    // A process stopped by a signal (SIGSTOP, a debugger) is frozen, not gone: the sim cannot tell
+    // the two apart (its writers fall silent alike), the launcher can, and says so.
+    if (since(last_state_check) > 0.5) {
+      last_state_check = Clock::now();
+      for (auto& c : children.all()) {
+        if (!c.running) continue;
+        const char state = process_state(c.pid);
+        const bool stopped = state == 'T' || state == 't';
+        if (stopped == c.stopped) continue;
+        c.stopped = stopped;
+        const std::string line = c.name + " (pid " + std::to_string(c.pid) + ") " +
+                                 (stopped ? "is stopped by a signal (frozen, not gone)" : "runs again") +
+                                 " at t = " + fmt::format("{:.1f}", st.t) + " s";
+        llog.line(line);
+        std::cerr << (tty ? "\n" : "") << "swarmnav run: " << line << "\n";
+      }
+    }
     if (opt.progress && since(last_progress) > (tty ? 0.2 : 10.0)) {
       std::fprintf(stderr,
                    tty ? "\r  %-8s t = %7.1f s  tick %6llu  phase %-5s  alive %zu/%zu  wall %6.1f s "
@@ -529,7 +561,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   const nlohmann::json summary = nlohmann::json::parse(in);
   if (json) {
     std::cout << summary.dump(2) << "\n";
-  } else if (s.mode == scenario::Mode::Indoor) {  // indoor summary (tools/indoor_dds.hpp)
+  } else if (s.mode == scenario::Mode::Indoor) {  // indoor summary (process/sim_process.hpp)
     std::cout << "scenario " << s.name << " over DDS (" << n << " indoor agent processes, leader " << s.leader << "): "
               << (summary.value("success", false) ? "SUCCESS"
                                                   : "FAILURE " + summary.value("failure_cause", std::string()))
