@@ -1,5 +1,7 @@
 #include "swarmnav/process/process_options.hpp"
 
+#include "swarmnav/process/security.hpp"
+
 #include "swarmnav/scenario/sample_limits.hpp"
 
 #include <spdlog/sinks/basic_file_sink.h>
@@ -55,6 +57,7 @@ void add_process_options(CLI::App& app, ProcessOptions& o, ProcessRole role) {
          "--speed", o.speed,
          "clock realtime: wall-clock period Ts/speed (default 1: true real time; swarmnav run --speed passes it)")
       ->check(CLI::Range(0.01, 100.0));
+  app.add_option("--secure", o.secure, "DDS-Security PKI folder (swarmnav pki init; overrides security.pki)");
 }
 
 std::string process_name(ProcessRole role, core::AgentId id) {
@@ -103,6 +106,8 @@ transport::DdsConfig dds_config(const scenario::Scenario& s, const ProcessOption
   c.bind_identities = true;
   c.limits = scenario::sample_limits(s);
   c.log = std::move(log);
+  // DDS-Security (docs/SECURITY.md): this process's identity from --secure or security.pki.
+  apply_security(c, s, o.secure, role == ProcessRole::Sim ? transport::Sender::sim() : transport::Sender::agent(o.id));
   return c;
 }
 

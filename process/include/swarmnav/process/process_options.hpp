@@ -36,6 +36,7 @@ struct ProcessOptions {
   double speed = 1.0;              ///< clock realtime: wall-clock period Ts / speed, [0.01, 100]
   std::string out_dir;             ///< sim: run folder (docs/RUN-FOLDER.md); "": none
   std::string status_file;         ///< sim: status file for the launcher ("": none)
+  std::string secure;              ///< DDS-Security PKI folder (--secure, process/security.hpp); "": the scenario's
 };
 
 /// Declares the options of `role` on `app`, bound to `o`.
