@@ -226,8 +226,8 @@ void trim_partial(const fs::path& file, bool whole_ticks) {
 
 void check_dds_faults(const scenario::Scenario& s) {
   // A pause over DDS would be a SIGSTOP and SIGCONT of the agent's process timed in sim time; it is
-  // not implemented, and is refused rather than run as the kill -9 of a kill fault. (A partition
-  // is the agents' own channel model: it runs over DDS as in one process.)
+  // not implemented, and is refused rather than run as the kill -9 of every other fault. A partition
+  // needs no process action: the agents' receiver channels apply it (sim::agent_node_config).
   for (std::size_t i = 0; i < s.faults.size(); ++i)
     if (s.faults[i].kind != "kill" && s.faults[i].kind != "partition")
       throw std::invalid_argument(

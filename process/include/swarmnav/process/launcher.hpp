@@ -53,7 +53,7 @@ struct LaunchOptions {
 };
 
 /// Throws std::invalid_argument naming the first fault of `s` that run_dds cannot apply to real
-/// processes (kill and partition faults; a pause is in-process only). run_dds calls it before it starts
+/// processes (only kill and partition faults: a pause is in-process only). run_dds calls it before it starts
 /// anything; the CLI calls it before it creates the run folder.
 void check_dds_faults(const scenario::Scenario& s);
 
