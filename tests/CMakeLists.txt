@@ -34,6 +34,12 @@ foreach(dir ${test_dirs})
       # GTEST_SKIP prints "[  SKIPPED ]": ctest then reports the test as skipped, not passed.
       gtest_discover_tests(${name} TEST_PREFIX "${folder}." PROPERTIES LABELS ${label}
                            SKIP_REGULAR_EXPRESSION "${skip_regex}" DISCOVERY_TIMEOUT 60)
+    elseif(name STREQUAL "dds_security_test")
+      # Secure runs discover by SIMPLE unicast to the well-known ports of participant ids 0..N+2
+      # (process/security.hpp); another run on the host at the same time takes those ports and the
+      # secure run's participants then miss each other. So these run alone.
+      gtest_discover_tests(${name} TEST_PREFIX "${folder}." PROPERTIES LABELS ${label} RUN_SERIAL TRUE
+                           DISCOVERY_TIMEOUT 60)
     else()
       gtest_discover_tests(${name} TEST_PREFIX "${folder}." PROPERTIES LABELS ${label}
                            DISCOVERY_TIMEOUT 60)

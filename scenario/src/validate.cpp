@@ -300,10 +300,10 @@ void validate_impl(const Scenario& s, const Origin& origin) {
       if (!outdoor)
         c.fail(base + ".kind", "partition faults are outdoor only (the indoor runner has no channel model)", f.kind);
       std::set<core::AgentId> g;
-      for (std::size_t q = 0; q < f.group.size(); ++q) {
-        const std::string key = base + ".agents[" + std::to_string(q) + "]";
-        if (ids.count(f.group[q]) == 0) c.fail(key, "no agent has this id", std::to_string(f.group[q]));
-        if (!g.insert(f.group[q]).second) c.fail(key, "listed twice", std::to_string(f.group[q]));
+      for (std::size_t gi = 0; gi < f.group.size(); ++gi) {
+        const std::string key = base + ".agents[" + std::to_string(gi) + "]";
+        if (ids.count(f.group[gi]) == 0) c.fail(key, "no agent has this id", std::to_string(f.group[gi]));
+        if (!g.insert(f.group[gi]).second) c.fail(key, "listed twice", std::to_string(f.group[gi]));
       }
       if (f.group.empty()) c.fail(base + ".agents", "a partition needs at least one agent", "[]");
       if (g.size() >= ids.size())

@@ -77,7 +77,7 @@ struct FaultSpec {
   double duration = 0.0;  ///< s, pause and partition: how long it lasts, > 0
   /// partition only (key `agents`): one side of the partition, distinct ids of `agents`, not all of
   /// them; `agent` is then its first id
-  std::vector<core::AgentId> group;
+  std::vector<core::AgentId> group{};
 };
 
 struct MapSpec {

@@ -53,7 +53,7 @@ struct FaultConfig {
   std::string kind = "kill";  ///< "kill", "pause" (outdoor lockstep in one process, see SimNode) or "partition"
   double duration = 0.0;      ///< s, pause: how long the agent is frozen; partition: how long it lasts; > 0
   /// partition: one side (the agents' receiver channels drop the messages across, agent_node_config)
-  std::vector<AgentId> group;
+  std::vector<AgentId> group{};
 };
 
 /// Everything an outdoor run needs, independent of the scenario file format (tools/ builds it from
