@@ -119,11 +119,7 @@ nlohmann::json secure_run(const std::string& name, const fs::path& run_pki, scen
   const fs::path dir = pki().root / "runs" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
-  scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
-  s.name = "default_secure";
-  s.transport.topology = topology;
-  const auto path = s.waypoints;
-  for (int lap = 1; lap < laps; ++lap) s.waypoints.insert(s.waypoints.end(), path.begin(), path.end());
+  scenario::Scenario s = swarmnav::testing::lapped_mission(kAgents, laps, "default_secure", topology);
   sim::run_inproc(scenario::mission_config(s), (dir / "inproc").string());
 
   s.security.pki = run_pki.string();

@@ -3,6 +3,7 @@
 // thread (dds_rogue_test.cpp, dds_security_test.cpp): wait until the sim's status says it runs,
 // then start the rogue once with the arguments given, reaped within a timeout.
 #include "swarmnav/process/spawn.hpp"
+#include "swarmnav/scenario/scenario.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -16,6 +17,17 @@
 
 namespace swarmnav::testing {
 
+// The default outdoor mission of `agents`, named `name`, in `topology`, with its waypoint path
+// flown `laps` times: a run long enough for a rogue to join and act while it flies.
+inline scenario::Scenario lapped_mission(int agents, int laps, const std::string& name, scenario::Topology topology) {
+  scenario::Scenario s = scenario::default_outdoor_scenario(agents);
+  s.name = name;
+  s.transport.topology = topology;
+  const auto path = s.waypoints;
+  for (int lap = 1; lap < laps; ++lap) s.waypoints.insert(s.waypoints.end(), path.begin(), path.end());
+  return s;
+}
+
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream os;
@@ -23,7 +35,7 @@ inline std::string slurp(const std::filesystem::path& p) {
   return os.str();
 }
 
-// The sim's status line (process/sim_main.cpp): state running at tick >= k.
+// The sim's status line (process/sim_process.hpp): state running at tick >= k.
 inline bool running_past(const std::filesystem::path& status, int k) {
   const std::string s = slurp(status);
   std::smatch m;
