@@ -95,6 +95,15 @@ std::set<std::string> shm_files(pid_t pid) {
   return out;
 }
 
+// run_dds, its exception's text kept for the assertions: {exit code (-1 if it threw), error}.
+std::pair<int, std::string> run_caught(const scenario::Scenario& s, const fs::path& dir, const LaunchOptions& o) {
+  try {
+    return {run_dds(s, dir.string(), false, o), ""};
+  } catch (const std::exception& e) {
+    return {-1, e.what()};
+  }
+}
+
 LaunchOptions quiet() {
   LaunchOptions o;
   o.bin_dir = SWARMNAV_BIN_DIR;
@@ -198,13 +207,7 @@ TEST(DdsDiscoveryServerDies, MatchedLockstepP2pSwarmKeepsFlyingAndEqualsInproces
   sim::run_inproc(scenario::mission_config(s), (dir / "inproc").string());
   LaunchOptions o = quiet();
   o.server_crash_t = kServerDeathTime;
-  int code = -1;
-  std::string error;
-  try {
-    code = run_dds(s, (dir / "dds").string(), false, o);
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
+  const auto [code, error] = run_caught(s, dir / "dds", o);
   ASSERT_TRUE(error.empty()) << error;
   const std::string launcher = slurp(dir / "dds" / "logs" / "launcher.log");
   EXPECT_NE(launcher.find("kill -9 discovery server 0"), std::string::npos) << launcher;
@@ -234,13 +237,7 @@ TEST(DdsDiscoveryServerDies, WithTwoServersOnlyTheKilledOneIsRecordedLost) {
   o.discovery_servers = 2;
   o.server_crash_t = kServerDeathTime;
   o.speed = kSpeed;
-  int code = -1;
-  std::string error;
-  try {
-    code = run_dds(s, dir.string(), false, o);
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
+  const auto [code, error] = run_caught(s, dir, o);
   ASSERT_TRUE(error.empty()) << error;
   EXPECT_NE(slurp(dir / "logs" / "sim.log").find("discovery servers known at the start: 2"), std::string::npos)
       << tail_file((dir / "logs" / "sim.log").string(), 10);
@@ -269,13 +266,7 @@ TEST(DdsDiscoveryServerDies, RealtimeP2pSwarmKeepsItsPeersLongAfterTheLease) {
   LaunchOptions o = quiet();
   o.server_crash_t = kServerDeathTime;
   o.speed = kSpeed;
-  int code = -1;
-  std::string error;
-  try {
-    code = run_dds(s, dir.string(), false, o);
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
+  const auto [code, error] = run_caught(s, dir, o);
   ASSERT_TRUE(error.empty()) << error;
   const auto summary = summary_of(dir);
   ASSERT_TRUE(summary.contains("discovery_lost")) << summary.dump(2);
@@ -293,8 +284,6 @@ TEST(DdsDiscoveryServerDies, RealtimeP2pSwarmKeepsItsPeersLongAfterTheLease) {
   }
   if (!HasFailure()) fs::remove_all(dir);
 }
-
-
 
 // A user freezes agent 3 (SIGSTOP) for kFrozen s of wall time in a real-time run, then thaws it
 // (SIGCONT): the launcher reports it stopped (frozen, not gone) and running again, and if the sim

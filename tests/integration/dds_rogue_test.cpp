@@ -110,7 +110,7 @@ void attack(scenario::Topology topology, const std::vector<transport::RejectCaus
   // reported and not compared; the forged numbers must still be absent from ticks.csv.
   const std::string ticks = slurp(dir / "dds" / "ticks.csv");
   const std::string events = slurp(dir / "dds" / "events.csv");
-  if (events.find("hold_timeout") != std::string::npos) {
+  if (swarmnav::testing::released_by_hold_timeout(events)) {
     std::cerr << "known issue (docs/TRANSPORT.md section 10): a tick was released by hold timeout while the "
                  "rogue ran; ticks.csv and events.csv not compared\n";
   } else {

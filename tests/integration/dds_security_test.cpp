@@ -158,7 +158,7 @@ nlohmann::json secure_run(const std::string& name, const fs::path& run_pki, scen
   // ("hold_timeout"). Such a run is reported and not compared; the callers still check, at the
   // data level, that no forged sample reached a validator and the rogue never saw a tick.
   const std::string events = slurp(dir / "dds" / "events.csv");
-  const bool known_issue = events.find("hold_timeout") != std::string::npos;
+  const bool known_issue = swarmnav::testing::released_by_hold_timeout(events);
   if (known_issue) {
     std::cerr << "known issue (docs/SECURITY.md): a tick was released by hold timeout; ticks.csv and "
                  "events.csv not compared\n";

@@ -426,7 +426,7 @@ TEST_F(Netns, SecureLockstepP2pMissionEqualsInprocessBitForBit) {
   // a tick by hold timeout (an entry not within the 1 s hold; events.csv says "hold_timeout"), and
   // is then not equal to the in-process run: reported, not compared.
   const std::string events = slurp(d->run_dir() / "events.csv");
-  if (events.find("hold_timeout") != std::string::npos) {
+  if (swarmnav::testing::released_by_hold_timeout(events)) {
     std::cout << "known issue (docs/SECURITY.md): a tick was released by hold timeout; not compared\n";
   } else {
     expect_same_file(dir_ / "inproc" / "ticks.csv", d->run_dir() / "ticks.csv");
