@@ -17,7 +17,12 @@
 namespace swarmnav::process {
 
 namespace {
-constexpr double kIndoorHoldTimeout = 5.0;  // s, longest hold of an indoor tick waiting for its messages
+// s, longest hold of a lockstep tick waiting for its messages (outdoor and indoor). A reliable
+// sample lost in a full shared-memory queue is repaired on the next 0.5 s heartbeat; on a loaded
+// 2-core machine that repair has been seen to take more than 1 s, which released ticks without an
+// entry that was on its way and broke the equality with the in-process run. 5 s leaves room; a
+// killed agent costs its peers one hold (they wait for the entry it will never send).
+constexpr double kLockstepHoldTimeout = 5.0;
 StopFlag g_flag;
 void on_signal(int sig) {
   g_flag.stop = 1;
@@ -96,11 +101,11 @@ transport::DdsConfig dds_config(const scenario::Scenario& s, const ProcessOption
     // ones; relay: the sim attaches the sensed agents' entries to each perception (docs/TRANSPORT.md).
     c.lockstep = true;
     c.expect_perception = true;
-    c.hold_timeout = kIndoorHoldTimeout;
     c.relay = transport::DdsConfig::Relay::Sensed;
   } else {
     c.lockstep = s.clock != scenario::ClockMode::Realtime;  // real time: the *_rt profiles, asynchronous timers
   }
+  c.hold_timeout = kLockstepHoldTimeout;
   // Every sample checked and attributed to its writer's identity (docs/TRANSPORT.md section 10).
   c.validate = true;
   c.bind_identities = true;

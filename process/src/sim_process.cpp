@@ -97,6 +97,7 @@ class SimProcess {
         status_{o.status_file},
         cfg_(dds_config(s, o, ProcessRole::Sim, log)),
         bus_(transport::BusRole::sim(), cfg_),
+        answer_timeout_(std::max(s.lockstep_timeout, cfg_.hold_timeout + 2.0)),
         rejections_(o.log_dir.empty() ? "" : o.log_dir + "/sim.rejected.json") {}
 
   ~SimProcess() { rejections_.update(bus_.rejections(), true); }  // on every return
@@ -206,8 +207,8 @@ class SimProcess {
     if (!o_.out_dir.empty()) add_json_key(o_.out_dir + "/meta.json", "topology", topology_);
     sim.note_summary("topology", topology_);
     log_.info("profiles {}", bus_.profiles_file());
-    log_.info("participant up: scenario {} ({} agents, clock {}, topology {}, lockstep timeout {} s)", s_.name, n_,
-              scenario::to_string(s_.clock), topology_, s_.lockstep_timeout);
+    log_.info("participant up: scenario {} ({} agents, clock {}, topology {}, answer timeout {} s)", s_.name, n_,
+              scenario::to_string(s_.clock), topology_, answer_timeout_);
     if (const int rc = wait_ready(); rc != 0) return rc;
     const bool realtime = s_.clock == scenario::ClockMode::Realtime;
     const auto Tw =
@@ -268,10 +269,10 @@ class SimProcess {
         if (sim.tick() != tick) {
           tick = sim.tick();
           tick_since = Clock::now();
-        } else if (!sim.done() && since(tick_since) > s_.lockstep_timeout) {
+        } else if (!sim.done() && since(tick_since) > answer_timeout_) {
           for (auto id : sim.waiting_for()) {
-            log_.warn("agent {}: no answer to tick {} within {} s", id, tick, s_.lockstep_timeout);
-            sim.fail_agent(id, "no answer within lockstep_timeout");
+            log_.warn("agent {}: no answer to tick {} within {} s", id, tick, answer_timeout_);
+            sim.fail_agent(id, "no answer within the answer timeout");
           }
           tick_since = Clock::now();
         }
@@ -318,9 +319,7 @@ class SimProcess {
   int run_indoor() {
     sim::IndoorSimNode sim(scenario::indoor_sim_config(s_), bus_, o_.out_dir);
     if (!o_.out_dir.empty()) add_json_key(o_.out_dir + "/meta.json", "topology", topology_);  // DDS runs only
-    // An agent may hold a tick up to the bus hold timeout; only then is it late.
-    const double answer_timeout = std::max(s_.lockstep_timeout, cfg_.hold_timeout + 2.0);
-    log_.info("indoor participant up: scenario {} ({} agents, answer timeout {} s)", s_.name, n_, answer_timeout);
+    log_.info("indoor participant up: scenario {} ({} agents, answer timeout {} s)", s_.name, n_, answer_timeout_);
     if (const int rc = wait_ready(); rc != 0) return rc;
     const double cpu0 = process_cpu_seconds();
     const auto t0 = Clock::now();
@@ -362,9 +361,9 @@ class SimProcess {
       if (sim.tick() != tick) {
         tick = sim.tick();
         tick_since = Clock::now();
-      } else if (!sim.done() && since(tick_since) > answer_timeout) {
+      } else if (!sim.done() && since(tick_since) > answer_timeout_) {
         for (auto id : sim.waiting_for()) {
-          log_.warn("agent {}: no answer to tick {} within {} s (command {}, report {})", id, tick, answer_timeout,
+          log_.warn("agent {}: no answer to tick {} within {} s (command {}, report {})", id, tick, answer_timeout_,
                     sim.has_command(id) ? "arrived" : "missing", sim.has_report(id) ? "arrived" : "missing");
           sim.fail_agent(id, "no answer within the answer timeout");
         }
@@ -402,6 +401,9 @@ class SimProcess {
   const Status status_;
   const transport::DdsConfig cfg_;
   transport::DdsBus bus_;
+  // s wall clock, lockstep: an agent may hold a tick up to the bus hold timeout for its peers'
+  // entries before it answers; only after that (and 2 s of slack) is it late and declared failed.
+  const double answer_timeout_;
   RejectionsFile rejections_;
   std::vector<int> servers_at_start_;
   std::set<int> servers_lost_;

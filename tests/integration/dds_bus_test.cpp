@@ -376,6 +376,52 @@ TEST_F(DdsBusTest, RelayLosesNothingInABurst) {
             << "\n";
 }
 
+// The relay forwards each agent's entries in the order they arrived, also when its two paths (the
+// receive thread when idle, the relay thread when busy) are both at work: rounds of entries with
+// pauses just over the relay's idle gap between them. An agent's validator rejects an entry older
+// than one it already has (`backwards`), so a reordered pair would lose an entry for good.
+TEST_F(DdsBusTest, RelayKeepsEachAgentsEntriesInOrder) {
+  constexpr int kAgents = 6;
+  constexpr int kRounds = 300;                              // entries per agent
+  constexpr auto kPause = std::chrono::microseconds(2500);  // > the relay's 2 ms idle gap
+  for (core::AgentId id = 1; id <= kAgents; ++id) add_agent(id);
+  add_sim();
+  ASSERT_TRUE(eventually([&] { return all_matched(kAgents); }, kMatchTimeout));
+  std::map<core::AgentId, std::map<core::AgentId, std::vector<std::uint64_t>>> order;  // receiver -> sender -> seqs
+  auto take_all = [&] {
+    std::vector<core::SwarmEntry> got;
+    for (auto& b : buses_) {
+      got.clear();
+      b->take_entries(got);
+      for (const auto& e : got) order[b->role().id][e.agent_id].push_back(e.seq);
+    }
+  };
+  for (int s = 0; s < kRounds; ++s) {
+    for (auto& b : buses_) b->publish_entry(entry(b->role().id, static_cast<std::uint64_t>(s)));
+    if (s % 3 == 2) std::this_thread::sleep_for(kPause);
+    take_all();
+  }
+  const auto expected = static_cast<std::size_t>((kAgents - 1) * kRounds);
+  eventually(
+      [&] {
+        take_all();
+        std::size_t n = 0;
+        for (const auto& [rx, by_sender] : order)
+          for (const auto& [tx, seqs] : by_sender) n += seqs.size();
+        return n >= expected * kAgents;
+      },
+      kDataTimeout);
+  for (const auto& [rx, by_sender] : order) {
+    EXPECT_EQ(by_sender.size(), static_cast<std::size_t>(kAgents - 1)) << "agent " << rx;
+    for (const auto& [tx, seqs] : by_sender) {
+      EXPECT_EQ(seqs.size(), static_cast<std::size_t>(kRounds)) << "agent " << rx << " from " << tx;
+      for (std::size_t i = 1; i < seqs.size(); ++i)
+        ASSERT_LT(seqs[i - 1], seqs[i]) << "agent " << rx << " got entry " << seqs[i] << " of agent " << tx
+                                        << " after entry " << seqs[i - 1];
+    }
+  }
+}
+
 // fastddsgen sizes an unbounded sequence for 100 elements (getMaxCdrSerializedSize); a batch of
 // 150 agents' entries must still go through (payloads sized per sample, PREALLOCATED_WITH_REALLOC).
 // Written here by a plain Fast DDS writer with the relay profile, as the sim's relay would.

@@ -103,20 +103,11 @@ void attack(scenario::Topology topology, const std::vector<transport::RejectCaus
   ASSERT_TRUE(error.empty()) << error;
   EXPECT_EQ(code, 0) << "the mission did not succeed";
 
-  // Nothing forged was taken: the same run as without the rogue (= the in-process run). Known
-  // issue (docs/TRANSPORT.md section 10): now and then, while the rogue floods, an agent releases
-  // a lockstep tick by hold timeout (a genuine entry not repaired within the 1 s hold on the loaded
-  // machine); the run then differs and says so in events.csv ("hold_timeout"). Such a run is
-  // reported and not compared; the forged numbers must still be absent from ticks.csv.
+  // Nothing forged was taken: the same run as without the rogue (= the in-process run), and no
+  // forged number in ticks.csv.
   const std::string ticks = slurp(dir / "dds" / "ticks.csv");
-  const std::string events = slurp(dir / "dds" / "events.csv");
-  if (swarmnav::testing::released_by_hold_timeout(events)) {
-    std::cerr << "known issue (docs/TRANSPORT.md section 10): a tick was released by hold timeout while the "
-                 "rogue ran; ticks.csv and events.csv not compared\n";
-  } else {
-    EXPECT_TRUE(slurp(dir / "inproc" / "ticks.csv") == ticks) << "ticks.csv differs";
-    EXPECT_TRUE(slurp(dir / "inproc" / "events.csv") == events) << "events.csv differs";
-  }
+  EXPECT_TRUE(slurp(dir / "inproc" / "ticks.csv") == ticks) << "ticks.csv differs";
+  EXPECT_TRUE(slurp(dir / "inproc" / "events.csv") == slurp(dir / "dds" / "events.csv")) << "events.csv differs";
   for (const char* forged : {"nan", "inf", "e+12"})
     EXPECT_EQ(ticks.find(forged), std::string::npos) << "ticks.csv holds \"" << forged << "\"";
 

@@ -152,39 +152,23 @@ nlohmann::json secure_run(const std::string& name, const fs::path& run_pki, scen
   EXPECT_NE(slurp(dir / "dds" / "logs" / "launcher.log").find("secure run"), std::string::npos)
       << "the run was not secure";
   // Nothing forged was taken: the same run as in one process (which the run without security
-  // equals). Known issue (docs/SECURITY.md): on a loaded machine, and more often while a rogue
-  // joins or leaves, an agent sometimes releases a lockstep tick by hold timeout (a peer's entry
-  // not within the 1 s hold), and the run is then no longer equal; it says so in events.csv
-  // ("hold_timeout"). Such a run is reported and not compared; the callers still check, at the
-  // data level, that no forged sample reached a validator and the rogue never saw a tick.
-  const std::string events = slurp(dir / "dds" / "events.csv");
-  const bool known_issue = swarmnav::testing::released_by_hold_timeout(events);
-  if (known_issue) {
-    std::cerr << "known issue (docs/SECURITY.md): a tick was released by hold timeout; ticks.csv and "
-                 "events.csv not compared\n";
-  } else {
-    EXPECT_TRUE(slurp(dir / "inproc" / "ticks.csv") == slurp(dir / "dds" / "ticks.csv")) << "ticks.csv differs";
-    EXPECT_TRUE(slurp(dir / "inproc" / "events.csv") == events) << "events.csv differs";
-  }
+  // equals).
+  EXPECT_TRUE(slurp(dir / "inproc" / "ticks.csv") == slurp(dir / "dds" / "ticks.csv")) << "ticks.csv differs";
+  EXPECT_TRUE(slurp(dir / "inproc" / "events.csv") == slurp(dir / "dds" / "events.csv")) << "events.csv differs";
   nlohmann::json summary = nlohmann::json::object();
   if (fs::exists(dir / "dds" / "summary.json")) summary = swarmnav::testing::summary_of(dir / "dds");
-  summary["test_known_issue"] = known_issue;  // this test's note, not a run-folder key
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);
   return summary;
 }
 
-// Total rejections counted by every process (summary.json "rejected"), 0 when none. In a run with
-// the known issue (secure_run) the duplicate of a genuine peer's entry is rejected as "backwards":
-// that cause is then not counted (no forged sample can be a genuine peer's duplicate); every other
-// cause is.
+// Total rejections counted by every process (summary.json "rejected"), 0 when none.
 long total_rejections(const nlohmann::json& summary) {
   long n = 0;
   if (!summary.contains("rejected")) return 0;
-  const bool known_issue = summary.value("test_known_issue", false);
   for (const auto& [process, counts] : summary["rejected"].items())
     if (counts.is_object())
       for (const auto& [cause, k] : counts.items())
-        if (k.is_number() && cause != "total" && !(known_issue && cause == "backwards")) n += k.get<long>();
+        if (k.is_number() && cause != "total") n += k.get<long>();
   return n;
 }
 

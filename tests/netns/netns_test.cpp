@@ -422,16 +422,8 @@ TEST_F(Netns, SecureLockstepP2pMissionEqualsInprocessBitForBit) {
   EXPECT_TRUE(summary_of(d->run_dir()).value("success", false));
   EXPECT_FALSE(summary_of(d->run_dir()).contains("rejected")) << summary_of(d->run_dir()).dump(2);
   std::cout << "secure: mission wall time " << summary_of(d->run_dir()).value("wall_time", 0.0) << " s\n";
-  // Known issue (docs/SECURITY.md): on a loaded machine a secure lockstep run now and then releases
-  // a tick by hold timeout (an entry not within the 1 s hold; events.csv says "hold_timeout"), and
-  // is then not equal to the in-process run: reported, not compared.
-  const std::string events = slurp(d->run_dir() / "events.csv");
-  if (swarmnav::testing::released_by_hold_timeout(events)) {
-    std::cout << "known issue (docs/SECURITY.md): a tick was released by hold timeout; not compared\n";
-  } else {
-    expect_same_file(dir_ / "inproc" / "ticks.csv", d->run_dir() / "ticks.csv");
-    EXPECT_EQ(slurp(dir_ / "inproc" / "events.csv"), events) << "events.csv differs";
-  }
+  expect_same_file(dir_ / "inproc" / "ticks.csv", d->run_dir() / "ticks.csv");
+  EXPECT_EQ(slurp(dir_ / "inproc" / "events.csv"), slurp(d->run_dir() / "events.csv")) << "events.csv differs";
 }
 
 // (a) The default mission in real time (wall clock 4x) across the three hosts completes.

@@ -21,10 +21,4 @@ inline nlohmann::json summary_of(const std::filesystem::path& dir) {
   return nlohmann::json::parse(in);
 }
 
-// Whether a DDS run's events.csv text records a lockstep tick released by hold timeout: the run is
-// then not equal to the in-process one (the known issue of docs/TRANSPORT.md section 10).
-inline bool released_by_hold_timeout(const std::string& events_csv) {
-  return events_csv.find("hold_timeout") != std::string::npos;
-}
-
 }  // namespace swarmnav::testing

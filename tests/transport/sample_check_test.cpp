@@ -194,12 +194,45 @@ TEST(SampleCheck, OldSeqOutsideTheWindow) {
   EXPECT_EQ(v.entry(entry(kNow - kWindow - 1), kFromPeer), RejectCause::TickWindow);
 }
 
-TEST(SampleCheck, RepeatedOrOlderSeqIsBackwards) {
+TEST(SampleCheck, RepeatedSeqIsBackwards) {
   SampleValidator v = agent_validator();
+  ASSERT_EQ(v.entry(entry(kNow - 1), kFromPeer), std::nullopt);
   ASSERT_EQ(v.entry(entry(kNow), kFromPeer), std::nullopt);
   EXPECT_EQ(v.entry(entry(kNow), kFromPeer), RejectCause::Backwards);  // same id and seq: no displacement
   EXPECT_EQ(v.entry(entry(kNow - 1), kFromPeer), RejectCause::Backwards);
   EXPECT_EQ(v.entry(entry(kNow + 1), kFromPeer), std::nullopt);
+}
+
+// A genuine entry that arrives after the next one of its sender (out of order) is accepted once.
+TEST(SampleCheck, LateSeqNotSeenYetIsAcceptedOnce) {
+  SampleValidator v = agent_validator();
+  ASSERT_EQ(v.entry(entry(kNow), kFromPeer), std::nullopt);
+  EXPECT_EQ(v.entry(entry(kNow - 2), kFromPeer), std::nullopt);
+  EXPECT_EQ(v.entry(entry(kNow - 2), kFromPeer), RejectCause::Backwards);
+  EXPECT_EQ(v.entry(entry(kNow - 1), kFromPeer), std::nullopt);
+  EXPECT_EQ(v.entry(entry(kNow - 1), kFromPeer), RejectCause::Backwards);
+}
+
+// Only the last 64 seqs of a sender are remembered: older ones count as backwards whatever the window.
+TEST(SampleCheck, SeqSixtyFourBehindTheNewestIsBackwards) {
+  constexpr std::uint64_t kSpan = 64;
+  SampleLimits wide = limits();
+  wide.window = 4 * kSpan;
+  wide.max_age = static_cast<double>(wide.window) * kTs;  // stamps 64 ticks old are not stale here
+  SampleValidator v(wide, kSelf);
+  v.own_tick(kNow + kSpan);
+  ASSERT_EQ(v.entry(entry(kNow + kSpan), kFromPeer), std::nullopt);
+  EXPECT_EQ(v.entry(entry(kNow), kFromPeer), RejectCause::Backwards);
+  EXPECT_EQ(v.entry(entry(kNow + 1), kFromPeer), std::nullopt);
+}
+
+// A late entry from a writer that may not speak for its agent is refused for that, and does not
+// use up the seq for the genuine one.
+TEST(SampleCheck, LateSeqFromAnotherWriterDoesNotTakeItsPlace) {
+  SampleValidator v = agent_validator();
+  ASSERT_EQ(v.entry(entry(kNow), kFromPeer), std::nullopt);
+  EXPECT_NE(v.entry(entry(kNow - 1), Sender::agent(kPeer + 1)), std::nullopt);
+  EXPECT_EQ(v.entry(entry(kNow - 1), kFromPeer), std::nullopt);
 }
 
 TEST(SampleCheck, TickNeverBackwards) {

@@ -139,11 +139,23 @@ R SampleValidator::entry_content(const core::SwarmEntry& e) const {
 R SampleValidator::entry(const core::SwarmEntry& e, Sender from) {
   if (auto r = entry_content(e)) return r;
   if (auto r = in_window(e.seq)) return r;
-  auto last = last_entry_.find(e.agent_id);
-  if (last != last_entry_.end() && e.seq <= last->second) return RejectCause::Backwards;
+  constexpr std::uint64_t kSpan = 64;  // seqs the window remembers (bits of SeqWindow::seen)
+  auto last = entries_seen_.find(e.agent_id);
+  if (last != entries_seen_.end() && e.seq <= last->second.newest) {
+    const std::uint64_t behind = last->second.newest - e.seq;
+    if (behind >= kSpan || (last->second.seen >> behind & 1u)) return RejectCause::Backwards;
+  }
   if (auto r = stamp(e.stamp, true)) return r;
   if (auto r = identity_check(from, Sender::agent(e.agent_id))) return r;
-  last_entry_[e.agent_id] = e.seq;
+  if (last == entries_seen_.end()) {
+    entries_seen_[e.agent_id] = {e.seq, 1u};
+  } else if (SeqWindow& w = last->second; e.seq > w.newest) {
+    const std::uint64_t ahead = e.seq - w.newest;
+    w.seen = ahead >= kSpan ? 1u : (w.seen << ahead) | 1u;
+    w.newest = e.seq;
+  } else {
+    w.seen |= std::uint64_t{1} << (w.newest - e.seq);
+  }
   return std::nullopt;
 }
 

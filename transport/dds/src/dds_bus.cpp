@@ -281,10 +281,10 @@ class Relay : public dds::DataReaderListener {
   void on_data_available(dds::DataReader*) override {
     const std::int64_t now = now_ns();
     if (store_ || now - last_forward_ns_.load() >= kIdleNs) {
-      bool expected = false;
-      if (on_receive_.compare_exchange_strong(expected, true)) {
+      // Forward here only if nobody else is forwarding; otherwise the relay thread takes it.
+      std::unique_lock<std::mutex> lock(forwarding_, std::try_to_lock);
+      if (lock.owns_lock()) {
         forward(listener_batch_);
-        on_receive_ = false;
         return;
       }
     }
@@ -296,7 +296,11 @@ class Relay : public dds::DataReaderListener {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
   }
 
-  // Takes every entry available and forwards it (one batch) or stores it (Sensed).
+  // Takes every entry available and forwards it (one batch) or stores it (Sensed). Called with
+  // forwarding_ held: take and write are one step, so batches leave in the order their entries
+  // arrived. (Two forwards at once could take entry s and then s + 1 of one agent and write the
+  // second batch first; the agents would reject entry s as `backwards` and hold the next tick for
+  // it until the hold timeout.)
   void forward(idl::EntryBatch& batch) {
     idl::SwarmEntry d;
     dds::SampleInfo info;
@@ -330,6 +334,7 @@ class Relay : public dds::DataReaderListener {
       ws_.wait(active, eprosima::fastrtps::c_TimeInfinite);
       if (stop_.get_trigger_value()) return;
       work_.set_trigger_value(false);
+      std::lock_guard<std::mutex> lock(forwarding_);
       forward(batch);
     }
   }
@@ -342,8 +347,8 @@ class Relay : public dds::DataReaderListener {
   dds::GuardCondition work_;
   dds::GuardCondition stop_;
   std::thread thread_;
-  idl::EntryBatch listener_batch_;       // used by the receive thread only (under on_receive_)
-  std::atomic<bool> on_receive_{false};  // a receive thread is forwarding
+  idl::EntryBatch listener_batch_;  // used by the receive threads only (under forwarding_)
+  std::mutex forwarding_;           // held by whoever forwards (a receive thread or the relay thread)
   std::atomic<std::int64_t> last_forward_ns_{0};
   std::atomic<std::uint64_t> entries_{0}, batches_{0}, max_batch_{0}, failed_{0};
 };
@@ -740,6 +745,21 @@ struct DdsBus::Impl {
     }
     return true;
   }
+  // What complete(t) still waits for, for the log line of a hold timeout.
+  std::string missing(const core::Tick& t) const {
+    std::string out;
+    auto add = [&](const std::string& what) { out += (out.empty() ? "" : ", ") + what; };
+    if (!state_ticks.count(t.k)) add("own state");
+    if (cfg.expect_perception && !perception_ticks.count(t.k)) add("own perception");
+    if (t.k > 0 && (p2p() || cfg.relay != DdsConfig::Relay::Sensed)) {
+      for (core::AgentId j : t.alive) {
+        if (j == role.id) continue;
+        if ((t.k == 1 || has_entry(j, t.k - 2)) && !has_entry(j, t.k - 1))
+          add("entry of agent " + std::to_string(j) + " for tick " + std::to_string(t.k - 1));
+      }
+    }
+    return out;
+  }
 };
 
 const std::string& DdsBus::profiles_file() const { return impl_->cfg.profiles_file; }
@@ -1015,6 +1035,8 @@ void DdsBus::take_ticks(std::vector<core::Tick>& out) {
       }
       if (std::chrono::duration<double>(now - m.hold_since).count() < m.cfg.hold_timeout) break;
       ++m.hold_timeouts;
+      (m.log ? *m.log : *spdlog::default_logger())
+          .warn("tick {} released after the {} s hold without: {}", t.k, m.cfg.hold_timeout, m.missing(t));
     }
     m.holding = false;
     // Forget bookkeeping older than what the next ticks can ask for.

@@ -14,8 +14,8 @@ namespace swarmnav::process {
 constexpr int kExitWorldStopped = 4;
 
 /// s without an own state before an agent gives its world up: the launcher's hang timeout,
-/// max(10 s, 5 lockstep_timeout), longer than any pause of a live sim (it waits lockstep_timeout
-/// for a silent agent outdoors, up to 7 s indoors).
+/// max(10 s, 5 lockstep_timeout), longer than any pause of a live sim (it waits up to its answer
+/// timeout, max(lockstep_timeout, hold + 2 s) = 7 s, for a silent agent).
 inline double world_timeout(double lockstep_timeout) { return std::max(10.0, 5.0 * lockstep_timeout); }
 
 class WorldWatch {

@@ -28,15 +28,16 @@
 namespace swarmnav::transport {
 
 enum class RejectCause : std::uint8_t {
-  NonFinite,      ///< a NaN or infinite number
-  Position,       ///< a position (or relative position) outside SampleLimits' box
-  Velocity,       ///< a velocity component beyond SampleLimits::v_max
-  Input,          ///< an input component beyond SampleLimits::u_max
-  UnknownAgent,   ///< an agent id not in the mission (or not the receiver's own on its own topic)
-  UnknownSwarm,   ///< an entry of another swarm (swarm_id)
-  Malformed,      ///< structure: task state out of range, unsorted or duplicate id list, event kind not a kind
-  TickWindow,     ///< tick or seq beyond the run's last tick or outside the window around the receiver's own
-  Backwards,      ///< tick or seq not newer than the last one accepted from that sender
+  NonFinite,     ///< a NaN or infinite number
+  Position,      ///< a position (or relative position) outside SampleLimits' box
+  Velocity,      ///< a velocity component beyond SampleLimits::v_max
+  Input,         ///< an input component beyond SampleLimits::u_max
+  UnknownAgent,  ///< an agent id not in the mission (or not the receiver's own on its own topic)
+  UnknownSwarm,  ///< an entry of another swarm (swarm_id)
+  Malformed,     ///< structure: task state out of range, unsorted or duplicate id list, event kind not a kind
+  TickWindow,    ///< tick or seq beyond the run's last tick or outside the window around the receiver's own
+  Backwards,  ///< tick or seq not newer than the last one accepted from that sender (entries: one already accepted, or
+              ///< 64 or more older than the newest)
   FutureStamp,    ///< time stamp later than the receiver's clock allows
   StaleStamp,     ///< time stamp older than SampleLimits::max_age (or before 0)
   UnboundWriter,  ///< its writer's participant holds no identity (announced none, or one already bound)
@@ -113,7 +114,17 @@ class SampleValidator {
   core::AgentId self_;
   bool have_ref_ = false;
   std::uint64_t ref_ = 0;
-  std::map<core::AgentId, std::uint64_t> last_entry_, last_command_;
+  // Entries accepted per agent: the newest seq and a mask of the 64 seqs up to it (bit i: newest - i),
+  // the anti-replay window of IPsec (RFC 4303, 3.4.3). A reliable reader has been seen to hand out
+  // seq s + 1 of a writer before seq s (Fast DDS 2.9.1 with DDS-Security, while a participant
+  // without a certificate tried to join); s is genuine, not a duplicate, and a lockstep tick waits
+  // for it, so it is accepted. The channel model's deliveries do not depend on arrival order.
+  struct SeqWindow {
+    std::uint64_t newest = 0;
+    std::uint64_t seen = 0;
+  };
+  std::map<core::AgentId, SeqWindow> entries_seen_;
+  std::map<core::AgentId, std::uint64_t> last_command_;
   std::optional<std::uint64_t> last_state_, last_perception_, last_tick_;
 };
 
