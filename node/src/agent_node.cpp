@@ -7,6 +7,12 @@ namespace swarmnav::node {
 AgentNode::AgentNode(const AgentNodeConfig& config, transport::Bus& bus)
     : bus_(bus), agent_(config.agent), channel_(config.agent.id, config.channel, config.agent.params.Ts, config.seed) {
   for (const auto& p : config.partitions) channel_.add_partition(p);
+  for (const auto& p : config.pauses)
+    if (p.agent == config.agent.id) pauses_.push_back(p);
+}
+
+bool AgentNode::paused(std::uint64_t k) const {
+  return std::any_of(pauses_.begin(), pauses_.end(), [k](const transport::Pause& p) { return p.covers(k); });
 }
 
 int AgentNode::poll() {
@@ -17,7 +23,10 @@ int AgentNode::poll() {
   bus_.take_states(states_buf_);
   bus_.take_entries(entries_buf_);
   if (!alive_) return 0;
-  for (const auto& e : entries_buf_) channel_.push(e);
+  // A pause (fault): what was sent while this agent was frozen never reaches it, whenever the bus
+  // hands it over (an entry's seq is its send tick).
+  for (const auto& e : entries_buf_)
+    if (!paused(e.seq)) channel_.push(e);
   for (const auto& s : states_buf_)
     if (s.id == id()) states_[s.tick] = s;
   for (auto& tk : ticks_buf_) pending_ticks_.push_back(std::move(tk));
@@ -33,6 +42,15 @@ int AgentNode::poll() {
       alive_ = false;  // killed by the sim: never answers again
       pending_ticks_.clear();
       break;
+    }
+    // Frozen (pause fault): no step, nothing sent, and no state needed (after a SIGSTOP over DDS the
+    // states of the pause may be gone: a frozen reader's queue overflows).
+    if (paused(tick.k)) {
+      have_last_tick_ = true;
+      last_tick_ = tick.k;
+      states_.erase(states_.begin(), states_.upper_bound(tick.k));
+      pending_ticks_.pop_front();
+      continue;
     }
     auto st = states_.find(tick.k);
     if (st == states_.end()) break;  // own state of this tick not there yet

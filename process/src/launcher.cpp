@@ -124,7 +124,10 @@ class Children {
   }
   void stop_all() {
     for (auto& c : children_)
-      if (c.running) ::kill(c.pid, SIGTERM);
+      if (c.running) {
+        ::kill(c.pid, SIGTERM);
+        ::kill(c.pid, SIGCONT);  // a paused process (fault pause) handles SIGTERM only once continued
+      }
     const auto t0 = Clock::now();
     while (since(t0) < 3.0) {
       reap_all();
@@ -224,26 +227,12 @@ void trim_partial(const fs::path& file, bool whole_ticks) {
 
 }  // namespace
 
-void check_dds_faults(const scenario::Scenario& s) {
-  // A pause over DDS would be a SIGSTOP and SIGCONT of the agent's process timed in sim time; it is
-  // not implemented, and is refused rather than run as the kill -9 of every other fault. A partition
-  // needs no process action: the agents' receiver channels apply it (sim::agent_node_config).
-  for (std::size_t i = 0; i < s.faults.size(); ++i)
-    if (s.faults[i].kind != "kill" && s.faults[i].kind != "partition")
-      throw std::invalid_argument(
-          "scenario '" + s.name + "': faults[" + std::to_string(i) + "].kind = " + s.faults[i].kind + " (agent " +
-          std::to_string(s.faults[i].agent) + " at t = " + fmt::format("{}", s.faults[i].t) +
-          " s): over DDS only kill and partition faults are implemented; run it in one process (swarmnav "
-          "run --inproc)");
-}
-
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json) {
   return run_dds(s, out_dir, json, LaunchOptions{});
 }
 
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, const LaunchOptions& opt) {
   if (out_dir.empty()) throw std::invalid_argument("run_dds: out_dir is empty");
-  check_dds_faults(s);
   const std::string bin = find_bin_dir(opt.bin_dir);
   const fs::path out = fs::absolute(out_dir);
   const fs::path logs = out / "logs";
@@ -304,13 +293,20 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
     for (auto& sv : servers) sv->stop();
   };
   Children children;
+  // A pause fault SIGSTOPs an agent's process. Fast DDS's shared-memory transport then declares the
+  // frozen listener's port dead (its health check gets no answer while the queue is full), makes a new
+  // one, and never delivers to the old one again: after SIGCONT the agent would hear nothing. Over UDP
+  // loopback the kernel only drops what overflows, and the reliable readers repair it.
+  const bool pauses = std::any_of(s.faults.begin(), s.faults.end(), [](const auto& f) { return f.kind == "pause"; });
+  const bool shared_memory = opt.shared_memory && !pauses;
+  if (opt.shared_memory && pauses) llog.line("pause faults: every process on UDP loopback (no shared memory)");
   auto common = [&](std::vector<std::string> argv) {
     argv.insert(argv.end(), {"--scenario", scenario_file, "--log-dir", logs.string(), "--log-level", opt.log_level,
                              "--ready-timeout", std::to_string(ready_timeout)});
     if (!locators.empty()) argv.insert(argv.end(), {"--discovery", locators});
     if (secure) argv.insert(argv.end(), {"--secure", pki});
     if (!opt.profiles_file.empty()) argv.insert(argv.end(), {"--profiles", opt.profiles_file});
-    if (!opt.shared_memory) argv.push_back("--no-shm");
+    if (!shared_memory) argv.push_back("--no-shm");
     if (opt.speed != 1.0) argv.insert(argv.end(), {"--speed", fmt::format("{}", opt.speed)});
     return argv;
   };
@@ -366,6 +362,9 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   faults.insert(faults.end(), opt.crashes.begin(), opt.crashes.end());  // these it must detect
   std::stable_sort(faults.begin(), faults.end(), [](auto& a, auto& b) { return a.t < b.t; });
   std::size_t next_fault = 0;
+  // Pauses under way: (sim time of the end, child index). The sim applies the pause itself (it stops
+  // waiting for the agent and drops its commands, as in one process); the SIGSTOP freezes the process.
+  std::vector<std::pair<double, std::size_t>> resumes;
   bool any_kill9 = false;
   const bool tty = opt.progress && ::isatty(STDERR_FILENO);
   const auto t_launch = Clock::now();
@@ -507,7 +506,15 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
         auto it = agent_index.find(f.agent);
         if (it == agent_index.end()) continue;
         Child& c = children.all()[it->second];
-        if (c.running) {
+        if (c.running && f.kind == "pause") {
+          ::kill(c.pid, SIGSTOP);
+          resumes.emplace_back(f.t + f.duration, it->second);
+          const std::string line = "fault at t = " + fmt::format("{}", f.t) + " s (sim at " +
+                                   fmt::format("{:.1f}", st.t) + " s): SIGSTOP " + c.name + " pid " +
+                                   std::to_string(c.pid) + " for " + fmt::format("{}", f.duration) + " s of sim time";
+          llog.line(line);
+          std::cerr << (tty ? "\n" : "") << "swarmnav run: " << line << "\n";
+        } else if (c.running) {
           ::kill(c.pid, SIGKILL);
           llog.line("fault at t = " + std::to_string(f.t) + " s (sim at " + std::to_string(st.t) + " s): kill -9 " +
                     c.name + " pid " + std::to_string(c.pid));
@@ -517,6 +524,20 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
                     << c.pid << ")\n";
         }
       }
+    }
+    // Pauses that end: SIGCONT once the sim has passed the end (it waits for the agent again from then).
+    for (auto r = resumes.begin(); r != resumes.end();) {
+      Child& c = children.all()[r->second];
+      if (st.t + 1e-9 < r->first && c.running) {
+        ++r;
+        continue;
+      }
+      if (c.running) {
+        ::kill(c.pid, SIGCONT);
+        llog.line("end of pause at t = " + fmt::format("{}", r->first) + " s (sim at " + fmt::format("{:.1f}", st.t) +
+                  " s): SIGCONT " + c.name + " pid " + std::to_string(c.pid));
+      }
+      r = resumes.erase(r);
     }
     // A process stopped by a signal (SIGSTOP, a debugger) is frozen, not gone: the sim cannot tell
     // the two apart (its writers fall silent alike), the launcher can, and says so.

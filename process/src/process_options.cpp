@@ -2,7 +2,9 @@
 
 #include "swarmnav/process/security.hpp"
 
+#include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/scenario/sample_limits.hpp"
+#include "swarmnav/sim/sim_node.hpp"
 
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -103,7 +105,8 @@ transport::DdsConfig dds_config(const scenario::Scenario& s, const ProcessOption
     c.expect_perception = true;
     c.relay = transport::DdsConfig::Relay::Sensed;
   } else {
-    c.lockstep = s.clock != scenario::ClockMode::Realtime;  // real time: the *_rt profiles, asynchronous timers
+    c.lockstep = s.clock != scenario::ClockMode::Realtime;       // real time: the *_rt profiles, asynchronous timers
+    c.pauses = sim::pause_windows(scenario::mission_config(s));  // nobody waits for a paused agent's entries
   }
   c.hold_timeout = kLockstepHoldTimeout;
   // Every sample checked and attributed to its writer's identity (docs/TRANSPORT.md section 10).

@@ -249,6 +249,10 @@ class SimProcess {
         for (auto id : bus_.not_alive_agents(kLivelinessGrace)) {
           const std::size_t i = sim.world().index_of(id);
           if (i == sim.world().size() || !sim.world().bodies()[i].alive) continue;
+          if (sim.paused(id)) {  // a scheduled pause (SIGSTOP): its silence counts from the end of it
+            last_cmd[id].second = now;
+            continue;
+          }
           auto it = last_cmd.find(id);
           if (it != last_cmd.end() && std::chrono::duration<double>(now - it->second.second).count() < kRealtimeSilence)
             continue;

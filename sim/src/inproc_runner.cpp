@@ -30,23 +30,9 @@ RunResult run_inproc(const MissionConfig& m, const std::string& out_dir,
   SimNode sim(m, sim_bus, out_dir);
   const auto tick_limit = static_cast<std::uint64_t>(std::ceil(m.duration / m.outdoor.Ts));
   sim.start();
-  // A paused agent (pause fault) does not step; what it is sent meanwhile is dropped.
-  std::vector<core::Tick> drop_ticks;
-  std::vector<core::AgentState> drop_states;
-  std::vector<core::SwarmEntry> drop_entries;
   while (!sim.done()) {
-    for (std::size_t i = 0; i < agents.size(); ++i) {  // phase 1: every agent on the states of tick k
-      if (!sim.paused(agents[i]->id())) {
-        agents[i]->poll();
-        continue;
-      }
-      buses[i]->take_ticks(drop_ticks);
-      buses[i]->take_states(drop_states);
-      buses[i]->take_entries(drop_entries);
-      drop_ticks.clear();
-      drop_states.clear();
-      drop_entries.clear();
-    }
+    // Phase 1: every agent on the states of tick k (a paused one skips its step: AgentNodeConfig::pauses).
+    for (auto& a : agents) a->poll();
     if (!sim.poll())  // phase 2: the sim integrates
       throw std::logic_error("in-process run stalled at tick " + std::to_string(sim.tick()));
     if (progress) progress({sim.tick(), tick_limit, sim.t(), sim.metrics().phase(), sim.alive_count(), m.ids.size()});

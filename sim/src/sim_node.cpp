@@ -53,14 +53,23 @@ node::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id) {
   c.agent.params = m.outdoor;
   c.channel = m.channel;
   c.seed = m.seed;
-  // Partition faults: the receiver drops what crosses them (transport::Partition). The window in
-  // send ticks is that of the sim's fault ticks: from the first tick k with k Ts >= t to the first
-  // with k Ts >= t + duration.
-  const double Ts = m.outdoor.Ts;
-  auto tick_of = [Ts](double t) { return static_cast<std::uint64_t>(std::max(0.0, std::ceil(t / Ts - 1e-9))); };
+  // Partition faults: the receiver drops what crosses them (transport::Partition).
   for (const auto& f : m.faults)
-    if (f.kind == "partition") c.partitions.push_back({tick_of(f.t), tick_of(f.t + f.duration), f.group});
+    if (f.kind == "partition") c.partitions.push_back({fault_tick(m, f.t), fault_tick(m, f.t + f.duration), f.group});
+  for (const auto& p : pause_windows(m))
+    if (p.agent == id) c.pauses.push_back(p);
   return c;
+}
+
+std::uint64_t fault_tick(const MissionConfig& m, double t) {
+  return static_cast<std::uint64_t>(std::max(0.0, std::ceil(t / m.outdoor.Ts - 1e-9)));
+}
+
+std::vector<transport::Pause> pause_windows(const MissionConfig& m) {
+  std::vector<transport::Pause> out;
+  for (const auto& f : m.faults)
+    if (f.kind == "pause") out.push_back({f.agent, fault_tick(m, f.t), fault_tick(m, f.t + f.duration)});
+  return out;
 }
 
 SimNode::SimNode(const MissionConfig& m, transport::Bus& bus, const std::string& out_dir)

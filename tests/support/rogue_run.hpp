@@ -2,6 +2,7 @@
 // Running tests/integration/rogue/swarmnav_rogue.cpp against a mission that runs on another
 // thread (dds_rogue_test.cpp, dds_security_test.cpp): wait until the sim's status says it runs,
 // then start the rogue once with the arguments given, reaped within a timeout.
+#include "run_files.hpp"
 #include "swarmnav/process/spawn.hpp"
 #include "swarmnav/scenario/scenario.hpp"
 
@@ -26,13 +27,6 @@ inline scenario::Scenario lapped_mission(int agents, int laps, const std::string
   const auto path = s.waypoints;
   for (int lap = 1; lap < laps; ++lap) s.waypoints.insert(s.waypoints.end(), path.begin(), path.end());
   return s;
-}
-
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
 }
 
 // The sim's status line (process/sim_process.hpp): state running at tick >= k.

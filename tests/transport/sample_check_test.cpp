@@ -252,6 +252,15 @@ TEST(SampleCheck, TickMayJumpAheadWithinTheRun) {
   EXPECT_EQ(v.tick(tick(kLastTick + 1), kFromSim), RejectCause::TickWindow);
 }
 
+// The own state is the sim's clock too: after a freeze it may come before its tick, far ahead.
+TEST(SampleCheck, OwnStateMayJumpAheadWithinTheRun) {
+  constexpr std::uint64_t kJump = 3 * kWindow;  // ticks a frozen agent missed
+  SampleValidator v = agent_validator();
+  EXPECT_EQ(v.state(state(kNow + kJump), kFromSim), std::nullopt);
+  EXPECT_EQ(v.reference(), kNow + kJump);
+  EXPECT_EQ(v.state(state(kLastTick + 1), kFromSim), RejectCause::TickWindow);
+}
+
 TEST(SampleCheck, FirstTickMayComeLate) {
   constexpr std::uint64_t kLateJoin = 500;  // a real-time agent that joined after tick 0
   SampleValidator v(limits(), kSelf);

@@ -83,7 +83,6 @@ int run_command(const RunOptions& o_in) {
       o.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(o.scenario_path);
   if (!o.topology.empty())  // CLI checked it is p2p or relay
     s.transport.topology = o.topology == "p2p" ? scenario::Topology::P2p : scenario::Topology::Relay;
-  if (!o.inproc) process::check_dds_faults(s);  // before the run folder is made
   if (!o.secure.empty()) {
     if (o.inproc)
       throw std::invalid_argument("--secure " + o.secure + ": DDS-Security applies to DDS runs, not --inproc");

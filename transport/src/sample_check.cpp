@@ -164,7 +164,10 @@ R SampleValidator::state(const core::AgentState& s, Sender from) {
   if (auto r = position(s.r_o)) return r;
   if (!within(s.v_o, limits_.v_max)) return RejectCause::Velocity;
   if (s.id != self_ || !known(s.id)) return RejectCause::UnknownAgent;
-  if (auto r = in_window(s.tick)) return r;
+  // The own state is stamped with the sim's clock like a tick, and may likewise jump ahead: an agent
+  // frozen for a while (a pause fault's SIGSTOP) gets the state of the current tick before that
+  // tick, since topics are not ordered among themselves; a window would refuse it for good.
+  if (s.tick > limits_.last_tick) return RejectCause::TickWindow;
   if (last_state_ && s.tick <= *last_state_) return RejectCause::Backwards;
   // A state's stamp is its tick's: k·Ts (half a period either way for the rounding of k·Ts).
   const double tk = static_cast<double>(s.tick) * limits_.Ts;
@@ -172,6 +175,7 @@ R SampleValidator::state(const core::AgentState& s, Sender from) {
   if (s.t < tk - 0.5 * limits_.Ts) return RejectCause::StaleStamp;
   if (auto r = identity_check(from, Sender::sim())) return r;
   last_state_ = s.tick;
+  own_tick(s.tick);
   return std::nullopt;
 }
 

@@ -33,6 +33,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -527,6 +528,18 @@ struct DdsBus::Impl {
   Clock::time_point hold_since{};
   bool holding = false;
   std::map<core::AgentId, std::set<std::uint64_t>> entry_seqs;  // seqs received per sender (recent)
+  // Entries ahead of this agent's clock (seq or stamp beyond its window) kept, not rejected, until
+  // the clock reaches them: an agent thawed after a SIGSTOP gets its backlog in any order across
+  // topics (reliable repairs), so a peer's entry of the current tick can come before the tick.
+  struct Early {
+    idl::SwarmEntry d;
+    Sender from;
+    bool relayed;
+    const char* topic;
+    dds::SampleInfo info;
+  };
+  std::deque<Early> early;
+  static constexpr std::size_t kEarlyPerAgent = 64;  // bound of `early` per agent of the run
   std::set<std::uint64_t> state_ticks, perception_ticks;
   std::uint64_t hold_timeouts = 0;
   std::set<core::AgentId> heard;  // agent: peers whose hello or entry arrived
@@ -674,6 +687,13 @@ struct DdsBus::Impl {
         const auto r = cfg.validate && d.state() > static_cast<std::uint8_t>(core::TaskState::Stop)
                            ? std::optional<RejectCause>(RejectCause::Malformed)
                            : verdict(e, from, Sender::agent(e.agent_id), [&] { return validator.entry(e, from); });
+        const auto ref = validator.reference();
+        if (r && (*r == RejectCause::TickWindow || *r == RejectCause::FutureStamp) && ref && e.seq > *ref &&
+            e.seq <= cfg.limits.last_tick &&
+            early.size() < kEarlyPerAgent * std::max<std::size_t>(1, cfg.agents.size())) {
+          early.push_back({d, from, relayed, topic, info});  // checked again once the clock is there
+          return;
+        }
         if (!admit(r, topic, [&] { return describe(e) + from_whom(info); })) return;
       }
       heard.insert(d.agent_id());
@@ -724,6 +744,12 @@ struct DdsBus::Impl {
       perceptions.push_back(from_idl(d));
       if (cfg.lockstep) perception_ticks.insert(d.tick());
     });
+    // The early entries, again: the ticks and states taken may have moved the clock to them.
+    if (!early.empty()) {
+      std::deque<Early> again;
+      again.swap(early);
+      for (const Early& x : again) accept(x.d, x.from, false, x.relayed, x.topic, x.info);
+    }
   }
 
   bool has_entry(core::AgentId j, std::uint64_t s) const {
@@ -734,16 +760,24 @@ struct DdsBus::Impl {
   // Tick k may go when its own state (and perception) arrived and every agent expected to have
   // sent an entry for k-1 did (see dds_bus.hpp).
   bool complete(const core::Tick& t) const {
+    if (paused(role.id, t.k)) return true;  // frozen in this tick: it needs nothing (AgentNodeConfig::pauses)
     if (!state_ticks.count(t.k)) return false;
     if (cfg.expect_perception && !perception_ticks.count(t.k)) return false;
     if (t.k == 0) return true;
     if (!p2p() && cfg.relay == DdsConfig::Relay::Sensed) return true;  // Sensed: the perception carried them
-    for (core::AgentId j : t.alive) {
-      if (j == role.id) continue;
-      const bool expected = t.k == 1 || has_entry(j, t.k - 2);
-      if (expected && !has_entry(j, t.k - 1)) return false;
-    }
+    for (core::AgentId j : t.alive)
+      if (j != role.id && due(j, t.k) && !has_entry(j, t.k - 1)) return false;
     return true;
+  }
+  // Whether tick k (>= 1) waits for agent j's entry of k-1: j sent one for k-2 (or k-2 was one of
+  // its pause ticks, or k = 1) and k-1 is not one of its pause ticks.
+  bool due(core::AgentId j, std::uint64_t k) const {
+    if (paused(j, k - 1)) return false;
+    return k == 1 || has_entry(j, k - 2) || paused(j, k - 2);
+  }
+  bool paused(core::AgentId j, std::uint64_t k) const {
+    return std::any_of(cfg.pauses.begin(), cfg.pauses.end(),
+                       [&](const Pause& p) { return p.agent == j && p.covers(k); });
   }
   // What complete(t) still waits for, for the log line of a hold timeout.
   std::string missing(const core::Tick& t) const {
@@ -752,11 +786,9 @@ struct DdsBus::Impl {
     if (!state_ticks.count(t.k)) add("own state");
     if (cfg.expect_perception && !perception_ticks.count(t.k)) add("own perception");
     if (t.k > 0 && (p2p() || cfg.relay != DdsConfig::Relay::Sensed)) {
-      for (core::AgentId j : t.alive) {
-        if (j == role.id) continue;
-        if ((t.k == 1 || has_entry(j, t.k - 2)) && !has_entry(j, t.k - 1))
+      for (core::AgentId j : t.alive)
+        if (j != role.id && due(j, t.k) && !has_entry(j, t.k - 1))
           add("entry of agent " + std::to_string(j) + " for tick " + std::to_string(t.k - 1));
-      }
     }
     return out;
   }

@@ -38,6 +38,7 @@ struct AgentNodeConfig {
   core::ChannelParams channel{};                 ///< injected channel model at this receiver
   std::uint64_t seed = 1;                        ///< run seed (channel randomness)
   std::vector<transport::Partition> partitions;  ///< messages this receiver's channel cuts (partition faults)
+  std::vector<transport::Pause> pauses;          ///< this agent's own pauses (pause faults; agent = its id)
 };
 
 class AgentNode {
@@ -71,6 +72,8 @@ class AgentNode {
   transport::Bus& bus_;
   agent::OutdoorAgent agent_;
   transport::ReceiverChannel channel_;
+  std::vector<transport::Pause> pauses_;
+  bool paused(std::uint64_t k) const;
   bool alive_ = true;
   bool have_last_tick_ = false;
   std::uint64_t last_tick_ = 0;

@@ -52,11 +52,6 @@ struct LaunchOptions {
   double speed = 1.0;
 };
 
-/// Throws std::invalid_argument naming the first fault of `s` that run_dds cannot apply to real
-/// processes (only kill and partition faults: a pause is in-process only). run_dds calls it before it starts
-/// anything; the CLI calls it before it creates the run folder.
-void check_dds_faults(const scenario::Scenario& s);
-
 /// Runs an outdoor scenario over DDS processes into out_dir. Prints summary.json (json) or the
 /// timeline to stdout. Returns 0 when the mission succeeded, 2 when it ran but did not succeed.
 /// Throws std::runtime_error (with the log tail of the process concerned) when the run itself

@@ -17,8 +17,10 @@
 // A fault "pause" (a frozen companion computer, issue 13) keeps the agent alive in the world but
 // frozen from t to t + duration: the sim does not wait for its answers and its vehicle, without
 // commands, brakes to a hover where it is (u = -v/Ts within u_max) and holds there, its reported
-// state stays the last one; the in-process runner does not step its node meanwhile (paused()) and
-// drops what it was sent (a frozen process reads nothing). From t + duration on it answers again.
+// state stays the last one; its node does not step in those ticks (pause_windows(), the node's
+// AgentNodeConfig::pauses) and drops what was sent in them (a frozen process reads nothing), in one
+// process and over DDS alike (there the launcher also SIGSTOPs the process, then SIGCONTs it). From
+// t + duration on it answers again.
 // (Holding the last command instead let a frozen leader cruise on into its stopped followers:
 // docs/RELIABILITY.md "Pauses".)
 //
@@ -79,6 +81,14 @@ struct MissionConfig {
 
 /// The configuration of the node of agent `id` (throws std::invalid_argument if id is unknown).
 node::AgentNodeConfig agent_node_config(const MissionConfig& m, AgentId id);
+
+/// The tick at which the sim applies a fault of time t: the first k with k Ts >= t (apply_faults).
+std::uint64_t fault_tick(const MissionConfig& m, double t);
+
+/// Every pause fault as its ticks [fault_tick(t), fault_tick(t + duration)): the ticks in which the
+/// sim does not wait for the agent, which then neither steps nor sends (its AgentNodeConfig::pauses),
+/// and for which nobody waits for its entries (DdsConfig::pauses).
+std::vector<transport::Pause> pause_windows(const MissionConfig& m);
 
 class SimNode {
  public:

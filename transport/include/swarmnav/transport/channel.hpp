@@ -75,6 +75,15 @@ struct Partition {
   bool cuts(core::AgentId a, core::AgentId b, std::uint64_t s) const;
 };
 
+/// A pause of an agent (scenario fault kind pause, a frozen companion computer): in the ticks
+/// [from, to) it neither steps nor sends, and what is sent in them never reaches it.
+struct Pause {
+  core::AgentId agent = 0;  ///< the agent frozen
+  std::uint64_t from = 0;   ///< first tick frozen
+  std::uint64_t to = 0;     ///< first tick after the pause
+  bool covers(std::uint64_t k) const { return k >= from && k < to; }
+};
+
 /// Counter-based hash of (seed, a, b, c, stream) -> 64 uniform bits (splitmix64 finalizer chained).
 std::uint64_t channel_hash(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t stream);
 /// The hash mapped to a uniform double in [0, 1) (53 bits).

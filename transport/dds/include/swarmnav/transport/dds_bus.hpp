@@ -22,7 +22,8 @@
 // tick k could overtake the entries of tick k-1 or the state of tick k. take_ticks() releases tick
 // k only when (a) the own state of tick k arrived (and the perception, if expect_perception), and
 // (b) every agent in tick.alive (but self) that sent an entry for tick k-2 (every alive agent for
-// k = 1) has sent its entry for tick k-1 — or after hold_timeout. So a caller that, per released
+// k = 1; also one whose k-2 was a pause tick, DdsConfig::pauses) has sent its entry for tick k-1,
+// unless k-1 is one of its pause ticks — or after hold_timeout. So a caller that, per released
 // tick, first calls take_ticks() and then take_states/take_perceptions/take_entries sees the same
 // messages as over MemoryBus, which makes lockstep DDS runs equal to in-process runs.
 //
@@ -34,6 +35,7 @@
 // Not thread-safe: one thread calls everything (Fast DDS's own threads and the sim's relay thread
 // touch only internal queues and the relay's own entry reader and batch writer).
 #include "swarmnav/transport/bus.hpp"
+#include "swarmnav/transport/channel.hpp"
 #include "swarmnav/transport/dds_security.hpp"
 #include "swarmnav/transport/sample_check.hpp"
 
@@ -84,7 +86,11 @@ struct DdsConfig {
   /// perception samples per tick whatever N. Requires expect_perception in lockstep.
   enum class Relay { All, Sensed } relay = Relay::All;
   double hold_timeout = 1.0;  ///< s, lockstep: longest wait for the messages a tick needs, > 0
-  std::string name;           ///< participant name (shows in logs and tools); empty: "swarmnav-<role>"
+  /// Lockstep, agent role: the scheduled pauses of every agent (sim::pause_windows): a paused agent
+  /// sends no entry in its pause ticks, so tick k does not wait for its entry of k-1 then, and
+  /// waits again for the entry of its first tick after the pause.
+  std::vector<Pause> pauses;
+  std::string name;  ///< participant name (shows in logs and tools); empty: "swarmnav-<role>"
   /// Sim role: the agents it publishes states/perceptions to. Each agent has its own state and
   /// perception topic ("swarmnav/state/<id>"), so an agent receives only its own samples (N, not
   /// N^2, per tick); the sim creates their writers up front (a writer created at the first publish
