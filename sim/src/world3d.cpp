@@ -46,36 +46,51 @@ void World3D::kill(std::size_t i) {
   b.u_o = Vec3::Zero();
 }
 
-void World3D::step(const std::vector<Vec3>& u_o) {
+void World3D::step(const std::vector<Vec3>& u_o, ParallelFor* par) {
+  const auto command = [&u_o](std::size_t i) { return i < u_o.size() ? u_o[i] : Vec3::Zero(); };
+  if (!par) {
+    for (std::size_t i = 0; i < bodies_.size(); ++i) step_body(i, command(i));
+    return;
+  }
+  // Below this many bodies (point mass: always) the fork-join costs more than the integration.
+  constexpr std::size_t kMinParallelQuadrotors = 16;
+  const std::size_t min_parallel = vehicle_ == Vehicle::Quadrotor ? kMinParallelQuadrotors : bodies_.size() + 1;
+  par->run(
+      bodies_.size(),
+      [&](int, std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) step_body(i, command(i));
+      },
+      min_parallel);
+}
+
+void World3D::step_body(std::size_t i, const Vec3& u_in) {
   const double Ts = p_.Ts;
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    Body& b = bodies_[i];
-    if (!b.alive) {
-      b.u_o = Vec3::Zero();
-      if (dead_ == DeadBehaviour::Land && !b.landed) {
-        b.v_o = Vec3(0.0, 0.0, p_.land_speed);
-        b.r_o.z() = std::min(p_.ground_d, b.r_o.z() + p_.land_speed * Ts);
-        if (b.r_o.z() >= p_.ground_d) {
-          b.landed = true;
-          b.v_o = Vec3::Zero();
-        }
-      } else {
+  Body& b = bodies_[i];
+  if (!b.alive) {
+    b.u_o = Vec3::Zero();
+    if (dead_ == DeadBehaviour::Land && !b.landed) {
+      b.v_o = Vec3(0.0, 0.0, p_.land_speed);
+      b.r_o.z() = std::min(p_.ground_d, b.r_o.z() + p_.land_speed * Ts);
+      if (b.r_o.z() >= p_.ground_d) {
+        b.landed = true;
         b.v_o = Vec3::Zero();
       }
-      continue;
+    } else {
+      b.v_o = Vec3::Zero();
     }
-    Vec3 u = i < u_o.size() ? u_o[i] : Vec3::Zero();
-    for (int a = 0; a < 3; ++a) u[a] = std::isfinite(u[a]) ? std::clamp(u[a], -p_.u_max, p_.u_max) : 0.0;
-    b.u_o = u;
-    if (vehicle_ == Vehicle::Quadrotor) {
-      quads_[i].step(u);  // rigid body + inner loop over Ts, u held (zero-order hold)
-      b.r_o = quads_[i].state().r_o;
-      b.v_o = quads_[i].state().v_o;
-      continue;
-    }
-    b.r_o += Ts * b.v_o + 0.5 * Ts * Ts * u;  // (3.21)
-    b.v_o += Ts * u;                          // (3.22)
+    return;
   }
+  Vec3 u = u_in;
+  for (int a = 0; a < 3; ++a) u[a] = std::isfinite(u[a]) ? std::clamp(u[a], -p_.u_max, p_.u_max) : 0.0;
+  b.u_o = u;
+  if (vehicle_ == Vehicle::Quadrotor) {
+    quads_[i].step(u);  // rigid body + inner loop over Ts, u held (zero-order hold)
+    b.r_o = quads_[i].state().r_o;
+    b.v_o = quads_[i].state().v_o;
+    return;
+  }
+  b.r_o += Ts * b.v_o + 0.5 * Ts * Ts * u;  // (3.21)
+  b.v_o += Ts * u;                          // (3.22)
 }
 
 }  // namespace swarmnav::sim

@@ -1,6 +1,8 @@
 // World3D: ZOH double integrator (3.21-3.22) with per-axis clamp, dead agents hover or land.
 #include "swarmnav/sim/world3d.hpp"
 
+#include "swarmnav/sim/worker_pool.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,3 +72,39 @@ TEST(World3D, DeadAgentLandsOnTheGround) {
 }
 
 }  // namespace
+
+// The vehicles integrated in chunks on 2 threads give the same bits as one thread: each body is
+// integrated on its own (World3D::step with a ParallelFor).
+TEST(World3D, QuadrotorsSplitOverThreadsEqualSerialBitForBit) {
+  constexpr std::size_t kBodies = 40;  // above the parallel threshold, several chunks per thread
+  constexpr int kTicks = 20;
+  constexpr int kThreads = 2;
+  std::vector<AgentId> ids;
+  std::vector<Vec3> homes;
+  for (std::size_t i = 0; i < kBodies; ++i) {
+    ids.push_back(static_cast<AgentId>(i + 1));
+    homes.emplace_back(3.0 * static_cast<double>(i), 0.0, -5.0);
+  }
+  VehicleParams v;
+  v.kind = Vehicle::Quadrotor;
+  World3D serial(ids, homes, {}, DeadBehaviour::Hover, v), split(ids, homes, {}, DeadBehaviour::Hover, v);
+  WorkerPool pool(kThreads);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> cmd(-kUmax, kUmax);
+  for (int k = 0; k < kTicks; ++k) {
+    std::vector<Vec3> u(kBodies);
+    for (auto& x : u) x = Vec3(cmd(rng), cmd(rng), cmd(rng));
+    serial.step(u);
+    split.step(u, &pool);
+  }
+  for (std::size_t i = 0; i < kBodies; ++i) {
+    const QuadrotorState& a = serial.quadrotor(i)->state();
+    const QuadrotorState& b = split.quadrotor(i)->state();
+    EXPECT_EQ(a.r_o, b.r_o) << "body " << i;
+    EXPECT_EQ(a.v_o, b.v_o) << "body " << i;
+    EXPECT_EQ(a.q_ob.coeffs(), b.q_ob.coeffs()) << "body " << i;
+    EXPECT_EQ(a.w_b, b.w_b) << "body " << i;
+    EXPECT_EQ(a.rotor, b.rotor) << "body " << i;
+    EXPECT_NE(a.r_o, homes[i]) << "body " << i << " did not move";
+  }
+}

@@ -10,6 +10,7 @@
 // (quadrotor.hpp) over the period, with the same clamped command held (zero-order hold), and
 // reports its position and velocity. Dead agents keep the kinematic hover/land behaviour of both.
 #include "swarmnav/core/messages.hpp"
+#include "swarmnav/sim/parallel_for.hpp"
 #include "swarmnav/sim/quadrotor.hpp"
 
 #include <vector>
@@ -52,8 +53,9 @@ class World3D {
           DeadBehaviour dead = DeadBehaviour::Hover, const VehicleParams& vehicle = {});
 
   /// Integrates one period. u_o[i] is the command of body i (ignored for dead bodies); non-finite
-  /// commands count as zero.
-  void step(const std::vector<Vec3>& u_o);
+  /// commands count as zero. With par, the bodies are split into par's chunks (each body is
+  /// integrated on its own, so the result is the same bit for bit for any split or thread).
+  void step(const std::vector<Vec3>& u_o, ParallelFor* par = nullptr);
   /// Marks body i dead (it stops taking commands).
   void kill(std::size_t i);
 
@@ -72,6 +74,7 @@ class World3D {
   Vehicle vehicle_ = Vehicle::Point;
   std::vector<Body> bodies_;
   std::vector<Quadrotor> quads_;  // one per body with vehicle Quadrotor, else empty
+  void step_body(std::size_t i, const Vec3& u_in);
 };
 
 }  // namespace swarmnav::sim
