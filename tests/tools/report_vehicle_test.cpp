@@ -1,11 +1,14 @@
 // The report of a quadrotor run (vehicle: quadrotor): vehicle.csv read beside ticks.csv, and the
 // attitude, thrust and rotor-speed plots built from it (docs/REPORT.md).
 #include "report_fixture.hpp"
+#include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/tools/report.hpp"
+#include "swarmnav/tools/run_options.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -109,6 +112,53 @@ TEST(ReportVehicle, VehicleRowOutOfStepWithTicksNamesTheLine) {
     EXPECT_THAT(e.what(), HasSubstr("vehicle.csv:6"));  // header + 4 rows, then the 6th line
     EXPECT_THAT(e.what(), HasSubstr("row for row"));
   }
+}
+
+// End to end: a real quadrotor run (the sim writes vehicle.csv), then its report: every agent has
+// attitude, thrust and rotor-speed series at every sampled tick, starting at the hover the
+// quadrotor starts in, and the page carries the three figures.
+TEST(ReportVehicle, QuadrotorRunReportHasAttitudeThrustAndRotorsOfEveryAgent) {
+  constexpr int kMissionAgents = 8;
+  constexpr double kSeconds = 6.0;  // s: past the start of FORM (5.2 s), so the agents tilt
+  const fs::path dir = scratch("mission");
+  auto sc = swarmnav::scenario::default_outdoor_scenario(kMissionAgents);
+  sc.vehicle = swarmnav::sim::Vehicle::Quadrotor;
+  sc.duration = kSeconds;
+  swarmnav::tools::RunOptions opts;
+  opts.out_dir = dir.string();
+  swarmnav::tools::run_outdoor_inproc(sc, opts);
+  ASSERT_TRUE(fs::exists(dir / "vehicle.csv"));
+
+  const auto run = rp::load_run(dir);
+  ASSERT_TRUE(run.has_vehicle);
+  const auto data = rp::run_report_data(run);
+  std::set<std::string> ids;
+  for (const auto& f : data["figures"]) ids.insert(f["id"].get<std::string>());
+  EXPECT_TRUE(ids.count("attitude") && ids.count("thrust") && ids.count("rotors"));
+
+  const swarmnav::sim::Quadrotor q(sc.quadrotor, sc.outdoor.Ts, swarmnav::sim::Vec3::Zero());
+  const double hover_thrust = sc.quadrotor.mass * swarmnav::sim::kGravity;
+  const auto& agents = data["agent_series"]["agents"];
+  const std::size_t samples = data["agent_series"]["t"].size();
+  ASSERT_EQ(agents.size(), static_cast<std::size_t>(kMissionAgents));
+  double max_tilt_deg = 0.0;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const auto& a = agents[i];
+    for (const char* k : {"roll", "pitch", "yaw", "thrust", "w1", "w2", "w3", "w4"}) {
+      ASSERT_TRUE(a.contains(k)) << "agent " << i << " has no " << k;
+      ASSERT_EQ(a[k].size(), samples) << "agent " << i << " " << k;
+      for (const auto& x : a[k]) ASSERT_TRUE(x.is_number()) << "agent " << i << " " << k;
+    }
+    EXPECT_NEAR(a["thrust"].front().get<double>(), hover_thrust, 1e-3) << "agent " << i;
+    for (const char* k : {"w1", "w2", "w3", "w4"})
+      EXPECT_NEAR(a[k].front().get<double>(), q.hover_rotor_speed(), 1e-2) << "agent " << i << " " << k;
+    for (const char* k : {"roll", "pitch"})
+      for (const auto& x : a[k]) max_tilt_deg = std::max(max_tilt_deg, std::abs(x.get<double>()));
+  }
+  EXPECT_GT(max_tilt_deg, 0.0);  // the series are the flight's, not a constant
+  const std::string html = rp::render_html(data);
+  EXPECT_THAT(html, HasSubstr("Rotor speeds w1..w4"));
+  EXPECT_THAT(html, HasSubstr("\"attitude\""));
 }
 
 }  // namespace
