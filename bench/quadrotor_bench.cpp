@@ -30,10 +30,12 @@ constexpr int kTicks = 50;   // 5 s
 
 void BM_QuadrotorStepResponse(benchmark::State& state) {
   const double u = static_cast<double>(state.range(0)) / 10.0;  // m/s²
+  QuadrotorParams p;
+  p.references = state.range(1) == 1 ? QuadrotorParams::References::SmallAngle : QuadrotorParams::References::Exact;
   QuadrotorState x;
   double a_last = 0.0;
   for (auto _ : state) {
-    Quadrotor q(QuadrotorParams{}, kTs, Vec3::Zero());
+    Quadrotor q(p, kTs, Vec3::Zero());
     double v_prev = 0.0;
     for (int k = 0; k < kTicks; ++k) {
       q.step(Vec3(u, 0.0, 0.0));
@@ -52,7 +54,10 @@ void BM_QuadrotorStepResponse(benchmark::State& state) {
   state.counters["s_per_Ts"] =
       benchmark::Counter(kTicks, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_QuadrotorStepResponse)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QuadrotorStepResponse)
+    ->ArgsProduct({{5, 20}, {0, 1}})
+    ->ArgNames({"u_x10", "small_angle"})  // u in 0.1 m/s²; references exact (0) or small_angle (1)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_WorldStep(benchmark::State& state) {
   constexpr double kSigma = 0.1;      // m and m/s, Fig. 3.16

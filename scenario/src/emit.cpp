@@ -110,10 +110,13 @@ std::string to_yaml(const Scenario& s) {
   emit_table(y, "  ", s.channel, channel_fields());
   // The vehicle and the estimate noise are written only when they differ from the defaults, so that
   // the scenario as run of a default file keeps the bytes it had before these keys existed.
-  if (s.vehicle != sim::Vehicle::Point || !equal_table(s.quadrotor, sim::QuadrotorParams{}, quadrotor_fields())) {
+  if (s.vehicle != sim::Vehicle::Point || !equal_table(s.quadrotor, sim::QuadrotorParams{}, quadrotor_fields()) ||
+      s.quadrotor.references != sim::QuadrotorParams{}.references) {
     y << "vehicle: " << to_string(s.vehicle) << "  # point | quadrotor\n";
     y << "quadrotor:\n";
     emit_table(y, "  ", s.quadrotor, quadrotor_fields());
+    y << "  references: " << to_string(s.quadrotor.references)
+      << "  # exact: (3.19) inverted | small_angle: (3.20)\n";
   }
   if (s.noise.active()) {
     y << "noise:  # own-state estimate, per axis [n, e, d]: (1 + scale) x + bias + sigma N(0, 1)\n";
@@ -220,7 +223,9 @@ bool operator==(const Scenario& a, const Scenario& b) {
       !equal_table(a.channel, b.channel, channel_fields()) || a.transport.topology != b.transport.topology ||
       a.security.pki != b.security.pki || a.security.peers != b.security.peers)
     return false;
-  if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields())) return false;
+  if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields()) ||
+      a.quadrotor.references != b.quadrotor.references)
+    return false;
   const auto same = [](const sim::AxisNoise& x, const sim::AxisNoise& y) {
     return x.sigma == y.sigma && x.bias == y.bias && x.scale == y.scale;
   };
@@ -307,6 +312,8 @@ std::vector<KeyInfo> key_reference() {
   add("channel.", d.channel, channel_fields());
   k.push_back({"vehicle", "string", "-", "point", "point or quadrotor (outdoor only)", "3.1, 3.2.2"});
   add("quadrotor.", d.quadrotor, quadrotor_fields());
+  k.push_back({"quadrotor.references", "string", "-", to_string(d.quadrotor.references), "exact or small_angle",
+               "3.19, 3.20, swarmnav"});
   for (const char* q : {"position", "velocity"}) {
     const std::string unit = std::string(q) == "position" ? "m" : "m/s";
     const std::string pre = std::string("noise.") + q + ".";

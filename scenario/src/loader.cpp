@@ -230,7 +230,14 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
   if (root["vehicle"])
     s.vehicle = p.choice(root["vehicle"], "vehicle", {"point", "quadrotor"}) == "point" ? sim::Vehicle::Point
                                                                                         : sim::Vehicle::Quadrotor;
-  if (const auto n = root["quadrotor"]) p.table(n, "quadrotor", s.quadrotor, quadrotor_fields());
+  if (const auto n = root["quadrotor"]) {
+    p.table(n, "quadrotor", s.quadrotor, quadrotor_fields(), {"references"});
+    if (n["references"])
+      s.quadrotor.references =
+          p.choice(n["references"], "quadrotor.references", {"exact", "small_angle"}) == "exact"
+              ? sim::QuadrotorParams::References::Exact
+              : sim::QuadrotorParams::References::SmallAngle;
+  }
   if (const auto n = root["noise"]) {
     p.keys(n, "noise", {"position", "velocity", "relative", "obstacle", "miss"});
     // Each of sigma, bias, scale: one number (every axis) or [n, e, d] (outdoor own state) or

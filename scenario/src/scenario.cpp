@@ -10,6 +10,9 @@ const char* to_string(Mode m) { return m == Mode::Outdoor ? "outdoor" : "indoor"
 const char* to_string(ClockMode c) { return c == ClockMode::Lockstep ? "lockstep" : "realtime"; }
 const char* to_string(FailurePolicy p) { return p == FailurePolicy::Hover ? "hover" : "land"; }
 const char* to_string(sim::Vehicle v) { return v == sim::Vehicle::Point ? "point" : "quadrotor"; }
+const char* to_string(sim::QuadrotorParams::References r) {
+  return r == sim::QuadrotorParams::References::Exact ? "exact" : "small_angle";
+}
 const char* to_string(Topology t) { return t == Topology::P2p ? "p2p" : "relay"; }
 
 std::vector<core::AgentId> Scenario::ids() const {

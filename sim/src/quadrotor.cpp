@@ -118,17 +118,49 @@ Vec3 Quadrotor::euler_zyx(const Eigen::Matrix3d& R) {
 
 Eigen::Vector4d Quadrotor::rotor_command(const Vec3& u_o) {
   const Eigen::Matrix3d R = x_.q_ob.toRotationMatrix();
-  const double psi = euler_zyx(R)[0];
   const double tilt_max = p_.tilt_max_deg * kPi / 180.0;
-  // (3.20): inner-loop references from the outer loop's u.
-  const double c = std::cos(psi), s = std::sin(psi);
-  const double theta_r = std::clamp(-(c * u_o.x() + s * u_o.y()) / kGravity, -tilt_max, tilt_max);
-  const double phi_r = std::clamp(-(s * u_o.x() - c * u_o.y()) / kGravity, -tilt_max, tilt_max);
-  const double T_r = std::clamp(p_.mass * (kGravity - u_o.z()), thrust_min(), thrust_max());
-  // Attitude P on SO(3): R_d of (3.1), error e_R = vee(R_d^T R - R^T R_d) / 2.
-  const Eigen::Matrix3d R_d = (Eigen::AngleAxisd(psi_ref_, Vec3::UnitZ()) * Eigen::AngleAxisd(theta_r, Vec3::UnitY()) *
-                               Eigen::AngleAxisd(phi_r, Vec3::UnitX()))
-                                  .toRotationMatrix();
+  // Inner-loop references from the outer loop's u: (3.19) inverted, or its small-angle form (3.20),
+  // with the measured yaw psi = atan2(R_10, R_00) of (3.2); R_d of (3.1) = Rz(psi_r) Ry(theta_r) Rx(phi_r).
+  double T_r;
+  Eigen::Matrix3d R_d;
+  if (p_.references == QuadrotorParams::References::Exact) {
+    // cos psi and sin psi as the ratios they are (R_00 = cos theta cos psi, R_10 = cos theta sin psi).
+    const double r_h = std::hypot(R(0, 0), R(1, 0));
+    const double c = r_h > 0.0 ? R(0, 0) / r_h : 1.0, s = r_h > 0.0 ? R(1, 0) / r_h : 0.0;
+    // a = Rz(psi)^T (g z_o - u): z_b of Ry(theta) Rx(phi) is [cos phi sin theta, -sin phi,
+    // cos phi cos theta] in the yawed frame, along a. Unclamped, the sines and cosines are ratios
+    // of a's components (no trigonometry) and T = m |a|.
+    const double a_x = -(c * u_o.x() + s * u_o.y()), a_y = -(-s * u_o.x() + c * u_o.y());
+    const double a_z = kGravity - u_o.z();
+    const double a_zt = std::max(a_z, 0.0);  // more than free fall asked: tilt as for 0, thrust at its minimum
+    const double n_xz = std::sqrt(a_x * a_x + a_zt * a_zt), n = std::sqrt(n_xz * n_xz + a_y * a_y);
+    const double tan_max = std::tan(tilt_max);
+    double ct, st, cp, sp, T;
+    if (n_xz > 0.0 && std::abs(a_x) <= tan_max * a_zt && std::abs(a_y) <= tan_max * n_xz) {
+      ct = a_zt / n_xz, st = a_x / n_xz, cp = n_xz / n, sp = -a_y / n;
+      T = p_.mass * (a_z == a_zt ? n : 0.0);
+    } else {  // a tilt at its limit: keep the vertical part of the thrust
+      const double theta = std::clamp(std::atan2(a_x, a_zt), -tilt_max, tilt_max);
+      const double phi = std::clamp(std::atan2(-a_y, n_xz), -tilt_max, tilt_max);
+      ct = std::cos(theta), st = std::sin(theta), cp = std::cos(phi), sp = std::sin(phi);
+      T = p_.mass * a_z / (ct * cp);
+    }
+    T_r = std::clamp(T, thrust_min(), thrust_max());
+    R_d << ct, st * sp, st * cp,  //
+        0.0, cp, -sp,             //
+        -st, ct * sp, ct * cp;
+    if (psi_ref_ != 0.0) R_d = Eigen::AngleAxisd(psi_ref_, Vec3::UnitZ()).toRotationMatrix() * R_d;
+  } else {
+    const double psi = std::atan2(R(1, 0), R(0, 0));
+    const double c = std::cos(psi), s = std::sin(psi);
+    const double theta_r = std::clamp(-(c * u_o.x() + s * u_o.y()) / kGravity, -tilt_max, tilt_max);
+    const double phi_r = std::clamp(-(s * u_o.x() - c * u_o.y()) / kGravity, -tilt_max, tilt_max);
+    T_r = std::clamp(p_.mass * (kGravity - u_o.z()), thrust_min(), thrust_max());
+    R_d = (Eigen::AngleAxisd(psi_ref_, Vec3::UnitZ()) * Eigen::AngleAxisd(theta_r, Vec3::UnitY()) *
+           Eigen::AngleAxisd(phi_r, Vec3::UnitX()))
+              .toRotationMatrix();
+  }
+  // Attitude P on SO(3): error e_R = vee(R_d^T R - R^T R_d) / 2.
   const Vec3 e_R = 0.5 * vee(R_d.transpose() * R - R.transpose() * R_d);
   const Vec3 w_ref = -Vec3(p_.K_att, p_.K_att, p_.K_att_yaw).cwiseProduct(e_R);
   // Body-rate PID, integral clamped (anti-windup), D on the measured rate (no derivative kick).

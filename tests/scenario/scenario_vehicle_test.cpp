@@ -60,6 +60,23 @@ TEST(ScenarioVehicle, QuadrotorAndNoiseRoundTrip) {
   EXPECT_FALSE(other == s);
 }
 
+TEST(ScenarioVehicle, ReferencesDefaultToExactAndSmallAngleRoundTrips) {
+  using R = sim::QuadrotorParams::References;
+  EXPECT_EQ(sc::load_scenario_text("mode: outdoor\nvehicle: quadrotor\n", kFile).quadrotor.references, R::Exact);
+  const auto s =
+      sc::load_scenario_text("mode: outdoor\nvehicle: quadrotor\nquadrotor: {references: small_angle}\n", kFile);
+  EXPECT_EQ(s.quadrotor.references, R::SmallAngle);
+  const std::string yaml = sc::to_yaml(s);
+  EXPECT_THAT(yaml, HasSubstr("  references: small_angle"));
+  EXPECT_EQ(sc::load_scenario_text(yaml, kFile), s);
+}
+
+TEST(ScenarioVehicle, BadReferencesNameTheKey) {
+  const auto e = load_error("mode: outdoor\nvehicle: quadrotor\nquadrotor:\n  references: tiny\n");
+  EXPECT_EQ(e.key(), "quadrotor.references");
+  EXPECT_THAT(e.what(), HasSubstr("tiny"));
+}
+
 TEST(ScenarioVehicle, UnknownVehicleIsAnErrorNamingTheKey) {
   const auto e = load_error("mode: outdoor\nvehicle: helicopter\n");
   EXPECT_THAT(e.what(), HasSubstr("v.yaml:2: key 'vehicle'"));

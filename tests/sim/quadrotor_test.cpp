@@ -18,7 +18,7 @@ constexpr double kUsat = 2.0;  // m/s², Table 4.3
 Eigen::Matrix3d R_of(const QuadrotorState& x) { return x.q_ob.toRotationMatrix(); }
 
 TEST(Quadrotor, HoverIsAnEquilibrium) {
-  // At rest with u = 0: (3.20) asks T = m g, the mixer gives the hover speed, nothing moves.
+  // At rest with u = 0: the references ask T = m g, the mixer gives the hover speed, nothing moves.
   constexpr double kDrift = 1e-9;  // m and m/s over 10 s
   const Vec3 home(1.0, 2.0, -4.0);
   Quadrotor q(QuadrotorParams{}, kTs, home);
@@ -31,8 +31,9 @@ TEST(Quadrotor, HoverIsAnEquilibrium) {
 TEST(Quadrotor, SmallAngleStepFollowsTheZohModelWithTheInnerLoopLag) {
   // u = 0.5 m/s² on x (tilt 2.9 deg). (3.21)-(3.22) give v = u t, r = u t^2 / 2. The inner loop
   // delays the response: after kSettle the acceleration equals u within kAccTol, the velocity
-  // trails u t by at most u kLag, the position by at most u kLag t; the small-angle thrust of
-  // (3.20) loses g (1 - cos theta) <= u^2 / (2 g) vertically (kVert covers it).
+  // trails u t by at most u kLag, the position by at most u kLag t; vertically the body moves by
+  // less than what the small-angle thrust of (3.20) would lose, g (1 - cos theta) <= u^2 / (2 g)
+  // (kVert covers it).
   constexpr double kU = 0.5;
   constexpr double kSettle = 1.0;   // s
   constexpr double kAccTol = 0.02;  // relative
@@ -56,6 +57,46 @@ TEST(Quadrotor, SmallAngleStepFollowsTheZohModelWithTheInnerLoopLag) {
     }
     v_prev = x.v_o;
   }
+}
+
+// A held step of u = u_sat on x for kSteps ticks from hover, with the given inner-loop references.
+QuadrotorState step_at_usat(QuadrotorParams::References refs, int ticks, double* a_final) {
+  QuadrotorParams p;
+  p.references = refs;
+  Quadrotor q(p, kTs, Vec3::Zero());
+  double v_prev = 0.0;
+  for (int k = 0; k < ticks; ++k) {
+    q.step(Vec3(kUsat, 0.0, 0.0));
+    *a_final = (q.state().v_o.x() - v_prev) / kTs;
+    v_prev = q.state().v_o.x();
+  }
+  return q.state();
+}
+
+TEST(Quadrotor, ExactReferencesKeepTheAltitudeAndGiveU) {
+  // (3.19) inverted: T = m |g z_o - u|, so the vertical thrust stays m g at any tilt; only the
+  // inner loop's lag (the thrust rises before the body has tilted) moves the body, by < kRise.
+  constexpr int kTicks = 50;        // 5 s
+  constexpr double kRise = 0.2;     // m
+  constexpr double kAccTol = 1e-3;  // relative
+  double a = 0.0;
+  const auto x = step_at_usat(QuadrotorParams::References::Exact, kTicks, &a);
+  EXPECT_LT(std::abs(x.r_o.z()), kRise);
+  EXPECT_NEAR(a, kUsat, kAccTol * kUsat);
+}
+
+TEST(Quadrotor, SmallAngleReferencesSinkByTheTiltLoss) {
+  // (3.20): T = m g at theta = u / g, so the body loses g (1 - cos theta) vertically and gains
+  // g sin theta < u horizontally; the sink after t is that times t^2 / 2, less the inner loop's lag.
+  constexpr int kTicks = 50;
+  constexpr double kLagShare = 0.8;  // the lag keeps at least this share of the sink
+  const double t = kTicks * kTs, theta = kUsat / kGravity;
+  const double sink = kGravity * (1.0 - std::cos(theta)) * t * t / 2.0;
+  double a = 0.0;
+  const auto x = step_at_usat(QuadrotorParams::References::SmallAngle, kTicks, &a);
+  EXPECT_GT(x.r_o.z(), kLagShare * sink);  // NED: down is +z
+  EXPECT_LE(x.r_o.z(), sink);
+  EXPECT_NEAR(a, kGravity * std::sin(theta), 1e-3 * kUsat);
 }
 
 TEST(Quadrotor, TiltAndThrustSaturationKeepTheAccelerationBelowUmax) {

@@ -1,11 +1,15 @@
 // The default outdoor mission (4.5.2) flown by the rigid-body quadrotor (vehicle: quadrotor) with
 // the exact state completes and meets the numbers of Figs 4.21-4.24 the point mass meets: the inner
 // loop the thesis assumes (3.2.1-3.2.2) is good enough for the design model's controllers.
-// With sigma = 0.1 it does not always complete (docs/FIDELITY.md "Vehicle: rigid-body quadrotor").
+// With sigma = 0.1 (scenarios/outdoor_quadrotor_noise.yaml, Fig. 3.16's noise) it completes with the
+// default inner loop, which takes its references from (3.19) inverted; with the small-angle
+// references of (3.20) it does not (docs/FIDELITY.md "Vehicle: rigid-body quadrotor").
 #include "swarmnav/scenario/scenario.hpp"
 #include "swarmnav/tools/run_options.hpp"
 
 #include <gtest/gtest.h>
+
+#include <string>
 
 namespace {
 using namespace swarmnav;
@@ -42,6 +46,25 @@ TEST(QuadrotorMission, FlowFiguresMeetTheThesisBands) {
 
 TEST(QuadrotorMission, NoTwoAgentsEverCloserThanTheirDiameter) {
   EXPECT_GT(quadrotor_summary()["min_distance"]["overall"].get<double>(), kDq);
+}
+
+nlohmann::json noisy_summary(sim::QuadrotorParams::References refs) {
+  auto sc = scenario::load_scenario_file(std::string(SWARMNAV_SOURCE_DIR) + "/scenarios/outdoor_quadrotor_noise.yaml");
+  sc.quadrotor.references = refs;
+  return tools::run_outdoor_inproc(sc, {}).summary;
+}
+
+TEST(QuadrotorMission, CompletesWithNoisyEstimates) {
+  const auto s = noisy_summary(sim::QuadrotorParams::References::Exact);
+  EXPECT_TRUE(s["success"].get<bool>()) << s.dump(2);
+  EXPECT_LT(s["flow"]["tracking_error"]["mean"].get<double>(), kMaxMeanTracking);
+  EXPECT_LE(s["flow"]["neighbour_distance"]["max"].get<double>(), kNeighbourMax);
+}
+
+TEST(QuadrotorMission, SmallAngleThrustMissesTheFormationWithNoisyEstimates) {
+  // (3.20)'s T = m (g - u_z) loses height at every noisy tilt; follower 8 is not in FLOW within T_for.
+  const auto s = noisy_summary(sim::QuadrotorParams::References::SmallAngle);
+  EXPECT_FALSE(s["formation_reached"].get<bool>()) << s.dump(2);
 }
 
 }  // namespace

@@ -16,9 +16,14 @@
 // R_ob = q_ob.toRotationMatrix() is orthonormal to rounding by construction.
 //
 // Inner loop, what an autopilot does and the thesis assumes away (3.2.1-3.2.2), at every sub-step h:
-//   references from the agent's u (held over Ts, zero-order hold), (3.20) with the measured yaw psi:
-//     theta_r = -(cos psi u_x + sin psi u_y) / g,  phi_r = -(sin psi u_x - cos psi u_y) / g,
-//     T_r = m (g - u_z),  psi_r = psi_ref (0: the agents do not command yaw);
+//   references from the agent's u (held over Ts, zero-order hold), with the measured yaw psi and
+//   a = Rz(psi)^T (g z_o - u) (the thrust per unit mass the vehicle must produce, in the yawed frame):
+//     references Exact, the inverse of (3.19): theta_r = atan2(a_x, a_z),
+//       phi_r = atan2(-a_y, sqrt(a_x^2 + a_z^2)), T_r = m (g - u_z) / (cos theta_r cos phi_r)
+//       (= m |g z_o - u| unless a tilt is clamped: the vertical part is kept);
+//     references SmallAngle, (3.20): theta_r = -(cos psi u_x + sin psi u_y) / g,
+//       phi_r = -(sin psi u_x - cos psi u_y) / g, T_r = m (g - u_z);
+//     psi_r = psi_ref (0: the agents do not command yaw);
 //   tilt saturation |theta_r|, |phi_r| <= tilt_max, thrust saturation by the rotor limits;
 //   attitude P: R_d = Rz(psi_r) Ry(theta_r) Rx(phi_r) (3.1), e_R = vee(R_d^T R - R^T R_d) / 2,
 //     w_ref = -K_att e_R (per axis: roll, pitch K_att, yaw K_att_yaw);
@@ -61,6 +66,10 @@ struct QuadrotorParams {
   double K_rate_d = 0.0;       ///< -, body-rate D gain on the measured rate derivative, >= 0 (choice)
   double rate_int_max = 0.5;   ///< rad, clamp of each body-rate error integral, >= 0 (anti-windup, choice)
   double h = 0.001;            ///< s, integration sub-step, > 0, Ts/h an integer (choice: 1 kHz, autopilot rate)
+  /// Inner-loop references from u: Exact inverts (3.19) u = g z_o + R F / m (tilt and thrust of
+  /// the thrust vector m (g z_o - u), as autopilots' position controllers do); SmallAngle is its
+  /// small-angle form (3.20), T = m (g - u_z), which loses g (1 - cos theta cos phi) vertically.
+  enum class References { Exact, SmallAngle } references = References::Exact;
 };
 
 /// The continuous state of one quadrotor.
