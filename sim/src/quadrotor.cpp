@@ -15,8 +15,6 @@ void require(bool ok, const char* field, double v, const char* what) {
                                 std::to_string(v) + ")");
 }
 
-Vec3 vee(const Eigen::Matrix3d& S) { return {S(2, 1), S(0, 2), S(1, 0)}; }
-
 /// The state derivative, packed as the state itself (q' as a quaternion's 4 coefficients).
 struct Deriv {
   Vec3 r, v;
@@ -96,6 +94,8 @@ Quadrotor::Quadrotor(const QuadrotorParams& p, double Ts, const Vec3& r0_o) : p_
   J_ = Vec3(p.J_xx, p.J_yy, p.J_zz).asDiagonal();
   x_.r_o = r0_o;
   x_.rotor.setConstant(hover_rotor_speed());
+  tilt_max_ = p.tilt_max_deg * kPi / 180.0;
+  tan_tilt_max_ = std::tan(tilt_max_);
 }
 
 double Quadrotor::hover_rotor_speed() const { return std::sqrt(p_.mass * kGravity / (4.0 * p_.k_T)); }
@@ -118,7 +118,7 @@ Vec3 Quadrotor::euler_zyx(const Eigen::Matrix3d& R) {
 
 Eigen::Vector4d Quadrotor::rotor_command(const Vec3& u_o) {
   const Eigen::Matrix3d R = x_.q_ob.toRotationMatrix();
-  const double tilt_max = p_.tilt_max_deg * kPi / 180.0;
+  const double tilt_max = tilt_max_;
   // Inner-loop references from the outer loop's u: (3.19) inverted, or its small-angle form (3.20),
   // with the measured yaw psi = atan2(R_10, R_00) of (3.2); R_d of (3.1) = Rz(psi_r) Ry(theta_r) Rx(phi_r).
   double T_r;
@@ -134,7 +134,7 @@ Eigen::Vector4d Quadrotor::rotor_command(const Vec3& u_o) {
     const double a_z = kGravity - u_o.z();
     const double a_zt = std::max(a_z, 0.0);  // more than free fall asked: tilt as for 0, thrust at its minimum
     const double n_xz = std::sqrt(a_x * a_x + a_zt * a_zt), n = std::sqrt(n_xz * n_xz + a_y * a_y);
-    const double tan_max = std::tan(tilt_max);
+    const double tan_max = tan_tilt_max_;
     double ct, st, cp, sp, T;
     if (n_xz > 0.0 && std::abs(a_x) <= tan_max * a_zt && std::abs(a_y) <= tan_max * n_xz) {
       ct = a_zt / n_xz, st = a_x / n_xz, cp = n_xz / n, sp = -a_y / n;
@@ -161,7 +161,9 @@ Eigen::Vector4d Quadrotor::rotor_command(const Vec3& u_o) {
               .toRotationMatrix();
   }
   // Attitude P on SO(3): error e_R = vee(R_d^T R - R^T R_d) / 2.
-  const Vec3 e_R = 0.5 * vee(R_d.transpose() * R - R.transpose() * R_d);
+  // vee(S) needs S's entries (2,1), (0,2), (1,0) only: S(i,j) = R_d.col(i) . R.col(j) - R.col(i) . R_d.col(j).
+  const auto S = [&](int i, int j) { return R_d.col(i).dot(R.col(j)) - R.col(i).dot(R_d.col(j)); };
+  const Vec3 e_R = 0.5 * Vec3(S(2, 1), S(0, 2), S(1, 0));
   const Vec3 w_ref = -Vec3(p_.K_att, p_.K_att, p_.K_att_yaw).cwiseProduct(e_R);
   // Body-rate PID, integral clamped (anti-windup), D on the measured rate (no derivative kick).
   const double h = Ts_ / n_sub_;

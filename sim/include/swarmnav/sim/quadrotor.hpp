@@ -128,6 +128,8 @@ class Quadrotor {
   Vec3 rate_int_ = Vec3::Zero();  // rad, integral of the body-rate error
   Vec3 w_prev_ = Vec3::Zero();    // rad/s, body rate at the previous sub-step (D term)
   double psi_ref_ = 0.0;          // rad
+  double tilt_max_ = 0.0;         // rad, tilt_max_deg
+  double tan_tilt_max_ = 0.0;     // tan(tilt_max_)
 };
 
 }  // namespace swarmnav::sim
