@@ -32,11 +32,13 @@ Deriv derivative(const QuadrotorParams& p, const QuadrotorState& x, const Eigen:
   const Vec3 M(a * (-w2[0] + w2[1] + w2[2] - w2[3]), a * (w2[0] + w2[1] - w2[2] - w2[3]),
                p.k_D * (w2[0] - w2[1] + w2[2] - w2[3]));  // (3.14)
   const Eigen::Quaterniond q = x.q_ob;                    // not renormalised inside a step: RK4 is linear in q here
-  const Eigen::Matrix3d R = q.toRotationMatrix();
+  // R F with F = [0, 0, -T] takes only R's third column: z_b in {o}, as q.toRotationMatrix() forms it.
+  const double tx = 2 * q.x(), ty = 2 * q.y(), tz = 2 * q.z();
+  const Vec3 z_b(tz * q.x() + ty * q.w(), tz * q.y() - tx * q.w(), 1 - (tx * q.x() + ty * q.y()));
   const Vec3 J(p.J_xx, p.J_yy, p.J_zz);
   Deriv d;
-  d.r = x.v_o;                                                       // (3.4)
-  d.v = Vec3(0.0, 0.0, kGravity) + R * Vec3(0.0, 0.0, -T / p.mass);  // (3.5)
+  d.r = x.v_o;                                           // (3.4)
+  d.v = Vec3(0.0, 0.0, kGravity) + z_b * (-T / p.mass);  // (3.5)
   const Eigen::Quaterniond wq(0.0, x.w_b.x(), x.w_b.y(), x.w_b.z());
   d.q = 0.5 * (q * wq).coeffs();                                    // (3.6): q' = q (0, w) / 2
   d.w = (M - x.w_b.cross(J.cwiseProduct(x.w_b))).cwiseQuotient(J);  // (3.7)
