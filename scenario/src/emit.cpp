@@ -115,8 +115,7 @@ std::string to_yaml(const Scenario& s) {
     y << "vehicle: " << to_string(s.vehicle) << "  # point | quadrotor\n";
     y << "quadrotor:\n";
     emit_table(y, "  ", s.quadrotor, quadrotor_fields());
-    y << "  references: " << to_string(s.quadrotor.references)
-      << "  # exact: (3.19) inverted | small_angle: (3.20)\n";
+    y << "  references: " << to_string(s.quadrotor.references) << "  # exact: (3.19) inverted | small_angle: (3.20)\n";
   }
   if (s.noise.active()) {
     y << "noise:  # own-state estimate, per axis [n, e, d]: (1 + scale) x + bias + sigma N(0, 1)\n";

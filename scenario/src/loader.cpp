@@ -233,10 +233,9 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
   if (const auto n = root["quadrotor"]) {
     p.table(n, "quadrotor", s.quadrotor, quadrotor_fields(), {"references"});
     if (n["references"])
-      s.quadrotor.references =
-          p.choice(n["references"], "quadrotor.references", {"exact", "small_angle"}) == "exact"
-              ? sim::QuadrotorParams::References::Exact
-              : sim::QuadrotorParams::References::SmallAngle;
+      s.quadrotor.references = p.choice(n["references"], "quadrotor.references", {"exact", "small_angle"}) == "exact"
+                                   ? sim::QuadrotorParams::References::Exact
+                                   : sim::QuadrotorParams::References::SmallAngle;
   }
   if (const auto n = root["noise"]) {
     p.keys(n, "noise", {"position", "velocity", "relative", "obstacle", "miss"});

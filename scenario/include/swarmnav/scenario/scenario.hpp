@@ -36,12 +36,12 @@ enum class FailurePolicy { Hover, Land };
 /// them (outdoors as EntryBatch, indoors attached to the perceptions). In-process runs ignore it.
 enum class Topology { P2p, Relay };
 
-const char* to_string(Mode m);           ///< "outdoor" | "indoor"
-const char* to_string(ClockMode c);      ///< "lockstep" | "realtime"
-const char* to_string(FailurePolicy p);  ///< "hover" | "land"
-const char* to_string(sim::Vehicle v);   ///< "point" | "quadrotor"
+const char* to_string(Mode m);                              ///< "outdoor" | "indoor"
+const char* to_string(ClockMode c);                         ///< "lockstep" | "realtime"
+const char* to_string(FailurePolicy p);                     ///< "hover" | "land"
+const char* to_string(sim::Vehicle v);                      ///< "point" | "quadrotor"
 const char* to_string(sim::QuadrotorParams::References r);  ///< "exact" | "small_angle"
-const char* to_string(Topology t);       ///< "p2p" | "relay"
+const char* to_string(Topology t);                          ///< "p2p" | "relay"
 
 /// The scenario's `transport` section: how a DDS run moves the messages (not the channel model,
 /// which is `channel` and the same whatever the transport).
