@@ -15,8 +15,6 @@ void require(bool ok, const char* field, double v, const char* what) {
                                 std::to_string(v) + ")");
 }
 
-Vec3 vee(const Eigen::Matrix3d& S) { return {S(2, 1), S(0, 2), S(1, 0)}; }
-
 /// The state derivative, packed as the state itself (q' as a quaternion's 4 coefficients).
 struct Deriv {
   Vec3 r, v;
@@ -34,11 +32,13 @@ Deriv derivative(const QuadrotorParams& p, const QuadrotorState& x, const Eigen:
   const Vec3 M(a * (-w2[0] + w2[1] + w2[2] - w2[3]), a * (w2[0] + w2[1] - w2[2] - w2[3]),
                p.k_D * (w2[0] - w2[1] + w2[2] - w2[3]));  // (3.14)
   const Eigen::Quaterniond q = x.q_ob;                    // not renormalised inside a step: RK4 is linear in q here
-  const Eigen::Matrix3d R = q.toRotationMatrix();
+  // R F with F = [0, 0, -T] takes only R's third column: z_b in {o}, as q.toRotationMatrix() forms it.
+  const double tx = 2 * q.x(), ty = 2 * q.y(), tz = 2 * q.z();
+  const Vec3 z_b(tz * q.x() + ty * q.w(), tz * q.y() - tx * q.w(), 1 - (tx * q.x() + ty * q.y()));
   const Vec3 J(p.J_xx, p.J_yy, p.J_zz);
   Deriv d;
-  d.r = x.v_o;                                                       // (3.4)
-  d.v = Vec3(0.0, 0.0, kGravity) + R * Vec3(0.0, 0.0, -T / p.mass);  // (3.5)
+  d.r = x.v_o;                                           // (3.4)
+  d.v = Vec3(0.0, 0.0, kGravity) + z_b * (-T / p.mass);  // (3.5)
   const Eigen::Quaterniond wq(0.0, x.w_b.x(), x.w_b.y(), x.w_b.z());
   d.q = 0.5 * (q * wq).coeffs();                                    // (3.6): q' = q (0, w) / 2
   d.w = (M - x.w_b.cross(J.cwiseProduct(x.w_b))).cwiseQuotient(J);  // (3.7)
@@ -96,6 +96,8 @@ Quadrotor::Quadrotor(const QuadrotorParams& p, double Ts, const Vec3& r0_o) : p_
   J_ = Vec3(p.J_xx, p.J_yy, p.J_zz).asDiagonal();
   x_.r_o = r0_o;
   x_.rotor.setConstant(hover_rotor_speed());
+  tilt_max_ = p.tilt_max_deg * kPi / 180.0;
+  tan_tilt_max_ = std::tan(tilt_max_);
 }
 
 double Quadrotor::hover_rotor_speed() const { return std::sqrt(p_.mass * kGravity / (4.0 * p_.k_T)); }
@@ -118,18 +120,52 @@ Vec3 Quadrotor::euler_zyx(const Eigen::Matrix3d& R) {
 
 Eigen::Vector4d Quadrotor::rotor_command(const Vec3& u_o) {
   const Eigen::Matrix3d R = x_.q_ob.toRotationMatrix();
-  const double psi = euler_zyx(R)[0];
-  const double tilt_max = p_.tilt_max_deg * kPi / 180.0;
-  // (3.20): inner-loop references from the outer loop's u.
-  const double c = std::cos(psi), s = std::sin(psi);
-  const double theta_r = std::clamp(-(c * u_o.x() + s * u_o.y()) / kGravity, -tilt_max, tilt_max);
-  const double phi_r = std::clamp(-(s * u_o.x() - c * u_o.y()) / kGravity, -tilt_max, tilt_max);
-  const double T_r = std::clamp(p_.mass * (kGravity - u_o.z()), thrust_min(), thrust_max());
-  // Attitude P on SO(3): R_d of (3.1), error e_R = vee(R_d^T R - R^T R_d) / 2.
-  const Eigen::Matrix3d R_d = (Eigen::AngleAxisd(psi_ref_, Vec3::UnitZ()) * Eigen::AngleAxisd(theta_r, Vec3::UnitY()) *
-                               Eigen::AngleAxisd(phi_r, Vec3::UnitX()))
-                                  .toRotationMatrix();
-  const Vec3 e_R = 0.5 * vee(R_d.transpose() * R - R.transpose() * R_d);
+  const double tilt_max = tilt_max_;
+  // Inner-loop references from the outer loop's u: (3.19) inverted, or its small-angle form (3.20),
+  // with the measured yaw psi = atan2(R_10, R_00) of (3.2); R_d of (3.1) = Rz(psi_r) Ry(theta_r) Rx(phi_r).
+  double T_r;
+  Eigen::Matrix3d R_d;
+  if (p_.references == QuadrotorParams::References::Exact) {
+    // cos psi and sin psi as the ratios they are (R_00 = cos theta cos psi, R_10 = cos theta sin psi).
+    const double r_h = std::hypot(R(0, 0), R(1, 0));
+    const double c = r_h > 0.0 ? R(0, 0) / r_h : 1.0, s = r_h > 0.0 ? R(1, 0) / r_h : 0.0;
+    // a = Rz(psi)^T (g z_o - u): z_b of Ry(theta) Rx(phi) is [cos phi sin theta, -sin phi,
+    // cos phi cos theta] in the yawed frame, along a. Unclamped, the sines and cosines are ratios
+    // of a's components (no trigonometry) and T = m |a|.
+    const double a_x = -(c * u_o.x() + s * u_o.y()), a_y = -(-s * u_o.x() + c * u_o.y());
+    const double a_z = kGravity - u_o.z();
+    const double a_zt = std::max(a_z, 0.0);  // more than free fall asked: tilt as for 0, thrust at its minimum
+    const double n_xz = std::sqrt(a_x * a_x + a_zt * a_zt), n = std::sqrt(n_xz * n_xz + a_y * a_y);
+    const double tan_max = tan_tilt_max_;
+    double ct, st, cp, sp, T;
+    if (n_xz > 0.0 && std::abs(a_x) <= tan_max * a_zt && std::abs(a_y) <= tan_max * n_xz) {
+      ct = a_zt / n_xz, st = a_x / n_xz, cp = n_xz / n, sp = -a_y / n;
+      T = p_.mass * (a_z == a_zt ? n : 0.0);
+    } else {  // a tilt at its limit: keep the vertical part of the thrust
+      const double theta = std::clamp(std::atan2(a_x, a_zt), -tilt_max, tilt_max);
+      const double phi = std::clamp(std::atan2(-a_y, n_xz), -tilt_max, tilt_max);
+      ct = std::cos(theta), st = std::sin(theta), cp = std::cos(phi), sp = std::sin(phi);
+      T = p_.mass * a_z / (ct * cp);
+    }
+    T_r = std::clamp(T, thrust_min(), thrust_max());
+    R_d << ct, st * sp, st * cp,  //
+        0.0, cp, -sp,             //
+        -st, ct * sp, ct * cp;
+    if (psi_ref_ != 0.0) R_d = Eigen::AngleAxisd(psi_ref_, Vec3::UnitZ()).toRotationMatrix() * R_d;
+  } else {
+    const double psi = std::atan2(R(1, 0), R(0, 0));
+    const double c = std::cos(psi), s = std::sin(psi);
+    const double theta_r = std::clamp(-(c * u_o.x() + s * u_o.y()) / kGravity, -tilt_max, tilt_max);
+    const double phi_r = std::clamp(-(s * u_o.x() - c * u_o.y()) / kGravity, -tilt_max, tilt_max);
+    T_r = std::clamp(p_.mass * (kGravity - u_o.z()), thrust_min(), thrust_max());
+    R_d = (Eigen::AngleAxisd(psi_ref_, Vec3::UnitZ()) * Eigen::AngleAxisd(theta_r, Vec3::UnitY()) *
+           Eigen::AngleAxisd(phi_r, Vec3::UnitX()))
+              .toRotationMatrix();
+  }
+  // Attitude P on SO(3): error e_R = vee(R_d^T R - R^T R_d) / 2.
+  // vee(S) needs S's entries (2,1), (0,2), (1,0) only: S(i,j) = R_d.col(i) . R.col(j) - R.col(i) . R_d.col(j).
+  const auto S = [&](int i, int j) { return R_d.col(i).dot(R.col(j)) - R.col(i).dot(R_d.col(j)); };
+  const Vec3 e_R = 0.5 * Vec3(S(2, 1), S(0, 2), S(1, 0));
   const Vec3 w_ref = -Vec3(p_.K_att, p_.K_att, p_.K_att_yaw).cwiseProduct(e_R);
   // Body-rate PID, integral clamped (anti-windup), D on the measured rate (no derivative kick).
   const double h = Ts_ / n_sub_;
