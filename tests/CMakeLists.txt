@@ -34,10 +34,11 @@ foreach(dir ${test_dirs})
       # GTEST_SKIP prints "[  SKIPPED ]": ctest then reports the test as skipped, not passed.
       gtest_discover_tests(${name} TEST_PREFIX "${folder}." PROPERTIES LABELS ${label}
                            SKIP_REGULAR_EXPRESSION "${skip_regex}" DISCOVERY_TIMEOUT 60)
-    elseif(name STREQUAL "dds_security_test")
+    elseif(name STREQUAL "dds_security_test" OR name STREQUAL "dds_pause_test")
       # Secure runs discover by SIMPLE unicast to the well-known ports of participant ids 0..N+2
       # (process/security.hpp); another run on the host at the same time takes those ports and the
-      # secure run's participants then miss each other. So these run alone.
+      # secure run's participants then miss each other. Pause runs over DDS are not reliable under
+      # load yet (docs/RELIABILITY.md "Pauses"). So these run alone.
       gtest_discover_tests(${name} TEST_PREFIX "${folder}." PROPERTIES LABELS ${label} RUN_SERIAL TRUE
                            DISCOVERY_TIMEOUT 60)
     else()

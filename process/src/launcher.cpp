@@ -233,6 +233,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json) 
 
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, const LaunchOptions& opt) {
   if (out_dir.empty()) throw std::invalid_argument("run_dds: out_dir is empty");
+  scenario::check_run_folder_size(s);
   const std::string bin = find_bin_dir(opt.bin_dir);
   const fs::path out = fs::absolute(out_dir);
   const fs::path logs = out / "logs";

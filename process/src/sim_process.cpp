@@ -60,6 +60,10 @@ constexpr double kIndoorLivelinessGrace = 1.5;
 // The reason recorded for an agent whose command writer lost its liveliness: from here a dead, a
 // frozen (SIGSTOP) and a cut-off process look the same; the launcher tells a stopped one apart.
 constexpr const char* kLivelinessLost = "liveliness lost (the process died, froze or lost its link)";
+// s of wall time after the end of a scheduled pause (fault pause) during which a lost liveliness
+// does not fail the agent: the launcher SIGCONTs it once it sees the sim past the end (status file,
+// 0.2 s), and the thawed agent asserts again within 0.2 s. The answer timeout still applies.
+constexpr double kResumeGrace = 2.0;
 constexpr double kRealtimeSilence = 1.0;  // s of wall time without a new command (real time) before liveliness counts
 
 /// The launcher's status file (sim_process.hpp), rewritten atomically.
@@ -217,6 +221,7 @@ class SimProcess {
     sim.start();
     std::uint64_t ticks = 0, missed = 0, tick = sim.tick();
     std::map<core::AgentId, std::pair<std::uint64_t, Clock::time_point>> last_cmd;  // real time: tick, arrival
+    std::map<core::AgentId, Clock::time_point> paused_seen;  // lockstep: last wall time each agent was seen in a pause
     auto tick_since = Clock::now();
     auto last_status = Clock::now() - std::chrono::seconds(1);
     auto status = [&](const char* state) {
@@ -264,8 +269,14 @@ class SimProcess {
         // Liveliness lost for kLivelinessGrace and late for the current tick: gone (kill -9). A
         // live agent starved of CPU can miss its 0.5 s lease; it asserts again and is not late for long.
         const auto waiting = sim.waiting_for();
+        const auto now = Clock::now();
+        for (const auto& p : cfg_.pauses)
+          if (sim.paused(p.agent)) paused_seen[p.agent] = now;
         for (auto id : bus_.not_alive_agents(kLivelinessGrace)) {
           if (!std::binary_search(waiting.begin(), waiting.end(), id)) continue;
+          auto ps = paused_seen.find(id);
+          if (ps != paused_seen.end() && std::chrono::duration<double>(now - ps->second).count() < kResumeGrace)
+            continue;  // just out of a pause: still being thawed
           log_.warn("agent {}: liveliness lost at t = {:.1f} s", id, sim.t());
           sim.fail_agent(id, kLivelinessLost);
         }

@@ -332,4 +332,17 @@ void validate(const Scenario& s) {
   detail::validate_impl(s, origin);
 }
 
+void check_run_folder_size(const Scenario& s) {
+  constexpr double kBytesPerRow = 150.0;  // a ticks.csv row of %.17g numbers, about
+  const double rows = (std::ceil(s.duration / s.Ts()) + 1.0) * static_cast<double>(s.agents.size());
+  if (rows <= kMaxRunFolderRows) return;
+  throw ScenarioError(s.source.empty() ? std::string("<scenario>") : s.source, 0, "duration",
+                      "a run folder of (duration / Ts + 1) x " + std::to_string(s.agents.size()) +
+                          " agents = " + detail::format_double(rows) + " rows of ticks.csv (about " +
+                          detail::format_double(std::round(rows * kBytesPerRow / 1e9)) + " GB); at most " +
+                          detail::format_double(kMaxRunFolderRows) +
+                          " rows per run folder (docs/SCENARIO.md \"Limits\"): shorten the run or fly fewer agents",
+                      detail::format_double(s.duration));
+}
+
 }  // namespace swarmnav::scenario

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 #include <map>
+#include <set>
 #include <string>
 
 namespace {
@@ -63,7 +64,7 @@ bool may_speak(tr::Sender from, tr::Sender as) { return !tr::identity_check(from
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes b{data, size};
   tr::SampleValidator v(limits(), /*self=*/2);
-  std::map<core::AgentId, std::uint64_t> last_seq;
+  std::map<core::AgentId, std::set<std::uint64_t>> accepted_seqs;  // per agent, every seq accepted
   std::uint64_t last_tick = 0;
   bool have_tick = false;
   while (b.n > 0) {
@@ -90,9 +91,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           SWARMNAV_FUZZ_CHECK(in_box(e.r_o), "an accepted entry lies in the box");
           SWARMNAV_FUZZ_CHECK(e.v_o.cwiseAbs().maxCoeff() <= limits().v_max, "an accepted entry's velocity is bounded");
           SWARMNAV_FUZZ_CHECK(may_speak(from, tr::Sender::agent(e.agent_id)), "an entry speaks for its writer");
-          const auto it = last_seq.find(e.agent_id);
-          SWARMNAV_FUZZ_CHECK(it == last_seq.end() || e.seq > it->second, "accepted seqs increase");
-          last_seq[e.agent_id] = e.seq;
+          // Late entries are accepted (SampleValidator's 64-seq window), duplicates never.
+          std::set<std::uint64_t>& seen = accepted_seqs[e.agent_id];
+          SWARMNAV_FUZZ_CHECK(!seen.count(e.seq), "no seq of an agent is accepted twice");
+          SWARMNAV_FUZZ_CHECK(seen.empty() || e.seq + 64 > *seen.rbegin(),
+                              "an accepted seq is within 64 of the newest");
+          seen.insert(e.seq);
         }
         break;
       }

@@ -34,6 +34,25 @@ TEST(ScenarioLimits, TheLargestSwarmIsAccepted) {
   EXPECT_NO_THROW(sc::load_scenario_text("mode: indoor\nrandom_init:\n  count: 10000\n", "big.yaml"));
 }
 
+// A run folder of (duration / Ts + 1) x N rows of ticks.csv: 10,000 agents fly the default 300 s
+// (3.0e7 rows), not 600 s (6.0e7 rows, beyond the 5e7 limit).
+TEST(ScenarioLimits, RunFolderBeyondTheRowLimitNamesDurationAndTheSwarm) {
+  constexpr int kLargest = 10000;
+  constexpr double kTooLong = 600.0;  // s at Ts = 0.1 s
+  sc::Scenario s = sc::default_outdoor_scenario(kLargest);
+  EXPECT_NO_THROW(sc::check_run_folder_size(s));
+  s.duration = kTooLong;
+  try {
+    sc::check_run_folder_size(s);
+    FAIL() << "a run folder of 6e7 rows was accepted";
+  } catch (const sc::ScenarioError& e) {
+    EXPECT_EQ(e.key(), "duration");
+    EXPECT_EQ(e.value(), "600");
+    EXPECT_THAT(e.what(), HasSubstr("10000 agents"));
+    EXPECT_THAT(e.what(), HasSubstr("rows of ticks.csv"));
+  }
+}
+
 TEST(ScenarioLimits, TooManyTicksNamesDurationAndTs) {
   const auto e = load_error("mode: outdoor\noutdoor:\n  Ts: 1.0e-9\n");
   EXPECT_EQ(e.key(), "duration");

@@ -89,6 +89,7 @@ int run_command(const RunOptions& o_in) {
     s.security.pki = std::filesystem::absolute(o.secure).lexically_normal().string();
     scenario::validate(s);  // the folder must exist (key security.pki)
   }
+  scenario::check_run_folder_size(s);  // before the run folder is made
   if (o.out_dir.empty()) o.out_dir = default_out_dir(s);
   const OutDir out(o.out_dir, o.force);  // an empty folder of its own, held for the whole run
   if (!o.inproc) {

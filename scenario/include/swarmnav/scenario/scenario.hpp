@@ -150,9 +150,11 @@ struct Scenario {
 /// 1-based and omitted (as "FILE: key ...") when unknown, "(got ...)" omitted when there is no value.
 /// Limits checked at load (docs/SCENARIO.md "Limits"), so that a careless value is an error naming
 /// its key instead of a run that fills the memory or the disk.
-inline constexpr std::size_t kMinAgents = 2;        ///< a leader and at least one follower
-inline constexpr std::size_t kMaxAgents = 10000;    ///< the largest swarm measured in one process (docs/PERFORMANCE.md)
-inline constexpr double kMaxTicks = 1e6;            ///< duration / Ts: ticks of one run
+inline constexpr std::size_t kMinAgents = 2;      ///< a leader and at least one follower
+inline constexpr std::size_t kMaxAgents = 10000;  ///< the largest swarm measured in one process (docs/PERFORMANCE.md)
+inline constexpr double kMaxTicks = 1e6;          ///< duration / Ts: ticks of one run
+/// Rows of ticks.csv in one run folder, (ticks + 1) x agents: about 150 bytes a row, so ~7.5 GB.
+inline constexpr double kMaxRunFolderRows = 5e7;
 inline constexpr double kMaxChannelDelay = 3600.0;  ///< s, tau_com and jitter (delays are counted in ticks)
 
 class ScenarioError : public std::runtime_error {
@@ -191,6 +193,11 @@ std::string to_yaml(const Scenario& s);
 
 /// Every range and cross-field check; throws ScenarioError (file = s.source, line unknown).
 void validate(const Scenario& s);
+
+/// For a run that writes a run folder with every tick (swarmnav run, in one process and over DDS):
+/// throws ScenarioError (key `duration`) when ticks.csv would hold more than kMaxRunFolderRows
+/// rows, (ceil(duration / Ts) + 1) x agents. Studies that record nothing are not limited by it.
+void check_run_folder_size(const Scenario& s);
 
 /// One row of the key reference (docs/SCENARIO.md lists every key).
 struct KeyInfo {
