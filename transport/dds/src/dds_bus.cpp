@@ -682,6 +682,9 @@ struct DdsBus::Impl {
         heard.insert(d.agent_id());
         return;
       }
+      // Sent in one of this agent's pause ticks: its node drops it anyway (AgentNodeConfig::pauses);
+      // not checked, not kept, so that a thawed agent's backlog does not crowd `early`.
+      if (cfg.lockstep && paused(role.id, d.seq())) return;
       core::SwarmEntry e = from_idl(d);
       if (guarded()) {
         const auto r = cfg.validate && d.state() > static_cast<std::uint8_t>(core::TaskState::Stop)
@@ -769,11 +772,12 @@ struct DdsBus::Impl {
       if (j != role.id && due(j, t.k) && !has_entry(j, t.k - 1)) return false;
     return true;
   }
-  // Whether tick k (>= 1) waits for agent j's entry of k-1: j sent one for k-2 (or k-2 was one of
-  // its pause ticks, or k = 1) and k-1 is not one of its pause ticks.
+  // Whether tick k (>= 1) waits for agent j's entry of k-1: j sent one for k-2 (or k-2 was a pause
+  // tick of j or of this agent, whose backlog after a thaw says nothing of k-2, or k = 1), and k-1
+  // is a pause tick of neither (j sent nothing; this agent drops what was sent then).
   bool due(core::AgentId j, std::uint64_t k) const {
-    if (paused(j, k - 1)) return false;
-    return k == 1 || has_entry(j, k - 2) || paused(j, k - 2);
+    if (paused(j, k - 1) || paused(role.id, k - 1)) return false;
+    return k == 1 || has_entry(j, k - 2) || paused(j, k - 2) || paused(role.id, k - 2);
   }
   bool paused(core::AgentId j, std::uint64_t k) const {
     return std::any_of(cfg.pauses.begin(), cfg.pauses.end(),
