@@ -514,14 +514,15 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
                                    fmt::format("{:.1f}", st.t) + " s): SIGSTOP " + c.name + " pid " +
                                    std::to_string(c.pid) + " for " + fmt::format("{}", f.duration) + " s of sim time";
           llog.line(line);
-          std::cerr << (tty ? "\n" : "") << "swarmnav run: " << line << "\n";
+          if (opt.narrate) std::cerr << (tty ? "\n" : "") << "swarmnav run: " << line << "\n";
         } else if (c.running) {
           ::kill(c.pid, SIGKILL);
           llog.line("fault at t = " + std::to_string(f.t) + " s (sim at " + std::to_string(st.t) + " s): kill -9 " +
                     c.name + " pid " + std::to_string(c.pid));
           c.killed_by_fault = true;
           any_kill9 = true;
-          std::cerr << (tty ? "\n" : "") << "swarmnav run: fault at t = " << f.t << " s: kill -9 " << c.name << " (pid "
+          if (opt.narrate)
+            std::cerr << (tty ? "\n" : "") << "swarmnav run: fault at t = " << f.t << " s: kill -9 " << c.name << " (pid "
                     << c.pid << ")\n";
         }
       }
@@ -554,7 +555,7 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
                                  (stopped ? "is stopped by a signal (frozen, not gone)" : "runs again") +
                                  " at t = " + fmt::format("{:.1f}", st.t) + " s";
         llog.line(line);
-        std::cerr << (tty ? "\n" : "") << "swarmnav run: " << line << "\n";
+        if (opt.narrate) std::cerr << (tty ? "\n" : "") << "swarmnav run: " << line << "\n";
       }
     }
     if (opt.progress && since(last_progress) > (tty ? 0.2 : 10.0)) {
@@ -583,7 +584,8 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   std::ifstream in(summary_file);
   if (!in) throw std::runtime_error("run_dds: the sim ended but wrote no " + summary_file.string());
   const nlohmann::json summary = nlohmann::json::parse(in);
-  if (json) {
+  if (!opt.narrate) {
+  } else if (json) {
     std::cout << summary.dump(2) << "\n";
   } else if (s.mode == scenario::Mode::Indoor) {  // indoor summary (process/sim_process.hpp)
     std::cout << "scenario " << s.name << " over DDS (" << n << " indoor agent processes, leader " << s.leader << "): "

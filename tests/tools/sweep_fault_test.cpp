@@ -180,6 +180,33 @@ TEST(SweepFault, IndoorScenariosTakeKillCampaignsOnly) {
   EXPECT_NE(message([&] { tl::validated(o, corridor()); }).find("not outdoor"), std::string::npos);
 }
 
+TEST(SweepFault, DdsCampaignNeedsARunsFolderAndAPositiveSpeed) {
+  auto o = campaign(tl::FaultKind::Leader);
+  o.dds = tl::DdsTrials{};
+  EXPECT_NE(message([&] { tl::validated(o, base()); }).find("--out"), std::string::npos);
+  o.dds->runs_dir = fs::temp_directory_path() / "swarmnav_sweep_dds_unused";
+  o.dds->speed = 0.0;
+  EXPECT_NE(message([&] { tl::validated(o, base()); }).find("--speed"), std::string::npos);
+  o.dds->speed = 1.0;
+  EXPECT_EQ(tl::validated(o, base()).threads, 1);  // one DDS run (N + 2 processes) at a time
+}
+
+TEST(SweepFault, DdsIndoorLeaderCampaignIsRefusedNamingTheFault) {
+  auto o = corridor_campaign(tl::FaultKind::Leader);
+  o.dds = tl::DdsTrials{};
+  o.dds->runs_dir = fs::temp_directory_path() / "swarmnav_sweep_dds_unused";
+  EXPECT_NE(message([&] { tl::validated(o, corridor()); }).find("--fault = leader"), std::string::npos);
+  o.fault->kind = tl::FaultKind::Follower;  // the thesis agent over DDS: a follower kill runs
+  EXPECT_EQ(message([&] { tl::validated(o, corridor()); }), "");
+}
+
+TEST(SweepFault, CommandRefusesDdsOptionsWithoutDds) {
+  const auto r = swarmnav::testing::run_swarmnav("sweep --fault leader --trials 1 --clock realtime --quiet");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--clock realtime: applies to runs over DDS processes (--dds)"), std::string::npos)
+      << r.output;
+}
+
 TEST(SweepFault, CommandWritesOneFaultsCsvRowPerTrial) {
   const fs::path dir = fs::temp_directory_path() / "swarmnav_sweep_fault_test";
   fs::remove_all(dir);

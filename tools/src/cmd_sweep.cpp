@@ -7,7 +7,8 @@
 // trials per cell with one fault each (tools/sweep.hpp), the channel the scenario's unless --tau /
 // --loss are given; writes DIR/faults.csv and DIR/faults.json, prints the campaign table. Indoor
 // scenarios (corridor, building) take leader and follower campaigns, trial r drawing its random
-// initial state with seed + r too.
+// initial state with seed + r too. With `--dds [--clock C] [--topology T] [--speed X]`: every run
+// over DDS processes (process::run_dds), one at a time, run folders kept in DIR/runs/.
 #include "swarmnav/tools/command.hpp"
 #include "swarmnav/tools/out_dir.hpp"
 #include "swarmnav/tools/sweep.hpp"
@@ -40,6 +41,10 @@ struct CmdOptions {
   std::string at = "40,90";
   double duration = 5.0;
   int group = 0;
+  bool dds = false;
+  std::string clock;     ///< "" or lockstep | realtime (with --dds)
+  std::string topology;  ///< "" or p2p | relay (with --dds)
+  double speed = 1.0;
 };
 
 void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, bool tau_given, bool loss_given) {
@@ -61,6 +66,18 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, boo
     o.fault = f;
     if (!tau_given) o.tau = {base.channel.tau_com};  // a campaign runs on the scenario's channel
     if (!loss_given) o.loss = {base.channel.loss};
+  }
+  if (c.dds) {
+    DdsTrials d;
+    d.runs_dir = c.out.empty() ? std::filesystem::path() : std::filesystem::absolute(c.out) / "runs";
+    if (!c.clock.empty())
+      d.clock = c.clock == "lockstep" ? scenario::ClockMode::Lockstep : scenario::ClockMode::Realtime;
+    if (!c.topology.empty()) d.topology = c.topology == "p2p" ? scenario::Topology::P2p : scenario::Topology::Relay;
+    d.speed = c.speed;
+    o.dds = d;
+  } else if (!c.clock.empty() || !c.topology.empty()) {
+    throw std::invalid_argument(std::string(c.clock.empty() ? "--topology " + c.topology : "--clock " + c.clock) +
+                                ": applies to runs over DDS processes (--dds)");
   }
   o.runs = c.runs;
   o.seed = c.seed;
@@ -140,12 +157,25 @@ void setup_sweep(CLI::App& app, int& code) {
   auto* burst = app.add_option("--burst", c->burst,
                                "mean loss burst length in messages, >= 1 (default: the scenario's; 1 = independent)");
   auto* jitter = app.add_option("--jitter", c->jitter, "delay jitter std-dev in s, >= 0 (default: the scenario's)");
-  app.add_option("--threads", c->threads, "runs in parallel")->capture_default_str();
+  auto* threads = app.add_option("--threads", c->threads, "runs in parallel (in process)")->capture_default_str();
+  app.add_flag("--dds", c->dds,
+               "every run over DDS processes (N agents, the sim, a discovery server; faults as real kill -9 and "
+               "SIGSTOP/SIGCONT), one run at a time, each run folder kept in DIR/runs/<row>; needs --out");
+  app.add_option("--clock", c->clock, "with --dds: lockstep or realtime (default: the scenario's clock)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--topology", c->topology, "with --dds: p2p or relay (default: the scenario's)")
+      ->check(CLI::IsMember({"p2p", "relay"}));
+  auto* speed = app.add_option("--speed", c->speed, "with --dds and clock realtime: wall-clock period Ts / speed")
+                    ->capture_default_str();
   app.add_option("--out", c->out, "sweep folder: sweep.csv, sweep.json (none: print only)");
   app.add_flag("--json", c->json, "print sweep.json instead of the tables");
   app.add_flag("--quiet", c->quiet, "no progress bar");
   app.add_flag("--force", c->force, "empty the sweep folder first if it is not empty");
-  app.callback([c, burst, jitter, tau, loss] {
+  app.callback([c, burst, jitter, tau, loss, threads, speed] {
+    if (c->dds && threads->count() > 0 && c->threads != 1)
+      throw std::invalid_argument("--threads = " + std::to_string(c->threads) +
+                                  ": with --dds the runs go one at a time (each is N + 2 processes)");
+    if (speed->count() > 0 && !c->dds) throw std::invalid_argument("--speed: applies to runs over DDS (--dds)");
     std::optional<OutDir> out;
     if (!c->out.empty()) out.emplace(c->out, c->force);
     sweep_command(*c, burst->count() > 0, jitter->count() > 0, tau->count() > 0, loss->count() > 0);

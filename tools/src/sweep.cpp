@@ -1,6 +1,7 @@
 // `swarmnav sweep` library part: grid validation, parallel runs, sweep.csv / sweep.json, tables.
 #include "swarmnav/tools/sweep.hpp"
 
+#include "swarmnav/process/launcher.hpp"
 #include "swarmnav/scenario/configs.hpp"
 #include "swarmnav/sim/indoor_runner.hpp"
 #include "swarmnav/tools/progress.hpp"
@@ -49,6 +50,23 @@ std::string fmt_opt_value(double v) { return std::isfinite(v) ? num_text(v) : (s
 
 [[noreturn]] void bad(const std::string& option, const std::string& value, const std::string& what) {
   throw std::invalid_argument(option + " = " + value + ": " + what);
+}
+
+/// Run folder of row i of a DDS sweep: DIR/0000, DIR/0001, ...
+std::filesystem::path run_dir_of(const std::filesystem::path& dir, std::size_t i) {
+  char b[24];
+  std::snprintf(b, sizeof b, "%04zu", i);
+  return dir / b;
+}
+
+/// How the runs of a DDS sweep ran (sweep.json / faults.json "dds").
+nlohmann::json dds_json(const scenario::Scenario& base, const DdsTrials& d) {
+  const scenario::ClockMode clock = d.clock.value_or(base.clock);
+  nlohmann::json j{{"runs_dir", d.runs_dir.string()},
+                   {"clock", clock == scenario::ClockMode::Lockstep ? "lockstep" : "realtime"},
+                   {"topology", scenario::to_string(d.topology.value_or(base.transport.topology))}};
+  if (clock == scenario::ClockMode::Realtime) j["speed"] = d.speed;
+  return j;
 }
 
 /// A number of the summary, NaN when null or absent.
@@ -243,6 +261,16 @@ SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base)
           "must be in [1, N - 1] = [1, " + std::to_string(base.agents_count() - 1) + "] (0: N / 2)");
     if (f.kind == FaultKind::Follower && base.agents_count() < 2)
       bad("--fault", "follower", "the scenario has no follower");
+    if (o.dds && f.kind == FaultKind::Leader && base.mode == scenario::Mode::Indoor)
+      bad("--fault", "leader",
+          "the indoor leader failover does not run over DDS yet (docs/RELIABILITY.md \"Indoor leader kills\"); "
+          "run this campaign in process (without --dds)");
+  }
+  if (o.dds) {
+    if (o.dds->runs_dir.empty()) bad("--out", "''", "--dds keeps every run's folder: give the sweep a folder");
+    if (!(std::isfinite(o.dds->speed) && o.dds->speed > 0.0))
+      bad("--speed", fmt_opt_value(o.dds->speed), "must be finite and > 0");
+    o.threads = 1;  // a DDS run is N + 2 processes: one at a time
   }
   const double burst = o.burst.value_or(base.channel.burst_length);
   std::sort(o.tau.begin(), o.tau.end());
@@ -274,6 +302,8 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
         s.seed = o.seed + static_cast<std::uint64_t>(r);
         // Indoors the trial also draws its random initial state (5.4) with its seed.
         if (s.mode == scenario::Mode::Indoor && s.random_init.enabled) s.random_init.seed = s.seed;
+        if (o.dds && o.dds->clock) s.clock = *o.dds->clock;
+        if (o.dds && o.dds->topology) s.transport.topology = *o.dds->topology;
         SweepRow row;
         if (o.fault) {
           const scenario::FaultSpec f = draw_fault(*o.fault, s, s.seed);
@@ -304,7 +334,25 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
       SweepRow& row = rows[i];
       try {
         scenario::validate(jobs[i]);
-        if (jobs[i].mode == scenario::Mode::Indoor) {
+        if (o.dds) {
+          row.run_dir = run_dir_of(o.dds->runs_dir, i).string();
+          process::LaunchOptions lo;
+          lo.progress = false;
+          lo.narrate = false;
+          lo.speed = o.dds->speed;
+          lo.bin_dir = o.dds->bin_dir;
+          process::run_dds(jobs[i], row.run_dir, false, lo);
+          const std::filesystem::path file = std::filesystem::path(row.run_dir) / "summary.json";
+          std::ifstream in(file);
+          if (!in) throw std::runtime_error("cannot read " + file.string());
+          row.summary = nlohmann::json::parse(in);
+          for (const char* k : {"wall_time", "real_time_factor", "wall_seconds"}) row.summary.erase(k);
+          row.success = row.summary.value("success", false);
+          if (!row.success)
+            row.failure_cause = jobs[i].mode == scenario::Mode::Indoor
+                                    ? row.summary.value("failure_cause", std::string("unknown"))
+                                    : failure_cause(row.summary);
+        } else if (jobs[i].mode == scenario::Mode::Indoor) {
           sim::IndoorRunOptions io;  // no run folder, one thread per run
           const sim::IndoorResult res = sim::run_indoor(scenario::indoor_sim_config(jobs[i]), io);
           row.summary = nlohmann::json::parse(sim::indoor_summary_json(res));
@@ -392,6 +440,7 @@ nlohmann::json sweep_json(const scenario::Scenario& base, const SweepOptions& o_
   j["d_com"] = base.channel.d_com;
   j["duration"] = base.duration;
   j["threads"] = o.threads;
+  if (o.dds) j["dds"] = dds_json(base, *o.dds);
   j["wall_seconds"] = wall_seconds;
   j["total_runs"] = rows.size();
   j["thesis"] =
@@ -424,6 +473,7 @@ nlohmann::json sweep_json(const scenario::Scenario& base, const SweepOptions& o_
     nlohmann::json jr{{"tau_com", r.tau_com}, {"loss", r.loss}, {"seed", r.seed}, {"success", r.success}};
     if (!r.success) jr["failure_cause"] = r.failure_cause;
     if (!r.error.empty()) jr["error"] = r.error;
+    if (!r.run_dir.empty()) jr["run"] = r.run_dir;
     if (r.summary.is_object() && !r.summary["incidents"].empty()) jr["incidents"] = r.summary["incidents"];
     runs.push_back(std::move(jr));
   }
@@ -624,6 +674,7 @@ nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_
   j["loss"] = o.loss;
   j["burst_length"] = o.burst.value_or(base.channel.burst_length);
   j["threads"] = o.threads;
+  if (o.dds) j["dds"] = dds_json(base, *o.dds);
   j["wall_seconds"] = wall_seconds;
   j["total_runs"] = rows.size();
   struct Cell {
@@ -642,6 +693,8 @@ nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_
       ++c.causes[r.failure_cause];
       c.failed.push_back({{"seed", r.seed}, {"agent", r.fault_agent}, {"t", r.fault_t}, {"cause", r.failure_cause}});
       if (!r.fault_group.empty()) c.failed.back()["group"] = r.fault_group;
+      if (!r.run_dir.empty()) c.failed.back()["run"] = r.run_dir;
+      if (!r.error.empty()) c.failed.back()["error"] = r.error;
     }
     if (!r.summary.is_object()) continue;
     const double fo = first_failover(r.summary);

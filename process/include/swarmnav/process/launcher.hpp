@@ -50,6 +50,9 @@ struct LaunchOptions {
   /// clock realtime: every process's wall-clock period is Ts / speed (their --speed), > 0; 1 is
   /// true real time. No effect in lockstep.
   double speed = 1.0;
+  /// stdout: summary.json (json) or the timeline at the end; stderr: a line per injected fault.
+  /// false for runs that are one of many (`swarmnav sweep --dds` trials): launcher.log has it all.
+  bool narrate = true;
 };
 
 /// Runs an outdoor scenario over DDS processes into out_dir. Prints summary.json (json) or the

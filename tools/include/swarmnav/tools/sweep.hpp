@@ -18,6 +18,12 @@
 //
 // Runs are spread over worker threads, one run per thread at a time; every run depends only on its
 // scenario, so results (rows, in grid order) do not depend on the thread count.
+//
+// Over DDS (SweepOptions::dds, `swarmnav sweep --dds`): every run is process::run_dds, real
+// processes (N agents, the sim, a discovery server), one run at a time, each into its own run
+// folder, kept. The scenario's faults are then real: kill -9, SIGSTOP/SIGCONT of the agent's
+// process. In lockstep the rows are the in-process rows (DDS lockstep equals in-process bit for bit,
+// docs/TRANSPORT.md); with clock realtime they are what the timing of the machine gives.
 #include "swarmnav/scenario/scenario.hpp"
 
 #include <nlohmann/json.hpp>
@@ -47,6 +53,15 @@ struct FaultCampaign {
   int group = 0;
 };
 
+/// Runs over DDS processes instead of in process.
+struct DdsTrials {
+  std::filesystem::path runs_dir;              ///< run folder of row i: runs_dir/<i as 4 digits>, kept
+  std::optional<scenario::ClockMode> clock;    ///< overrides the scenario's clock
+  std::optional<scenario::Topology> topology;  ///< overrides the scenario's transport.topology
+  double speed = 1.0;  ///< clock realtime: each process's wall-clock period is Ts / speed, finite > 0
+  std::string bin_dir;  ///< swarmnav-sim/-agent location; empty: as process::LaunchOptions::bin_dir
+};
+
 struct SweepOptions {
   std::vector<double> tau{0.0, 0.1, 0.2, 0.3, 0.5};  ///< s, one-hop delays tau_com (4.2), each finite >= 0
   std::vector<double> loss{0.0, 0.1, 0.2, 0.4};      ///< message loss probabilities, each in [0, 1)
@@ -57,6 +72,7 @@ struct SweepOptions {
   int threads = 2;                     ///< runs in parallel, >= 1
   bool progress = false;               ///< progress bar with ETA on stderr
   std::optional<FaultCampaign> fault;  ///< set: a fault campaign (trials replace runs)
+  std::optional<DdsTrials> dds;        ///< set: every run over DDS processes, one at a time (threads = 1)
 };
 
 /// One run of the grid.
@@ -72,6 +88,7 @@ struct SweepRow {
   std::string failure_cause;
   std::string error;       ///< what() if the run threw
   nlohmann::json summary;  ///< the run's summary.json (null if it threw)
+  std::string run_dir;     ///< over DDS: the run's folder (logs/ included); in process: empty
   // Fault campaigns only.
   std::string fault;                       ///< "" or the FaultKind of the campaign
   core::AgentId fault_agent = 0;           ///< the agent hit (a partition: the first of its group)
@@ -86,8 +103,9 @@ struct SweepRow {
 std::vector<double> parse_number_list(const std::string& text, const std::string& option);
 
 /// Checks the options against the scenario (outdoor, tau >= 0, 0 <= loss < 1, runs/threads >= 1,
-/// burst >= 1 and >= loss/(1-loss) for every loss when burst > 1 (Gilbert chain), jitter >= 0);
-/// throws std::invalid_argument naming the option and value. Returns the sorted, de-duplicated grid.
+/// burst >= 1 and >= loss/(1-loss) for every loss when burst > 1 (Gilbert chain), jitter >= 0;
+/// over DDS: a runs folder, speed > 0, no indoor leader campaign); throws std::invalid_argument
+/// naming the option and value. Returns the sorted, de-duplicated grid (threads = 1 over DDS).
 SweepOptions validated(const SweepOptions& o, const scenario::Scenario& base);
 
 /// Runs the grid: for tau in o.tau, loss in o.loss, r in [0, runs): the base scenario with
