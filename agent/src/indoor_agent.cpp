@@ -533,7 +533,12 @@ IndoorAgent::IndoorAgent(const IndoorParams& params, std::size_t swarm_size, cor
   lost_steps_ = steps_of(p_.T_lost, p_.Ts);
   settle_steps_ = steps_of(p_.T_settle, p_.Ts);
   mem_steps_ = steps_of(p_.T_mem, p_.Ts);
-  if (leading_ && p_.failover == Failover::Elect) claim_ = {0, id_, 0, 0};
+  claim_ = initial_claim(p_, id_, leader);
+}
+
+IndoorClaim IndoorAgent::initial_claim(const IndoorParams& params, core::AgentId id, bool leader) {
+  if (leader && params.failover == Failover::Elect) return {0, id, 0, 0};
+  return IndoorClaim{};
 }
 
 IndoorStep IndoorAgent::step(const core::Perception& perception, const std::vector<std::int32_t>& ranks,

@@ -52,7 +52,8 @@ bool expect(const char*& p, const char* lit) {
 
 std::string encode_indoor_report(const IndoorReport& r) {
   std::string s = "id=" + std::to_string(r.id) + " k=" + std::to_string(r.tick) + " rank=" + std::to_string(r.rank) +
-                  " wp=" + std::to_string(r.waypoint) + " tgt=";
+                  " wp=" + std::to_string(r.waypoint) + " lead=" + (r.led ? "1" : "0") + (r.leads ? "1" : "0") +
+                  (r.took_lead ? "1" : "0") + (r.stepped_back ? "1" : "0") + " tgt=";
   if (r.has_target) {
     append_double(s, r.target_rel.x());
     s += ',';
@@ -81,6 +82,12 @@ bool decode_indoor_report(const std::string& text, IndoorReport& r) {
   r.rank = static_cast<std::int32_t>(rank);
   p = end;
   if (!expect(p, " wp=") || !parse_u64(p, r.waypoint)) return false;
+  if (!expect(p, " lead=")) return false;
+  bool* flags[] = {&r.led, &r.leads, &r.took_lead, &r.stepped_back};
+  for (bool* f : flags) {
+    if (*p != '0' && *p != '1') return false;
+    *f = *p++ == '1';
+  }
   if (!expect(p, " tgt=")) return false;
   if (std::strncmp(p, "none", 4) == 0) {
     r.has_target = false;
@@ -109,8 +116,8 @@ IndoorNode::IndoorNode(const IndoorNodeConfig& config, transport::Bus& bus)
       channel_(config.id, config.channel, config.params.Ts, config.seed),
       // (5.26) initial estimates: N - 1 for followers, 0 for the leader (5.23).
       rank_(config.id == config.leader ? 0 : static_cast<std::int32_t>(config.swarm_size) - 1) {
-  if (is_leader()) leader_ = std::make_unique<agent::IndoorLeader>(cfg_.params, cfg_.swarm_size, cfg_.path_o);
-  else follower_ = std::make_unique<agent::IndoorFollower>(cfg_.params, cfg_.swarm_size);
+  agent_ = std::make_unique<agent::IndoorAgent>(cfg_.params, cfg_.swarm_size, cfg_.id, cfg_.id == cfg_.leader,
+                                                 cfg_.path_o);
 }
 
 int IndoorNode::poll() {
@@ -157,9 +164,16 @@ int IndoorNode::poll() {
     // Sigma agreement: whether a sensed agent's broadcast of k - 1 listed me among the edges its own rules kept.
     const bool agree = cfg_.params.sigma_agreement == agent::SigmaAgreement::Either;
     peer_kept_.assign(agree ? perc.agents.size() : 0, 0);
+    // Their claims to the lead (failover elect), aligned with perc.agents; none when not heard.
+    const bool elect = cfg_.params.failover == agent::Failover::Elect;
+    claims_.assign(elect ? perc.agents.size() : 0, agent::IndoorClaim{});
     if (tick.k == 0) {
-      for (std::size_t a = 0; a < perc.agents.size(); ++a)
+      for (std::size_t a = 0; a < perc.agents.size(); ++a) {
         ranks_[a] = perc.agents[a].id == cfg_.leader ? 0 : initial_rank;
+        if (elect)
+          claims_[a] =
+              agent::IndoorAgent::initial_claim(cfg_.params, perc.agents[a].id, perc.agents[a].id == cfg_.leader);
+      }
     } else {
       sensed_.clear();
       for (const auto& a : perc.agents) sensed_.push_back(a.id);
@@ -170,38 +184,36 @@ int IndoorNode::poll() {
           if (perc.agents[a].id != e.agent_id) continue;
           ranks_[a] = e.rank;
           if (agree) peer_kept_[a] = std::binary_search(e.sigma_kept.begin(), e.sigma_kept.end(), id());
+          if (elect && e.claim_id != 0) claims_[a] = {e.claim_key, e.claim_id, e.claim_hops, e.waypoint};
         }
       }
     }
 
-    agent::IndoorStep out;
-    const std::vector<core::AgentId>* sigma = nullptr;
-    const std::vector<core::AgentId>* kept = nullptr;
     const agent::PeerKeptFlags peer(peer_kept_);
-    std::uint64_t waypoint = 0;
-    if (leader_) {
-      const core::Vec2 r_o(st->second.r_o.x(), st->second.r_o.y());  // the leader alone knows its position
-      out = leader_->step(perc, ranks_, r_o, &peer);
-      sigma = &leader_->sigma_neighbours();
-      kept = &leader_->own_kept();
-      waypoint = leader_->waypoint_index();
-    } else {
-      out = follower_->step(perc, ranks_, &peer);
-      sigma = &follower_->sigma_neighbours();
-      kept = &follower_->own_kept();
-    }
+    // Its own position: read by the agent only while it leads or when it takes the lead (a follower
+    // does not know it, 5.2.4).
+    const core::Vec2 r_o(st->second.r_o.x(), st->second.r_o.y());
+    const bool led = agent_->leading();
+    const agent::IndoorStep out = agent_->step(perc, ranks_, claims_, r_o, &peer);
     rank_ = out.rank;
+    const agent::IndoorClaim& claim = agent_->claim();
 
     core::SwarmEntry e;
     e.agent_id = id();
     e.swarm_id = cfg_.swarm_id;
     e.stamp = tick.t;
     e.seq = tick.k;
-    e.state = leader_ ? core::TaskState::Lead : core::TaskState::Flow;
+    e.state = agent_->leading() ? core::TaskState::Lead : core::TaskState::Flow;
     e.v_o = core::Vec3(out.u.x(), out.u.y(), 0.0) / cfg_.params.Ts;
     e.u_o = core::Vec3(out.u.x(), out.u.y(), 0.0);
     e.rank = out.rank;
-    e.sigma_kept = *kept;
+    e.sigma_kept = agent_->own_kept();
+    if (!claim.none()) {
+      e.claim_key = claim.key;
+      e.claim_id = claim.id;
+      e.claim_hops = claim.hops;
+      e.waypoint = claim.waypoint;
+    }
     bus_.publish_entry(e);
 
     IndoorReport rep;
@@ -210,8 +222,12 @@ int IndoorNode::poll() {
     rep.rank = out.rank;
     rep.has_target = out.has_target;
     rep.target_rel = out.target_rel;
-    rep.waypoint = waypoint;
-    rep.sigma = *sigma;
+    rep.waypoint = agent_->waypoint_index();
+    rep.sigma = agent_->sigma_neighbours();
+    rep.led = led;
+    rep.leads = agent_->leading();
+    rep.took_lead = agent_->took_lead();
+    rep.stepped_back = agent_->stepped_back();
     bus_.publish_event({tick.t, id(), kIndoorReportKind, encode_indoor_report(rep)});
 
     core::Command c;

@@ -97,7 +97,8 @@ node::IndoorNodeConfig indoor_node_config(const Scenario& s, AgentId id) {
   c.swarm_id = s.swarm_id;
   c.swarm_size = ids.size();
   c.params = s.indoor;
-  if (id == s.leader) c.path_o = indoor_leader_path(s, scenario_map(s));
+  // Every agent holds the path with failover elect (a successor flies the rest of it), else the leader.
+  if (id == s.leader || s.indoor.failover == agent::Failover::Elect) c.path_o = indoor_leader_path(s, scenario_map(s));
   c.channel = s.channel;
   c.seed = s.seed;
   return c;

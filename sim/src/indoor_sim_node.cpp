@@ -44,6 +44,13 @@ IndoorSimNode::IndoorSimNode(const IndoorSimConfig& c, transport::Bus& bus, cons
   sigma_.resize(N_);
   have_cmd_.assign(N_, 0);
   have_rep_.assign(N_, 0);
+  led_.assign(N_, 0);
+  leads_.assign(N_, 0);
+  led_[leader_] = leads_[leader_] = 1;
+  took_.assign(N_, 0);
+  yielded_.assign(N_, 0);
+  waypoint_.assign(N_, 0);
+  wp_agent_ = leader_;
   monitor_ = std::make_unique<IndoorMonitor>(c_.duration);
   max_ticks_ = static_cast<std::uint64_t>(std::ceil(c_.duration / P.Ts)) + 1;
   record_ = std::make_unique<IndoorRecord>(c_, out_dir);
@@ -55,7 +62,7 @@ IndoorSimNode::~IndoorSimNode() = default;
 void IndoorSimNode::write_ticks(std::uint64_t tick, bool with_input) {
   record_->tick_rows(tick, *world_, with_input, [&](std::size_t i) {
     return IndoorRow{u_[i], has_target_[i] != 0, target_rel_[i], with_input ? rank_next_[i] : rank_now_[i],
-                     i == leader_};
+                     (with_input ? led_[i] : leads_[i]) != 0};
   });
 }
 
@@ -64,8 +71,8 @@ void IndoorSimNode::publish_tick() {
   // Faults due at t: the agent is dead from this tick on (neither senses nor is sensed).
   while (next_fault_ < c_.faults.size() && c_.faults[next_fault_].t <= t + 1e-12) {
     const FaultConfig& f = c_.faults[next_fault_++];
-    // Its agents (node::IndoorNode) do not elect: a lost leader's failover stays open (null).
-    if (index_.at(f.agent) == leader_ && world_->alive(leader_)) record_->leader_lost(t);
+    const std::size_t i = index_.at(f.agent);
+    if (world_->alive(i) && leads_[i]) record_->leader_lost(t);
     world_->set_alive(index_.at(f.agent), false);
     record_->event(t, f.agent, "killed", "fault " + f.kind);
   }
@@ -147,7 +154,11 @@ bool IndoorSimNode::poll() {
     has_target_[i] = rep.has_target ? 1 : 0;
     target_rel_[i] = rep.target_rel;
     sigma_[i] = rep.sigma;
-    if (i == leader_) leader_waypoint_ = rep.waypoint;
+    led_[i] = rep.led ? 1 : 0;
+    leads_[i] = rep.leads ? 1 : 0;
+    took_[i] = rep.took_lead ? 1 : 0;
+    yielded_[i] = rep.stepped_back ? 1 : 0;
+    waypoint_[i] = rep.waypoint;
     have_rep_[i] = 1;
   }
   if (!waiting_for().empty()) return false;
@@ -157,13 +168,15 @@ bool IndoorSimNode::poll() {
 
 void IndoorSimNode::complete_tick() {
   const double t = this->t();
-  // Dead agents: no input, rank frozen, no target (as IndoorRunner).
+  // Dead agents: no input, rank frozen, no target, the state they died in (as IndoorRunner).
   for (std::size_t i = 0; i < N_; ++i) {
     if (world_->alive(i)) continue;
     u_[i] = Vec2::Zero();
     rank_next_[i] = rank_now_[i];
     has_target_[i] = 0;
     sigma_[i].clear();
+    led_[i] = leads_[i];
+    took_[i] = yielded_[i] = 0;
   }
   // Reductions in agent order.
   std::int32_t tick_max = 0;
@@ -184,8 +197,11 @@ void IndoorSimNode::complete_tick() {
     }
   }
   record_->end_of_step(k_, tick_max, sigma_deg, alive, asymmetric);
-  record_->waypoint(t, c_.leader, leader_waypoint_,
-                    c_.path_o[std::min<std::size_t>(leader_waypoint_, c_.path_o.size() - 1)]);
+  if (c_.params.failover == agent::Failover::Elect) leader_changes(t);
+  if (world_->alive(wp_agent_) && leads_[wp_agent_]) {
+    const std::size_t m = std::min<std::size_t>(waypoint_[wp_agent_], c_.path_o.size() - 1);
+    record_->waypoint(t, c_.ids[wp_agent_], m, c_.path_o[m]);
+  }
   write_ticks(k_, true);
 
   // (5.1) integrate, then check the true state.
@@ -200,6 +216,24 @@ void IndoorSimNode::complete_tick() {
   if (k_ >= max_ticks_) over_ = true;
   if (k_ % 100 == 0) record_->flush();
   if (!over_) publish_tick();
+}
+
+// Failover: who took the lead or stepped back in the steps of tick k (events), the agent whose
+// way-point is recorded (the lowest live index that leads), and the recorder's failover metrics
+// (leaders after the steps of tick k, every live rank below N), as IndoorRunner records them.
+void IndoorSimNode::leader_changes(double t) {
+  bool all_ranked = true;
+  std::size_t first = N_;
+  for (std::size_t i = 0; i < N_; ++i) {
+    if (!world_->alive(i)) continue;
+    if (took_[i])
+      record_->event(t, c_.ids[i], "lead", "took the lead, target p" + std::to_string(waypoint_[i] + 1));
+    if (yielded_[i]) record_->event(t, c_.ids[i], "yield", "heard the claim of a leader of lower id");
+    if (leads_[i] && first == N_) first = i;
+    if (rank_next_[i] >= static_cast<std::int32_t>(N_)) all_ranked = false;
+  }
+  if (first < N_) wp_agent_ = first;
+  record_->leaders(t, leads_, *world_, all_ranked);
 }
 
 IndoorResult IndoorSimNode::finish(double wall_seconds) {

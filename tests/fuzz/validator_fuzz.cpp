@@ -85,7 +85,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         e.r_o = b.vec3(), e.v_o = b.vec3(), e.u_o = b.vec3();
         e.rank = b.take<std::int32_t>();
         e.waypoint = b.take<std::int32_t>();
+        if (b.take<std::uint8_t>() % 2) {  // half the entries carry a claim (indoor failover), any bytes
+          e.claim_key = b.take<std::int8_t>();
+          e.claim_id = b.take<std::uint8_t>() % 12;
+          e.claim_hops = b.take<std::int8_t>();
+        }
         if (!v.entry(e, from)) {
+          SWARMNAV_FUZZ_CHECK(e.claim_id != 0 || (e.claim_key == 0 && e.claim_hops == 0),
+                              "an accepted entry without a claim has claim key and hops 0");
+          SWARMNAV_FUZZ_CHECK(e.claim_id == 0 || (e.claim_key >= 0 && e.claim_hops >= 0 &&
+                                                    static_cast<std::size_t>(e.claim_hops) < limits().agents.size()),
+                              "an accepted claim has key >= 0 and hops in [0, N)");
           SWARMNAV_FUZZ_CHECK(e.r_o.allFinite() && e.v_o.allFinite() && e.u_o.allFinite() && std::isfinite(e.stamp),
                               "an accepted entry is finite");
           SWARMNAV_FUZZ_CHECK(in_box(e.r_o), "an accepted entry lies in the box");

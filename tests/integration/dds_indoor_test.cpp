@@ -118,6 +118,15 @@ std::string log_tail(const fs::path& dir, const std::string& name) {
   return swarmnav::process::tail_file((dir / "logs" / (name + ".log")).string(), 20);
 }
 
+// The in-process reference: IndoorRunner's run folder, every tick recorded.
+void run_reference(const Scenario& s, const fs::path& dir) {
+  swarmnav::sim::IndoorRunOptions o;
+  o.out_dir = dir.string();
+  o.record_every = 1;
+  o.threads = 1;
+  swarmnav::sim::run_indoor(swarmnav::scenario::indoor_sim_config(s), o);
+}
+
 // The in-process reference (IndoorRunner) and the DDS run of the corridor, computed once.
 class DdsIndoorCorridor : public ::testing::Test {
  protected:
@@ -125,13 +134,7 @@ class DdsIndoorCorridor : public ::testing::Test {
     ref_ = new fs::path(temp_dir("ref"));
     run_ref(corridor(), *ref_);
   }
-  static void run_ref(const Scenario& s, const fs::path& dir) {
-    swarmnav::sim::IndoorRunOptions o;
-    o.out_dir = dir.string();
-    o.record_every = 1;
-    o.threads = 1;
-    swarmnav::sim::run_indoor(swarmnav::scenario::indoor_sim_config(s), o);
-  }
+  static void run_ref(const Scenario& s, const fs::path& dir) { run_reference(s, dir); }
   static void TearDownTestSuite() {
     // Folders of a failed suite stay for inspection (their paths are printed).
     const bool keep = ::testing::UnitTest::GetInstance()->failed_test_count() > 0;
@@ -211,6 +214,60 @@ TEST_F(DdsIndoorCorridor, RelayRunEqualsInprocessBitForBitAndCompletes) {
   const int code = swarmnav::process::run_dds(s, dir.string(), true, launch_options());
   expect_equal_complete_run(ref, dir, code, "relay");
   if (!HasFailure()) {
+    fs::remove_all(ref);
+    fs::remove_all(dir);
+  }
+}
+
+// Indoor leader failover (indoor.failover elect, the default) over DDS: the leader's process is
+// killed with kill -9 at kLeaderKill; the claims travel in the entries (SwarmEntry claim_*), a
+// successor leads the rest of the path, and the run folder is IndoorRunner's bit for bit.
+constexpr double kLeaderKill = 5.0;  // s, mid-corridor (the run without faults ends at 14 s)
+constexpr AgentId kCorridorLeader = kCorridorAgents;  // agent N (5.2)
+
+Scenario corridor_leader_killed() {
+  Scenario s = corridor();
+  s.name = "corridor_leader_killed";
+  swarmnav::scenario::FaultSpec f;
+  f.t = kLeaderKill;
+  f.agent = kCorridorLeader;
+  f.kind = "kill";
+  s.faults.push_back(f);
+  return s;
+}
+
+TEST(DdsIndoorFailover, NodesOverMemoryBusEqualIndoorRunnerWithTheLeaderKilled) {
+  const Scenario s = corridor_leader_killed();
+  const fs::path ref = temp_dir("failover_ref"), dir = temp_dir("failover_mem");
+  run_reference(s, ref);
+  swarmnav::process::run_indoor_nodes_inproc(s, dir.string());
+  expect_same_run_folder(ref, dir);
+  if (!HasFailure()) {
+    fs::remove_all(ref);
+    fs::remove_all(dir);
+  }
+}
+
+TEST(DdsIndoorFailover, LeaderKilledLockstepDdsRunEqualsInprocessAndASuccessorLeads) {
+  const Scenario s = corridor_leader_killed();
+  const fs::path ref = temp_dir("failover_ref_dds"), dir = temp_dir("failover_dds");
+  run_reference(s, ref);
+  const int code = swarmnav::process::run_dds(s, dir.string(), true, launch_options());
+  expect_same_run_folder(ref, dir, "p2p");
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "summary.json"));
+  EXPECT_TRUE(j.at("success").get<bool>()) << j.dump(2);
+  EXPECT_EQ(code, 0);
+  ASSERT_EQ(j.at("leaders").size(), 2u) << j.at("leaders").dump();
+  EXPECT_NE(j["leaders"][1]["id"], kCorridorLeader);
+  ASSERT_EQ(j.at("failover_s").size(), 1u);
+  EXPECT_TRUE(j["failover_s"][0].is_number()) << j["failover_s"].dump();
+  bool killed = false;
+  std::istringstream log(slurp(dir / "logs" / "launcher.log"));
+  for (std::string l; std::getline(log, l);)
+    if (l.find("kill -9 agent-" + std::to_string(kCorridorLeader)) != std::string::npos) killed = true;
+  EXPECT_TRUE(killed) << "no kill -9 of the leader's process in " << dir / "logs" / "launcher.log";
+  if (HasFailure()) std::cerr << "kept: " << ref << " " << dir << "\n--- sim log tail ---\n" << log_tail(dir, "sim");
+  else {
     fs::remove_all(ref);
     fs::remove_all(dir);
   }

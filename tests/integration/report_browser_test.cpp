@@ -232,6 +232,21 @@ TEST_F(ReportBrowser, RealSweepHeatMaps) {
   }
 }
 
+TEST_F(ReportBrowser, RealFaultCampaignReport) {
+  // A real leader-kill campaign of the default outdoor mission (swarmnav sweep --fault), then its
+  // report: the campaign table and the closest-pair and failover plots.
+  const fs::path faults = out_dir() / "faults";
+  fs::remove_all(faults);
+  swarmnav({"sweep", "--fault", "leader", "--trials", "3", "--at", "40,90", "--quiet", "--out", faults.string()},
+           "faults");
+  swarmnav({"report", faults.string(), "--out", (out_dir() / "faults.html").string()}, "faults_report");
+  const auto v = browser_verdict(out_dir() / "faults.html", "faults");
+  ASSERT_TRUE(v.is_object()) << "faults: no verdict";
+  EXPECT_TRUE(v["ok"].get<bool>()) << v.dump();
+  ASSERT_EQ(v["plots"].size(), 2u);  // closest pair and failover time against the fault time
+  for (const auto& p : v["plots"]) EXPECT_EQ(p["points"].get<int>(), 3) << "fault plot: " << p["title"];
+}
+
 TEST_F(ReportBrowser, BuildingStudyReport) {
   const fs::path study = out_dir() / "building_study";
   fs::remove_all(study);

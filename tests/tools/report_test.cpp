@@ -1,11 +1,13 @@
 // Unit tests of `swarmnav report`: the page is self-contained (nothing fetched, data inline), the
 // embedded data and the plotted metrics are what the run folder says, downsampling keeps bounds.
 #include "swarmnav/tools/report.hpp"
+#include "swarmnav/tools/sweep.hpp"
 
 #include "report_fixture.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -325,6 +327,38 @@ TEST(ReportStudy, SweepHeatMapOfSuccess) {
     }
   // The other numeric columns get a heat map each (seed is not a metric).
   EXPECT_EQ(data["figures"].size(), 3u);
+}
+
+constexpr int kFaultTrials = 4;
+constexpr double kFaultLoss = 0.3;  // lossy enough that failover times differ between trials
+
+TEST(ReportStudy, FaultCampaignTableFromFaultsCsvEqualsFaultsJson) {
+  const auto dir = scratch("faults");
+  const auto base = swarmnav::scenario::default_outdoor_scenario(8);
+  swarmnav::tools::SweepOptions o;
+  o.tau = {base.channel.tau_com};
+  o.loss = {0.0, kFaultLoss};
+  swarmnav::tools::FaultCampaign f;
+  f.kind = swarmnav::tools::FaultKind::Leader;
+  f.trials = kFaultTrials;
+  o.fault = f;
+  const auto rows = swarmnav::tools::run_sweep(base, o);
+  swarmnav::tools::write_fault_csv(dir / "faults.csv", rows);
+  const auto campaign = swarmnav::tools::fault_json(base, o, rows, 0.0);
+  const auto data = embedded_data(rp::report_html(dir));
+  EXPECT_EQ(data["kind"], "study");
+  EXPECT_EQ(data["faults_count"], 2 * kFaultTrials);
+  // Read back from the CSV, the table is the campaign's own (one aggregation, tools::fault_table).
+  EXPECT_EQ(data["faults_table"], campaign["table"]);
+  // One line per (tau_com, loss) cell, one point per trial, in fault-time order.
+  const auto& fig = data["figures"][0];
+  EXPECT_EQ(fig["id"], "faults_min_distance");
+  ASSERT_EQ(fig["lines"].size(), 2u);
+  for (const auto& line : fig["lines"]) {
+    ASSERT_EQ(line["x"].size(), static_cast<std::size_t>(kFaultTrials));
+    EXPECT_TRUE(std::is_sorted(line["x"].begin(), line["x"].end()));
+  }
+  EXPECT_EQ(data["figures"][1]["id"], "faults_failover");
 }
 
 TEST(ReportFolders, DefaultOutputIsInsideTheFolder) {

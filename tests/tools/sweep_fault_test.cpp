@@ -191,15 +191,6 @@ TEST(SweepFault, DdsCampaignNeedsARunsFolderAndAPositiveSpeed) {
   EXPECT_EQ(tl::validated(o, base()).threads, 1);  // one DDS run (N + 2 processes) at a time
 }
 
-TEST(SweepFault, DdsIndoorLeaderCampaignIsRefusedNamingTheFault) {
-  auto o = corridor_campaign(tl::FaultKind::Leader);
-  o.dds = tl::DdsTrials{};
-  o.dds->runs_dir = fs::temp_directory_path() / "swarmnav_sweep_dds_unused";
-  EXPECT_NE(message([&] { tl::validated(o, corridor()); }).find("--fault = leader"), std::string::npos);
-  o.fault->kind = tl::FaultKind::Follower;  // the thesis agent over DDS: a follower kill runs
-  EXPECT_EQ(message([&] { tl::validated(o, corridor()); }), "");
-}
-
 TEST(SweepFault, CommandRefusesDdsOptionsWithoutDds) {
   const auto r = swarmnav::testing::run_swarmnav("sweep --fault leader --trials 1 --clock realtime --quiet");
   EXPECT_NE(r.exit_code, 0);

@@ -161,6 +161,40 @@ TEST(SampleCheck, OtherSwarmRejected) {
   EXPECT_EQ(v.entry(e, kFromPeer), RejectCause::UnknownSwarm);
 }
 
+TEST(SampleCheck, ClaimOfAKnownAgentWithinNHopsIsAccepted) {
+  SampleValidator v = agent_validator();
+  auto e = entry();
+  e.claim_id = kPeer;
+  e.claim_key = 1;   // a candidate's remembered rank
+  e.claim_hops = 1;  // relayed once
+  EXPECT_EQ(v.entry(e, kFromPeer), std::nullopt);
+}
+
+TEST(SampleCheck, ClaimOfAnUnknownAgentIsRejected) {
+  SampleValidator v = agent_validator();
+  auto e = entry();
+  e.claim_id = 999;
+  EXPECT_EQ(v.entry(e, kFromPeer), RejectCause::UnknownAgent);
+}
+
+TEST(SampleCheck, ClaimWithNegativeKeyOrTooManyHopsIsMalformed) {
+  for (auto [key, hops] : {std::pair{-1, 0}, {0, -1}, {0, 1000}}) {
+    SampleValidator v = agent_validator();
+    auto e = entry();
+    e.claim_id = kPeer;
+    e.claim_key = key;
+    e.claim_hops = hops;
+    EXPECT_EQ(v.entry(e, kFromPeer), RejectCause::Malformed) << "key " << key << " hops " << hops;
+  }
+}
+
+TEST(SampleCheck, NoClaimWithKeyOrHopsSetIsMalformed) {
+  SampleValidator v = agent_validator();
+  auto e = entry();
+  e.claim_hops = 3;  // claimant 0: no claim, so nothing else may be set
+  EXPECT_EQ(v.entry(e, kFromPeer), RejectCause::Malformed);
+}
+
 TEST(SampleCheck, UnsortedAliveListIsMalformed) {
   SampleValidator v = agent_validator();
   auto t = tick(kNow);

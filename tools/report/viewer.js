@@ -749,7 +749,8 @@
     const d = DATA;
     document.getElementById('title').textContent = 'swarmnav study — ' + (d.title || '');
     document.getElementById('subtitle').textContent = (d.runs_count !== undefined ? d.runs_count + ' runs (runs.csv)' : '') +
-      (d.sweep_count !== undefined ? (d.runs_count !== undefined ? ', ' : '') + d.sweep_count + ' sweep runs (sweep.csv)' : '');
+      (d.sweep_count !== undefined ? (d.runs_count !== undefined ? ', ' : '') + d.sweep_count + ' sweep runs (sweep.csv)' : '') +
+      (d.faults_count !== undefined ? (d.runs_count !== undefined || d.sweep_count !== undefined ? ', ' : '') + d.faults_count + ' fault trials (faults.csv)' : '');
     const plots = buildFigures(app, d.figures);
     if (d.runs_table) {
       const card = el('div', { class: 'card' }, [el('h2', { text: 'Runs by shape and width' })]);
@@ -760,6 +761,25 @@
         t.appendChild(el('tr', {}, [r.shape, fmt(r.width, 2), String(r.runs), fmt(r.success_rate, 1), causes || '–', fmt(r.min_pair_distance), fmt(r.min_wall_distance), r.max_rank === null ? '–' : String(r.max_rank), fmt(r.mean_time, 1)].map(v => el('td', { text: v }))));
       }
       card.appendChild(t); app.appendChild(card);
+    }
+    if (d.faults_table) {
+      const card = el('div', { class: 'card' }, [el('h2', { text: 'Fault campaign (faults.csv)' })]);
+      const t = el('table');
+      t.appendChild(el('tr', {}, ['fault', 'duration (s)', 'tau_com (s)', 'loss', 'success', 'failure causes', 'failover median (s)', 'failover max (s)', 'two leaders max (s)', 'closest pair (m)'].map(h => el('th', { text: h }))));
+      for (const r of d.faults_table) {
+        const causes = Object.keys(r.failure_causes).map(k => k + ' ×' + r.failure_causes[k]).join(', ');
+        t.appendChild(el('tr', {}, [r.fault, r.duration === null ? '–' : fmt(r.duration, 1), fmt(r.tau_com, 2), fmt(r.loss, 2), r.successes + '/' + r.trials, causes || '–', fmt(r.failover_s_median, 2), fmt(r.failover_s_max, 2), fmt(r.two_leaders_s_max, 2), fmt(r.min_distance_min, 2)].map(v => el('td', { text: v }))));
+      }
+      card.appendChild(t);
+      const failed = d.faults_table.flatMap(r => r.failed.map(f => Object.assign({ cell: r.fault + ', tau_com ' + r.tau_com + ' s, loss ' + r.loss }, f)));
+      if (failed.length) {
+        card.appendChild(el('h2', { text: 'Failed trials' }));
+        const ft = el('table');
+        ft.appendChild(el('tr', {}, ['cell', 'seed', 'agent', 'fault time (s)', 'cause', 'closest pair (m)'].map(h => el('th', { text: h }))));
+        for (const f of failed) ft.appendChild(el('tr', {}, [f.cell, f.seed, f.agent, fmt(f.t, 1), f.cause, fmt(f.min_distance, 2)].map(v => el('td', { text: v }))));
+        card.appendChild(ft);
+      }
+      app.appendChild(card);
     }
     if (d.study) { const card = el('div', { class: 'card' }, [el('h2', { text: 'study.json' })]); card.appendChild(kvTable(d.study)); app.appendChild(card); }
     return { plots: plots };

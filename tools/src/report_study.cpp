@@ -1,6 +1,10 @@
 // The JSON embedded in the report of a study folder: success rate against corridor width per
-// shape (thesis Fig 5.13) from runs.csv, and delay/loss heat maps from sweep.csv (docs/REPORT.md).
+// shape (thesis Fig 5.13) from runs.csv, delay/loss heat maps from sweep.csv, and the fault
+// campaign's table from faults.csv (docs/REPORT.md).
 #include "swarmnav/tools/report.hpp"
+#include "swarmnav/tools/sweep.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cctype>
@@ -10,6 +14,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <tuple>
 
 namespace swarmnav::tools::report {
 namespace fs = std::filesystem;
@@ -239,11 +244,96 @@ void add_sweep(const CsvTable& t, nlohmann::json& data) {
   data["sweep_count"] = t.rows.size();
 }
 
+// faults.csv (swarmnav sweep --fault, docs/RELIABILITY.md): one row per trial. The campaign table
+// (tools::fault_table, as faults.json has it) and, per cell, the closest pair and the failover time
+// against the fault time.
+void add_faults(const CsvTable& t, nlohmann::json& data) {
+  const int c_tau = find_column(t, {"tau_com"}), c_loss = find_column(t, {"loss"}), c_seed = find_column(t, {"seed"}),
+            c_fault = find_column(t, {"fault"}), c_agent = find_column(t, {"agent"}), c_t = find_column(t, {"t"}),
+            c_dur = find_column(t, {"duration"}), c_success = find_column(t, {"success"}),
+            c_cause = find_column(t, {"failure_cause"}), c_fo = find_column(t, {"failover_s"}),
+            c_leaders = find_column(t, {"leaders"}), c_two = find_column(t, {"two_leaders_s"}),
+            c_dmin = find_column(t, {"min_distance"}), c_wp = find_column(t, {"waypoints_visited"}),
+            c_time = find_column(t, {"mission_time"});
+  for (auto [c, name] : {std::pair{c_tau, "tau_com"}, {c_loss, "loss"}, {c_seed, "seed"}, {c_fault, "fault"},
+                         {c_t, "t"}, {c_success, "success"}, {c_dmin, "min_distance"}})
+    if (c < 0) throw std::runtime_error(t.file.string() + ": expected a column '" + name + "' (faults.csv)");
+  auto num_or_nan = [&](std::size_t r, int col) {
+    double x;
+    return col >= 0 && parse_number(t.rows[r][col], x) ? x : NAN;
+  };
+  std::vector<FaultTrial> trials;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    FaultTrial f;
+    f.fault = t.rows[r][c_fault];
+    const double dur = num_or_nan(r, c_dur);
+    f.duration = std::isfinite(dur) ? dur : 0.0;
+    f.tau_com = number_at(t, r, c_tau);
+    f.loss = number_at(t, r, c_loss);
+    f.seed = static_cast<std::uint64_t>(number_at(t, r, c_seed));
+    f.agent = c_agent >= 0 ? t.rows[r][c_agent] : "";
+    f.t = number_at(t, r, c_t);
+    f.success = parse_success(t, r, c_success) > 0.5;
+    f.failure_cause = f.success ? "none" : c_cause >= 0 && !t.rows[r][c_cause].empty() ? t.rows[r][c_cause] : "unknown";
+    f.failover_s = num_or_nan(r, c_fo);
+    f.leaders = num_or_nan(r, c_leaders);
+    f.two_leaders_s = num_or_nan(r, c_two);
+    f.min_distance = num_or_nan(r, c_dmin);
+    f.waypoints_visited = num_or_nan(r, c_wp);
+    f.mission_time = num_or_nan(r, c_time);
+    trials.push_back(std::move(f));
+  }
+  const nlohmann::json table = fault_table(trials);
+  // One line per cell of the table, its trials in fault-time order.
+  nlohmann::json dmin_lines = nlohmann::json::array(), fo_lines = nlohmann::json::array();
+  for (const auto& c : table) {
+    std::vector<const FaultTrial*> in;
+    for (const auto& f : trials)
+      if (f.fault == c["fault"] && f.tau_com == c["tau_com"].get<double>() && f.loss == c["loss"].get<double>() &&
+          f.duration == (c["duration"].is_null() ? 0.0 : c["duration"].get<double>()))
+        in.push_back(&f);
+    std::sort(in.begin(), in.end(), [](const FaultTrial* a, const FaultTrial* b) { return a->t < b->t; });
+    char label[128];
+    std::snprintf(label, sizeof label, "%s%s, tau_com %g s, loss %g", c["fault"].get<std::string>().c_str(),
+                  c["duration"].is_null() ? "" : (" " + fmt::format("{:g}", c["duration"].get<double>()) + " s").c_str(),
+                  c["tau_com"].get<double>(), c["loss"].get<double>());
+    nlohmann::json xs = nlohmann::json::array(), ds = nlohmann::json::array(), fx = nlohmann::json::array(),
+                   fy = nlohmann::json::array();
+    for (const FaultTrial* f : in) {
+      xs.push_back(f->t), ds.push_back(nan_null(f->min_distance));
+      if (std::isfinite(f->failover_s)) fx.push_back(f->t), fy.push_back(f->failover_s);
+    }
+    dmin_lines.push_back({{"label", label}, {"x", xs}, {"y", ds}});
+    if (!fx.empty()) fo_lines.push_back({{"label", label}, {"x", fx}, {"y", fy}});
+  }
+  data["faults_table"] = table;
+  data["faults_count"] = t.rows.size();
+  data["figures"].push_back({{"id", "faults_min_distance"},
+                             {"title", "Closest pair of each trial against its fault time"},
+                             {"type", "xy"},
+                             {"x_label", "fault time (s)"},
+                             {"unit", "m"},
+                             {"y_min", 0},
+                             {"markers", true},
+                             {"lines", dmin_lines}});
+  if (!fo_lines.empty())
+    data["figures"].push_back({{"id", "faults_failover"},
+                               {"title", "Failover time (kill to every live follower's map) against fault time"},
+                               {"type", "xy"},
+                               {"x_label", "fault time (s)"},
+                               {"unit", "s"},
+                               {"y_min", 0},
+                               {"markers", true},
+                               {"lines", fo_lines}});
+}
+
 }  // namespace
 
 nlohmann::json study_report_data(const fs::path& study_dir) {
-  const bool runs = fs::exists(study_dir / "runs.csv"), sweep = fs::exists(study_dir / "sweep.csv");
-  if (!runs && !sweep) throw std::runtime_error(study_dir.string() + ": no runs.csv or sweep.csv (not a study folder)");
+  const bool runs = fs::exists(study_dir / "runs.csv"), sweep = fs::exists(study_dir / "sweep.csv"),
+             faults = fs::exists(study_dir / "faults.csv");
+  if (!runs && !sweep && !faults)
+    throw std::runtime_error(study_dir.string() + ": no runs.csv, sweep.csv or faults.csv (not a study folder)");
   nlohmann::json data = {{"kind", "study"}, {"figures", nlohmann::json::array()}};
   if (fs::exists(study_dir / "study.json")) {
     std::ifstream in(study_dir / "study.json");
@@ -255,16 +345,18 @@ nlohmann::json study_report_data(const fs::path& study_dir) {
   }
   if (runs) add_runs(read_csv(study_dir / "runs.csv"), data);
   if (sweep) add_sweep(read_csv(study_dir / "sweep.csv"), data);
+  if (faults) add_faults(read_csv(study_dir / "faults.csv"), data);
   return data;
 }
 
 FolderKind detect_folder(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": not a directory");
   if (fs::exists(dir / "ticks.csv") && fs::exists(dir / "meta.json")) return FolderKind::Run;
-  if (fs::exists(dir / "runs.csv") || fs::exists(dir / "sweep.csv")) return FolderKind::Study;
+  if (fs::exists(dir / "runs.csv") || fs::exists(dir / "sweep.csv") || fs::exists(dir / "faults.csv"))
+    return FolderKind::Study;
   throw std::runtime_error(dir.string() +
                            ": neither a run folder (ticks.csv + meta.json) nor a study folder "
-                           "(runs.csv or sweep.csv)");
+                           "(runs.csv, sweep.csv or faults.csv)");
 }
 
 }  // namespace swarmnav::tools::report

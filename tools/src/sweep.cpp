@@ -19,6 +19,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 namespace swarmnav::tools {
 namespace {
@@ -261,10 +262,6 @@ SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base)
           "must be in [1, N - 1] = [1, " + std::to_string(base.agents_count() - 1) + "] (0: N / 2)");
     if (f.kind == FaultKind::Follower && base.agents_count() < 2)
       bad("--fault", "follower", "the scenario has no follower");
-    if (o.dds && f.kind == FaultKind::Leader && base.mode == scenario::Mode::Indoor)
-      bad("--fault", "leader",
-          "the indoor leader failover does not run over DDS yet (docs/RELIABILITY.md \"Indoor leader kills\"); "
-          "run this campaign in process (without --dds)");
   }
   if (o.dds) {
     if (o.dds->runs_dir.empty()) bad("--out", "''", "--dds keeps every run's folder: give the sweep a folder");
@@ -619,24 +616,42 @@ std::vector<std::string> fault_csv_header() {
           "mission_time"};
 }
 
-std::string fault_csv_line(const SweepRow& r) {
+FaultTrial fault_trial(const SweepRow& r) {
   const nlohmann::json& s = r.summary;
   const bool has = s.is_object();
+  FaultTrial t;
+  t.fault = r.fault;
+  t.duration = r.fault_duration;
+  t.tau_com = r.tau_com;
+  t.loss = r.loss;
+  t.seed = r.seed;
   // agent: the agent hit, or a partition's group as ids separated by spaces.
-  std::string agent = std::to_string(r.fault_agent);
+  t.agent = std::to_string(r.fault_agent);
   if (!r.fault_group.empty()) {
-    agent.clear();
-    for (core::AgentId a : r.fault_group) agent += (agent.empty() ? "" : " ") + std::to_string(a);
+    t.agent.clear();
+    for (core::AgentId a : r.fault_group) t.agent += (t.agent.empty() ? "" : " ") + std::to_string(a);
   }
-  std::string line = num_text(r.tau_com) + "," + num_text(r.loss) + "," + std::to_string(r.seed) + "," + r.fault + "," +
-                     agent + "," + num_text(r.fault_t) + "," + num_text(r.fault_duration) + "," +
-                     (r.success ? "1" : "0") + "," + (r.success ? "none" : r.failure_cause);
-  line += "," + cell(has ? first_failover(s) : NAN);
-  line += "," + cell(has ? leaders_count(s) : NAN);
-  line += "," + cell(has ? jnum(s, {"two_leaders_s"}) : NAN);
-  line += "," + cell(has ? closest_pair(s) : NAN);
-  line += "," + cell(has ? waypoints_of(s) : NAN);
-  line += "," + cell(has ? mission_time(s) : NAN);
+  t.t = r.fault_t;
+  t.success = r.success;
+  t.failure_cause = r.success ? "none" : r.failure_cause;
+  t.failover_s = has ? first_failover(s) : NAN;
+  t.leaders = has ? leaders_count(s) : NAN;
+  t.two_leaders_s = has ? jnum(s, {"two_leaders_s"}) : NAN;
+  t.min_distance = has ? closest_pair(s) : NAN;
+  t.waypoints_visited = has ? waypoints_of(s) : NAN;
+  t.mission_time = has ? mission_time(s) : NAN;
+  t.run = r.run_dir;
+  t.error = r.error;
+  return t;
+}
+
+std::string fault_csv_line(const SweepRow& r) {
+  const FaultTrial t = fault_trial(r);
+  std::string line = num_text(t.tau_com) + "," + num_text(t.loss) + "," + std::to_string(t.seed) + "," + t.fault + "," +
+                     t.agent + "," + num_text(t.t) + "," + num_text(t.duration) + "," + (t.success ? "1" : "0") + "," +
+                     t.failure_cause;
+  for (double v : {t.failover_s, t.leaders, t.two_leaders_s, t.min_distance, t.waypoints_visited, t.mission_time})
+    line += "," + cell(v);
   return line;
 }
 
@@ -644,12 +659,66 @@ void write_fault_csv(const std::filesystem::path& file, const std::vector<SweepR
   write_rows_csv(file, fault_csv_header(), rows, fault_csv_line);
 }
 
+nlohmann::json fault_table(const std::vector<FaultTrial>& trials) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  struct Cell {
+    int trials = 0, ok = 0;
+    std::map<std::string, int> causes;
+    std::vector<double> failover;
+    double two_max = NAN, dmin = NAN;
+    nlohmann::json failed = nlohmann::json::array();
+  };
+  using Key = std::tuple<std::string, double, double, double>;  // fault, duration, tau_com, loss
+  std::map<Key, Cell> cells;
+  for (const FaultTrial& r : trials) {
+    Cell& c = cells[{r.fault, r.duration, r.tau_com, r.loss}];
+    ++c.trials;
+    if (r.success) {
+      ++c.ok;
+    } else {
+      ++c.causes[r.failure_cause];
+      nlohmann::json f{
+          {"seed", r.seed}, {"agent", r.agent}, {"t", r.t}, {"cause", r.failure_cause}, {"min_distance", num(r.min_distance)}};
+      if (!r.run.empty()) f["run"] = r.run;
+      if (!r.error.empty()) f["error"] = r.error;
+      c.failed.push_back(std::move(f));
+    }
+    if (std::isfinite(r.failover_s)) c.failover.push_back(r.failover_s);
+    if (std::isfinite(r.two_leaders_s))
+      c.two_max = std::isfinite(c.two_max) ? std::max(c.two_max, r.two_leaders_s) : r.two_leaders_s;
+    if (std::isfinite(r.min_distance))
+      c.dmin = std::isfinite(c.dmin) ? std::min(c.dmin, r.min_distance) : r.min_distance;
+  }
+  nlohmann::json table = nlohmann::json::array();
+  for (auto& [key, c] : cells) {
+    const auto& [fault, duration, tau, loss] = key;
+    std::sort(c.failover.begin(), c.failover.end());
+    const std::size_t n = c.failover.size();
+    const double median =
+        n == 0 ? NAN : (n % 2 ? c.failover[n / 2] : 0.5 * (c.failover[n / 2 - 1] + c.failover[n / 2]));
+    table.push_back({{"fault", fault},
+                     {"duration", duration > 0.0 ? nlohmann::json(duration) : nlohmann::json(nullptr)},
+                     {"tau_com", tau},
+                     {"loss", loss},
+                     {"trials", c.trials},
+                     {"successes", c.ok},
+                     {"success_rate", static_cast<double>(c.ok) / c.trials},
+                     {"failure_causes", c.causes},
+                     {"failovers", n},
+                     {"failover_s_median", num(median)},
+                     {"failover_s_max", num(n ? c.failover.back() : NAN)},
+                     {"two_leaders_s_max", num(c.two_max)},
+                     {"min_distance_min", num(c.dmin)},
+                     {"failed", c.failed}});
+  }
+  return table;
+}
+
 nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_in, const std::vector<SweepRow>& rows,
                           double wall_seconds) {
   const SweepOptions o = validated(o_in, base);
   if (!o.fault) throw std::invalid_argument("fault_json: not a fault campaign");
   const FaultCampaign& fc = *o.fault;
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json j;
   j["scenario"] = base.name;
   j["source"] = base.source;
@@ -677,52 +746,9 @@ nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o_
   if (o.dds) j["dds"] = dds_json(base, *o.dds);
   j["wall_seconds"] = wall_seconds;
   j["total_runs"] = rows.size();
-  struct Cell {
-    int trials = 0, ok = 0;
-    std::map<std::string, int> causes;
-    std::vector<double> failover;
-    double two_max = NAN, dmin = NAN;
-    nlohmann::json failed = nlohmann::json::array();
-  };
-  std::map<std::pair<double, double>, Cell> cells;
-  for (const auto& r : rows) {
-    Cell& c = cells[{r.tau_com, r.loss}];
-    ++c.trials;
-    if (r.success) ++c.ok;
-    else {
-      ++c.causes[r.failure_cause];
-      c.failed.push_back({{"seed", r.seed}, {"agent", r.fault_agent}, {"t", r.fault_t}, {"cause", r.failure_cause}});
-      if (!r.fault_group.empty()) c.failed.back()["group"] = r.fault_group;
-      if (!r.run_dir.empty()) c.failed.back()["run"] = r.run_dir;
-      if (!r.error.empty()) c.failed.back()["error"] = r.error;
-    }
-    if (!r.summary.is_object()) continue;
-    const double fo = first_failover(r.summary);
-    if (std::isfinite(fo)) c.failover.push_back(fo);
-    const double two = jnum(r.summary, {"two_leaders_s"}), d = closest_pair(r.summary);
-    if (std::isfinite(two)) c.two_max = std::isfinite(c.two_max) ? std::max(c.two_max, two) : two;
-    if (std::isfinite(d)) c.dmin = std::isfinite(c.dmin) ? std::min(c.dmin, d) : d;
-  }
-  nlohmann::json table = nlohmann::json::array();
-  for (auto& [key, c] : cells) {
-    std::sort(c.failover.begin(), c.failover.end());
-    const std::size_t n = c.failover.size();
-    const double median =
-        n == 0 ? NAN : (n % 2 ? c.failover[n / 2] : 0.5 * (c.failover[n / 2 - 1] + c.failover[n / 2]));
-    table.push_back({{"tau_com", key.first},
-                     {"loss", key.second},
-                     {"trials", c.trials},
-                     {"successes", c.ok},
-                     {"success_rate", static_cast<double>(c.ok) / c.trials},
-                     {"failure_causes", c.causes},
-                     {"failovers", n},
-                     {"failover_s_median", num(median)},
-                     {"failover_s_max", num(n ? c.failover.back() : NAN)},
-                     {"two_leaders_s_max", num(c.two_max)},
-                     {"min_distance_min", num(c.dmin)},
-                     {"failed", c.failed}});
-  }
-  j["table"] = table;
+  std::vector<FaultTrial> trials;
+  for (const auto& r : rows) trials.push_back(fault_trial(r));
+  j["table"] = fault_table(trials);
   return j;
 }
 

@@ -133,6 +133,16 @@ R SampleValidator::entry_content(const core::SwarmEntry& e) const {
     return RejectCause::Malformed;
   for (core::AgentId j : e.sigma_kept)
     if (!known(j)) return RejectCause::UnknownAgent;
+  // A claim to the lead (indoor failover): none (claimant 0, key and hops 0), or a known claimant,
+  // key >= 0, hops below N (a relayed claim dies at N hops, agent::IndoorAgent).
+  if (e.claim_id == 0) {
+    if (e.claim_key != 0 || e.claim_hops != 0) return RejectCause::Malformed;
+  } else {
+    if (!known(e.claim_id)) return RejectCause::UnknownAgent;
+    if (e.claim_key < 0 || e.claim_hops < 0 ||
+        (!limits_.agents.empty() && static_cast<std::size_t>(e.claim_hops) >= limits_.agents.size()))
+      return RejectCause::Malformed;
+  }
   return std::nullopt;
 }
 

@@ -32,6 +32,9 @@ inline idl::SwarmEntry to_idl(const core::SwarmEntry& e) {
   d.rank(e.rank);
   d.waypoint(e.waypoint);
   d.sigma_kept(std::vector<std::uint32_t>(e.sigma_kept.begin(), e.sigma_kept.end()));
+  d.claim_key(e.claim_key);
+  d.claim_id(e.claim_id);
+  d.claim_hops(e.claim_hops);
   return d;
 }
 inline core::SwarmEntry from_idl(const idl::SwarmEntry& d) {
@@ -47,6 +50,9 @@ inline core::SwarmEntry from_idl(const idl::SwarmEntry& d) {
   e.rank = d.rank();
   e.waypoint = d.waypoint();
   e.sigma_kept.assign(d.sigma_kept().begin(), d.sigma_kept().end());
+  e.claim_key = d.claim_key();
+  e.claim_id = d.claim_id();
+  e.claim_hops = d.claim_hops();
   return e;
 }
 inline idl::AgentState to_idl(const core::AgentState& s) {

@@ -235,6 +235,10 @@ class IndoorAgent {
   IndoorAgent(const IndoorParams& params, std::size_t swarm_size, core::AgentId id, bool leader,
               std::vector<Vec2> path_o);
 
+  /// The claim agent `id` broadcasts before its first step: the initial leader's {0, id, 0, 0} with
+  /// Failover::Elect, else none. Common knowledge of the protocol, as the initial ranks are (5.26).
+  static IndoorClaim initial_claim(const IndoorParams& params, core::AgentId id, bool leader);
+
   /// One tick: ranks[k] and claims[k] are what perception.agents[k] broadcast at the previous tick
   /// (missing: kRankUnknown, a none claim); r_o the agent's own position, read only while it leads
   /// or when it takes the lead.

@@ -30,12 +30,20 @@ struct SwarmEntry {
   Vec3 u_o = Vec3::Zero();  ///< m/s², world NED control input (outdoor); m per step (indoor, 5.1)
   std::int32_t rank = -1;   ///< indoor rank estimate (5.26); -1 outdoors
   /// Outdoor leader (state LEAD): 0-based index of the waypoint it is heading for (the last one once
-  /// its path is done); -1 from followers and indoors. Lets a successor resume the path (swarmnav's
-  /// leader failover, agent::OutdoorParams::failover).
+  /// its path is done); -1 from followers. Lets a successor resume the path (swarmnav's leader
+  /// failover, agent::OutdoorParams::failover). Indoors: the way-point index of the claim below
+  /// (-1: none known).
   std::int32_t waypoint = -1;
   /// Indoor: ids of the G_n neighbours whose edge the sender's own rules (5.18, 5.21, 5.22) kept at
   /// this tick, ascending (the sigma agreement, agent::IndoorParams::sigma_agreement); empty outdoors.
   std::vector<AgentId> sigma_kept;
+  /// Indoor leader failover (agent::IndoorClaim, IndoorParams::failover elect): the claim to the lead
+  /// the sender broadcasts for the next tick. claim_id the claimant, 0 = no claim (ids start at 1;
+  /// outdoors, failover none; all three fields are then 0, the IDL defaults); claim_key 0 a leader,
+  /// >= 1 a candidate's remembered rank; claim_hops the hops from the claimant, [0, N).
+  AgentId claim_id = 0;
+  std::int32_t claim_key = 0;
+  std::int32_t claim_hops = 0;
 };
 
 /// An agent's own state as its estimator gives it (the sim publishes it each tick).

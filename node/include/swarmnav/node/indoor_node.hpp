@@ -1,8 +1,9 @@
 #pragma once
 // One indoor agent over any Bus (MemoryBus in one process, DdsBus in its own
-// process): the adapter between the transport and the indoor algorithm (IndoorLeader /
-// IndoorFollower, thesis 5.3). It only moves data, so a lockstep run over DDS gives the same
-// trajectories as the in-process IndoorRunner with the same seed.
+// process): the adapter between the transport and the indoor algorithm (agent::IndoorAgent: the
+// thesis' IndoorLeader / IndoorFollower of 5.3, plus the leader failover with indoor.failover
+// elect). It only moves data, so a lockstep run over DDS gives the same trajectories as the
+// in-process IndoorRunner with the same seed.
 //
 // Per tick k received from the sim (lockstep; a tick is handled once its perception and own state
 // of tick k have arrived, buses need not order topics):
@@ -11,12 +12,16 @@
 //      entries of tick k-1 (one hop, sensed agents only, one tick delay, 5.2.1); their ranks are the
 //      neighbours' ranks of (5.26). The set sensed at the tick the message is used decides delivery,
 //      which is exactly what IndoorRunner does (rank_now[j] for every j sensed at k);
+//      with failover elect their claims to the lead travel with the ranks (SwarmEntry claim_*);
 //      k = 0: nothing was broadcast yet; every sensed agent is given its initial rank (5.26: N - 1,
-//      the leader 0), common knowledge of the protocol, as IndoorRunner does;
-//   3. the algorithm steps from the perception, those ranks and (leader only) its own position;
-//   4. publishes its entry (rank of 5.26 for tick k+1 of the others), a report event for the
-//      recorder (kIndoorReportKind: rank, virtual leader, G_sigma neighbours, way-point index),
-//      then the command (u of 5.1, m per step, in u_o.x/y).
+//      the leader 0) and claim (IndoorAgent::initial_claim), common knowledge of the protocol, as
+//      IndoorRunner does;
+//   3. the algorithm steps from the perception, those ranks and claims, and its own position (read
+//      only while it leads or takes the lead);
+//   4. publishes its entry (rank of 5.26 and claim for tick k+1 of the others), a report event for
+//      the recorder (kIndoorReportKind: rank, virtual leader, G_sigma neighbours, way-point index,
+//      whether it led, leads, took the lead or stepped back), then the command (u of 5.1, m per
+//      step, in u_o.x/y).
 // A tick whose alive list does not contain the agent means it was killed: it never answers again.
 // Followers never use their own state (indoor agents do not know their position, 5.2.4); the bus
 // does not use it either (the sim relays entries by sensing), the leader uses it in
@@ -40,7 +45,7 @@ struct IndoorNodeConfig {
   std::uint32_t swarm_id = 1;      ///< carried in every entry (4.3.1)
   std::size_t swarm_size = 2;      ///< N, >= 2 (initial rank N - 1 and the rank cap, 5.26)
   agent::IndoorParams params{};    ///< Table 5.1
-  std::vector<core::Vec2> path_o;  ///< leader only: the path P in the world frame (Algorithm 1)
+  std::vector<core::Vec2> path_o;  ///< the path P in the world frame (Algorithm 1): the leader's; every agent's with failover elect
   core::ChannelParams channel{};   ///< loss model of the SensedChannel (tau_com, d_com unused)
   std::uint64_t seed = 1;          ///< run seed (channel randomness)
 };
@@ -55,6 +60,10 @@ struct IndoorReport {
   core::Vec2 target_rel = core::Vec2::Zero();  ///< m, world frame, relative to the agent
   std::uint64_t waypoint = 0;                  ///< leader: target way-point index after Algorithm 1
   std::vector<core::AgentId> sigma;            ///< G_sigma neighbours of step k, ascending
+  bool led = false;                            ///< led during step k (ticks.csv state of row k)
+  bool leads = false;                          ///< leads after step k
+  bool took_lead = false;                      ///< step k made it a leader (failover elect)
+  bool stepped_back = false;                   ///< step k made it a follower again (two leaders)
 };
 inline constexpr const char* kIndoorReportKind = "indoor_step";
 /// Text form of a report (doubles as C99 hex floats, so decoding gives the same bits).
@@ -71,7 +80,8 @@ class IndoorNode {
   int poll();
 
   core::AgentId id() const { return cfg_.id; }
-  bool is_leader() const { return cfg_.id == cfg_.leader; }
+  /// Whether it leads now (the initial leader until a failover changes it).
+  bool is_leader() const { return agent_->leading(); }
   bool alive() const { return alive_; }
   std::int32_t rank() const { return rank_; }
   std::uint64_t ticks_stepped() const { return stepped_total_; }
@@ -84,8 +94,7 @@ class IndoorNode {
  private:
   IndoorNodeConfig cfg_;
   transport::Bus& bus_;
-  std::unique_ptr<agent::IndoorLeader> leader_;
-  std::unique_ptr<agent::IndoorFollower> follower_;
+  std::unique_ptr<agent::IndoorAgent> agent_;
   transport::SensedChannel channel_;
   std::int32_t rank_;
   bool alive_ = true;
@@ -102,6 +111,7 @@ class IndoorNode {
   std::vector<core::Perception> perc_buf_;
   std::vector<core::SwarmEntry> entries_buf_;
   std::vector<std::int32_t> ranks_;
+  std::vector<agent::IndoorClaim> claims_;  // aligned with the perception: the sensed agents' claims of k - 1
   std::vector<std::uint8_t> peer_kept_;  // aligned with the perception: "that agent's own rules kept me" (k - 1)
   std::vector<core::AgentId> sensed_;
 };

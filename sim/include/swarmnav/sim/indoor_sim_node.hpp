@@ -12,7 +12,9 @@
 //            Tick{k, t, alive}.
 //   poll():  takes commands and report events (node::kIndoorReportKind); once every live agent
 //            sent both for tick k: reductions in agent order (rank convergence, G_sigma degree and
-//            asymmetry, edges.csv), the leader's way-point event, the rows of tick k, then
+//            asymmetry, edges.csv), with failover elect the leader changes the reports tell
+//            ("lead" / "yield" events, summary.json leaders), the leading agent's way-point event
+//            (the lowest live index that leads), the rows of tick k, then
 //            r(k+1) = r(k) + u(k) (5.1), the monitor (success criterion from the true state), the
 //            "passed_end" events, and, unless the run is over, tick k+1.
 // Rank column of row k: the estimate made by step k (what the agent broadcasts for k + 1), as
@@ -117,7 +119,12 @@ class IndoorSimNode {
   std::vector<Vec2> target_rel_;
   std::vector<std::vector<AgentId>> sigma_;
   std::vector<char> have_cmd_, have_rep_;
-  std::uint64_t leader_waypoint_ = 0;
+  std::vector<char> led_;                 // led in step k (ticks.csv state of row k)
+  std::vector<char> leads_;               // leads after its last step (a dead agent: when it died)
+  std::vector<char> took_, yielded_;      // step k took the lead / stepped back
+  std::vector<std::uint64_t> waypoint_;   // its target way-point index after its last step
+  std::size_t wp_agent_ = 0;              // the agent whose way-point is recorded
+  void leader_changes(double t);
   std::vector<core::Perception> perc_;
   IndoorResult res_;
   std::vector<core::Command> cmd_buf_;

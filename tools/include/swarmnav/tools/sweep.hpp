@@ -28,6 +28,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -104,7 +105,7 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 
 /// Checks the options against the scenario (outdoor, tau >= 0, 0 <= loss < 1, runs/threads >= 1,
 /// burst >= 1 and >= loss/(1-loss) for every loss when burst > 1 (Gilbert chain), jitter >= 0;
-/// over DDS: a runs folder, speed > 0, no indoor leader campaign); throws std::invalid_argument
+/// over DDS: a runs folder, speed > 0); throws std::invalid_argument
 /// naming the option and value. Returns the sorted, de-duplicated grid (threads = 1 over DDS).
 SweepOptions validated(const SweepOptions& o, const scenario::Scenario& base);
 
@@ -128,8 +129,34 @@ void write_sweep_csv(const std::filesystem::path& file, const std::vector<SweepR
 std::vector<std::string> fault_csv_header();
 std::string fault_csv_line(const SweepRow& r);
 void write_fault_csv(const std::filesystem::path& file, const std::vector<SweepRow>& rows);
-/// faults.json: the campaign's inputs and, per (tau, loss) cell, trials, successes, failure causes,
-/// failover_s median and max, two_leaders_s max, min_distance min, and the failed trials.
+
+/// One trial of a fault campaign as faults.csv has it (NaN: an empty cell).
+struct FaultTrial {
+  std::string fault;            ///< leader | follower | pause | partition
+  double duration = 0.0;        ///< s, a pause or a partition (0 for a kill)
+  double tau_com = 0.0;         ///< s
+  double loss = 0.0;            ///< probability
+  std::uint64_t seed = 0;       ///< the trial's seed
+  std::string agent;            ///< the agent hit, or a partition's group as ids separated by spaces
+  double t = 0.0;               ///< s, the fault's time
+  bool success = false;         ///< summary.json "success"
+  std::string failure_cause;    ///< "none" on success
+  double failover_s = NAN;      ///< s, the first leader change after the fault
+  double leaders = NAN;         ///< how many agents led
+  double two_leaders_s = NAN;   ///< s with more than one leader
+  double min_distance = NAN;    ///< m, closest pair (outdoors vs d_q, indoors vs d_c)
+  double waypoints_visited = NAN;
+  double mission_time = NAN;    ///< s
+  std::string run;              ///< over DDS: the run folder (not a faults.csv column)
+  std::string error;            ///< what() of a run that threw (not a faults.csv column)
+};
+FaultTrial fault_trial(const SweepRow& r);
+/// The campaign table, one cell per (fault, duration, tau_com, loss), in that order: trials,
+/// successes, success_rate, failure_causes, failovers, failover_s median and max, two_leaders_s
+/// max, min_distance min, and the failed trials (seed, agent, t, cause, min_distance; run and
+/// error when set). The one aggregation behind faults.json, the printed table and the report.
+nlohmann::json fault_table(const std::vector<FaultTrial>& trials);
+/// faults.json: the campaign's inputs and its table (fault_table).
 nlohmann::json fault_json(const scenario::Scenario& base, const SweepOptions& o, const std::vector<SweepRow>& rows,
                           double wall_seconds);
 /// The fault campaign's table (one line per cell), as printed.
