@@ -276,6 +276,12 @@ void SimNode::step_realtime() {
   answers_.clear();
   for (const auto& b : world_.bodies()) {
     if (!b.alive) continue;
+    if (paused(b.id)) {
+      // Frozen: no command is held (the vehicle brakes to a hover in complete_tick, as in lockstep);
+      // after the pause the next command it sends is the first one used.
+      latest_.erase(b.id);
+      continue;
+    }
     auto it = latest_.find(b.id);
     if (it != latest_.end()) answers_[b.id] = it->second;  // zero-order hold
   }

@@ -81,6 +81,26 @@ TEST(SimNodeRealtime, NewestCommandWinsOverALateOlderOne) {
   EXPECT_GT(node.world().bodies()[0].v_o.x(), 0.0);
 }
 
+TEST(SimNodeRealtime, PausedAgentsVehicleBrakesInsteadOfHoldingItsLastCommand) {
+  constexpr double kU = 1.0;           // m/s^2 north, below u_sat
+  constexpr int kAccelerate = 10;      // ticks with the command before the pause
+  constexpr double kPause = 5.0;       // s, from the end of those ticks
+  constexpr int kPausedTicks = 20;     // 2 s into the pause: long stopped (v/u_max < 1 s)
+  transport::MemoryHub hub;
+  transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
+  transport::MemoryBus a1(hub, transport::BusRole::agent(1));
+  sim::MissionConfig m = small_mission(2);
+  m.faults.push_back({kAccelerate * kTs, 1, "pause", kPause});
+  sim::SimNode node(m, sim_bus);
+  node.start();
+  a1.publish_command(command(1, 0, kU));
+  for (int k = 0; k < kAccelerate; ++k) node.step_realtime();
+  ASSERT_GT(node.world().bodies()[0].v_o.x(), 0.5 * kU * kAccelerate * kTs);  // moving before the pause
+  for (int k = 0; k < kPausedTicks; ++k) node.step_realtime();
+  // Frozen (a pause, not a kill): the last command is not held, the vehicle brakes to a hover.
+  EXPECT_NEAR(node.world().bodies()[0].v_o.norm(), 0.0, 1e-9);
+}
+
 TEST(SimNodeRealtime, CountsMissedPeriodEventsPerAgent) {
   transport::MemoryHub hub;
   transport::MemoryBus sim_bus(hub, transport::BusRole::sim());

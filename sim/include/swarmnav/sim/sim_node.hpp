@@ -28,7 +28,8 @@
 // runner stays lockstep): the process calls step_realtime() every Ts of wall time instead of
 // poll(). It takes the commands and events received so far, keeps each agent's newest command
 // (greatest command tick = the agent's own period counter) and integrates tick k -> k+1 with it
-// (zero-order hold; an agent that has sent nothing yet gets u = 0, hover), writes the rows of tick
+// (zero-order hold; an agent that has sent nothing yet gets u = 0, hover; a paused agent's command
+// is dropped and its vehicle brakes as in lockstep, until it sends again), writes the rows of tick
 // k exactly as complete_tick() does, then publishes the states and Tick of k+1. Agents report each
 // period they missed as an event "missed_period" (kept in events.csv); they are counted per agent.
 #include "swarmnav/agent/params.hpp"
