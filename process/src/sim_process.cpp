@@ -62,7 +62,8 @@ constexpr double kIndoorLivelinessGrace = 1.5;
 constexpr const char* kLivelinessLost = "liveliness lost (the process died, froze or lost its link)";
 // s of wall time after the end of a scheduled pause (fault pause) during which a lost liveliness
 // does not fail the agent: the launcher SIGCONTs it once it sees the sim past the end (status file,
-// 0.2 s), and the thawed agent asserts again within 0.2 s. The answer timeout still applies.
+// 0.2 s), and the thawed agent asserts again within 0.2 s (in real time it first works through its
+// missed periods: ~0.6 s for a 20 s pause). The answer timeout still applies in lockstep.
 constexpr double kResumeGrace = 2.0;
 constexpr double kRealtimeSilence = 1.0;  // s of wall time without a new command (real time) before liveliness counts
 
@@ -221,7 +222,7 @@ class SimProcess {
     sim.start();
     std::uint64_t ticks = 0, missed = 0, tick = sim.tick();
     std::map<core::AgentId, std::pair<std::uint64_t, Clock::time_point>> last_cmd;  // real time: tick, arrival
-    std::map<core::AgentId, Clock::time_point> paused_seen;  // lockstep: last wall time each agent was seen in a pause
+    std::map<core::AgentId, Clock::time_point> paused_seen;  // last wall time each agent was seen in a pause
     auto tick_since = Clock::now();
     auto last_status = Clock::now() - std::chrono::seconds(1);
     auto status = [&](const char* state) {
@@ -251,6 +252,8 @@ class SimProcess {
           auto it = last_cmd.find(id);
           if (it == last_cmd.end() || it->second.first != c.tick) last_cmd[id] = {c.tick, now};
         }
+        for (const auto& b : sim.world().bodies())
+          if (sim.paused(b.id)) paused_seen[b.id] = now;
         for (auto id : bus_.not_alive_agents(kLivelinessGrace)) {
           const std::size_t i = sim.world().index_of(id);
           if (i == sim.world().size() || !sim.world().bodies()[i].alive) continue;
@@ -258,6 +261,12 @@ class SimProcess {
             last_cmd[id].second = now;
             continue;
           }
+          // Just out of a pause: the launcher SIGCONTs it, its participant is discovered again (a
+          // freeze longer than the participant lease), and it works through its missed periods
+          // before its commands are current again.
+          auto ps = paused_seen.find(id);
+          if (ps != paused_seen.end() && std::chrono::duration<double>(now - ps->second).count() < kResumeGrace)
+            continue;
           auto it = last_cmd.find(id);
           if (it != last_cmd.end() && std::chrono::duration<double>(now - it->second.second).count() < kRealtimeSilence)
             continue;

@@ -89,5 +89,35 @@ TEST(IdentityBook, ReannouncedParticipantKeepsItsBinding) {
   EXPECT_TRUE(is(b.who(kGenuine), Sender::Kind::Agent, 1));
 }
 
+TEST(IdentityBook, ParticipantThatLeftAfterTheSealTakesItsIdentityBackWhenItReturns) {
+  IdentityBook b;
+  b.discovered(kGenuine, "agent:1");
+  b.seal();
+  b.removed(kGenuine);                 // frozen past its participant lease
+  b.discovered(kGenuine, "agent:1");  // thawed: the same GUID prefix announces again
+  EXPECT_TRUE(is(b.who(kGenuine), Sender::Kind::Agent, 1));
+}
+
+TEST(IdentityBook, ReturningParticipantCannotTakeAnotherIdentity) {
+  IdentityBook b;
+  b.discovered(kGenuine, "agent:1");
+  b.seal();
+  b.removed(kGenuine);
+  b.discovered(kGenuine, "agent:2");  // it held agent:1, not agent:2
+  EXPECT_TRUE(is(b.who(kGenuine), Sender::Kind::Unbound));
+}
+
+TEST(IdentityBook, ReturningParticipantDoesNotDisplaceTheOneThatTookItsIdentity) {
+  IdentityBook b;
+  b.discovered(kGenuine, "agent:1");
+  b.discovered(kRejoined, "agent:1");  // claimed before the seal: takes agent:1 when kGenuine leaves
+  b.seal();
+  b.removed(kGenuine);
+  ASSERT_TRUE(is(b.who(kRejoined), Sender::Kind::Agent, 1));
+  b.discovered(kGenuine, "agent:1");
+  EXPECT_TRUE(is(b.who(kGenuine), Sender::Kind::Unbound));
+  EXPECT_TRUE(is(b.who(kRejoined), Sender::Kind::Agent, 1));
+}
+
 }  // namespace
 }  // namespace swarmnav::transport

@@ -39,8 +39,10 @@ void IdentityBook::discovered(const Key& p, const std::string& claim) {
   auto& list = claims_[id];
   for (const Claim& c : list)
     if (c.p == p) return;  // the same participant announced again
-  list.push_back({p, !sealed_});
-  if (!bound_.count(id) && !sealed_) bind_next(id);
+  auto l = left_.find(p);
+  const bool returning = l != left_.end() && l->second == id;  // held id before it left: not a newcomer
+  list.push_back({p, !sealed_ || returning});
+  if (!bound_.count(id) && (!sealed_ || returning)) bind_next(id);
 }
 
 void IdentityBook::removed(const Key& p) {
@@ -51,6 +53,7 @@ void IdentityBook::removed(const Key& p) {
     freed = key_of(b->second);
     by_participant_.erase(b);
     bound_.erase(freed);
+    left_[p] = freed;
   }
   for (auto& [id, list] : claims_)
     list.erase(std::remove_if(list.begin(), list.end(), [&](const Claim& c) { return c.p == p; }), list.end());

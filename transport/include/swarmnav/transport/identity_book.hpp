@@ -12,7 +12,11 @@
 //   a bound participant that leaves (removed, dropped) frees X for the earliest participant still
 //   present that claimed X before (an agent that re-created its participant, rejoin);
 // - after seal(), no participant discovered later is ever bound; a claim made before the seal
-//   still takes over a freed X.
+//   still takes over a freed X;
+// - a participant that was bound to X and left (its lease expired: a process frozen longer than
+//   the 2 s participant lease, a pause fault in real time) takes X back when it is discovered
+//   again with the same GUID prefix, before or after the seal, if nobody took X meanwhile: it is
+//   the same participant, not a newcomer.
 // Limit: without DDS-Security nothing proves a claim. A rogue discovered before the genuine
 // participant, or present before the seal when the genuine one leaves, is bound instead.
 // Pure and thread-safe (discovery callbacks come on Fast DDS's threads).
@@ -63,6 +67,7 @@ class IdentityBook {
   std::map<std::string, std::vector<Claim>> claims_;  // identity -> participants claiming it, in discovery order
   std::map<std::string, Key> bound_;                  // identity -> its participant
   std::map<Key, Sender> by_participant_;              // bound participant -> identity
+  std::map<Key, std::string> left_;                   // participant that left -> the identity it held
 };
 
 }  // namespace swarmnav::transport
