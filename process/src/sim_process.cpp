@@ -223,6 +223,17 @@ class SimProcess {
     std::uint64_t ticks = 0, missed = 0, tick = sim.tick();
     std::map<core::AgentId, std::pair<std::uint64_t, Clock::time_point>> last_cmd;  // real time: tick, arrival
     std::map<core::AgentId, Clock::time_point> paused_seen;  // last wall time each agent was seen in a pause
+    // Marks the agents in a scheduled pause now; thawing(id): its pause ended less than kResumeGrace
+    // ago (the launcher SIGCONTs it, its participant may be discovered again after a freeze longer
+    // than the participant lease, and in real time it works through its missed periods first).
+    auto note_pauses = [&](Clock::time_point now) {
+      for (const auto& p : cfg_.pauses)
+        if (sim.paused(p.agent)) paused_seen[p.agent] = now;
+    };
+    auto thawing = [&](core::AgentId id, Clock::time_point now) {
+      auto ps = paused_seen.find(id);
+      return ps != paused_seen.end() && std::chrono::duration<double>(now - ps->second).count() < kResumeGrace;
+    };
     auto tick_since = Clock::now();
     auto last_status = Clock::now() - std::chrono::seconds(1);
     auto status = [&](const char* state) {
@@ -252,8 +263,7 @@ class SimProcess {
           auto it = last_cmd.find(id);
           if (it == last_cmd.end() || it->second.first != c.tick) last_cmd[id] = {c.tick, now};
         }
-        for (const auto& b : sim.world().bodies())
-          if (sim.paused(b.id)) paused_seen[b.id] = now;
+        note_pauses(now);
         for (auto id : bus_.not_alive_agents(kLivelinessGrace)) {
           const std::size_t i = sim.world().index_of(id);
           if (i == sim.world().size() || !sim.world().bodies()[i].alive) continue;
@@ -261,12 +271,7 @@ class SimProcess {
             last_cmd[id].second = now;
             continue;
           }
-          // Just out of a pause: the launcher SIGCONTs it, its participant is discovered again (a
-          // freeze longer than the participant lease), and it works through its missed periods
-          // before its commands are current again.
-          auto ps = paused_seen.find(id);
-          if (ps != paused_seen.end() && std::chrono::duration<double>(now - ps->second).count() < kResumeGrace)
-            continue;
+          if (thawing(id, now)) continue;
           auto it = last_cmd.find(id);
           if (it != last_cmd.end() && std::chrono::duration<double>(now - it->second.second).count() < kRealtimeSilence)
             continue;
@@ -279,13 +284,10 @@ class SimProcess {
         // live agent starved of CPU can miss its 0.5 s lease; it asserts again and is not late for long.
         const auto waiting = sim.waiting_for();
         const auto now = Clock::now();
-        for (const auto& p : cfg_.pauses)
-          if (sim.paused(p.agent)) paused_seen[p.agent] = now;
+        note_pauses(now);
         for (auto id : bus_.not_alive_agents(kLivelinessGrace)) {
           if (!std::binary_search(waiting.begin(), waiting.end(), id)) continue;
-          auto ps = paused_seen.find(id);
-          if (ps != paused_seen.end() && std::chrono::duration<double>(now - ps->second).count() < kResumeGrace)
-            continue;  // just out of a pause: still being thawed
+          if (thawing(id, now)) continue;
           log_.warn("agent {}: liveliness lost at t = {:.1f} s", id, sim.t());
           sim.fail_agent(id, kLivelinessLost);
         }
