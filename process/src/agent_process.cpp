@@ -16,13 +16,17 @@
 // starts when its first own state (sim tick k0, normally 0) arrives, at T0; period k >= k0 is due
 // at T0 + (k - k0) Ts_wall (Ts_wall = Ts / speed) and runs AgentNode::step_realtime(k). The agent's
 // phase is thus its own (the arrival of the first state), not the sim's. A period that starts more
-// than Ts_wall/2 after its due time is missed: it still runs (the counter keeps following the wall
-// clock, which the channel's tick mapping needs) and is reported as an event "missed_period".
+// than Ts_wall/2 after its due time is missed and reported as an event "missed_period"; it still
+// runs if it is less than a whole period late. Woken later than that (the process was stalled: a
+// frozen computer, a pause fault), the agent skips to the newest period due and reports each
+// skipped one as missed (period_clock.hpp): the counter keeps following the wall clock, which the
+// channel's tick mapping needs, and the agent's clock jumps over the stall, as in lockstep.
 // Indoors the sim paces the ticks in real time and the agents answer them as in lockstep.
 #include "swarmnav/process/agent_process.hpp"
 
 #include "swarmnav/node/agent_node.hpp"
 #include "swarmnav/node/indoor_node.hpp"
+#include "swarmnav/process/period_clock.hpp"
 #include "swarmnav/process/rejections.hpp"
 #include "swarmnav/process/world_watch.hpp"
 #include "swarmnav/scenario/configs.hpp"
@@ -313,6 +317,10 @@ class AgentProcess {
     const std::uint64_t k0 = node.own_state_tick();
     std::uint64_t k = k0, stepped = 0, missed = 0, newest_state = k0;
     bool reported_finished = false, world_stopped = false;
+    auto report_missed = [&](std::uint64_t period, const std::string& how) {
+      bus.publish_event({static_cast<double>(period) * Ts, o_.id, "missed_period",
+                         "period " + std::to_string(period) + " " + how});
+    };
     WorldWatch world(world_timeout(s_.lockstep_timeout));
     world.alive(T0);
     while (!stop_.stop && node.alive()) {
@@ -320,7 +328,14 @@ class AgentProcess {
       while (!stop_.stop && Clock::now() < due)
         std::this_thread::sleep_for(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(20)));
       if (stop_.stop) break;
-      const auto late = Clock::now() - due;
+      // More than a whole period late (the process was stalled): the periods slept through are
+      // skipped, each reported as missed, and the newest one due runs (period_clock.hpp).
+      const PeriodPick pick = pick_period(k0, k, std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - T0),
+                                          std::chrono::duration_cast<std::chrono::nanoseconds>(Tw));
+      for (std::uint64_t j = k; j < pick.k; ++j) report_missed(j, "skipped: the process was stalled");
+      missed += pick.skipped;
+      k = pick.k;
+      const auto late = Clock::now() - (T0 + Tw * static_cast<long>(k - k0));
       if (node.step_realtime(k)) ++stepped;
       const auto now = Clock::now();
       if (node.own_state_tick() != newest_state) {  // the world moved on
@@ -335,9 +350,7 @@ class AgentProcess {
       rejections_.update(bus.rejections());
       if (late > Tw / 2) {
         ++missed;
-        bus.publish_event({static_cast<double>(k) * Ts, o_.id, "missed_period",
-                           "period " + std::to_string(k) + " started " +
-                               std::to_string(std::chrono::duration<double>(late).count() * 1e3) + " ms late"});
+        report_missed(k, "started " + std::to_string(std::chrono::duration<double>(late).count() * 1e3) + " ms late");
       }
       if (node.finished() && !reported_finished) {
         log_.info("task finished at period {}", k);

@@ -62,8 +62,9 @@ constexpr double kIndoorLivelinessGrace = 1.5;
 constexpr const char* kLivelinessLost = "liveliness lost (the process died, froze or lost its link)";
 // s of wall time after the end of a scheduled pause (fault pause) during which a lost liveliness
 // does not fail the agent: the launcher SIGCONTs it once it sees the sim past the end (status file,
-// 0.2 s), and the thawed agent asserts again within 0.2 s (in real time it first works through its
-// missed periods: ~0.6 s for a 20 s pause). The answer timeout still applies in lockstep.
+// 0.2 s), and the thawed agent asserts again within 0.2 s (in real time it skips the periods it
+// slept through, period_clock.hpp, but a freeze longer than the 2 s participant lease first needs
+// its participant discovered again). The answer timeout still applies in lockstep.
 constexpr double kResumeGrace = 2.0;
 constexpr double kRealtimeSilence = 1.0;  // s of wall time without a new command (real time) before liveliness counts
 

@@ -93,6 +93,7 @@ void OutdoorMetrics::on_tick(std::uint64_t k, double t, const std::vector<AgentS
       if (d < min_dist_[ph]) {
         min_dist_[ph] = d;
         min_pair_[ph] = {c_.ids[i], c_.ids[j]};
+        min_t_[ph] = t;
       }
     }
   }
@@ -239,6 +240,14 @@ nlohmann::json OutdoorMetrics::summary(bool timed_out) const {
   }
   md["overall"] = num(dmin);
   j["min_distance"] = md;
+  // Who was closest and when (the first phase holding the overall minimum): the pair to look at in
+  // ticks.csv when no_collision is false.
+  const auto p = static_cast<std::size_t>(std::min_element(min_dist_.begin(), min_dist_.end()) - min_dist_.begin());
+  if (std::isfinite(min_dist_[p]))
+    j["closest_pair"] = {{"ids", {min_pair_[p].first, min_pair_[p].second}},
+                         {"t", min_t_[p]},
+                         {"phase", to_string(static_cast<MissionPhase>(p))},
+                         {"distance", min_dist_[p]}};
   j["d_q"] = c_.d_q;
   j["flow"] = {{"neighbour_distance", stat(neighbour_, true)}, {"tracking_error", stat(tracking_, false)}};
   nlohmann::json times;

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 namespace swarmnav::process {
@@ -34,6 +35,10 @@ constexpr double kFollowerPauseFor = 5.0;  // s, the issue's 5 s pause
 constexpr double kLoss = 0.1;              // lossy, bursty channel
 constexpr double kRealtimeSpeed = 4.0;     // wall clock 4x: a 5 s pause freezes the process 1.25 s
 constexpr double kQuadrotorSize = 0.55;    // m, d_q (Table 4.3): closer is a collision
+// Periods the frozen follower misses at least: the 5 s pause is 50 periods of Ts = 0.1 s; the
+// launcher learns the sim's time from its status file, written every 0.2 s of wall time (0.8 s of
+// sim time at speed 4), so it may stop the process up to 8 periods late and thaw it on time.
+constexpr int kMinMissedPeriods = 42;
 
 scenario::FaultSpec pause(double t, core::AgentId agent, double duration) {
   scenario::FaultSpec f;
@@ -49,6 +54,17 @@ fs::path fresh_dir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
+}
+
+// events.csv has "t,<agent>,state,FORM" at t >= after.
+bool rejoined_through_form(const std::string& events, core::AgentId agent, double after) {
+  std::istringstream in(events);
+  const std::string tail = "," + std::to_string(agent) + ",state,FORM";
+  for (std::string line; std::getline(in, line);)
+    if (line.size() > tail.size() && line.compare(line.find(','), tail.size(), tail) == 0 &&
+        std::stod(line) >= after)
+      return true;
+  return false;
 }
 
 std::string log_tails(const fs::path& run) {
@@ -105,10 +121,17 @@ TEST(DdsPause, RealtimePausedFollowerComesBackWithoutACollision) {
   EXPECT_NE(events.find(",6,resumed,"), std::string::npos) << events;
   EXPECT_EQ(events.find(",6,failed,"), std::string::npos) << "the paused follower was declared failed\n"
                                                           << log_tails(dir / "dds");
+  // Thawed, it skips the periods it slept through (period_clock.hpp) instead of replaying them on
+  // inputs that old: its clock jumps, it knows it was frozen, and rejoins through FORM, as in lockstep.
+  EXPECT_TRUE(rejoined_through_form(events, kFollower, kFollowerPauseAt + kFollowerPauseFor))
+      << "the thawed follower did not go back to FORM\n"
+      << events;
   const std::string launcher = slurp(dir / "dds" / "logs" / "launcher.log");
   EXPECT_NE(launcher.find("agent-6 (pid"), std::string::npos) << launcher;  // "is stopped by a signal"
   EXPECT_NE(launcher.find("runs again"), std::string::npos) << launcher;
   const nlohmann::json summary = summary_of(dir / "dds");
+  EXPECT_GE(summary["missed_periods"]["per_agent"].value(std::to_string(kFollower), 0), kMinMissedPeriods)
+      << summary["missed_periods"].dump();
   EXPECT_TRUE(summary.value("success", false)) << summary.dump(2);
   EXPECT_GE(summary["min_distance"]["overall"].get<double>(), kQuadrotorSize) << summary.dump(2);
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);

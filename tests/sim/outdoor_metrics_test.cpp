@@ -78,6 +78,25 @@ TEST(OutdoorMetrics, MinimumDistancePerPhase) {
   EXPECT_FALSE(m.summary(false)["no_collision"].get<bool>());  // 0.4 < d_q
 }
 
+// summary.json names the pair behind the overall minimum and when it was that close.
+TEST(OutdoorMetrics, SummaryNamesTheClosestPairAndItsTime) {
+  constexpr double kClose = 0.4;  // m, in FORM at t = 0.3 s, between followers 2 and 3
+  constexpr double kCloseAt = 0.3;
+  OutdoorMetrics m(config());
+  const Vec3 L(0, 0, -4);
+  m.on_tick(0, 0.0, formation(L, TaskState::Init));
+  auto s = formation(L, TaskState::Form);
+  s[2].r_o = s[1].r_o + Vec3(kClose, 0.0, 0.0);
+  m.on_tick(3, kCloseAt, s);
+  m.on_tick(4, kCloseAt + 0.1, formation(L, TaskState::Form));
+  const auto c = m.summary(false)["closest_pair"];
+  EXPECT_EQ(c["ids"][0].get<AgentId>(), 2u);
+  EXPECT_EQ(c["ids"][1].get<AgentId>(), 3u);
+  EXPECT_NEAR(c["t"].get<double>(), kCloseAt, 1e-12);
+  EXPECT_EQ(c["phase"], "form");
+  EXPECT_NEAR(c["distance"].get<double>(), kClose, 1e-12);
+}
+
 TEST(OutdoorMetrics, LandedAgentsDoNotCount) {
   OutdoorMetrics m(config());
   auto s = formation(Vec3(0, 0, -4), TaskState::Init);

@@ -113,7 +113,8 @@ class OutdoorMetrics {
   MissionPhase phase_ = MissionPhase::Init;
   std::vector<std::optional<int>> slot_;  // formation offset index per agent (followers)
   std::array<double, 4> min_dist_;
-  std::array<std::pair<AgentId, AgentId>, 4> min_pair_{};
+  std::array<std::pair<AgentId, AgentId>, 4> min_pair_{};  // the closest pair of each phase
+  std::array<double, 4> min_t_{};                            // s, sim time it was closest
   Stat neighbour_, tracking_;
   std::optional<double> t_form_start_, t_formation_, t_flow_end_, t_followers_home_, t_leader_finished_, t_all_home_;
   std::vector<double> t_waypoints_;
