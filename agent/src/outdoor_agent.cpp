@@ -207,20 +207,32 @@ std::optional<double> OutdoorAgent::pass_over(const Vec3& r, const Vec2& dir, do
   const double d_c = cfg_.params.d_c;
   std::optional<double> z;
   std::set<AgentId> now;
-  for (const auto& [id, g] : lost_) {
-    if (!(std::abs(g.r_o.z() - level_z) < 2.0 / 3.0 * d_c)) continue;  // not on the agent's level (F_i, 4.3.3)
-    const Vec2 d = g.r_o.head<2>() - r.head<2>();
+  // live: a vehicle being passed over that is heard again (a paused agent thawed, a partition
+  // healed). While it is below (within d_c horizontally) it may climb (back in FORM it flies to the
+  // flight level, d_c above its level): the agent stays d_c above its live position, whatever its
+  // level, until it is no longer below. Dropping the pass the moment it is heard again made the
+  // agent descend onto it as it climbed (both collisions of the 5 s pause campaign in one process,
+  // docs/RELIABILITY.md). Only while below: ahead on the way it is an agent like the others again
+  // (a follower back in its slot ahead of the leader would otherwise hold the leader up for ever,
+  // tracking the altitude the leader climbs to over it).
+  auto consider = [&](AgentId id, const Vec3& g, bool live) {
+    if (!live && !(std::abs(g.z() - level_z) < 2.0 / 3.0 * d_c)) return;  // not on the agent's level (F_i, 4.3.3)
+    const Vec2 d = g.head<2>() - r.head<2>();
     const double dh = d.norm();
     const double lateral = std::abs(dir.x() * d.y() - dir.y() * d.x());
     const bool ahead = dir.dot(d) > 0.0 && lateral < d_c;  // its way passes within d_c of the vehicle
-    const bool enter = dh < d_c || (ahead && dh < 2.0 * d_c + speed * kPassLook);
+    const bool enter = dh < d_c || (!live && ahead && dh < 2.0 * d_c + speed * kPassLook);
     // Once passing, until the vehicle is behind or off the way (within 4 d_r: the path ahead).
-    const bool keep = passing_.count(id) && ahead && dh < 4.0 * cfg_.params.d_r;
-    if (!(enter || keep)) continue;
+    const bool keep = !live && passing_.count(id) && ahead && dh < 4.0 * cfg_.params.d_r;
+    if (!(enter || keep)) return;
     now.insert(id);
-    const double zi = g.r_o.z() - d_c;  // NED: d_c above it
+    const double zi = g.z() - d_c;  // NED: d_c above it
     z = z ? std::min(*z, zi) : zi;
-  }
+  };
+  for (const auto& [id, g] : lost_) consider(id, g.r_o, false);
+  for (AgentId id : passing_)
+    if (!lost_.count(id))
+      if (const core::SwarmEntry* e = map_.find(id)) consider(id, e->r_o, true);
   passing_.swap(now);
   return z;
 }
@@ -502,7 +514,7 @@ void OutdoorAgent::step_leader(const core::AgentState& own, double t, AgentOutpu
       std::optional<double> over;
       auto way = [&](std::size_t w) {
         Vec3 ref = cfg_.waypoints_o[w];
-        if (lost_.empty()) return ref;
+        if (lost_.empty() && passing_.empty()) return ref;
         Vec2 dir = (ref - own.r_o).head<2>();
         dir = dir.norm() > 1e-9 ? Vec2(dir / dir.norm()) : Vec2::Zero();
         over = pass_over(own.r_o, dir, own.v_o.head<2>().norm(), ref.z());
@@ -771,7 +783,7 @@ void OutdoorAgent::step_follower(const core::AgentState& own, double t, AgentOut
       const Vec3 r_ref(L.r_o.x() + flow_offset_->x(), L.r_o.y() + flow_offset_->y(), L.r_o.z());
       const bool fresh = leader && leader->state == TaskState::Lead;
       Vec3 r_bar = r_ref, v_bar = fresh ? L.v_o : Vec3::Zero(), u_bar = fresh ? L.u_o : Vec3::Zero();
-      if (!lost_.empty()) {  // a lost vehicle in the way: d_c above it until it is behind (pass_over())
+      if (!lost_.empty() || !passing_.empty()) {  // a lost vehicle in the way: d_c above it until it is behind (pass_over())
         const Vec2 v_h = v_bar.head<2>();
         const double speed = v_h.norm();
         const std::optional<double> over =

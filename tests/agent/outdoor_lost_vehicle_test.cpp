@@ -161,6 +161,48 @@ TEST(OutdoorLostVehicle, FlowFollowerPassesOverALostVehicleInItsWay) {
   EXPECT_TRUE(a.passing().empty());
 }
 
+// The vehicle being passed over is heard again while it is below (a paused agent thawed) and
+// climbs to its FORM flight level, d_c up: the follower stays d_c above its live position until it
+// is no longer below, instead of descending onto it as it climbs (the collisions of the 5 s pause
+// campaign, docs/RELIABILITY.md "Pauses").
+TEST(OutdoorLostVehicle, FlowFollowerStaysAboveAVehicleHeardAgainBelowIt) {
+  constexpr double kClimbRate = 0.5;  // m/s, the thawed vehicle's climb
+  OutdoorAgent a(config(kSelf));
+  Vec3 r_start(0.0, 1.5, -4.0);
+  std::uint64_t k = to_flow(a, r_start);
+  ASSERT_EQ(a.state(), TaskState::Flow);
+  const double d_c = a.config().params.d_c;
+  const Vec3 lost_at = r_start + Vec3(10.0, 0.0, 0.0);
+  const double flight_level = lost_at.z() - d_c;  // NED: where the thawed vehicle climbs to
+  const Vec3 v_leader(1.0, 0.0, 0.0);
+  Body self{r_start};
+  Vec3 other = lost_at;
+  bool heard_again = false;
+  double closest = std::numeric_limits<double>::infinity();
+  const std::uint64_t k0 = k;
+  for (; k < k0 + periods(30.0); ++k) {
+    const double t = double(k) * kTs, since = double(k - k0) * kTs;
+    SwarmEntry lead = entry(kLeader, TaskState::Lead, kLeaderAt + since * v_leader, k, 0);
+    lead.v_o = v_leader;
+    std::vector<SwarmEntry> in{lead};
+    if (k == k0) in.push_back(entry(kLost, TaskState::Flow, lost_at, k));
+    // Heard again once the follower is over it (after its entry expired: it was passed as lost).
+    if (!heard_again && !a.passing().empty() && (self.r - lost_at).head<2>().norm() < d_c / 2.0) heard_again = true;
+    if (heard_again) {
+      other.z() = std::max(flight_level, other.z() - kClimbRate * kTs);
+      in.push_back(entry(kLost, TaskState::Form, other, k));
+    }
+    const AgentOutput o = a.step(own(kSelf, self.r, k, self.v), in, t);
+    self.step(o.u_o);
+    closest = std::min(closest, (self.r - other).norm());
+  }
+  ASSERT_TRUE(heard_again);
+  EXPECT_GT(closest, kMargin);
+  EXPECT_GT(self.r.x(), lost_at.x() + 2.0 * d_c);  // it went on past it
+  EXPECT_NEAR(self.r.z(), kLeaderAt.z(), 0.1);     // back at the leader's altitude
+  EXPECT_TRUE(a.passing().empty());
+}
+
 TEST(OutdoorLostVehicle, LeaderStopsClimbsAndPassesOverALostVehicleOnItsPath) {
   OutdoorAgent a(config(kLeader));
   const double d_c = a.config().params.d_c;

@@ -1,5 +1,5 @@
 // Pause faults (a frozen companion computer) in whole in-process missions of the default outdoor
-// scenario: the agent stops stepping and sending for the pause, its vehicle keeps its last command
+// scenario: the agent stops stepping and sending for the pause, its vehicle brakes to a hover
 // (sim_node.hpp), and it comes back into the swarm (docs/RELIABILITY.md "Pauses").
 #include "../support/run_files.hpp"
 #include "swarmnav/scenario/configs.hpp"
@@ -56,6 +56,19 @@ TEST(OutdoorPauseRun, FollowerPausedFiveSecondsRejoinsThroughFormWithoutCollisio
   EXPECT_EQ(state_at(dir, kFollower, kAt + kShort + kJustAfter), "FORM");
   EXPECT_EQ(state_at(dir, kFollower, kAt + kShort + kRejoined), "FLOW");
   ASSERT_EQ(j["leaders"].size(), 1u) << j["leaders"].dump();  // nobody took the lead
+}
+
+// Follower 5 paused 5 s at 70.9 s (seed 38 of the 5 s pause campaign): follower 6 behind it passes
+// over it as a lost vehicle and is right above it when it thaws and climbs to its FORM flight
+// level. Follower 6 stays above it until it is clear (before: it descended onto it, 0.35 m).
+TEST(OutdoorPauseRun, FollowerThawedUnderAPassingFollowerIsNotDescendedOnto) {
+  constexpr AgentId kPaused = 5;
+  constexpr double kPausedAt = 70.9;  // s
+  sc::Scenario s = sc::default_outdoor_scenario(kAgents);
+  s.faults.push_back({kPausedAt, kPaused, "pause", kShort});
+  const auto j = swarmnav::sim::run_inproc(sc::mission_config(s)).summary;
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(1);
+  EXPECT_GT(j["min_distance"]["flow"].get<double>(), j["d_q"].get<double>()) << j["closest_pair"].dump();
 }
 
 TEST(OutdoorPauseRun, LeaderPausedTwentySecondsIsReplacedThenLeadsAgain) {

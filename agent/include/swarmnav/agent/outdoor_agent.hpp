@@ -57,7 +57,8 @@
 // follower does not take a formation node whose hexagonal cell holds one at the formation's level
 // or flight level (the formation grows by as many nodes, 4.8-4.11); a FLOW follower, and a moving
 // leader, whose way passes within d_c of one on its level (ahead within 2 d_c + 2 s of its speed,
-// or closer than d_c) flies at d_c above it until it is behind (4.3.3's flight level); the leader
+// or closer than d_c) flies at d_c above it until it is behind (4.3.3's flight level; heard again
+// meanwhile, it is passed over at its live position to the end of the pass); the leader
 // first stops (velocity limiter at 0 on north and east) until it is d_c/3 from that altitude, so
 // that its followers, which track its altitude, climb with it. A leader whose last waypoint, and a
 // follower whose home, is within d_c of one holds 2 d_c above it, off the followers' flight level.
@@ -199,7 +200,7 @@ class OutdoorAgent {
 
   SwarmMap map_;
   std::map<AgentId, core::SwarmEntry> lost_;  ///< lost vehicles kept as obstacles, last entry of each
-  std::set<AgentId> passing_;                 ///< lost vehicles being passed over
+  std::set<AgentId> passing_;                 ///< vehicles being passed over (lost, or heard again since)
   std::vector<core::SwarmEntry> expired_buf_;
   std::vector<Vec3> obstacles_buf_;
   bool leading_ = false;  ///< runs the leader's rules (cfg_.is_leader, or took the lead)
