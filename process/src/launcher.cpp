@@ -382,8 +382,9 @@ int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, 
   for (;;) {
     if (g_interrupted) {
       if (tty) std::fprintf(stderr, "\n");
-      throw fail("interrupted (Ctrl-C / SIGTERM): every process stopped; partial run folder in " + out.string(),
-                 nullptr);
+      throw Interrupted(
+          fail("interrupted (Ctrl-C / SIGTERM): every process stopped; partial run folder in " + out.string(), nullptr)
+              .what());
     }
     children.reap_all();
     const SimStatus st = read_status(status_file);

@@ -6,6 +6,7 @@
 //   summary.json, and what the already matched swarm does is checked here.
 // Every wait has a timeout; this test process is the subreaper of the launcher's children, so
 // that it reaps them too once the launcher is gone.
+#include "../support/processes.hpp"
 #include "../support/run_files.hpp"
 #include "swarmnav/process/launcher.hpp"
 #include "swarmnav/process/spawn.hpp"
@@ -36,6 +37,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+using swarmnav::testing::children_of;
 using swarmnav::testing::lines;
 using swarmnav::testing::summary_of;
 
@@ -66,23 +68,6 @@ std::uint64_t status_tick(const fs::path& status) {
   return 0;
 }
 
-// Pids whose parent is `parent` (from /proc/<pid>/stat).
-std::vector<pid_t> children_of(pid_t parent) {
-  std::vector<pid_t> out;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    const std::string stat = slurp(e.path() / "stat");
-    const auto close = stat.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream f(stat.substr(close + 2));
-    char state = 0;
-    pid_t ppid = 0;
-    f >> state >> ppid;
-    if (ppid == parent) out.push_back(static_cast<pid_t>(std::stol(name)));
-  }
-  return out;
-}
 
 // The /dev/shm files a process has mapped.
 std::set<std::string> shm_files(pid_t pid) {

@@ -47,7 +47,11 @@ struct CmdOptions {
   double speed = 1.0;
 };
 
-void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, bool tau_given, bool loss_given) {
+// Exit code of a campaign that SIGINT or SIGTERM ended (128 + SIGINT, as a shell reports it).
+constexpr int kExitInterrupted = 130;
+
+// Returns the exit code: 0, or kExitInterrupted (the rows run until then are written).
+int sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, bool tau_given, bool loss_given) {
   const scenario::Scenario base =
       c.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(c.scenario_path);
   SweepOptions o;
@@ -87,10 +91,23 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, boo
   o.progress = !c.quiet;
   o = validated(o, base);  // before any run: bad options fail at once
   const auto t0 = std::chrono::steady_clock::now();
-  const auto rows = run_sweep(base, o);
+  bool interrupted = false;
+  const auto rows = run_sweep(base, o, &interrupted);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // What an interrupted campaign says about itself, in its JSON and on stderr.
+  const std::size_t planned =
+      (o.fault ? static_cast<std::size_t>(o.fault->trials) : static_cast<std::size_t>(o.runs)) * o.tau.size() *
+      o.loss.size();
+  auto mark = [&](nlohmann::json& j) {
+    if (!interrupted) return;
+    j["interrupted"] = {{"runs_done", rows.size()}, {"runs_planned", planned}};
+    std::cerr << "swarmnav sweep: interrupted (Ctrl-C / SIGTERM) after " << rows.size() << " of " << planned
+              << " runs; the interrupted run's partial folder is kept; written: the runs done\n";
+  };
+  const int code = interrupted ? kExitInterrupted : 0;
   if (o.fault) {
-    const nlohmann::json j = fault_json(base, o, rows, wall);
+    nlohmann::json j = fault_json(base, o, rows, wall);
+    mark(j);
     if (!c.out.empty()) {
       std::filesystem::create_directories(c.out);
       write_fault_csv(std::filesystem::path(c.out) / "faults.csv", rows);
@@ -105,9 +122,10 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, boo
       std::printf("%zu runs in %.1f s wall on %d thread(s)%s\n", rows.size(), wall, o.threads,
                   c.out.empty() ? "" : (", written to " + c.out).c_str());
     }
-    return;
+    return code;
   }
-  const nlohmann::json j = sweep_json(base, o, rows, wall);
+  nlohmann::json j = sweep_json(base, o, rows, wall);
+  mark(j);
   if (!c.out.empty()) {
     std::filesystem::create_directories(c.out);
     write_sweep_csv(std::filesystem::path(c.out) / "sweep.csv", rows);
@@ -122,6 +140,7 @@ void sweep_command(const CmdOptions& c, bool burst_given, bool jitter_given, boo
     std::printf("%zu runs in %.1f s wall on %d thread(s)%s\n", rows.size(), wall, o.threads,
                 c.out.empty() ? "" : (", written to " + c.out).c_str());
   }
+  return code;
 }
 
 }  // namespace
@@ -171,14 +190,14 @@ void setup_sweep(CLI::App& app, int& code) {
   app.add_flag("--json", c->json, "print sweep.json instead of the tables");
   app.add_flag("--quiet", c->quiet, "no progress bar");
   app.add_flag("--force", c->force, "empty the sweep folder first if it is not empty");
-  app.callback([c, burst, jitter, tau, loss, threads, speed] {
+  app.callback([c, burst, jitter, tau, loss, threads, speed, &code] {
     if (c->dds && threads->count() > 0 && c->threads != 1)
       throw std::invalid_argument("--threads = " + std::to_string(c->threads) +
                                   ": with --dds the runs go one at a time (each is N + 2 processes)");
     if (speed->count() > 0 && !c->dds) throw std::invalid_argument("--speed: applies to runs over DDS (--dds)");
     std::optional<OutDir> out;
     if (!c->out.empty()) out.emplace(c->out, c->force);
-    sweep_command(*c, burst->count() > 0, jitter->count() > 0, tau->count() > 0, loss->count() > 0);
+    code = sweep_command(*c, burst->count() > 0, jitter->count() > 0, tau->count() > 0, loss->count() > 0);
   });
 }
 

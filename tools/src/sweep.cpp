@@ -284,7 +284,7 @@ SweepOptions validated(const SweepOptions& o_in, const scenario::Scenario& base)
   return o;
 }
 
-std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptions& o_in) {
+std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptions& o_in, bool* interrupted) {
   const SweepOptions o = validated(o_in, base);
   std::vector<SweepRow> rows;
   std::vector<scenario::Scenario> jobs;
@@ -324,8 +324,10 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
   Progress progress("sweep", rows.size(), o.progress);
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> ok{0};
+  std::atomic<std::size_t> cut{rows.size()};  // the first trial interrupted (process::Interrupted)
   auto worker = [&] {
     for (;;) {
+      if (cut.load() < rows.size()) return;
       const std::size_t i = next.fetch_add(1);
       if (i >= rows.size()) return;
       SweepRow& row = rows[i];
@@ -364,6 +366,11 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
           row.success = row.summary.value("success", false);
           if (!row.success) row.failure_cause = failure_cause(row.summary);
         }
+      } catch (const process::Interrupted&) {
+        std::size_t c = cut.load();
+        while (i < c && !cut.compare_exchange_weak(c, i)) {
+        }
+        return;
       } catch (const std::exception& e) {
         row.success = false;
         row.failure_cause = "error";
@@ -379,6 +386,8 @@ std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptio
   worker();
   for (auto& t : pool) t.join();
   progress.finish();
+  if (interrupted) *interrupted = cut.load() < rows.size();
+  rows.resize(std::min(cut.load(), rows.size()));
   return rows;
 }
 

@@ -22,6 +22,7 @@
 // Logs: <out>/logs/sim.log, agent-<id>.log (spdlog), *.out (stdout/stderr), discovery_server.log.
 #include "swarmnav/scenario/scenario.hpp"
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -55,10 +56,18 @@ struct LaunchOptions {
   bool narrate = true;
 };
 
+/// The run was interrupted by the user (SIGINT / SIGTERM to the launcher): not a failure of the
+/// run, and a caller running many (`swarmnav sweep --dds`) stops there.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Runs an outdoor scenario over DDS processes into out_dir. Prints summary.json (json) or the
 /// timeline to stdout. Returns 0 when the mission succeeded, 2 when it ran but did not succeed.
 /// Throws std::runtime_error (with the log tail of the process concerned) when the run itself
-/// failed; every child has been stopped and reaped by then.
+/// failed, Interrupted when SIGINT or SIGTERM stopped it; every child has been stopped and reaped
+/// by then.
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json);
 int run_dds(const scenario::Scenario& s, const std::string& out_dir, bool json, const LaunchOptions& opt);
 

@@ -112,8 +112,10 @@ SweepOptions validated(const SweepOptions& o, const scenario::Scenario& base);
 /// Runs the grid: for tau in o.tau, loss in o.loss, r in [0, runs): the base scenario with
 /// channel.tau_com = tau, channel.loss = loss (burst, jitter if given), seed = o.seed + r.
 /// Rows in that order. Validates first (throws std::invalid_argument); a run that throws is a
-/// failed row with cause "error".
-std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptions& o);
+/// failed row with cause "error". Over DDS, SIGINT or SIGTERM during a trial (process::Interrupted)
+/// ends the campaign there: the rows of the trials run before it are returned and *interrupted
+/// (if given) is set; the interrupted trial's partial run folder stays on disk.
+std::vector<SweepRow> run_sweep(const scenario::Scenario& base, const SweepOptions& o, bool* interrupted = nullptr);
 
 /// The sweep.csv columns (docs/REPORT.md "sweep.csv"): tau_com, loss, seed, success, then
 /// failure_cause and the numeric metrics.
