@@ -226,7 +226,7 @@ class SimProcess {
     std::map<core::AgentId, Clock::time_point> paused_seen;  // last wall time each agent was seen in a pause
     // Marks the agents in a scheduled pause now; thawing(id): its pause ended less than kResumeGrace
     // ago (the launcher SIGCONTs it, its participant may be discovered again after a freeze longer
-    // than the participant lease, and in real time it works through its missed periods first).
+    // than the participant lease).
     auto note_pauses = [&](Clock::time_point now) {
       for (const auto& p : cfg_.pauses)
         if (sim.paused(p.agent)) paused_seen[p.agent] = now;
