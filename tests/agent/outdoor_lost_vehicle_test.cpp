@@ -131,23 +131,34 @@ std::uint64_t to_flow(OutdoorAgent& a, Vec3& r) {
   return k;
 }
 
+// The FLOW pass-over scene: the follower in FLOW next to the leader, the leader flying north at
+// 1 m/s, a vehicle 10 m north of the follower.
+const Vec3 kFlowStart(0.0, 1.5, -4.0);
+const Vec3 kLostAhead(10.0, 0.0, 0.0);
+const Vec3 kLeaderNorth(1.0, 0.0, 0.0);  // m/s
+
+// The leader's LEAD entry of period k, `since` s after it left kLeaderAt at velocity v.
+SwarmEntry leader_moving(const Vec3& v, double since, std::uint64_t k) {
+  SwarmEntry lead = entry(kLeader, TaskState::Lead, kLeaderAt + since * v, k, 0);
+  lead.v_o = v;
+  return lead;
+}
+
 TEST(OutdoorLostVehicle, FlowFollowerPassesOverALostVehicleInItsWay) {
   OutdoorAgent a(config(kSelf));
-  Vec3 r_start(0.0, 1.5, -4.0);
+  Vec3 r_start = kFlowStart;
   std::uint64_t k = to_flow(a, r_start);
   ASSERT_EQ(a.state(), TaskState::Flow);
   const double d_c = a.config().params.d_c;
-  // The leader flies north at 1 m/s; a vehicle heard once, 10 m north of the follower, goes silent.
-  const Vec3 lost_at = r_start + Vec3(10.0, 0.0, 0.0);
-  const Vec3 v_leader(1.0, 0.0, 0.0);
+  // A vehicle heard once, ahead of the follower, goes silent.
+  const Vec3 lost_at = r_start + kLostAhead;
+  const Vec3 v_leader = kLeaderNorth;
   Body self{r_start};
   double closest = std::numeric_limits<double>::infinity(), highest = 0.0;
   const std::uint64_t k0 = k;
   for (; k < k0 + periods(25.0); ++k) {
     const double t = double(k) * kTs, since = double(k - k0) * kTs;
-    SwarmEntry lead = entry(kLeader, TaskState::Lead, kLeaderAt + since * v_leader, k, 0);
-    lead.v_o = v_leader;
-    std::vector<SwarmEntry> in{lead};
+    std::vector<SwarmEntry> in{leader_moving(v_leader, since, k)};
     if (k == k0) in.push_back(entry(kLost, TaskState::Flow, lost_at, k));
     const AgentOutput o = a.step(own(kSelf, self.r, k, self.v), in, t);
     self.step(o.u_o);
@@ -168,13 +179,13 @@ TEST(OutdoorLostVehicle, FlowFollowerPassesOverALostVehicleInItsWay) {
 TEST(OutdoorLostVehicle, FlowFollowerStaysAboveAVehicleHeardAgainBelowIt) {
   constexpr double kClimbRate = 0.5;  // m/s, the thawed vehicle's climb
   OutdoorAgent a(config(kSelf));
-  Vec3 r_start(0.0, 1.5, -4.0);
+  Vec3 r_start = kFlowStart;
   std::uint64_t k = to_flow(a, r_start);
   ASSERT_EQ(a.state(), TaskState::Flow);
   const double d_c = a.config().params.d_c;
-  const Vec3 lost_at = r_start + Vec3(10.0, 0.0, 0.0);
+  const Vec3 lost_at = r_start + kLostAhead;
   const double flight_level = lost_at.z() - d_c;  // NED: where the thawed vehicle climbs to
-  const Vec3 v_leader(1.0, 0.0, 0.0);
+  const Vec3 v_leader = kLeaderNorth;
   Body self{r_start};
   Vec3 other = lost_at;
   bool heard_again = false;
@@ -182,9 +193,7 @@ TEST(OutdoorLostVehicle, FlowFollowerStaysAboveAVehicleHeardAgainBelowIt) {
   const std::uint64_t k0 = k;
   for (; k < k0 + periods(30.0); ++k) {
     const double t = double(k) * kTs, since = double(k - k0) * kTs;
-    SwarmEntry lead = entry(kLeader, TaskState::Lead, kLeaderAt + since * v_leader, k, 0);
-    lead.v_o = v_leader;
-    std::vector<SwarmEntry> in{lead};
+    std::vector<SwarmEntry> in{leader_moving(v_leader, since, k)};
     if (k == k0) in.push_back(entry(kLost, TaskState::Flow, lost_at, k));
     // Heard again once the follower is over it (after its entry expired: it was passed as lost).
     if (!heard_again && !a.passing().empty() && (self.r - lost_at).head<2>().norm() < d_c / 2.0) heard_again = true;
