@@ -45,6 +45,8 @@ void validate_params(const OutdoorParams& p) {
           "must be None or Elect");
   require(p.lost_vehicles == LostVehicles::Forget || p.lost_vehicles == LostVehicles::Obstacle, "lost_vehicles",
           static_cast<double>(p.lost_vehicles), "must be Forget or Obstacle");
+  require(std::isfinite(p.proximity_range) && p.proximity_range >= 0.0, "proximity_range", p.proximity_range,
+          "must be finite and >= 0");
   if (p.failover == Failover::Elect)
     require(pos(p.T_elect) && p.T_elect > p.T_msg && p.T_elect < p.T_fol, "T_elect", p.T_elect,
             "must be in (T_msg, T_fol) with failover elect");
@@ -196,6 +198,28 @@ void OutdoorAgent::update_lost(const std::vector<core::SwarmEntry>& expired) {
   for (auto it = lost_.begin(); it != lost_.end();) it = map_.find(it->first) ? lost_.erase(it) : std::next(it);
 }
 
+void OutdoorAgent::sense(const core::AgentState& own, const std::vector<core::SensedAgent>& sensed, double t) {
+  const double range = cfg_.params.proximity_range;
+  if (!(range > 0.0) || cfg_.params.lost_vehicles != LostVehicles::Obstacle) return;
+  auto is_sensed = [&](AgentId id) {
+    return std::any_of(sensed.begin(), sensed.end(), [id](const core::SensedAgent& s) { return s.id == id; });
+  };
+  // Not where it was: a lost vehicle whose last known position is within the range but that is not
+  // sensed has moved away (or landed out of range); what is not sensed within the range is not there.
+  for (auto it = lost_.begin(); it != lost_.end();)
+    it = (it->second.r_o - own.r_o).norm() < range && !is_sensed(it->first) ? lost_.erase(it) : std::next(it);
+  // A sensed vehicle that the map does not hold (cut off by a partition, failed, never heard): an
+  // obstacle at its sensed position, r_j = r_i + r_ji (own estimate plus the relative position).
+  for (const auto& s : sensed) {
+    if (s.id == cfg_.id || map_.find(s.id)) continue;
+    core::SwarmEntry& e = lost_[s.id];
+    e.agent_id = s.id;
+    e.stamp = t;
+    e.r_o = own.r_o + Vec3(s.r_rel.x(), s.r_rel.y(), s.down_rel);
+    e.v_o = Vec3::Zero();  // not sensed; the obstacle rules use positions only
+  }
+}
+
 namespace {
 // Pass-over look-ahead: an agent starts to climb over a lost vehicle in its way when it is within
 // 2 d_c + its speed times this time (s): at the 1.65 m/s the default mission flies at, 6.6 m, about
@@ -244,6 +268,12 @@ bool OutdoorAgent::in_formation_column(const Vec3& g, double level_z) const {
 }
 
 AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received, double t) {
+  static const std::vector<core::SensedAgent> kNothingSensed;
+  return step(own, received, kNothingSensed, t);
+}
+
+AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received,
+                               const std::vector<core::SensedAgent>& sensed, double t) {
   AgentOutput out;
   if (!started_) {
     started_ = true;
@@ -283,6 +313,7 @@ AgentOutput OutdoorAgent::step(const core::AgentState& own, const std::vector<co
   if (map_.expire(t, &expired_buf_) > 0) composition_changed = true;
   if (composition_changed) t_composition_ = t;
   if (!expired_buf_.empty() || !lost_.empty()) update_lost(expired_buf_);
+  if (!sensed.empty() || !lost_.empty()) sense(own, sensed, t);
 
   // Two leaders (failover): a leader that hears a LEAD entry of a lower id steps back into FORM.
   // Only while it leads (state LEAD): a leader whose path is done (STOP) keeps its stop sequence.

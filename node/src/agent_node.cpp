@@ -5,7 +5,10 @@
 namespace swarmnav::node {
 
 AgentNode::AgentNode(const AgentNodeConfig& config, transport::Bus& bus)
-    : bus_(bus), agent_(config.agent), channel_(config.agent.id, config.channel, config.agent.params.Ts, config.seed) {
+    : bus_(bus),
+      agent_(config.agent),
+      channel_(config.agent.id, config.channel, config.agent.params.Ts, config.seed),
+      sensing_(config.agent.params.proximity_range > 0.0) {
   for (const auto& p : config.partitions) channel_.add_partition(p);
   for (const auto& p : config.pauses)
     if (p.agent == config.agent.id) pauses_.push_back(p);
@@ -22,6 +25,7 @@ int AgentNode::poll() {
   bus_.take_ticks(ticks_buf_);
   bus_.take_states(states_buf_);
   bus_.take_entries(entries_buf_);
+  take_perceptions();
   if (!alive_) return 0;
   // A pause (fault): what was sent while this agent was frozen never reaches it, whenever the bus
   // hands it over (an entry's seq is its send tick).
@@ -49,15 +53,18 @@ int AgentNode::poll() {
       have_last_tick_ = true;
       last_tick_ = tick.k;
       states_.erase(states_.begin(), states_.upper_bound(tick.k));
+      sensed_.erase(sensed_.begin(), sensed_.upper_bound(tick.k));
       pending_ticks_.pop_front();
       continue;
     }
     auto st = states_.find(tick.k);
     if (st == states_.end()) break;  // own state of this tick not there yet
+    auto pc = sensed_.find(tick.k);
+    if (sensing_ && pc == sensed_.end()) break;  // own perception of this tick not there yet
     const core::AgentState own = st->second;
     channel_.set_own(tick.k, own.r_o);
     const std::vector<core::SwarmEntry> delivered = channel_.deliver(tick.k);
-    last_ = agent_.step(own, delivered, tick.t);
+    last_ = sensing_ ? agent_.step(own, delivered, pc->second, tick.t) : agent_.step(own, delivered, tick.t);
 
     bus_.publish_entry(last_.entry);
     for (const auto& ev : last_.events) bus_.publish_event({tick.t, id(), ev.kind, ev.detail});
@@ -72,10 +79,25 @@ int AgentNode::poll() {
     have_last_tick_ = true;
     last_tick_ = tick.k;
     states_.erase(states_.begin(), states_.upper_bound(tick.k));
+    sensed_.erase(sensed_.begin(), sensed_.upper_bound(tick.k));
     pending_ticks_.pop_front();
     ++stepped;
   }
   return stepped;
+}
+
+void AgentNode::take_perceptions() {
+  perceptions_buf_.clear();
+  bus_.take_perceptions(perceptions_buf_);
+  if (!sensing_ || !alive_) return;
+  for (auto& p : perceptions_buf_)
+    if (p.id == id()) {
+      if (p.tick >= newest_perception_) {
+        newest_perception_ = p.tick;
+        sensed_newest_ = p.agents;  // real time: the newest, held like the own state
+      }
+      sensed_[p.tick] = std::move(p.agents);
+    }
 }
 
 void AgentNode::take_realtime_inputs() {
@@ -85,6 +107,8 @@ void AgentNode::take_realtime_inputs() {
   bus_.take_ticks(ticks_buf_);
   bus_.take_states(states_buf_);
   bus_.take_entries(entries_buf_);
+  take_perceptions();
+  sensed_.clear();  // real time uses the newest only
   if (!alive_) return;
   for (const auto& e : entries_buf_) channel_.push(e);
   for (const auto& s : states_buf_) {
@@ -119,7 +143,7 @@ bool AgentNode::step_realtime(std::uint64_t k) {
   own.t = static_cast<double>(k) * Ts;
   channel_.set_own(k, own.r_o);
   const std::vector<core::SwarmEntry> delivered = channel_.deliver(k);
-  last_ = agent_.step(own, delivered, own.t);
+  last_ = sensing_ ? agent_.step(own, delivered, sensed_newest_, own.t) : agent_.step(own, delivered, own.t);
 
   bus_.publish_entry(last_.entry);
   for (const auto& ev : last_.events) bus_.publish_event({own.t, id(), ev.kind, ev.detail});

@@ -105,7 +105,9 @@ transport::DdsConfig dds_config(const scenario::Scenario& s, const ProcessOption
     c.expect_perception = true;
     c.relay = transport::DdsConfig::Relay::Sensed;
   } else {
-    c.lockstep = s.clock != scenario::ClockMode::Realtime;       // real time: the *_rt profiles, asynchronous timers
+    c.lockstep = s.clock != scenario::ClockMode::Realtime;  // real time: the *_rt profiles, asynchronous timers
+    c.expect_perception =
+        c.lockstep && s.outdoor.proximity_range > 0.0;           // proximity sensing: tick k with its perception
     c.pauses = sim::pause_windows(scenario::mission_config(s));  // nobody waits for a paused agent's entries
   }
   c.hold_timeout = kLockstepHoldTimeout;

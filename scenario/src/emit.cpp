@@ -94,6 +94,10 @@ std::string to_yaml(const Scenario& s) {
   if (s.outdoor.lost_vehicles != agent::LostVehicles::Obstacle)
     y << "  lost_vehicles: " << agent::to_string(s.outdoor.lost_vehicles)
       << "  # obstacle | forget: the thesis, an expired entry leaves nothing of the vehicle (4.3.1) (swarmnav)\n";
+  // Likewise only when on (the thesis senses nothing outdoors: 0).
+  if (s.outdoor.proximity_range != 0.0)
+    y << "  proximity_range: " << format_double(s.outdoor.proximity_range)
+      << "  # m, vehicles sensed within this distance, not through the radio (swarmnav)\n";
   y << "  control:\n";
   emit_table(y, "    ", s.outdoor.control, control_fields());
   y << "indoor:\n";
@@ -217,10 +221,11 @@ bool operator==(const Scenario& a, const Scenario& b) {
   if (!equal_table(a.outdoor, b.outdoor, outdoor_fields()) ||
       !equal_table(a.outdoor.control, b.outdoor.control, control_fields()) ||
       a.outdoor.failover != b.outdoor.failover || a.outdoor.lost_vehicles != b.outdoor.lost_vehicles ||
-      !equal_table(a.indoor, b.indoor, indoor_fields()) || a.indoor.sigma_agreement != b.indoor.sigma_agreement ||
-      a.indoor.leaf_compactness != b.indoor.leaf_compactness || a.indoor.failover != b.indoor.failover ||
-      !equal_table(a.channel, b.channel, channel_fields()) || a.transport.topology != b.transport.topology ||
-      a.security.pki != b.security.pki || a.security.peers != b.security.peers)
+      a.outdoor.proximity_range != b.outdoor.proximity_range || !equal_table(a.indoor, b.indoor, indoor_fields()) ||
+      a.indoor.sigma_agreement != b.indoor.sigma_agreement || a.indoor.leaf_compactness != b.indoor.leaf_compactness ||
+      a.indoor.failover != b.indoor.failover || !equal_table(a.channel, b.channel, channel_fields()) ||
+      a.transport.topology != b.transport.topology || a.security.pki != b.security.pki ||
+      a.security.peers != b.security.peers)
     return false;
   if (a.vehicle != b.vehicle || !equal_table(a.quadrotor, b.quadrotor, quadrotor_fields()) ||
       a.quadrotor.references != b.quadrotor.references)
@@ -301,6 +306,8 @@ std::vector<KeyInfo> key_reference() {
       {"outdoor.failover", "string", "-", agent::to_string(d.outdoor.failover), "elect or none", "swarmnav, 6.2"});
   k.push_back({"outdoor.lost_vehicles", "string", "-", agent::to_string(d.outdoor.lost_vehicles), "obstacle or forget",
                "swarmnav, 4.3.1"});
+  k.push_back({"outdoor.proximity_range", "number", "m", format_double(d.outdoor.proximity_range),
+               ">= 0 (0: off); > 0 needs lost_vehicles obstacle", "swarmnav"});
   add("indoor.", d.indoor, indoor_fields());
   k.push_back({"indoor.sigma_agreement", "string", "-", agent::to_string(d.indoor.sigma_agreement), "either or own",
                "swarmnav, (5.13)"});

@@ -198,7 +198,7 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
 
   // Parameters.
   if (const auto n = root["outdoor"]) {
-    p.table(n, "outdoor", s.outdoor, outdoor_fields(), {"control", "failover", "lost_vehicles"});
+    p.table(n, "outdoor", s.outdoor, outdoor_fields(), {"control", "failover", "lost_vehicles", "proximity_range"});
     if (n["control"]) p.table(n["control"], "outdoor.control", s.outdoor.control, control_fields());
     if (n["failover"])
       s.outdoor.failover = p.choice(n["failover"], "outdoor.failover", {"elect", "none"}) == "none"
@@ -209,6 +209,7 @@ Scenario parse(const YAML::Node& root, Origin& origin, const std::string& defaul
           p.choice(n["lost_vehicles"], "outdoor.lost_vehicles", {"obstacle", "forget"}) == "forget"
               ? agent::LostVehicles::Forget
               : agent::LostVehicles::Obstacle;
+    if (n["proximity_range"]) s.outdoor.proximity_range = p.number(n["proximity_range"], "outdoor.proximity_range");
   }
   if (const auto n = root["indoor"]) {
     p.table(n, "indoor", s.indoor, indoor_fields(), {"sigma_agreement", "leaf_compactness", "failover"});

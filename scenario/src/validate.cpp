@@ -81,6 +81,12 @@ void validate_impl(const Scenario& s, const Origin& origin) {
     c.greater("outdoor.T_fol", o.T_fol, "the election delay T_elect", o.T_elect,
               "outdoor.failover elect: the election must come before the STOP of T_fol");
   }
+  // Proximity sensing feeds the lost-vehicle obstacles (agent::OutdoorParams::proximity_range).
+  c.in("outdoor.proximity_range", o.proximity_range, non_negative());
+  if (outdoor && o.proximity_range > 0.0 && o.lost_vehicles != agent::LostVehicles::Obstacle)
+    c.fail("outdoor.proximity_range",
+           "needs outdoor.lost_vehicles obstacle (the sensed vehicles are the lost-vehicle obstacles), not forget",
+           format_double(o.proximity_range));
   const auto& t = o.control;
   if (t.p_v2 < t.p_v1)
     c.fail("outdoor.control.p_v2",

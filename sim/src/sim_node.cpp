@@ -210,8 +210,32 @@ void SimNode::publish_tick() {
     }
     bus_.publish_state(s);
   }
+  if (m_.outdoor.proximity_range > 0.0) publish_proximity();
   std::sort(tick.alive.begin(), tick.alive.end());
   bus_.publish_tick(tick);
+}
+
+void SimNode::publish_proximity() {
+  // Proximity sensing (OutdoorParams::proximity_range, docs/FIDELITY.md "Proximity sensing"): every
+  // vehicle of the world, live or failed, within the range of a live agent, from the true states
+  // (a range sensor measures the relative position; the estimate noise is the agent's own state's).
+  // All pairs: O(N^2) per tick, small beside the agents' steps at the sizes it is used at.
+  const double range2 = m_.outdoor.proximity_range * m_.outdoor.proximity_range;
+  const auto& bodies = world_.bodies();
+  for (const auto& b : bodies) {
+    if (!b.alive) continue;
+    core::Perception p;
+    p.id = b.id;
+    p.tick = k_;
+    for (const auto& o : bodies) {
+      if (o.id == b.id) continue;
+      const Vec3 d = o.r_o - b.r_o;
+      if (d.squaredNorm() <= range2) p.agents.push_back({o.id, d.head<2>(), d.z()});
+    }
+    std::sort(p.agents.begin(), p.agents.end(),
+              [](const core::SensedAgent& x, const core::SensedAgent& y) { return x.id < y.id; });
+    bus_.publish_perception(p);
+  }
 }
 
 void SimNode::start() {

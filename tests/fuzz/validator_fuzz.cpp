@@ -129,13 +129,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const int k = b.take<std::uint8_t>() % 5;
         for (int a = 0; a < k; ++a) {
           const core::AgentId j = b.take<std::uint8_t>() % 12;
-          const double x = b.take<double>(), y = b.take<double>();
-          p.agents.push_back({j, core::Vec2(x, y)});
+          const double x = b.take<double>(), y = b.take<double>(), down = b.take<double>();
+          p.agents.push_back({j, core::Vec2(x, y), down});
         }
         p.has_obstacle = b.take<std::uint8_t>() & 1;
         p.obstacle_rel = core::Vec2(b.take<double>(), b.take<double>());
         if (!v.perception(p, from)) {
-          for (const auto& a : p.agents) SWARMNAV_FUZZ_CHECK(a.r_rel.allFinite(), "an accepted perception is finite");
+          for (const auto& a : p.agents)
+            SWARMNAV_FUZZ_CHECK(a.r_rel.allFinite() && std::isfinite(a.down_rel), "an accepted perception is finite");
           SWARMNAV_FUZZ_CHECK(may_speak(from, tr::Sender::sim()), "a perception comes from the sim");
         }
         break;

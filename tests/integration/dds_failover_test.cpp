@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -41,8 +42,11 @@ fs::path temp_root() {
   return root;
 }
 
-constexpr double kPartitionAt = 60.0;   // s, during FLOW
-constexpr double kPartitionFor = 20.0;  // s, longer than T_elect (4 s)
+constexpr double kPartitionAt = 60.0;            // s, during FLOW
+constexpr double kPartitionFor = 20.0;           // s, longer than T_elect (4 s)
+constexpr std::uint64_t kSensedSeed = 46;        // proximity sensing: the campaign's seed 46,
+constexpr double kSensedAt = 76.65188307994673;  // s, its partition time,
+constexpr double kSensedRange = 10.0;            // m, and the range of the in-process test
 
 using swarmnav::testing::lines;
 using swarmnav::testing::summary_of;
@@ -62,7 +66,19 @@ class DdsFailover : public ::testing::Test {
     scenario::Scenario s = scenario::default_outdoor_scenario(kAgents);
     s.name = "failover_" + which;
     s.on_failure = scenario::FailurePolicy::Land;  // a dead vehicle hovering in the path is an unknown obstacle
-    if (which == "partition") {
+    if (which == "sensed") {
+      // The 20 s partition of the in-process campaign that collides without proximity sensing
+      // (tests/sim/outdoor_partition_run_test.cpp), with it: the perceptions go over DDS too.
+      s.seed = kSensedSeed;
+      s.outdoor.proximity_range = kSensedRange;
+      scenario::FaultSpec f;
+      f.t = kSensedAt;
+      f.kind = "partition";
+      f.duration = kPartitionFor;
+      f.group = {2, 4, 6, 8};
+      f.agent = f.group.front();
+      s.faults.push_back(f);
+    } else if (which == "partition") {
       scenario::FaultSpec f;
       f.t = kPartitionAt;
       f.kind = "partition";
@@ -156,6 +172,13 @@ TEST_F(DdsFailover, PartitionKillsNoProcessAndTheSecondLeaderYieldsAtTheHeal) {
   EXPECT_LE(j["leaders"][1]["to"].get<double>(), kPartitionAt + kPartitionFor + kTwoLeadersBound);
   for (const auto& l : lines(run("partition").dir / "dds" / "logs" / "launcher.log"))
     EXPECT_EQ(l.find("kill -9"), std::string::npos) << l;
+}
+
+// Proximity sensing over DDS: the sim's perceptions reach each agent with its tick (the lockstep hold
+// waits for them), so the run is the in-process one bit for bit, and the blind sides do not collide.
+TEST_F(DdsFailover, ProximitySensingRunEqualsInprocessBitForBit) {
+  expect_same_run(run("sensed"));
+  EXPECT_TRUE(summary_of(run("sensed").dir / "dds")["success"].get<bool>());
 }
 
 }  // namespace

@@ -10,6 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <vector>
+
 namespace {
 namespace sc = swarmnav::scenario;
 using swarmnav::core::AgentId;
@@ -86,4 +89,23 @@ TEST(OutdoorPartitionRun, ShortPartitionChangesNoLeader) {
   const auto j = run(partitioned(kCut, kBrief, kRear));
   EXPECT_TRUE(j["success"].get<bool>()) << j.dump(1);
   EXPECT_EQ(j["leaders"].size(), 1u) << j["leaders"].dump();
+}
+
+// Proximity sensing (outdoor.proximity_range, docs/FIDELITY.md "Proximity sensing"): a 20 s
+// partition of the in-process campaign (seed 46) in which the two blind sides collide, each keeping
+// the other's vehicles at their last known positions, is flown without a collision when the agents
+// sense the vehicles near them.
+TEST(OutdoorPartitionRun, ProximitySensingKeepsTheBlindSidesApart) {
+  constexpr std::uint64_t kSeed = 46;
+  constexpr double kAt = 76.65188307994673;  // s, drawn by the campaign for that seed
+  const std::vector<AgentId> kCutOff{2, 4, 6, 8};
+  constexpr double kRange = 10.0;  // m, beyond the pass-over look-ahead (6.6 m)
+  sc::Scenario s = partitioned(kAt, kLong, kCutOff);
+  s.seed = kSeed;
+  const auto blind = run(s);
+  ASSERT_LT(blind["min_distance"]["overall"].get<double>(), kDq) << "the scene no longer collides without sensing";
+  s.outdoor.proximity_range = kRange;
+  const auto j = run(s);
+  EXPECT_GT(j["min_distance"]["overall"].get<double>(), kDq) << j["closest_pair"].dump();
+  EXPECT_TRUE(j["success"].get<bool>()) << j.dump(1);
 }

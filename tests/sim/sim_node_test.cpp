@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -165,4 +166,58 @@ TEST(InprocRunner, PointMassRunWritesNoVehicleCsv) {
   m.duration = 2.0;
   sim::run_inproc(m, dir);
   EXPECT_FALSE(std::filesystem::exists(dir + "/vehicle.csv"));
+}
+
+// Proximity sensing (MissionConfig::outdoor.proximity_range): each live agent's perception of the
+// tick lists the vehicles within the range, failed ones included, with their relative positions.
+namespace {
+constexpr double kProximityRange = 2.0;  // m: neighbours 1.5 m apart in range, 3 m apart not
+
+// The perceptions agents 1 and 2 have after the sim's start (tick 0) of mission m.
+std::pair<std::vector<core::Perception>, std::vector<core::Perception>> perceptions_at_start(const MissionConfig& m) {
+  transport::MemoryHub hub;
+  transport::MemoryBus sim_bus(hub, transport::BusRole::sim());
+  transport::MemoryBus a1(hub, transport::BusRole::agent(1)), a2(hub, transport::BusRole::agent(2));
+  sim::SimNode node(m, sim_bus);
+  node.start();
+  std::pair<std::vector<core::Perception>, std::vector<core::Perception>> p;
+  a1.take_perceptions(p.first);
+  a2.take_perceptions(p.second);
+  return p;
+}
+}  // namespace
+
+TEST(SimNode, ProximityPerceptionListsTheVehiclesWithinTheRange) {
+  auto m = small_mission(3);  // homes 1.5 m apart along east
+  m.outdoor.proximity_range = kProximityRange;
+  const auto [p1, p2] = perceptions_at_start(m);
+  ASSERT_EQ(p1.size(), 1u);
+  EXPECT_EQ(p1[0].id, 1u);
+  EXPECT_EQ(p1[0].tick, 0u);
+  ASSERT_EQ(p1[0].agents.size(), 1u);  // 2; 3 is 3 m away
+  EXPECT_EQ(p1[0].agents[0].id, 2u);
+  EXPECT_EQ(p1[0].agents[0].r_rel, core::Vec2(0.0, 1.5));
+  EXPECT_EQ(p1[0].agents[0].down_rel, 0.0);
+  ASSERT_EQ(p2.size(), 1u);
+  ASSERT_EQ(p2[0].agents.size(), 2u);  // 1 and 3, both 1.5 m away, in id order
+  EXPECT_EQ(p2[0].agents[0].id, 1u);
+  EXPECT_EQ(p2[0].agents[1].id, 3u);
+  EXPECT_EQ(p2[0].agents[1].r_rel, core::Vec2(0.0, 1.5));
+}
+
+TEST(SimNode, ProximityPerceptionKeepsAFailedVehicleAndNoneIsSentForIt) {
+  auto m = small_mission(3);
+  m.outdoor.proximity_range = kProximityRange;
+  m.faults.push_back({0.0, 2, "kill"});  // agent 2 fails at once and hovers between 1 and 3
+  const auto [p1, p2] = perceptions_at_start(m);
+  ASSERT_EQ(p1.size(), 1u);
+  ASSERT_EQ(p1[0].agents.size(), 1u);
+  EXPECT_EQ(p1[0].agents[0].id, 2u);  // still in the world: still sensed
+  EXPECT_TRUE(p2.empty());            // a failed agent perceives nothing
+}
+
+TEST(SimNode, NoProximityPerceptionWhenTheRangeIsZero) {
+  const auto [p1, p2] = perceptions_at_start(small_mission(2));
+  EXPECT_TRUE(p1.empty());
+  EXPECT_TRUE(p2.empty());
 }

@@ -192,10 +192,11 @@ R SampleValidator::state(const core::AgentState& s, Sender from) {
 R SampleValidator::perception(const core::Perception& p, Sender from) {
   if (!finite(p.obstacle_rel)) return RejectCause::NonFinite;
   for (const auto& a : p.agents)
-    if (!finite(a.r_rel)) return RejectCause::NonFinite;
+    if (!finite(a.r_rel) || !std::isfinite(a.down_rel)) return RejectCause::NonFinite;
   if (p.obstacle_rel.cwiseAbs().maxCoeff() > limits_.rel_max) return RejectCause::Position;
   for (const auto& a : p.agents)
-    if (a.r_rel.cwiseAbs().maxCoeff() > limits_.rel_max) return RejectCause::Position;
+    if (a.r_rel.cwiseAbs().maxCoeff() > limits_.rel_max || std::abs(a.down_rel) > limits_.rel_max)
+      return RejectCause::Position;
   if (p.id != self_ || !known(p.id)) return RejectCause::UnknownAgent;
   for (const auto& a : p.agents)
     if (!known(a.id) || a.id == self_) return RejectCause::UnknownAgent;

@@ -81,6 +81,7 @@ inline idl::Perception to_idl(const core::Perception& p) {
     idl::SensedAgent s;
     s.id(a.id);
     s.r_rel(arr(a.r_rel));
+    s.down_rel(a.down_rel);
     d.agents().push_back(s);
   }
   d.has_obstacle(p.has_obstacle);
@@ -91,7 +92,7 @@ inline core::Perception from_idl(const idl::Perception& d) {
   core::Perception p;
   p.id = d.id();
   p.tick = d.tick();
-  for (const auto& s : d.agents()) p.agents.push_back({s.id(), vec(s.r_rel())});
+  for (const auto& s : d.agents()) p.agents.push_back({s.id(), vec(s.r_rel()), s.down_rel()});
   p.has_obstacle = d.has_obstacle();
   p.obstacle_rel = vec(d.obstacle_rel());
   return p;

@@ -62,6 +62,9 @@
 // first stops (velocity limiter at 0 on north and east) until it is d_c/3 from that altitude, so
 // that its followers, which track its altitude, climb with it. A leader whose last waypoint, and a
 // follower whose home, is within d_c of one holds 2 d_c above it, off the followers' flight level.
+// With proximity sensing (OutdoorParams::proximity_range > 0) the lost vehicles are what the agent
+// senses: a sensed vehicle without a map entry is an obstacle at its sensed position, a lost vehicle
+// not sensed where it would be is forgotten (docs/FIDELITY.md "Proximity sensing").
 //
 // Catch-up per follower (interpretation, docs/FIDELITY.md): (4.1-4.2) define Delta_W for the whole
 // set W; to know WHICH followers to ignore after T_del the leader runs the same filter on each
@@ -131,6 +134,11 @@ class OutdoorAgent {
   /// entry.seq); received: entries delivered this period (any order); t: s, current time (clock of
   /// the entries' stamps). Never throws.
   AgentOutput step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received, double t);
+  /// The same with proximity sensing (OutdoorParams::proximity_range > 0): sensed lists the vehicles
+  /// the world senses within the range this period (any order; relative positions r_j - r_i, world
+  /// NED); ignored when the range is 0.
+  AgentOutput step(const core::AgentState& own, const std::vector<core::SwarmEntry>& received,
+                   const std::vector<core::SensedAgent>& sensed, double t);
 
   TaskState state() const { return state_; }
   /// Leads now: the user-selected leader, or a follower that took the lead (failover).
@@ -180,6 +188,9 @@ class OutdoorAgent {
   std::vector<Neighbour> neighbours() const;
   // Lost vehicles (LostVehicles::Obstacle).
   void update_lost(const std::vector<core::SwarmEntry>& expired);
+  /// Proximity sensing: the sensed vehicles without an entry in the map become (or move) obstacles
+  /// at their sensed positions; lost vehicles not sensed within the range are forgotten.
+  void sense(const core::AgentState& own, const std::vector<core::SensedAgent>& sensed, double t);
   /// The down coordinate to fly at to pass over the lost vehicles in the way of an agent at r
   /// moving along the unit (or zero) horizontal direction dir at speed (m/s), flying at level_z, or
   /// none; updates passing_.

@@ -73,6 +73,12 @@ struct OutdoorParams {
   /// Vehicles whose entry expired: kept as obstacles at their last known position (swarmnav), or
   /// forgotten (the thesis). docs/FIDELITY.md "Failed vehicles as obstacles".
   LostVehicles lost_vehicles = LostVehicles::Obstacle;
+  /// m, >= 0, proximity sensing range (swarmnav, docs/FIDELITY.md "Proximity sensing"; the thesis
+  /// senses nothing outdoors: 0, off). Each period the world tells the agent the vehicles within this
+  /// distance of it (relative position, not through the radio). With LostVehicles::Obstacle, a sensed
+  /// vehicle without an entry in the map is an obstacle at its sensed position, and a lost vehicle
+  /// not sensed where it would be (last known position within the range) is forgotten.
+  double proximity_range = 0.0;
 };
 
 }  // namespace swarmnav::agent

@@ -55,13 +55,16 @@ struct AgentState {
   Vec3 v_o = Vec3::Zero();  ///< m/s, world NED velocity
 };
 
-/// Another agent sensed in line of sight (5.6-5.8).
+/// Another agent sensed: indoors in line of sight (5.6-5.8); outdoors by proximity sensing
+/// (OutdoorParams::proximity_range).
 struct SensedAgent {
   AgentId id = 0;
   Vec2 r_rel = Vec2::Zero();  ///< m, r_j - r_i in the world frame (north, east)
+  double down_rel = 0.0;      ///< m, down component of r_j - r_i (world NED); 0 indoors (the plane)
 };
 
-/// Indoor perception of one agent for one tick (5.2.4).
+/// Perception of one agent for one tick: indoors (5.2.4); outdoors the vehicles within the proximity
+/// range (OutdoorParams::proximity_range), no obstacle.
 struct Perception {
   AgentId id = 0;
   std::uint64_t tick = 0;

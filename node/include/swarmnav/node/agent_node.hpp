@@ -8,7 +8,8 @@
 //   1. every raw entry taken from the bus goes into the receiver channel (hop delay, loss: channel.hpp);
 //   2. the own state of tick k (from the sim) sets the channel's own position of tick k;
 //   3. entries due at k come out of the channel (sorted by send tick, then sender id);
-//   4. OutdoorAgent::step(own state, entries, t_k);
+//   4. OutdoorAgent::step(own state, entries, t_k) (with proximity sensing, the tick waits for the
+//      own perception of tick k too, and its sensed vehicles go in);
 //   5. publish the entry (first), the events, then the command for tick k.
 // A tick whose alive list does not contain the agent means it was killed: it never answers again.
 // A tick is handled only once its own state has arrived (buses need not order topics).
@@ -82,6 +83,14 @@ class AgentNode {
   std::vector<core::Tick> ticks_buf_;
   std::vector<core::AgentState> states_buf_;
   std::vector<core::SwarmEntry> entries_buf_;
+  // Proximity sensing (OutdoorParams::proximity_range > 0): the own perceptions, by tick (lockstep),
+  // and the newest (real time).
+  bool sensing_ = false;
+  std::vector<core::Perception> perceptions_buf_;
+  std::map<std::uint64_t, std::vector<core::SensedAgent>> sensed_;
+  std::uint64_t newest_perception_ = 0;
+  std::vector<core::SensedAgent> sensed_newest_;
+  void take_perceptions();
   agent::AgentOutput last_;
   bool have_own_ = false;  // real time: newest own state received
   core::AgentState own_newest_{};

@@ -10,7 +10,9 @@
 //           checks the end (every live agent finished, or t >= duration), else integrates to k+1
 //           (3.21-3.22), applies the faults due at t_{k+1} and publishes tick k+1.
 // Each agent's state is published as the sim's estimate (EstimateNoise: the true state when the
-// noise is off); the run folder and the metrics keep the true state.
+// noise is off); the run folder and the metrics keep the true state. With proximity sensing
+// (outdoor.proximity_range > 0) each live agent's perception of tick k (the vehicles within the
+// range) is published with its state, before the Tick.
 // A fault "kill" removes the agent from the alive list from that tick on (its node stops answering;
 // the DDS launcher also kills its process); the world then lets it hover or land (on_failure).
 // fail_agent() does the same for an agent that stopped answering (DDS lockstep timeout).
@@ -127,6 +129,7 @@ class SimNode {
 
  private:
   void publish_tick();
+  void publish_proximity();  ///< outdoor proximity sensing: one perception per live agent
   void apply_faults();
   void complete_tick();
   void record_event(const core::RunEvent& e);

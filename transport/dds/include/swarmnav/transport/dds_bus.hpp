@@ -72,8 +72,9 @@ struct DdsConfig {
   /// processes probing for free ports from id 0. -1: Fast DDS picks (probing). A taken port is
   /// still probed onwards (mutation_tries in the XML). Range [-1, max_participant_id(domain_id)].
   int participant_id = -1;
-  bool lockstep = true;            ///< lockstep QoS (reliable, deep history) and tick hold; false: the *_rt profiles
-  bool expect_perception = false;  ///< lockstep indoor: also hold tick k until the perception of tick k arrived
+  bool lockstep = true;  ///< lockstep QoS (reliable, deep history) and tick hold; false: the *_rt profiles
+  bool expect_perception =
+      false;  ///< lockstep indoor, or outdoor with proximity sensing: also hold tick k until its perception arrived
   /// Who carries the entries (set the same in every process of a run): P2p, agent to agent on
   /// swarmnav/entry (the sim has no entry endpoint); Relay, through the sim as `relay` says.
   enum class Topology { P2p, Relay } topology = Topology::P2p;
