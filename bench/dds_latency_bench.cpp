@@ -7,13 +7,14 @@
 //      ping -> pong time by the ponger, from the send time in the sample's stamp);
 //  (b) the transport's one hop: agent A DdsBus::publish_entry -> agent B DdsBus::take_entries,
 //      through DdsBus exactly as the agents use it in real time (DdsConfig::lockstep = false), with
-//      a sim-role DdsBus running (with the relay, entries go through the sim); B wakes on
+//      a sim-role DdsBus running, in both topologies (docs/TRANSPORT.md section 7): p2p, A's entry
+//      writer to B's reader (one DDS hop), and relay, through the sim (two DDS hops); B wakes on
 //      DdsBus::wait and takes at once. One-way latency = B's CLOCK_MONOTONIC at take minus the send
 //      time A put in entry.stamp (one host: one CLOCK_MONOTONIC for every process).
 //  (c) a bare two-hop chain: source -> forwarder -> sink, bare participants as in (a), one way at
 //      the sink: the relay's path without DdsBus, so hop / chain is DdsBus's own cost.
-// ratio = one-hop median / bare round-trip median (issue target <= 1.2x: with the sim relaying,
-// one hop is two DDS hops, like a round trip).
+// ratio = one-hop median (and p99) / bare round-trip median (p99), per topology (issue 12's target
+// for p2p: <= 1.1x); the p2p hop is also set against the bare one-way time, one DDS hop each.
 // Every role is this executable started again in a child process (--role=...), in the process
 // group of the run's discovery server, killed with the parent, always reaped.
 // Background load (the benchmark argument): 0 = an idle machine (only these processes); N > 0 = a
@@ -252,6 +253,7 @@ tr::DdsConfig bus_config(const std::map<std::string, std::string>& kv, const std
   c.discovery_server = kv.at("discovery");
   c.lockstep = false;  // real time: the *_rt profiles, as the agents of a real-time run
   c.name = name;
+  c.topology = kv.at("topology") == "relay" ? tr::DdsConfig::Topology::Relay : tr::DdsConfig::Topology::P2p;
   if (kv.count("pki")) {
     c.security = tr::resolve_pki(kv.at("pki"), who);
     c.peer_range = kSecurePeerRange;
@@ -530,7 +532,7 @@ class Roles {
 struct Row {
   int background = 0;
   std::string error;
-  Stats bare, bare_oneway, chain, hop;
+  Stats bare, bare_oneway, chain, hop, hop_relay;  // hop: p2p
   double cpu_s = 0.0;
   bool ports_free = false;
   std::string load;
@@ -544,7 +546,7 @@ std::string read_loadavg() {
   return a + " " + b + " " + c;
 }
 
-// g_rounds rounds of (a), (c), (b), g_samples / g_rounds samples each, pooled: a change of the
+// g_rounds rounds of (a), (c), (b) p2p, (b) relay, g_samples / g_rounds samples each, pooled: a change of the
 // machine's load during the run hits both measurements alike.
 void measure(Row& row, const fs::path& dir) {
   const int per_round = std::max(10, g_samples / g_rounds);
@@ -552,7 +554,7 @@ void measure(Row& row, const fs::path& dir) {
   proc::DiscoveryServer server(dir.string());  // its own process group; the roles join it
   const std::string disc = "--discovery=" + server.locator();
   const std::string k = "--samples=" + std::to_string(per_round), p = "--period-ms=" + std::to_string(g_period_ms);
-  std::vector<fs::path> bare, bare_oneway, chain, hop;
+  std::vector<fs::path> bare, bare_oneway, chain, hop, hop_relay;
   int st = 0;
   for (int r = 0; r < g_rounds; ++r) {
     const std::string tag = std::to_string(r);
@@ -580,17 +582,22 @@ void measure(Row& row, const fs::path& dir) {
       if (!roles.wait_exit(sink, timeout, st)) throw std::runtime_error("bare chain sink did not finish in time");
       roles.stop_all();
     }
-    {  // (b) DdsBus one hop, sim-role bus running
-      const fs::path rdir = dir / ("hop" + tag);
+    // (b) DdsBus one hop, sim-role bus running: p2p, then relay.
+    for (const char* topology : {"p2p", "relay"}) {
+      const bool relay = std::string(topology) == "relay";
+      const fs::path rdir = dir / (std::string(relay ? "relay" : "hop") + tag);
       fs::create_directories(rdir);
-      hop.push_back(dir / ("hop" + tag + ".txt"));
+      std::vector<fs::path>& out = relay ? hop_relay : hop;
+      out.push_back(dir / (std::string(relay ? "relay" : "hop") + tag + ".txt"));
       Roles roles(dir.string(), server.pid());
       const std::string pki = g_pki.empty() ? "--no-pki" : "--pki=" + g_pki;
-      roles.start("bus-sim", {disc, k, p, pki});
+      const std::string topo = std::string("--topology=") + topology;
+      roles.start("bus-sim", {disc, k, p, pki, topo});
       const pid_t recv =
-          roles.start("bus-recv", {disc, k, p, pki, "--dir=" + rdir.string(), "--out=" + hop.back().string()});
-      roles.start("bus-send", {disc, k, p, pki, "--dir=" + rdir.string()});
-      if (!roles.wait_exit(recv, timeout, st)) throw std::runtime_error("bus receiver did not finish in time");
+          roles.start("bus-recv", {disc, k, p, pki, topo, "--dir=" + rdir.string(), "--out=" + out.back().string()});
+      roles.start("bus-send", {disc, k, p, pki, topo, "--dir=" + rdir.string()});
+      if (!roles.wait_exit(recv, timeout, st))
+        throw std::runtime_error(std::string("bus receiver (") + topology + ") did not finish in time");
       roles.stop_all();
     }
   }
@@ -598,6 +605,7 @@ void measure(Row& row, const fs::path& dir) {
   row.bare_oneway = read_stats(bare_oneway);
   row.chain = read_stats(chain);
   row.hop = read_stats(hop);
+  row.hop_relay = read_stats(hop_relay);
   const std::uint16_t port = server.port();
   server.stop();
   row.ports_free = !proc::udp_port_bound(port);
@@ -696,13 +704,15 @@ void BM_DdsLatency(benchmark::State& state) {
   state.counters["bare_oneway_med_us"] = row.bare_oneway.median;
   state.counters["hop_med_us"] = row.hop.median;
   state.counters["hop_p99_us"] = row.hop.p99;
-  state.counters["ratio_med"] = row.hop.median / row.bare.median;
+  state.counters["ratio_med"] = row.hop.median / row.bare.median;  // p2p
   state.counters["ratio_p99"] = row.hop.p99 / row.bare.p99;
-  // Two cold wake-ups (relay thread, receiver) vs one cold + one hot one in a ping-pong: the hop
-  // against two bare one-way legs too.
-  state.counters["ratio_2oneway"] = row.hop.median / (2.0 * row.bare_oneway.median);
+  state.counters["ratio_oneway"] = row.hop.median / row.bare_oneway.median;  // one DDS hop each
+  state.counters["relay_med_us"] = row.hop_relay.median;
+  state.counters["relay_p99_us"] = row.hop_relay.p99;
+  state.counters["relay_ratio_med"] = row.hop_relay.median / row.bare.median;
+  state.counters["relay_ratio_p99"] = row.hop_relay.p99 / row.bare.p99;
   state.counters["chain_med_us"] = row.chain.median;
-  state.counters["ratio_chain"] = row.hop.median / row.chain.median;  // DdsBus's own cost over a bare 2-hop path
+  state.counters["relay_ratio_chain"] = row.hop_relay.median / row.chain.median;  // DdsBus over a bare 2-hop path
   state.counters["children_cpu_s"] = row.cpu_s;  // every process started, background swarm included
 }
 
@@ -710,28 +720,28 @@ void print_table() {
   std::printf(
       "\nLatency over DDS (loopback.xml, *_rt QoS, payload idl::SwarmEntry), %d samples every %d ms in %d rounds, µs\n",
       g_samples, g_period_ms, g_rounds);
-  if (!g_pki.empty()) std::printf("DdsBus hop with DDS-Security (PKI %s, SIMPLE unicast discovery)\n", g_pki.c_str());
+  if (!g_pki.empty()) std::printf("DdsBus hops with DDS-Security (PKI %s, SIMPLE unicast discovery)\n", g_pki.c_str());
   std::printf(
-      "| background agents | bare RTT median / p90 / p99 (lost) | bare one way median / p99 | DdsBus one hop median / "
-      "p90 / p99 (lost) | "
-      "ratio median (p99) | hop / (2 x bare one way) | bare 2-hop chain median / p99 | hop / chain | ports free | load "
-      "before |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n");
+      "| background agents | bare RTT median / p90 / p99 (lost) | bare one way median / p99 | p2p hop median / p90 / "
+      "p99 (lost) | p2p ratio median (p99) | p2p hop / bare one way | relay hop median / p90 / p99 (lost) | relay "
+      "ratio median (p99) | bare 2-hop chain median / p99 | relay hop / chain | ports free | load before |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows) {
     if (!r.error.empty()) {
-      std::printf("| %d | failed: %s | | | | | | | | %s |\n", r.background, r.error.c_str(), r.load.c_str());
+      std::printf("| %d | failed: %s | | | | | | | | | | %s |\n", r.background, r.error.c_str(), r.load.c_str());
       continue;
     }
     std::printf(
-        "| %d | %.0f / %.0f / %.0f (%d) | %.0f / %.0f | %.0f / %.0f / %.0f (%d) | %.2f (%.2f) | %.2f | %.0f / %.0f | "
-        "%.2f | %s | %s |\n",
+        "| %d | %.0f / %.0f / %.0f (%d) | %.0f / %.0f | %.0f / %.0f / %.0f (%d) | %.2f (%.2f) | %.2f | %.0f / %.0f / "
+        "%.0f (%d) | %.2f (%.2f) | %.0f / %.0f | %.2f | %s | %s |\n",
         r.background, r.bare.median, r.bare.p90, r.bare.p99, r.bare.lost, r.bare_oneway.median, r.bare_oneway.p99,
         r.hop.median, r.hop.p90, r.hop.p99, r.hop.lost, r.hop.median / r.bare.median, r.hop.p99 / r.bare.p99,
-        r.hop.median / (2.0 * r.bare_oneway.median), r.chain.median, r.chain.p99, r.hop.median / r.chain.median,
-        r.ports_free ? "yes" : "NO", r.load.c_str());
+        r.hop.median / r.bare_oneway.median, r.hop_relay.median, r.hop_relay.p90, r.hop_relay.p99, r.hop_relay.lost,
+        r.hop_relay.median / r.bare.median, r.hop_relay.p99 / r.bare.p99, r.chain.median, r.chain.p99,
+        r.hop_relay.median / r.chain.median, r.ports_free ? "yes" : "NO", r.load.c_str());
   }
   std::printf(
-      "ratio = one hop / bare round trip (target <= 1.2). lost = measured samples never taken (best effort,\n"
+      "ratio = one hop / bare round trip (p2p target <= 1.1). lost = measured samples never taken (best effort,\n"
       "KEEP_LAST 1 entry reader: a newer entry of the sender replaces one not yet taken). Under load: upper bounds.\n");
   std::fflush(stdout);
 }
