@@ -96,7 +96,7 @@ void BM_DdsLockstep(benchmark::State& state) {
     std::smatch m;
     const std::string ready_line = find_line(logs / "sim.log", std::regex("ready in ([0-9.]+) s"), m);
     if (!ready_line.empty()) ready = std::stod(m[1]);
-    const std::string first = find_line(logs / "launcher.log", std::regex("discovery server pid"), m);
+    const std::string first = find_line(logs / "launcher.log", std::regex("discovery server [0-9]+ pid"), m);
     if (!ready_line.empty() && !first.empty()) launch_to_ready = stamp(ready_line) - stamp(first);
     if (!find_line(logs / "sim.log", std::regex("relay: ([0-9]+) entries in ([0-9]+) batches .*largest ([0-9]+)"), m)
              .empty()) {

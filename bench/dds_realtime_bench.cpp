@@ -27,8 +27,8 @@
 // A failing N (discovery incomplete, hang, crash) is reported in the table, not aborted.
 //
 // One command (build dir of your choice):
-//   BUILD/bin/dds_realtime_bench                       # N = 50, 75, 100, 125, 150, 30 s each
-//   BUILD/bin/dds_realtime_bench --sim-time=60 --ready-timeout=60 --benchmark_filter='/100$'
+//   BUILD/bin/dds_realtime_bench          # N = 50, 75, 100, 125, 150, relay then p2p, 30 s each
+//   BUILD/bin/dds_realtime_bench --sim-time=60 --ready-timeout=60 --benchmark_filter='/100/p2p:1'
 // Own flags (before the Google Benchmark ones): --sim-time=S (default 30), --ready-timeout=S
 // (default 40: discovery + ready handshake budget), --stop-after=S (sim loop wall after which a
 // run is stopped, default 2 x sim time + 5 s), --keep (keep the run folders in /tmp; a failed
@@ -170,12 +170,15 @@ struct Row {
   double wall = 0.0;
   bool no_failure = false, no_collision = false, formation = false;
   std::string load_before;
+  bool p2p = true;
 };
 std::vector<Row> g_rows;
 
 void BM_DdsRealtime(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
+  const bool p2p = state.range(1) != 0;
   swarmnav::scenario::Scenario s = swarmnav::scenario::default_outdoor_scenario(n);
+  s.transport.topology = p2p ? swarmnav::scenario::Topology::P2p : swarmnav::scenario::Topology::Relay;
   s.clock = swarmnav::scenario::ClockMode::Realtime;
   s.duration = g_sim_time;
   s.name = "rt_bench_n" + std::to_string(n);
@@ -183,11 +186,12 @@ void BM_DdsRealtime(benchmark::State& state) {
   o.progress = false;
   o.log_level = "info";
   o.ready_timeout = g_ready_timeout;
-  const fs::path out =
-      fs::temp_directory_path() / ("swarmnav-bench-rt-" + std::to_string(getpid()) + "-" + std::to_string(n));
+  const fs::path out = fs::temp_directory_path() / ("swarmnav-bench-rt-" + std::to_string(getpid()) + "-" +
+                                                    std::to_string(n) + (p2p ? "-p2p" : "-relay"));
   const fs::path status_file = out / "logs" / "sim.status";
   Row row;
   row.n = n;
+  row.p2p = p2p;
   for (auto _ : state) {
     fs::remove_all(out);
     row.load_before = read_loadavg();
@@ -300,19 +304,20 @@ void print_table() {
   std::printf("\nReal-time over DDS, Ts = 0.1 s, speed 1, default outdoor mission cut at %.0f s of sim time\n",
               g_sim_time);
   std::printf(
-      "| N | ready s | sim loop wall s | sim missed | agents missed (max/agent) | machine CPU %% | children CPU s "
+      "| N | topology | ready s | sim loop wall s | sim missed | agents missed (max/agent) | machine CPU %% | children "
+      "CPU s "
       "(ms/agent/period) | "
       "sim process CPU %% of a core | entries per relay batch (max) | live agents failed | collision | formation | "
       "load before |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : g_rows) {
     if (!r.completed) {
       std::string e = r.error.substr(0, r.error.find('\n'));
       char ready[32] = "-", cpu[32] = "-";
       if (r.ready_s >= 0) std::snprintf(ready, sizeof ready, "%.2f", r.ready_s);
       if (r.machine_cpu_pct >= 0) std::snprintf(cpu, sizeof cpu, "%.0f", r.machine_cpu_pct);
-      std::printf("| %d | %s | | run failed: %s | | %s | %.1f | | | | | | %s |\n", r.n, ready, e.c_str(), cpu,
-                  r.children_cpu, r.load_before.c_str());
+      std::printf("| %d | %s | %s | | run failed: %s | | %s | %.1f | | | | | | %s |\n", r.n, r.p2p ? "p2p" : "relay",
+                  ready, e.c_str(), cpu, r.children_cpu, r.load_before.c_str());
       continue;
     }
     const double t = static_cast<double>(r.sim_ticks), p = r.agent_periods;
@@ -320,9 +325,10 @@ void print_table() {
     char sim_cpu[32] = "-";
     if (r.sim_cpu >= 0 && r.wall > 0) std::snprintf(sim_cpu, sizeof sim_cpu, "%.0f", 100.0 * r.sim_cpu / r.wall);
     std::printf(
-        "| %d | %.2f | %.1f | %llu / %llu (%.2f %%) | %llu / %.0f (%.2f %%, max %llu) | %.0f | %.1f (%.2f) | %s | %s | "
+        "| %d | %s | %.2f | %.1f | %llu / %llu (%.2f %%) | %llu / %.0f (%.2f %%, max %llu) | %.0f | %.1f (%.2f) | %s | "
+        "%s | "
         "%s | %s | %s | %s |\n",
-        r.n, r.ready_s, r.wall, static_cast<unsigned long long>(r.sim_missed),
+        r.n, r.p2p ? "p2p" : "relay", r.ready_s, r.wall, static_cast<unsigned long long>(r.sim_missed),
         static_cast<unsigned long long>(r.sim_ticks), t > 0 ? 100.0 * static_cast<double>(r.sim_missed) / t : 0.0,
         static_cast<unsigned long long>(r.agents_missed), p * r.n,
         p > 0 ? 100.0 * static_cast<double>(r.agents_missed) / (p * r.n) : 0.0,
@@ -341,11 +347,8 @@ void print_table() {
 }  // namespace
 
 BENCHMARK(BM_DdsRealtime)
-    ->Arg(50)
-    ->Arg(75)
-    ->Arg(100)
-    ->Arg(125)
-    ->Arg(150)
+    ->ArgsProduct({{50, 75, 100, 125, 150}, {0, 1}})
+    ->ArgNames({"", "p2p"})  // p2p:0 = relay, p2p:1 = p2p (docs/TRANSPORT.md section 7)
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kSecond);

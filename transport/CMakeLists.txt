@@ -8,6 +8,9 @@ target_include_directories(swarmnav_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
                            $<INSTALL_INTERFACE:include>)
 target_compile_options(swarmnav_dds PRIVATE ${SWARMNAV_WARNINGS})
 target_link_libraries(swarmnav_dds PUBLIC swarmnav_transport swarmnav_idl fastrtps fastcdr PRIVATE spdlog::spdlog fmt::fmt)
+# gettid_cache.cpp defines `syscall` for Fast DDS's debug checks (the file says why); nothing of
+# ours calls it, so the linker is told to pull it from the archive into every executable.
+target_link_options(swarmnav_dds INTERFACE "LINKER:--undefined=syscall")
 target_compile_definitions(swarmnav_dds PRIVATE SWARMNAV_PROFILES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
 swarmnav_install(swarmnav_dds)
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/dds/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
