@@ -83,6 +83,11 @@ int run_command(const RunOptions& o_in) {
       o.scenario_path.empty() ? scenario::default_outdoor_scenario(8) : scenario::load_scenario_file(o.scenario_path);
   if (!o.topology.empty())  // CLI checked it is p2p or relay
     s.transport.topology = o.topology == "p2p" ? scenario::Topology::P2p : scenario::Topology::Relay;
+  if (o.inproc && o.ready_timeout > 0.0) {
+    std::ostringstream m;
+    m << "--ready-timeout " << o.ready_timeout << ": applies to DDS runs (discovery), not --inproc";
+    throw std::invalid_argument(m.str());
+  }
   if (!o.secure.empty()) {
     if (o.inproc)
       throw std::invalid_argument("--secure " + o.secure + ": DDS-Security applies to DDS runs, not --inproc");
@@ -96,6 +101,7 @@ int run_command(const RunOptions& o_in) {
     // One process per agent + the sim + a discovery server on 127.0.0.1 (tools/launcher.hpp).
     process::LaunchOptions lo;
     lo.speed = o.speed;
+    lo.ready_timeout = o.ready_timeout;
     return process::run_dds(s, o.out_dir, o.json, lo);
   }
   if (s.mode == scenario::Mode::Indoor) {
@@ -135,6 +141,10 @@ void setup_run(CLI::App& app, int& code) {
                  "DDS topology: p2p (agents exchange entries directly) or relay (through the sim); overrides the "
                  "scenario's transport.topology")
       ->check(CLI::IsMember({"p2p", "relay"}));
+  app.add_option("--ready-timeout", o->ready_timeout,
+                 "DDS runs: seconds for discovery and every agent's ready handshake (default 30 + 0.5 per agent); an "
+                 "agent whose handshake with the sim stalls re-creates its participant after a third of it")
+      ->check(CLI::PositiveNumber);
   app.callback([o, &code] { code = run_command(*o); });
 }
 

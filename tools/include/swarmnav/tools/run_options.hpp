@@ -22,6 +22,7 @@ struct RunOptions {
   std::string topology;       ///< "p2p" | "relay": overrides the scenario's transport.topology; empty: keep it
   double speed = 1.0;         ///< DDS runs with clock realtime: wall-clock period Ts / speed, > 0
   std::string secure;         ///< DDS runs: PKI folder (docs/SECURITY.md); overrides the scenario's security.pki
+  double ready_timeout = 0.0;  ///< DDS runs: s for discovery and the ready handshake, > 0; 0: 30 + 0.5 s per agent
 };
 
 /// Runs an outdoor scenario in-process into opts.out_dir (empty: no run folder) and returns the
