@@ -129,6 +129,17 @@ TEST(RunCommand, IndoorScenarioRunsInProcessIntoARunFolder) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + f)) << f;
 }
 
+TEST(RunCommand, ReadyTimeoutIsForDdsRunsOnly) {
+  // The discovery budget means nothing in one process: refused, naming the option and its value.
+  const Cli inproc = run_cli("run --inproc --ready-timeout 12.5");
+  EXPECT_EQ(inproc.exit_code, 1);
+  EXPECT_NE(inproc.output.find("--ready-timeout 12.5"), std::string::npos) << inproc.output;
+  EXPECT_NE(inproc.output.find("--inproc"), std::string::npos) << inproc.output;
+  const Cli zero = run_cli("run --ready-timeout 0");  // must be > 0: refused before anything starts
+  EXPECT_NE(zero.exit_code, 0);
+  EXPECT_NE(zero.output.find("--ready-timeout"), std::string::npos) << zero.output;
+}
+
 TEST(RunCommand, BadScenarioFileNamesIt) {
   const Cli r = run_cli("run --inproc /nonexistent/swarmnav.yaml");
   EXPECT_EQ(r.exit_code, 1);
